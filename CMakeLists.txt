@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.20)
+project(cavopt VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(CAVOPT_BUILD_TESTS "Build the test suite" ON)
+option(CAVOPT_BUILD_BENCH "Build the benchmark program" ON)
+
+# All dependencies come from Debian 12 packages (scripts/install-deps.sh).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
+pkg_check_modules(EIGEN REQUIRED IMPORTED_TARGET eigen3)
+find_package(NLopt REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Our own code is warning-free; third-party headers are included as SYSTEM.
+set(CAVOPT_WARNINGS -Wall -Wextra -Werror)
+
+add_subdirectory(core)
+add_subdirectory(cli)
+
+if(CAVOPT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CAVOPT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

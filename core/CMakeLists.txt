@@ -1,0 +1,18 @@
+add_library(cavopt_core
+  cav_parameters.cpp
+  canonical_units.cpp
+  lgl.cpp
+  barycentric_interpolant.cpp
+  trajectory.cpp
+  cav_transcription.cpp
+  ipopt_solver.cpp
+  rk4_propagator.cpp
+  initial_guess.cpp
+  continuation.cpp
+  derived_outputs.cpp
+  case_solver.cpp
+  solution_report.cpp
+)
+target_include_directories(cavopt_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(cavopt_core PRIVATE ${CAVOPT_WARNINGS})
+target_link_libraries(cavopt_core PUBLIC PkgConfig::EIGEN PkgConfig::IPOPT NLopt::nlopt nlohmann_json::nlohmann_json)

@@ -1,0 +1,82 @@
+// The one parameter struct of a CAV case: vehicle, environment, boundary
+// conditions, path bounds, the study parameters (q_min, Q_max, (L/D)max) and
+// the cost weights. Everything is SI (angles in radians). Nothing in the model,
+// the transcription or the propagator reads a constant from anywhere else.
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <string>
+
+namespace cavopt {
+
+/// Vehicle and environment constants in one consistent unit system. The model
+/// functions are unit-agnostic: fed SI constants they work in SI, fed the
+/// canonical constants of spec §7 (see canonical_units.hpp) they work there.
+struct ModelConstants {
+  double mass = 687.0;             // m [kg]                     spec §1
+  double area = 0.6;               // S [m^2]
+  double cd0 = 0.043;              // C_D0
+  double k_polar = 1.0;            // K, C_D = C_D0 + K C_L^2
+  double cl_alpha = 1.0;           // C_Lalpha [1/rad]
+  double rho0 = 1.225;             // sea-level density [kg/m^3]
+  double scale_height = 6914.0;    // H [m]
+  double omega = 7.29e-5;          // Earth rotation rate [rad/s], about +z
+  double re = 6378145.0;           // Earth radius [m]
+  double mu = 3.986e14;            // gravitational parameter [m^3/s^2]
+  double kq = 1.9987e8;            // stagnation heating constant [W/m^2]
+  double g0 = 9.80665;             // load-limit gravity [m/s^2]
+
+  double CircularSpeed() const;    // v_c = sqrt(mu/Re)
+  double ClStar() const;           // C_L* = sqrt(C_D0/K)
+  double AlphaHat() const;         // alpha of max L/D [rad]
+  double LdMax() const;            // C_L*/(2 C_D0)
+};
+
+/// Which of the two mirror-image optimum branches (spec §11) a case aims for.
+enum class BankBranch { kNegative, kPositive };
+
+struct CavParameters {
+  ModelConstants model;
+
+  // Boundary conditions, spec §3.
+  Eigen::Vector3d r0{6415145.0, 0.0, 0.0};
+  Eigen::Vector3d v0{0.0, 7137.9, 0.0};
+  Eigen::Vector3d rf{5773486.0, 2710645.0, 0.0};
+  double speed_f = 1219.0;                 // V(tf) [m/s]
+  double gamma_f = -89.9 * M_PI / 180.0;   // gamma(tf) [rad]
+  double alpha_f = 0.0;                    // alpha(tf) [rad]
+  double tf_min = 0.0, tf_max = 5000.0;    // [s]
+
+  // Path bounds, spec §4.
+  double position_bound = 9.6227e6;        // |x|,|y|,|z| and |r| upper [m]
+  double velocity_bound = 10706.85;        // |vx|,|vy|,|vz| and V upper [m/s]
+  double speed_min = 10.0;                 // V lower [m/s]
+  double alpha_min = 0.0;                  // [rad]
+  double alpha_max = 25.0 * M_PI / 180.0;  // [rad]
+  double sigma_bound = 6.0 * M_PI;         // |sigma| [rad]
+  double u_alpha_max = 10.0 * M_PI / 180.0;  // [rad/s]
+  double u_sigma_max = 30.0 * M_PI / 180.0;  // [rad/s]
+  double accel_max_g = 45.0;               // a <= accel_max_g * g0
+
+  // Study parameters, spec §4 and §10.
+  double q_min = 11970.0;                  // [Pa]
+  std::optional<double> heat_load_max;     // Q_max [J/m^2]; none = unbounded
+
+  // Cost weights, spec §5.
+  double k1 = 1.0, k2 = 1.0, k3 = 0.1;
+
+  BankBranch branch = BankBranch::kNegative;
+
+  /// The nominal case of the spec (Tables 4.1-4.3, k = 1, 1, 0.1).
+  static CavParameters Nominal() { return {}; }
+
+  /// (L/D)max study rule, spec §10 (Eqs. 5.4-5.5): keeps C_L* (and alpha-hat)
+  /// fixed and sets C_D0 and K so that C_L*/(2 C_D0) = ld_max.
+  void SetLdMax(double ld_max);
+
+  /// False, with the offending field named in *why, if the case is unusable.
+  bool IsValid(std::string* why) const;
+};
+
+}  // namespace cavopt

@@ -1,0 +1,280 @@
+#include "core/cav_transcription.hpp"
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "core/jet.hpp"
+
+namespace cavopt {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+// Which node variables each defect row's f_i depends on, besides x_i itself
+// (whose D_kk entry shares the slot): the sparsity of Eq. 2.21.
+std::vector<int> DefectDeps(int i) {
+  if (i < 3) return {i, 3 + i};                     // r' = v
+  if (i < 6) return {0, 1, 2, 3, 4, 5, 6, 7};       // v' = a(r, v, alpha, sigma)
+  if (i == kAlpha) return {kAlpha, kStateDim + kUAlpha};
+  return {kSigma, kStateDim + kUSigma};
+}
+
+std::vector<int> PathDeps(int p) {
+  switch (p) {
+    case kPathRadius: return {0, 1, 2};
+    case kPathSpeed: return {3, 4, 5};
+    case kPathQ: return {0, 1, 2, 3, 4, 5};
+    default: return {0, 1, 2, 3, 4, 5, 6};  // accel: r, v, alpha
+  }
+}
+
+template <class T>
+std::array<T, kNodeDim> Seed(const std::array<double, kNodeDim>& z) {
+  std::array<T, kNodeDim> s;
+  for (int j = 0; j < kNodeDim; ++j) s[j] = T::Variable(z[j], j);
+  return s;
+}
+
+}  // namespace
+
+CavTranscription::CavTranscription(const CavParameters& params, int degree)
+    : params_(params), units_(params.model), grid_(MakeLglGrid(degree)),
+      num_nodes_(degree + 1) {
+  if (degree < 2) throw std::invalid_argument("CavTranscription: degree N must be >= 2");
+  std::string why;
+  if (!params.IsValid(&why)) throw std::invalid_argument("CavTranscription: " + why);
+  ctx_.c = units_.Scale(params.model);
+  ctx_.alpha_hat = params.model.AlphaHat();
+  ctx_.half_alpha_max = 0.5 * params.alpha_max;
+  ctx_.u_alpha_max = params.u_alpha_max * units_.time;
+  ctx_.u_sigma_max = params.u_sigma_max * units_.time;
+  ctx_.k1 = params.k1;
+  ctx_.k2 = params.k2;
+  ctx_.k3 = params.k3;
+  ctx_.q_scale = units_.pressure / 1e4;
+  ctx_.accel_scale = units_.accel / params.model.g0;
+  ctx_.heat_load_scale = units_.heat_load / 1e9;
+  for (int j = 0; j < 3; ++j) to_canonical_[j] = 1.0 / units_.length;
+  for (int j = 3; j < 6; ++j) to_canonical_[j] = 1.0 / units_.velocity;
+  to_canonical_[kAlpha] = to_canonical_[kSigma] = 1.0;
+  to_canonical_[kStateDim + kUAlpha] = to_canonical_[kStateDim + kUSigma] = units_.time;
+  BuildPatterns();
+}
+
+std::array<double, kNodeDim> CavTranscription::NodeVars(const Eigen::VectorXd& z, int k) const {
+  std::array<double, kNodeDim> a;
+  for (int j = 0; j < kNodeDim; ++j) a[j] = z(Var(k, j));
+  return a;
+}
+
+void CavTranscription::Bounds(Eigen::VectorXd* x_lo, Eigen::VectorXd* x_up,
+                              Eigen::VectorXd* g_lo, Eigen::VectorXd* g_up) const {
+  const CavParameters& p = params_;
+  const int n = NumVariables(), m = NumConstraints(), last = num_nodes_ - 1;
+  x_lo->resize(n);
+  x_up->resize(n);
+  std::array<double, kNodeDim> bound{};  // symmetric bounds, canonical (spec §4)
+  for (int j = 0; j < 3; ++j) bound[j] = p.position_bound / units_.length;
+  for (int j = 3; j < 6; ++j) bound[j] = p.velocity_bound / units_.velocity;
+  bound[kSigma] = p.sigma_bound;
+  bound[kStateDim + kUAlpha] = ctx_.u_alpha_max;
+  bound[kStateDim + kUSigma] = ctx_.u_sigma_max;
+  for (int k = 0; k < num_nodes_; ++k) {
+    for (int j = 0; j < kNodeDim; ++j) {
+      (*x_lo)(Var(k, j)) = -bound[j];
+      (*x_up)(Var(k, j)) = bound[j];
+    }
+    (*x_lo)(Var(k, kAlpha)) = p.alpha_min;
+    (*x_up)(Var(k, kAlpha)) = p.alpha_max;
+  }
+  // Boundary conditions as fixed bounds (spec §3, §6).
+  for (int j = 0; j < 3; ++j) {
+    (*x_lo)(Var(0, j)) = (*x_up)(Var(0, j)) = p.r0(j) / units_.length;
+    (*x_lo)(Var(0, 3 + j)) = (*x_up)(Var(0, 3 + j)) = p.v0(j) / units_.velocity;
+    (*x_lo)(Var(last, j)) = (*x_up)(Var(last, j)) = p.rf(j) / units_.length;
+  }
+  (*x_lo)(Var(last, kAlpha)) = (*x_up)(Var(last, kAlpha)) = p.alpha_f;
+  (*x_lo)(TfIndex()) = p.tf_min / units_.time;
+  (*x_up)(TfIndex()) = p.tf_max / units_.time;
+
+  g_lo->resize(m);
+  g_up->resize(m);
+  for (int k = 0; k < num_nodes_; ++k) {
+    for (int i = 0; i < kStateDim; ++i) (*g_lo)(DefectRow(k, i)) = (*g_up)(DefectRow(k, i)) = 0.0;
+    (*g_lo)(PathRow(k, kPathRadius)) = 1.0;  // |r| >= Re
+    (*g_up)(PathRow(k, kPathRadius)) = p.position_bound / units_.length;
+    (*g_lo)(PathRow(k, kPathSpeed)) = p.speed_min / units_.velocity;
+    (*g_up)(PathRow(k, kPathSpeed)) = p.velocity_bound / units_.velocity;
+    (*g_lo)(PathRow(k, kPathQ)) = ctx_.q_scale * p.q_min / units_.pressure;
+    (*g_up)(PathRow(k, kPathQ)) = kInf;
+    (*g_lo)(PathRow(k, kPathAccel)) = 0.0;
+    (*g_up)(PathRow(k, kPathAccel)) = p.accel_max_g;  // row is in g0
+  }
+  // V(tf) through the last node's speed constraint (spec §6).
+  (*g_lo)(PathRow(last, kPathSpeed)) = (*g_up)(PathRow(last, kPathSpeed)) =
+      p.speed_f / units_.velocity;
+  (*g_lo)(HeatRow()) = -kInf;
+  (*g_up)(HeatRow()) = p.heat_load_max ? *p.heat_load_max / 1e9 : kInf;
+  (*g_lo)(GammaRow()) = (*g_up)(GammaRow()) = std::sin(p.gamma_f);
+}
+
+double CavTranscription::Cost(const Eigen::VectorXd& z) const {
+  const double h = 0.5 * z(TfIndex());
+  double sum = 0.0;
+  for (int k = 0; k < num_nodes_; ++k) {
+    const auto v = NodeVars(z, k);
+    const auto t = CostTerms(v, ctx_);
+    sum += grid_.weights(k) * (ctx_.k1 * t[0] + ctx_.k2 * t[1] + ctx_.k3 * t[2]);
+  }
+  return h * sum;  // spec Eq. 4.20
+}
+
+void CavTranscription::CostGradient(const Eigen::VectorXd& z, Eigen::VectorXd* grad) const {
+  grad->setZero(NumVariables());
+  const double h = 0.5 * z(TfIndex());
+  double sum = 0.0;
+  for (int k = 0; k < num_nodes_; ++k) {
+    const double w = grid_.weights(k);
+    const double ea = (z(Var(k, kAlpha)) - ctx_.alpha_hat) / ctx_.half_alpha_max;
+    const double ua = z(Var(k, kStateDim + kUAlpha)) / ctx_.u_alpha_max;
+    const double us = z(Var(k, kStateDim + kUSigma)) / ctx_.u_sigma_max;
+    sum += w * (ctx_.k1 * ea * ea + ctx_.k2 * ua * ua + ctx_.k3 * us * us);
+    (*grad)(Var(k, kAlpha)) = h * w * 2.0 * ctx_.k1 * ea / ctx_.half_alpha_max;
+    (*grad)(Var(k, kStateDim + kUAlpha)) = h * w * 2.0 * ctx_.k2 * ua / ctx_.u_alpha_max;
+    (*grad)(Var(k, kStateDim + kUSigma)) = h * w * 2.0 * ctx_.k3 * us / ctx_.u_sigma_max;
+  }
+  (*grad)(TfIndex()) = 0.5 * sum;
+}
+
+void CavTranscription::Constraints(const Eigen::VectorXd& z, Eigen::VectorXd* g) const {
+  g->resize(NumConstraints());
+  const double h = 0.5 * z(TfIndex());
+  Eigen::MatrixXd xs(num_nodes_, kStateDim);
+  for (int k = 0; k < num_nodes_; ++k)
+    for (int i = 0; i < kStateDim; ++i) xs(k, i) = z(Var(k, i));
+  const Eigen::MatrixXd dx = grid_.d * xs;
+  double heat = 0.0;
+  for (int k = 0; k < num_nodes_; ++k) {
+    const NodeValues<double> n = EvaluateNode(NodeVars(z, k), ctx_);
+    for (int i = 0; i < kStateDim; ++i) (*g)(DefectRow(k, i)) = dx(k, i) - h * n.f[i];
+    for (int p = 0; p < kNumPath; ++p) (*g)(PathRow(k, p)) = n.path[p];
+    heat += grid_.weights(k) * n.heat_rate;
+  }
+  (*g)(HeatRow()) = h * heat;
+  State<double> xf;
+  for (int i = 0; i < kStateDim; ++i) xf[i] = z(Var(num_nodes_ - 1, i));
+  (*g)(GammaRow()) = SinFlightPathAngle(xf);
+}
+
+void CavTranscription::BuildPatterns() {
+  const int m = num_nodes_, tf = TfIndex();
+  auto add = [](SparsityPattern& s, int r, int c) {
+    s.rows.push_back(r);
+    s.cols.push_back(c);
+  };
+  // The order here is the order JacobianValues writes in.
+  for (int k = 0; k < m; ++k) {
+    for (int i = 0; i < kStateDim; ++i) {
+      const int row = DefectRow(k, i);
+      for (int l = 0; l < m; ++l)
+        if (l != k) add(jac_, row, Var(l, i));
+      for (int j : DefectDeps(i)) add(jac_, row, Var(k, j));
+      add(jac_, row, tf);
+    }
+    for (int p = 0; p < kNumPath; ++p)
+      for (int j : PathDeps(p)) add(jac_, PathRow(k, p), Var(k, j));
+  }
+  for (int k = 0; k < m; ++k)
+    for (int j = 0; j < 6; ++j) add(jac_, HeatRow(), Var(k, j));
+  add(jac_, HeatRow(), tf);
+  for (int j = 0; j < 6; ++j) add(jac_, GammaRow(), Var(m - 1, j));
+
+  // Hessian: a dense 10x10 lower triangle per node plus the tf row; tf enters
+  // the Lagrangian only linearly, so (tf, tf) is structurally zero.
+  for (int k = 0; k < m; ++k) {
+    for (int i = 0; i < kNodeDim; ++i)
+      for (int j = 0; j <= i; ++j) add(hess_, Var(k, i), Var(k, j));
+    for (int j = 0; j < kNodeDim; ++j) add(hess_, tf, Var(k, j));
+  }
+}
+
+void CavTranscription::JacobianValues(const Eigen::VectorXd& z, double* values) const {
+  using J1 = Jet1<kNodeDim>;
+  const int m = num_nodes_;
+  const double h = 0.5 * z(TfIndex());
+  std::vector<NodeValues<J1>> nodes(m);
+  int e = 0;
+  for (int k = 0; k < m; ++k) {
+    nodes[k] = EvaluateNode(Seed<J1>(NodeVars(z, k)), ctx_);
+    const NodeValues<J1>& n = nodes[k];
+    for (int i = 0; i < kStateDim; ++i) {
+      for (int l = 0; l < m; ++l)
+        if (l != k) values[e++] = grid_.d(k, l);
+      for (int j : DefectDeps(i)) values[e++] = (j == i ? grid_.d(k, k) : 0.0) - h * n.f[i].g[j];
+      values[e++] = -0.5 * n.f[i].v;
+    }
+    for (int p = 0; p < kNumPath; ++p)
+      for (int j : PathDeps(p)) values[e++] = n.path[p].g[j];
+  }
+  double heat = 0.0;
+  for (int k = 0; k < m; ++k) {
+    const double w = grid_.weights(k);
+    for (int j = 0; j < 6; ++j) values[e++] = h * w * nodes[k].heat_rate.g[j];
+    heat += w * nodes[k].heat_rate.v;
+  }
+  values[e++] = 0.5 * heat;
+  State<J1> xf;
+  const auto zf = Seed<J1>(NodeVars(z, m - 1));
+  for (int i = 0; i < kStateDim; ++i) xf[i] = zf[i];
+  const J1 sg = SinFlightPathAngle(xf);
+  for (int j = 0; j < 6; ++j) values[e++] = sg.g[j];
+}
+
+void CavTranscription::HessianValues(const Eigen::VectorXd& z, double obj_factor,
+                                     const Eigen::VectorXd& lambda, double* values) const {
+  using J2 = Jet2<kNodeDim>;
+  const int m = num_nodes_;
+  const double h = 0.5 * z(TfIndex());
+  const double lam_heat = lambda(HeatRow());
+  int e = 0;
+  for (int k = 0; k < m; ++k) {
+    const double w = grid_.weights(k);
+    const auto zk = Seed<J2>(NodeVars(z, k));
+    const NodeValues<J2> n = EvaluateNode(zk, ctx_);
+    // psi is multiplied by tf/2 in the Lagrangian; pi is not (see header).
+    J2 psi = (obj_factor * w) * n.integrand + (lam_heat * w) * n.heat_rate;
+    for (int i = 0; i < kStateDim; ++i) psi = psi - lambda(DefectRow(k, i)) * n.f[i];
+    J2 pi(0.0);
+    for (int p = 0; p < kNumPath; ++p) pi = pi + lambda(PathRow(k, p)) * n.path[p];
+    if (k == m - 1) {
+      State<J2> x;
+      for (int i = 0; i < kStateDim; ++i) x[i] = zk[i];
+      pi = pi + lambda(GammaRow()) * SinFlightPathAngle(x);
+    }
+    for (int i = 0; i < kNodeDim; ++i)
+      for (int j = 0; j <= i; ++j) values[e++] = h * psi.Hess(i, j) + pi.Hess(i, j);
+    for (int j = 0; j < kNodeDim; ++j) values[e++] = 0.5 * psi.g[j];
+  }
+}
+
+Eigen::VectorXd CavTranscription::Sample(const Trajectory& trajectory) const {
+  const double tf = trajectory.FinalTime();
+  Eigen::VectorXd z(NumVariables());
+  for (int k = 0; k < num_nodes_; ++k) {
+    const NodeVector v = trajectory.At(0.5 * (grid_.tau(k) + 1.0) * tf);
+    for (int j = 0; j < kNodeDim; ++j) z(Var(k, j)) = v(j) * to_canonical_[j];
+  }
+  z(TfIndex()) = tf / units_.time;
+  return z;
+}
+
+LglTrajectory CavTranscription::Decode(const Eigen::VectorXd& z) const {
+  Eigen::MatrixXd values(num_nodes_, kNodeDim);
+  for (int k = 0; k < num_nodes_; ++k)
+    for (int j = 0; j < kNodeDim; ++j) values(k, j) = z(Var(k, j)) / to_canonical_[j];
+  return LglTrajectory(grid_.tau, z(TfIndex()) * units_.time, std::move(values));
+}
+
+}  // namespace cavopt

@@ -1,0 +1,135 @@
+#include "core/derived_outputs.hpp"
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+namespace cavopt {
+
+namespace {
+constexpr double kDeg = 180.0 / M_PI;
+
+State<double> StateOf(const NodeVector& v) {
+  State<double> x;
+  for (int i = 0; i < kStateDim; ++i) x[i] = v(i);
+  return x;
+}
+
+// Running integral of node values f on the LGL grid: solves D F = f with
+// F(0) = 0 (first row of D replaced), exact for polynomials of degree <= N.
+Eigen::VectorXd CumulativeIntegral(const LglGrid& g, const Eigen::VectorXd& f, double half_tf) {
+  Eigen::MatrixXd a = g.d;
+  a.row(0).setZero();
+  a(0, 0) = 1.0;
+  Eigen::VectorXd rhs = half_tf * f;
+  rhs(0) = 0.0;
+  return a.partialPivLu().solve(rhs);
+}
+}  // namespace
+
+TrackFrame::TrackFrame(const Eigen::Vector3d& r0, const Eigen::Vector3d& v0, double re_)
+    : re(re_) {
+  u1 = r0.normalized();
+  u3 = r0.cross(v0).normalized();
+  u2 = u3.cross(u1);
+}
+
+double TrackFrame::DowntrackM(const Eigen::Vector3d& r) const {
+  const Eigen::Vector3d r12 = r - r.dot(u3) * u3;
+  const double a = std::acos(std::clamp(r12.dot(u1) / r12.norm(), -1.0, 1.0));
+  return re * (r12.dot(u2) >= 0 ? a : -a);
+}
+double TrackFrame::CrosstrackM(const Eigen::Vector3d& r) const {
+  return std::abs(SignedCrosstrackM(r));
+}
+double TrackFrame::SignedCrosstrackM(const Eigen::Vector3d& r) const {
+  const double r3 = r.dot(u3);
+  const Eigen::Vector3d r12 = r - r3 * u3;
+  return re * std::atan2(r3, r12.norm());
+}
+
+int NodeTable::Column(const std::string& name) const {
+  const auto it = std::find(columns.begin(), columns.end(), name);
+  return it == columns.end() ? -1 : static_cast<int>(it - columns.begin());
+}
+
+NodeTable MakeNodeTable(const CavParameters& params, const LglTrajectory& tr) {
+  NodeTable t;
+  t.columns = {"t_s",          "x_m",           "y_m",           "z_m",
+               "vx_mps",       "vy_mps",        "vz_mps",        "alpha_deg",
+               "sigma_deg",    "u_alpha_deg_s", "u_sigma_deg_s", "altitude_km",
+               "speed_mps",    "gamma_deg",     "q_kpa",         "qdot_w_m2",
+               "heat_load_mj_m2", "accel_g",    "energy_gj",     "downtrack_km",
+               "crosstrack_km", "crosstrack_signed_km"};
+  const ModelConstants& c = params.model;
+  const int m = tr.NumNodes();
+  const Eigen::VectorXd times = tr.Times();
+  const TrackFrame frame(params.r0, params.v0, c.re);
+  t.rows.resize(m, static_cast<int>(t.columns.size()));
+  Eigen::VectorXd qdot(m);
+  for (int k = 0; k < m; ++k) {
+    const NodeVector v = tr.Node(k);
+    const State<double> x = StateOf(v);
+    const FlightPoint<double> p = EvaluateFlightPoint(x, c);
+    const Eigen::Vector3d r = v.head<3>();
+    qdot(k) = HeatRate(p, c);
+    auto row = t.rows.row(k);
+    row(0) = times(k);
+    for (int i = 0; i < 6; ++i) row(1 + i) = v(i);
+    row(7) = v(kAlpha) * kDeg;
+    row(8) = v(kSigma) * kDeg;
+    row(9) = v(kStateDim + kUAlpha) * kDeg;
+    row(10) = v(kStateDim + kUSigma) * kDeg;
+    row(11) = (p.radius - c.re) / 1e3;
+    row(12) = p.speed;
+    row(13) = std::asin(std::clamp(SinFlightPathAngle(x), -1.0, 1.0)) * kDeg;
+    row(14) = p.q / 1e3;
+    row(15) = qdot(k);
+    row(17) = SensedAcceleration(p, c) / c.g0;
+    row(18) = c.mass * (0.5 * p.speed * p.speed - c.mu / p.radius + c.mu / c.re) / 1e9;
+    row(19) = frame.DowntrackM(r) / 1e3;
+    row(20) = frame.CrosstrackM(r) / 1e3;
+    row(21) = frame.SignedCrosstrackM(r) / 1e3;
+  }
+  const LglGrid g = MakeLglGrid(m - 1);
+  t.rows.col(16) = CumulativeIntegral(g, qdot, 0.5 * tr.FinalTime()) / 1e6;
+  return t;
+}
+
+SolutionMetrics ComputeMetrics(const CavTranscription& tr, const Eigen::VectorXd& z) {
+  SolutionMetrics s;
+  const NodeContext& ctx = tr.context();
+  const CanonicalUnits& u = tr.units();
+  const double h = 0.5 * z(tr.TfIndex());
+  const LglTrajectory traj = tr.Decode(z);
+  const TrackFrame frame(traj.Node(0).head<3>(), traj.Node(0).segment<3>(3), u.length);
+  s.min_q_kpa = HUGE_VAL;
+  double heat = 0.0;
+  for (int k = 0; k < tr.NumNodes(); ++k) {
+    const double w = tr.grid().weights(k);
+    const auto v = tr.NodeVars(z, k);
+    const auto terms = CostTerms(v, ctx);
+    s.term1 += h * w * terms[0];
+    s.term2 += h * w * terms[1];
+    s.term3 += h * w * terms[2];
+    const NodeValues<double> n = EvaluateNode(v, ctx);
+    heat += w * n.heat_rate;
+    const double q_kpa = n.path[kPathQ] * 10.0;  // q row is in units of 10 kPa
+    s.max_q_kpa = std::max(s.max_q_kpa, q_kpa);
+    s.min_q_kpa = std::min(s.min_q_kpa, q_kpa);
+    s.max_accel_g = std::max(s.max_accel_g, n.path[kPathAccel]);
+    s.max_heat_rate_w_m2 =
+        std::max(s.max_heat_rate_w_m2, n.heat_rate / ctx.heat_load_scale * u.heat_flux);
+    s.alpha_max_deg = std::max(s.alpha_max_deg, v[kAlpha] * kDeg);
+    s.max_crosstrack_km =
+        std::max(s.max_crosstrack_km, frame.CrosstrackM(traj.Node(k).head<3>()) / 1e3);
+  }
+  s.cost_J = ctx.k1 * s.term1 + ctx.k2 * s.term2 + ctx.k3 * s.term3;
+  s.heat_load_mj_m2 = h * heat * 1e3;  // heat row is in GJ/m^2
+  s.tf_s = traj.FinalTime();
+  s.total = s.term1 + s.term2 + s.term3 + s.alpha_max_deg;
+  return s;
+}
+
+}  // namespace cavopt

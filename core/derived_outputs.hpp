@@ -1,0 +1,48 @@
+// Quantities derived from a trajectory for people and plots (spec §2, §9):
+// altitude, speed, gamma, q, heating, load, energy, downtrack/crosstrack, and
+// the scalar figures of merit of a solution (cost terms, maxima).
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "core/cav_parameters.hpp"
+#include "core/cav_transcription.hpp"
+#include "core/trajectory.hpp"
+
+namespace cavopt {
+
+/// Downtrack and crosstrack of spec §9 (Appendix E), relative to the entry.
+struct TrackFrame {
+  Eigen::Vector3d u1, u2, u3;
+  double re;
+  TrackFrame(const Eigen::Vector3d& r0, const Eigen::Vector3d& v0, double re);
+  double DowntrackM(const Eigen::Vector3d& r) const;
+  double CrosstrackM(const Eigen::Vector3d& r) const;        // |r3| as in the source
+  double SignedCrosstrackM(const Eigen::Vector3d& r) const;  // sign of r3 kept
+};
+
+/// The per-node table of the CSV output, SI with unit-named columns.
+struct NodeTable {
+  std::vector<std::string> columns;  // e.g. "t_s", "alpha_deg"
+  Eigen::MatrixXd rows;              // one row per node
+  int Column(const std::string& name) const;  // -1 if absent
+};
+NodeTable MakeNodeTable(const CavParameters& params, const LglTrajectory& trajectory);
+
+/// Scalar results of a solution (the JSON summary's physics), SI / degrees.
+struct SolutionMetrics {
+  double cost_J = 0, term1 = 0, term2 = 0, term3 = 0;
+  double total = 0;  // Table 4.6: term1 + term2 + term3 + alpha_max_deg
+  double tf_s = 0;
+  double alpha_max_deg = 0;
+  double heat_load_mj_m2 = 0;
+  double max_crosstrack_km = 0;
+  double max_q_kpa = 0, min_q_kpa = 0;
+  double max_accel_g = 0;
+  double max_heat_rate_w_m2 = 0;
+};
+SolutionMetrics ComputeMetrics(const CavTranscription& transcription, const Eigen::VectorXd& z);
+
+}  // namespace cavopt

@@ -1,0 +1,340 @@
+#include "core/ipopt_solver.hpp"
+
+#include <IpIpoptApplication.hpp>
+#include <IpSolveStatistics.hpp>
+#include <IpTNLP.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <sstream>
+
+namespace cavopt {
+
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+constexpr double kIpoptInf = 1e20;  // Ipopt treats |bound| >= 1e19 as infinite
+
+double Clip(double v) { return std::clamp(v, -kIpoptInf, kIpoptInf); }
+
+// The adapter from our Nlp to Ipopt's TNLP.
+class TnlpAdapter : public Ipopt::TNLP {
+ public:
+  TnlpAdapter(const Nlp& nlp, const StartPoint& start, bool with_duals,
+              IpoptSolver::Summary* out)
+      : nlp_(nlp), start_(start), with_duals_(with_duals), out_(out) {
+    nlp_.Bounds(&x_lo_, &x_up_, &g_lo_, &g_up_);
+  }
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
+                    IndexStyleEnum& style) override {
+    n = nlp_.NumVariables();
+    m = nlp_.NumConstraints();
+    nnz_jac = nlp_.JacobianPattern().NumNonZeros();
+    nnz_h = nlp_.HessianPattern().NumNonZeros();
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Index n, Number* xl, Number* xu, Index m, Number* gl,
+                       Number* gu) override {
+    for (Index i = 0; i < n; ++i) {
+      xl[i] = Clip(x_lo_(i));
+      xu[i] = Clip(x_up_(i));
+    }
+    for (Index i = 0; i < m; ++i) {
+      gl[i] = Clip(g_lo_(i));
+      gu[i] = Clip(g_up_(i));
+    }
+    return true;
+  }
+
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number* zl,
+                          Number* zu, Index m, bool init_lambda, Number* lambda) override {
+    if (init_x) std::copy(start_.x.data(), start_.x.data() + n, x);
+    if (init_z) {
+      if (!with_duals_) return false;
+      std::copy(start_.z_lo.data(), start_.z_lo.data() + n, zl);
+      std::copy(start_.z_up.data(), start_.z_up.data() + n, zu);
+    }
+    if (init_lambda) {
+      if (!with_duals_) return false;
+      std::copy(start_.lambda.data(), start_.lambda.data() + m, lambda);
+    }
+    return true;
+  }
+
+  bool eval_f(Index n, const Number* x, bool, Number& f) override {
+    f = nlp_.Cost(Map(x, n));
+    return std::isfinite(f);
+  }
+  bool eval_grad_f(Index n, const Number* x, bool, Number* grad) override {
+    Eigen::VectorXd g;
+    nlp_.CostGradient(Map(x, n), &g);
+    std::copy(g.data(), g.data() + n, grad);
+    return g.allFinite();
+  }
+  bool eval_g(Index n, const Number* x, bool, Index m, Number* g) override {
+    Eigen::VectorXd gv;
+    nlp_.Constraints(Map(x, n), &gv);
+    std::copy(gv.data(), gv.data() + m, g);
+    return gv.allFinite();
+  }
+  bool eval_jac_g(Index n, const Number* x, bool, Index, Index nele, Index* rows,
+                  Index* cols, Number* values) override {
+    if (values == nullptr) {
+      const SparsityPattern& p = nlp_.JacobianPattern();
+      std::copy(p.rows.begin(), p.rows.end(), rows);
+      std::copy(p.cols.begin(), p.cols.end(), cols);
+      return true;
+    }
+    nlp_.JacobianValues(Map(x, n), values);
+    return std::all_of(values, values + nele, [](double v) { return std::isfinite(v); });
+  }
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index m,
+              const Number* lambda, bool, Index nele, Index* rows, Index* cols,
+              Number* values) override {
+    if (values == nullptr) {
+      const SparsityPattern& p = nlp_.HessianPattern();
+      std::copy(p.rows.begin(), p.rows.end(), rows);
+      std::copy(p.cols.begin(), p.cols.end(), cols);
+      return true;
+    }
+    nlp_.HessianValues(Map(x, n), obj_factor, Map(lambda, m), values);
+    return std::all_of(values, values + nele, [](double v) { return std::isfinite(v); });
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number* zl,
+                         const Number* zu, Index m, const Number*, const Number* lambda,
+                         Number obj, const Ipopt::IpoptData*,
+                         Ipopt::IpoptCalculatedQuantities*) override {
+    out_->x = Map(x, n);
+    out_->z_lo = Map(zl, n);
+    out_->z_up = Map(zu, n);
+    out_->lambda = Map(lambda, m);
+    out_->objective = obj;
+  }
+
+ private:
+  static Eigen::VectorXd Map(const Number* p, Index n) {
+    return Eigen::Map<const Eigen::VectorXd>(p, n);
+  }
+  const Nlp& nlp_;
+  const StartPoint& start_;
+  bool with_duals_;
+  IpoptSolver::Summary* out_;
+  Eigen::VectorXd x_lo_, x_up_, g_lo_, g_up_;
+};
+
+SolveStatus FromIpopt(Ipopt::ApplicationReturnStatus s) {
+  using namespace Ipopt;
+  switch (s) {
+    case Solve_Succeeded: return SolveStatus::kConverged;
+    case Solved_To_Acceptable_Level: return SolveStatus::kAcceptable;
+    case Infeasible_Problem_Detected: return SolveStatus::kInfeasible;
+    case Maximum_Iterations_Exceeded: return SolveStatus::kMaxIterations;
+    case Maximum_CpuTime_Exceeded: return SolveStatus::kMaxTime;
+    case Restoration_Failed: return SolveStatus::kRestorationFailed;
+    case Search_Direction_Becomes_Too_Small:
+    case Diverging_Iterates:
+    case Error_In_Step_Computation:
+    case Feasible_Point_Found:
+    case User_Requested_Stop: return SolveStatus::kNumericalFailure;
+    case Invalid_Problem_Definition:
+    case Invalid_Option:
+    case Invalid_Number_Detected:
+    case Not_Enough_Degrees_Of_Freedom: return SolveStatus::kInvalidInput;
+    default: return SolveStatus::kInternalError;
+  }
+}
+
+const char* IpoptName(Ipopt::ApplicationReturnStatus s) {
+  using namespace Ipopt;
+  switch (s) {
+    case Solve_Succeeded: return "Solve_Succeeded";
+    case Solved_To_Acceptable_Level: return "Solved_To_Acceptable_Level";
+    case Infeasible_Problem_Detected: return "Infeasible_Problem_Detected";
+    case Search_Direction_Becomes_Too_Small: return "Search_Direction_Becomes_Too_Small";
+    case Diverging_Iterates: return "Diverging_Iterates";
+    case User_Requested_Stop: return "User_Requested_Stop";
+    case Feasible_Point_Found: return "Feasible_Point_Found";
+    case Maximum_Iterations_Exceeded: return "Maximum_Iterations_Exceeded";
+    case Restoration_Failed: return "Restoration_Failed";
+    case Error_In_Step_Computation: return "Error_In_Step_Computation";
+    case Maximum_CpuTime_Exceeded: return "Maximum_CpuTime_Exceeded";
+    case Not_Enough_Degrees_Of_Freedom: return "Not_Enough_Degrees_Of_Freedom";
+    case Invalid_Problem_Definition: return "Invalid_Problem_Definition";
+    case Invalid_Option: return "Invalid_Option";
+    case Invalid_Number_Detected: return "Invalid_Number_Detected";
+    case Unrecoverable_Exception: return "Unrecoverable_Exception";
+    case NonIpopt_Exception_Thrown: return "NonIpopt_Exception_Thrown";
+    case Insufficient_Memory: return "Insufficient_Memory";
+    case Internal_Error: return "Internal_Error";
+  }
+  return "Unknown";
+}
+
+}  // namespace
+
+const char* ToString(SolveStatus s) {
+  switch (s) {
+    case SolveStatus::kConverged: return "converged";
+    case SolveStatus::kAcceptable: return "acceptable";
+    case SolveStatus::kInfeasible: return "infeasible";
+    case SolveStatus::kMaxIterations: return "max_iterations";
+    case SolveStatus::kMaxTime: return "max_time";
+    case SolveStatus::kRestorationFailed: return "restoration_failed";
+    case SolveStatus::kNumericalFailure: return "numerical_failure";
+    case SolveStatus::kInvalidInput: return "invalid_input";
+    case SolveStatus::kInternalError: return "internal_error";
+  }
+  return "unknown";
+}
+
+bool IpoptSolver::Options::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(tolerance > 0)) return fail("tolerance: must be > 0");
+  if (!(constraint_tolerance > 0)) return fail("constraint_tolerance: must be > 0");
+  if (max_iterations < 0) return fail("max_iterations: must be >= 0");
+  if (!(max_cpu_seconds > 0)) return fail("max_cpu_seconds: must be > 0");
+  if (print_level < 0 || print_level > 12) return fail("print_level: must be in 0..12");
+  if (file_print_level < 0 || file_print_level > 12)
+    return fail("file_print_level: must be in 0..12");
+  if (mu_strategy != "adaptive" && mu_strategy != "monotone")
+    return fail("mu_strategy: must be \"adaptive\" or \"monotone\"");
+  static const char* kSolvers[] = {"mumps", "ma27", "ma57", "ma77", "ma86", "ma97",
+                                   "pardiso", "wsmp"};
+  if (std::find(std::begin(kSolvers), std::end(kSolvers), linear_solver) == std::end(kSolvers))
+    return fail("linear_solver: unknown \"" + linear_solver + "\"");
+  if (!(warm_start_bound_push > 0)) return fail("warm_start_bound_push: must be > 0");
+  if (!(warm_start_mu_init > 0)) return fail("warm_start_mu_init: must be > 0");
+  if (mumps_pivot_order < 0 || mumps_pivot_order > 7)
+    return fail("mumps_pivot_order: must be in 0..7");
+  if (mumps_mem_percent < 0) return fail("mumps_mem_percent: must be >= 0");
+  return true;
+}
+
+double MaxViolation(const Nlp& nlp, const Eigen::VectorXd& x) {
+  Eigen::VectorXd xl, xu, gl, gu, g;
+  nlp.Bounds(&xl, &xu, &gl, &gu);
+  nlp.Constraints(x, &g);
+  double v = 0.0;
+  for (int i = 0; i < x.size(); ++i) v = std::max({v, xl(i) - x(i), x(i) - xu(i)});
+  for (int i = 0; i < g.size(); ++i) v = std::max({v, gl(i) - g(i), g(i) - gu(i)});
+  return v;
+}
+
+void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint& start,
+                        Summary* summary) {
+  *summary = Summary{};
+  std::string why;
+  if (!options.IsValid(&why)) {
+    summary->status = SolveStatus::kInvalidInput;
+    summary->ipopt_status = "invalid options: " + why;
+    return;
+  }
+  if (start.x.size() != nlp.NumVariables() || !start.x.allFinite()) {
+    summary->status = SolveStatus::kInvalidInput;
+    summary->ipopt_status = "invalid start point: wrong size or non-finite";
+    return;
+  }
+  const bool with_duals = options.warm_start && start.HasMultipliers() &&
+                          start.lambda.size() == nlp.NumConstraints() &&
+                          start.z_lo.size() == nlp.NumVariables() &&
+                          start.z_up.size() == nlp.NumVariables();
+
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
+  Ipopt::OptionsList& o = *app->Options();
+  o.SetStringValue("sb", "yes");
+  o.SetNumericValue("tol", options.tolerance);
+  o.SetNumericValue("constr_viol_tol", options.constraint_tolerance);
+  o.SetIntegerValue("max_iter", options.max_iterations);
+  o.SetNumericValue("max_cpu_time", options.max_cpu_seconds);
+  o.SetIntegerValue("print_level", options.print_level);
+  o.SetStringValue("linear_solver", options.linear_solver);
+  o.SetStringValue("mu_strategy", options.mu_strategy);
+  if (options.linear_solver == "mumps") {
+    o.SetIntegerValue("mumps_pivot_order", options.mumps_pivot_order);
+    o.SetIntegerValue("mumps_mem_percent", options.mumps_mem_percent);
+  }
+  o.SetStringValue("hessian_approximation",
+                   options.exact_hessian ? "exact" : "limited-memory");
+  if (with_duals) {
+    o.SetStringValue("warm_start_init_point", "yes");
+    o.SetNumericValue("warm_start_bound_push", options.warm_start_bound_push);
+    o.SetNumericValue("warm_start_bound_frac", options.warm_start_bound_push);
+    o.SetNumericValue("warm_start_slack_bound_push", options.warm_start_bound_push);
+    o.SetNumericValue("warm_start_slack_bound_frac", options.warm_start_bound_push);
+    o.SetNumericValue("warm_start_mult_bound_push", options.warm_start_bound_push);
+    o.SetNumericValue("mu_init", options.warm_start_mu_init);
+  }
+  if (!options.output_file.empty()) {
+    o.SetStringValue("output_file", options.output_file);
+    o.SetIntegerValue("file_print_level", options.file_print_level);
+  }
+  for (const auto& [name, value] : options.extra) {
+    char* end = nullptr;
+    const long iv = std::strtol(value.c_str(), &end, 10);
+    if (!value.empty() && *end == '\0' && o.SetIntegerValue(name, static_cast<Index>(iv), true, false))
+      continue;
+    const double dv = std::strtod(value.c_str(), &end);
+    if (!value.empty() && *end == '\0' && o.SetNumericValue(name, dv, true, false)) continue;
+    if (!o.SetStringValue(name, value, true, false)) {
+      summary->status = SolveStatus::kInvalidInput;
+      summary->ipopt_status = "invalid Ipopt option " + name + "=" + value;
+      return;
+    }
+  }
+  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+    summary->status = SolveStatus::kInvalidInput;
+    summary->ipopt_status = "Ipopt initialization failed";
+    return;
+  }
+  Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new TnlpAdapter(nlp, start, with_duals, summary);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Ipopt::ApplicationReturnStatus rc = app->OptimizeTNLP(tnlp);
+  summary->solve_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  summary->status = FromIpopt(rc);
+  summary->ipopt_status = IpoptName(rc);
+  if (Ipopt::SmartPtr<Ipopt::SolveStatistics> st = app->Statistics(); IsValid(st)) {
+    summary->iterations = st->IterationCount();
+    Number dual_inf, constr_viol, compl_, kkt;
+    st->Infeasibilities(dual_inf, constr_viol, compl_, kkt);
+    summary->scaled_violation = constr_viol;
+    summary->dual_infeasibility = dual_inf;
+    Index obj_evals, con_evals, grad_evals, jac_evals, hess_evals;
+    st->NumberOfEvaluations(obj_evals, con_evals, grad_evals, jac_evals, hess_evals);
+    summary->function_evals = con_evals;
+  }
+  if (summary->x.size() == nlp.NumVariables()) summary->max_violation = MaxViolation(nlp, summary->x);
+}
+
+std::string IpoptSolver::Summary::Report() const {
+  std::ostringstream s;
+  char line[160];
+  std::snprintf(line, sizeof line, "%-22s %s (%s)\n", "Status", ToString(status),
+                ipopt_status.c_str());
+  s << line;
+  std::snprintf(line, sizeof line, "%-22s %d\n", "Iterations", iterations);
+  s << line;
+  std::snprintf(line, sizeof line, "%-22s %.10e\n", "Objective", objective);
+  s << line;
+  std::snprintf(line, sizeof line, "%-22s %.3e (scaled %.3e)\n", "Max violation",
+                max_violation, scaled_violation);
+  s << line;
+  std::snprintf(line, sizeof line, "%-22s %.3e\n", "Dual infeasibility", dual_infeasibility);
+  s << line;
+  std::snprintf(line, sizeof line, "%-22s %.3f s\n", "Solve time", solve_seconds);
+  s << line;
+  return s.str();
+}
+
+}  // namespace cavopt

@@ -1,0 +1,96 @@
+// Solves an Nlp with Ipopt. The only file that includes Ipopt's headers.
+//
+//   IpoptSolver::Options options;            // defaults are sensible
+//   IpoptSolver::Summary summary;
+//   IpoptSolver::Solve(options, nlp, start, &summary);
+//   std::cout << summary.Report();
+#pragma once
+
+#include <Eigen/Core>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/nlp.hpp"
+
+namespace cavopt {
+
+/// What a solve ended with: data, never an exception.
+enum class SolveStatus {
+  kConverged,          // Ipopt Solve_Succeeded
+  kAcceptable,         // Solved_To_Acceptable_Level (not counted as converged)
+  kInfeasible,         // Infeasible_Problem_Detected / converged to infeasible point
+  kMaxIterations,
+  kMaxTime,
+  kRestorationFailed,
+  kNumericalFailure,   // search direction too small, error in step computation, ...
+  kInvalidInput,       // options or start point unusable; nothing was solved
+  kInternalError,
+};
+const char* ToString(SolveStatus s);
+
+/// A starting point, optionally with the multipliers of an earlier solve.
+struct StartPoint {
+  Eigen::VectorXd x;
+  Eigen::VectorXd lambda, z_lo, z_up;  // empty = cold start of the duals
+  bool HasMultipliers() const { return lambda.size() > 0; }
+};
+
+class IpoptSolver {
+ public:
+  struct Options {
+    double tolerance = 1e-8;             // Ipopt tol
+    double constraint_tolerance = 1e-6;  // Ipopt constr_viol_tol (scaled)
+    int max_iterations = 3000;
+    double max_cpu_seconds = 1e6;
+    int print_level = 0;                 // 0..12, Ipopt's console output
+    std::string linear_solver = "mumps";
+    std::string mu_strategy = "adaptive";  // or "monotone"
+    bool exact_hessian = true;           // false: limited-memory (L-BFGS)
+    /// Use the StartPoint's multipliers and Ipopt's warm-start settings.
+    bool warm_start = true;
+    double warm_start_bound_push = 1e-6;
+    /// Barrier parameter to restart from when warm-starting with duals: a
+    /// good seed is already near the central path's end.
+    double warm_start_mu_init = 1e-5;
+    // MUMPS settings. The dense D blocks make the KKT system nearly dense;
+    // PORD ordering (4) and a 10 % workspace margin measured fastest here
+    // (N = 100: 91 ms per iteration against 130-170 ms for AMD/AMF/SCOTCH and
+    // Ipopt's 1000 % default margin, which spends its time zeroing memory).
+    int mumps_pivot_order = 4;
+    int mumps_mem_percent = 10;
+    /// If set, Ipopt's full iteration log goes to this file.
+    std::string output_file;
+    int file_print_level = 5;
+    /// Any further Ipopt option by name, e.g. {"mumps_pivot_order", "5"};
+    /// the value is passed as an integer, a number or a string, as it parses.
+    std::vector<std::pair<std::string, std::string>> extra;
+
+    bool IsValid(std::string* why) const;
+  };
+
+  struct Summary {
+    SolveStatus status = SolveStatus::kInternalError;
+    std::string ipopt_status;  // Ipopt's own name for the return code
+    int iterations = 0;
+    double objective = 0.0;
+    double scaled_violation = 0.0;  // Ipopt's constraint violation (scaled NLP)
+    double max_violation = 0.0;     // max bound/constraint violation, NLP units
+    double dual_infeasibility = 0.0;
+    double solve_seconds = 0.0;     // wall clock of the Ipopt call
+    int function_evals = 0;
+    Eigen::VectorXd x, lambda, z_lo, z_up;  // the final iterate and multipliers
+
+    bool Converged() const { return status == SolveStatus::kConverged; }
+    /// A few aligned lines, in the manner of Ceres' FullReport.
+    std::string Report() const;
+  };
+
+  static void Solve(const Options& options, const Nlp& nlp, const StartPoint& start,
+                    Summary* summary);
+};
+
+/// The largest violation of the NLP's bounds and constraints at x.
+double MaxViolation(const Nlp& nlp, const Eigen::VectorXd& x);
+
+}  // namespace cavopt

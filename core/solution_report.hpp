@@ -1,0 +1,19 @@
+// The machine-readable outputs of a solved case: the JSON summary (SI, angles
+// in degrees) and the per-node CSV (unit-named columns).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <ostream>
+
+#include "core/case_solver.hpp"
+
+namespace cavopt {
+
+/// Every scalar of the case: parameters, status, cost terms, maxima, timings.
+nlohmann::json SummaryJson(const CavParameters& params, const CaseResult& result);
+
+/// CSV (RFC 4180 fields, LF line ends): a header row of unit-named columns, then one row per node,
+/// every double printed with 17 significant digits (round-trips exactly).
+void WriteCsv(std::ostream& out, const NodeTable& table);
+
+}  // namespace cavopt
