@@ -2,5 +2,3 @@ add_executable(cavopt main.cpp solve_command.cpp)
 target_compile_options(cavopt PRIVATE ${CAVOPT_WARNINGS})
 target_link_libraries(cavopt PRIVATE cavopt_core CLI11::CLI11)
 
-add_executable(scratch scratch.cpp)
-target_link_libraries(scratch PRIVATE cavopt_core)

@@ -100,13 +100,10 @@ GuessResult GenerateInitialGuess(const CavParameters& params, const GuessOptions
   };
   // Bounds: sigma1 in [-150, -30] deg, t1 in [10, 400] s, sigma2 in
   // [-200, 60] deg, t2 in [100, 1500] s (negative branch; mirrored otherwise).
-  const std::vector<double> lo{-150 * M_PI / 180, 10.0, -200 * M_PI / 180, 100.0};
-  const std::vector<double> hi{-30 * M_PI / 180, 400.0, 60 * M_PI / 180, 1500.0};
-  const std::vector<std::vector<double>> starts{
-      {-M_PI / 2, 60.0, -M_PI, 450.0},
-      {-M_PI / 2, 150.0, -M_PI, 550.0},
-      {-M_PI / 3, 100.0, -0.5, 400.0},
-      {-2.0, 80.0, -M_PI, 600.0}};
+  constexpr double d = M_PI / 180;
+  const std::vector<double> lo{-180 * d, 0.0, -270 * d, 0.0};
+  const std::vector<double> hi{180 * d, 1000.0, 270 * d, 2000.0};
+  const std::vector<std::vector<double>> starts{{146 * d, 20.0, -94 * d, 218.0}};
   std::vector<double> best;
   double best_f = HUGE_VAL;
   for (const auto& x0 : starts) {

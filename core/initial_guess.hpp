@@ -7,11 +7,18 @@
 // profile with one reversal,
 //   sigma(t) = s [ sigma1 S(t; t1) + (sigma2 - sigma1) S(t; t2) ],
 // S a logistic step of width `ramp`, s = -1 on the thesis's negative branch,
-// and let NLopt (derivative-free BOBYQA over a few starts) choose
-// (sigma1, t1, sigma2, t2) so that the impact lands near the target with the
-// terminal speed and flight-path angle roughly right and q >= q_min along the
-// way. The propagated trajectory, sampled at the LGL nodes, is the guess; its
+// and let NLopt (derivative-free BOBYQA) choose (sigma1, t1, sigma2, t2) so
+// that the impact lands near the target with the terminal speed and
+// flight-path angle roughly right and q >= q_min along the way. The
+// propagated trajectory, sampled at the LGL nodes, is the guess; its
 // u_alpha, u_sigma are the profile's exact rates.
+//
+// The start of the BOBYQA search, (+146 deg, 20 s, -94 deg, 218 s) on the
+// negative branch, was found once by a global search (NLopt ISRES, 5000
+// propagations, 6 s): it lands 4.5 km from the target, and from it the
+// continuation 25 -> 50 -> 100 nodes reaches J = 4.4976e-3 at M = 100, the
+// lowest nominal cost we found (other starts: 4.708e-3, 4.717e-3, 4.955e-3).
+// The global search is not rerun per case: it costs more than the solve.
 #pragma once
 
 #include <array>

@@ -1,0 +1,104 @@
+// Benchmarks of issue 2. Run with repetitions and read the medians:
+//   build/bench/cavopt_bench --benchmark_repetitions=5 \
+//       --benchmark_report_aggregates_only=true
+// Each solve's Ipopt iterations are reported as a counter.
+#include <benchmark/benchmark.h>
+
+#include "cli/blas_threads.hpp"
+#include "core/case_solver.hpp"
+#include "core/cav_transcription.hpp"
+
+namespace cavopt {
+namespace {
+
+// Cold: guess generation, the 25 -> 50 -> 100 continuation and the final solve.
+void BM_ColdSolveN100(benchmark::State& state) {
+  const CavParameters p;
+  int iterations = 0;
+  for (auto _ : state) {
+    const CaseResult r = SolveCase(CaseSolver::Options{}, p, 100);
+    if (!r.Converged()) state.SkipWithError("cold solve did not converge");
+    iterations = r.TotalIterations();
+  }
+  state.counters["ipopt_iterations"] = iterations;
+}
+
+// Warm: q_min 11.97 -> 23.94 kPa at the same node count, seeded with the
+// nominal solution's primal and dual values.
+void WarmQmin(benchmark::State& state, int nodes) {
+  const CavParameters p;
+  const CaseResult base = SolveCase(CaseSolver::Options{}, p, nodes);
+  if (!base.Converged()) {
+    state.SkipWithError("seed solve did not converge");
+    return;
+  }
+  const CaseSeed seed = base.AsSeed(p);
+  CavParameters q = p;
+  q.q_min = 23940.0;
+  int iterations = 0;
+  for (auto _ : state) {
+    const CaseResult r = SolveCase(CaseSolver::Options{}, q, nodes, &seed);
+    if (!r.Converged()) state.SkipWithError("warm solve did not converge");
+    iterations = r.summary.iterations;
+  }
+  state.counters["ipopt_iterations"] = iterations;
+}
+void BM_WarmQminN100(benchmark::State& state) { WarmQmin(state, 100); }
+void BM_WarmQminN50(benchmark::State& state) { WarmQmin(state, 50); }
+
+// Warm re-solve of the same N = 50 case from its own solution (the guidance
+// loop's situation when nothing has changed).
+void BM_WarmResolveSameN50(benchmark::State& state) {
+  const CavParameters p;
+  const CaseResult base = SolveCase(CaseSolver::Options{}, p, 50);
+  const CaseSeed seed = base.AsSeed(p);
+  int iterations = 0;
+  for (auto _ : state) {
+    const CaseResult r = SolveCase(CaseSolver::Options{}, p, 50, &seed);
+    iterations = r.summary.iterations;
+  }
+  state.counters["ipopt_iterations"] = iterations;
+}
+
+// Function evaluations at N = 100: they should be a small part of a solve.
+void BM_JacobianN100(benchmark::State& state) {
+  const CavParameters p;
+  const CavTranscription t(p, 99);
+  const CaseResult base = SolveCase(CaseSolver::Options{}, p, 25);
+  const CavTranscription t25(p, 24);
+  const Eigen::VectorXd z = t.Sample(t25.Decode(base.summary.x));
+  std::vector<double> v(t.JacobianPattern().NumNonZeros());
+  for (auto _ : state) {
+    t.JacobianValues(z, v.data());
+    benchmark::DoNotOptimize(v.data());
+  }
+}
+void BM_HessianN100(benchmark::State& state) {
+  const CavParameters p;
+  const CavTranscription t(p, 99);
+  const Eigen::VectorXd z = t.Sample(GenerateInitialGuess(p, GuessOptions{}).trajectory);
+  const Eigen::VectorXd lambda = Eigen::VectorXd::Ones(t.NumConstraints());
+  std::vector<double> v(t.HessianPattern().NumNonZeros());
+  for (auto _ : state) {
+    t.HessianValues(z, 1.0, lambda, v.data());
+    benchmark::DoNotOptimize(v.data());
+  }
+}
+
+BENCHMARK(BM_ColdSolveN100)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_WarmQminN100)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_WarmQminN50)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_WarmResolveSameN50)->Unit(benchmark::kMillisecond)->Iterations(3);
+BENCHMARK(BM_JacobianN100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_HessianN100)->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace cavopt
+
+int main(int argc, char** argv) {
+  cavopt::UseOneBlasThread();
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}

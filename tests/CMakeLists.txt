@@ -1,0 +1,26 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(cavopt_test name)
+  add_executable(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE ${CAVOPT_WARNINGS})
+  target_link_libraries(${name} PRIVATE cavopt_core GTest::gtest GTest::gtest_main)
+  # One BLAS thread per test process: ctest runs two at once on two cores.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+                       PROPERTIES TIMEOUT 900 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+endfunction()
+
+cavopt_test(core_unit_tests
+  core/lgl_test.cpp
+  core/barycentric_interpolant_test.cpp
+  core/jet_test.cpp
+  core/cav_model_test.cpp
+  core/cav_transcription_test.cpp
+  core/derived_outputs_test.cpp
+  core/rk4_propagator_test.cpp
+  core/ipopt_solver_test.cpp
+)
+cavopt_test(core_solve_tests core/case_solver_test.cpp)
+cavopt_test(cli_tests cli/solve_command_test.cpp)
+target_compile_definitions(cli_tests PRIVATE CAVOPT_BINARY="$<TARGET_FILE:cavopt>")
+add_dependencies(cli_tests cavopt)

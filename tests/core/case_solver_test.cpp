@@ -1,0 +1,185 @@
+// End-to-end solves of the CAV problem from the program's own guess: each
+// answer is checked for convergence AND for every bound and constraint of the
+// spec and its boundary values, not only for Ipopt's word.
+#include "core/case_solver.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+
+#include "core/cav_transcription.hpp"
+
+namespace cavopt {
+namespace {
+
+constexpr double kDeg = M_PI / 180;
+
+double Wrap180(double deg) { return deg - 360.0 * std::floor((deg + 180.0) / 360.0); }
+
+void ExpectFeasible(const CavParameters& p, const CaseResult& r) {
+  ASSERT_TRUE(r.Converged()) << r.Report();
+  ASSERT_TRUE(r.trajectory);
+  EXPECT_LE(r.summary.scaled_violation, 1e-6);
+  EXPECT_LE(r.summary.max_violation, 1e-6);
+  const LglTrajectory& t = *r.trajectory;
+  const int last = t.NumNodes() - 1;
+  const NodeVector x0 = t.Node(0), xf = t.Node(last);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(x0(i), p.r0(i), 1e-6);
+    EXPECT_NEAR(x0(3 + i), p.v0(i), 1e-6);
+    EXPECT_NEAR(xf(i), p.rf(i), 1e-3);  // a fixed bound, exact up to unit conversion
+  }
+  EXPECT_NEAR(xf.segment<3>(3).norm(), p.speed_f, 1e-6 * 7905.36);
+  const double sin_gamma = xf.head<3>().dot(xf.segment<3>(3)) / (xf.head<3>().norm() * xf.segment<3>(3).norm());
+  EXPECT_NEAR(sin_gamma, std::sin(p.gamma_f), 1e-6);
+  EXPECT_NEAR(xf(kAlpha), p.alpha_f, 1e-12);
+  for (int k = 0; k <= last; ++k) {
+    const NodeVector v = t.Node(k);
+    EXPECT_GE(v(kAlpha), -1e-9) << "node " << k;
+    EXPECT_LE(v(kAlpha), 25 * kDeg + 1e-9) << "node " << k;
+    State<double> s;
+    for (int i = 0; i < kStateDim; ++i) s[i] = v(i);
+    const FlightPoint<double> fp = EvaluateFlightPoint(s, p.model);
+    EXPECT_GE(fp.q, p.q_min * (1 - 1e-6)) << "node " << k;
+    EXPECT_GE(fp.radius, p.model.re * (1 - 1e-9)) << "node " << k;
+    EXPECT_LE(SensedAcceleration(fp, p.model), p.accel_max_g * p.model.g0 * (1 + 1e-6));
+    EXPECT_LE(std::abs(v(kStateDim + kUAlpha)), p.u_alpha_max * (1 + 1e-9));
+    EXPECT_LE(std::abs(v(kStateDim + kUSigma)), p.u_sigma_max * (1 + 1e-9));
+  }
+  if (p.heat_load_max) {
+    EXPECT_LE(r.metrics.heat_load_mj_m2 * 1e6, *p.heat_load_max * (1 + 1e-6));
+  }
+}
+
+struct Case {
+  int nodes;
+  double k3;
+};
+
+class ColdSolve : public ::testing::TestWithParam<Case> {};
+
+TEST_P(ColdSolve, ConvergesFromOwnGuessAndMeetsEveryConstraint) {
+  CavParameters p;
+  p.k3 = GetParam().k3;
+  const CaseResult r = SolveCase(CaseSolver::Options{}, p, GetParam().nodes);
+  ExpectFeasible(p, r);
+  EXPECT_EQ(r.seed_source, "guess");
+  // No tf window here: spec §11, local optima differ in tf by over 100 s
+  // (M = 25 lands near 520 s, M = 100 with k3 = 1 near 786 s); the thesis's
+  // 600-700 s is checked on the nominal M = 100 answer below.
+  EXPECT_GT(r.metrics.tf_s, 0.0);
+  EXPECT_NEAR(r.metrics.cost_J, p.k1 * r.metrics.term1 + p.k2 * r.metrics.term2 + p.k3 * r.metrics.term3, 1e-12);
+  EXPECT_NEAR(r.metrics.cost_J, r.summary.objective, 1e-10);
+}
+
+INSTANTIATE_TEST_SUITE_P(NodeCounts, ColdSolve,
+                         ::testing::Values(Case{25, 0.1}, Case{50, 0.1}, Case{75, 0.1},
+                                           Case{100, 0.1}, Case{25, 1.0}, Case{50, 1.0},
+                                           Case{75, 1.0}, Case{100, 1.0}),
+                         [](const auto& info) {
+                           char name[32];  // snprintf: GCC 12 warns falsely on string +
+                           std::snprintf(name, sizeof name, "M%d_k3_%s", info.param.nodes,
+                                         info.param.k3 == 1.0 ? "1" : "0p1");
+                           return std::string(name);
+                         });
+
+// The nominal M = 100 answer has the features the thesis reports.
+TEST(NominalSolution, HasTheThesisFeatures) {
+  const CavParameters p;
+  const CaseResult r = SolveCase(CaseSolver::Options{}, p, 100);
+  ExpectFeasible(p, r);
+  const LglTrajectory& t = *r.trajectory;
+  const Eigen::VectorXd times = t.Times();
+  const int m = t.NumNodes();
+  const double tf = t.FinalTime();
+  EXPECT_GT(tf, 600.0);
+  EXPECT_LT(tf, 700.0);
+  // alpha near alpha-hat for most of the flight, its peak near the end.
+  const double alpha_hat = p.model.AlphaHat();
+  double near_time = 0.0, peak = 0.0, t_peak = 0.0;
+  for (int k = 0; k + 1 < m; ++k) {
+    const double a = t.Node(k)(kAlpha);
+    if (std::abs(a - alpha_hat) < 1.0 * kDeg) near_time += times(k + 1) - times(k);
+    if (a > peak) {
+      peak = a;
+      t_peak = times(k);
+    }
+  }
+  EXPECT_GT(near_time / tf, 0.8);
+  EXPECT_GT(t_peak / tf, 0.9);
+  EXPECT_GT(peak, alpha_hat + 2 * kDeg);
+  // A long bank near -90 deg (modulo full turns) and a terminal bank near -180.
+  double banked = 0.0;
+  for (int k = 0; k + 1 < m; ++k)
+    if (std::abs(Wrap180(t.Node(k)(kSigma) / kDeg) + 90.0) < 20.0) banked += times(k + 1) - times(k);
+  EXPECT_GT(banked, 150.0);
+  EXPECT_LT(std::abs(Wrap180(t.Node(m - 1)(kSigma) / kDeg + 180.0)), 10.0);
+  // q_min active at the local altitude maxima of the glide.
+  int maxima = 0;
+  for (int k = 1; k + 1 < m; ++k) {
+    const double h0 = t.Node(k - 1).head<3>().norm(), h1 = t.Node(k).head<3>().norm(),
+                 h2 = t.Node(k + 1).head<3>().norm();
+    if (h1 > h0 && h1 >= h2 && times(k) < 0.95 * tf) {
+      State<double> s;
+      for (int i = 0; i < kStateDim; ++i) s[i] = t.Node(k)(i);
+      const double q = EvaluateFlightPoint(s, p.model).q;
+      EXPECT_LT(q, 1.05 * p.q_min) << "altitude maximum at t = " << times(k);
+      ++maxima;
+    }
+  }
+  EXPECT_GE(maxima, 1);
+  // The lowest-cost optimum we found for this case (see initial_guess.hpp).
+  EXPECT_LT(r.metrics.cost_J, 4.6e-3);
+}
+
+TEST(Verification, TerminalErrorsFallAsNodesGrow) {
+  const CavParameters p;
+  CaseSolver::Options o;
+  o.verify = true;
+  const CaseResult r50 = SolveCase(o, p, 50);
+  const CaseResult r100 = SolveCase(o, p, 100);
+  ASSERT_TRUE(r50.Converged() && r100.Converged());
+  ASSERT_TRUE(r50.verification && r100.verification);
+  EXPECT_TRUE(r50.verification->impacted);
+  EXPECT_TRUE(r100.verification->impacted);
+  EXPECT_LT(r100.verification->e_pos_m, r50.verification->e_pos_m);
+  EXPECT_LT(r100.verification->e_pos_m, 100.0);
+  EXPECT_LT(r100.verification->e_speed_mps, 500.0);  // the mission's window
+  EXPECT_NEAR(r100.verification->impact_time_s, r100.metrics.tf_s, 5.0);
+}
+
+TEST(Continuation, SeedsAnotherNodeCountAndAnotherParameter) {
+  const CavParameters p;
+  const CaseResult base = SolveCase(CaseSolver::Options{}, p, 50);
+  ASSERT_TRUE(base.Converged());
+  const CaseSeed seed = base.AsSeed(p);
+
+  // Same case on 60 nodes: interpolated primal and duals.
+  const CaseResult more = SolveCase(CaseSolver::Options{}, p, 60, &seed);
+  ExpectFeasible(p, more);
+  EXPECT_EQ(more.seed_source, "seed(M=50)");
+  EXPECT_EQ(more.stages.size(), 1u);
+  EXPECT_LT(more.summary.iterations, base.TotalIterations());
+
+  // A neighbouring case: q_min doubled.
+  CavParameters q = p;
+  q.q_min = 23940.0;
+  const CaseResult warm = SolveCase(CaseSolver::Options{}, q, 50, &seed);
+  ExpectFeasible(q, warm);
+  EXPECT_GT(warm.metrics.cost_J, base.metrics.cost_J);  // a tighter constraint costs
+}
+
+TEST(SolveCase, InvalidInputIsReportedNotThrown) {
+  CavParameters p;
+  p.k1 = -1;
+  const CaseResult r = SolveCase(CaseSolver::Options{}, p, 25);
+  EXPECT_EQ(r.summary.status, SolveStatus::kInvalidInput);
+  EXPECT_NE(r.summary.ipopt_status.find("k1"), std::string::npos);
+  EXPECT_FALSE(r.Converged());
+  const CaseResult r2 = SolveCase(CaseSolver::Options{}, CavParameters{}, 2);
+  EXPECT_EQ(r2.summary.status, SolveStatus::kInvalidInput);
+}
+
+}  // namespace
+}  // namespace cavopt

@@ -1,0 +1,190 @@
+#include "core/cav_transcription.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+
+namespace cavopt {
+namespace {
+
+// A random point near a flyable trajectory (so that every function is
+// smooth there): states around the entry/target, positive speed and alpha.
+Eigen::VectorXd RandomPoint(const CavTranscription& t, std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::VectorXd z(t.NumVariables());
+  const double dr = 1.0 / 6378.145;  // 1 km in canonical units
+  for (int k = 0; k < t.NumNodes(); ++k) {
+    const double s = static_cast<double>(k) / (t.NumNodes() - 1);
+    const double ang = 0.44 * s;
+    const double r = 1.0058 - 0.0058 * s + 5 * dr * u(rng);
+    z(t.Var(k, 0)) = r * std::cos(ang);
+    z(t.Var(k, 1)) = r * std::sin(ang);
+    z(t.Var(k, 2)) = 20 * dr * u(rng);
+    const double v = 0.9 - 0.7 * s;
+    z(t.Var(k, 3)) = -v * std::sin(ang) + 0.01 * u(rng);
+    z(t.Var(k, 4)) = v * std::cos(ang) + 0.01 * u(rng);
+    z(t.Var(k, 5)) = 0.02 * u(rng);
+    z(t.Var(k, kAlpha)) = 0.2 + 0.1 * u(rng);
+    z(t.Var(k, kSigma)) = 2.0 * u(rng);
+    z(t.Var(k, 8)) = 5 * u(rng);
+    z(t.Var(k, 9)) = 20 * u(rng);
+  }
+  z(t.TfIndex()) = 0.8 + 0.1 * u(rng);
+  return z;
+}
+
+// Fourth-order central difference of a vector function along variable i. The
+// density scale height is 1/922 of Re, so the functions vary on a 1e-3 scale
+// in position: a two-point difference has truncation errors of ~1e-6 there,
+// and a smaller step loses to roundoff (the rows carry D x terms of ~10).
+template <class F>
+Eigen::VectorXd FivePoint(const Eigen::VectorXd& z, int i, const F& f) {
+  const bool position = i % kNodeDim < 3;  // the 1/922 scale lives there
+  const double h = (position ? 1e-5 : 1e-4) * std::max(1.0, std::abs(z(i)));
+  auto at = [&](double s) {
+    Eigen::VectorXd x = z;
+    x(i) += s * h;
+    return f(x);
+  };
+  return (at(-2) - 8.0 * at(-1) + 8.0 * at(1) - at(2)) / (12.0 * h);
+}
+
+class TranscriptionDerivatives : public ::testing::Test {
+ protected:
+  TranscriptionDerivatives() : params_(MakeParams()), t_(params_, 6) {}
+  static CavParameters MakeParams() {
+    CavParameters p;
+    p.heat_load_max = 2.0e9;
+    p.k3 = 0.7;
+    return p;
+  }
+  CavParameters params_;
+  CavTranscription t_;
+};
+
+TEST_F(TranscriptionDerivatives, PatternsAreDuplicateFreeAndHessianIsLower) {
+  std::set<std::pair<int, int>> seen;
+  const SparsityPattern& j = t_.JacobianPattern();
+  for (int e = 0; e < j.NumNonZeros(); ++e) {
+    EXPECT_TRUE(seen.insert({j.rows[e], j.cols[e]}).second) << j.rows[e] << "," << j.cols[e];
+    EXPECT_LT(j.rows[e], t_.NumConstraints());
+    EXPECT_LT(j.cols[e], t_.NumVariables());
+  }
+  seen.clear();
+  const SparsityPattern& h = t_.HessianPattern();
+  for (int e = 0; e < h.NumNonZeros(); ++e) {
+    EXPECT_GE(h.rows[e], h.cols[e]);
+    EXPECT_TRUE(seen.insert({h.rows[e], h.cols[e]}).second);
+  }
+}
+
+TEST_F(TranscriptionDerivatives, CostGradientMatchesFiniteDifferences) {
+  std::mt19937 rng(1);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::VectorXd z = RandomPoint(t_, rng);
+    Eigen::VectorXd g;
+    t_.CostGradient(z, &g);
+    for (int i = 0; i < z.size(); ++i) {
+      const double h = 1e-6 * std::max(1.0, std::abs(z(i)));
+      Eigen::VectorXd a = z, b = z;
+      a(i) += h;
+      b(i) -= h;
+      const double fd = (t_.Cost(a) - t_.Cost(b)) / (2 * h);
+      EXPECT_NEAR(g(i), fd, 1e-6 * (1 + std::abs(fd))) << "var " << i;
+    }
+  }
+}
+
+TEST_F(TranscriptionDerivatives, JacobianMatchesFiniteDifferences) {
+  std::mt19937 rng(2);
+  const SparsityPattern& p = t_.JacobianPattern();
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::VectorXd z = RandomPoint(t_, rng);
+    std::vector<double> v(p.NumNonZeros());
+    t_.JacobianValues(z, v.data());
+    Eigen::MatrixXd jac = Eigen::MatrixXd::Zero(t_.NumConstraints(), t_.NumVariables());
+    for (int e = 0; e < p.NumNonZeros(); ++e) jac(p.rows[e], p.cols[e]) = v[e];
+    for (int i = 0; i < z.size(); ++i) {
+      const Eigen::VectorXd fd = FivePoint(z, i, [this](const Eigen::VectorXd& x) {
+        Eigen::VectorXd g;
+        t_.Constraints(x, &g);
+        return g;
+      });
+      for (int r = 0; r < fd.size(); ++r)
+        ASSERT_NEAR(jac(r, i), fd(r), 1e-6 * (1 + std::abs(fd(r))))
+            << "row " << r << " var " << i << " trial " << trial;
+    }
+  }
+}
+
+TEST_F(TranscriptionDerivatives, HessianOfLagrangianMatchesFiniteDifferences) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n(0, 1);
+  const SparsityPattern& p = t_.HessianPattern();
+  const SparsityPattern& jp = t_.JacobianPattern();
+  for (int trial = 0; trial < 2; ++trial) {
+    const Eigen::VectorXd z = RandomPoint(t_, rng);
+    Eigen::VectorXd lambda(t_.NumConstraints());
+    for (int i = 0; i < lambda.size(); ++i) lambda(i) = n(rng);
+    const double sigma = 0.7;
+    std::vector<double> hv(p.NumNonZeros());
+    t_.HessianValues(z, sigma, lambda, hv.data());
+    Eigen::MatrixXd hess = Eigen::MatrixXd::Zero(z.size(), z.size());
+    for (int e = 0; e < p.NumNonZeros(); ++e) {
+      hess(p.rows[e], p.cols[e]) += hv[e];
+      if (p.rows[e] != p.cols[e]) hess(p.cols[e], p.rows[e]) += hv[e];
+    }
+    // Gradient of the Lagrangian from the (separately verified) first derivatives.
+    auto grad_lag = [&](const Eigen::VectorXd& x) {
+      Eigen::VectorXd g;
+      t_.CostGradient(x, &g);
+      g *= sigma;
+      std::vector<double> jv(jp.NumNonZeros());
+      t_.JacobianValues(x, jv.data());
+      for (int e = 0; e < jp.NumNonZeros(); ++e) g(jp.cols[e]) += lambda(jp.rows[e]) * jv[e];
+      return g;
+    };
+    for (int i = 0; i < z.size(); ++i) {
+      const Eigen::VectorXd fd = FivePoint(z, i, grad_lag);
+      for (int r = 0; r < fd.size(); ++r)
+        ASSERT_NEAR(hess(r, i), fd(r), 2e-5 * (1 + std::abs(fd(r))))
+            << "entry " << r << "," << i << " trial " << trial;
+    }
+  }
+}
+
+TEST(CavTranscription, SampleAndDecodeRoundTripInSi) {
+  const CavParameters p;
+  const CavTranscription t(p, 9);
+  Eigen::MatrixXd values(10, kNodeDim);
+  for (int k = 0; k < 10; ++k)
+    for (int j = 0; j < kNodeDim; ++j) values(k, j) = 1000.0 * (j + 1) + k;
+  const LglTrajectory traj(t.grid().tau, 650.0, values);
+  const Eigen::VectorXd z = t.Sample(traj);
+  EXPECT_NEAR(z(t.TfIndex()) * t.units().time, 650.0, 1e-9);
+  const LglTrajectory back = t.Decode(z);
+  EXPECT_LT((back.values() - values).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+TEST(CavTranscription, BoundsFixTheBoundaryConditions) {
+  const CavParameters p;
+  const CavTranscription t(p, 9);
+  Eigen::VectorXd xl, xu, gl, gu;
+  t.Bounds(&xl, &xu, &gl, &gu);
+  const int last = t.NumNodes() - 1;
+  EXPECT_DOUBLE_EQ(xl(t.Var(0, 0)) * t.units().length, p.r0(0));
+  EXPECT_EQ(xl(t.Var(0, 4)), xu(t.Var(0, 4)));
+  EXPECT_EQ(xl(t.Var(last, 1)), xu(t.Var(last, 1)));
+  EXPECT_EQ(xl(t.Var(last, kAlpha)), 0.0);
+  EXPECT_EQ(xu(t.Var(last, kAlpha)), 0.0);
+  EXPECT_LT(xl(t.Var(0, kAlpha)), xu(t.Var(0, kAlpha)));  // alpha(t0) free
+  EXPECT_NEAR(gl(t.PathRow(last, kPathSpeed)) * t.units().velocity, 1219.0, 1e-9);
+  EXPECT_NEAR(gl(t.PathRow(3, kPathQ)) * 1e4, 11970.0, 1e-9);
+  EXPECT_DOUBLE_EQ(gl(t.GammaRow()), std::sin(-89.9 * M_PI / 180));
+  EXPECT_TRUE(std::isinf(gu(t.HeatRow())));
+}
+
+}  // namespace
+}  // namespace cavopt
