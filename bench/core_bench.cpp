@@ -1,6 +1,5 @@
 // Benchmarks of issue 2. Run with repetitions and read the medians:
-//   build/bench/cavopt_bench --benchmark_repetitions=5 \
-//       --benchmark_report_aggregates_only=true
+//   scripts/bench.sh   (5 repetitions, aggregates only)
 // Each solve's Ipopt iterations are reported as a counter.
 #include <benchmark/benchmark.h>
 
