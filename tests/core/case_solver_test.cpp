@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <ostream>
 
 #include "core/cav_transcription.hpp"
 
@@ -55,6 +56,7 @@ void ExpectFeasible(const CavParameters& p, const CaseResult& r) {
 struct Case {
   int nodes;
   double k3;
+  friend void PrintTo(const Case& c, std::ostream* os) { *os << "M=" << c.nodes << " k3=" << c.k3; }
 };
 
 class ColdSolve : public ::testing::TestWithParam<Case> {};
@@ -168,6 +170,25 @@ TEST(Continuation, SeedsAnotherNodeCountAndAnotherParameter) {
   const CaseResult warm = SolveCase(CaseSolver::Options{}, q, 50, &seed);
   ExpectFeasible(q, warm);
   EXPECT_GT(warm.metrics.cost_J, base.metrics.cost_J);  // a tighter constraint costs
+}
+
+// Spec §11: the problem is symmetric under (z, vz, sigma) -> (-z, -vz, -sigma);
+// the positive branch is the exact mirror of the default negative one.
+TEST(Branch, PositiveBranchIsTheMirrorImage) {
+  CavParameters neg, pos;
+  pos.branch = BankBranch::kPositive;
+  const CaseResult a = SolveCase(CaseSolver::Options{}, neg, 25);
+  const CaseResult b = SolveCase(CaseSolver::Options{}, pos, 25);
+  ExpectFeasible(neg, a);
+  ExpectFeasible(pos, b);
+  EXPECT_NEAR(a.metrics.cost_J, b.metrics.cost_J, 1e-6 * a.metrics.cost_J);
+  const int last = a.trajectory->NumNodes() - 1;
+  EXPECT_LT(a.trajectory->Node(last)(kSigma), 0.0);
+  EXPECT_GT(b.trajectory->Node(last)(kSigma), 0.0);
+  for (int k = 0; k <= last; k += 6) {
+    EXPECT_NEAR(a.trajectory->Node(k)(kZ), -b.trajectory->Node(k)(kZ), 1.0) << "node " << k;
+    EXPECT_NEAR(a.trajectory->Node(k)(kSigma), -b.trajectory->Node(k)(kSigma), 1e-4);
+  }
 }
 
 TEST(SolveCase, InvalidInputIsReportedNotThrown) {
