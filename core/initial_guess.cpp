@@ -98,8 +98,8 @@ GuessResult GenerateInitialGuess(const CavParameters& params, const GuessOptions
            std::pow((g.impact_speed - pp.speed_f) / o.speed_scale, 2) +
            std::pow((g.impact_gamma - pp.gamma_f) / o.gamma_scale, 2) + qpen / 10.0;
   };
-  // Bounds: sigma1 in [-150, -30] deg, t1 in [10, 400] s, sigma2 in
-  // [-200, 60] deg, t2 in [100, 1500] s (negative branch; mirrored otherwise).
+  // Bounds: sigma1 in [-180, 180] deg, t1 in [0, 1000] s, sigma2 in
+  // [-270, 270] deg, t2 in [0, 2000] s; the sign s mirrors the branch.
   constexpr double d = M_PI / 180;
   const std::vector<double> lo{-180 * d, 0.0, -270 * d, 0.0};
   const std::vector<double> hi{180 * d, 1000.0, 270 * d, 2000.0};
