@@ -85,21 +85,17 @@ PropagationResult PropagateToImpact(const CavParameters& params, const State<dou
       out.impact_time = t + dt;
       out.final_state = xi;
       record(out.impact_time, xi);
-      out.samples.emplace(Eigen::Map<Eigen::VectorXd>(ts.data(), ts.size()),
-                          [&] {
-                            Eigen::MatrixXd m(vs.size(), kNodeDim);
-                            for (size_t i = 0; i < vs.size(); ++i) m.row(i) = vs[i].transpose();
-                            return m;
-                          }());
-      return out;
+      break;
     }
     x = xn;
     t = t0 + s * h;
     if (s % steps_per_sample == 0) record(t, x);
   }
-  out.impact_time = t;
-  out.final_state = x;
-  if (ts.back() != t) record(t, x);
+  if (!out.impacted) {
+    out.impact_time = t;
+    out.final_state = x;
+    if (ts.back() != t) record(t, x);
+  }
   Eigen::MatrixXd m(vs.size(), kNodeDim);
   for (size_t i = 0; i < vs.size(); ++i) m.row(i) = vs[i].transpose();
   out.samples.emplace(Eigen::Map<Eigen::VectorXd>(ts.data(), ts.size()), std::move(m));
