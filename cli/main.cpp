@@ -2,6 +2,7 @@
 #include <CLI/CLI.hpp>
 
 #include "cli/blas_threads.hpp"
+#include "cli/export_command.hpp"
 #include "cli/solve_command.hpp"
 
 int main(int argc, char** argv) {
@@ -10,6 +11,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   int exit_code = 0;
   cavopt::AddSolveCommand(app, &exit_code);
+  cavopt::AddExportCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

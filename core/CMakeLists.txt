@@ -12,6 +12,9 @@ add_library(cavopt_core
   derived_outputs.cpp
   case_solver.cpp
   solution_report.cpp
+  case_spec.cpp
+  sha256.cpp
+  csv_format.cpp
 )
 target_include_directories(cavopt_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(cavopt_core PRIVATE ${CAVOPT_WARNINGS})

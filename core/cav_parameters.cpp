@@ -16,6 +16,11 @@ void CavParameters::SetLdMax(double ld_max) {
   model.k_polar = 1.0 / (2.0 * cl_star * ld_max);
 }
 
+double CavParameters::EntryDynamicPressure() const {
+  const double h0 = r0.norm() - model.re;
+  return 0.5 * model.rho0 * std::exp(-h0 / model.scale_height) * v0.squaredNorm();
+}
+
 namespace {
 bool Fail(std::string* why, const std::string& field, const std::string& what) {
   if (why) *why = field + ": " + what;
@@ -47,8 +52,7 @@ bool CavParameters::IsValid(std::string* why) const {
   if (!std::isfinite(m.omega)) return Fail(why, "omega", "must be finite");
   if (!(q_min >= 0.0) || !std::isfinite(q_min))
     return Fail(why, "q_min", "must be finite and >= 0");
-  const double h0 = r0.norm() - m.re;
-  const double q0 = 0.5 * m.rho0 * std::exp(-h0 / m.scale_height) * v0.squaredNorm();
+  const double q0 = EntryDynamicPressure();
   if (q_min >= q0) {
     std::ostringstream s;
     s << "must be below the entry dynamic pressure " << q0 << " Pa (is " << q_min << ")";

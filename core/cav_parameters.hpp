@@ -75,6 +75,9 @@ struct CavParameters {
   /// fixed and sets C_D0 and K so that C_L*/(2 C_D0) = ld_max.
   void SetLdMax(double ld_max);
 
+  /// 0.5 rho(h0) |v0|^2 at the entry point [Pa]; q_min must stay below it.
+  double EntryDynamicPressure() const;
+
   /// False, with the offending field named in *why, if the case is unusable.
   bool IsValid(std::string* why) const;
 };

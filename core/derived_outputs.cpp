@@ -54,46 +54,81 @@ int NodeTable::Column(const std::string& name) const {
   return it == columns.end() ? -1 : static_cast<int>(it - columns.begin());
 }
 
+std::vector<std::string> NodeTableColumns() {
+  return {"t_s",          "x_m",           "y_m",           "z_m",
+          "vx_mps",       "vy_mps",        "vz_mps",        "alpha_deg",
+          "sigma_deg",    "u_alpha_deg_s", "u_sigma_deg_s", "altitude_km",
+          "speed_mps",    "gamma_deg",     "q_kpa",         "qdot_w_m2",
+          "heat_load_mj_m2", "accel_g",    "energy_gj",     "downtrack_km",
+          "crosstrack_km", "crosstrack_signed_km"};
+}
+
+namespace {
+constexpr int kHeatLoadColumn = 16;
+
+// Every column but the heat load (an integral, filled by the caller).
+template <typename Row>
+void FillPointColumns(Row row, double t, const NodeVector& v, const ModelConstants& c,
+                      const TrackFrame& frame) {
+  const State<double> x = StateOf(v);
+  const FlightPoint<double> p = EvaluateFlightPoint(x, c);
+  const Eigen::Vector3d r = v.head<3>();
+  row(0) = t;
+  for (int i = 0; i < 6; ++i) row(1 + i) = v(i);
+  row(7) = v(kAlpha) * kDeg;
+  row(8) = v(kSigma) * kDeg;
+  row(9) = v(kStateDim + kUAlpha) * kDeg;
+  row(10) = v(kStateDim + kUSigma) * kDeg;
+  row(11) = (p.radius - c.re) / 1e3;
+  row(12) = p.speed;
+  row(13) = std::asin(std::clamp(SinFlightPathAngle(x), -1.0, 1.0)) * kDeg;
+  row(14) = p.q / 1e3;
+  row(15) = HeatRate(p, c);
+  row(17) = SensedAcceleration(p, c) / c.g0;
+  row(18) = c.mass * (0.5 * p.speed * p.speed - c.mu / p.radius + c.mu / c.re) / 1e9;
+  row(19) = frame.DowntrackM(r) / 1e3;
+  row(20) = frame.CrosstrackM(r) / 1e3;
+  row(21) = frame.SignedCrosstrackM(r) / 1e3;
+}
+}  // namespace
+
 NodeTable MakeNodeTable(const CavParameters& params, const LglTrajectory& tr) {
   NodeTable t;
-  t.columns = {"t_s",          "x_m",           "y_m",           "z_m",
-               "vx_mps",       "vy_mps",        "vz_mps",        "alpha_deg",
-               "sigma_deg",    "u_alpha_deg_s", "u_sigma_deg_s", "altitude_km",
-               "speed_mps",    "gamma_deg",     "q_kpa",         "qdot_w_m2",
-               "heat_load_mj_m2", "accel_g",    "energy_gj",     "downtrack_km",
-               "crosstrack_km", "crosstrack_signed_km"};
-  const ModelConstants& c = params.model;
+  t.columns = NodeTableColumns();
   const int m = tr.NumNodes();
   const Eigen::VectorXd times = tr.Times();
-  const TrackFrame frame(params.r0, params.v0, c.re);
+  const TrackFrame frame(params.r0, params.v0, params.model.re);
   t.rows.resize(m, static_cast<int>(t.columns.size()));
-  Eigen::VectorXd qdot(m);
-  for (int k = 0; k < m; ++k) {
-    const NodeVector v = tr.Node(k);
-    const State<double> x = StateOf(v);
-    const FlightPoint<double> p = EvaluateFlightPoint(x, c);
-    const Eigen::Vector3d r = v.head<3>();
-    qdot(k) = HeatRate(p, c);
-    auto row = t.rows.row(k);
-    row(0) = times(k);
-    for (int i = 0; i < 6; ++i) row(1 + i) = v(i);
-    row(7) = v(kAlpha) * kDeg;
-    row(8) = v(kSigma) * kDeg;
-    row(9) = v(kStateDim + kUAlpha) * kDeg;
-    row(10) = v(kStateDim + kUSigma) * kDeg;
-    row(11) = (p.radius - c.re) / 1e3;
-    row(12) = p.speed;
-    row(13) = std::asin(std::clamp(SinFlightPathAngle(x), -1.0, 1.0)) * kDeg;
-    row(14) = p.q / 1e3;
-    row(15) = qdot(k);
-    row(17) = SensedAcceleration(p, c) / c.g0;
-    row(18) = c.mass * (0.5 * p.speed * p.speed - c.mu / p.radius + c.mu / c.re) / 1e9;
-    row(19) = frame.DowntrackM(r) / 1e3;
-    row(20) = frame.CrosstrackM(r) / 1e3;
-    row(21) = frame.SignedCrosstrackM(r) / 1e3;
-  }
+  for (int k = 0; k < m; ++k) FillPointColumns(t.rows.row(k), times(k), tr.Node(k), params.model, frame);
   const LglGrid g = MakeLglGrid(m - 1);
-  t.rows.col(16) = CumulativeIntegral(g, qdot, 0.5 * tr.FinalTime()) / 1e6;
+  t.rows.col(kHeatLoadColumn) =
+      CumulativeIntegral(g, t.rows.col(15), 0.5 * tr.FinalTime()) / 1e6;
+  return t;
+}
+
+NodeTable MakeSampleTable(const CavParameters& params, const LglTrajectory& tr,
+                          const Eigen::VectorXd& times) {
+  const NodeTable nodes = MakeNodeTable(params, tr);
+  // The heat load is the polynomial through its node values, like the state.
+  const BarycentricInterpolant heat(tr.tau(), nodes.rows.col(kHeatLoadColumn));
+  NodeTable t;
+  t.columns = nodes.columns;
+  const TrackFrame frame(params.r0, params.v0, params.model.re);
+  t.rows.resize(times.size(), static_cast<int>(t.columns.size()));
+  for (Eigen::Index i = 0; i < times.size(); ++i) {
+    const double ti = std::clamp(times(i), 0.0, tr.FinalTime());
+    FillPointColumns(t.rows.row(i), ti, tr.At(ti), params.model, frame);
+    t.rows(i, kHeatLoadColumn) = heat.Component(2.0 * ti / tr.FinalTime() - 1.0, 0);
+  }
+  return t;
+}
+
+Eigen::VectorXd UniformTimes(double tf, double dt) {
+  const auto n = static_cast<Eigen::Index>(std::floor(tf / dt + 1e-9));
+  const bool tail = tf - double(n) * dt > 1e-9 * std::max(1.0, tf);
+  Eigen::VectorXd t(n + 1 + (tail ? 1 : 0));
+  for (Eigen::Index i = 0; i <= n; ++i) t(i) = double(i) * dt;
+  if (tail) t(n + 1) = tf;
   return t;
 }
 

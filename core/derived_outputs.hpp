@@ -29,7 +29,16 @@ struct NodeTable {
   Eigen::MatrixXd rows;              // one row per node
   int Column(const std::string& name) const;  // -1 if absent
 };
+/// The node table's column names, in order.
+std::vector<std::string> NodeTableColumns();
 NodeTable MakeNodeTable(const CavParameters& params, const LglTrajectory& trajectory);
+/// The same columns at arbitrary times (clamped to [0, tf]): state and
+/// control by barycentric interpolation, the derived outputs recomputed from
+/// them, the heat load interpolated from its node values.
+NodeTable MakeSampleTable(const CavParameters& params, const LglTrajectory& trajectory,
+                          const Eigen::VectorXd& times);
+/// 0, dt, 2 dt, ... and tf itself as the last time.
+Eigen::VectorXd UniformTimes(double tf, double dt);
 
 /// Scalar results of a solution (the JSON summary's physics), SI / degrees.
 struct SolutionMetrics {

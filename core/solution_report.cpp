@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "core/csv_format.hpp"
+
 namespace cavopt {
 
 nlohmann::json SummaryJson(const CavParameters& p, const CaseResult& r) {
@@ -67,14 +69,10 @@ nlohmann::json SummaryJson(const CavParameters& p, const CaseResult& r) {
 }
 
 void WriteCsv(std::ostream& out, const NodeTable& t) {
-  for (size_t c = 0; c < t.columns.size(); ++c) out << (c ? "," : "") << t.columns[c];
+  for (size_t c = 0; c < t.columns.size(); ++c) out << (c ? "," : "") << CsvField(t.columns[c]);
   out << "\n";
-  char buf[40];
   for (int r = 0; r < t.rows.rows(); ++r) {
-    for (int c = 0; c < t.rows.cols(); ++c) {
-      std::snprintf(buf, sizeof buf, "%.17g", t.rows(r, c));
-      out << (c ? "," : "") << buf;
-    }
+    for (int c = 0; c < t.rows.cols(); ++c) out << (c ? "," : "") << ExactDouble(t.rows(r, c));
     out << "\n";
   }
 }

@@ -8,7 +8,7 @@ packages=(
   libnlopt-cxx-dev libsqlite3-dev sqlite3
   nlohmann-json3-dev libcli11-dev libtoml11-dev
   libgtest-dev libbenchmark-dev
-  python3
+  python3 python3-matplotlib gnuplot-nox
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -19,8 +19,18 @@ cavopt_test(core_unit_tests
   core/derived_outputs_test.cpp
   core/rk4_propagator_test.cpp
   core/ipopt_solver_test.cpp
+  core/case_spec_test.cpp
+  core/sha256_test.cpp
 )
 cavopt_test(core_solve_tests core/case_solver_test.cpp)
-cavopt_test(cli_tests cli/solve_command_test.cpp)
+cavopt_test(cli_tests cli/solve_command_test.cpp cli/export_command_test.cpp)
 target_compile_definitions(cli_tests PRIVATE CAVOPT_BINARY="$<TARGET_FILE:cavopt>")
 add_dependencies(cli_tests cavopt)
+cavopt_test(store_tests
+  results_schema/results_writer_test.cpp
+  results_schema/csv_export_test.cpp
+  results_schema/schema_migrations_test.cpp
+)
+target_link_libraries(store_tests PRIVATE cavopt_store)
+target_compile_definitions(store_tests PRIVATE
+  CAVOPT_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/results_schema/fixtures")

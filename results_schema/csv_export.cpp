@@ -1,0 +1,145 @@
+#include "results_schema/csv_export.hpp"
+
+#include "core/csv_format.hpp"
+
+namespace cavopt {
+
+namespace {
+
+// The case parameters every long-format row carries, in this order.
+const char* const kCaseColumns =
+    "j.job_id, j.label, j.nodes, j.k1, j.k2, j.k3, j.q_min_kpa, j.heat_load_max_mj_m2,"
+    " j.ld_max, j.branch";
+const std::vector<std::string> kCaseColumnNames = {
+    "job_id", "label", "nodes", "k1", "k2", "k3", "q_min_kpa", "heat_load_max_mj_m2",
+    "ld_max", "branch"};
+
+std::string Field(const Statement& s, int c) {
+  switch (s.ColumnType(c)) {
+    case SQLITE_NULL: return "";
+    case SQLITE_INTEGER: return std::to_string(s.Int(c));
+    case SQLITE_FLOAT: return ExactDouble(s.Double(c));
+    default: return CsvField(s.Text(c));
+  }
+}
+
+void WriteHeader(std::ostream& out, const std::vector<std::string>& names) {
+  for (size_t i = 0; i < names.size(); ++i) out << (i ? "," : "") << CsvField(names[i]);
+  out << "\n";
+}
+
+std::string IdList(const std::vector<int64_t>& ids) {
+  std::string s;
+  for (size_t i = 0; i < ids.size(); ++i) s.append(i ? ", " : "").append(std::to_string(ids[i]));
+  return s;
+}
+
+// Streams a query's rows; the header comes from the query's column names.
+long WriteQuery(Database& db, const std::string& sql, std::ostream& out) {
+  Statement s = db.Prepare(sql);
+  std::vector<std::string> names;
+  for (int c = 0; c < s.ColumnCount(); ++c) names.push_back(s.ColumnName(c));
+  WriteHeader(out, names);
+  long rows = 0;
+  while (s.Step()) {
+    for (int c = 0; c < s.ColumnCount(); ++c) out << (c ? "," : "") << Field(s, c);
+    out << "\n";
+    ++rows;
+  }
+  return rows;
+}
+
+// The case columns of one job, formatted once per job.
+std::string CasePrefix(Database& db, int64_t job_id) {
+  Statement s = db.Prepare(std::string("SELECT ") + kCaseColumns + " FROM job j WHERE job_id = ?");
+  s.Bind(1, job_id);
+  s.Step();
+  std::string p;
+  for (int c = 0; c < s.ColumnCount(); ++c) p.append(c ? "," : "").append(Field(s, c));
+  return p;
+}
+
+long WriteSamples(const ResultsReader& reader, const std::vector<int64_t>& ids, double dt,
+                  std::ostream& out) {
+  bool header = false;
+  long rows = 0;
+  for (int64_t id : ids) {
+    const std::optional<LglTrajectory> tr = reader.Trajectory(id);
+    if (!tr) continue;
+    const CavParameters params = reader.Job(id).spec.Parameters();
+    const NodeTable t = MakeSampleTable(params, *tr, UniformTimes(tr->FinalTime(), dt));
+    if (!header) {
+      std::vector<std::string> names = kCaseColumnNames;
+      names.push_back("i");
+      names.insert(names.end(), t.columns.begin(), t.columns.end());
+      WriteHeader(out, names);
+      header = true;
+    }
+    const std::string prefix = CasePrefix(reader.db(), id);
+    for (Eigen::Index r = 0; r < t.rows.rows(); ++r) {
+      out << prefix << "," << r;
+      for (Eigen::Index c = 0; c < t.rows.cols(); ++c) out << "," << ExactDouble(t.rows(r, c));
+      out << "\n";
+      ++rows;
+    }
+  }
+  if (!header) {  // no job matched: still a well-formed file with its header
+    std::vector<std::string> names = kCaseColumnNames;
+    names.push_back("i");
+    for (const std::string& c : NodeTableColumns()) names.push_back(c);
+    WriteHeader(out, names);
+  }
+  return rows;
+}
+
+// "a.c1, a.c2, ..." for every column of `table` but job_id, in schema order.
+std::string ColumnsOf(Database& db, const std::string& table, const std::string& alias) {
+  Statement s = db.Prepare("SELECT name FROM pragma_table_info('" + table + "') ORDER BY cid");
+  std::string cols;
+  while (s.Step())
+    if (s.Text(0) != "job_id") cols += ", " + alias + "." + s.Text(0);
+  return cols;
+}
+
+}  // namespace
+
+bool ExportOptions::IsValid(std::string* why) const {
+  if (!(dt_s > 0.0)) {
+    if (why) *why = "dt_s: must be > 0";
+    return false;
+  }
+  return true;
+}
+
+bool ParseExportWhat(const std::string& text, ExportWhat* what) {
+  if (text == "nodes") *what = ExportWhat::kNodes;
+  else if (text == "summary") *what = ExportWhat::kSummary;
+  else if (text == "samples") *what = ExportWhat::kSamples;
+  else if (text == "propagated") *what = ExportWhat::kPropagated;
+  else return false;
+  return true;
+}
+
+long ExportCsv(const ResultsReader& reader, const ExportOptions& o, std::ostream& out) {
+  const std::vector<int64_t> ids = reader.SelectJobs(o.selector);
+  std::string in = IdList(ids);
+  in.insert(in.begin(), '(');
+  in.push_back(')');
+  Database& db = reader.db();
+  switch (o.what) {
+    case ExportWhat::kSummary:
+      return WriteQuery(db, "SELECT * FROM solution_summary WHERE job_id IN " + in +
+                                " ORDER BY job_id", out);
+    case ExportWhat::kNodes:
+      return WriteQuery(db, std::string("SELECT ") + kCaseColumns + ColumnsOf(db, "node", "n") + " FROM node n JOIN job j USING (job_id) WHERE job_id IN " +
+                                in + " ORDER BY j.job_id, n.k", out);
+    case ExportWhat::kPropagated:
+      return WriteQuery(db, std::string("SELECT ") + kCaseColumns + ColumnsOf(db, "sample", "p") + " FROM sample p JOIN job j USING (job_id) WHERE job_id IN " +
+                                in + " ORDER BY j.job_id, p.i", out);
+    case ExportWhat::kSamples:
+      return WriteSamples(reader, ids, o.dt_s, out);
+  }
+  return 0;
+}
+
+}  // namespace cavopt

@@ -1,0 +1,34 @@
+// Plot-ready CSV from the store (`cavopt export`): tidy/long tables, one row
+// per node or sample with the case's parameters as columns, or one row per
+// case. RFC 4180 quoting, a header of unit-named columns, a stable column
+// order, doubles with 17 significant digits, NULL as an empty field.
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "results_schema/results_reader.hpp"
+
+namespace cavopt {
+
+enum class ExportWhat {
+  kNodes,       // the stored LGL nodes
+  kSummary,     // one row per case (the solution_summary view)
+  kSamples,     // the LGL interpolant resampled at a uniform step
+  kPropagated,  // the RK4 trajectory stored by verification
+};
+
+struct ExportOptions {
+  ExportWhat what = ExportWhat::kSummary;
+  JobSelector selector;
+  double dt_s = 1.0;  // kSamples step
+  bool IsValid(std::string* why) const;
+};
+
+/// Parses "nodes", "summary", "samples", "propagated".
+bool ParseExportWhat(const std::string& text, ExportWhat* what);
+
+/// Writes the CSV; returns the number of data rows.
+long ExportCsv(const ResultsReader& reader, const ExportOptions& options, std::ostream& out);
+
+}  // namespace cavopt

@@ -1,0 +1,214 @@
+#include "results_schema/results_writer.hpp"
+
+#include "core/derived_outputs.hpp"
+#include "core/sha256.hpp"
+#include "results_schema/schema_migrations.hpp"
+
+namespace cavopt {
+
+namespace {
+
+void BindParam(Statement& s, int i, const ParamValue& v) {
+  std::visit(
+      [&](const auto& x) {
+        using X = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<X, std::monostate>)
+          s.BindNull(i);
+        else if constexpr (std::is_same_v<X, bool>)
+          s.Bind(i, int64_t{x ? 1 : 0});
+        else
+          s.Bind(i, x);
+      },
+      v);
+}
+
+std::vector<double> ToVector(const Eigen::VectorXd& v) {
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+
+std::string StagesJson(const CaseResult& r) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const StageRecord& s : r.stages)
+    a.push_back({{"nodes", s.nodes},
+                 {"status", ToString(s.status)},
+                 {"iterations", s.iterations},
+                 {"seconds", s.seconds},
+                 {"cost_J", s.cost}});
+  return a.dump();
+}
+
+void InsertTable(Database& db, const std::string& table, const char* index_column,
+                 int64_t job_id, const std::vector<std::string>& columns,
+                 const Eigen::MatrixXd& rows) {
+  std::string sql = "INSERT INTO " + table + " (job_id, " + index_column;
+  std::string marks = "?, ?";
+  for (const std::string& c : columns) {
+    sql += ", " + c;
+    marks += ", ?";
+  }
+  Statement s = db.Prepare(sql + ") VALUES (" + marks + ")");
+  for (int r = 0; r < rows.rows(); ++r) {
+    s.Bind(1, job_id).Bind(2, int64_t{r});
+    for (int c = 0; c < rows.cols(); ++c) s.Bind(3 + c, rows(r, c));
+    s.Run();
+  }
+}
+
+// The propagated trajectory as rows of the `sample` table.
+void InsertSamples(Database& db, int64_t job_id, const CavParameters& p,
+                   const SampledTrajectory& samples) {
+  constexpr double kDeg = 180.0 / M_PI;
+  const TrackFrame frame(p.r0, p.v0, p.model.re);
+  const std::vector<std::string> cols = {"t_s", "x_m", "y_m", "z_m", "vx_mps", "vy_mps",
+                                         "vz_mps", "alpha_deg", "sigma_deg", "altitude_km",
+                                         "speed_mps", "downtrack_km", "crosstrack_km"};
+  const Eigen::Index n = samples.times().size();
+  Eigen::MatrixXd rows(n, static_cast<Eigen::Index>(cols.size()));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto v = samples.values().row(i);
+    const Eigen::Vector3d r = v.head<3>().transpose();
+    rows(i, 0) = samples.times()(i);
+    for (int c = 0; c < 6; ++c) rows(i, 1 + c) = v(c);
+    rows(i, 7) = v(kAlpha) * kDeg;
+    rows(i, 8) = v(kSigma) * kDeg;
+    rows(i, 9) = (r.norm() - p.model.re) / 1e3;
+    rows(i, 10) = v.segment<3>(3).norm();
+    rows(i, 11) = frame.DowntrackM(r) / 1e3;
+    rows(i, 12) = frame.CrosstrackM(r) / 1e3;
+  }
+  InsertTable(db, "sample", "i", job_id, cols, rows);
+}
+
+}  // namespace
+
+ResultsWriter::ResultsWriter(const std::string& path) : db_(path) { MigrateSchema(db_); }
+
+int64_t ResultsWriter::AddStudy(const StudyRecord& st) {
+  const std::string hash = Sha256Hex(st.file_text);
+  const std::string now = UtcNow();
+  Transaction t(db_);
+  db_.Prepare(
+         "INSERT INTO study (name, description, file_path, file_text, file_hash, created_at)"
+         " VALUES (?, ?, ?, ?, ?, ?) ON CONFLICT (name, file_hash) DO NOTHING")
+      .Bind(1, st.name).Bind(2, st.description).Bind(3, st.file_path).Bind(4, st.file_text)
+      .Bind(5, hash).Bind(6, now).Run();
+  db_.Prepare("UPDATE study SET last_run_at = ?, file_path = ? WHERE name = ? AND file_hash = ?")
+      .Bind(1, now).Bind(2, st.file_path).Bind(3, st.name).Bind(4, hash).Run();
+  Statement q = db_.Prepare("SELECT study_id FROM study WHERE name = ? AND file_hash = ?");
+  q.Bind(1, st.name).Bind(2, hash);
+  q.Step();
+  const int64_t id = q.Int(0);
+  q.Reset();
+  t.Commit();
+  return id;
+}
+
+int64_t ResultsWriter::AddJob(const CaseSpec& spec) {
+  const auto& table = CaseParameterTable();
+  std::string sql = "INSERT INTO job (case_hash, label, params_json, created_at";
+  std::string marks = "?, ?, ?, ?";
+  for (const ParamInfo& p : table) {
+    sql += ", " + std::string(p.name);
+    marks += ", ?";
+  }
+  sql += ") VALUES (" + marks + ") ON CONFLICT (case_hash) DO NOTHING";
+  const std::string hash = spec.Hash();
+  Statement s = db_.Prepare(sql);
+  s.Bind(1, hash).Bind(2, spec.Label()).Bind(3, spec.ToJson().dump()).Bind(4, UtcNow());
+  for (size_t i = 0; i < table.size(); ++i) BindParam(s, 5 + static_cast<int>(i), spec.values()[i]);
+  s.Run();
+  Statement q = db_.Prepare("SELECT job_id FROM job WHERE case_hash = ?");
+  q.Bind(1, hash);
+  q.Step();
+  return q.Int(0);
+}
+
+void ResultsWriter::LinkJob(int64_t study_id, int64_t job_id, int position) {
+  db_.Prepare("INSERT OR IGNORE INTO study_job (study_id, job_id, position) VALUES (?, ?, ?)")
+      .Bind(1, study_id).Bind(2, job_id).Bind(3, position).Run();
+}
+
+void ResultsWriter::MarkRunning(int64_t job_id, std::optional<int64_t> seed) {
+  Statement s = db_.Prepare(
+      "UPDATE job SET status = 'running', attempts = attempts + 1, started_at = ?,"
+      " finished_at = NULL, seed_job_id = ? WHERE job_id = ?");
+  s.Bind(1, UtcNow());
+  if (seed) s.Bind(2, *seed); else s.BindNull(2);
+  s.Bind(3, job_id).Run();
+}
+
+void ResultsWriter::RecordResult(int64_t job_id, const CaseSpec& spec, const CaseResult& r,
+                                 std::optional<int64_t> seed) {
+  const CavParameters params = spec.Parameters();
+  const SolutionMetrics& m = r.metrics;
+  const IpoptSolver::Summary& su = r.summary;
+  Transaction t(db_);
+  // A re-solve of a job replaces its previous solution (and, by cascade, nodes).
+  db_.Prepare("DELETE FROM solution WHERE job_id = ?").Bind(1, job_id).Run();
+  Statement s = db_.Prepare(
+      "INSERT INTO solution (job_id, converged, status, ipopt_status, seed, cost_J, term1, term2,"
+      " term3, total, tf_s, alpha_max_deg, heat_load_mj_m2, max_crosstrack_km, max_q_kpa,"
+      " min_q_kpa, max_accel_g, max_heat_rate_w_m2, iterations, total_iterations,"
+      " solve_seconds, total_seconds, objective, max_violation, scaled_violation,"
+      " dual_infeasibility, e_pos_m, e_speed_mps, impact_time_s, impacted, stages_json)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  int i = 1;
+  s.Bind(i++, job_id);
+  s.Bind(i++, int64_t{r.Converged()});
+  s.Bind(i++, ToString(su.status));
+  s.Bind(i++, su.ipopt_status);
+  s.Bind(i++, r.seed_source);
+  for (double v : {m.cost_J, m.term1, m.term2, m.term3, m.total, m.tf_s, m.alpha_max_deg,
+                   m.heat_load_mj_m2, m.max_crosstrack_km, m.max_q_kpa, m.min_q_kpa,
+                   m.max_accel_g, m.max_heat_rate_w_m2})
+    s.Bind(i++, v);
+  s.Bind(i++, su.iterations);
+  s.Bind(i++, r.TotalIterations());
+  for (double v : {su.solve_seconds, r.total_seconds, su.objective, su.max_violation,
+                   su.scaled_violation, su.dual_infeasibility})
+    s.Bind(i++, v);
+  if (r.verification) {
+    const Verification& v = *r.verification;
+    for (double x : {v.e_pos_m, v.e_speed_mps, v.impact_time_s}) s.Bind(i++, x);
+    s.Bind(i++, int64_t{v.impacted});
+  } else {
+    for (int k = 0; k < 4; ++k) s.BindNull(i++);
+  }
+  s.Bind(i++, StagesJson(r)).Run();
+
+  if (r.trajectory) {
+    const NodeTable nodes = MakeNodeTable(params, *r.trajectory);
+    InsertTable(db_, "node", "k", job_id, nodes.columns, nodes.rows);
+  }
+  if (r.verification && r.verification->samples)
+    InsertSamples(db_, job_id, params, *r.verification->samples);
+  if (su.x.size() > 0)
+    db_.Prepare("INSERT INTO nlp_point (job_id, x, lambda, z_lower, z_upper) VALUES (?,?,?,?,?)")
+        .Bind(1, job_id).BindBlob(2, ToVector(su.x)).BindBlob(3, ToVector(su.lambda))
+        .BindBlob(4, ToVector(su.z_lo)).BindBlob(5, ToVector(su.z_up)).Run();
+
+  Statement j = db_.Prepare(
+      "UPDATE job SET status = ?, failure_reason = ?, finished_at = ?, wall_seconds = ?,"
+      " seed_job_id = ? WHERE job_id = ?");
+  j.Bind(1, r.Converged() ? "done" : "failed");
+  if (r.Converged()) j.BindNull(2);
+  else j.Bind(2, std::string("not converged: ") + ToString(su.status) + " (" + su.ipopt_status + ")");
+  j.Bind(3, UtcNow()).Bind(4, r.total_seconds);
+  if (seed) j.Bind(5, *seed); else j.BindNull(5);
+  j.Bind(6, job_id).Run();
+  t.Commit();
+}
+
+void ResultsWriter::RecordFailure(int64_t job_id, const std::string& reason, double wall) {
+  db_.Prepare(
+         "UPDATE job SET status = 'failed', failure_reason = ?, finished_at = ?, wall_seconds = ?"
+         " WHERE job_id = ?")
+      .Bind(1, reason).Bind(2, UtcNow()).Bind(3, wall).Bind(4, job_id).Run();
+}
+
+int ResultsWriter::ResetInterrupted() {
+  db_.Prepare("UPDATE job SET status = 'pending' WHERE status = 'running'").Run();
+  return sqlite3_changes(db_.handle());
+}
+
+}  // namespace cavopt

@@ -1,0 +1,52 @@
+// The writing side of the results store. Every finished job is one
+// transaction: its solution row, all its nodes, samples and NLP point appear
+// together or not at all.
+//
+//   ResultsWriter w("results.db");       // created or migrated to the latest schema
+//   int64_t job = w.AddJob(spec);        // the same case twice is the same job
+//   w.MarkRunning(job);
+//   w.RecordResult(job, spec, result);   // or w.RecordFailure(job, "why")
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+#include "core/case_solver.hpp"
+#include "core/case_spec.hpp"
+#include "results_schema/sqlite_db.hpp"
+
+namespace cavopt {
+
+struct StudyRecord {
+  std::string name, description, file_path, file_text;
+};
+
+class ResultsWriter {
+ public:
+  explicit ResultsWriter(const std::string& path);
+
+  /// The study's id; a study of the same name and file text is reused.
+  int64_t AddStudy(const StudyRecord& study);
+  /// The job of this case: inserted as pending if new, else the existing one.
+  int64_t AddJob(const CaseSpec& spec);
+  /// Records that `study_id` asked for `job_id` as its `position`-th case.
+  void LinkJob(int64_t study_id, int64_t job_id, int position);
+
+  /// status = running, attempts + 1, started_at = now, seed recorded.
+  void MarkRunning(int64_t job_id, std::optional<int64_t> seed_job_id = std::nullopt);
+  /// Stores a solve that ran (converged or not); job status done or failed.
+  void RecordResult(int64_t job_id, const CaseSpec& spec, const CaseResult& result,
+                    std::optional<int64_t> seed_job_id = std::nullopt);
+  /// A job that produced no solution (crash, timeout, invalid case).
+  void RecordFailure(int64_t job_id, const std::string& reason, double wall_seconds = 0.0);
+  /// Jobs left `running` by a killed run go back to pending; returns how many.
+  int ResetInterrupted();
+
+  Database& db() { return db_; }
+
+ private:
+  Database db_;
+};
+
+}  // namespace cavopt

@@ -1,0 +1,163 @@
+#include "results_schema/sqlite_db.hpp"
+
+#include <chrono>
+#include <cstring>
+#include <ctime>
+
+namespace cavopt {
+
+Statement::Statement(sqlite3* db, const std::string& sql) : db_(db) {
+  sqlite3_stmt* s = nullptr;
+  const int rc = sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr);
+  stmt_.reset(s);
+  if (rc != SQLITE_OK)
+    throw SqliteError(std::string("cannot prepare SQL (") + sqlite3_errmsg(db) + "): " + sql);
+}
+
+void Statement::Check(int rc, const char* what) const {
+  if (rc == SQLITE_OK) return;
+  throw SqliteError(std::string(what) + " failed (" + sqlite3_errmsg(db_) + ") in: " +
+                    sqlite3_sql(stmt_.get()));
+}
+
+Statement& Statement::Bind(int i, double v) {
+  Check(sqlite3_bind_double(stmt_.get(), i, v), "bind");
+  return *this;
+}
+Statement& Statement::Bind(int i, int64_t v) {
+  Check(sqlite3_bind_int64(stmt_.get(), i, v), "bind");
+  return *this;
+}
+Statement& Statement::Bind(int i, const std::string& v) {
+  Check(sqlite3_bind_text(stmt_.get(), i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT),
+        "bind");
+  return *this;
+}
+Statement& Statement::Bind(int i, const std::optional<double>& v) {
+  return v ? Bind(i, *v) : BindNull(i);
+}
+Statement& Statement::BindNull(int i) {
+  Check(sqlite3_bind_null(stmt_.get(), i), "bind");
+  return *this;
+}
+Statement& Statement::BindBlob(int i, const std::vector<double>& v) {
+  // x86-64 and aarch64 are little-endian; the format is documented as such.
+  Check(sqlite3_bind_blob(stmt_.get(), i, v.data(), static_cast<int>(v.size() * sizeof(double)),
+                          SQLITE_TRANSIENT),
+        "bind");
+  return *this;
+}
+int Statement::ParameterIndex(const char* name) const {
+  const int i = sqlite3_bind_parameter_index(stmt_.get(), name);
+  if (i == 0) throw SqliteError(std::string("no SQL parameter ") + name);
+  return i;
+}
+
+bool Statement::Step() {
+  const int rc = sqlite3_step(stmt_.get());
+  if (rc == SQLITE_ROW) return true;
+  if (rc == SQLITE_DONE) return false;
+  Check(rc, "step");
+  return false;
+}
+void Statement::Run() {
+  while (Step()) {
+  }
+  Reset();
+}
+void Statement::Reset() {
+  sqlite3_reset(stmt_.get());
+  sqlite3_clear_bindings(stmt_.get());
+}
+
+int Statement::ColumnCount() const { return sqlite3_column_count(stmt_.get()); }
+std::string Statement::ColumnName(int i) const { return sqlite3_column_name(stmt_.get(), i); }
+int Statement::ColumnType(int i) const { return sqlite3_column_type(stmt_.get(), i); }
+bool Statement::IsNull(int i) const { return ColumnType(i) == SQLITE_NULL; }
+double Statement::Double(int i) const { return sqlite3_column_double(stmt_.get(), i); }
+int64_t Statement::Int(int i) const { return sqlite3_column_int64(stmt_.get(), i); }
+std::string Statement::Text(int i) const {
+  const unsigned char* t = sqlite3_column_text(stmt_.get(), i);
+  return t ? std::string(reinterpret_cast<const char*>(t),
+                         static_cast<size_t>(sqlite3_column_bytes(stmt_.get(), i)))
+           : std::string();
+}
+std::optional<double> Statement::OptionalDouble(int i) const {
+  if (IsNull(i)) return std::nullopt;
+  return Double(i);
+}
+std::vector<double> Statement::Blob(int i) const {
+  const void* p = sqlite3_column_blob(stmt_.get(), i);
+  const int bytes = sqlite3_column_bytes(stmt_.get(), i);
+  std::vector<double> v(static_cast<size_t>(bytes) / sizeof(double));
+  if (p && !v.empty()) std::memcpy(v.data(), p, v.size() * sizeof(double));
+  return v;
+}
+
+Database::Database(const std::string& path, Mode mode) : path_(path) {
+  sqlite3* d = nullptr;
+  const int flags = mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY
+                                            : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+  const int rc = sqlite3_open_v2(path.c_str(), &d, flags, nullptr);
+  db_.reset(d);
+  if (rc != SQLITE_OK)
+    throw SqliteError("cannot open database " + path + ": " +
+                      (d ? sqlite3_errmsg(d) : sqlite3_errstr(rc)));
+  sqlite3_busy_timeout(d, 30000);  // a reader or the other writer holds the lock briefly
+  Exec("PRAGMA foreign_keys = ON");
+  if (mode == Mode::kReadWrite) {
+    // WAL: readers (the sqlite3 shell, an export) never block the run's
+    // writer. synchronous = FULL: a committed job survives a power cut too.
+    Exec("PRAGMA journal_mode = WAL");
+    Exec("PRAGMA synchronous = FULL");
+  }
+}
+
+void Database::Exec(const std::string& sql) {
+  char* err = nullptr;
+  if (sqlite3_exec(db_.get(), sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
+    const std::string msg = err ? err : "unknown error";
+    sqlite3_free(err);
+    throw SqliteError(path_ + ": " + msg + " in: " + sql.substr(0, 200));
+  }
+}
+
+Statement Database::Prepare(const std::string& sql) const {
+  try {
+    return Statement(db_.get(), sql);
+  } catch (const SqliteError& e) {
+    throw SqliteError(path_ + ": " + e.what());
+  }
+}
+
+int64_t Database::LastInsertId() const { return sqlite3_last_insert_rowid(db_.get()); }
+
+int Database::UserVersion() {
+  Statement s = Prepare("PRAGMA user_version");
+  s.Step();
+  return static_cast<int>(s.Int(0));
+}
+
+Transaction::Transaction(Database& db) : db_(db) { db_.Exec("BEGIN IMMEDIATE"); }
+Transaction::~Transaction() {
+  if (!done_) sqlite3_exec(db_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+}
+void Transaction::Commit() {
+  db_.Exec("COMMIT");
+  done_ = true;
+}
+
+std::string UtcNow() {
+  using namespace std::chrono;
+  const auto now = system_clock::now();
+  const std::time_t t = system_clock::to_time_t(now);
+  const auto ms = duration_cast<milliseconds>(now.time_since_epoch()).count() % 1000;
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
+                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, int(ms));
+  return buf;
+}
+
+}  // namespace cavopt

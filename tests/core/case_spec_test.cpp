@@ -1,0 +1,99 @@
+#include "core/case_spec.hpp"
+
+#include <gtest/gtest.h>
+
+namespace cavopt {
+namespace {
+
+TEST(CaseSpec, DefaultsAreTheSpecsNominalCase) {
+  const CaseSpec s;
+  const CavParameters p = s.Parameters(), n = CavParameters::Nominal();
+  EXPECT_EQ(s.Nodes(), 100);
+  EXPECT_EQ(p.k1, n.k1);
+  EXPECT_EQ(p.k3, n.k3);
+  EXPECT_DOUBLE_EQ(p.q_min, n.q_min);
+  EXPECT_FALSE(p.heat_load_max.has_value());
+  EXPECT_DOUBLE_EQ(p.model.LdMax(), n.model.LdMax());
+  EXPECT_DOUBLE_EQ(p.alpha_max, n.alpha_max);
+  EXPECT_DOUBLE_EQ(p.gamma_f, n.gamma_f);
+  EXPECT_EQ(p.branch, BankBranch::kNegative);
+  std::string why;
+  EXPECT_TRUE(s.IsValid(&why)) << why;
+}
+
+TEST(CaseSpec, SetConvertsUnitsAndAppliesTheLdRule) {
+  CaseSpec s;
+  std::string why;
+  ASSERT_TRUE(s.Set("q_min_kpa", 23.94, &why)) << why;
+  ASSERT_TRUE(s.Set("heat_load_max_mj_m2", int64_t{1600}, &why)) << why;  // integers are reals
+  ASSERT_TRUE(s.Set("ld_max", 2.2, &why)) << why;
+  const CavParameters p = s.Parameters();
+  EXPECT_DOUBLE_EQ(p.q_min, 23940.0);
+  EXPECT_DOUBLE_EQ(*p.heat_load_max, 1.6e9);
+  EXPECT_NEAR(p.model.LdMax(), 2.2, 1e-12);
+  EXPECT_NEAR(p.model.ClStar(), std::sqrt(0.043), 1e-12);  // spec §10 keeps C_L*
+  EXPECT_TRUE(s.IsValid(&why)) << why;
+}
+
+TEST(CaseSpec, RejectsBadValuesNamingTheParameter) {
+  CaseSpec s;
+  std::string why;
+  EXPECT_FALSE(s.Set("nodes", int64_t{2}, &why));
+  EXPECT_EQ(why.rfind("nodes:", 0), 0u) << why;
+  EXPECT_FALSE(s.Set("k1", -1.0, &why));
+  EXPECT_EQ(why.rfind("k1:", 0), 0u) << why;
+  EXPECT_FALSE(s.Set("k2", std::string("one"), &why));
+  EXPECT_NE(why.find("must be a number"), std::string::npos) << why;
+  EXPECT_FALSE(s.Set("q_min", 1.0, &why));
+  EXPECT_NE(why.find("unknown"), std::string::npos) << why;
+  EXPECT_FALSE(s.Set("branch", std::string("left"), &why));
+  ASSERT_TRUE(s.Set("q_min_kpa", 500.0, &why));  // in range alone ...
+  EXPECT_FALSE(s.IsValid(&why));                 // ... but above the entry q
+  EXPECT_EQ(why.rfind("q_min_kpa:", 0), 0u) << why;
+  CaseSpec t;
+  ASSERT_TRUE(t.Set("ld_max", 2.0, &why));
+  ASSERT_TRUE(t.Set("cd0", 0.05, &why));
+  EXPECT_FALSE(t.IsValid(&why));
+  EXPECT_EQ(why.rfind("ld_max:", 0), 0u) << why;
+}
+
+TEST(CaseSpec, HashIsStableAndSeparatesCases) {
+  CaseSpec a, b;
+  std::string why;
+  EXPECT_EQ(a.Hash(), b.Hash());
+  EXPECT_EQ(a.Hash().size(), 64u);
+  ASSERT_TRUE(b.Set("k1", 1.0000000000000002, &why));  // one ulp away
+  EXPECT_NE(a.Hash(), b.Hash());
+  ASSERT_TRUE(b.Set("k1", int64_t{1}, &why));  // 1 and 1.0 are the same case
+  EXPECT_EQ(a.Hash(), b.Hash());
+  // Pinned: the identity must not drift between versions, or re-runs would
+  // solve stored cases again. Changing it needs a schema migration.
+  EXPECT_EQ(a.CanonicalText().rfind("nodes=100\nk1=1\nk2=1\nk3=0.10000000000000001\n", 0), 0u);
+  EXPECT_EQ(a.Hash(), "acccc676376ea31a7a83c9b4510d3cab6b056be4891772b3e43a1dbfd9468bf9");
+}
+
+TEST(CaseSpec, JsonRoundTripKeepsTheIdentity) {
+  CaseSpec a;
+  std::string why;
+  ASSERT_TRUE(a.Set("heat_load_max_mj_m2", 1300.0, &why));
+  ASSERT_TRUE(a.Set("verify", true, &why));
+  ASSERT_TRUE(a.Set("branch", std::string("positive"), &why));
+  CaseSpec b;
+  ASSERT_TRUE(CaseSpec::FromJson(nlohmann::json::parse(a.ToJson().dump()), &b, &why)) << why;
+  EXPECT_EQ(a.Hash(), b.Hash());
+  EXPECT_EQ(a.Label(), "nodes=100 heat_load_max_mj_m2=1300 branch=positive verify=true");
+}
+
+TEST(CaseSpec, ParsesFlagText) {
+  ParamValue v;
+  std::string why;
+  EXPECT_TRUE(ParseParamValue(*FindCaseParameter("heat_load_max_mj_m2"), "none", &v, &why));
+  EXPECT_TRUE(std::holds_alternative<std::monostate>(v));
+  EXPECT_TRUE(ParseParamValue(*FindCaseParameter("nodes"), "50", &v, &why));
+  EXPECT_EQ(std::get<int64_t>(v), 50);
+  EXPECT_FALSE(ParseParamValue(*FindCaseParameter("nodes"), "50.5", &v, &why));
+  EXPECT_FALSE(ParseParamValue(*FindCaseParameter("k1"), "1x", &v, &why));
+}
+
+}  // namespace
+}  // namespace cavopt

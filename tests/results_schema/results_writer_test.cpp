@@ -1,0 +1,306 @@
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstring>
+
+#include "results_schema/results_reader.hpp"
+#include "results_schema/results_writer.hpp"
+#include "results_schema/schema_migrations.hpp"
+#include "tests/results_schema/store_test_support.hpp"
+
+namespace cavopt {
+namespace {
+
+using testing::SmallSolvedCase;
+using testing::TempDir;
+
+// Bitwise equality, so -0.0 vs 0.0 or a last-bit change would fail.
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+int64_t Count(Database& db, const std::string& sql) {
+  Statement s = db.Prepare(sql);
+  s.Step();
+  return s.Int(0);
+}
+
+TEST(ResultsWriter, StoredCaseReadsBackBitForBit) {
+  const auto& c = SmallSolvedCase();
+  ASSERT_TRUE(c.result.Converged());
+  TempDir dir;
+  const std::string path = dir.File("r.db");
+  int64_t job = 0;
+  {
+    ResultsWriter w(path);
+    job = w.AddJob(c.spec);
+    w.MarkRunning(job);
+    w.RecordResult(job, c.spec, c.result);
+  }
+  const ResultsReader r(path);
+  const JobRecord j = r.Job(job);
+  EXPECT_EQ(j.status, "done");
+  EXPECT_EQ(j.attempts, 1);
+  EXPECT_EQ(j.case_hash, c.spec.Hash());
+  EXPECT_EQ(j.spec.CanonicalText(), c.spec.CanonicalText());
+
+  const auto s = r.Solution(job);
+  ASSERT_TRUE(s);
+  const SolutionMetrics& a = s->metrics;
+  const SolutionMetrics& b = c.result.metrics;
+  for (auto [x, y] : {std::pair{a.cost_J, b.cost_J}, {a.term1, b.term1}, {a.term2, b.term2},
+                      {a.term3, b.term3}, {a.total, b.total}, {a.tf_s, b.tf_s},
+                      {a.alpha_max_deg, b.alpha_max_deg}, {a.heat_load_mj_m2, b.heat_load_mj_m2},
+                      {a.max_crosstrack_km, b.max_crosstrack_km}, {a.max_q_kpa, b.max_q_kpa},
+                      {a.min_q_kpa, b.min_q_kpa}, {a.max_accel_g, b.max_accel_g},
+                      {a.max_heat_rate_w_m2, b.max_heat_rate_w_m2},
+                      {s->max_violation, c.result.summary.max_violation},
+                      {s->objective, c.result.summary.objective},
+                      {*s->e_pos_m, c.result.verification->e_pos_m},
+                      {*s->e_speed_mps, c.result.verification->e_speed_mps}})
+    EXPECT_TRUE(SameBits(x, y)) << x << " vs " << y;
+  EXPECT_TRUE(s->converged);
+  EXPECT_EQ(s->iterations, c.result.summary.iterations);
+  EXPECT_EQ(s->ipopt_status, c.result.summary.ipopt_status);
+
+  const NodeTable stored = r.Nodes(job);
+  const NodeTable made = MakeNodeTable(c.spec.Parameters(), *c.result.trajectory);
+  ASSERT_EQ(stored.columns, made.columns);
+  ASSERT_EQ(stored.rows.rows(), 25);
+  for (Eigen::Index i = 0; i < made.rows.size(); ++i)
+    ASSERT_TRUE(SameBits(stored.rows.data()[i], made.rows.data()[i])) << i;
+
+  const auto p = r.NlpPoint(job);
+  ASSERT_TRUE(p);
+  ASSERT_EQ(p->x.size(), c.result.summary.x.size());
+  EXPECT_EQ(std::memcmp(p->x.data(), c.result.summary.x.data(), sizeof(double) * p->x.size()), 0);
+  EXPECT_EQ(p->lambda.size(), c.result.summary.lambda.size());
+
+  // The interpolant rebuilt from the stored nodes flies the same trajectory.
+  const auto tr = r.Trajectory(job);
+  ASSERT_TRUE(tr);
+  for (double t : {0.0, 100.0, 333.3, tr->FinalTime()})
+    EXPECT_LT((tr->At(t) - c.result.trajectory->At(t)).head<3>().norm(), 1e-6) << t;
+
+  EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM sample WHERE job_id = " + std::to_string(job)),
+            c.result.verification->samples->times().size());
+}
+
+TEST(ResultsWriter, SameCaseIsOneJobAndOverlappingStudiesShareIt) {
+  TempDir dir;
+  ResultsWriter w(dir.File("r.db"));
+  CaseSpec a, b;
+  std::string why;
+  ASSERT_TRUE(b.Set("q_min_kpa", 23.94, &why)) << why;
+  const int64_t ja = w.AddJob(a), jb = w.AddJob(b);
+  EXPECT_NE(ja, jb);
+  EXPECT_EQ(w.AddJob(CaseSpec()), ja);
+  const int64_t s1 = w.AddStudy({"one", "", "one.toml", "text 1"});
+  const int64_t s2 = w.AddStudy({"two", "", "two.toml", "text 2"});
+  EXPECT_EQ(w.AddStudy({"one", "", "one.toml", "text 1"}), s1);
+  w.LinkJob(s1, ja, 0);
+  w.LinkJob(s2, ja, 0);
+  w.LinkJob(s2, jb, 1);
+  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM job"), 2);
+  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM study_job"), 3);
+  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM job WHERE q_min_kpa = 23.94"), 1);
+  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM job WHERE heat_load_max_mj_m2 IS NULL"), 2);
+}
+
+TEST(ResultsWriter, FailedSolveIsRecordedWithItsReason) {
+  TempDir dir;
+  ResultsWriter w(dir.File("r.db"));
+  CaseSpec spec;
+  std::string why;
+  ASSERT_TRUE(spec.Set("nodes", int64_t{25}, &why));
+  ASSERT_TRUE(spec.Set("max_iterations", int64_t{2}, &why));
+  const CaseResult r = SolveCase(spec.SolverOptions(), spec.Parameters(), spec.Nodes());
+  ASSERT_FALSE(r.Converged());
+  const int64_t job = w.AddJob(spec);
+  w.MarkRunning(job);
+  w.RecordResult(job, spec, r);
+  const int64_t crashed = w.AddJob(CaseSpec());
+  w.MarkRunning(crashed);
+  w.RecordFailure(crashed, "worker crashed: signal 11");
+  Statement s = w.db().Prepare("SELECT job_id, status, failure_reason FROM failed_jobs ORDER BY job_id");
+  ASSERT_TRUE(s.Step());
+  EXPECT_EQ(s.Int(0), job);
+  EXPECT_EQ(s.Text(1), "failed");
+  EXPECT_NE(s.Text(2).find("Maximum_Iterations_Exceeded"), std::string::npos) << s.Text(2);
+  ASSERT_TRUE(s.Step());
+  EXPECT_EQ(s.Int(0), crashed);
+  EXPECT_EQ(s.Text(2), "worker crashed: signal 11");
+  EXPECT_FALSE(s.Step());
+}
+
+TEST(ResultsWriter, InterruptedJobsGoBackToPending) {
+  TempDir dir;
+  ResultsWriter w(dir.File("r.db"));
+  const int64_t job = w.AddJob(CaseSpec());
+  w.MarkRunning(job);
+  EXPECT_EQ(w.ResetInterrupted(), 1);
+  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM job WHERE status = 'pending'"), 1);
+  EXPECT_EQ(w.ResetInterrupted(), 0);
+}
+
+// A writer killed inside a job's transaction leaves nothing of that job.
+TEST(ResultsWriter, SigkillInsideTransactionLeavesNoPartialJob) {
+  const auto& c = SmallSolvedCase();
+  TempDir dir;
+  const std::string path = dir.File("r.db");
+  int64_t first = 0, victim = 0;
+  {
+    ResultsWriter w(path);
+    first = w.AddJob(c.spec);
+    w.RecordResult(first, c.spec, c.result);
+    CaseSpec other = c.spec;
+    std::string why;
+    other.Set("k1", 2.0, &why);
+    victim = w.AddJob(other);
+  }
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    // Child: the same writes RecordResult makes, then killed half-way.
+    try {
+    ResultsWriter w(path);
+    Transaction t(w.db());
+    w.db().Exec("INSERT INTO solution (job_id, converged, status, ipopt_status, seed, iterations,"
+                " total_iterations, stages_json) VALUES (" + std::to_string(victim) +
+                ", 1, 'converged', 'x', 'guess', 1, 1, '[]')");
+    for (int k = 0; k < 10; ++k)
+      w.db().Exec("INSERT INTO node (job_id, k, t_s, x_m, y_m, z_m, vx_mps, vy_mps, vz_mps,"
+                  " alpha_deg, sigma_deg, u_alpha_deg_s, u_sigma_deg_s, altitude_km, speed_mps,"
+                  " gamma_deg, q_kpa, qdot_w_m2, heat_load_mj_m2, accel_g, energy_gj,"
+                  " downtrack_km, crosstrack_km, crosstrack_signed_km) VALUES (" +
+                  std::to_string(victim) + ", " + std::to_string(k) +
+                  ", 0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0)");
+    raise(SIGKILL);
+    } catch (...) {
+    }
+    _exit(1);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  ASSERT_EQ(WTERMSIG(status), SIGKILL);
+
+  const ResultsReader r(path);
+  Statement ic = r.db().Prepare("PRAGMA integrity_check");
+  ASSERT_TRUE(ic.Step());
+  EXPECT_EQ(ic.Text(0), "ok");
+  const std::string v = std::to_string(victim);
+  EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM node WHERE job_id = " + v), 0);
+  EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM solution WHERE job_id = " + v), 0);
+  EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM node WHERE job_id = " + std::to_string(first)), 25);
+}
+
+// Kills a writer that is storing jobs back to back at an arbitrary moment:
+// every job is there whole or not at all.
+TEST(ResultsWriter, SigkillDuringBusyWritingKeepsJobsWhole) {
+  const auto& c = SmallSolvedCase();
+  TempDir dir;
+  const std::string path = dir.File("r.db");
+  { ResultsWriter w(path); }
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    try {
+      ResultsWriter w(path);
+      for (int i = 0;; ++i) {
+        CaseSpec s = c.spec;
+        std::string why;
+        s.Set("k2", 1.0 + i, &why);
+        const int64_t job = w.AddJob(s);
+        w.MarkRunning(job);
+        w.RecordResult(job, s, c.result);
+      }
+    } catch (...) {
+    }
+    _exit(1);
+  }
+  {
+    // Let it commit a few jobs, then kill it wherever it is.
+    ResultsReader r(path);
+    for (int i = 0; i < 400 && Count(r.db(), "SELECT count(*) FROM solution") < 3; ++i) usleep(20000);
+    usleep(7000);
+  }
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  const ResultsReader r(path);
+  Statement ic = r.db().Prepare("PRAGMA integrity_check");
+  ASSERT_TRUE(ic.Step());
+  EXPECT_EQ(ic.Text(0), "ok");
+  EXPECT_GE(Count(r.db(), "SELECT count(*) FROM solution"), 3);
+  // No solution without all its nodes and its done status, no done job without them.
+  EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM solution s WHERE (SELECT count(*) FROM node n"
+                          " WHERE n.job_id = s.job_id) != 25"), 0);
+  EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM job WHERE status = 'done'"),
+            Count(r.db(), "SELECT count(*) FROM solution"));
+  EXPECT_LE(Count(r.db(), "SELECT count(*) FROM job WHERE status = 'running'"), 1);
+}
+
+// The acceptance check: the sqlite3 shell answers while a run is writing.
+TEST(ResultsWriter, Sqlite3ShellQueriesWhileAWriterIsBusy) {
+  if (std::system("command -v sqlite3 > /dev/null") != 0) GTEST_SKIP() << "no sqlite3 shell";
+  const auto& c = SmallSolvedCase();
+  TempDir dir;
+  const std::string path = dir.File("r.db");
+  { ResultsWriter w(path); }
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    try {
+      ResultsWriter w(path);
+      for (int i = 0; i < 100000; ++i) {
+        CaseSpec s = c.spec;
+        std::string why;
+        s.Set("k2", 1.0 + i, &why);
+        const int64_t job = w.AddJob(s);
+        w.RecordResult(job, s, c.result);
+      }
+    } catch (...) {
+      _exit(1);
+    }
+    _exit(0);
+  }
+  long last = -1;
+  int answers = 0;
+  for (int i = 0; i < 20; ++i) {
+    FILE* f = popen(("sqlite3 " + path + " 'select count(*) from solution_summary' 2>&1").c_str(), "r");
+    ASSERT_NE(f, nullptr);
+    char buf[256] = {0};
+    const bool got = fgets(buf, sizeof buf, f) != nullptr;
+    const int rc = pclose(f);
+    ASSERT_TRUE(got);
+    ASSERT_EQ(rc, 0) << buf;
+    const long n = std::strtol(buf, nullptr, 10);
+    EXPECT_GE(n, last) << buf;
+    last = n;
+    ++answers;
+    usleep(20000);
+  }
+  kill(pid, SIGKILL);
+  waitpid(pid, nullptr, 0);
+  EXPECT_EQ(answers, 20);
+  EXPECT_GT(last, 0);
+}
+
+TEST(SchemaMigrations, RefusesNewerOrForeignDatabases) {
+  TempDir dir;
+  {
+    Database db(dir.File("newer.db"));
+    db.Exec("PRAGMA user_version = " + std::to_string(LatestSchemaVersion() + 1));
+  }
+  EXPECT_THROW(ResultsWriter(dir.File("newer.db")), SqliteError);
+  {
+    Database db(dir.File("foreign.db"));
+    db.Exec("CREATE TABLE t (x)");
+  }
+  EXPECT_THROW(ResultsWriter(dir.File("foreign.db")), SqliteError);
+  EXPECT_THROW(ResultsReader(dir.File("missing.db")), SqliteError);
+}
+
+}  // namespace
+}  // namespace cavopt
