@@ -20,12 +20,14 @@ pkg_check_modules(SQLITE3 REQUIRED IMPORTED_TARGET sqlite3)
 find_package(NLopt REQUIRED)
 find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(toml11 REQUIRED)
 
 # Our own code is warning-free; third-party headers are included as SYSTEM.
 set(CAVOPT_WARNINGS -Wall -Wextra -Werror)
 
 add_subdirectory(core)
 add_subdirectory(results_schema)
+add_subdirectory(sweep)
 add_subdirectory(cli)
 
 if(CAVOPT_BUILD_TESTS)

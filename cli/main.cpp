@@ -4,6 +4,7 @@
 #include "cli/blas_threads.hpp"
 #include "cli/export_command.hpp"
 #include "cli/solve_command.hpp"
+#include "cli/study_commands.hpp"
 
 int main(int argc, char** argv) {
   cavopt::UseOneBlasThread();
@@ -12,6 +13,7 @@ int main(int argc, char** argv) {
   int exit_code = 0;
   cavopt::AddSolveCommand(app, &exit_code);
   cavopt::AddExportCommand(app, &exit_code);
+  cavopt::AddStudyCommands(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

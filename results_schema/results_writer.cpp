@@ -207,8 +207,68 @@ void ResultsWriter::RecordFailure(int64_t job_id, const std::string& reason, dou
 }
 
 int ResultsWriter::ResetInterrupted() {
+  Transaction t(db_);
   db_.Prepare("UPDATE job SET status = 'pending' WHERE status = 'running'").Run();
-  return sqlite3_changes(db_.handle());
+  const int n = sqlite3_changes(db_.handle());
+  db_.Prepare("UPDATE attempt SET outcome = 'interrupted', finished_at = ?,"
+              " reason = 'the run was killed' WHERE outcome = 'running'")
+      .Bind(1, UtcNow()).Run();
+  t.Commit();
+  return n;
+}
+
+int ResultsWriter::BeginAttempt(int64_t job_id, std::optional<int64_t> seed,
+                                const std::string& ipopt_log) {
+  Transaction t(db_);
+  MarkRunning(job_id, seed);
+  Statement q = db_.Prepare("SELECT attempts FROM job WHERE job_id = ?");
+  q.Bind(1, job_id);
+  q.Step();
+  const int n = static_cast<int>(q.Int(0));
+  q.Reset();
+  Statement s = db_.Prepare(
+      "INSERT INTO attempt (job_id, attempt, seed_job_id, started_at, ipopt_log)"
+      " VALUES (?, ?, ?, ?, ?)");
+  s.Bind(1, job_id).Bind(2, n);
+  if (seed) s.Bind(3, *seed); else s.BindNull(3);
+  s.Bind(4, UtcNow()).Bind(5, ipopt_log).Run();
+  t.Commit();
+  return n;
+}
+
+void ResultsWriter::EndAttempt(int64_t job_id, int attempt, const std::string& outcome,
+                               const std::string& reason, std::optional<int> iterations,
+                               double wall_seconds) {
+  Statement s = db_.Prepare(
+      "UPDATE attempt SET outcome = ?, reason = ?, iterations = ?, wall_seconds = ?,"
+      " finished_at = ? WHERE job_id = ? AND attempt = ?");
+  s.Bind(1, outcome);
+  if (reason.empty()) s.BindNull(2); else s.Bind(2, reason);
+  if (iterations) s.Bind(3, *iterations); else s.BindNull(3);
+  s.Bind(4, wall_seconds).Bind(5, UtcNow()).Bind(6, job_id).Bind(7, attempt).Run();
+}
+
+void ResultsWriter::MarkPending(int64_t job_id) {
+  db_.Prepare("UPDATE job SET status = 'pending' WHERE job_id = ?").Bind(1, job_id).Run();
+}
+
+void ResultsWriter::SetPlannedSeed(int64_t job_id, std::optional<int64_t> seed) {
+  Statement s = db_.Prepare("UPDATE job SET planned_seed_job_id = ? WHERE job_id = ?");
+  if (seed) s.Bind(1, *seed); else s.BindNull(1);
+  s.Bind(2, job_id).Run();
+}
+
+int64_t ResultsWriter::BeginRun(std::optional<int64_t> study_id, int workers) {
+  Statement s = db_.Prepare("INSERT INTO run (study_id, started_at, workers) VALUES (?, ?, ?)");
+  if (study_id) s.Bind(1, *study_id); else s.BindNull(1);
+  s.Bind(2, UtcNow()).Bind(3, workers).Run();
+  return db_.LastInsertId();
+}
+
+void ResultsWriter::EndRun(int64_t run_id, const std::string& outcome, int done, int failed) {
+  db_.Prepare("UPDATE run SET finished_at = ?, outcome = ?, jobs_done = ?, jobs_failed = ?"
+              " WHERE run_id = ?")
+      .Bind(1, UtcNow()).Bind(2, outcome).Bind(3, done).Bind(4, failed).Bind(5, run_id).Run();
 }
 
 }  // namespace cavopt

@@ -40,8 +40,23 @@ class ResultsWriter {
                     std::optional<int64_t> seed_job_id = std::nullopt);
   /// A job that produced no solution (crash, timeout, invalid case).
   void RecordFailure(int64_t job_id, const std::string& reason, double wall_seconds = 0.0);
-  /// Jobs left `running` by a killed run go back to pending; returns how many.
+  /// Jobs left `running` by a killed run go back to pending (their open
+  /// attempts become 'interrupted'); returns how many.
   int ResetInterrupted();
+
+  /// MarkRunning plus a new `attempt` row; returns the attempt's number.
+  int BeginAttempt(int64_t job_id, std::optional<int64_t> seed_job_id,
+                   const std::string& ipopt_log);
+  /// Closes an attempt. outcome: converged, not_converged, crashed, timeout, interrupted.
+  void EndAttempt(int64_t job_id, int attempt, const std::string& outcome,
+                  const std::string& reason, std::optional<int> iterations, double wall_seconds);
+  /// A job interrupted by the user goes back to pending.
+  void MarkPending(int64_t job_id);
+  void SetPlannedSeed(int64_t job_id, std::optional<int64_t> seed_job_id);
+
+  /// `run` rows: one per `cavopt run`.
+  int64_t BeginRun(std::optional<int64_t> study_id, int workers);
+  void EndRun(int64_t run_id, const std::string& outcome, int done, int failed);
 
   Database& db() { return db_; }
 

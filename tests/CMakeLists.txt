@@ -34,3 +34,13 @@ cavopt_test(store_tests
 target_link_libraries(store_tests PRIVATE cavopt_store)
 target_compile_definitions(store_tests PRIVATE
   CAVOPT_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/results_schema/fixtures")
+cavopt_test(sweep_tests
+  sweep/study_file_test.cpp
+  sweep/seed_planner_test.cpp
+  sweep/sweep_runner_test.cpp
+)
+target_link_libraries(sweep_tests PRIVATE cavopt_sweep)
+target_compile_definitions(sweep_tests PRIVATE
+  CAVOPT_SWEEP_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/sweep/fixtures"
+  CAVOPT_BINARY="$<TARGET_FILE:cavopt>")
+add_dependencies(sweep_tests cavopt)

@@ -1,0 +1,220 @@
+#include "cli/study_commands.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "results_schema/results_reader.hpp"
+#include "sweep/seed_planner.hpp"
+#include "sweep/study_file.hpp"
+#include "sweep/sweep_runner.hpp"
+#include "sweep/worker_job.hpp"
+
+namespace cavopt {
+
+namespace {
+
+// Loads and validates; prints every error. Exit code 2 on failure.
+bool Load(const std::string& path, StudyDefinition* study) {
+  std::vector<StudyError> errors;
+  if (LoadStudyFile(path, study, &errors)) return true;
+  for (const StudyError& e : errors) std::cerr << e.ToString() << "\n";
+  std::cerr << errors.size() << " error(s) in " << path << "; nothing was run or written\n";
+  return false;
+}
+
+int Validate(const std::string& path) {
+  StudyDefinition s;
+  if (!Load(path, &s)) return 2;
+  std::cout << path << ": study " << s.name << " is valid: " << s.entries.size()
+            << " entries, " << s.DistinctCases().size() << " distinct cases\n";
+  return 0;
+}
+
+struct PlanArgs {
+  std::string study, db;
+  int workers = 2;
+};
+
+int Plan(const PlanArgs& a) {
+  StudyDefinition s;
+  if (!Load(a.study, &s)) return 2;
+  const std::vector<StudyCase> cases = s.DistinctCases();
+  // Plan-local numbers 1..n for the study's cases; stored solutions (with
+  // --db) are seeds from the start, shown by their job id.
+  std::vector<PlanInput> todo, solved;
+  std::map<std::string, int64_t> stored;  // case hash -> job id
+  if (!a.db.empty() && std::filesystem::exists(a.db)) {
+    const ResultsReader r(a.db);
+    JobSelector sel;
+    sel.where = "status = 'done'";
+    for (const JobRecord& j : r.Jobs(sel)) stored[j.case_hash] = j.job_id;
+    for (const JobRecord& j : r.Jobs(sel)) solved.push_back({-j.job_id, j.spec});
+  }
+  int already = 0;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    if (stored.count(cases[i].spec.Hash())) ++already;
+    else todo.push_back({int64_t(i + 1), cases[i].spec});
+  }
+  SeedPlanner::Options po;
+  po.mode = s.seeding;
+  po.workers = a.workers;
+  const auto plan = PlanSeeds(po, s.base, todo, solved);
+  std::cout << "study " << s.name << ": " << s.entries.size() << " entries, " << cases.size()
+            << " distinct cases, " << already << " already solved in the database, "
+            << plan.size() << " to run on " << a.workers << " worker(s)\n";
+  std::cout << "  #  seed            worker  est. start  est. end  case\n";
+  std::map<int64_t, std::string> label;
+  for (const auto& t : todo) label[t.job_id] = t.spec.Label();
+  for (const PlannedJob& p : plan) {
+    std::string seed = "cold (guess)";
+    if (p.seed) seed = *p.seed < 0 ? "stored job " + std::to_string(-*p.seed)
+                                    : "#" + std::to_string(*p.seed);
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%3lld  %-15s %6d  %10.1f  %8.1f  ", (long long)p.job_id,
+                  seed.c_str(), p.worker + 1, p.est_start, p.est_finish);
+    std::cout << buf << label[p.job_id] << "\n";
+  }
+  std::cout << "(times in units of a short warm solve at N = 100)\n";
+  return 0;
+}
+
+struct RunArgs {
+  std::string study, db;
+  SweepRunner::Options options;
+  bool quiet = false;
+};
+
+int Run(RunArgs& a) {
+  StudyDefinition s;
+  if (!Load(a.study, &s)) return 2;
+  std::string why;
+  if (!a.options.IsValid(&why)) {
+    std::cerr << "cavopt run: " << why << "\n";
+    return 2;
+  }
+  a.options.log = a.quiet ? nullptr : &std::cerr;
+  a.options.live_progress = !a.quiet && isatty(2);
+  try {
+    const SweepRunner::Summary sum = RunSweep(a.options, s, a.db);
+    if (!a.quiet) std::cout << sum.Report() << "  database         " << a.db << "\n";
+    if (sum.outcome != SweepRunner::Outcome::kFinished) return 130;
+    return sum.failed > 0 ? 1 : 0;
+  } catch (const std::exception& e) {
+    std::cerr << "cavopt run: " << e.what() << "\n";
+    return 2;
+  }
+}
+
+int Status(const std::string& db) {
+  try {
+    const ResultsReader r(db);
+    Database& d = r.db();
+    auto scalar = [&](const std::string& sql) {
+      Statement s = d.Prepare(sql);
+      s.Step();
+      return s.IsNull(0) ? 0.0 : s.Double(0);
+    };
+    std::cout << db << " (schema version " << d.UserVersion() << ")\n";
+    std::cout << "jobs: " << scalar("SELECT count(*) FROM job") << " — ";
+    Statement st = d.Prepare("SELECT status, count(*) FROM job GROUP BY status ORDER BY status");
+    while (st.Step()) std::cout << st.Text(0) << " " << st.Int(1) << "  ";
+    std::cout << "\n";
+    std::printf("solve time: %.1f s in all; attempts: %.0f (warm %.0f, cold %.0f)\n",
+                scalar("SELECT sum(wall_seconds) FROM attempt"),
+                scalar("SELECT count(*) FROM attempt"),
+                scalar("SELECT count(*) FROM attempt WHERE seed_job_id IS NOT NULL"),
+                scalar("SELECT count(*) FROM attempt WHERE seed_job_id IS NULL"));
+    std::printf("mean iterations of converged attempts: warm %.1f, cold %.1f\n",
+                scalar("SELECT avg(iterations) FROM attempt WHERE outcome = 'converged'"
+                       " AND seed_job_id IS NOT NULL"),
+                scalar("SELECT avg(iterations) FROM attempt WHERE outcome = 'converged'"
+                       " AND seed_job_id IS NULL"));
+    Statement studies = d.Prepare(
+        "SELECT s.name, count(*), sum(j.status = 'done'), sum(j.status = 'failed'),"
+        " sum(j.status IN ('pending', 'running')), s.last_run_at FROM study s"
+        " JOIN study_job USING (study_id) JOIN job j USING (job_id) GROUP BY s.study_id ORDER BY s.name");
+    std::cout << "studies:\n";
+    while (studies.Step())
+      std::printf("  %-20s %3lld cases: %3lld done, %3lld failed, %3lld to run  (last run %s)\n",
+                  studies.Text(0).c_str(), (long long)studies.Int(1), (long long)studies.Int(2),
+                  (long long)studies.Int(3), (long long)studies.Int(4), studies.Text(5).c_str());
+    Statement runs = d.Prepare(
+        "SELECT run_id, started_at, coalesce(finished_at, '-'), outcome, jobs_done, jobs_failed"
+        " FROM run ORDER BY run_id DESC LIMIT 5");
+    std::cout << "recent runs:\n";
+    while (runs.Step())
+      std::printf("  run %lld  %s -> %s  %-11s %lld solved, %lld failed\n", (long long)runs.Int(0),
+                  runs.Text(1).c_str(), runs.Text(2).c_str(), runs.Text(3).c_str(),
+                  (long long)runs.Int(4), (long long)runs.Int(5));
+    Statement f = d.Prepare("SELECT job_id, label, coalesce(failure_reason, status) FROM failed_jobs");
+    bool header = false;
+    while (f.Step()) {
+      if (!header) std::cout << "failed:\n";
+      header = true;
+      std::printf("  job %lld [%s]: %s\n", (long long)f.Int(0), f.Text(1).c_str(), f.Text(2).c_str());
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "cavopt status: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}
+
+}  // namespace
+
+void AddStudyCommands(CLI::App& app, int* exit_code) {
+  auto study = std::make_shared<std::string>();
+  CLI::App* v = app.add_subcommand("validate", "Check a study file; report every error; run nothing");
+  v->add_option("study", *study, "Study file (TOML)")->required();
+  v->callback([study, exit_code] { *exit_code = Validate(*study); });
+
+  auto pa = std::make_shared<PlanArgs>();
+  CLI::App* p = app.add_subcommand("plan", "Print a study's jobs and who seeds whom, without solving");
+  p->add_option("study", pa->study, "Study file (TOML)")->required();
+  p->add_option("--db", pa->db, "Count the solutions already in this database as seeds");
+  p->add_option("--workers", pa->workers, "Worker processes")->check(CLI::Range(1, 256))->capture_default_str();
+  p->callback([pa, exit_code] { *exit_code = Plan(*pa); });
+
+  auto ra = std::make_shared<RunArgs>();
+  CLI::App* r = app.add_subcommand(
+      "run", "Solve a study's cases into a database; resumes where an earlier run stopped");
+  r->add_option("study", ra->study, "Study file (TOML)")->required();
+  r->add_option("--db", ra->db, "Results database (created if missing)")->required();
+  r->add_option("--workers", ra->options.workers, "Worker processes")
+      ->check(CLI::Range(1, 256))->capture_default_str();
+  r->add_option("--job-timeout", ra->options.job_timeout_s,
+                "Kill a solve after this many seconds and record it failed")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  r->add_option("--max-warm-attempts", ra->options.max_warm_attempts,
+                "Warm starts tried (nearest solved neighbours first) before a cold start")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  r->add_flag("--retry-failed", ra->options.retry_failed, "Run again the jobs an earlier run left failed");
+  r->add_option("--log-dir", ra->options.log_dir, "Ipopt logs (default: <db>.logs)");
+  r->add_flag("--quiet", ra->quiet, "No progress output");
+  r->callback([ra, exit_code] { *exit_code = Run(*ra); });
+
+  auto db = std::make_shared<std::string>();
+  CLI::App* s = app.add_subcommand("status", "Summarize a results database");
+  s->add_option("--db", *db, "Results database")->required();
+  s->callback([db, exit_code] { *exit_code = Status(*db); });
+
+  auto w = std::make_shared<WorkerJob>();
+  auto seed = std::make_shared<int64_t>(0);
+  CLI::App* wk = app.add_subcommand("worker", "(internal) solve one job of a run, in its own process");
+  wk->group("");  // hidden from --help
+  wk->add_option("--db", w->db_path)->required();
+  wk->add_option("--job", w->job_id)->required();
+  wk->add_option("--seed-job", *seed);
+  wk->add_option("--ipopt-log", w->ipopt_log);
+  wk->callback([w, seed, exit_code] {
+    if (*seed > 0) w->seed_job_id = *seed;
+    *exit_code = RunWorkerJob(*w);
+  });
+}
+
+}  // namespace cavopt

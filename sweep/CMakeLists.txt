@@ -1,0 +1,10 @@
+add_library(cavopt_sweep
+  study_file.cpp
+  seed_planner.cpp
+  worker_process.cpp
+  worker_job.cpp
+  sweep_runner.cpp
+)
+target_include_directories(cavopt_sweep PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(cavopt_sweep PRIVATE ${CAVOPT_WARNINGS})
+target_link_libraries(cavopt_sweep PUBLIC cavopt_store PRIVATE toml11::toml11)

@@ -1,0 +1,176 @@
+#include "sweep/seed_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <set>
+
+namespace cavopt {
+
+namespace {
+// Parameters that change the answer but not the problem's neighbourhood.
+bool IsSolverOption(std::string_view name) {
+  static const std::set<std::string_view> s = {"tolerance", "constraint_tolerance",
+                                               "max_iterations", "hessian", "mu_strategy",
+                                               "linear_solver", "verify", "verify_step_s"};
+  return s.count(name) > 0;
+}
+
+// The value the physics sees: ld_max unset is the vehicle's own (L/D)max.
+std::optional<double> Effective(const CaseSpec& c, const std::string& name) {
+  if (name == "ld_max") return c.Parameters().model.LdMax();
+  if (!c.IsSet(name)) return std::nullopt;
+  return c.Real(name);
+}
+
+double CostScale(const CaseSpec& c) { return std::pow(c.Nodes() / 100.0, 1.5); }
+}  // namespace
+
+CaseDistance::CaseDistance(const std::vector<CaseSpec>& cases) {
+  for (const ParamInfo& p : CaseParameterTable()) {
+    if (IsSolverOption(p.name) || p.kind == ParamKind::kText || p.kind == ParamKind::kBoolean)
+      continue;
+    Axis a;
+    a.name = std::string(p.name);
+    a.lo = std::numeric_limits<double>::infinity();
+    a.hi = -a.lo;
+    for (const CaseSpec& c : cases)
+      if (const auto v = Effective(c, a.name)) {
+        a.lo = std::min(a.lo, *v);
+        a.hi = std::max(a.hi, *v);
+      }
+    if (!(a.hi > a.lo)) {
+      // Constant (or absent) over the set: only set/unset can differ.
+      a.lo = a.hi = std::isfinite(a.lo) ? a.lo : 0.0;
+    }
+    a.log = a.lo > 0 && a.hi >= 10 * a.lo;
+    a.weight = a.name == "nodes" ? 0.25 : 1.0;
+    axes_.push_back(a);
+  }
+}
+
+double CaseDistance::Coordinate(const Axis& a, const CaseSpec& c) const {
+  const auto v = Effective(c, a.name);
+  if (!v) return 1.25;  // no limit: beyond the loosest limit
+  if (a.hi == a.lo) return 0.0;
+  if (a.log) return (std::log(*v) - std::log(a.lo)) / (std::log(a.hi) - std::log(a.lo));
+  return (*v - a.lo) / (a.hi - a.lo);
+}
+
+double CaseDistance::Distance(const CaseSpec& x, const CaseSpec& y, bool with_nodes) const {
+  double d2 = 0.0;
+  for (const Axis& a : axes_) {
+    if (!with_nodes && a.name == "nodes") continue;
+    const double dx = a.weight * (Coordinate(a, x) - Coordinate(a, y));
+    d2 += dx * dx;
+  }
+  if (x.Get("branch") != y.Get("branch")) d2 += 1e12;  // mirror images: out of reach
+  return std::sqrt(d2);
+}
+
+double CaseDistance::operator()(const CaseSpec& a, const CaseSpec& b) const {
+  return Distance(a, b, true);
+}
+double CaseDistance::Physical(const CaseSpec& a, const CaseSpec& b) const {
+  return Distance(a, b, false);
+}
+
+bool SeedPlanner::Options::IsValid(std::string* why) const {
+  if (workers < 1) {
+    if (why) *why = "workers: must be >= 1";
+    return false;
+  }
+  if (!(cold_cost > 0 && warm_cost > 0 && warm_cost_per_distance >= 0)) {
+    if (why) *why = "cold_cost, warm_cost: must be > 0";
+    return false;
+  }
+  return true;
+}
+
+std::vector<PlannedJob> PlanSeeds(const SeedPlanner::Options& o, const CaseSpec& base,
+                                  const std::vector<PlanInput>& todo,
+                                  const std::vector<PlanInput>& solved) {
+  std::vector<CaseSpec> all = {base};
+  for (const auto& j : todo) all.push_back(j.spec);
+  for (const auto& j : solved) all.push_back(j.spec);
+  const CaseDistance dist(all);
+
+  struct Seed {
+    int64_t job_id;
+    const CaseSpec* spec;
+    double finish;
+  };
+  std::vector<Seed> seeds;
+  for (const auto& j : solved) seeds.push_back({j.job_id, &j.spec, 0.0});
+  std::vector<double> free_at(static_cast<size_t>(o.workers), 0.0);
+  std::vector<bool> planned(todo.size(), false);
+  std::vector<PlannedJob> plan;
+
+  // In nearest mode only cases at the base's physical point start cold, and
+  // the one nearest the base when nothing can seed anything yet.
+  size_t nearest_base = 0;
+  for (size_t i = 1; i < todo.size(); ++i)
+    if (dist.Physical(todo[i].spec, base) < dist.Physical(todo[nearest_base].spec, base))
+      nearest_base = i;
+
+  for (size_t n = 0; n < todo.size(); ++n) {
+    const auto w = static_cast<size_t>(std::min_element(free_at.begin(), free_at.end()) - free_at.begin());
+    const double t = free_at[w];
+    PlannedJob best;
+    best.est_finish = std::numeric_limits<double>::infinity();
+    size_t best_i = 0;
+    for (size_t i = 0; i < todo.size(); ++i) {
+      if (planned[i]) continue;
+      const CaseSpec& c = todo[i].spec;
+      const double scale = CostScale(c);
+      const bool cold_ok = o.mode == SeedingMode::kCold ||
+                           dist.Physical(c, base) == 0.0 ||
+                           (seeds.empty() && i == nearest_base);
+      auto consider = [&](std::optional<int64_t> seed, double d, double start, double cost) {
+        const double finish = start + cost;
+        if (finish < best.est_finish - 1e-12) {
+          best = {todo[i].job_id, seed, d, static_cast<int>(w), start, finish};
+          best_i = i;
+        }
+      };
+      if (cold_ok) consider(std::nullopt, 0.0, t, scale * o.cold_cost);
+      if (o.mode == SeedingMode::kCold) continue;
+      for (const Seed& s : seeds) {
+        const double d = dist(c, *s.spec);
+        if (d >= 1e3) continue;  // another branch
+        consider(s.job_id, d, std::max(t, s.finish),
+                 scale * (o.warm_cost + o.warm_cost_per_distance * d));
+      }
+    }
+    if (!std::isfinite(best.est_finish)) {
+      // Only other-branch seeds exist for what is left: start the nearest cold.
+      for (size_t i = 0; i < todo.size(); ++i)
+        if (!planned[i]) {
+          best = {todo[i].job_id, std::nullopt, 0.0, static_cast<int>(w), t,
+                  t + CostScale(todo[i].spec) * o.cold_cost};
+          best_i = i;
+          break;
+        }
+    }
+    planned[best_i] = true;
+    free_at[w] = best.est_finish;
+    seeds.push_back({best.job_id, &todo[best_i].spec, best.est_finish});
+    plan.push_back(best);
+  }
+  return plan;
+}
+
+std::vector<int64_t> NearestFirst(const CaseDistance& distance, const CaseSpec& spec,
+                                  const std::vector<PlanInput>& candidates) {
+  std::vector<std::pair<double, int64_t>> v;
+  for (const auto& c : candidates) {
+    const double d = distance(spec, c.spec);
+    if (d < 1e3) v.emplace_back(d, c.job_id);
+  }
+  std::sort(v.begin(), v.end());
+  std::vector<int64_t> ids;
+  for (const auto& [d, id] : v) ids.push_back(id);
+  return ids;
+}
+
+}  // namespace cavopt

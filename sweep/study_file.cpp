@@ -1,0 +1,339 @@
+#include "sweep/study_file.hpp"
+
+#include <algorithm>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <toml.hpp>
+
+namespace cavopt {
+
+namespace {
+
+struct Context {
+  std::string file;
+  std::vector<StudyError>* errors;
+  void Error(const toml::value& at, const std::string& key, const std::string& message) const {
+    errors->push_back({file, static_cast<int>(at.location().line()), key, message});
+  }
+};
+
+// "key: message" split in two (a message without a key keeps it all).
+std::pair<std::string, std::string> SplitWhy(const std::string& why) {
+  const auto c = why.find(": ");
+  if (c == std::string::npos) return {"", why};
+  return {why.substr(0, c), why.substr(c + 2)};
+}
+
+// The entries of a table, ordered by their line in the file (toml11 keeps
+// tables unordered), so errors and the expansion follow the file.
+std::vector<std::pair<std::string, const toml::value*>> Ordered(const toml::value& table) {
+  std::vector<std::pair<std::string, const toml::value*>> v;
+  for (const auto& [k, x] : table.as_table()) v.emplace_back(k, &x);
+  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) {
+    const auto la = a.second->location().line(), lb = b.second->location().line();
+    return la != lb ? la < lb : a.first < b.first;
+  });
+  return v;
+}
+
+// A TOML scalar as a parameter value of `info`'s kind; false after reporting.
+bool ToParamValue(const Context& cx, const std::string& key, const toml::value& v,
+                  ParamValue* out) {
+  const ParamInfo* info = FindCaseParameter(key);
+  if (!info) {
+    cx.Error(v, key, "unknown parameter");
+    return false;
+  }
+  ParamValue p;
+  if (v.is_integer()) p = static_cast<int64_t>(v.as_integer());
+  else if (v.is_floating()) p = static_cast<double>(v.as_floating());
+  else if (v.is_boolean()) p = v.as_boolean();
+  else if (v.is_string()) {
+    p = static_cast<std::string>(v.as_string());
+    if (info->kind == ParamKind::kOptionalReal && std::get<std::string>(p) == "none")
+      p = std::monostate{};
+  } else {
+    cx.Error(v, key, "must be a single value here");
+    return false;
+  }
+  std::string why;
+  if (!CheckParamValue(*info, &p, &why)) {
+    cx.Error(v, key, SplitWhy(why).second);
+    return false;
+  }
+  *out = std::move(p);
+  return true;
+}
+
+// (key, value, line of the value) applied to the base, in order.
+struct Override {
+  std::string key;
+  ParamValue value;
+  int line = 0;
+};
+using Overrides = std::vector<Override>;
+
+// A parameter's list of values in a grid or one_at_a_time block.
+bool ValueList(const Context& cx, const std::string& key, const toml::value& v,
+               std::vector<Override>* out) {
+  if (!v.is_array()) {
+    ParamValue p;
+    if (!ToParamValue(cx, key, v, &p)) return false;
+    out->push_back({key, p, int(v.location().line())});
+    return true;
+  }
+  if (v.as_array().empty()) {
+    cx.Error(v, key, "the list of values is empty");
+    return false;
+  }
+  bool ok = true;
+  for (const toml::value& x : v.as_array()) {
+    ParamValue p;
+    if (ToParamValue(cx, key, x, &p)) out->push_back({key, p, int(x.location().line())});
+    else ok = false;
+  }
+  return ok;
+}
+
+struct Block {
+  int line = 0;
+  std::vector<Overrides> cases;
+};
+
+// Crosses every case of the block with its `nodes` list, if it has one.
+void CrossNodes(const std::vector<Override>& nodes, std::vector<Overrides>* cases) {
+  if (nodes.empty()) return;
+  std::vector<Overrides> out;
+  for (const Overrides& c : *cases)
+    for (const Override& n : nodes) {
+      Overrides o = c;
+      o.push_back(n);
+      out.push_back(std::move(o));
+    }
+  *cases = std::move(out);
+}
+
+bool ParseSweep(const Context& cx, const toml::value& block, Block* out) {
+  out->line = static_cast<int>(block.location().line());
+  if (!block.is_table()) {
+    cx.Error(block, "sweep", "each [[sweep]] must be a table");
+    return false;
+  }
+  const auto& t = block.as_table();
+  const auto kind_it = t.find("kind");
+  if (kind_it == t.end() || !kind_it->second.is_string()) {
+    cx.Error(block, "kind", "each [[sweep]] needs kind = \"grid\", \"list\" or \"one_at_a_time\"");
+    return false;
+  }
+  const std::string kind = kind_it->second.as_string();
+  if (kind != "grid" && kind != "list" && kind != "one_at_a_time") {
+    cx.Error(kind_it->second, "kind",
+             "must be \"grid\", \"list\" or \"one_at_a_time\" (is \"" + kind + "\")");
+    return false;
+  }
+  bool ok = true;
+  std::vector<Override> nodes;
+  std::vector<std::vector<Override>> lists;
+  const toml::value* cases = nullptr;
+  for (const auto& [key, v] : Ordered(block)) {
+    if (key == "kind") continue;
+    if (key == "cases" && kind == "list") {
+      cases = v;
+      continue;
+    }
+    std::vector<Override> values;
+    if (!ValueList(cx, key, *v, &values)) {
+      ok = false;
+      continue;
+    }
+    if (key == "nodes") nodes = values;
+    else if (kind == "list") {
+      cx.Error(*v, key, "a list block takes only `cases` (and `nodes`); put it in a case or in [base]");
+      ok = false;
+    } else lists.push_back(values);
+  }
+  std::vector<Overrides>& out_cases = out->cases;
+  if (kind == "grid") {
+    out_cases = {Overrides{}};
+    for (const auto& values : lists) {
+      std::vector<Overrides> next;
+      for (const Overrides& c : out_cases)
+        for (const Override& x : values) {
+          Overrides o = c;
+          o.push_back(x);
+          next.push_back(std::move(o));
+        }
+      out_cases = std::move(next);
+    }
+  } else if (kind == "one_at_a_time") {
+    if (lists.empty() && nodes.empty()) {
+      cx.Error(block, "one_at_a_time", "lists no parameter to vary");
+      ok = false;
+    }
+    for (const auto& values : lists)
+      for (const Override& x : values) out_cases.push_back({x});
+    if (lists.empty()) out_cases = {Overrides{}};
+  } else {  // list
+    if (!cases || !cases->is_array() || cases->as_array().empty()) {
+      cx.Error(cases ? *cases : block, "cases", "a list block needs cases = [ {...}, ... ]");
+      return false;
+    }
+    for (const toml::value& c : cases->as_array()) {
+      if (!c.is_table()) {
+        cx.Error(c, "cases", "each case must be a table of parameter overrides");
+        ok = false;
+        continue;
+      }
+      Overrides o;
+      for (const auto& [key, v] : Ordered(c)) {
+        ParamValue p;
+        if (ToParamValue(cx, key, *v, &p)) o.push_back({key, p, int(v->location().line())});
+        else ok = false;
+      }
+      out_cases.push_back(std::move(o));
+    }
+  }
+  CrossNodes(nodes, &out_cases);
+  return ok;
+}
+
+}  // namespace
+
+std::string StudyError::ToString() const {
+  std::ostringstream s;
+  s << file;
+  if (line > 0) s << ":" << line;
+  s << ": ";
+  if (!key.empty()) s << key << ": ";
+  s << message;
+  return s.str();
+}
+
+std::vector<StudyCase> StudyDefinition::DistinctCases() const {
+  std::vector<StudyCase> out;
+  std::set<std::string> seen;
+  for (const StudyCase& c : entries)
+    if (seen.insert(c.spec.Hash()).second) out.push_back(c);
+  return out;
+}
+
+bool ParseStudyText(const std::string& text, const std::string& path, StudyDefinition* study,
+                    std::vector<StudyError>* errors) {
+  errors->clear();
+  const Context cx{path, errors};
+  toml::value root;
+  try {
+    std::istringstream in(text);
+    root = toml::parse(in, path);
+  } catch (const toml::syntax_error& e) {
+    // toml11's message already names the file and line.
+    errors->push_back({path, static_cast<int>(e.location().line()), "", e.what()});
+    return false;
+  }
+  StudyDefinition s;
+  s.file_path = path;
+  s.file_text = text;
+  bool have_study = false;
+  std::vector<Block> blocks;
+  int base_line = 0;
+  for (const auto& [key, v] : Ordered(root)) {
+    if (key == "study") {
+      have_study = true;
+      if (!v->is_table()) {
+        cx.Error(*v, "study", "must be a table");
+        continue;
+      }
+      for (const auto& [k, x] : Ordered(*v)) {
+        if (k == "name" || k == "description" || k == "seeding") {
+          if (!x->is_string()) {
+            cx.Error(*x, "study." + k, "must be a string");
+            continue;
+          }
+          const std::string str = x->as_string();
+          if (k == "name") {
+            if (!std::regex_match(str, std::regex("[A-Za-z0-9_-]+")))
+              cx.Error(*x, "study.name", "must be letters, digits, _ or - (is \"" + str + "\")");
+            s.name = str;
+          } else if (k == "description") {
+            s.description = str;
+          } else if (str == "nearest" || str == "cold") {
+            s.seeding = str == "cold" ? SeedingMode::kCold : SeedingMode::kNearest;
+          } else {
+            cx.Error(*x, "study.seeding", "must be \"nearest\" or \"cold\" (is \"" + str + "\")");
+          }
+        } else {
+          cx.Error(*x, "study." + k, "unknown key (name, description, seeding)");
+        }
+      }
+    } else if (key == "base") {
+      if (!v->is_table()) {
+        cx.Error(*v, "base", "must be a table of case parameters");
+        continue;
+      }
+      base_line = static_cast<int>(v->location().line());
+      for (const auto& [k, x] : Ordered(*v)) {
+        ParamValue p;
+        std::string why;
+        if (ToParamValue(cx, k, *x, &p)) s.base.Set(k, p, &why);
+      }
+    } else if (key == "sweep") {
+      if (!v->is_array()) {
+        cx.Error(*v, "sweep", "write sweep blocks as [[sweep]]");
+        continue;
+      }
+      for (const toml::value& b : v->as_array()) {
+        Block block;
+        if (ParseSweep(cx, b, &block)) blocks.push_back(std::move(block));
+      }
+    } else {
+      cx.Error(*v, key, "unknown key or table (study, base, sweep)");
+    }
+  }
+  if (!have_study || s.name.empty())
+    errors->push_back({path, 1, "study.name", "a study needs [study] name = \"...\""});
+
+  // Expand even after errors (bad values were left at their defaults), so
+  // that problems of the cases themselves are reported in the same pass.
+  std::string why, base_why;
+  if (!s.base.IsValid(&base_why)) {
+    const auto [key, message] = SplitWhy(base_why);
+    errors->push_back({path, base_line, key, "base case: " + message});
+  }
+  if (blocks.empty()) s.entries.push_back({s.base, base_line});
+  for (const Block& b : blocks)
+    for (const Overrides& o : b.cases) {
+      StudyCase c{s.base, b.line};
+      for (const Override& x : o) c.spec.Set(x.key, x.value, &why);
+      if (!c.spec.IsValid(&why)) {
+        if (why == base_why) continue;  // reported once, for the base
+        const auto [key, message] = SplitWhy(why);
+        int line = b.line;  // the line of the value that made the case invalid
+        for (const Override& x : o)
+          if (x.key == key) line = x.line;
+        const StudyError e{path, line, key, message + " (case " + c.spec.Label() + ")"};
+        if (errors->empty() || errors->back().ToString() != e.ToString()) errors->push_back(e);
+        continue;
+      }
+      s.entries.push_back(std::move(c));
+    }
+  if (!errors->empty()) return false;
+  *study = std::move(s);
+  return true;
+}
+
+bool LoadStudyFile(const std::string& path, StudyDefinition* study,
+                   std::vector<StudyError>* errors) {
+  std::ifstream f(path, std::ios::binary);
+  if (!f) {
+    errors->assign(1, {path, 0, "", "cannot read the file"});
+    return false;
+  }
+  std::stringstream buf;
+  buf << f.rdbuf();
+  return ParseStudyText(buf.str(), path, study, errors);
+}
+
+}  // namespace cavopt

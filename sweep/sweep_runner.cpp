@@ -1,0 +1,447 @@
+#include "sweep/sweep_runner.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+#include "results_schema/results_reader.hpp"
+#include "results_schema/results_writer.hpp"
+#include "sweep/seed_planner.hpp"
+#include "sweep/worker_job.hpp"
+#include "sweep/worker_process.hpp"
+
+namespace cavopt {
+
+namespace {
+
+// Ctrl-C count. A signal handler can only reach static storage, so this one
+// flag is the exception to "no globals"; it is read only by RunSweep.
+volatile std::sig_atomic_t g_interrupts = 0;
+extern "C" void OnInterrupt(int) { g_interrupts = g_interrupts + 1; }
+
+// Installs the handler for the duration of a run.
+class InterruptScope {
+ public:
+  InterruptScope() {
+    g_interrupts = 0;
+    struct sigaction sa {};
+    sa.sa_handler = OnInterrupt;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int_);
+    sigaction(SIGTERM, &sa, &old_term_);
+  }
+  ~InterruptScope() {
+    sigaction(SIGINT, &old_int_, nullptr);
+    sigaction(SIGTERM, &old_term_, nullptr);
+  }
+
+ private:
+  struct sigaction old_int_ {}, old_term_ {};
+};
+
+// One `cavopt run` per database at a time: a second would reset the first's
+// running jobs. The lock dies with the process (and is not inherited by
+// workers: O_CLOEXEC), so a killed run never leaves a stale lock.
+class RunLock {
+ public:
+  explicit RunLock(const std::string& db_path) {
+    const std::string path = db_path + ".lock";
+    fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw std::runtime_error("cannot create " + path);
+    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      close(fd_);
+      throw std::runtime_error("another `cavopt run` is using " + db_path);
+    }
+  }
+  ~RunLock() { close(fd_); }
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+using Clock = std::chrono::steady_clock;
+double Since(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+std::string SelfExe() {
+  return std::filesystem::read_symlink("/proc/self/exe").string();
+}
+
+struct Pending {
+  int64_t job_id = 0;
+  CaseSpec spec;
+  std::optional<int64_t> planned_seed;
+  std::optional<int64_t> retry_seed;  // set by a failed attempt
+  bool force_cold = false;
+  bool tried_cold = false;
+  int warm_tries = 0;
+  std::set<int64_t> tried;
+};
+
+struct Running {
+  Pending job;
+  WorkerProcess process;
+  int attempt = 0;
+  std::optional<int64_t> seed;
+  Clock::time_point started;
+  bool timed_out = false;
+  std::string out_file;
+};
+
+std::string Fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+class Sweep {
+ public:
+  Sweep(const SweepRunner::Options& o, const StudyDefinition& study, const std::string& db_path)
+      : o_(o), study_(study), db_path_(std::filesystem::absolute(db_path).string()),
+        lock_(db_path_), writer_(db_path_), reader_(db_path_) {}
+
+  SweepRunner::Summary Run();
+
+ private:
+  void Prepare();
+  bool Ready(Pending& p, std::optional<int64_t>* seed);
+  void Start(Pending p, std::optional<int64_t> seed);
+  void Finish(Running& r);
+  void Retry(Pending p, const std::string& outcome, const std::string& reason);
+  std::optional<int64_t> NextNeighbour(const Pending& p) const;
+  void Progress(bool force = false);
+  void Log(const std::string& line);
+
+  const SweepRunner::Options& o_;
+  const StudyDefinition& study_;
+  std::string db_path_;
+  RunLock lock_;
+  ResultsWriter writer_;
+  ResultsReader reader_;
+  std::string log_dir_, binary_;
+  std::unique_ptr<CaseDistance> distance_;
+  std::deque<Pending> queue_;
+  std::vector<std::unique_ptr<Running>> running_;
+  std::vector<PlanInput> solved_;  // done jobs: seeds for anyone
+  std::set<int64_t> done_, failed_;
+  std::vector<double> attempt_seconds_;
+  SweepRunner::Summary s_;
+  Clock::time_point t0_ = Clock::now(), last_progress_{};
+  int total_ = 0;
+};
+
+void Sweep::Log(const std::string& line) {
+  if (!o_.log) return;
+  if (o_.live_progress) *o_.log << "\r\033[K";
+  *o_.log << line << "\n";
+  Progress(true);
+}
+
+void Sweep::Progress(bool force) {
+  if (!o_.log || !o_.live_progress) return;
+  if (!force && Since(last_progress_) < 0.5) return;
+  last_progress_ = Clock::now();
+  std::ostringstream s;
+  s << "\r\033[K[" << s_.solved + s_.already_done << " done, " << s_.failed << " failed / "
+    << total_ << "]";
+  for (const auto& r : running_)
+    s << " job " << r->job.job_id << " (" << Fmt("%.0f", Since(r->started)) << " s)";
+  const size_t left = queue_.size() + running_.size();
+  if (!attempt_seconds_.empty() && left > 0) {
+    double mean = 0;
+    for (double x : attempt_seconds_) mean += x;
+    mean /= double(attempt_seconds_.size());
+    s << " ETA " << Fmt("%.0f", mean * double(left) / o_.workers) << " s";
+  }
+  *o_.log << s.str() << std::flush;
+}
+
+void Sweep::Prepare() {
+  log_dir_ = o_.log_dir.empty() ? db_path_ + ".logs" : o_.log_dir;
+  std::filesystem::create_directories(log_dir_);
+  binary_ = o_.worker_binary.empty() ? SelfExe() : o_.worker_binary;
+  const int reset = writer_.ResetInterrupted();
+  if (reset > 0) Log(std::to_string(reset) + " job(s) left running by an interrupted run: pending again");
+
+  const int64_t study_id =
+      writer_.AddStudy({study_.name, study_.description, study_.file_path, study_.file_text});
+  const std::vector<StudyCase> cases = study_.DistinctCases();
+  s_.cases = total_ = static_cast<int>(cases.size());
+  std::vector<PlanInput> todo;
+  int position = 0;
+  for (const StudyCase& c : cases) {
+    const int64_t id = writer_.AddJob(c.spec);
+    writer_.LinkJob(study_id, id, position++);
+    const std::string status = reader_.Job(id).status;
+    if (status == "done") ++s_.already_done;
+    else if (status == "failed" && !o_.retry_failed) ++s_.failed;
+    else todo.push_back({id, c.spec});
+  }
+  JobSelector sel;
+  sel.where = "status = 'done'";
+  for (const JobRecord& j : reader_.Jobs(sel)) {
+    solved_.push_back({j.job_id, j.spec});
+    done_.insert(j.job_id);
+  }
+  std::vector<CaseSpec> specs = {study_.base};
+  for (const auto& c : cases) specs.push_back(c.spec);
+  for (const auto& j : solved_) specs.push_back(j.spec);
+  distance_ = std::make_unique<CaseDistance>(specs);
+
+  SeedPlanner::Options po;
+  po.mode = study_.seeding;
+  po.workers = o_.workers;
+  std::map<int64_t, CaseSpec> by_id;
+  for (const auto& t : todo) by_id[t.job_id] = t.spec;
+  for (const PlannedJob& pj : PlanSeeds(po, study_.base, todo, solved_)) {
+    writer_.SetPlannedSeed(pj.job_id, pj.seed);
+    Pending p;
+    p.job_id = pj.job_id;
+    p.spec = by_id[pj.job_id];
+    p.planned_seed = pj.seed;
+    queue_.push_back(std::move(p));
+  }
+  Log("study " + study_.name + ": " + std::to_string(total_) + " cases, " +
+      std::to_string(s_.already_done) + " already solved, " + std::to_string(queue_.size()) +
+      " to run on " + std::to_string(o_.workers) + " worker(s); logs in " + log_dir_);
+}
+
+std::optional<int64_t> Sweep::NextNeighbour(const Pending& p) const {
+  for (int64_t id : NearestFirst(*distance_, p.spec, solved_))
+    if (!p.tried.count(id) && id != p.job_id) return id;
+  return std::nullopt;
+}
+
+bool Sweep::Ready(Pending& p, std::optional<int64_t>* seed) {
+  *seed = std::nullopt;
+  if (p.force_cold) return true;
+  if (p.retry_seed) {
+    *seed = p.retry_seed;
+    return true;
+  }
+  if (!p.planned_seed) return true;
+  if (done_.count(*p.planned_seed)) {
+    *seed = p.planned_seed;
+    return true;
+  }
+  if (failed_.count(*p.planned_seed)) {  // its seed failed: the nearest that did not
+    *seed = NextNeighbour(p);
+    return true;
+  }
+  return false;  // the seed is still to be solved
+}
+
+void Sweep::Start(Pending p, std::optional<int64_t> seed) {
+  const int next_attempt = reader_.Job(p.job_id).attempts + 1;
+  const std::string stem =
+      "job-" + std::to_string(p.job_id) + "-attempt-" + std::to_string(next_attempt);
+  const std::filesystem::path dir(log_dir_);
+  const std::string ipopt_log = (dir / (stem + ".ipopt.log")).string();
+  const std::string out_file = (dir / (stem + ".out")).string();
+  const std::string rel =
+      std::filesystem::relative(ipopt_log, std::filesystem::path(db_path_).parent_path()).string();
+  const int attempt = writer_.BeginAttempt(p.job_id, seed, rel);
+  std::vector<std::string> argv = {binary_, "worker", "--db", db_path_, "--job",
+                                   std::to_string(p.job_id), "--ipopt-log", ipopt_log};
+  if (seed) {
+    argv.push_back("--seed-job");
+    argv.push_back(std::to_string(*seed));
+  }
+  WorkerProcess proc(argv, out_file);
+  ++s_.attempts;
+  running_.push_back(std::make_unique<Running>(
+      Running{std::move(p), std::move(proc), attempt, seed, Clock::now(), false, out_file}));
+}
+
+void Sweep::Retry(Pending p, const std::string& outcome, const std::string& reason) {
+  std::optional<int64_t> next;
+  if (p.warm_tries < o_.max_warm_attempts && study_.seeding == SeedingMode::kNearest)
+    next = NextNeighbour(p);
+  p.retry_seed = std::nullopt;
+  p.force_cold = false;
+  if (next) {
+    p.retry_seed = next;
+  } else if (!p.tried_cold) {
+    p.force_cold = true;
+  } else {
+    // Out of options: the job stays failed, with the last reason.
+    if (outcome != "not_converged") writer_.RecordFailure(p.job_id, reason);
+    failed_.insert(p.job_id);
+    ++s_.failed;
+    return;
+  }
+  queue_.push_front(std::move(p));
+}
+
+void Sweep::Finish(Running& r) {
+  const double wall = Since(r.started);
+  std::string outcome, reason;
+  std::optional<int> iterations;
+  const auto solution = reader_.Solution(r.job.job_id);
+  if (r.timed_out) {
+    outcome = "timeout";
+    reason = "timeout: killed after " + Fmt("%.0f", o_.job_timeout_s) + " s";
+  } else if (r.process.Exited() && r.process.ExitCode() == kWorkerConverged) {
+    outcome = "converged";
+  } else if (r.process.Exited() && r.process.ExitCode() == kWorkerNotConverged) {
+    outcome = "not_converged";
+    reason = solution ? "not converged: " + solution->status + " (" + solution->ipopt_status + ")"
+                      : "not converged";
+  } else {
+    outcome = "crashed";
+    const std::string last = LastLineOf(r.out_file);
+    reason = "worker " + r.process.Describe() + (last.empty() ? "" : ": " + last);
+  }
+  if (solution && (outcome == "converged" || outcome == "not_converged"))
+    iterations = solution->total_iterations;
+  writer_.EndAttempt(r.job.job_id, r.attempt, outcome, reason, iterations, wall);
+  attempt_seconds_.push_back(wall);
+
+  std::ostringstream line;
+  line << "job " << r.job.job_id << " [" << r.job.spec.Label() << "] ";
+  if (outcome == "converged") {
+    ++s_.solved;
+    (r.seed ? s_.warm_converged : s_.cold_converged) += 1;
+    done_.insert(r.job.job_id);
+    solved_.push_back({r.job.job_id, r.job.spec});
+    line << "converged J=" << Fmt("%.6g", solution->metrics.cost_J)
+         << " it=" << solution->total_iterations << " " << Fmt("%.2f", wall) << " s "
+         << (r.seed ? "warm from job " + std::to_string(*r.seed) : std::string("cold"));
+    Log(line.str());
+    return;
+  }
+  line << outcome << " (" << reason << ") " << Fmt("%.2f", wall) << " s, attempt " << r.attempt
+       << (r.seed ? " warm from job " + std::to_string(*r.seed) : std::string(" cold"));
+  Log(line.str());
+  Pending p = std::move(r.job);
+  if (r.seed) {
+    p.tried.insert(*r.seed);
+    ++p.warm_tries;
+  } else {
+    p.tried_cold = true;
+  }
+  Retry(std::move(p), outcome, reason);
+}
+
+SweepRunner::Summary Sweep::Run() {
+  Prepare();
+  const int64_t run_id = writer_.BeginRun(std::nullopt, o_.workers);
+  InterruptScope interrupts;
+  bool announced = false;
+  for (;;) {
+    if (g_interrupts >= 2) {
+      for (auto& r : running_) {
+        r->process.Kill();
+        while (!r->process.Poll()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+        writer_.EndAttempt(r->job.job_id, r->attempt, "interrupted", "aborted by the user",
+                           std::nullopt, Since(r->started));
+        writer_.MarkPending(r->job.job_id);
+      }
+      running_.clear();
+      s_.outcome = SweepRunner::Outcome::kAborted;
+      break;
+    }
+    if (g_interrupts == 1 && !announced) {
+      announced = true;
+      Log("interrupted: no new jobs; waiting for " + std::to_string(running_.size()) +
+          " running (Ctrl-C again to abort them)");
+    }
+    // Dispatch: the first queued job whose seed is ready, in plan order.
+    while (g_interrupts == 0 && static_cast<int>(running_.size()) < o_.workers) {
+      auto it = queue_.begin();
+      std::optional<int64_t> seed;
+      for (; it != queue_.end(); ++it)
+        if (Ready(*it, &seed)) break;
+      if (it == queue_.end()) {
+        // Everything waits on a seed in flight, or (a seed's own seed failed
+        // and nothing is running) on nothing: start the first cold.
+        if (!running_.empty() || queue_.empty()) break;
+        it = queue_.begin();
+        seed = std::nullopt;
+      }
+      Pending p = std::move(*it);
+      queue_.erase(it);
+      Start(std::move(p), seed);
+    }
+    if (running_.empty() && (queue_.empty() || g_interrupts > 0)) break;
+    for (size_t i = 0; i < running_.size();) {
+      Running& r = *running_[i];
+      if (!r.timed_out && Since(r.started) > o_.job_timeout_s) {
+        r.timed_out = true;
+        r.process.Kill();
+      }
+      if (r.process.Poll()) {
+        std::unique_ptr<Running> done = std::move(running_[i]);
+        running_.erase(running_.begin() + long(i));
+        Finish(*done);
+      } else {
+        ++i;
+      }
+    }
+    Progress();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  if (s_.outcome != SweepRunner::Outcome::kAborted && g_interrupts > 0)
+    s_.outcome = SweepRunner::Outcome::kInterrupted;
+  s_.pending = static_cast<int>(queue_.size());
+  if (o_.log && o_.live_progress) *o_.log << "\r\033[K" << std::flush;
+  writer_.EndRun(run_id,
+                 s_.outcome == SweepRunner::Outcome::kFinished      ? "finished"
+                 : s_.outcome == SweepRunner::Outcome::kInterrupted ? "interrupted"
+                                                                    : "aborted",
+                 s_.solved, s_.failed);
+  s_.wall_seconds = Since(t0_);
+  s_.log_dir = log_dir_;
+  return s_;
+}
+
+}  // namespace
+
+bool SweepRunner::Options::IsValid(std::string* why) const {
+  auto fail = [&](const char* w) {
+    if (why) *why = w;
+    return false;
+  };
+  if (workers < 1 || workers > 256) return fail("workers: must be in [1, 256]");
+  if (!(job_timeout_s > 0)) return fail("job_timeout_s: must be > 0");
+  if (max_warm_attempts < 0) return fail("max_warm_attempts: must be >= 0");
+  return true;
+}
+
+std::string SweepRunner::Summary::Report() const {
+  std::ostringstream s;
+  const char* o = outcome == Outcome::kFinished      ? "finished"
+                  : outcome == Outcome::kInterrupted ? "interrupted (resume with the same command)"
+                                                     : "aborted (resume with the same command)";
+  s << "Sweep " << o << "\n"
+    << "  cases            " << cases << " (" << already_done << " solved before this run)\n"
+    << "  solved now       " << solved << " (" << warm_converged << " warm, " << cold_converged
+    << " cold) in " << attempts << " attempt(s)\n"
+    << "  failed           " << failed << "\n"
+    << "  still pending    " << pending << "\n"
+    << "  wall time        " << Fmt("%.1f", wall_seconds) << " s\n"
+    << "  logs             " << log_dir << "\n";
+  return s.str();
+}
+
+SweepRunner::Summary RunSweep(const SweepRunner::Options& options, const StudyDefinition& study,
+                              const std::string& db_path) {
+  Sweep sweep(options, study, db_path);
+  return sweep.Run();
+}
+
+}  // namespace cavopt

@@ -1,0 +1,54 @@
+// `cavopt run`: a study's cases solved in a pool of worker processes, each
+// warm-started as planned (sweep/seed_planner.hpp), every attempt recorded,
+// resumable after any interruption.
+//
+//   SweepRunner::Options options;            // 2 workers, 900 s job timeout
+//   SweepRunner::Summary summary = RunSweep(options, study, "results.db");
+//   std::cout << summary.Report();
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "sweep/study_file.hpp"
+
+namespace cavopt {
+
+struct SweepRunner {
+  struct Options {
+    int workers = 2;
+    /// A solve running longer is killed and recorded as a timeout. N = 100
+    /// solves take seconds; the default only catches a hung solver.
+    double job_timeout_s = 900.0;
+    /// Warm attempts (the planned seed, then the next-nearest solved
+    /// neighbours) before a cold start from the program's own guess.
+    int max_warm_attempts = 2;
+    bool retry_failed = false;   // re-run jobs an earlier run left failed
+    std::string worker_binary;   // empty: this program (/proc/self/exe)
+    std::string log_dir;         // empty: "<database>.logs" next to it
+    std::ostream* log = nullptr; // one line per finished job; null = silent
+    bool live_progress = false;  // redraw a status line (for a terminal)
+    bool IsValid(std::string* why) const;
+  };
+
+  enum class Outcome { kFinished, kInterrupted, kAborted };
+
+  struct Summary {
+    Outcome outcome = Outcome::kFinished;
+    int cases = 0;        // distinct cases of the study
+    int already_done = 0; // skipped: solved before this run (by any study)
+    int solved = 0, failed = 0, pending = 0;  // by this run / left over
+    int attempts = 0;
+    int warm_converged = 0, cold_converged = 0;
+    double wall_seconds = 0.0;
+    std::string log_dir;
+    std::string Report() const;
+  };
+};
+
+/// Runs the study into the database (created if missing). Throws only for
+/// problems with the database or the log folder; solver outcomes are data.
+SweepRunner::Summary RunSweep(const SweepRunner::Options& options, const StudyDefinition& study,
+                              const std::string& db_path);
+
+}  // namespace cavopt

@@ -1,0 +1,41 @@
+#include "sweep/worker_job.hpp"
+
+#include <iostream>
+
+#include "core/case_solver.hpp"
+#include "results_schema/results_reader.hpp"
+#include "results_schema/results_writer.hpp"
+
+namespace cavopt {
+
+int RunWorkerJob(const WorkerJob& w) {
+  try {
+    std::optional<CaseSeed> seed;
+    CaseSpec spec;
+    {
+      const ResultsReader reader(w.db_path);
+      spec = reader.Job(w.job_id).spec;
+      if (w.seed_job_id) {
+        const JobRecord s = reader.Job(*w.seed_job_id);
+        std::optional<StartPoint> point = reader.NlpPoint(*w.seed_job_id);
+        if (!point)
+          throw std::runtime_error("seed job " + std::to_string(*w.seed_job_id) +
+                                   " has no stored NLP solution");
+        seed = CaseSeed{s.spec.Parameters(), s.spec.Nodes(), std::move(*point)};
+      }
+    }
+    CaseSolver::Options options = spec.SolverOptions();
+    options.ipopt.output_file = w.ipopt_log;
+    const CaseResult r =
+        SolveCase(options, spec.Parameters(), spec.Nodes(), seed ? &*seed : nullptr);
+    ResultsWriter writer(w.db_path);
+    writer.RecordResult(w.job_id, spec, r, w.seed_job_id);
+    std::cout << r.Report();
+    return r.Converged() ? kWorkerConverged : kWorkerNotConverged;
+  } catch (const std::exception& e) {
+    std::cerr << "worker error: " << e.what() << std::endl;
+    return kWorkerError;
+  }
+}
+
+}  // namespace cavopt

@@ -1,0 +1,29 @@
+// What a worker process does (`cavopt worker`): read its job (and its seed's
+// stored NLP solution) from the database, solve, and store the result in one
+// transaction.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace cavopt {
+
+struct WorkerJob {
+  std::string db_path;
+  int64_t job_id = 0;
+  std::optional<int64_t> seed_job_id;  // none: the program's own guess
+  std::string ipopt_log;               // Ipopt's full output goes here
+};
+
+/// Exit codes of a worker process.
+enum WorkerExit : int {
+  kWorkerConverged = 0,
+  kWorkerNotConverged = 1,  // the solve ran; its result is stored, status failed
+  kWorkerError = 2,         // nothing stored: the message is the last line of its output
+};
+
+/// Runs the job; never throws (errors are reported on stderr).
+int RunWorkerJob(const WorkerJob& job);
+
+}  // namespace cavopt

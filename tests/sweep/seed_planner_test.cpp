@@ -1,0 +1,119 @@
+#include "sweep/seed_planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <map>
+
+namespace cavopt {
+namespace {
+
+CaseSpec With(std::initializer_list<std::pair<const char*, ParamValue>> kv) {
+  CaseSpec s;
+  std::string why;
+  for (const auto& [k, v] : kv) EXPECT_TRUE(s.Set(k, v, &why)) << why;
+  return s;
+}
+
+std::vector<PlanInput> Inputs(const std::vector<CaseSpec>& specs) {
+  std::vector<PlanInput> v;
+  for (size_t i = 0; i < specs.size(); ++i) v.push_back({int64_t(i + 1), specs[i]});
+  return v;
+}
+
+// Structural checks every plan must pass.
+void CheckPlan(const std::vector<PlannedJob>& plan, size_t n) {
+  ASSERT_EQ(plan.size(), n);
+  std::map<int64_t, const PlannedJob*> by_id;
+  for (const auto& p : plan) {
+    EXPECT_TRUE(by_id.emplace(p.job_id, &p).second) << "job planned twice";
+    EXPECT_LE(p.est_start, p.est_finish);
+  }
+  for (const auto& p : plan)
+    if (p.seed && by_id.count(*p.seed)) {
+      EXPECT_LE(by_id[*p.seed]->est_finish, p.est_start + 1e-12) << "seed not solved first";
+    }
+}
+
+TEST(CaseDistance, NormalizesAndUsesLogForWideRanges) {
+  const CaseSpec a = With({{"k1", 0.1}}), b = With({{"k1", 1.0}}), c = With({{"k1", 10.0}}),
+                 d = With({{"k1", 100.0}});
+  const CaseDistance dist({a, b, c, d});
+  EXPECT_NEAR(dist(a, d), 1.0, 1e-12);
+  EXPECT_NEAR(dist(a, b), 1.0 / 3, 1e-12);  // log scale: equal steps per decade
+  EXPECT_NEAR(dist(b, c), dist(c, d), 1e-12);
+  EXPECT_EQ(dist(a, a), 0.0);
+}
+
+TEST(CaseDistance, NoLimitIsBeyondTheLoosestAndBranchesAreApart) {
+  const CaseSpec none, loose = With({{"heat_load_max_mj_m2", 2300.0}}),
+                       tight = With({{"heat_load_max_mj_m2", 1100.0}});
+  const CaseDistance dist({none, loose, tight});
+  EXPECT_LT(dist(none, loose), dist(none, tight));
+  const CaseSpec mirror = With({{"branch", std::string("positive")}});
+  const CaseDistance d2({none, mirror});
+  EXPECT_GT(d2(none, mirror), 1e3);
+  // Node count counts a quarter; solver options not at all.
+  const CaseSpec n50 = With({{"nodes", int64_t{50}}}), tol = With({{"tolerance", 1e-6}});
+  const CaseDistance d3({none, n50, tol});
+  EXPECT_NEAR(d3(none, n50), 0.25, 1e-12);
+  EXPECT_EQ(d3.Physical(none, n50), 0.0);
+  EXPECT_EQ(d3(none, tol), 0.0);
+}
+
+TEST(PlanSeeds, QminChainStartsColdOnceAndKeepsTwoWorkersBusy) {
+  std::vector<CaseSpec> specs;
+  for (double q : {11.97, 23.94, 35.91, 47.88}) specs.push_back(With({{"q_min_kpa", q}}));
+  SeedPlanner::Options o;
+  const auto plan = PlanSeeds(o, CaseSpec(), Inputs(specs), {});
+  CheckPlan(plan, 4);
+  int cold = 0;
+  std::set<int> workers;
+  for (const auto& p : plan) {
+    cold += !p.seed;
+    workers.insert(p.worker);
+  }
+  EXPECT_EQ(cold, 1);
+  EXPECT_EQ(plan[0].job_id, 1);  // the nominal case first, cold
+  EXPECT_FALSE(plan[0].seed);
+  EXPECT_EQ(workers.size(), 2u);
+  // The second worker does not wait for a chain: two jobs start when the root ends.
+  EXPECT_EQ(plan[1].est_start, plan[0].est_finish);
+  EXPECT_EQ(plan[2].est_start, plan[0].est_finish);
+}
+
+TEST(PlanSeeds, SolvedJobsSeedAtOnceAndColdModeSeedsNothing) {
+  const std::vector<CaseSpec> specs = {With({{"k1", 2.0}}), With({{"k1", 3.0}})};
+  const std::vector<PlanInput> solved = {{100, CaseSpec()}};
+  SeedPlanner::Options o;
+  auto plan = PlanSeeds(o, CaseSpec(), Inputs(specs), solved);
+  CheckPlan(plan, 2);
+  for (const auto& p : plan) {
+    EXPECT_TRUE(p.seed.has_value());
+    EXPECT_EQ(p.est_start, 0.0);  // both start at once from the stored solution
+  }
+  o.mode = SeedingMode::kCold;
+  plan = PlanSeeds(o, CaseSpec(), Inputs(specs), solved);
+  CheckPlan(plan, 2);
+  for (const auto& p : plan) EXPECT_FALSE(p.seed.has_value());
+}
+
+TEST(PlanSeeds, OffBaseStudyStartsFromTheCaseNearestTheBase) {
+  std::vector<CaseSpec> specs;
+  for (double q : {40.0, 30.0, 20.0}) specs.push_back(With({{"q_min_kpa", q}}));
+  const auto plan = PlanSeeds(SeedPlanner::Options(), CaseSpec(), Inputs(specs), {});
+  CheckPlan(plan, 3);
+  EXPECT_EQ(plan[0].job_id, 3);  // q_min 20 is nearest the nominal 11.97
+  EXPECT_FALSE(plan[0].seed);
+  EXPECT_TRUE(plan[1].seed && plan[2].seed);
+}
+
+TEST(NearestFirst, OrdersByDistance) {
+  const std::vector<CaseSpec> specs = {With({{"k1", 1.0}}), With({{"k1", 5.0}}),
+                                       With({{"k1", 2.0}})};
+  const CaseDistance d(specs);
+  const auto order = NearestFirst(d, With({{"k1", 4.0}}), Inputs(specs));
+  EXPECT_EQ(order, (std::vector<int64_t>{2, 3, 1}));
+}
+
+}  // namespace
+}  // namespace cavopt

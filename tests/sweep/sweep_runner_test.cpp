@@ -1,0 +1,191 @@
+// The sweep engine end to end: worker processes, crashes, timeouts, and a
+// run killed with SIGKILL and resumed.
+#include "sweep/sweep_runner.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "results_schema/results_reader.hpp"
+
+namespace cavopt {
+namespace {
+
+const std::string kFixtures = CAVOPT_SWEEP_FIXTURES;
+
+std::string TempDb(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("cavopt-sweep-" + std::to_string(getpid()) + "-" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return (dir / "r.db").string();
+}
+
+int64_t Count(const ResultsReader& r, const std::string& sql) {
+  Statement s = r.db().Prepare(sql);
+  s.Step();
+  return s.Int(0);
+}
+
+StudyDefinition Load(const std::string& text) {
+  StudyDefinition s;
+  std::vector<StudyError> errors;
+  EXPECT_TRUE(ParseStudyText(text, "test.toml", &s, &errors));
+  return s;
+}
+
+TEST(SweepRunner, CrashedAndHungSolvesAreRecordedAndTheRunGoesOn) {
+  const StudyDefinition study = Load(R"(
+[study]
+name = "faults"
+[base]
+nodes = 30
+[[sweep]]
+kind = "grid"
+q_min_kpa = [11.97, 15.0, 18.0, 21.0]
+)");
+  setenv("CAVOPT_REAL", CAVOPT_BINARY, 1);
+  SweepRunner::Options o;
+  o.worker_binary = kFixtures + "/fake_worker.sh";
+  o.job_timeout_s = 4.0;  // the cold N = 30 root takes ~2 s
+  o.max_warm_attempts = 1;
+  const std::string db = TempDb("faults");
+  const SweepRunner::Summary s = RunSweep(o, study, db);
+  EXPECT_EQ(s.outcome, SweepRunner::Outcome::kFinished);
+  EXPECT_EQ(s.solved, 2);
+  EXPECT_EQ(s.failed, 2);
+
+  const ResultsReader r(db);
+  const JobRecord crashed = r.Job(2), hung = r.Job(3);
+  EXPECT_EQ(crashed.status, "failed");
+  ASSERT_TRUE(crashed.failure_reason);
+  EXPECT_NE(crashed.failure_reason->find("signal 11"), std::string::npos) << *crashed.failure_reason;
+  EXPECT_EQ(hung.status, "failed");
+  ASSERT_TRUE(hung.failure_reason);
+  EXPECT_NE(hung.failure_reason->find("timeout"), std::string::npos) << *hung.failure_reason;
+  // Warm from the planned seed (job 1, the root), then cold; both recorded.
+  EXPECT_EQ(crashed.attempts, 2);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2 AND outcome = 'crashed'"), 2);
+  EXPECT_EQ(Count(r, "SELECT seed_job_id FROM attempt WHERE job_id = 2 AND attempt = 1"), 1);
+  EXPECT_EQ(Count(r, "SELECT seed_job_id IS NULL FROM attempt WHERE job_id = 2 AND attempt = 2"), 1);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 3 AND outcome = 'timeout'"), 2);
+  // The others converged, with constraints satisfied.
+  for (int64_t id : {1, 4}) {
+    const auto sol = r.Solution(id);
+    ASSERT_TRUE(sol && sol->converged) << id;
+    EXPECT_LE(sol->max_violation, 1e-6);
+    EXPECT_GE(sol->metrics.min_q_kpa, r.Job(id).spec.Real("q_min_kpa") - 1e-6);
+  }
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'running'"), 0);
+  EXPECT_EQ(Count(r, "SELECT outcome = 'finished' FROM run"), 1);
+}
+
+pid_t StartRun(const std::string& study, const std::string& db) {
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(CAVOPT_BINARY, CAVOPT_BINARY, "run", study.c_str(), "--db", db.c_str(), "--quiet",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  return pid;
+}
+
+// Workers of a run on `db` still alive (they must die with their parent).
+int WorkersOf(const std::string& db) {
+  int n = 0;
+  for (const auto& p : std::filesystem::directory_iterator("/proc")) {
+    std::ifstream f(p.path() / "cmdline");
+    std::string cmd((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+    if (cmd.find(std::string("worker") + '\0' + "--db" + '\0' + db) != std::string::npos) ++n;
+  }
+  return n;
+}
+
+TEST(SweepRunner, KilledRunResumesWithEveryCaseSolvedExactlyOnce) {
+  const std::string study = kFixtures + "/small_n30.toml";
+  const std::string db = TempDb("resume");
+  const pid_t pid = StartRun(study, db);
+  ASSERT_GT(pid, 0);
+  // Kill it once two jobs are stored and others are in flight.
+  std::map<int64_t, std::string> finished_before;
+  for (int i = 0; i < 600; ++i) {
+    usleep(50000);
+    if (!std::filesystem::exists(db)) continue;
+    try {
+      const ResultsReader r(db);
+      if (Count(r, "SELECT count(*) FROM job WHERE status = 'done'") >= 2) break;
+    } catch (const std::exception&) {  // the schema may still be being created
+    }
+  }
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status));
+  usleep(200000);
+  EXPECT_EQ(WorkersOf(db), 0) << "a worker outlived its run";
+  int done_before = 0;
+  {
+    const ResultsReader r(db);
+    Statement s = r.db().Prepare("SELECT job_id, finished_at FROM job WHERE status = 'done'");
+    while (s.Step()) finished_before[s.Int(0)] = s.Text(1);
+    done_before = int(finished_before.size());
+    EXPECT_LT(done_before, 6) << "the run finished before it could be killed";
+  }
+
+  const pid_t again = StartRun(study, db);
+  ASSERT_EQ(waitpid(again, &status, 0), again);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+
+  const ResultsReader r(db);
+  Statement ic = r.db().Prepare("PRAGMA integrity_check");
+  ASSERT_TRUE(ic.Step());
+  EXPECT_EQ(ic.Text(0), "ok");
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM job"), 6);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'done'"), 6);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM solution WHERE converged"), 6);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE outcome = 'converged'"), 6);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE outcome = 'running'"), 0);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM (SELECT job_id FROM node GROUP BY job_id HAVING count(*) = 30)"), 6);
+  // What was done before the kill was not solved again.
+  for (const auto& [id, at] : finished_before) {
+    const JobRecord j = r.Job(id);
+    EXPECT_EQ(j.attempts, 1) << id;
+    Statement s = r.db().Prepare("SELECT finished_at FROM job WHERE job_id = ?");
+    s.Bind(1, id);
+    s.Step();
+    EXPECT_EQ(s.Text(0), at) << id;
+  }
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM run"), 2);
+  // Warm starts take far fewer iterations than the cold one.
+  Statement w = r.db().Prepare(
+      "SELECT avg(iterations) FILTER (WHERE seed_job_id IS NOT NULL),"
+      " avg(iterations) FILTER (WHERE seed_job_id IS NULL) FROM attempt WHERE outcome = 'converged'");
+  ASSERT_TRUE(w.Step());
+  EXPECT_LT(w.Double(0), 0.5 * w.Double(1)) << "warm " << w.Double(0) << " cold " << w.Double(1);
+
+  // A third run has nothing to do.
+  const int64_t attempts = Count(r, "SELECT count(*) FROM attempt");
+  EXPECT_EQ(attempts, 6 + Count(r, "SELECT count(*) FROM attempt WHERE outcome = 'interrupted'"));
+  const pid_t third = StartRun(study, db);
+  waitpid(third, &status, 0);
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt"), attempts);
+}
+
+TEST(SweepRunner, BrokenStudyWritesNoDatabase) {
+  const std::string db = TempDb("broken");
+  const std::string cmd = std::string(CAVOPT_BINARY) + " run " + kFixtures +
+                          "/broken.toml --db " + db + " > /dev/null 2>&1";
+  const int rc = std::system(cmd.c_str());
+  EXPECT_EQ(WEXITSTATUS(rc), 2);
+  EXPECT_FALSE(std::filesystem::exists(db));
+}
+
+}  // namespace
+}  // namespace cavopt
