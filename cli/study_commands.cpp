@@ -58,10 +58,10 @@ int Plan(const PlanArgs& a) {
   int already = 0;
   for (size_t i = 0; i < cases.size(); ++i) {
     if (stored.count(cases[i].spec.Hash())) ++already;
-    else todo.push_back({int64_t(i + 1), cases[i].spec});
+    else todo.push_back({int64_t(i + 1), cases[i].spec, cases[i].cold});
   }
   SeedPlanner::Options po;
-  po.mode = s.seeding;
+  po.mode = SeedingMode::kNearest;  // cold-only studies mark their cases
   po.workers = a.workers;
   const auto plan = PlanSeeds(po, s.base, todo, solved);
   std::cout << "study " << s.name << ": " << s.entries.size() << " entries, " << cases.size()

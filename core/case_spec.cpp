@@ -301,7 +301,8 @@ std::string CaseSpec::Label() const {
   std::string s;
   const auto& t = CaseParameterTable();
   for (size_t i = 0; i < t.size(); ++i)
-    if (values_[i] != d.values_[i] || t[i].name == "nodes")
+    if ((values_[i] != d.values_[i] && t[i].name != "verify" && t[i].name != "verify_step_s") ||
+        t[i].name == "nodes")
       s.append(s.empty() ? "" : " ").append(t[i].name).append("=").append(FormatParamValue(values_[i]));
   return s;
 }

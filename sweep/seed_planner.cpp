@@ -123,7 +123,8 @@ std::vector<PlannedJob> PlanSeeds(const SeedPlanner::Options& o, const CaseSpec&
       if (planned[i]) continue;
       const CaseSpec& c = todo[i].spec;
       const double scale = CostScale(c);
-      const bool cold_ok = o.mode == SeedingMode::kCold ||
+      const bool cold_only = o.mode == SeedingMode::kCold || todo[i].cold;
+      const bool cold_ok = cold_only ||
                            dist.Physical(c, base) == 0.0 ||
                            (seeds.empty() && i == nearest_base);
       auto consider = [&](std::optional<int64_t> seed, double d, double start, double cost) {
@@ -134,7 +135,7 @@ std::vector<PlannedJob> PlanSeeds(const SeedPlanner::Options& o, const CaseSpec&
         }
       };
       if (cold_ok) consider(std::nullopt, 0.0, t, scale * o.cold_cost);
-      if (o.mode == SeedingMode::kCold) continue;
+      if (cold_only) continue;
       for (const Seed& s : seeds) {
         const double d = dist(c, *s.spec);
         if (d >= 1e3) continue;  // another branch

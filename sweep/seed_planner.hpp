@@ -44,6 +44,7 @@ class CaseDistance {
 struct PlanInput {
   int64_t job_id = 0;
   CaseSpec spec;
+  bool cold = false;  // must start from the program's own guess
 };
 
 struct PlannedJob {

@@ -1,6 +1,7 @@
 #include "sweep/study_file.hpp"
 
 #include <algorithm>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <regex>
@@ -200,29 +201,12 @@ bool ParseSweep(const Context& cx, const toml::value& block, Block* out) {
   return ok;
 }
 
-}  // namespace
 
-std::string StudyError::ToString() const {
-  std::ostringstream s;
-  s << file;
-  if (line > 0) s << ":" << line;
-  s << ": ";
-  if (!key.empty()) s << key << ": ";
-  s << message;
-  return s.str();
-}
+bool LoadStudy(const std::string& path, std::vector<std::string>* chain, StudyDefinition* study,
+               std::vector<StudyError>* errors);
 
-std::vector<StudyCase> StudyDefinition::DistinctCases() const {
-  std::vector<StudyCase> out;
-  std::set<std::string> seen;
-  for (const StudyCase& c : entries)
-    if (seen.insert(c.spec.Hash()).second) out.push_back(c);
-  return out;
-}
-
-bool ParseStudyText(const std::string& text, const std::string& path, StudyDefinition* study,
-                    std::vector<StudyError>* errors) {
-  errors->clear();
+bool ParseStudy(const std::string& text, const std::string& path, std::vector<std::string>* chain,
+                StudyDefinition* study, std::vector<StudyError>* errors) {
   const Context cx{path, errors};
   toml::value root;
   try {
@@ -238,6 +222,7 @@ bool ParseStudyText(const std::string& text, const std::string& path, StudyDefin
   s.file_text = text;
   bool have_study = false;
   std::vector<Block> blocks;
+  std::vector<std::pair<std::string, int>> includes;
   int base_line = 0;
   for (const auto& [key, v] : Ordered(root)) {
     if (key == "study") {
@@ -247,7 +232,19 @@ bool ParseStudyText(const std::string& text, const std::string& path, StudyDefin
         continue;
       }
       for (const auto& [k, x] : Ordered(*v)) {
-        if (k == "name" || k == "description" || k == "seeding") {
+        if (k == "include") {
+          if (!x->is_array()) {
+            cx.Error(*x, "study.include", "must be a list of study files");
+            continue;
+          }
+          for (const toml::value& f : x->as_array()) {
+            if (!f.is_string()) {
+              cx.Error(f, "study.include", "must be a list of file names");
+              continue;
+            }
+            includes.push_back({f.as_string(), int(f.location().line())});
+          }
+        } else if (k == "name" || k == "description" || k == "seeding") {
           if (!x->is_string()) {
             cx.Error(*x, "study." + k, "must be a string");
             continue;
@@ -265,7 +262,7 @@ bool ParseStudyText(const std::string& text, const std::string& path, StudyDefin
             cx.Error(*x, "study.seeding", "must be \"nearest\" or \"cold\" (is \"" + str + "\")");
           }
         } else {
-          cx.Error(*x, "study." + k, "unknown key (name, description, seeding)");
+          cx.Error(*x, "study." + k, "unknown key (name, description, seeding, include)");
         }
       }
     } else if (key == "base") {
@@ -302,10 +299,11 @@ bool ParseStudyText(const std::string& text, const std::string& path, StudyDefin
     const auto [key, message] = SplitWhy(base_why);
     errors->push_back({path, base_line, key, "base case: " + message});
   }
-  if (blocks.empty()) s.entries.push_back({s.base, base_line});
+  const bool cold = s.seeding == SeedingMode::kCold;
+  if (blocks.empty() && includes.empty()) s.entries.push_back({s.base, base_line, cold});
   for (const Block& b : blocks)
     for (const Overrides& o : b.cases) {
-      StudyCase c{s.base, b.line};
+      StudyCase c{s.base, b.line, cold};
       for (const Override& x : o) c.spec.Set(x.key, x.value, &why);
       if (!c.spec.IsValid(&why)) {
         if (why == base_why) continue;  // reported once, for the base
@@ -319,13 +317,31 @@ bool ParseStudyText(const std::string& text, const std::string& path, StudyDefin
       }
       s.entries.push_back(std::move(c));
     }
+  for (const auto& [file, line] : includes) {
+    const std::string inc =
+        (std::filesystem::path(path).parent_path() / file).lexically_normal().string();
+    if (std::find(chain->begin(), chain->end(), inc) != chain->end()) {
+      errors->push_back({path, line, "study.include", "includes itself: " + inc});
+      continue;
+    }
+    StudyDefinition part;
+    std::vector<StudyError> part_errors;
+    if (!LoadStudy(inc, chain, &part, &part_errors)) {
+      errors->insert(errors->end(), part_errors.begin(), part_errors.end());
+      continue;
+    }
+    s.entries.insert(s.entries.end(), part.entries.begin(), part.entries.end());
+    for (StudyDefinition& sub : part.included) s.included.push_back(std::move(sub));
+    part.included.clear();
+    s.included.push_back(std::move(part));
+  }
   if (!errors->empty()) return false;
   *study = std::move(s);
   return true;
 }
 
-bool LoadStudyFile(const std::string& path, StudyDefinition* study,
-                   std::vector<StudyError>* errors) {
+bool LoadStudy(const std::string& path, std::vector<std::string>* chain, StudyDefinition* study,
+               std::vector<StudyError>* errors) {
   std::ifstream f(path, std::ios::binary);
   if (!f) {
     errors->assign(1, {path, 0, "", "cannot read the file"});
@@ -333,7 +349,44 @@ bool LoadStudyFile(const std::string& path, StudyDefinition* study,
   }
   std::stringstream buf;
   buf << f.rdbuf();
-  return ParseStudyText(buf.str(), path, study, errors);
+  chain->push_back(std::filesystem::path(path).lexically_normal().string());
+  const bool ok = ParseStudy(buf.str(), path, chain, study, errors);
+  chain->pop_back();
+  return ok;
+}
+
+}  // namespace
+
+std::string StudyError::ToString() const {
+  std::ostringstream s;
+  s << file;
+  if (line > 0) s << ":" << line;
+  s << ": ";
+  if (!key.empty()) s << key << ": ";
+  s << message;
+  return s.str();
+}
+
+std::vector<StudyCase> StudyDefinition::DistinctCases() const {
+  std::vector<StudyCase> out;
+  std::set<std::string> seen;
+  for (const StudyCase& c : entries)
+    if (seen.insert(c.spec.Hash()).second) out.push_back(c);
+  return out;
+}
+
+bool ParseStudyText(const std::string& text, const std::string& path, StudyDefinition* study,
+                    std::vector<StudyError>* errors) {
+  errors->clear();
+  std::vector<std::string> chain = {std::filesystem::path(path).lexically_normal().string()};
+  return ParseStudy(text, path, &chain, study, errors);
+}
+
+bool LoadStudyFile(const std::string& path, StudyDefinition* study,
+                   std::vector<StudyError>* errors) {
+  errors->clear();
+  std::vector<std::string> chain;
+  return LoadStudy(path, &chain, study, errors);
 }
 
 }  // namespace cavopt

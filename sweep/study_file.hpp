@@ -6,6 +6,9 @@
 //   name = "qmin"                   # letters, digits, _ and -
 //   description = "Effect of q_min (thesis §5.3)"
 //   seeding = "nearest"             # or "cold": every case from the program's own guess
+//   include = ["weights.toml"]      # other study files (relative to this one) whose
+//                                   # cases join this study's, each keeping its own
+//                                   # base and seeding and registered under its name
 //
 //   [base]                          # any case parameter; omitted = the spec's nominal
 //   nodes = 100
@@ -46,6 +49,7 @@ struct StudyError {
 struct StudyCase {
   CaseSpec spec;
   int line = 0;  // the sweep block's line (the [base] line for the base case)
+  bool cold = false;  // from a study with seeding = "cold"
 };
 
 enum class SeedingMode { kNearest, kCold };
@@ -60,10 +64,13 @@ struct StudyDefinition {
   std::vector<StudyCase> entries;
   /// The distinct cases in first-appearance order.
   std::vector<StudyCase> DistinctCases() const;
+  /// The included studies (already expanded into `entries` too).
+  std::vector<StudyDefinition> included;
 };
 
-/// Parses, validates and expands a study file. On any error returns false
-/// with every error found in *errors (and *study untouched).
+/// Parses, validates and expands a study file and the files it includes. On
+/// any error returns false with every error found in *errors (and *study
+/// untouched).
 bool LoadStudyFile(const std::string& path, StudyDefinition* study,
                    std::vector<StudyError>* errors);
 /// The same from text (`path` only names it in messages).

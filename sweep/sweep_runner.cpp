@@ -86,6 +86,7 @@ struct Pending {
   CaseSpec spec;
   std::optional<int64_t> planned_seed;
   std::optional<int64_t> retry_seed;  // set by a failed attempt
+  bool cold = false;                  // the study asks for cold starts only
   bool force_cold = false;
   bool tried_cold = false;
   int warm_tries = 0;
@@ -142,6 +143,7 @@ class Sweep {
   SweepRunner::Summary s_;
   Clock::time_point t0_ = Clock::now(), last_progress_{};
   int total_ = 0;
+  int64_t study_id_ = 0;
 };
 
 void Sweep::Log(const std::string& line) {
@@ -177,19 +179,26 @@ void Sweep::Prepare() {
   const int reset = writer_.ResetInterrupted();
   if (reset > 0) Log(std::to_string(reset) + " job(s) left running by an interrupted run: pending again");
 
-  const int64_t study_id =
-      writer_.AddStudy({study_.name, study_.description, study_.file_path, study_.file_text});
+  // The study and each study it includes are registered with their cases.
+  auto add = [&](const StudyDefinition& st) {
+    const int64_t study_id =
+        writer_.AddStudy({st.name, st.description, st.file_path, st.file_text});
+    int position = 0;
+    for (const StudyCase& c : st.DistinctCases())
+      writer_.LinkJob(study_id, writer_.AddJob(c.spec), position++);
+    return study_id;
+  };
+  study_id_ = add(study_);
+  for (const StudyDefinition& inc : study_.included) add(inc);
   const std::vector<StudyCase> cases = study_.DistinctCases();
   s_.cases = total_ = static_cast<int>(cases.size());
   std::vector<PlanInput> todo;
-  int position = 0;
   for (const StudyCase& c : cases) {
     const int64_t id = writer_.AddJob(c.spec);
-    writer_.LinkJob(study_id, id, position++);
     const std::string status = reader_.Job(id).status;
     if (status == "done") ++s_.already_done;
     else if (status == "failed" && !o_.retry_failed) ++s_.failed;
-    else todo.push_back({id, c.spec});
+    else todo.push_back({id, c.spec, c.cold});
   }
   JobSelector sel;
   sel.where = "status = 'done'";
@@ -203,15 +212,16 @@ void Sweep::Prepare() {
   distance_ = std::make_unique<CaseDistance>(specs);
 
   SeedPlanner::Options po;
-  po.mode = study_.seeding;
+  po.mode = SeedingMode::kNearest;  // cold-only studies mark their cases
   po.workers = o_.workers;
-  std::map<int64_t, CaseSpec> by_id;
-  for (const auto& t : todo) by_id[t.job_id] = t.spec;
+  std::map<int64_t, const PlanInput*> by_id;
+  for (const auto& t : todo) by_id[t.job_id] = &t;
   for (const PlannedJob& pj : PlanSeeds(po, study_.base, todo, solved_)) {
     writer_.SetPlannedSeed(pj.job_id, pj.seed);
     Pending p;
     p.job_id = pj.job_id;
-    p.spec = by_id[pj.job_id];
+    p.spec = by_id[pj.job_id]->spec;
+    p.cold = by_id[pj.job_id]->cold;
     p.planned_seed = pj.seed;
     queue_.push_back(std::move(p));
   }
@@ -269,7 +279,7 @@ void Sweep::Start(Pending p, std::optional<int64_t> seed) {
 
 void Sweep::Retry(Pending p, const std::string& outcome, const std::string& reason) {
   std::optional<int64_t> next;
-  if (p.warm_tries < o_.max_warm_attempts && study_.seeding == SeedingMode::kNearest)
+  if (p.warm_tries < o_.max_warm_attempts && !p.cold)
     next = NextNeighbour(p);
   p.retry_seed = std::nullopt;
   p.force_cold = false;
@@ -339,7 +349,7 @@ void Sweep::Finish(Running& r) {
 
 SweepRunner::Summary Sweep::Run() {
   Prepare();
-  const int64_t run_id = writer_.BeginRun(std::nullopt, o_.workers);
+  const int64_t run_id = writer_.BeginRun(study_id_, o_.workers);
   InterruptScope interrupts;
   bool announced = false;
   for (;;) {

@@ -23,8 +23,10 @@ cavopt_test(core_unit_tests
   core/sha256_test.cpp
 )
 cavopt_test(core_solve_tests core/case_solver_test.cpp)
-cavopt_test(cli_tests cli/solve_command_test.cpp cli/export_command_test.cpp)
-target_compile_definitions(cli_tests PRIVATE CAVOPT_BINARY="$<TARGET_FILE:cavopt>")
+cavopt_test(cli_tests cli/solve_command_test.cpp cli/export_command_test.cpp cli/study_commands_test.cpp)
+target_compile_definitions(cli_tests PRIVATE CAVOPT_BINARY="$<TARGET_FILE:cavopt>"
+  CAVOPT_STUDIES="${PROJECT_SOURCE_DIR}/studies"
+  CAVOPT_SWEEP_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/sweep/fixtures")
 add_dependencies(cli_tests cavopt)
 cavopt_test(store_tests
   results_schema/results_writer_test.cpp

@@ -81,7 +81,7 @@ TEST(CaseSpec, JsonRoundTripKeepsTheIdentity) {
   CaseSpec b;
   ASSERT_TRUE(CaseSpec::FromJson(nlohmann::json::parse(a.ToJson().dump()), &b, &why)) << why;
   EXPECT_EQ(a.Hash(), b.Hash());
-  EXPECT_EQ(a.Label(), "nodes=100 heat_load_max_mj_m2=1300 branch=positive verify=true");
+  EXPECT_EQ(a.Label(), "nodes=100 heat_load_max_mj_m2=1300 branch=positive");
 }
 
 TEST(CaseSpec, ParsesFlagText) {

@@ -1,0 +1,90 @@
+// `cavopt validate`, `plan`, `run` and `status` as a user runs them.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace {
+
+struct CliRun {
+  int rc;
+  std::string out;
+};
+
+CliRun RunCli(const std::string& args) {
+  FILE* f = popen((std::string(CAVOPT_BINARY) + " " + args + " 2>&1").c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, f)) > 0) out.append(buf, n);
+  const int rc = pclose(f);
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
+}
+
+const std::string kStudies = CAVOPT_STUDIES;
+
+TEST(PlanCommand, WeightStudyListsTenDistinctCases) {
+  const CliRun r = RunCli("plan " + kStudies + "/weights.toml");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("12 entries, 10 distinct cases"), std::string::npos) << r.out;
+  // One line per job, each with its seed: exactly one cold start.
+  int lines = 0, cold = 0;
+  for (size_t at = 0; (at = r.out.find("nodes=100", at)) != std::string::npos; ++at) ++lines;
+  for (size_t at = 0; (at = r.out.find("cold (guess)", at)) != std::string::npos; ++at) ++cold;
+  EXPECT_EQ(lines, 10);
+  EXPECT_EQ(cold, 1);
+}
+
+TEST(PlanCommand, ThreeByFourGridListsTwelve) {
+  const auto dir = std::filesystem::temp_directory_path() / ("cavopt_plan_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "grid.toml";
+  std::ofstream(file) << "[study]\nname = \"grid\"\n[[sweep]]\nkind = \"grid\"\n"
+                         "q_min_kpa = [11.97, 23.94, 35.91]\n"
+                         "heat_load_max_mj_m2 = [1400, 1600, 2000, 2300]\n";
+  const CliRun r = RunCli("plan " + file.string());
+  EXPECT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("12 entries, 12 distinct cases"), std::string::npos) << r.out;
+  std::filesystem::remove_all(dir);
+}
+
+TEST(ValidateCommand, EveryStudyFileOfTheProjectIsValid) {
+  for (const auto& f : std::filesystem::directory_iterator(kStudies)) {
+    if (f.path().extension() != ".toml") continue;
+    const CliRun r = RunCli("validate " + f.path().string());
+    EXPECT_EQ(r.rc, 0) << f.path() << "\n" << r.out;
+  }
+  const CliRun t = RunCli("validate " + kStudies + "/thesis.toml");
+  EXPECT_NE(t.out.find("31 distinct cases"), std::string::npos) << t.out;
+}
+
+TEST(ValidateCommand, BrokenFileNamesEachErrorAndWritesNothing) {
+  const std::string broken = std::string(CAVOPT_SWEEP_FIXTURES) + "/broken.toml";
+  CliRun r = RunCli("validate " + broken);
+  EXPECT_EQ(r.rc, 2);
+  for (const char* e : {"broken.toml:6: nodse: unknown parameter", "broken.toml:7: k1: must be a number",
+                        "broken.toml:8: nodes: must lie in [4, 400] (is 2)",
+                        "broken.toml:12: q_min_kpa: must be below the entry dynamic pressure",
+                        "4 error(s)"})
+    EXPECT_NE(r.out.find(e), std::string::npos) << e << "\n" << r.out;
+}
+
+TEST(StatusCommand, SummarizesARunDatabase) {
+  const auto dir = std::filesystem::temp_directory_path() / ("cavopt_status_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string db = (dir / "r.db").string();
+  const CliRun run = RunCli("run " + std::string(CAVOPT_SWEEP_FIXTURES) + "/small_n30.toml --db " + db);
+  ASSERT_EQ(run.rc, 0) << run.out;
+  EXPECT_NE(run.out.find("solved now       6"), std::string::npos) << run.out;
+  const CliRun s = RunCli("status --db " + db);
+  ASSERT_EQ(s.rc, 0) << s.out;
+  EXPECT_NE(s.out.find("done 6"), std::string::npos) << s.out;
+  EXPECT_NE(s.out.find("small"), std::string::npos) << s.out;
+  EXPECT_EQ(RunCli("status --db " + (dir / "missing.db").string()).rc, 2);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
