@@ -46,3 +46,9 @@ target_compile_definitions(sweep_tests PRIVATE
   CAVOPT_SWEEP_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/sweep/fixtures"
   CAVOPT_BINARY="$<TARGET_FILE:cavopt>")
 add_dependencies(sweep_tests cavopt)
+
+# The report scripts (Python with Debian's matplotlib) against a real run.
+add_test(NAME scripts.report_scripts
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/report_scripts_test.py
+                 $<TARGET_FILE:cavopt> ${CMAKE_CURRENT_SOURCE_DIR}/sweep/fixtures/small_n30.toml)
+set_tests_properties(scripts.report_scripts PROPERTIES TIMEOUT 300 ENVIRONMENT OPENBLAS_NUM_THREADS=1)

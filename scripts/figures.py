@@ -1,0 +1,209 @@
+#!/usr/bin/python3
+"""Figures of each study in a cavopt results database, one PNG per figure.
+
+    scripts/figures.py --db thesis.db --out figures [--study qmin] [--cavopt build/cli/cavopt]
+
+For each study: altitude vs energy; altitude and q vs time; crosstrack vs
+downtrack; speed vs time; alpha, sigma, u_alpha, u_sigma vs time; heating rate
+and heat load vs time; J vs the swept parameter; and for a node-count study
+the pseudospectral nodes against the RK4-propagated trajectory. One curve per
+case, the legend naming the swept value. The trajectories come from
+`cavopt export` (the solution's interpolant sampled every --dt seconds), whose
+CSVs are kept in OUT/csv.
+"""
+import argparse
+import csv
+import os
+import sqlite3
+import subprocess
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+SWEPT = [("nodes", "M", ""), ("k1", "k1", ""), ("k2", "k2", ""), ("k3", "k3", ""),
+         ("q_min_kpa", "q_min", " kPa"), ("heat_load_max_mj_m2", "Q_max", " MJ/m²"),
+         ("ld_max", "(L/D)max", "")]
+
+
+def read_csv(path):
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def export(cavopt, db, study, what, out, dt=None):
+    cmd = [cavopt, "export", "--db", db, "--study", study, "--what", what, "-o", out]
+    if dt:
+        cmd += ["--dt", str(dt)]
+    subprocess.run(cmd, check=True, stderr=subprocess.DEVNULL)
+    return read_csv(out)
+
+
+def by_job(rows):
+    jobs = {}
+    for r in rows:
+        jobs.setdefault(int(r["job_id"]), []).append(r)
+    return jobs
+
+
+def col(rows, name):
+    return [float(r[name]) for r in rows]
+
+
+def swept(cases):
+    """(column, name, unit) of the parameters that vary over the study's cases."""
+    out = [s for s in SWEPT if len({c[s[0]] for c in cases}) > 1]
+    return out or [SWEPT[0]]
+
+
+def legend_label(case, params):
+    parts = []
+    for c, name, unit in params:
+        v = case[c]
+        parts.append(f"{name} = {'none' if v is None else f'{v:g}'}{unit if v is not None else ''}")
+    return ", ".join(parts)
+
+
+def save(fig, path, written):
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    written.append(path)
+
+
+def panel_plot(traj, labels, panels, title, path, written):
+    """panels: list of (x column, y column, x label, y label)."""
+    fig, axes = plt.subplots(len(panels), 1, figsize=(8, 3.2 * len(panels)), squeeze=False)
+    for ax, (xc, yc, xl, yl) in zip(axes[:, 0], panels):
+        for job, rows in traj.items():
+            ax.plot(col(rows, xc), col(rows, yc), label=labels[job], lw=1.3)
+        ax.set_xlabel(xl)
+        ax.set_ylabel(yl)
+        ax.grid(alpha=0.3)
+    axes[0, 0].set_title(title)
+    axes[0, 0].legend(fontsize=8, loc="best")
+    save(fig, path, written)
+
+
+def cost_plot(cases, params, study, path, written):
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    if len(params) > 1 and all(p[0] in ("k1", "k2", "k3") for p in params):
+        # One-at-a-time weights: one curve per weight, the others at their base.
+        for c, name, _ in params:
+            others = [p[0] for p in params if p[0] != c]
+            base = {o: max(set(x[o] for x in cases), key=[x[o] for x in cases].count) for o in others}
+            pts = sorted((x[c], x["cost_J"]) for x in cases if all(x[o] == base[o] for o in others))
+            ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", label=f"{name} varied")
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlabel("weight value")
+        ax.legend()
+    else:
+        c, name, unit = params[0]
+        pts = sorted((x[c] if x[c] is not None else float("inf"), x["cost_J"]) for x in cases)
+        finite = [p for p in pts if p[0] != float("inf")]
+        ax.plot([p[0] for p in finite], [p[1] for p in finite], "o-", label="optimum J")
+        if len(finite) < len(pts):
+            ax.axhline(pts[-1][1], ls="--", color="gray", label=f"{name} = none")
+        ax.set_xlabel(f"{name}{' [' + unit.strip() + ']' if unit else ''}")
+        ax.legend()
+    ax.set_ylabel("J")
+    ax.set_title(f"{study}: cost J against the swept parameter")
+    ax.grid(alpha=0.3, which="both")
+    save(fig, path, written)
+
+
+def node_vs_propagated(cavopt, db, study, csv_dir, labels, path, written):
+    nodes = by_job(export(cavopt, db, study, "nodes", f"{csv_dir}/{study}_nodes.csv"))
+    prop = by_job(export(cavopt, db, study, "propagated", f"{csv_dir}/{study}_propagated.csv"))
+    if not prop:
+        return
+    fig, axes = plt.subplots(2, 1, figsize=(8, 7.5))
+    for i, job in enumerate(sorted(nodes)):
+        color = f"C{i}"
+        n, p = nodes[job], prop.get(job, [])
+        axes[0].plot(col(n, "downtrack_km"), col(n, "altitude_km"), "o", ms=3, color=color,
+                     label=f"{labels[job]}: LGL nodes")
+        axes[1].plot(col(n, "downtrack_km"), col(n, "crosstrack_km"), "o", ms=3, color=color)
+        if p:
+            axes[0].plot(col(p, "downtrack_km"), col(p, "altitude_km"), "-", lw=1, color=color,
+                         label=f"{labels[job]}: RK4 propagation")
+            axes[1].plot(col(p, "downtrack_km"), col(p, "crosstrack_km"), "-", lw=1, color=color)
+    axes[0].set_ylabel("altitude [km]")
+    axes[1].set_ylabel("crosstrack [km]")
+    for ax in axes:
+        ax.set_xlabel("downtrack [km]")
+        ax.grid(alpha=0.3)
+    axes[0].set_ylim(bottom=0)
+    axes[0].set_title(f"{study}: pseudospectral solution (dots) against its RK4 propagation (lines)")
+    axes[0].legend(fontsize=7)
+    save(fig, path, written)
+
+
+def study_figures(cavopt, db, conn, study, out, dt, written):
+    cases = [dict(r) for r in conn.execute(
+        "SELECT * FROM study_summary WHERE study = ? AND converged ORDER BY position", (study,))]
+    if not cases:
+        return
+    params = swept(cases)
+    labels = {c["job_id"]: legend_label(c, params) for c in cases}
+    csv_dir = os.path.join(out, "csv")
+    os.makedirs(csv_dir, exist_ok=True)
+    traj = by_job(export(cavopt, db, study, "samples", f"{csv_dir}/{study}_samples.csv", dt))
+    traj = {j: rows for j, rows in traj.items() if j in labels}
+    export(cavopt, db, study, "summary", f"{csv_dir}/{study}_summary.csv")
+    p = os.path.join(out, study)
+    panel_plot(traj, labels, [("energy_gj", "altitude_km", "energy [GJ]", "altitude [km]")],
+               f"{study}: altitude against energy", f"{p}_altitude_vs_energy.png", written)
+    panel_plot(traj, labels, [("t_s", "altitude_km", "time [s]", "altitude [km]"),
+                              ("t_s", "q_kpa", "time [s]", "dynamic pressure q [kPa]")],
+               f"{study}: altitude and dynamic pressure", f"{p}_altitude_q_vs_time.png", written)
+    panel_plot(traj, labels, [("downtrack_km", "crosstrack_signed_km", "downtrack [km]",
+                               "crosstrack [km]")],
+               f"{study}: ground track", f"{p}_crosstrack_vs_downtrack.png", written)
+    panel_plot(traj, labels, [("t_s", "speed_mps", "time [s]", "speed [m/s]")],
+               f"{study}: speed", f"{p}_speed_vs_time.png", written)
+    panel_plot(traj, labels, [("t_s", "alpha_deg", "time [s]", "α [deg]"),
+                              ("t_s", "sigma_deg", "time [s]", "σ [deg]"),
+                              ("t_s", "u_alpha_deg_s", "time [s]", "u_α [deg/s]"),
+                              ("t_s", "u_sigma_deg_s", "time [s]", "u_σ [deg/s]")],
+               f"{study}: controls", f"{p}_controls_vs_time.png", written)
+    panel_plot(traj, labels, [("t_s", "qdot_w_m2", "time [s]", "heating rate [W/m²]"),
+                              ("t_s", "heat_load_mj_m2", "time [s]", "heat load [MJ/m²]")],
+               f"{study}: heating", f"{p}_heating_vs_time.png", written)
+    cost_plot(cases, params, study, f"{p}_cost.png", written)
+    if params[0][0] == "nodes" and len(params) == 1:
+        node_vs_propagated(cavopt, db, study, csv_dir, labels,
+                           f"{p}_pseudospectral_vs_propagated.png", written)
+
+
+def main():
+    here = os.path.dirname(os.path.abspath(__file__))
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--db", required=True)
+    ap.add_argument("--out", default="figures")
+    ap.add_argument("--study", action="append", help="only these studies (repeatable)")
+    ap.add_argument("--cavopt", default=os.path.join(here, "..", "build", "cli", "cavopt"))
+    ap.add_argument("--dt", type=float, default=2.0, help="sample step of the curves [s]")
+    ap.add_argument("--max-cases", type=int, default=16,
+                    help="skip studies with more cases (an all-in-one study such as thesis)")
+    args = ap.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    conn = sqlite3.connect(f"file:{args.db}?mode=ro", uri=True)
+    conn.row_factory = sqlite3.Row
+    studies = args.study or [r[0] for r in conn.execute(
+        "SELECT s.name FROM study s JOIN study_job USING (study_id) GROUP BY s.study_id"
+        " HAVING count(*) <= ? ORDER BY s.study_id", (args.max_cases,))]
+    written = []
+    for s in studies:
+        study_figures(args.cavopt, args.db, conn, s, args.out, args.dt, written)
+    if not written:
+        sys.exit(f"no figures: no solved study in {args.db}")
+    for w in written:
+        print(w)
+
+
+if __name__ == "__main__":
+    main()

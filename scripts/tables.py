@@ -1,0 +1,93 @@
+#!/usr/bin/python3
+"""Markdown tables of each study in a cavopt results database.
+
+    scripts/tables.py --db thesis.db [--study qmin] > tables.md
+
+One table per study, one row per case (in the study's order): the swept
+parameters, J, Term1-3, alpha_max, the Table 4.6 "Total", tf, heat load,
+maximum crosstrack, iterations, solve time, and RK4 terminal errors where the
+case was verified. Generated from the database, never typed.
+"""
+import argparse
+import sqlite3
+import sys
+
+# Parameters a study may sweep, with their column headers.
+SWEPT = [("nodes", "M"), ("k1", "k1"), ("k2", "k2"), ("k3", "k3"),
+         ("q_min_kpa", "q_min [kPa]"), ("heat_load_max_mj_m2", "Q_max [MJ/m²]"),
+         ("ld_max", "(L/D)max")]
+
+RESULTS = [("cost_J", "J", "{:.6g}"), ("term1", "Term1", "{:.5g}"),
+           ("term2", "Term2", "{:.5g}"), ("term3", "Term3", "{:.5g}"),
+           ("alpha_max_deg", "α_max [deg]", "{:.3f}"), ("total", "Total", "{:.3f}"),
+           ("tf_s", "tf [s]", "{:.1f}"), ("heat_load_mj_m2", "Q [MJ/m²]", "{:.1f}"),
+           ("max_crosstrack_km", "max crosstrack [km]", "{:.1f}"),
+           ("total_iterations", "iterations", "{:d}"),
+           ("total_seconds", "solve [s]", "{:.2f}")]
+VERIFY = [("e_pos_m", "e_pos [m]", "{:.1f}"), ("e_speed_mps", "e_speed [m/s]", "{:.2f}")]
+
+
+def fmt(value, pattern):
+    if value is None:
+        return "—"
+    if pattern == "{:d}":
+        return str(int(value))
+    return pattern.format(value)
+
+
+def swept_columns(rows):
+    """The parameters that vary within the study (all of SWEPT that differ)."""
+    cols = [(c, h) for c, h in SWEPT if len({r[c] for r in rows}) > 1]
+    return cols or [("nodes", "M")]
+
+
+def study_table(db, study):
+    rows = db.execute(
+        "SELECT * FROM study_summary WHERE study = ? ORDER BY position", (study,)).fetchall()
+    failed = db.execute(
+        "SELECT j.label, coalesce(j.failure_reason, j.status) FROM study s"
+        " JOIN study_job USING (study_id) JOIN job j USING (job_id)"
+        " WHERE s.name = ? AND j.status != 'done'", (study,)).fetchall()
+    if not rows and not failed:
+        return ""
+    swept = swept_columns(rows) if rows else []
+    results = RESULTS + (VERIFY if any(r["e_pos_m"] is not None for r in rows) else [])
+    header = [h for _, h in swept] + [h for _, h, _ in results]
+    out = ["| " + " | ".join(header) + " |",
+           "|" + "|".join(["---:"] * len(header)) + "|"]
+    for r in rows:
+        cells = ["none" if r[c] is None else f"{r[c]:g}" for c, _ in swept]
+        cells += [fmt(r[c], p) for c, _, p in results]
+        if not r["converged"]:
+            cells[len(swept)] += " (not converged)"
+        out.append("| " + " | ".join(cells) + " |")
+    for label, reason in failed:
+        out.append(f"\nFailed: `{label}`: {reason}")
+    return "\n".join(out) + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--db", required=True)
+    ap.add_argument("--study", action="append", help="only these studies (repeatable)")
+    args = ap.parse_args()
+    db = sqlite3.connect(f"file:{args.db}?mode=ro", uri=True)
+    db.row_factory = sqlite3.Row
+    studies = args.study or [r[0] for r in db.execute(
+        "SELECT name FROM study ORDER BY study_id")]
+    wrote = False
+    for name in studies:
+        desc = db.execute("SELECT description FROM study WHERE name = ? ORDER BY study_id DESC",
+                          (name,)).fetchone()
+        table = study_table(db, name)
+        if not table:
+            continue
+        print(f"### Study `{name}`" + (f": {desc[0]}" if desc and desc[0] else "") + "\n")
+        print(table)
+        wrote = True
+    if not wrote:
+        sys.exit(f"no solved study in {args.db}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,71 @@
+#!/usr/bin/python3
+"""The report scripts regenerate their tables and figures from a real run.
+
+Runs a small study (6 cases at N = 30) into a fresh database, then
+scripts/tables.py and scripts/figures.py on it, and checks what they wrote.
+Usage: report_scripts_test.py CAVOPT_BINARY STUDY_FILE
+"""
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..")
+CAVOPT, STUDY = sys.argv[1], sys.argv[2]
+
+
+class ReportScripts(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        cls.tmp = tempfile.TemporaryDirectory()
+        cls.db = os.path.join(cls.tmp.name, "r.db")
+        subprocess.run([CAVOPT, "run", STUDY, "--db", cls.db, "--quiet"], check=True)
+
+    @classmethod
+    def tearDownClass(cls):
+        cls.tmp.cleanup()
+
+    def test_tables_have_one_row_per_case_and_the_listed_columns(self):
+        md = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "tables.py"),
+                             "--db", self.db], check=True, capture_output=True, text=True).stdout
+        self.assertIn("### Study `small`", md)
+        lines = [l for l in md.splitlines() if l.startswith("|")]
+        header = [c.strip() for c in lines[0].strip("|").split("|")]
+        # The swept parameters first, then the results of the thesis's tables.
+        self.assertEqual(header[:2], ["k3", "q_min [kPa]"])
+        for name in ["J", "Term1", "Term2", "Term3", "α_max [deg]", "Total", "tf [s]",
+                     "Q [MJ/m²]", "max crosstrack [km]", "iterations", "solve [s]"]:
+            self.assertIn(name, header)
+        self.assertTrue(set(lines[1]) <= set("|-:"))
+        rows = lines[2:]
+        self.assertEqual(len(rows), 6)
+        for r in rows:
+            cells = [c.strip() for c in r.strip("|").split("|")]
+            self.assertEqual(len(cells), len(header))
+            self.assertGreater(float(cells[header.index("J")]), 0.0)
+        # The values are the database's.
+        import sqlite3
+        db = sqlite3.connect(self.db)
+        j = db.execute("SELECT cost_J FROM study_summary WHERE study = 'small'"
+                       " ORDER BY position LIMIT 1").fetchone()[0]
+        first = [c.strip() for c in rows[0].strip("|").split("|")]
+        self.assertAlmostEqual(float(first[header.index("J")]), j, delta=1e-5 * j)
+
+    def test_figures_are_written_for_every_kind(self):
+        out = os.path.join(self.tmp.name, "fig")
+        subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "figures.py"), "--db",
+                        self.db, "--out", out, "--cavopt", CAVOPT], check=True,
+                       capture_output=True)
+        for kind in ["altitude_vs_energy", "altitude_q_vs_time", "crosstrack_vs_downtrack",
+                     "speed_vs_time", "controls_vs_time", "heating_vs_time", "cost"]:
+            path = os.path.join(out, f"small_{kind}.png")
+            self.assertTrue(os.path.exists(path), path)
+            with open(path, "rb") as f:
+                self.assertEqual(f.read(8), b"\x89PNG\r\n\x1a\n")
+            self.assertGreater(os.path.getsize(path), 10000)
+        self.assertTrue(os.path.exists(os.path.join(out, "csv", "small_samples.csv")))
+
+
+if __name__ == "__main__":
+    unittest.main(argv=[sys.argv[0]])
