@@ -205,14 +205,17 @@ void AddStudyCommands(CLI::App& app, int* exit_code) {
 
   auto w = std::make_shared<WorkerJob>();
   auto seed = std::make_shared<int64_t>(0);
+  auto attempt = std::make_shared<int>(0);
   CLI::App* wk = app.add_subcommand("worker", "(internal) solve one job of a run, in its own process");
   wk->group("");  // hidden from --help
   wk->add_option("--db", w->db_path)->required();
   wk->add_option("--job", w->job_id)->required();
   wk->add_option("--seed-job", *seed);
   wk->add_option("--ipopt-log", w->ipopt_log);
-  wk->callback([w, seed, exit_code] {
+  wk->add_option("--attempt", *attempt);
+  wk->callback([w, seed, attempt, exit_code] {
     if (*seed > 0) w->seed_job_id = *seed;
+    if (*attempt > 0) w->attempt = *attempt;
     *exit_code = RunWorkerJob(*w);
   });
 }

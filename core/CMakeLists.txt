@@ -15,6 +15,7 @@ add_library(cavopt_core
   case_spec.cpp
   sha256.cpp
   csv_format.cpp
+  guidance_simulation.cpp
 )
 target_include_directories(cavopt_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(cavopt_core PRIVATE ${CAVOPT_WARNINGS})

@@ -70,6 +70,12 @@ bool CavParameters::IsValid(std::string* why) const {
     return Fail(why, "tf_max", "must exceed tf_min >= 0");
   if (!(rf.norm() >= m.re)) return Fail(why, "rf", "target must lie on or above Re");
   if (!(r0.norm() > m.re)) return Fail(why, "r0", "entry must lie above Re");
+  if (!(speed_f_window >= 0.0 && speed_f_window < speed_f))
+    return Fail(why, "speed_f_window", "must lie in [0, speed_f)");
+  if (alpha0 && !(*alpha0 >= alpha_min && *alpha0 <= alpha_max))
+    return Fail(why, "alpha0", "must lie in [alpha_min, alpha_max]");
+  if (sigma0 && !(std::abs(*sigma0) <= sigma_bound))
+    return Fail(why, "sigma0", "must lie in [-sigma_bound, sigma_bound]");
   if (!(gamma_f > -M_PI / 2 && gamma_f < M_PI / 2))
     return Fail(why, "gamma_f", "must lie strictly inside (-90, 90) deg");
   return true;

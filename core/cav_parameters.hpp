@@ -68,6 +68,12 @@ struct CavParameters {
 
   BankBranch branch = BankBranch::kNegative;
 
+  // Guidance re-solves (spec §10, Chapter 6): the current alpha and sigma
+  // held as initial conditions so the commands stay continuous, and the
+  // thesis's proposed loosened terminal speed, V(tf) in V_f -/+ window.
+  std::optional<double> alpha0, sigma0;    // [rad]; none = free
+  double speed_f_window = 0.0;             // [m/s]; 0 = V(tf) = V_f exactly
+
   /// The nominal case of the spec (Tables 4.1-4.3, k = 1, 1, 0.1).
   static CavParameters Nominal() { return {}; }
 

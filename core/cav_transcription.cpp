@@ -96,6 +96,8 @@ void CavTranscription::Bounds(Eigen::VectorXd* x_lo, Eigen::VectorXd* x_up,
     (*x_lo)(Var(last, j)) = (*x_up)(Var(last, j)) = p.rf(j) / units_.length;
   }
   (*x_lo)(Var(last, kAlpha)) = (*x_up)(Var(last, kAlpha)) = p.alpha_f;
+  if (p.alpha0) (*x_lo)(Var(0, kAlpha)) = (*x_up)(Var(0, kAlpha)) = *p.alpha0;
+  if (p.sigma0) (*x_lo)(Var(0, kSigma)) = (*x_up)(Var(0, kSigma)) = *p.sigma0;
   (*x_lo)(TfIndex()) = p.tf_min / units_.time;
   (*x_up)(TfIndex()) = p.tf_max / units_.time;
 
@@ -113,8 +115,8 @@ void CavTranscription::Bounds(Eigen::VectorXd* x_lo, Eigen::VectorXd* x_up,
     (*g_up)(PathRow(k, kPathAccel)) = p.accel_max_g;  // row is in g0
   }
   // V(tf) through the last node's speed constraint (spec §6).
-  (*g_lo)(PathRow(last, kPathSpeed)) = (*g_up)(PathRow(last, kPathSpeed)) =
-      p.speed_f / units_.velocity;
+  (*g_lo)(PathRow(last, kPathSpeed)) = (p.speed_f - p.speed_f_window) / units_.velocity;
+  (*g_up)(PathRow(last, kPathSpeed)) = (p.speed_f + p.speed_f_window) / units_.velocity;
   (*g_lo)(HeatRow()) = -kInf;
   (*g_up)(HeatRow()) = p.heat_load_max ? *p.heat_load_max / 1e9 : kInf;
   (*g_lo)(GammaRow()) = (*g_up)(GammaRow()) = std::sin(p.gamma_f);

@@ -7,6 +7,17 @@
 
 namespace cavopt {
 
+nlohmann::json StagesJson(const CaseResult& r) {
+  nlohmann::json stages = nlohmann::json::array();
+  for (const StageRecord& s : r.stages)
+    stages.push_back({{"nodes", s.nodes},
+                      {"status", ToString(s.status)},
+                      {"iterations", s.iterations},
+                      {"seconds", s.seconds},
+                      {"cost_J", s.cost}});
+  return stages;
+}
+
 nlohmann::json SummaryJson(const CavParameters& p, const CaseResult& r) {
   using nlohmann::json;
   const SolutionMetrics& m = r.metrics;
@@ -45,14 +56,7 @@ nlohmann::json SummaryJson(const CavParameters& p, const CaseResult& r) {
   j["total_seconds"] = r.total_seconds;
   j["max_violation"] = r.summary.max_violation;
   j["scaled_violation"] = r.summary.scaled_violation;
-  json stages = json::array();
-  for (const StageRecord& s : r.stages)
-    stages.push_back({{"nodes", s.nodes},
-                      {"status", ToString(s.status)},
-                      {"iterations", s.iterations},
-                      {"seconds", s.seconds},
-                      {"cost_J", s.cost}});
-  j["stages"] = stages;
+  j["stages"] = StagesJson(r);
   if (r.guess)
     j["guess"] = {{"miss_km", r.guess->miss_m / 1e3},
                   {"impact_speed_mps", r.guess->impact_speed},

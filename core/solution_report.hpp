@@ -9,6 +9,9 @@
 
 namespace cavopt {
 
+/// The continuation record: one {nodes, status, iterations, seconds, cost_J} per solve.
+nlohmann::json StagesJson(const CaseResult& result);
+
 /// Every scalar of the case: parameters, status, cost terms, maxima, timings.
 nlohmann::json SummaryJson(const CavParameters& params, const CaseResult& result);
 

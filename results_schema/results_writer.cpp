@@ -2,6 +2,7 @@
 
 #include "core/derived_outputs.hpp"
 #include "core/sha256.hpp"
+#include "core/solution_report.hpp"
 #include "results_schema/schema_migrations.hpp"
 
 namespace cavopt {
@@ -24,17 +25,6 @@ void BindParam(Statement& s, int i, const ParamValue& v) {
 
 std::vector<double> ToVector(const Eigen::VectorXd& v) {
   return std::vector<double>(v.data(), v.data() + v.size());
-}
-
-std::string StagesJson(const CaseResult& r) {
-  nlohmann::json a = nlohmann::json::array();
-  for (const StageRecord& s : r.stages)
-    a.push_back({{"nodes", s.nodes},
-                 {"status", ToString(s.status)},
-                 {"iterations", s.iterations},
-                 {"seconds", s.seconds},
-                 {"cost_J", s.cost}});
-  return a.dump();
 }
 
 void InsertTable(Database& db, const std::string& table, const char* index_column,
@@ -138,7 +128,7 @@ void ResultsWriter::MarkRunning(int64_t job_id, std::optional<int64_t> seed) {
 }
 
 void ResultsWriter::RecordResult(int64_t job_id, const CaseSpec& spec, const CaseResult& r,
-                                 std::optional<int64_t> seed) {
+                                 std::optional<int64_t> seed, std::optional<int> attempt) {
   const CavParameters params = spec.Parameters();
   const SolutionMetrics& m = r.metrics;
   const IpoptSolver::Summary& su = r.summary;
@@ -174,7 +164,7 @@ void ResultsWriter::RecordResult(int64_t job_id, const CaseSpec& spec, const Cas
   } else {
     for (int k = 0; k < 4; ++k) s.BindNull(i++);
   }
-  s.Bind(i++, StagesJson(r)).Run();
+  s.Bind(i++, StagesJson(r).dump()).Run();
 
   if (r.trajectory) {
     const NodeTable nodes = MakeNodeTable(params, *r.trajectory);
@@ -196,6 +186,11 @@ void ResultsWriter::RecordResult(int64_t job_id, const CaseSpec& spec, const Cas
   j.Bind(3, UtcNow()).Bind(4, r.total_seconds);
   if (seed) j.Bind(5, *seed); else j.BindNull(5);
   j.Bind(6, job_id).Run();
+  if (attempt)
+    EndAttempt(job_id, *attempt, r.Converged() ? "converged" : "not_converged",
+               r.Converged() ? std::string() : std::string("not converged: ") +
+                                                   ToString(su.status) + " (" + su.ipopt_status + ")",
+               r.TotalIterations(), r.total_seconds);
   t.Commit();
 }
 

@@ -36,8 +36,11 @@ class ResultsWriter {
   /// status = running, attempts + 1, started_at = now, seed recorded.
   void MarkRunning(int64_t job_id, std::optional<int64_t> seed_job_id = std::nullopt);
   /// Stores a solve that ran (converged or not); job status done or failed.
+  /// With `attempt`, that attempt row is closed in the same transaction, so
+  /// a run killed right after the solve still knows how the attempt ended.
   void RecordResult(int64_t job_id, const CaseSpec& spec, const CaseResult& result,
-                    std::optional<int64_t> seed_job_id = std::nullopt);
+                    std::optional<int64_t> seed_job_id = std::nullopt,
+                    std::optional<int> attempt = std::nullopt);
   /// A job that produced no solution (crash, timeout, invalid case).
   void RecordFailure(int64_t job_id, const std::string& reason, double wall_seconds = 0.0);
   /// Jobs left `running` by a killed run go back to pending (their open

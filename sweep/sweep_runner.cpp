@@ -266,7 +266,8 @@ void Sweep::Start(Pending p, std::optional<int64_t> seed) {
       std::filesystem::relative(ipopt_log, std::filesystem::path(db_path_).parent_path()).string();
   const int attempt = writer_.BeginAttempt(p.job_id, seed, rel);
   std::vector<std::string> argv = {binary_, "worker", "--db", db_path_, "--job",
-                                   std::to_string(p.job_id), "--ipopt-log", ipopt_log};
+                                   std::to_string(p.job_id), "--attempt", std::to_string(attempt),
+                                   "--ipopt-log", ipopt_log};
   if (seed) {
     argv.push_back("--seed-job");
     argv.push_back(std::to_string(*seed));
@@ -302,7 +303,12 @@ void Sweep::Finish(Running& r) {
   std::string outcome, reason;
   std::optional<int> iterations;
   const auto solution = reader_.Solution(r.job.job_id);
-  if (r.timed_out) {
+  // What the database says wins: a worker killed (timeout) just after it
+  // committed a converged result has still solved its job.
+  const bool stored_done = reader_.Job(r.job.job_id).status == "done";
+  if (stored_done) {
+    outcome = "converged";
+  } else if (r.timed_out) {
     outcome = "timeout";
     reason = "timeout: killed after " + Fmt("%.0f", o_.job_timeout_s) + " s";
   } else if (r.process.Exited() && r.process.ExitCode() == kWorkerConverged) {

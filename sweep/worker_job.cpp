@@ -29,7 +29,7 @@ int RunWorkerJob(const WorkerJob& w) {
     const CaseResult r =
         SolveCase(options, spec.Parameters(), spec.Nodes(), seed ? &*seed : nullptr);
     ResultsWriter writer(w.db_path);
-    writer.RecordResult(w.job_id, spec, r, w.seed_job_id);
+    writer.RecordResult(w.job_id, spec, r, w.seed_job_id, w.attempt);
     std::cout << r.Report();
     return r.Converged() ? kWorkerConverged : kWorkerNotConverged;
   } catch (const std::exception& e) {

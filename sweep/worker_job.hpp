@@ -14,6 +14,7 @@ struct WorkerJob {
   int64_t job_id = 0;
   std::optional<int64_t> seed_job_id;  // none: the program's own guess
   std::string ipopt_log;               // Ipopt's full output goes here
+  std::optional<int> attempt;          // the attempt row to close with the result
 };
 
 /// Exit codes of a worker process.

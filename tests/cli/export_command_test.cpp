@@ -1,5 +1,7 @@
 // `cavopt solve --db` and `cavopt export` as a user runs them.
 #include <gtest/gtest.h>
+
+#include "tests/cli/cli_test_support.hpp"
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -8,20 +10,8 @@
 
 namespace {
 
-struct CliRun {
-  int rc;
-  std::string out;
-};
-
-CliRun RunCli(const std::string& args) {
-  FILE* f = popen((std::string(CAVOPT_BINARY) + " " + args + " 2>&1").c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, f)) > 0) out.append(buf, n);
-  const int rc = pclose(f);
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
-}
+using cavopt::testing::CliRun;
+CliRun RunCli(const std::string& args) { return cavopt::testing::RunCavopt(args); }
 
 class ExportCommand : public ::testing::Test {
  protected:

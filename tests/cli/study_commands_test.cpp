@@ -1,5 +1,7 @@
 // `cavopt validate`, `plan`, `run` and `status` as a user runs them.
 #include <gtest/gtest.h>
+
+#include "tests/cli/cli_test_support.hpp"
 #include <sys/wait.h>
 
 #include <cstdio>
@@ -9,20 +11,8 @@
 
 namespace {
 
-struct CliRun {
-  int rc;
-  std::string out;
-};
-
-CliRun RunCli(const std::string& args) {
-  FILE* f = popen((std::string(CAVOPT_BINARY) + " " + args + " 2>&1").c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, f)) > 0) out.append(buf, n);
-  const int rc = pclose(f);
-  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, out};
-}
+using cavopt::testing::CliRun;
+CliRun RunCli(const std::string& args) { return cavopt::testing::RunCavopt(args); }
 
 const std::string kStudies = CAVOPT_STUDIES;
 

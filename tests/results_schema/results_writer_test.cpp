@@ -19,6 +19,26 @@ using testing::TempDir;
 // Bitwise equality, so -0.0 vs 0.0 or a last-bit change would fail.
 bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+// In a forked child: stores `count` copies of the case (k2 = 1, 2, ...),
+// each a whole job, then exits; never returns into the test framework.
+[[noreturn]] void WriteCopiesAndExit(const std::string& path, const testing::SolvedCase& c,
+                                     int count, bool mark_running) {
+  try {
+    ResultsWriter w(path);
+    for (int i = 0; i < count; ++i) {
+      CaseSpec s = c.spec;
+      std::string why;
+      s.Set("k2", 1.0 + i, &why);
+      const int64_t job = w.AddJob(s);
+      if (mark_running) w.MarkRunning(job);
+      w.RecordResult(job, s, c.result);
+    }
+  } catch (...) {
+    _exit(1);
+  }
+  _exit(0);
+}
+
 int64_t Count(Database& db, const std::string& sql) {
   Statement s = db.Prepare(sql);
   s.Step();
@@ -204,21 +224,7 @@ TEST(ResultsWriter, SigkillDuringBusyWritingKeepsJobsWhole) {
   { ResultsWriter w(path); }
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    try {
-      ResultsWriter w(path);
-      for (int i = 0;; ++i) {
-        CaseSpec s = c.spec;
-        std::string why;
-        s.Set("k2", 1.0 + i, &why);
-        const int64_t job = w.AddJob(s);
-        w.MarkRunning(job);
-        w.RecordResult(job, s, c.result);
-      }
-    } catch (...) {
-    }
-    _exit(1);
-  }
+  if (pid == 0) WriteCopiesAndExit(path, c, 1000000, true);
   {
     // Let it commit a few jobs, then kill it wherever it is.
     ResultsReader r(path);
@@ -250,21 +256,7 @@ TEST(ResultsWriter, Sqlite3ShellQueriesWhileAWriterIsBusy) {
   { ResultsWriter w(path); }
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    try {
-      ResultsWriter w(path);
-      for (int i = 0; i < 100000; ++i) {
-        CaseSpec s = c.spec;
-        std::string why;
-        s.Set("k2", 1.0 + i, &why);
-        const int64_t job = w.AddJob(s);
-        w.RecordResult(job, s, c.result);
-      }
-    } catch (...) {
-      _exit(1);
-    }
-    _exit(0);
-  }
+  if (pid == 0) WriteCopiesAndExit(path, c, 100000, false);
   long last = -1;
   int answers = 0;
   for (int i = 0; i < 20; ++i) {

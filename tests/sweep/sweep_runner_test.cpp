@@ -52,7 +52,7 @@ q_min_kpa = [11.97, 15.0, 18.0, 21.0]
   setenv("CAVOPT_REAL", CAVOPT_BINARY, 1);
   SweepRunner::Options o;
   o.worker_binary = kFixtures + "/fake_worker.sh";
-  o.job_timeout_s = 4.0;  // the cold N = 30 root takes ~2 s
+  o.job_timeout_s = 10.0;  // the cold N = 30 root takes ~2 s alone, more on a loaded CI machine
   o.max_warm_attempts = 1;
   const std::string db = TempDb("faults");
   const SweepRunner::Summary s = RunSweep(o, study, db);

@@ -1,0 +1,209 @@
+#include "core/guidance_simulation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <sstream>
+
+#include "core/cav_transcription.hpp"
+#include "core/rk4_propagator.hpp"
+
+namespace cavopt {
+
+namespace {
+
+// The rest of a plan from `offset` seconds on, as a trajectory of its own
+// (t = 0 at the offset): the warm start of the next re-solve.
+class RemainingPlan final : public Trajectory {
+ public:
+  RemainingPlan(const LglTrajectory& plan, double offset) : plan_(plan), offset_(offset) {}
+  double FinalTime() const override { return std::max(plan_.FinalTime() - offset_, 1.0); }
+  NodeVector At(double t) const override { return plan_.At(t + offset_); }
+
+ private:
+  const LglTrajectory& plan_;
+  double offset_;
+};
+
+// The plan's control law in true time (the plan started at t0).
+ControlLaw PlanControl(const LglTrajectory& plan, double t0) {
+  ControlLaw law = InterpolatedControl(plan);
+  return [law = std::move(law), t0](double t, const State<double>& x) { return law(t - t0, x); };
+}
+
+// Appends a propagation's samples to the flown record (its first sample
+// repeats the previous last one).
+void Append(const PropagationResult& p, std::vector<double>* ts, std::vector<NodeVector>* vs) {
+  const SampledTrajectory& s = *p.samples;
+  for (Eigen::Index i = ts->empty() ? 0 : 1; i < s.times().size(); ++i) {
+    ts->push_back(s.times()(i));
+    vs->push_back(s.values().row(i).transpose());
+  }
+}
+
+}  // namespace
+
+bool GuidanceSimulation::Options::IsValid(std::string* why) const {
+  auto fail = [&](const char* w) {
+    if (why) *why = w;
+    return false;
+  };
+  if (nodes < 4) return fail("nodes: must be >= 4");
+  if (!(cycle_s > 0)) return fail("cycle_s: must be > 0");
+  if (!(step_s > 0 && step_s <= cycle_s)) return fail("step_s: must lie in (0, cycle_s]");
+  if (!(speed_window_mps >= 0)) return fail("speed_window_mps: must be >= 0");
+  if (!(max_time_s > 0)) return fail("max_time_s: must be > 0");
+  if (!(dispersion.mass_scale > 0 && dispersion.lift_scale > 0 && dispersion.density_scale > 0))
+    return fail("dispersion: scales must be > 0");
+  return solver.IsValid(why);
+}
+
+int GuidanceResult::ConvergedCycles() const {
+  return static_cast<int>(std::count_if(cycles.begin(), cycles.end(), [](const GuidanceCycle& c) {
+    return c.status == SolveStatus::kConverged;
+  }));
+}
+
+double GuidanceResult::MedianSolveSeconds() const {
+  if (cycles.empty()) return 0.0;
+  std::vector<double> t;
+  for (const auto& c : cycles) t.push_back(c.solve_seconds);
+  std::sort(t.begin(), t.end());
+  const size_t n = t.size();
+  return n % 2 ? t[n / 2] : 0.5 * (t[n / 2 - 1] + t[n / 2]);
+}
+
+double GuidanceResult::MaxSolveSeconds() const {
+  double m = 0.0;
+  for (const auto& c : cycles) m = std::max(m, c.solve_seconds);
+  return m;
+}
+
+double GuidanceResult::RealTimeMargin(double cycle_s) const {
+  const double m = MaxSolveSeconds();
+  return m > 0 ? cycle_s / m : 0.0;
+}
+
+std::string GuidanceResult::Report(double cycle_s) const {
+  std::ostringstream s;
+  char b[160];
+  auto line = [&](const char* name, const char* fmt, auto... v) {
+    std::snprintf(b, sizeof b, fmt, v...);
+    s << std::left;
+    s.width(24);
+    s << name << b << "\n";
+  };
+  line("Initial plan", "%s, tf %.1f s, %.2f s", initial_converged ? "converged" : "FAILED",
+       initial_tf_s, initial_solve_seconds);
+  line("Re-solves", "%d (%d converged)", int(cycles.size()), ConvergedCycles());
+  line("Solve time per cycle", "median %.3f s, max %.3f s", MedianSolveSeconds(), MaxSolveSeconds());
+  line("Real-time margin", "%.1f (cycle %.0f s / max solve)", RealTimeMargin(cycle_s), cycle_s);
+  line("Impact", "%s at %.1f s", impacted ? "yes" : "NO", impact_time_s);
+  line("Terminal errors", "e_pos %.1f m, e_speed %.2f m/s", e_pos_m, e_speed_mps);
+  line("T_CL, T_OL, dTf", "%.1f s, %.1f s, %.2f s", t_closed_loop_s, t_open_loop_s, dtf_s);
+  return s.str();
+}
+
+GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavParameters& nominal) {
+  using Clock = std::chrono::steady_clock;
+  GuidanceResult g;
+  std::string why;
+  if (!o.IsValid(&why) || !nominal.IsValid(&why)) return g;
+
+  // The plan before launch: the mission as specified, from the program's guess.
+  CaseSolver::Options initial_options = o.solver;
+  initial_options.verify = false;
+  const CaseResult initial = SolveCase(initial_options, nominal, o.nodes);
+  g.initial_converged = initial.Converged();
+  g.initial_solve_seconds = initial.total_seconds;
+  if (!initial.trajectory) return g;
+  g.initial_tf_s = initial.trajectory->FinalTime();
+
+  LglTrajectory plan = *initial.trajectory;
+  double plan_t0 = 0.0;
+  const double min_remaining = o.min_remaining_s < 0 ? o.cycle_s : o.min_remaining_s;
+  PropagationOptions env;
+  env.step = o.step_s;
+  env.sample_interval = o.step_s;
+  env.dispersion = o.dispersion;
+
+  State<double> x{};
+  const NodeVector n0 = plan.Node(0);
+  for (int i = 0; i < kStateDim; ++i) x[i] = n0(i);
+  double t = 0.0;
+  bool closed = initial.Converged();
+  std::vector<double> ts;
+  std::vector<NodeVector> vs;
+  PropagationResult leg;
+  for (int cycle = 1;; ++cycle) {
+    const double remaining = plan_t0 + plan.FinalTime() - t;
+    if (!closed || remaining < min_remaining) {
+      env.max_time = o.max_time_s;  // open loop to impact
+      leg = PropagateToImpact(nominal, x, t, PlanControl(plan, plan_t0), env);
+      Append(leg, &ts, &vs);
+      break;
+    }
+    env.max_time = t + o.cycle_s;
+    leg = PropagateToImpact(nominal, x, t, PlanControl(plan, plan_t0), env);
+    Append(leg, &ts, &vs);
+    if (leg.impacted) break;
+    t = leg.impact_time;  // the end of the cycle
+    x = leg.final_state;
+
+    // Re-solve from the true state, alpha and sigma held (spec §10).
+    const auto t_solve = Clock::now();
+    CavParameters p = nominal;
+    p.r0 = Eigen::Vector3d(x[kX], x[kY], x[kZ]);
+    p.v0 = Eigen::Vector3d(x[kVx], x[kVy], x[kVz]);
+    p.alpha0 = std::clamp(x[kAlpha], p.alpha_min, p.alpha_max);
+    p.sigma0 = x[kSigma];
+    p.speed_f_window = o.speed_window_mps;
+    GuidanceCycle c;
+    c.index = cycle;
+    c.t_s = t;
+    c.state = x;
+    std::string invalid;
+    if (p.IsValid(&invalid)) {
+      const CavTranscription next(p, o.nodes - 1);
+      CaseSeed seed{p, o.nodes, StartPoint{next.Sample(RemainingPlan(plan, t - plan_t0)), {}, {}, {}}};
+      CaseSolver::Options ro = o.solver;
+      ro.verify = false;
+      const CaseResult r = SolveCase(ro, p, o.nodes, &seed);
+      c.status = r.summary.status;
+      c.iterations = r.TotalIterations();
+      if (r.Converged() && r.trajectory) {
+        plan = *r.trajectory;
+        plan_t0 = t;
+        g.t_closed_loop_s = t;
+        c.predicted_tf_s = t + plan.FinalTime();
+      } else {
+        closed = false;
+      }
+    } else {
+      c.status = SolveStatus::kInvalidInput;
+      closed = false;
+    }
+    c.solve_seconds = std::chrono::duration<double>(Clock::now() - t_solve).count();
+    g.cycles.push_back(c);
+  }
+
+  g.impacted = leg.impacted;
+  g.impact_time_s = leg.impact_time;
+  g.impact_state = leg.final_state;
+  const Eigen::Vector3d r(leg.final_state[kX], leg.final_state[kY], leg.final_state[kZ]);
+  const Eigen::Vector3d v(leg.final_state[kVx], leg.final_state[kVy], leg.final_state[kVz]);
+  g.e_pos_m = (r - nominal.rf).norm();
+  g.e_speed_mps = std::abs(v.norm() - nominal.speed_f);
+  g.predicted_tf_s = plan_t0 + plan.FinalTime();
+  g.dtf_s = g.impact_time_s - g.predicted_tf_s;
+  g.t_open_loop_s = g.impact_time_s - g.t_closed_loop_s;
+  Eigen::MatrixXd m(static_cast<Eigen::Index>(vs.size()), kNodeDim);
+  for (size_t i = 0; i < vs.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = vs[i].transpose();
+  g.flown.emplace(Eigen::Map<Eigen::VectorXd>(ts.data(), static_cast<Eigen::Index>(ts.size())),
+                  std::move(m));
+  g.last_plan = plan;
+  g.last_plan_start_s = plan_t0;
+  return g;
+}
+
+}  // namespace cavopt

@@ -1,0 +1,83 @@
+// Closed-loop guidance (spec §10, thesis Chapter 6): the NLP re-solved every
+// guidance cycle from the true current state, alpha and sigma held as initial
+// conditions, warm-started from the previous plan; the true environment
+// (possibly dispersed) integrated by RK4 flying the latest plan's
+// interpolated control; open loop to impact once a re-solve fails or less
+// than a cycle remains, the control held past the plan's tf.
+//
+//   GuidanceSimulation::Options options;        // N = 50, 10 s cycle, h = 1 s
+//   options.dispersion.density_scale = 1.05;    // +5 % sea-level density
+//   GuidanceResult r = SimulateGuidance(options, CavParameters::Nominal());
+//   std::cout << r.Report();
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/case_solver.hpp"
+
+namespace cavopt {
+
+struct GuidanceSimulation {
+  struct Options {
+    int nodes = 50;                 // M of every solve
+    double cycle_s = 10.0;          // guidance cycle
+    double step_s = 1.0;            // RK4 step of the environment
+    /// Re-solving stops when the plan has less than this left [s]; < 0 = one cycle.
+    double min_remaining_s = -1.0;
+    /// Terminal speed window of the re-solves, V_f -/+ this [m/s]; the
+    /// thesis proposes 500 so the closed loop can last longer. The initial
+    /// plan always uses the mission's exact V_f.
+    double speed_window_mps = 0.0;
+    /// Solver of the initial plan (from the program's guess) and the re-solves.
+    CaseSolver::Options solver;
+    /// The true environment's perturbation (applied to the environment only).
+    Dispersion dispersion;
+    double max_time_s = 5000.0;     // of the whole flight
+    bool IsValid(std::string* why) const;
+  };
+};
+
+/// One guidance cycle's re-solve.
+struct GuidanceCycle {
+  int index = 0;
+  double t_s = 0.0;                  // when it was made (true time)
+  State<double> state{};             // the true state it started from, SI
+  SolveStatus status = SolveStatus::kInternalError;
+  int iterations = 0;
+  double solve_seconds = 0.0;        // wall clock of the whole re-solve
+  double predicted_tf_s = 0.0;       // impact time the new plan predicts (true time)
+};
+
+struct GuidanceResult {
+  bool initial_converged = false;
+  double initial_solve_seconds = 0.0;
+  double initial_tf_s = 0.0;
+  std::vector<GuidanceCycle> cycles;
+  bool impacted = false;
+  double impact_time_s = 0.0;
+  State<double> impact_state{};
+  double e_pos_m = 0.0;              // |r(impact) - r_f|
+  double e_speed_mps = 0.0;          // | |v(impact)| - V_f |
+  double t_closed_loop_s = 0.0;      // time of the last converged re-solve (T_CL)
+  double t_open_loop_s = 0.0;        // impact time - T_CL (T_OL)
+  double predicted_tf_s = 0.0;       // the last plan's impact time
+  double dtf_s = 0.0;                // actual - predicted final time (dTf)
+  std::optional<SampledTrajectory> flown;       // the true trajectory, every step
+  std::optional<LglTrajectory> last_plan;       // in its own time (0 = plan start)
+  double last_plan_start_s = 0.0;
+
+  int ConvergedCycles() const;
+  double MedianSolveSeconds() const;
+  double MaxSolveSeconds() const;
+  /// cycle length / maximum re-solve time; > 1 means real time is kept.
+  double RealTimeMargin(double cycle_s) const;
+  std::string Report(double cycle_s) const;
+};
+
+/// Flies the nominal mission of `params` closed loop from its entry state.
+GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& options,
+                                const CavParameters& params);
+
+}  // namespace cavopt
