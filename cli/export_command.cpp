@@ -19,7 +19,8 @@ struct ExportArgs {
 int Run(const ExportArgs& a) {
   ExportOptions o;
   if (!ParseExportWhat(a.what, &o.what)) {
-    std::cerr << "cavopt export: --what must be nodes, summary, samples or propagated\n";
+    std::cerr << "cavopt export: --what must be nodes, summary, samples, propagated, guidance,"
+                 " cycles or flown\n";
     return 2;
   }
   o.selector.study = a.study;
@@ -59,7 +60,8 @@ void AddExportCommand(CLI::App& app, int* exit_code) {
   c->add_option("--db", a->db, "Results database")->required();
   c->add_option("--what", a->what,
                 "nodes (LGL nodes), summary (one row per case), samples (interpolant at --dt),"
-                " propagated (RK4 trajectory)")
+                " propagated (RK4 trajectory), guidance (one row per guided flight), cycles"
+                " (its re-solves), flown (its true trajectory)")
       ->capture_default_str();
   c->add_option("--study", a->study, "Only the jobs of this study (by name)");
   c->add_option("--job", a->jobs, "Only these job ids (repeatable)");

@@ -3,6 +3,7 @@
 
 #include "cli/blas_threads.hpp"
 #include "cli/export_command.hpp"
+#include "cli/guide_command.hpp"
 #include "cli/solve_command.hpp"
 #include "cli/study_commands.hpp"
 
@@ -14,6 +15,7 @@ int main(int argc, char** argv) {
   cavopt::AddSolveCommand(app, &exit_code);
   cavopt::AddExportCommand(app, &exit_code);
   cavopt::AddStudyCommands(app, &exit_code);
+  cavopt::AddGuideCommand(app, &exit_code);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -58,7 +58,7 @@ int Plan(const PlanArgs& a) {
   int already = 0;
   for (size_t i = 0; i < cases.size(); ++i) {
     if (stored.count(cases[i].spec.Hash())) ++already;
-    else todo.push_back({int64_t(i + 1), cases[i].spec, cases[i].cold});
+    else todo.push_back({int64_t(i + 1), cases[i].spec, cases[i].cold || cases[i].spec.IsGuidance()});
   }
   SeedPlanner::Options po;
   po.mode = SeedingMode::kNearest;  // cold-only studies mark their cases
@@ -151,6 +151,13 @@ int Status(const std::string& db) {
       std::printf("  run %lld  %s -> %s  %-11s %lld solved, %lld failed\n", (long long)runs.Int(0),
                   runs.Text(1).c_str(), runs.Text(2).c_str(), runs.Text(3).c_str(),
                   (long long)runs.Int(4), (long long)runs.Int(5));
+    if (scalar("SELECT count(*) FROM sqlite_schema WHERE name = 'guidance_run'") > 0 &&
+        scalar("SELECT count(*) FROM guidance_run") > 0)
+      std::printf("guided flights: %.0f (%.0f impacted), largest miss %.1f m, longest re-solve %.2f s\n",
+                  scalar("SELECT count(*) FROM guidance_run"),
+                  scalar("SELECT sum(impacted) FROM guidance_run"),
+                  scalar("SELECT max(e_pos_m) FROM guidance_run WHERE impacted"),
+                  scalar("SELECT max(max_solve_s) FROM guidance_run"));
     Statement f = d.Prepare("SELECT job_id, label, coalesce(failure_reason, status) FROM failed_jobs");
     bool header = false;
     while (f.Step()) {

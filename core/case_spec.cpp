@@ -60,6 +60,19 @@ std::vector<ParamInfo> MakeTable() {
       {"linear_solver", K::kText, o.linear_solver, 0, 0, false, {}, "Ipopt linear_solver"},
       {"verify", K::kBoolean, false, 0, 0, false, {}, "RK4 verification to impact (spec §8)"},
       {"verify_step_s", K::kReal, 0.001, 0, 10, true, {}, "RK4 step h [s]"},
+      // Schema v3: closed-loop guidance (spec §10, Chapter 6).
+      {"mode", K::kText, std::string("optimize"), 0, 0, false, {"optimize", "guidance"},
+       "optimize: one solve; guidance: fly closed loop, re-solving every cycle", true},
+      {"guidance_cycle_s", K::kReal, 10.0, 0, 1000, true, {}, "guidance cycle [s]", true},
+      {"guidance_step_s", K::kReal, 1.0, 0, 100, true, {}, "environment RK4 step [s]", true},
+      {"speed_window_mps", K::kReal, 0.0, 0, 1000, false, {},
+       "re-solves accept V(tf) in V_f -/+ this [m/s] (thesis: 500)", true},
+      {"mass_offset", K::kReal, 0.0, -0.5, 0.5, false, {},
+       "true mass = (1 + this) x nominal (environment only)", true},
+      {"ld_offset", K::kReal, 0.0, -0.5, 0.5, false, {},
+       "true lift = (1 + this) x nominal, i.e. L/D (environment only)", true},
+      {"density_offset", K::kReal, 0.0, -0.5, 0.5, false, {},
+       "true sea-level density = (1 + this) x nominal (environment only)", true},
   };
 }
 
@@ -248,6 +261,21 @@ CaseSolver::Options CaseSpec::SolverOptions() const {
   return o;
 }
 
+bool CaseSpec::IsGuidance() const { return std::get<std::string>(Get("mode")) == "guidance"; }
+
+GuidanceSimulation::Options CaseSpec::GuidanceOptions() const {
+  GuidanceSimulation::Options g;
+  g.nodes = Nodes();
+  g.cycle_s = Real("guidance_cycle_s");
+  g.step_s = Real("guidance_step_s");
+  g.speed_window_mps = Real("speed_window_mps");
+  g.dispersion.mass_scale = 1.0 + Real("mass_offset");
+  g.dispersion.lift_scale = 1.0 + Real("ld_offset");
+  g.dispersion.density_scale = 1.0 + Real("density_offset");
+  g.solver = SolverOptions();
+  return g;
+}
+
 bool CaseSpec::IsValid(std::string* why) const {
   const CaseSpec defaults;
   if (IsSet("ld_max") &&
@@ -276,6 +304,16 @@ bool CaseSpec::IsValid(std::string* why) const {
     if (why) *why = inner;
     return false;
   }
+  if (!IsGuidance()) {
+    for (const char* g : {"speed_window_mps", "mass_offset", "ld_offset", "density_offset"})
+      if (Real(g) != 0.0) {
+        if (why) *why = std::string(g) + ": only for mode = \"guidance\"";
+        return false;
+      }
+  } else if (Real("guidance_step_s") > Real("guidance_cycle_s")) {
+    if (why) *why = "guidance_step_s: must not exceed guidance_cycle_s";
+    return false;
+  }
   return SolverOptions().IsValid(why);
 }
 
@@ -284,6 +322,7 @@ std::string CaseSpec::CanonicalText() const {
   const auto& t = CaseParameterTable();
   for (size_t i = 0; i < t.size(); ++i) {
     const ParamValue& v = values_[i];
+    if (t[i].added_later && v == t[i].default_value) continue;
     s += std::string(t[i].name) + "=";
     if (const double* d = std::get_if<double>(&v))
       s += ExactDouble(*d);

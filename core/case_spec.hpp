@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/case_solver.hpp"
+#include "core/guidance_simulation.hpp"
 
 namespace cavopt {
 
@@ -35,6 +36,9 @@ struct ParamInfo {
   bool min_exclusive = false;         // (min, max] instead of [min, max]
   std::vector<std::string_view> choices;  // allowed texts (kText)
   std::string_view help;
+  /// Parameters added after the first schema leave the identity text when
+  /// at their default, so the cases stored before keep their hashes.
+  bool added_later = false;
 };
 
 /// Every case parameter, in the canonical order (the order of the hash text
@@ -65,11 +69,16 @@ class CaseSpec {
   int Nodes() const;
   CavParameters Parameters() const;
   CaseSolver::Options SolverOptions() const;
+  /// mode = "guidance": a closed-loop flight (core/guidance_simulation.hpp)
+  /// instead of one optimization.
+  bool IsGuidance() const;
+  GuidanceSimulation::Options GuidanceOptions() const;
   /// Cross-parameter checks (entry q above q_min, ld_max with cd0/k_polar, ...).
   bool IsValid(std::string* why) const;
 
-  /// "name=value\n" for every parameter in table order, doubles with 17
-  /// significant digits: equal texts mean equal cases.
+  /// "name=value\n" for every parameter in table order (those added later
+  /// only when not at their default), doubles with 17 significant digits:
+  /// equal texts mean equal cases.
   std::string CanonicalText() const;
   std::string Hash() const;  // SHA-256 hex of CanonicalText()
   /// One-line description of the parameters that differ from the defaults.

@@ -53,7 +53,7 @@ bool CavParameters::IsValid(std::string* why) const {
   if (!(q_min >= 0.0) || !std::isfinite(q_min))
     return Fail(why, "q_min", "must be finite and >= 0");
   const double q0 = EntryDynamicPressure();
-  if (q_min >= q0) {
+  if (q_min >= q0 && !relax_initial_path) {
     std::ostringstream s;
     s << "must be below the entry dynamic pressure " << q0 << " Pa (is " << q_min << ")";
     return Fail(why, "q_min", s.str());

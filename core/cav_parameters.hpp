@@ -73,6 +73,10 @@ struct CavParameters {
   // thesis's proposed loosened terminal speed, V(tf) in V_f -/+ window.
   std::optional<double> alpha0, sigma0;    // [rad]; none = free
   double speed_f_window = 0.0;             // [m/s]; 0 = V(tf) = V_f exactly
+  /// Drop the path constraints at node 0: its state is the true current
+  /// state, which the NLP cannot change, and a dispersed vehicle may be just
+  /// outside a path bound (q below q_min at a skip's apex) when re-solving.
+  bool relax_initial_path = false;
 
   /// The nominal case of the spec (Tables 4.1-4.3, k = 1, 1, 0.1).
   static CavParameters Nominal() { return {}; }

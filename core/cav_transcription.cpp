@@ -114,6 +114,11 @@ void CavTranscription::Bounds(Eigen::VectorXd* x_lo, Eigen::VectorXd* x_up,
     (*g_lo)(PathRow(k, kPathAccel)) = 0.0;
     (*g_up)(PathRow(k, kPathAccel)) = p.accel_max_g;  // row is in g0
   }
+  if (p.relax_initial_path)
+    for (int i = 0; i < kNumPath; ++i) {
+      (*g_lo)(PathRow(0, i)) = -kInf;
+      (*g_up)(PathRow(0, i)) = kInf;
+    }
   // V(tf) through the last node's speed constraint (spec §6).
   (*g_lo)(PathRow(last, kPathSpeed)) = (p.speed_f - p.speed_f_window) / units_.velocity;
   (*g_up)(PathRow(last, kPathSpeed)) = (p.speed_f + p.speed_f_window) / units_.velocity;

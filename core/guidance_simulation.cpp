@@ -113,13 +113,19 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
   // The plan before launch: the mission as specified, from the program's guess.
   CaseSolver::Options initial_options = o.solver;
   initial_options.verify = false;
-  const CaseResult initial = SolveCase(initial_options, nominal, o.nodes);
+  g.initial = SolveCase(initial_options, nominal, o.nodes);
+  const CaseResult& initial = *g.initial;
   g.initial_converged = initial.Converged();
   g.initial_solve_seconds = initial.total_seconds;
   if (!initial.trajectory) return g;
   g.initial_tf_s = initial.trajectory->FinalTime();
 
   LglTrajectory plan = *initial.trajectory;
+  // The last converged solve's multipliers: same grid and rows each cycle,
+  // and the plan moves by one cycle in ~700 s, so they seed the next solve
+  // as they are (with the shifted primal below).
+  StartPoint duals{Eigen::VectorXd(), initial.summary.lambda, initial.summary.z_lo,
+                   initial.summary.z_up};
   double plan_t0 = 0.0;
   const double min_remaining = o.min_remaining_s < 0 ? o.cycle_s : o.min_remaining_s;
   PropagationOptions env;
@@ -136,8 +142,7 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
   std::vector<NodeVector> vs;
   PropagationResult leg;
   for (int cycle = 1;; ++cycle) {
-    const double remaining = plan_t0 + plan.FinalTime() - t;
-    if (!closed || remaining < min_remaining) {
+    if (!closed || plan_t0 + plan.FinalTime() - t < min_remaining) {
       env.max_time = o.max_time_s;  // open loop to impact
       leg = PropagateToImpact(nominal, x, t, PlanControl(plan, plan_t0), env);
       Append(leg, &ts, &vs);
@@ -149,6 +154,11 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
     if (leg.impacted) break;
     t = leg.impact_time;  // the end of the cycle
     x = leg.final_state;
+    // Less than a cycle left: no more re-solves, the plan is flown to impact.
+    if (plan_t0 + plan.FinalTime() - t < min_remaining) {
+      closed = false;
+      continue;
+    }
 
     // Re-solve from the true state, alpha and sigma held (spec §10).
     const auto t_solve = Clock::now();
@@ -158,6 +168,7 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
     p.alpha0 = std::clamp(x[kAlpha], p.alpha_min, p.alpha_max);
     p.sigma0 = x[kSigma];
     p.speed_f_window = o.speed_window_mps;
+    p.relax_initial_path = true;
     GuidanceCycle c;
     c.index = cycle;
     c.t_s = t;
@@ -165,14 +176,20 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
     std::string invalid;
     if (p.IsValid(&invalid)) {
       const CavTranscription next(p, o.nodes - 1);
-      CaseSeed seed{p, o.nodes, StartPoint{next.Sample(RemainingPlan(plan, t - plan_t0)), {}, {}, {}}};
+      StartPoint start = duals;
+      start.x = next.Sample(RemainingPlan(plan, t - plan_t0));
+      if (!o.warm_duals) start.lambda = start.z_lo = start.z_up = Eigen::VectorXd();
+      CaseSeed seed{p, o.nodes, std::move(start)};
       CaseSolver::Options ro = o.solver;
       ro.verify = false;
+      // A plan that arrives after its cycle is of no use: bound the solve.
+      ro.ipopt.max_cpu_seconds = o.max_solve_seconds > 0 ? o.max_solve_seconds : o.cycle_s;
       const CaseResult r = SolveCase(ro, p, o.nodes, &seed);
       c.status = r.summary.status;
       c.iterations = r.TotalIterations();
       if (r.Converged() && r.trajectory) {
         plan = *r.trajectory;
+        duals = StartPoint{Eigen::VectorXd(), r.summary.lambda, r.summary.z_lo, r.summary.z_up};
         plan_t0 = t;
         g.t_closed_loop_s = t;
         c.predicted_tf_s = t + plan.FinalTime();

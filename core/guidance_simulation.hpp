@@ -32,6 +32,11 @@ struct GuidanceSimulation {
     double speed_window_mps = 0.0;
     /// Solver of the initial plan (from the program's guess) and the re-solves.
     CaseSolver::Options solver;
+    /// A re-solve is stopped (and counts as failed) after this CPU time;
+    /// <= 0 = one cycle, since a later plan is of no use in flight.
+    double max_solve_seconds = 0.0;
+    /// Seed the re-solves with the previous solve's multipliers too.
+    bool warm_duals = true;
     /// The true environment's perturbation (applied to the environment only).
     Dispersion dispersion;
     double max_time_s = 5000.0;     // of the whole flight
@@ -51,6 +56,7 @@ struct GuidanceCycle {
 };
 
 struct GuidanceResult {
+  std::optional<CaseResult> initial;  // the plan before launch
   bool initial_converged = false;
   double initial_solve_seconds = 0.0;
   double initial_tf_s = 0.0;

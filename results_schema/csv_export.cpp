@@ -116,6 +116,9 @@ bool ParseExportWhat(const std::string& text, ExportWhat* what) {
   else if (text == "summary") *what = ExportWhat::kSummary;
   else if (text == "samples") *what = ExportWhat::kSamples;
   else if (text == "propagated") *what = ExportWhat::kPropagated;
+  else if (text == "guidance") *what = ExportWhat::kGuidance;
+  else if (text == "cycles") *what = ExportWhat::kCycles;
+  else if (text == "flown") *what = ExportWhat::kFlown;
   else return false;
   return true;
 }
@@ -138,6 +141,23 @@ long ExportCsv(const ResultsReader& reader, const ExportOptions& o, std::ostream
                                 in + " ORDER BY j.job_id, p.i", out);
     case ExportWhat::kSamples:
       return WriteSamples(reader, ids, o.dt_s, out);
+    case ExportWhat::kGuidance:
+      return WriteQuery(db, "SELECT * FROM guidance_summary WHERE job_id IN " + in +
+                                " ORDER BY job_id", out);
+    case ExportWhat::kCycles:
+      return WriteQuery(db, std::string("SELECT ") + kCaseColumns + ", g.mass_offset, g.ld_offset,"
+                                " g.density_offset, g.speed_window_mps" +
+                                ColumnsOf(db, "guidance_cycle", "c") +
+                                " FROM guidance_cycle c JOIN guidance_run g USING (job_id)"
+                                " JOIN job j USING (job_id) WHERE job_id IN " + in +
+                                " ORDER BY j.job_id, c.cycle", out);
+    case ExportWhat::kFlown:
+      return WriteQuery(db, std::string("SELECT ") + kCaseColumns + ", g.mass_offset, g.ld_offset,"
+                                " g.density_offset, g.speed_window_mps" +
+                                ColumnsOf(db, "guidance_sample", "f") +
+                                " FROM guidance_sample f JOIN guidance_run g USING (job_id)"
+                                " JOIN job j USING (job_id) WHERE job_id IN " + in +
+                                " ORDER BY j.job_id, f.i", out);
   }
   return 0;
 }

@@ -16,6 +16,9 @@ enum class ExportWhat {
   kSummary,     // one row per case (the solution_summary view)
   kSamples,     // the LGL interpolant resampled at a uniform step
   kPropagated,  // the RK4 trajectory stored by verification
+  kGuidance,    // one row per guided flight (the guidance_summary view)
+  kCycles,      // one row per guidance re-solve
+  kFlown,       // the true trajectory of each guided flight
 };
 
 struct ExportOptions {
@@ -25,7 +28,7 @@ struct ExportOptions {
   bool IsValid(std::string* why) const;
 };
 
-/// Parses "nodes", "summary", "samples", "propagated".
+/// Parses "nodes", "summary", "samples", "propagated", "guidance", "cycles", "flown".
 bool ParseExportWhat(const std::string& text, ExportWhat* what);
 
 /// Writes the CSV; returns the number of data rows.

@@ -45,8 +45,8 @@ void InsertTable(Database& db, const std::string& table, const char* index_colum
 }
 
 // The propagated trajectory as rows of the `sample` table.
-void InsertSamples(Database& db, int64_t job_id, const CavParameters& p,
-                   const SampledTrajectory& samples) {
+void InsertSamples(Database& db, const std::string& table, int64_t job_id,
+                   const CavParameters& p, const SampledTrajectory& samples) {
   constexpr double kDeg = 180.0 / M_PI;
   const TrackFrame frame(p.r0, p.v0, p.model.re);
   const std::vector<std::string> cols = {"t_s", "x_m", "y_m", "z_m", "vx_mps", "vy_mps",
@@ -66,7 +66,7 @@ void InsertSamples(Database& db, int64_t job_id, const CavParameters& p,
     rows(i, 11) = frame.DowntrackM(r) / 1e3;
     rows(i, 12) = frame.CrosstrackM(r) / 1e3;
   }
-  InsertTable(db, "sample", "i", job_id, cols, rows);
+  InsertTable(db, table, "i", job_id, cols, rows);
 }
 
 }  // namespace
@@ -127,12 +127,10 @@ void ResultsWriter::MarkRunning(int64_t job_id, std::optional<int64_t> seed) {
   s.Bind(3, job_id).Run();
 }
 
-void ResultsWriter::RecordResult(int64_t job_id, const CaseSpec& spec, const CaseResult& r,
-                                 std::optional<int64_t> seed, std::optional<int> attempt) {
-  const CavParameters params = spec.Parameters();
+void ResultsWriter::WriteSolutionRows(int64_t job_id, const CavParameters& params,
+                                      const CaseResult& r) {
   const SolutionMetrics& m = r.metrics;
   const IpoptSolver::Summary& su = r.summary;
-  Transaction t(db_);
   // A re-solve of a job replaces its previous solution (and, by cascade, nodes).
   db_.Prepare("DELETE FROM solution WHERE job_id = ?").Bind(1, job_id).Run();
   Statement s = db_.Prepare(
@@ -171,26 +169,100 @@ void ResultsWriter::RecordResult(int64_t job_id, const CaseSpec& spec, const Cas
     InsertTable(db_, "node", "k", job_id, nodes.columns, nodes.rows);
   }
   if (r.verification && r.verification->samples)
-    InsertSamples(db_, job_id, params, *r.verification->samples);
+    InsertSamples(db_, "sample", job_id, params, *r.verification->samples);
   if (su.x.size() > 0)
     db_.Prepare("INSERT INTO nlp_point (job_id, x, lambda, z_lower, z_upper) VALUES (?,?,?,?,?)")
         .Bind(1, job_id).BindBlob(2, ToVector(su.x)).BindBlob(3, ToVector(su.lambda))
         .BindBlob(4, ToVector(su.z_lo)).BindBlob(5, ToVector(su.z_up)).Run();
+}
 
+void ResultsWriter::FinishJob(int64_t job_id, const std::string& reason, double wall_seconds,
+                              std::optional<int64_t> seed, std::optional<int> attempt,
+                              std::optional<int> iterations) {
   Statement j = db_.Prepare(
       "UPDATE job SET status = ?, failure_reason = ?, finished_at = ?, wall_seconds = ?,"
       " seed_job_id = ? WHERE job_id = ?");
-  j.Bind(1, r.Converged() ? "done" : "failed");
-  if (r.Converged()) j.BindNull(2);
-  else j.Bind(2, std::string("not converged: ") + ToString(su.status) + " (" + su.ipopt_status + ")");
-  j.Bind(3, UtcNow()).Bind(4, r.total_seconds);
+  j.Bind(1, reason.empty() ? "done" : "failed");
+  if (reason.empty()) j.BindNull(2); else j.Bind(2, reason);
+  j.Bind(3, UtcNow()).Bind(4, wall_seconds);
   if (seed) j.Bind(5, *seed); else j.BindNull(5);
   j.Bind(6, job_id).Run();
   if (attempt)
-    EndAttempt(job_id, *attempt, r.Converged() ? "converged" : "not_converged",
-               r.Converged() ? std::string() : std::string("not converged: ") +
-                                                   ToString(su.status) + " (" + su.ipopt_status + ")",
-               r.TotalIterations(), r.total_seconds);
+    EndAttempt(job_id, *attempt, reason.empty() ? "converged" : "not_converged", reason,
+               iterations, wall_seconds);
+}
+
+void ResultsWriter::RecordResult(int64_t job_id, const CaseSpec& spec, const CaseResult& r,
+                                 std::optional<int64_t> seed, std::optional<int> attempt) {
+  Transaction t(db_);
+  WriteSolutionRows(job_id, spec.Parameters(), r);
+  const std::string reason =
+      r.Converged() ? std::string()
+                    : std::string("not converged: ") + ToString(r.summary.status) + " (" +
+                          r.summary.ipopt_status + ")";
+  FinishJob(job_id, reason, r.total_seconds, seed, attempt, r.TotalIterations());
+  t.Commit();
+}
+
+void ResultsWriter::RecordGuidance(int64_t job_id, const CaseSpec& spec, const GuidanceResult& g,
+                                   double wall_seconds, std::optional<int> attempt) {
+  constexpr double kDeg = 180.0 / M_PI;
+  const CavParameters params = spec.Parameters();
+  Transaction t(db_);
+  if (g.initial) WriteSolutionRows(job_id, params, *g.initial);
+  db_.Prepare("DELETE FROM guidance_run WHERE job_id = ?").Bind(1, job_id).Run();
+  const TrackFrame frame(params.r0, params.v0, params.model.re);
+  const Eigen::Vector3d ri(g.impact_state[kX], g.impact_state[kY], g.impact_state[kZ]);
+  const GuidanceSimulation::Options go = spec.GuidanceOptions();
+  Statement s = db_.Prepare(
+      "INSERT INTO guidance_run (job_id, mass_offset, ld_offset, density_offset, speed_window_mps,"
+      " impacted, impact_time_s, e_pos_m, e_speed_mps, downtrack_miss_km, crosstrack_miss_km,"
+      " t_closed_loop_s, t_open_loop_s, dtf_s, predicted_tf_s, initial_tf_s, cycles,"
+      " converged_cycles, median_solve_s, max_solve_s, real_time_margin)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  int i = 1;
+  s.Bind(i++, job_id);
+  for (const char* k : {"mass_offset", "ld_offset", "density_offset", "speed_window_mps"})
+    s.Bind(i++, spec.Real(k));
+  s.Bind(i++, int64_t{g.impacted});
+  for (double v : {g.impact_time_s, g.e_pos_m, g.e_speed_mps,
+                   (frame.DowntrackM(ri) - frame.DowntrackM(params.rf)) / 1e3,
+                   (frame.SignedCrosstrackM(ri) - frame.SignedCrosstrackM(params.rf)) / 1e3,
+                   g.t_closed_loop_s, g.t_open_loop_s, g.dtf_s, g.predicted_tf_s, g.initial_tf_s})
+    s.Bind(i++, v);
+  s.Bind(i++, static_cast<int64_t>(g.cycles.size()));
+  s.Bind(i++, g.ConvergedCycles());
+  for (double v : {g.MedianSolveSeconds(), g.MaxSolveSeconds(), g.RealTimeMargin(go.cycle_s)})
+    s.Bind(i++, v);
+  s.Run();
+  Statement c = db_.Prepare(
+      "INSERT INTO guidance_cycle (job_id, cycle, t_s, x_m, y_m, z_m, vx_mps, vy_mps, vz_mps,"
+      " alpha_deg, sigma_deg, altitude_km, status, iterations, solve_seconds, predicted_tf_s)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  for (const GuidanceCycle& gc : g.cycles) {
+    int k = 1;
+    c.Bind(k++, job_id);
+    c.Bind(k++, gc.index);
+    c.Bind(k++, gc.t_s);
+    for (int j = 0; j < 6; ++j) c.Bind(k++, gc.state[j]);
+    c.Bind(k++, gc.state[kAlpha] * kDeg);
+    c.Bind(k++, gc.state[kSigma] * kDeg);
+    const Eigen::Vector3d r(gc.state[kX], gc.state[kY], gc.state[kZ]);
+    c.Bind(k++, (r.norm() - params.model.re) / 1e3);
+    c.Bind(k++, ToString(gc.status));
+    c.Bind(k++, gc.iterations);
+    c.Bind(k++, gc.solve_seconds);
+    if (gc.status == SolveStatus::kConverged) c.Bind(k++, gc.predicted_tf_s);
+    else c.BindNull(k++);
+    c.Run();
+  }
+  if (g.flown) InsertSamples(db_, "guidance_sample", job_id, params, *g.flown);
+  std::string reason;
+  if (!g.initial_converged) reason = "the initial plan did not converge";
+  else if (!g.impacted) reason = "no impact before max_time";
+  int iterations = g.initial ? g.initial->TotalIterations() : 0;
+  for (const GuidanceCycle& gc : g.cycles) iterations += gc.iterations;
+  FinishJob(job_id, reason, wall_seconds, std::nullopt, attempt, iterations);
   t.Commit();
 }
 

@@ -14,6 +14,7 @@
 
 #include "core/case_solver.hpp"
 #include "core/case_spec.hpp"
+#include "core/guidance_simulation.hpp"
 #include "results_schema/sqlite_db.hpp"
 
 namespace cavopt {
@@ -41,6 +42,10 @@ class ResultsWriter {
   void RecordResult(int64_t job_id, const CaseSpec& spec, const CaseResult& result,
                     std::optional<int64_t> seed_job_id = std::nullopt,
                     std::optional<int> attempt = std::nullopt);
+  /// Stores a closed-loop flight (mode = guidance): its initial plan as the
+  /// job's solution, and the guidance_run, guidance_cycle, guidance_sample rows.
+  void RecordGuidance(int64_t job_id, const CaseSpec& spec, const GuidanceResult& result,
+                      double wall_seconds, std::optional<int> attempt = std::nullopt);
   /// A job that produced no solution (crash, timeout, invalid case).
   void RecordFailure(int64_t job_id, const std::string& reason, double wall_seconds = 0.0);
   /// Jobs left `running` by a killed run go back to pending (their open
@@ -64,6 +69,11 @@ class ResultsWriter {
   Database& db() { return db_; }
 
  private:
+  void WriteSolutionRows(int64_t job_id, const CavParameters& params, const CaseResult& r);
+  /// Job status done (reason empty) or failed, and its attempt closed.
+  void FinishJob(int64_t job_id, const std::string& reason, double wall_seconds,
+                 std::optional<int64_t> seed, std::optional<int> attempt,
+                 std::optional<int> iterations);
   Database db_;
 };
 

@@ -13,6 +13,7 @@ CSVs are kept in OUT/csv.
 """
 import argparse
 import csv
+import math
 import os
 import sqlite3
 import subprocess
@@ -26,6 +27,20 @@ import matplotlib.pyplot as plt  # noqa: E402
 SWEPT = [("nodes", "M", ""), ("k1", "k1", ""), ("k2", "k2", ""), ("k3", "k3", ""),
          ("q_min_kpa", "q_min", " kPa"), ("heat_load_max_mj_m2", "Q_max", " MJ/m²"),
          ("ld_max", "(L/D)max", "")]
+
+
+def default_studies(conn, max_cases):
+    """Every study with at most max_cases cases, and every guidance study."""
+    has_guidance = conn.execute(
+        "SELECT count(*) FROM sqlite_schema WHERE name = 'study_guidance'").fetchone()[0]
+    names = []
+    for name, n in conn.execute("SELECT s.name, count(*) FROM study s JOIN study_job"
+                                " USING (study_id) GROUP BY s.study_id ORDER BY s.study_id"):
+        guided = has_guidance and conn.execute(
+            "SELECT count(*) FROM study_guidance WHERE study = ?", (name,)).fetchone()[0]
+        if n <= max_cases or guided:
+            names.append(name)
+    return names
 
 
 def read_csv(path):
@@ -179,6 +194,94 @@ def study_figures(cavopt, db, conn, study, out, dt, written):
                            f"{p}_pseudospectral_vs_propagated.png", written)
 
 
+def percentile(sorted_values, q):
+    """Linear interpolation between closest ranks (as scripts/tables.py)."""
+    k = (len(sorted_values) - 1) * q
+    lo = int(k)
+    hi = min(lo + 1, len(sorted_values) - 1)
+    return sorted_values[lo] + (sorted_values[hi] - sorted_values[lo]) * (k - lo)
+
+
+def dispersion_label(r):
+    parts = [f"{n} {100 * float(r[c]):+.1f} %" for c, n in
+             (("mass_offset", "mass"), ("ld_offset", "L/D"), ("density_offset", "ρ0"))
+             if float(r[c]) != 0.0]
+    if float(r["speed_window_mps"]) > 0:
+        parts.append(f"V_f ± {float(r['speed_window_mps']):g}")
+    return ", ".join(parts) or "unperturbed"
+
+
+def guidance_figures(cavopt, db, study, out, written, max_tracks=14):
+    csv_dir = os.path.join(out, "csv")
+    os.makedirs(csv_dir, exist_ok=True)
+    runs = export(cavopt, db, study, "guidance", f"{csv_dir}/{study}_guidance.csv")
+    if not runs:
+        return False
+    labels = {int(r["job_id"]): dispersion_label(r) for r in runs}
+    flown = by_job(export(cavopt, db, study, "flown", f"{csv_dir}/{study}_flown.csv"))
+    plans = by_job(export(cavopt, db, study, "nodes", f"{csv_dir}/{study}_plans.csv"))
+    cycles = by_job(export(cavopt, db, study, "cycles", f"{csv_dir}/{study}_cycles.csv"))
+    p = os.path.join(out, study)
+    shown = sorted(flown)[:max_tracks]
+
+    fig, axes = plt.subplots(2, 1, figsize=(8, 8))
+    plan = plans[shown[0]] if shown and shown[0] in plans else []
+    if plan:  # every flight starts from the same plan: draw it once
+        axes[0].plot(col(plan, "downtrack_km"), col(plan, "crosstrack_km"), "k--", lw=1.5,
+                     label="predicted (initial plan)")
+        axes[1].plot(col(plan, "t_s"), col(plan, "altitude_km"), "k--", lw=1.5,
+                     label="predicted (initial plan)")
+    for j in shown:
+        f = flown[j]
+        axes[0].plot(col(f, "downtrack_km"), col(f, "crosstrack_km"), lw=1,
+                     label=f"flown: {labels[j]}")
+        axes[1].plot(col(f, "t_s"), col(f, "altitude_km"), lw=1, label=f"flown: {labels[j]}")
+    axes[0].set_xlabel("downtrack [km]")
+    axes[0].set_ylabel("crosstrack [km]")
+    axes[1].set_xlabel("time [s]")
+    axes[1].set_ylabel("altitude [km]")
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    axes[0].set_title(f"{study}: flown (closed loop) against predicted trajectories")
+    axes[0].legend(fontsize=6, ncol=2)
+    save(fig, f"{p}_flown_vs_predicted.png", written)
+
+    fig, ax = plt.subplots(figsize=(8, 4.5))
+    cycle_s = float(runs[0]["guidance_cycle_s"])
+    for j in sorted(cycles)[:max_tracks]:
+        c = cycles[j]
+        ax.semilogy(col(c, "t_s"), col(c, "solve_seconds"), ".-", lw=0.6, ms=3, label=labels[j])
+    ax.axhline(cycle_s, color="red", ls="--", label=f"cycle length {cycle_s:g} s")
+    ax.axhline(1.0, color="gray", ls=":", label="1 s")
+    ax.set_xlabel("time of the re-solve [s]")
+    ax.set_ylabel("solve time [s]")
+    ax.set_title(f"{study}: re-solve time per guidance cycle (N = {runs[0]['nodes']})")
+    ax.grid(alpha=0.3, which="both")
+    ax.legend(fontsize=6, ncol=2)
+    save(fig, f"{p}_solve_times.png", written)
+
+    if len(runs) > 20:  # Monte Carlo: the miss distances
+        dx = [1e3 * float(r["downtrack_miss_km"]) for r in runs if r["impacted"] == "1"]
+        dy = [1e3 * float(r["crosstrack_miss_km"]) for r in runs if r["impacted"] == "1"]
+        miss = sorted(float(r["e_pos_m"]) for r in runs if r["impacted"] == "1")
+        cep, p90 = percentile(miss, 0.5), percentile(miss, 0.9)
+        fig, ax = plt.subplots(figsize=(6.5, 6.5))
+        ax.plot(dx, dy, "o", ms=4, alpha=0.7, label=f"{len(miss)} impacts")
+        for radius, name, style in ((cep, "CEP (median)", "-"), (p90, "90th percentile", "--")):
+            t = [2 * math.pi * k / 200 for k in range(201)]
+            ax.plot([radius * math.cos(a) for a in t], [radius * math.sin(a) for a in t], style,
+                    color="gray", label=f"{name}: {radius:.0f} m")
+        ax.plot([0], [0], "r+", ms=14, mew=2, label="target")
+        ax.set_aspect("equal")
+        ax.set_xlabel("downtrack miss [m]")
+        ax.set_ylabel("crosstrack miss [m]")
+        ax.set_title(f"{study}: impact points relative to the target")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        save(fig, f"{p}_miss_scatter.png", written)
+    return True
+
+
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
@@ -193,12 +296,16 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     conn = sqlite3.connect(f"file:{args.db}?mode=ro", uri=True)
     conn.row_factory = sqlite3.Row
-    studies = args.study or [r[0] for r in conn.execute(
-        "SELECT s.name FROM study s JOIN study_job USING (study_id) GROUP BY s.study_id"
-        " HAVING count(*) <= ? ORDER BY s.study_id", (args.max_cases,))]
+    studies = args.study or default_studies(conn, args.max_cases)
     written = []
+    has_guidance = conn.execute(
+        "SELECT count(*) FROM sqlite_schema WHERE name = 'guidance_run'").fetchone()[0]
     for s in studies:
-        study_figures(args.cavopt, args.db, conn, s, args.out, args.dt, written)
+        if has_guidance and conn.execute(
+                "SELECT count(*) FROM study_guidance WHERE study = ?", (s,)).fetchone()[0]:
+            guidance_figures(args.cavopt, args.db, s, args.out, written)
+        else:
+            study_figures(args.cavopt, args.db, conn, s, args.out, args.dt, written)
     if not written:
         sys.exit(f"no figures: no solved study in {args.db}")
     for w in written:

@@ -66,6 +66,56 @@ def study_table(db, study):
     return "\n".join(out) + "\n"
 
 
+GUIDANCE = [("e_pos_m", "e_pos [m]", "{:.1f}"), ("e_speed_mps", "e_speed [m/s]", "{:.2f}"),
+            ("t_closed_loop_s", "T_CL [s]", "{:.0f}"), ("t_open_loop_s", "T_OL [s]", "{:.1f}"),
+            ("dtf_s", "ΔTf [s]", "{:.2f}"), ("cycles", "cycles", "{:d}"),
+            ("converged_cycles", "converged", "{:d}"),
+            ("median_solve_s", "median solve [s]", "{:.3f}"),
+            ("max_solve_s", "max solve [s]", "{:.3f}"),
+            ("real_time_margin", "margin", "{:.1f}")]
+
+
+def percentile(values, q):
+    v = sorted(values)
+    if not v:
+        return None
+    k = (len(v) - 1) * q
+    lo, hi = int(k), min(int(k) + 1, len(v) - 1)
+    return v[lo] + (v[hi] - v[lo]) * (k - lo)
+
+
+def guidance_table(db, study):
+    """Per flight: the dispersion, terminal errors, T_CL, T_OL, dTf, solve times.
+    Large (Monte Carlo) studies get their statistics and worst flights only."""
+    rows = db.execute("SELECT * FROM study_guidance WHERE study = ? ORDER BY position",
+                      (study,)).fetchall()
+    if not rows:
+        return ""
+    out = []
+    if len(rows) > 20:
+        miss = [r["e_pos_m"] for r in rows if r["impacted"]]
+        speed = [r["e_speed_mps"] for r in rows if r["impacted"]]
+        solve_max = max(r["max_solve_s"] or 0 for r in rows)
+        out += ["| flights | impacted | median miss [m] | 90th pct miss [m] | CEP [m] |"
+                " max miss [m] | median e_speed [m/s] | max e_speed [m/s] |"
+                " median re-solve [s] | max re-solve [s] |",
+                "|" + "|".join(["---:"] * 10) + "|",
+                f"| {len(rows)} | {len(miss)} | {percentile(miss, 0.5):.1f} |"
+                f" {percentile(miss, 0.9):.1f} | {percentile(miss, 0.5):.1f} | {max(miss):.1f} |"
+                f" {percentile(speed, 0.5):.2f} | {max(speed):.2f} |"
+                f" {percentile([r['median_solve_s'] for r in rows], 0.5):.3f} | {solve_max:.3f} |",
+                "", "The five largest misses:", ""]
+        rows = sorted(rows, key=lambda r: -(r["e_pos_m"] or 0))[:5]
+    header = ["mass", "L/D", "density", "V_f window [m/s]"] + [h for _, h, _ in GUIDANCE]
+    out += ["| " + " | ".join(header) + " |", "|" + "|".join(["---:"] * len(header)) + "|"]
+    for r in rows:
+        cells = [f"{100 * r['mass_offset']:+.2f} %", f"{100 * r['ld_offset']:+.2f} %",
+                 f"{100 * r['density_offset']:+.2f} %", f"±{r['speed_window_mps']:g}"]
+        cells += [fmt(r[c], p) for c, _, p in GUIDANCE]
+        out.append("| " + " | ".join(cells) + " |")
+    return "\n".join(out) + "\n"
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--db", required=True)
@@ -79,7 +129,10 @@ def main():
     for name in studies:
         desc = db.execute("SELECT description FROM study WHERE name = ? ORDER BY study_id DESC",
                           (name,)).fetchone()
-        table = study_table(db, name)
+        has_guidance = db.execute(
+            "SELECT count(*) FROM sqlite_schema WHERE name = 'study_guidance'").fetchone()[0]
+        table = guidance_table(db, name) if has_guidance else ""
+        table = table or study_table(db, name)
         if not table:
             continue
         print(f"### Study `{name}`" + (f": {desc[0]}" if desc and desc[0] else "") + "\n")

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <cmath>
+#include <random>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -117,6 +119,132 @@ void CrossNodes(const std::vector<Override>& nodes, std::vector<Overrides>* case
   *cases = std::move(out);
 }
 
+// Reproducible draws: std::mt19937_64 is fully specified by the standard,
+// the distributions are ours (std::normal_distribution is not portable).
+class Draws {
+ public:
+  explicit Draws(uint64_t seed) : gen_(seed) {}
+  double Uniform01() { return double(gen_() >> 11) * 0x1.0p-53; }  // [0, 1)
+  double Normal() {  // Box-Muller
+    const double u1 = 1.0 - Uniform01(), u2 = Uniform01();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+  }
+
+ private:
+  std::mt19937_64 gen_;
+};
+
+struct Distribution {
+  std::string key;
+  bool normal = true;
+  double a = 0, b = 0;  // normal: mean, sigma; uniform: min, max
+  int line = 0;
+};
+
+// A number from a distribution table, or false after reporting.
+bool Number(const Context& cx, const toml::value& t, const std::string& key, const char* field,
+            double* out) {
+  const auto& tab = t.as_table();
+  const auto it = tab.find(field);
+  if (it == tab.end()) return false;
+  if (it->second.is_integer()) *out = double(it->second.as_integer());
+  else if (it->second.is_floating()) *out = it->second.as_floating();
+  else {
+    cx.Error(it->second, key + "." + field, "must be a number");
+    return false;
+  }
+  return true;
+}
+
+// kind = "monte_carlo": `runs` cases, each parameter drawn from its
+// distribution, { distribution = "normal", sigma = S [, mean = M] } or
+// { distribution = "uniform", min = A, max = B }, seeded by `seed`.
+bool ParseMonteCarlo(const Context& cx, const toml::value& block, Block* out) {
+  bool ok = true;
+  int64_t runs = 0, seed = 1;
+  std::vector<Distribution> dists;
+  std::vector<Override> nodes;
+  for (const auto& [key, v] : Ordered(block)) {
+    if (key == "kind") continue;
+    if (key == "runs" || key == "seed") {
+      if (!v->is_integer() || v->as_integer() < (key == "runs" ? 1 : 0)) {
+        cx.Error(*v, key, key == "runs" ? "must be an integer >= 1" : "must be an integer >= 0");
+        ok = false;
+      } else {
+        (key == "runs" ? runs : seed) = v->as_integer();
+      }
+      continue;
+    }
+    if (key == "nodes") {
+      ok = ValueList(cx, key, *v, &nodes) && ok;
+      continue;
+    }
+    const ParamInfo* info = FindCaseParameter(key);
+    if (!info) {
+      cx.Error(*v, key, "unknown parameter");
+      ok = false;
+      continue;
+    }
+    if (!v->is_table() || (info->kind != ParamKind::kReal)) {
+      cx.Error(*v, key, "in a monte_carlo block a parameter takes a distribution, e.g."
+                        " { distribution = \"normal\", sigma = 0.01 }");
+      ok = false;
+      continue;
+    }
+    Distribution d;
+    d.key = key;
+    d.line = int(v->location().line());
+    const auto& t = v->as_table();
+    const auto di = t.find("distribution");
+    const std::string name = di != t.end() && di->second.is_string() ? std::string(di->second.as_string()) : "";
+    for (const auto& [f, x] : t)
+      if (f != "distribution" && f != "sigma" && f != "mean" && f != "min" && f != "max") {
+        cx.Error(x, key + "." + f, "unknown key (distribution, sigma, mean, min, max)");
+        ok = false;
+      }
+    if (name == "normal") {
+      d.normal = true;
+      Number(cx, *v, key, "mean", &d.a);
+      if (!Number(cx, *v, key, "sigma", &d.b) || !(d.b >= 0)) {
+        cx.Error(*v, key + ".sigma", "a normal distribution needs sigma >= 0");
+        ok = false;
+      }
+    } else if (name == "uniform") {
+      d.normal = false;
+      if (!Number(cx, *v, key, "min", &d.a) || !Number(cx, *v, key, "max", &d.b) || !(d.b >= d.a)) {
+        cx.Error(*v, key, "a uniform distribution needs min <= max");
+        ok = false;
+      }
+    } else {
+      cx.Error(*v, key + ".distribution", "must be \"normal\" or \"uniform\"");
+      ok = false;
+    }
+    dists.push_back(d);
+  }
+  if (runs < 1) {
+    if (ok) cx.Error(block, "runs", "a monte_carlo block needs runs = N");
+    return false;
+  }
+  if (!ok) return false;
+  Draws draws(static_cast<uint64_t>(seed));
+  for (int64_t r = 0; r < runs; ++r) {
+    Overrides o;
+    for (const Distribution& d : dists) {
+      const double x = d.normal ? d.a + d.b * draws.Normal() : d.a + (d.b - d.a) * draws.Uniform01();
+      ParamValue p = x;
+      std::string why;
+      if (!CheckParamValue(*FindCaseParameter(d.key), &p, &why)) {
+        cx.Error(block, d.key, "run " + std::to_string(r + 1) + " drew " + SplitWhy(why).second);
+        return false;
+      }
+      o.push_back({d.key, p, d.line});
+    }
+    out->cases.push_back(std::move(o));
+  }
+  CrossNodes(nodes, &out->cases);
+  return true;
+}
+
 bool ParseSweep(const Context& cx, const toml::value& block, Block* out) {
   out->line = static_cast<int>(block.location().line());
   if (!block.is_table()) {
@@ -130,9 +258,11 @@ bool ParseSweep(const Context& cx, const toml::value& block, Block* out) {
     return false;
   }
   const std::string kind = kind_it->second.as_string();
+  if (kind == "monte_carlo") return ParseMonteCarlo(cx, block, out);
   if (kind != "grid" && kind != "list" && kind != "one_at_a_time") {
     cx.Error(kind_it->second, "kind",
-             "must be \"grid\", \"list\" or \"one_at_a_time\" (is \"" + kind + "\")");
+             "must be \"grid\", \"list\", \"one_at_a_time\" or \"monte_carlo\" (is \"" +
+                 kind + "\")");
     return false;
   }
   bool ok = true;

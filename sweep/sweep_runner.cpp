@@ -198,7 +198,7 @@ void Sweep::Prepare() {
     const std::string status = reader_.Job(id).status;
     if (status == "done") ++s_.already_done;
     else if (status == "failed" && !o_.retry_failed) ++s_.failed;
-    else todo.push_back({id, c.spec, c.cold});
+    else todo.push_back({id, c.spec, c.cold || c.spec.IsGuidance()});
   }
   JobSelector sel;
   sel.where = "status = 'done'";
@@ -315,8 +315,8 @@ void Sweep::Finish(Running& r) {
     outcome = "converged";
   } else if (r.process.Exited() && r.process.ExitCode() == kWorkerNotConverged) {
     outcome = "not_converged";
-    reason = solution ? "not converged: " + solution->status + " (" + solution->ipopt_status + ")"
-                      : "not converged";
+    // The worker stored why (a solve's status, or a guided flight's failure).
+    reason = reader_.Job(r.job.job_id).failure_reason.value_or("not converged");
   } else {
     outcome = "crashed";
     const std::string last = LastLineOf(r.out_file);
@@ -334,9 +334,18 @@ void Sweep::Finish(Running& r) {
     (r.seed ? s_.warm_converged : s_.cold_converged) += 1;
     done_.insert(r.job.job_id);
     solved_.push_back({r.job.job_id, r.job.spec});
-    line << "converged J=" << Fmt("%.6g", solution->metrics.cost_J)
-         << " it=" << solution->total_iterations << " " << Fmt("%.2f", wall) << " s "
-         << (r.seed ? "warm from job " + std::to_string(*r.seed) : std::string("cold"));
+    Statement gr = reader_.db().Prepare(
+        "SELECT e_pos_m, e_speed_mps, t_closed_loop_s, max_solve_s FROM guidance_run WHERE job_id = ?");
+    gr.Bind(1, r.job.job_id);
+    if (gr.Step()) {
+      line << "flown: e_pos " << Fmt("%.1f", gr.Double(0)) << " m, e_speed "
+           << Fmt("%.2f", gr.Double(1)) << " m/s, T_CL " << Fmt("%.0f", gr.Double(2))
+           << " s, max re-solve " << Fmt("%.2f", gr.Double(3)) << " s; " << Fmt("%.1f", wall) << " s";
+    } else {
+      line << "converged J=" << Fmt("%.6g", solution->metrics.cost_J)
+           << " it=" << solution->total_iterations << " " << Fmt("%.2f", wall) << " s "
+           << (r.seed ? "warm from job " + std::to_string(*r.seed) : std::string("cold"));
+    }
     Log(line.str());
     return;
   }

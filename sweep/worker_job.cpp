@@ -1,8 +1,10 @@
 #include "sweep/worker_job.hpp"
 
+#include <chrono>
 #include <iostream>
 
 #include "core/case_solver.hpp"
+#include "core/guidance_simulation.hpp"
 #include "results_schema/results_reader.hpp"
 #include "results_schema/results_writer.hpp"
 
@@ -23,6 +25,18 @@ int RunWorkerJob(const WorkerJob& w) {
                                    " has no stored NLP solution");
         seed = CaseSeed{s.spec.Parameters(), s.spec.Nodes(), std::move(*point)};
       }
+    }
+    if (spec.IsGuidance()) {
+      // A closed-loop flight: its own initial plan, re-solves every cycle.
+      const auto t0 = std::chrono::steady_clock::now();
+      GuidanceSimulation::Options go = spec.GuidanceOptions();
+      go.solver.ipopt.output_file = w.ipopt_log;
+      const GuidanceResult g = SimulateGuidance(go, spec.Parameters());
+      const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      ResultsWriter writer(w.db_path);
+      writer.RecordGuidance(w.job_id, spec, g, wall, w.attempt);
+      std::cout << g.Report(go.cycle_s);
+      return g.initial_converged && g.impacted ? kWorkerConverged : kWorkerNotConverged;
     }
     CaseSolver::Options options = spec.SolverOptions();
     options.ipopt.output_file = w.ipopt_log;

@@ -22,7 +22,7 @@ cavopt_test(core_unit_tests
   core/case_spec_test.cpp
   core/sha256_test.cpp
 )
-cavopt_test(core_solve_tests core/case_solver_test.cpp)
+cavopt_test(core_solve_tests core/case_solver_test.cpp core/guidance_simulation_test.cpp)
 cavopt_test(cli_tests cli/solve_command_test.cpp cli/export_command_test.cpp cli/study_commands_test.cpp)
 target_compile_definitions(cli_tests PRIVATE CAVOPT_BINARY="$<TARGET_FILE:cavopt>"
   CAVOPT_STUDIES="${PROJECT_SOURCE_DIR}/studies"

@@ -72,6 +72,28 @@ TEST(CaseSpec, HashIsStableAndSeparatesCases) {
   EXPECT_EQ(a.Hash(), "acccc676376ea31a7a83c9b4510d3cab6b056be4891772b3e43a1dbfd9468bf9");
 }
 
+TEST(CaseSpec, GuidanceParametersJoinTheIdentityOnlyWhenSet) {
+  CaseSpec a;
+  EXPECT_EQ(a.CanonicalText().find("mass_offset"), std::string::npos);
+  EXPECT_EQ(a.CanonicalText().find("mode"), std::string::npos);
+  std::string why;
+  ASSERT_TRUE(a.Set("mode", std::string("guidance"), &why));
+  ASSERT_TRUE(a.Set("mass_offset", 0.01, &why));
+  EXPECT_NE(a.CanonicalText().find("mode=guidance\n"), std::string::npos);
+  EXPECT_NE(a.CanonicalText().find("mass_offset=0.01"), std::string::npos);
+  EXPECT_TRUE(a.IsGuidance());
+  const GuidanceSimulation::Options g = a.GuidanceOptions();
+  EXPECT_DOUBLE_EQ(g.dispersion.mass_scale, 1.01);
+  EXPECT_EQ(g.dispersion.lift_scale, 1.0);
+  EXPECT_EQ(g.nodes, 100);
+  EXPECT_TRUE(a.IsValid(&why)) << why;
+  // A dispersion means nothing to a plain optimization.
+  CaseSpec b;
+  ASSERT_TRUE(b.Set("density_offset", 0.05, &why));
+  EXPECT_FALSE(b.IsValid(&why));
+  EXPECT_EQ(why.rfind("density_offset", 0), 0u);
+}
+
 TEST(CaseSpec, JsonRoundTripKeepsTheIdentity) {
   CaseSpec a;
   std::string why;

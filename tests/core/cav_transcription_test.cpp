@@ -186,5 +186,28 @@ TEST(CavTranscription, BoundsFixTheBoundaryConditions) {
   EXPECT_TRUE(std::isinf(gu(t.HeatRow())));
 }
 
+// Guidance re-solves: alpha and sigma held at node 0, the V_f window.
+TEST(CavTranscription, GuidanceBoundsHoldInitialControlsAndOpenTheSpeedWindow) {
+  CavParameters p;
+  p.alpha0 = 0.2;
+  p.sigma0 = -1.5;
+  p.speed_f_window = 500.0;
+  const CavTranscription t(p, 9);
+  Eigen::VectorXd xl, xu, gl, gu;
+  t.Bounds(&xl, &xu, &gl, &gu);
+  EXPECT_EQ(xl(t.Var(0, kAlpha)), 0.2);
+  EXPECT_EQ(xu(t.Var(0, kAlpha)), 0.2);
+  EXPECT_EQ(xl(t.Var(0, kSigma)), -1.5);
+  EXPECT_EQ(xu(t.Var(0, kSigma)), -1.5);
+  EXPECT_LT(xl(t.Var(1, kAlpha)), xu(t.Var(1, kAlpha)));  // only node 0
+  const int last = t.NumNodes() - 1;
+  EXPECT_NEAR(gl(t.PathRow(last, kPathSpeed)) * t.units().velocity, 719.0, 1e-9);
+  EXPECT_NEAR(gu(t.PathRow(last, kPathSpeed)) * t.units().velocity, 1719.0, 1e-9);
+  std::string why;
+  p.speed_f_window = 2000.0;
+  EXPECT_FALSE(p.IsValid(&why));
+  EXPECT_EQ(why.rfind("speed_f_window", 0), 0u);
+}
+
 }  // namespace
 }  // namespace cavopt

@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
+#include <sstream>
 
 namespace cavopt {
 namespace {
@@ -148,6 +150,67 @@ TEST(StudyFile, MissingFileIsAnError) {
   EXPECT_FALSE(LoadStudyFile("/nonexistent/study.toml", &s, &errors));
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_NE(errors[0].ToString().find("/nonexistent/study.toml"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cavopt
+
+namespace cavopt {
+namespace {
+
+StudyDefinition MonteCarlo(int runs, int seed) {
+  std::ostringstream t;
+  t << "[study]\nname = \"mc\"\n[base]\nmode = \"guidance\"\nnodes = 30\n"
+    << "[[sweep]]\nkind = \"monte_carlo\"\nruns = " << runs << "\nseed = " << seed << "\n"
+    << "mass_offset = { distribution = \"normal\", sigma = 0.01 }\n"
+    << "density_offset = { distribution = \"uniform\", min = -0.05, max = 0.05 }\n";
+  return Parse(t.str());
+}
+
+TEST(StudyFile, MonteCarloIsReproducibleAndSeeded) {
+  const StudyDefinition a = MonteCarlo(20, 7), b = MonteCarlo(20, 7), c = MonteCarlo(20, 8);
+  ASSERT_EQ(a.entries.size(), 20u);
+  for (size_t i = 0; i < 20; ++i) EXPECT_EQ(a.entries[i].spec.Hash(), b.entries[i].spec.Hash());
+  EXPECT_NE(a.entries[0].spec.Hash(), c.entries[0].spec.Hash());
+  EXPECT_EQ(a.DistinctCases().size(), 20u);
+  EXPECT_TRUE(a.entries[0].spec.IsGuidance());
+  EXPECT_EQ(a.entries[0].spec.Real("ld_offset"), 0.0);  // not drawn: at base
+}
+
+TEST(StudyFile, MonteCarloDrawsFollowTheirDistributions) {
+  const StudyDefinition s = MonteCarlo(2000, 1);
+  double m = 0, m2 = 0, lo = 1, hi = -1, um = 0;
+  for (const auto& e : s.entries) {
+    const double x = e.spec.Real("mass_offset"), u = e.spec.Real("density_offset");
+    m += x;
+    m2 += x * x;
+    lo = std::min(lo, u);
+    hi = std::max(hi, u);
+    um += u;
+  }
+  const double n = double(s.entries.size());
+  m /= n;
+  const double sd = std::sqrt(m2 / n - m * m);
+  EXPECT_LT(std::abs(m), 4 * 0.01 / std::sqrt(n));
+  EXPECT_NEAR(sd, 0.01, 0.001);
+  EXPECT_GE(lo, -0.05);
+  EXPECT_LT(hi, 0.05);
+  EXPECT_GT(hi - lo, 0.09);  // spans the interval
+  EXPECT_LT(std::abs(um / n), 4 * 0.1 / std::sqrt(12.0 * n));
+}
+
+TEST(StudyFile, MonteCarloMistakesAreErrors) {
+  auto e = Errors("[study]\nname = \"x\"\n[[sweep]]\nkind = \"monte_carlo\"\nruns = 5\n"
+                  "mass_offset = { distribution = \"lognormal\", sigma = 1 }\n");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].key, "mass_offset.distribution");
+  e = Errors("[study]\nname = \"x\"\n[[sweep]]\nkind = \"monte_carlo\"\nruns = 5\nk1 = 2.0\n");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_NE(e[0].message.find("distribution"), std::string::npos);
+  e = Errors("[study]\nname = \"x\"\n[[sweep]]\nkind = \"monte_carlo\"\n"
+             "mass_offset = { distribution = \"normal\", sigma = 0.01 }\n");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].key, "runs");
 }
 
 }  // namespace
