@@ -101,6 +101,17 @@ std::string ColumnsOf(Database& db, const std::string& table, const std::string&
   return cols;
 }
 
+// Rows of a per-job table (nodes, samples, cycles) in long format: the case
+// columns, for guided flights their dispersion, then the table's own columns.
+std::string LongTableSql(Database& db, const std::string& table, const std::string& order,
+                         bool guided, const std::string& in) {
+  std::string sql = std::string("SELECT ") + kCaseColumns;
+  if (guided) sql += ", g.mass_offset, g.ld_offset, g.density_offset, g.speed_window_mps";
+  sql += ColumnsOf(db, table, "t") + " FROM " + table + " t";
+  if (guided) sql += " JOIN guidance_run g USING (job_id)";
+  return sql + " JOIN job j USING (job_id) WHERE job_id IN " + in + " ORDER BY j.job_id, t." + order;
+}
+
 }  // namespace
 
 bool ExportOptions::IsValid(std::string* why) const {
@@ -134,30 +145,18 @@ long ExportCsv(const ResultsReader& reader, const ExportOptions& o, std::ostream
       return WriteQuery(db, "SELECT * FROM solution_summary WHERE job_id IN " + in +
                                 " ORDER BY job_id", out);
     case ExportWhat::kNodes:
-      return WriteQuery(db, std::string("SELECT ") + kCaseColumns + ColumnsOf(db, "node", "n") + " FROM node n JOIN job j USING (job_id) WHERE job_id IN " +
-                                in + " ORDER BY j.job_id, n.k", out);
+      return WriteQuery(db, LongTableSql(db, "node", "k", false, in), out);
     case ExportWhat::kPropagated:
-      return WriteQuery(db, std::string("SELECT ") + kCaseColumns + ColumnsOf(db, "sample", "p") + " FROM sample p JOIN job j USING (job_id) WHERE job_id IN " +
-                                in + " ORDER BY j.job_id, p.i", out);
+      return WriteQuery(db, LongTableSql(db, "sample", "i", false, in), out);
     case ExportWhat::kSamples:
       return WriteSamples(reader, ids, o.dt_s, out);
     case ExportWhat::kGuidance:
       return WriteQuery(db, "SELECT * FROM guidance_summary WHERE job_id IN " + in +
                                 " ORDER BY job_id", out);
     case ExportWhat::kCycles:
-      return WriteQuery(db, std::string("SELECT ") + kCaseColumns + ", g.mass_offset, g.ld_offset,"
-                                " g.density_offset, g.speed_window_mps" +
-                                ColumnsOf(db, "guidance_cycle", "c") +
-                                " FROM guidance_cycle c JOIN guidance_run g USING (job_id)"
-                                " JOIN job j USING (job_id) WHERE job_id IN " + in +
-                                " ORDER BY j.job_id, c.cycle", out);
+      return WriteQuery(db, LongTableSql(db, "guidance_cycle", "cycle", true, in), out);
     case ExportWhat::kFlown:
-      return WriteQuery(db, std::string("SELECT ") + kCaseColumns + ", g.mass_offset, g.ld_offset,"
-                                " g.density_offset, g.speed_window_mps" +
-                                ColumnsOf(db, "guidance_sample", "f") +
-                                " FROM guidance_sample f JOIN guidance_run g USING (job_id)"
-                                " JOIN job j USING (job_id) WHERE job_id IN " + in +
-                                " ORDER BY j.job_id, f.i", out);
+      return WriteQuery(db, LongTableSql(db, "guidance_sample", "i", true, in), out);
   }
   return 0;
 }
