@@ -77,3 +77,20 @@ FROM job j JOIN guidance_run g USING (job_id);
 CREATE VIEW study_guidance AS
 SELECT st.name AS study, sj.position, gs.*
 FROM study st JOIN study_job sj USING (study_id) JOIN guidance_summary gs USING (job_id);
+
+-- The one-row-per-case views gain the job's mode, so "J versus q_min" can
+-- leave the guided flights' initial plans out (WHERE mode = 'optimize').
+DROP VIEW study_summary;
+DROP VIEW solution_summary;
+CREATE VIEW solution_summary AS
+SELECT j.job_id, j.label, j.status AS job_status, j.attempts, j.seed_job_id,
+       j.nodes, j.k1, j.k2, j.k3, j.q_min_kpa, j.heat_load_max_mj_m2, j.ld_max, j.branch,
+       s.converged, s.status, s.cost_J, s.term1, s.term2, s.term3, s.total, s.tf_s,
+       s.alpha_max_deg, s.heat_load_mj_m2, s.max_crosstrack_km, s.max_q_kpa, s.min_q_kpa,
+       s.max_accel_g, s.max_heat_rate_w_m2, s.iterations, s.total_iterations,
+       s.solve_seconds, s.total_seconds, s.max_violation, s.e_pos_m, s.e_speed_mps,
+       s.ipopt_status, j.wall_seconds, j.case_hash, j.mode
+FROM job j JOIN solution s USING (job_id);
+CREATE VIEW study_summary AS
+SELECT st.name AS study, sj.position, ss.*
+FROM study st JOIN study_job sj USING (study_id) JOIN solution_summary ss USING (job_id);
