@@ -73,6 +73,9 @@ std::vector<ParamInfo> MakeTable() {
        "true lift = (1 + this) x nominal, i.e. L/D (environment only)", true},
       {"density_offset", K::kReal, 0.0, -0.5, 0.5, false, {},
        "true sea-level density = (1 + this) x nominal (environment only)", true},
+      {"resolve_retries", K::kInteger, int64_t{0}, 0, 1000, false, {},
+       "0: a failed re-solve ends the closed loop (thesis); N: retry next cycle, N times in a row",
+       true},
   };
 }
 
@@ -272,6 +275,7 @@ GuidanceSimulation::Options CaseSpec::GuidanceOptions() const {
   g.dispersion.mass_scale = 1.0 + Real("mass_offset");
   g.dispersion.lift_scale = 1.0 + Real("ld_offset");
   g.dispersion.density_scale = 1.0 + Real("density_offset");
+  g.resolve_retries = static_cast<int>(std::get<int64_t>(Get("resolve_retries")));
   g.solver = SolverOptions();
   return g;
 }
@@ -305,7 +309,8 @@ bool CaseSpec::IsValid(std::string* why) const {
     return false;
   }
   if (!IsGuidance()) {
-    for (const char* g : {"speed_window_mps", "mass_offset", "ld_offset", "density_offset"})
+    for (const char* g : {"speed_window_mps", "mass_offset", "ld_offset", "density_offset",
+                          "resolve_retries"})
       if (Real(g) != 0.0) {
         if (why) *why = std::string(g) + ": only for mode = \"guidance\"";
         return false;

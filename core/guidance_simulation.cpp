@@ -49,6 +49,7 @@ bool GuidanceSimulation::Options::IsValid(std::string* why) const {
     return false;
   };
   if (nodes < 4) return fail("nodes: must be >= 4");
+  if (resolve_retries < 0) return fail("resolve_retries: must be >= 0");
   if (!(cycle_s > 0)) return fail("cycle_s: must be > 0");
   if (!(step_s > 0 && step_s <= cycle_s)) return fail("step_s: must lie in (0, cycle_s]");
   if (!(speed_window_mps >= 0)) return fail("speed_window_mps: must be >= 0");
@@ -138,6 +139,7 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
   for (int i = 0; i < kStateDim; ++i) x[i] = n0(i);
   double t = 0.0;
   bool closed = initial.Converged();
+  int failures_in_a_row = 0;
   std::vector<double> ts;
   std::vector<NodeVector> vs;
   PropagationResult leg;
@@ -194,12 +196,13 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
         g.t_closed_loop_s = t;
         c.predicted_tf_s = t + plan.FinalTime();
       } else {
-        closed = false;
+        closed = ++failures_in_a_row <= o.resolve_retries;
       }
     } else {
       c.status = SolveStatus::kInvalidInput;
-      closed = false;
+      closed = ++failures_in_a_row <= o.resolve_retries;
     }
+    if (c.status == SolveStatus::kConverged) failures_in_a_row = 0;
     c.solve_seconds = std::chrono::duration<double>(Clock::now() - t_solve).count();
     g.cycles.push_back(c);
   }

@@ -37,6 +37,10 @@ struct GuidanceSimulation {
     double max_solve_seconds = 0.0;
     /// Seed the re-solves with the previous solve's multipliers too.
     bool warm_duals = true;
+    /// 0 (the thesis, spec §10): the first failed re-solve ends the closed
+    /// loop. N > 0: keep flying the last plan and re-solve again next cycle,
+    /// up to N failures in a row before going open loop.
+    int resolve_retries = 0;
     /// The true environment's perturbation (applied to the environment only).
     Dispersion dispersion;
     double max_time_s = 5000.0;     // of the whole flight

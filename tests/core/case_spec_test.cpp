@@ -86,7 +86,10 @@ TEST(CaseSpec, GuidanceParametersJoinTheIdentityOnlyWhenSet) {
   EXPECT_DOUBLE_EQ(g.dispersion.mass_scale, 1.01);
   EXPECT_EQ(g.dispersion.lift_scale, 1.0);
   EXPECT_EQ(g.nodes, 100);
+  EXPECT_EQ(g.resolve_retries, 0);  // the thesis's rule by default
   EXPECT_TRUE(a.IsValid(&why)) << why;
+  ASSERT_TRUE(a.Set("resolve_retries", int64_t{3}, &why));
+  EXPECT_EQ(a.GuidanceOptions().resolve_retries, 3);
   // A dispersion means nothing to a plain optimization.
   CaseSpec b;
   ASSERT_TRUE(b.Set("density_offset", 0.05, &why));
