@@ -178,6 +178,79 @@ TEST(SweepRunner, KilledRunResumesWithEveryCaseSolvedExactlyOnce) {
   EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt"), attempts);
 }
 
+// Ctrl-C: no new jobs, the running ones finish and are kept; exit 130; the
+// same command then finishes the study.
+TEST(SweepRunner, InterruptLetsRunningSolvesFinishThenResumes) {
+  const std::string study = kFixtures + "/small_n30.toml";
+  const std::string db = TempDb("interrupt");
+  const pid_t pid = StartRun(study, db);
+  ASSERT_GT(pid, 0);
+  for (int i = 0; i < 600; ++i) {  // until the cold root is stored
+    usleep(50000);
+    if (!std::filesystem::exists(db)) continue;
+    try {
+      const ResultsReader r(db);
+      if (Count(r, "SELECT count(*) FROM job WHERE status = 'done'") >= 1) break;
+    } catch (const std::exception&) {
+    }
+  }
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  int64_t done = 0;
+  {
+    const ResultsReader r(db);
+    done = Count(r, "SELECT count(*) FROM job WHERE status = 'done'");
+    EXPECT_GE(done, 1);
+    // Nothing left half-done: the in-flight solves finished and were stored.
+    EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'running'"), 0);
+    EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE outcome != 'converged'"), 0);
+    EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt"), done);
+    EXPECT_EQ(Count(r, "SELECT outcome = 'interrupted' FROM run"), 1);
+  }
+  const pid_t again = StartRun(study, db);
+  ASSERT_EQ(waitpid(again, &status, 0), again);
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const ResultsReader r(db);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'done'"), 6);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt"), 6);  // none solved twice
+}
+
+// A second Ctrl-C aborts the running solves: their jobs go back to pending.
+TEST(SweepRunner, SecondInterruptAbortsRunningSolves) {
+  const std::string study = kFixtures + "/small_n30.toml";
+  const std::string db = TempDb("abort");
+  const pid_t pid = StartRun(study, db);
+  ASSERT_GT(pid, 0);
+  for (int i = 0; i < 600; ++i) {  // until the root is stored and others run
+    usleep(50000);
+    if (!std::filesystem::exists(db)) continue;
+    try {
+      const ResultsReader r(db);
+      if (Count(r, "SELECT count(*) FROM job WHERE status = 'running'") >= 1 &&
+          Count(r, "SELECT count(*) FROM job WHERE status = 'done'") >= 1)
+        break;
+    } catch (const std::exception&) {
+    }
+  }
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  usleep(20000);
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  const ResultsReader r(db);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'running'"), 0);
+  EXPECT_GE(Count(r, "SELECT count(*) FROM job WHERE status = 'pending'"), 1);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE outcome = 'running'"), 0);
+  // An aborted run, unless its solves happened to finish between the signals.
+  EXPECT_EQ(Count(r, "SELECT outcome IN ('aborted', 'interrupted') FROM run"), 1);
+  EXPECT_EQ(WorkersOf(db), 0);
+}
+
 TEST(SweepRunner, BrokenStudyWritesNoDatabase) {
   const std::string db = TempDb("broken");
   const std::string cmd = std::string(CAVOPT_BINARY) + " run " + kFixtures +
