@@ -369,6 +369,7 @@ SweepRunner::Summary Sweep::Run() {
   const int64_t run_id = writer_.BeginRun(study_id_, o_.workers);
   InterruptScope interrupts;
   bool announced = false;
+  int aborted = 0;  // running jobs a second Ctrl-C sent back to pending
   for (;;) {
     if (g_interrupts >= 2) {
       for (auto& r : running_) {
@@ -377,6 +378,7 @@ SweepRunner::Summary Sweep::Run() {
         writer_.EndAttempt(r->job.job_id, r->attempt, "interrupted", "aborted by the user",
                            std::nullopt, Since(r->started));
         writer_.MarkPending(r->job.job_id);
+        ++aborted;
       }
       running_.clear();
       s_.outcome = SweepRunner::Outcome::kAborted;
@@ -424,7 +426,7 @@ SweepRunner::Summary Sweep::Run() {
   }
   if (s_.outcome != SweepRunner::Outcome::kAborted && g_interrupts > 0)
     s_.outcome = SweepRunner::Outcome::kInterrupted;
-  s_.pending = static_cast<int>(queue_.size());
+  s_.pending = static_cast<int>(queue_.size()) + aborted;
   if (o_.log && o_.live_progress) *o_.log << "\r\033[K" << std::flush;
   writer_.EndRun(run_id,
                  s_.outcome == SweepRunner::Outcome::kFinished      ? "finished"

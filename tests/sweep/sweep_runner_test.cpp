@@ -245,6 +245,9 @@ TEST(SweepRunner, SecondInterruptAbortsRunningSolves) {
   const ResultsReader r(db);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'running'"), 0);
   EXPECT_GE(Count(r, "SELECT count(*) FROM job WHERE status = 'pending'"), 1);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'pending'") +
+                Count(r, "SELECT count(*) FROM job WHERE status = 'done'"),
+            6);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE outcome = 'running'"), 0);
   // An aborted run, unless its solves happened to finish between the signals.
   EXPECT_EQ(Count(r, "SELECT outcome IN ('aborted', 'interrupted') FROM run"), 1);
