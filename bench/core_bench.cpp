@@ -4,6 +4,8 @@
 #include <benchmark/benchmark.h>
 
 #include "cli/blas_threads.hpp"
+#include "core/guidance_simulation.hpp"
+#include "core/rk4_propagator.hpp"
 #include "core/case_solver.hpp"
 #include "core/cav_transcription.hpp"
 
@@ -84,12 +86,44 @@ void BM_HessianN100(benchmark::State& state) {
   }
 }
 
+// One guidance cycle at N = 50 (spec §10): fly the nominal plan 10 s through
+// a +5 % dense atmosphere, then re-solve from the true state as the guidance
+// loop does (remaining plan and multipliers as the warm start).
+void BM_GuidanceCycleN50(benchmark::State& state) {
+  const CavParameters p;
+  CaseSolver::Options o;
+  o.ipopt.tolerance = 1e-6;
+  const CaseResult plan = SolveCase(o, p, 50);
+  if (!plan.Converged()) {
+    state.SkipWithError("plan did not converge");
+    return;
+  }
+  PropagationOptions env;
+  env.step = 1.0;
+  env.max_time = 10.0;
+  env.dispersion.density_scale = 1.05;
+  State<double> x0{};
+  for (int i = 0; i < kStateDim; ++i) x0[i] = plan.trajectory->Node(0)(i);
+  const PropagationResult leg = PropagateToImpact(p, x0, 0.0, InterpolatedControl(*plan.trajectory), env);
+  const CavParameters next = ResolveParameters(p, leg.final_state, 0.0);
+  const StartPoint duals{Eigen::VectorXd(), plan.summary.lambda, plan.summary.z_lo, plan.summary.z_up};
+  int iterations = 0;
+  for (auto _ : state) {
+    CaseSeed seed{next, 50, ResolveStart(next, 50, *plan.trajectory, 10.0, duals)};
+    const CaseResult r = SolveCase(o, next, 50, &seed);
+    if (!r.Converged()) state.SkipWithError("re-solve did not converge");
+    iterations = r.summary.iterations;
+  }
+  state.counters["ipopt_iterations"] = iterations;
+}
+
 BENCHMARK(BM_ColdSolveN100)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_WarmQminN100)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_WarmQminN50)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_WarmResolveSameN50)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_JacobianN100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HessianN100)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_GuidanceCycleN50)->Unit(benchmark::kMillisecond)->Iterations(5);
 
 }  // namespace
 }  // namespace cavopt

@@ -43,6 +43,25 @@ void Append(const PropagationResult& p, std::vector<double>* ts, std::vector<Nod
 
 }  // namespace
 
+CavParameters ResolveParameters(const CavParameters& nominal, const State<double>& x,
+                                double speed_window_mps) {
+  CavParameters p = nominal;
+  p.r0 = Eigen::Vector3d(x[kX], x[kY], x[kZ]);
+  p.v0 = Eigen::Vector3d(x[kVx], x[kVy], x[kVz]);
+  p.alpha0 = std::clamp(x[kAlpha], p.alpha_min, p.alpha_max);
+  p.sigma0 = x[kSigma];
+  p.speed_f_window = speed_window_mps;
+  p.relax_initial_path = true;
+  return p;
+}
+
+StartPoint ResolveStart(const CavParameters& next, int nodes, const LglTrajectory& plan,
+                        double t_into_plan, const StartPoint& multipliers) {
+  StartPoint start = multipliers;
+  start.x = CavTranscription(next, nodes - 1).Sample(RemainingPlan(plan, t_into_plan));
+  return start;
+}
+
 bool GuidanceSimulation::Options::IsValid(std::string* why) const {
   auto fail = [&](const char* w) {
     if (why) *why = w;
@@ -164,22 +183,14 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
 
     // Re-solve from the true state, alpha and sigma held (spec §10).
     const auto t_solve = Clock::now();
-    CavParameters p = nominal;
-    p.r0 = Eigen::Vector3d(x[kX], x[kY], x[kZ]);
-    p.v0 = Eigen::Vector3d(x[kVx], x[kVy], x[kVz]);
-    p.alpha0 = std::clamp(x[kAlpha], p.alpha_min, p.alpha_max);
-    p.sigma0 = x[kSigma];
-    p.speed_f_window = o.speed_window_mps;
-    p.relax_initial_path = true;
+    const CavParameters p = ResolveParameters(nominal, x, o.speed_window_mps);
     GuidanceCycle c;
     c.index = cycle;
     c.t_s = t;
     c.state = x;
     std::string invalid;
     if (p.IsValid(&invalid)) {
-      const CavTranscription next(p, o.nodes - 1);
-      StartPoint start = duals;
-      start.x = next.Sample(RemainingPlan(plan, t - plan_t0));
+      StartPoint start = ResolveStart(p, o.nodes, plan, t - plan_t0, duals);
       if (!o.warm_duals) start.lambda = start.z_lo = start.z_up = Eigen::VectorXd();
       CaseSeed seed{p, o.nodes, std::move(start)};
       CaseSolver::Options ro = o.solver;

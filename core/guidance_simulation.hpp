@@ -86,6 +86,15 @@ struct GuidanceResult {
   std::string Report(double cycle_s) const;
 };
 
+/// The problem a re-solve poses: the nominal mission from the true state x,
+/// alpha and sigma held, the V_f window, node-0 path constraints dropped.
+CavParameters ResolveParameters(const CavParameters& nominal, const State<double>& x,
+                                double speed_window_mps);
+/// Its warm start: the rest of `plan` from `t_into_plan` on, sampled on the
+/// new grid, with the multipliers of the solve that made the plan.
+StartPoint ResolveStart(const CavParameters& next, int nodes, const LglTrajectory& plan,
+                        double t_into_plan, const StartPoint& multipliers);
+
 /// Flies the nominal mission of `params` closed loop from its entry state.
 GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& options,
                                 const CavParameters& params);
