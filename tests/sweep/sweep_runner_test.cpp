@@ -85,6 +85,19 @@ q_min_kpa = [11.97, 15.0, 18.0, 21.0]
   EXPECT_EQ(Count(r, "SELECT outcome = 'finished' FROM run"), 1);
 }
 
+// Polls the database of a running `cavopt run` until `sql` gives 1 (30 s at most).
+void WaitUntil(const std::string& db, const std::string& sql) {
+  for (int i = 0; i < 600; ++i) {
+    usleep(50000);
+    if (!std::filesystem::exists(db)) continue;
+    try {
+      const ResultsReader r(db);
+      if (Count(r, sql) == 1) return;
+    } catch (const std::exception&) {  // the schema may still be being created
+    }
+  }
+}
+
 pid_t StartRun(const std::string& study, const std::string& db) {
   const pid_t pid = fork();
   if (pid == 0) {
@@ -113,15 +126,7 @@ TEST(SweepRunner, KilledRunResumesWithEveryCaseSolvedExactlyOnce) {
   ASSERT_GT(pid, 0);
   // Kill it once two jobs are stored and others are in flight.
   std::map<int64_t, std::string> finished_before;
-  for (int i = 0; i < 600; ++i) {
-    usleep(50000);
-    if (!std::filesystem::exists(db)) continue;
-    try {
-      const ResultsReader r(db);
-      if (Count(r, "SELECT count(*) FROM job WHERE status = 'done'") >= 2) break;
-    } catch (const std::exception&) {  // the schema may still be being created
-    }
-  }
+  WaitUntil(db, "SELECT count(*) >= 2 FROM job WHERE status = 'done'");
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -185,15 +190,7 @@ TEST(SweepRunner, InterruptLetsRunningSolvesFinishThenResumes) {
   const std::string db = TempDb("interrupt");
   const pid_t pid = StartRun(study, db);
   ASSERT_GT(pid, 0);
-  for (int i = 0; i < 600; ++i) {  // until the cold root is stored
-    usleep(50000);
-    if (!std::filesystem::exists(db)) continue;
-    try {
-      const ResultsReader r(db);
-      if (Count(r, "SELECT count(*) FROM job WHERE status = 'done'") >= 1) break;
-    } catch (const std::exception&) {
-    }
-  }
+  WaitUntil(db, "SELECT count(*) >= 1 FROM job WHERE status = 'done'");  // the cold root
   ASSERT_EQ(kill(pid, SIGINT), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
@@ -224,17 +221,8 @@ TEST(SweepRunner, SecondInterruptAbortsRunningSolves) {
   const std::string db = TempDb("abort");
   const pid_t pid = StartRun(study, db);
   ASSERT_GT(pid, 0);
-  for (int i = 0; i < 600; ++i) {  // until the root is stored and others run
-    usleep(50000);
-    if (!std::filesystem::exists(db)) continue;
-    try {
-      const ResultsReader r(db);
-      if (Count(r, "SELECT count(*) FROM job WHERE status = 'running'") >= 1 &&
-          Count(r, "SELECT count(*) FROM job WHERE status = 'done'") >= 1)
-        break;
-    } catch (const std::exception&) {
-    }
-  }
+  // Until the root is stored and others run.
+  WaitUntil(db, "SELECT sum(status = 'running') >= 1 AND sum(status = 'done') >= 1 FROM job");
   ASSERT_EQ(kill(pid, SIGINT), 0);
   usleep(20000);
   ASSERT_EQ(kill(pid, SIGINT), 0);
