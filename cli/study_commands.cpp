@@ -110,6 +110,12 @@ int Run(RunArgs& a) {
   }
 }
 
+std::string Fmt1(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f", v);
+  return b;
+}
+
 int Status(const std::string& db) {
   try {
     const ResultsReader r(db);
@@ -129,11 +135,14 @@ int Status(const std::string& db) {
                 scalar("SELECT count(*) FROM attempt"),
                 scalar("SELECT count(*) FROM attempt WHERE seed_job_id IS NOT NULL"),
                 scalar("SELECT count(*) FROM attempt WHERE seed_job_id IS NULL"));
-    std::printf("mean iterations of converged attempts: warm %.1f, cold %.1f\n",
-                scalar("SELECT avg(iterations) FROM attempt WHERE outcome = 'converged'"
-                       " AND seed_job_id IS NOT NULL"),
-                scalar("SELECT avg(iterations) FROM attempt WHERE outcome = 'converged'"
-                       " AND seed_job_id IS NULL"));
+    auto mean_iterations = [&](const char* seeded) {
+      Statement st = d.Prepare(std::string("SELECT avg(iterations) FROM attempt WHERE outcome ="
+                                           " 'converged' AND seed_job_id ") + seeded);
+      st.Step();
+      return st.IsNull(0) ? std::string("-") : Fmt1(st.Double(0));
+    };
+    std::printf("mean iterations of converged attempts: warm %s, cold %s\n",
+                mean_iterations("IS NOT NULL").c_str(), mean_iterations("IS NULL").c_str());
     Statement studies = d.Prepare(
         "SELECT s.name, count(*), sum(j.status = 'done'), sum(j.status = 'failed'),"
         " sum(j.status IN ('pending', 'running')), s.last_run_at FROM study s"

@@ -280,6 +280,8 @@ int ResultsWriter::ResetInterrupted() {
   db_.Prepare("UPDATE attempt SET outcome = 'interrupted', finished_at = ?,"
               " reason = 'the run was killed' WHERE outcome = 'running'")
       .Bind(1, UtcNow()).Run();
+  // The run that left them (its finished_at stays NULL: it never finished).
+  db_.Prepare("UPDATE run SET outcome = 'interrupted' WHERE outcome = 'running'").Run();
   t.Commit();
   return n;
 }

@@ -49,7 +49,8 @@ class ResultsWriter {
   /// A job that produced no solution (crash, timeout, invalid case).
   void RecordFailure(int64_t job_id, const std::string& reason, double wall_seconds = 0.0);
   /// Jobs left `running` by a killed run go back to pending (their open
-  /// attempts become 'interrupted'); returns how many.
+  /// attempts, and the run itself, become 'interrupted'); returns how many.
+  /// Only for a caller that holds the run lock (no other run is active).
   int ResetInterrupted();
 
   /// MarkRunning plus a new `attempt` row; returns the attempt's number.

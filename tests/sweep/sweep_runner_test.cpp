@@ -167,6 +167,8 @@ TEST(SweepRunner, KilledRunResumesWithEveryCaseSolvedExactlyOnce) {
     EXPECT_EQ(s.Text(0), at) << id;
   }
   EXPECT_EQ(Count(r, "SELECT count(*) FROM run"), 2);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM run WHERE outcome = 'interrupted'"), 1);  // the killed one
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM run WHERE outcome = 'running'"), 0);
   // Warm starts take far fewer iterations than the cold one.
   Statement w = r.db().Prepare(
       "SELECT avg(iterations) FILTER (WHERE seed_job_id IS NOT NULL),"
