@@ -78,3 +78,23 @@ TEST(StatusCommand, SummarizesARunDatabase) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(GuideCommand, FliesAndReportsTheFlight) {
+  // A coarse flight (few re-solves) to keep the test quick.
+  const CliRun r = RunCli("guide --nodes 25 --cycle 100 --step 2 --mass-offset 0.01");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  for (const char* s : {"Initial plan            converged", "Impact                  yes",
+                        "Terminal errors", "T_CL, T_OL, dTf", "Real-time margin", "cycle   1"})
+    EXPECT_NE(r.out.find(s), std::string::npos) << s << "\n" << r.out;
+}
+
+TEST(GuideCommand, BadOptionsExitTwo) {
+  const CliRun r = RunCli("guide --cycle 10 --step 20");
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.out.find("step_s"), std::string::npos) << r.out;
+  EXPECT_EQ(RunCli("guide --mass-offset -2").rc, 2);
+}
+
+}  // namespace
