@@ -52,8 +52,10 @@ int Plan(const PlanArgs& a) {
     const ResultsReader r(a.db);
     JobSelector sel;
     sel.where = "status = 'done'";
-    for (const JobRecord& j : r.Jobs(sel)) stored[j.case_hash] = j.job_id;
-    for (const JobRecord& j : r.Jobs(sel)) solved.push_back({-j.job_id, j.spec});
+    for (const JobRecord& j : r.Jobs(sel)) {
+      stored[j.case_hash] = j.job_id;
+      solved.push_back({-j.job_id, j.spec});
+    }
   }
   int already = 0;
   for (size_t i = 0; i < cases.size(); ++i) {

@@ -45,6 +45,7 @@ CaseDistance::CaseDistance(const std::vector<CaseSpec>& cases) {
     }
     a.log = a.lo > 0 && a.hi >= 10 * a.lo;
     a.weight = a.name == "nodes" ? 0.25 : 1.0;
+    if (a.name == "nodes") nodes_axis_ = axes_.size();
     axes_.push_back(a);
   }
 }
@@ -57,22 +58,29 @@ double CaseDistance::Coordinate(const Axis& a, const CaseSpec& c) const {
   return (*v - a.lo) / (a.hi - a.lo);
 }
 
-double CaseDistance::Distance(const CaseSpec& x, const CaseSpec& y, bool with_nodes) const {
+CaseDistance::Point CaseDistance::At(const CaseSpec& c) const {
+  Point p;
+  for (const Axis& a : axes_) p.coords.push_back(a.weight * Coordinate(a, c));
+  p.branch = c.Get("branch");
+  return p;
+}
+
+double CaseDistance::Between(const Point& x, const Point& y, bool with_nodes) const {
   double d2 = 0.0;
-  for (const Axis& a : axes_) {
-    if (!with_nodes && a.name == "nodes") continue;
-    const double dx = a.weight * (Coordinate(a, x) - Coordinate(a, y));
+  for (size_t i = 0; i < axes_.size(); ++i) {
+    if (!with_nodes && i == nodes_axis_) continue;
+    const double dx = x.coords[i] - y.coords[i];
     d2 += dx * dx;
   }
-  if (x.Get("branch") != y.Get("branch")) d2 += 1e12;  // mirror images: out of reach
+  if (x.branch != y.branch) d2 += 1e12;  // mirror images: out of reach
   return std::sqrt(d2);
 }
 
 double CaseDistance::operator()(const CaseSpec& a, const CaseSpec& b) const {
-  return Distance(a, b, true);
+  return Between(At(a), At(b), true);
 }
 double CaseDistance::Physical(const CaseSpec& a, const CaseSpec& b) const {
-  return Distance(a, b, false);
+  return Between(At(a), At(b), false);
 }
 
 bool SeedPlanner::Options::IsValid(std::string* why) const {
@@ -95,13 +103,16 @@ std::vector<PlannedJob> PlanSeeds(const SeedPlanner::Options& o, const CaseSpec&
   for (const auto& j : solved) all.push_back(j.spec);
   const CaseDistance dist(all);
 
+  std::vector<CaseDistance::Point> points;  // of todo, in its order
+  for (const auto& j : todo) points.push_back(dist.At(j.spec));
+  const CaseDistance::Point base_point = dist.At(base);
   struct Seed {
     int64_t job_id;
-    const CaseSpec* spec;
+    CaseDistance::Point point;
     double finish;
   };
   std::vector<Seed> seeds;
-  for (const auto& j : solved) seeds.push_back({j.job_id, &j.spec, 0.0});
+  for (const auto& j : solved) seeds.push_back({j.job_id, dist.At(j.spec), 0.0});
   std::vector<double> free_at(static_cast<size_t>(o.workers), 0.0);
   std::vector<bool> planned(todo.size(), false);
   std::vector<PlannedJob> plan;
@@ -110,7 +121,8 @@ std::vector<PlannedJob> PlanSeeds(const SeedPlanner::Options& o, const CaseSpec&
   // the one nearest the base when nothing can seed anything yet.
   size_t nearest_base = 0;
   for (size_t i = 1; i < todo.size(); ++i)
-    if (dist.Physical(todo[i].spec, base) < dist.Physical(todo[nearest_base].spec, base))
+    if (dist.Between(points[i], base_point, false) <
+        dist.Between(points[nearest_base], base_point, false))
       nearest_base = i;
 
   for (size_t n = 0; n < todo.size(); ++n) {
@@ -125,7 +137,7 @@ std::vector<PlannedJob> PlanSeeds(const SeedPlanner::Options& o, const CaseSpec&
       const double scale = CostScale(c);
       const bool cold_only = o.mode == SeedingMode::kCold || todo[i].cold;
       const bool cold_ok = cold_only ||
-                           dist.Physical(c, base) == 0.0 ||
+                           dist.Between(points[i], base_point, false) == 0.0 ||
                            (seeds.empty() && i == nearest_base);
       auto consider = [&](std::optional<int64_t> seed, double d, double start, double cost) {
         const double finish = start + cost;
@@ -137,7 +149,7 @@ std::vector<PlannedJob> PlanSeeds(const SeedPlanner::Options& o, const CaseSpec&
       if (cold_ok) consider(std::nullopt, 0.0, t, scale * o.cold_cost);
       if (cold_only) continue;
       for (const Seed& s : seeds) {
-        const double d = dist(c, *s.spec);
+        const double d = dist.Between(points[i], s.point);
         if (d >= 1e3) continue;  // another branch
         consider(s.job_id, d, std::max(t, s.finish),
                  scale * (o.warm_cost + o.warm_cost_per_distance * d));
@@ -155,7 +167,7 @@ std::vector<PlannedJob> PlanSeeds(const SeedPlanner::Options& o, const CaseSpec&
     }
     planned[best_i] = true;
     free_at[w] = best.est_finish;
-    seeds.push_back({best.job_id, &todo[best_i].spec, best.est_finish});
+    seeds.push_back({best.job_id, points[best_i], best.est_finish});
     plan.push_back(best);
   }
   return plan;
@@ -164,8 +176,9 @@ std::vector<PlannedJob> PlanSeeds(const SeedPlanner::Options& o, const CaseSpec&
 std::vector<int64_t> NearestFirst(const CaseDistance& distance, const CaseSpec& spec,
                                   const std::vector<PlanInput>& candidates) {
   std::vector<std::pair<double, int64_t>> v;
+  const CaseDistance::Point at = distance.At(spec);
   for (const auto& c : candidates) {
-    const double d = distance(spec, c.spec);
+    const double d = distance.Between(at, distance.At(c.spec));
     if (d < 1e3) v.emplace_back(d, c.job_id);
   }
   std::sort(v.begin(), v.end());

@@ -29,6 +29,15 @@ class CaseDistance {
   /// The distance without the node count (0 = the same physical case).
   double Physical(const CaseSpec& a, const CaseSpec& b) const;
 
+  /// A case's normalized coordinates, computed once for many distances
+  /// (the planner's inner loop).
+  struct Point {
+    std::vector<double> coords;  // weighted, one per axis
+    ParamValue branch;
+  };
+  Point At(const CaseSpec& c) const;
+  double Between(const Point& a, const Point& b, bool with_nodes = true) const;
+
  private:
   struct Axis {
     std::string name;
@@ -37,8 +46,8 @@ class CaseDistance {
     double weight = 1.0;
   };
   double Coordinate(const Axis& axis, const CaseSpec& c) const;
-  double Distance(const CaseSpec& a, const CaseSpec& b, bool with_nodes) const;
   std::vector<Axis> axes_;
+  size_t nodes_axis_ = 0;
 };
 
 struct PlanInput {

@@ -183,18 +183,22 @@ void Sweep::Prepare() {
   auto add = [&](const StudyDefinition& st) {
     const int64_t study_id =
         writer_.AddStudy({st.name, st.description, st.file_path, st.file_text});
-    int position = 0;
-    for (const StudyCase& c : st.DistinctCases())
-      writer_.LinkJob(study_id, writer_.AddJob(c.spec), position++);
-    return study_id;
+    std::vector<int64_t> ids;
+    for (const StudyCase& c : st.DistinctCases()) {
+      ids.push_back(writer_.AddJob(c.spec));
+      writer_.LinkJob(study_id, ids.back(), static_cast<int>(ids.size()) - 1);
+    }
+    return std::pair{study_id, ids};
   };
-  study_id_ = add(study_);
+  const auto [study_id, job_ids] = add(study_);
+  study_id_ = study_id;
   for (const StudyDefinition& inc : study_.included) add(inc);
   const std::vector<StudyCase> cases = study_.DistinctCases();
   s_.cases = total_ = static_cast<int>(cases.size());
   std::vector<PlanInput> todo;
-  for (const StudyCase& c : cases) {
-    const int64_t id = writer_.AddJob(c.spec);
+  for (size_t i = 0; i < cases.size(); ++i) {
+    const StudyCase& c = cases[i];
+    const int64_t id = job_ids[i];
     const std::string status = reader_.Job(id).status;
     if (status == "done") ++s_.already_done;
     else if (status == "failed" && !o_.retry_failed) ++s_.failed;
