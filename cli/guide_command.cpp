@@ -48,6 +48,10 @@ void AddGuideCommand(CLI::App& app, int* exit_code) {
   c->add_option("--ld-offset", a->ld_offset, "True lift = (1 + this) x nominal")->capture_default_str();
   c->add_option("--density-offset", a->density_offset, "True rho0 = (1 + this) x nominal")->capture_default_str();
   c->add_option("--tol", a->tol, "Ipopt tol of the solves")->capture_default_str();
+  c->add_option("--solve-budget", a->options.max_solve_seconds,
+                "Wall-clock budget of one re-solve [s]; 0: one cycle")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   c->add_option("--resolve-retries", a->options.resolve_retries,
                 "0: a failed re-solve ends the closed loop (thesis); N: retry next cycle")
       ->capture_default_str();

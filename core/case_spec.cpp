@@ -76,6 +76,9 @@ std::vector<ParamInfo> MakeTable() {
       {"resolve_retries", K::kInteger, int64_t{0}, 0, 1000, false, {},
        "0: a failed re-solve ends the closed loop (thesis); N: retry next cycle, N times in a row",
        true},
+      // Schema v4.
+      {"guidance_solve_budget_s", K::kReal, 0.0, 0, 1000, false, {},
+       "wall-clock budget of one re-solve [s]; 0: one guidance cycle", true},
   };
 }
 
@@ -276,6 +279,7 @@ GuidanceSimulation::Options CaseSpec::GuidanceOptions() const {
   g.dispersion.lift_scale = 1.0 + Real("ld_offset");
   g.dispersion.density_scale = 1.0 + Real("density_offset");
   g.resolve_retries = static_cast<int>(std::get<int64_t>(Get("resolve_retries")));
+  g.max_solve_seconds = Real("guidance_solve_budget_s");
   g.solver = SolverOptions();
   return g;
 }
@@ -310,7 +314,7 @@ bool CaseSpec::IsValid(std::string* why) const {
   }
   if (!IsGuidance()) {
     for (const char* g : {"speed_window_mps", "mass_offset", "ld_offset", "density_offset",
-                          "resolve_retries"})
+                          "resolve_retries", "guidance_solve_budget_s"})
       if (Real(g) != 0.0) {
         if (why) *why = std::string(g) + ": only for mode = \"guidance\"";
         return false;

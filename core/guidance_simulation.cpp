@@ -13,21 +13,30 @@ namespace cavopt {
 namespace {
 
 // The rest of a plan from `offset` seconds on, as a trajectory of its own
-// (t = 0 at the offset): the warm start of the next re-solve.
+// (t = 0 at the offset): the warm start of the next re-solve. The state is
+// moved onto the true state at t = 0 by a correction that fades linearly to
+// nothing at the plan's end. Without it the seed jumps between node 0 (fixed
+// to the true state) and node 1, and the LGL differentiation matrix
+// (|D_00| = N(N+1)/4) turns a 1 m/s miss into a scaled defect of ~0.1.
 class RemainingPlan final : public Trajectory {
  public:
-  RemainingPlan(const LglTrajectory& plan, double offset) : plan_(plan), offset_(offset) {}
+  RemainingPlan(const LglTrajectory& plan, double offset, const NodeVector& correction)
+      : plan_(plan), offset_(offset), correction_(correction) {}
   double FinalTime() const override { return std::max(plan_.FinalTime() - offset_, 1.0); }
-  NodeVector At(double t) const override { return plan_.At(t + offset_); }
+  NodeVector At(double t) const override {
+    const double fade = std::clamp(1.0 - t / FinalTime(), 0.0, 1.0);
+    return plan_.At(t + offset_) + fade * correction_;
+  }
 
  private:
   const LglTrajectory& plan_;
   double offset_;
+  NodeVector correction_;
 };
 
 // The plan's control law in true time (the plan started at t0).
-ControlLaw PlanControl(const LglTrajectory& plan, double t0) {
-  ControlLaw law = InterpolatedControl(plan);
+ControlLaw PlanControl(const CavParameters& params, const LglTrajectory& plan, double t0) {
+  ControlLaw law = InterpolatedControl(plan, params.alpha_min, params.alpha_max);
   return [law = std::move(law), t0](double t, const State<double>& x) { return law(t - t0, x); };
 }
 
@@ -57,8 +66,15 @@ CavParameters ResolveParameters(const CavParameters& nominal, const State<double
 
 StartPoint ResolveStart(const CavParameters& next, int nodes, const LglTrajectory& plan,
                         double t_into_plan, const StartPoint& multipliers) {
+  const CavTranscription to(next, nodes - 1);
   StartPoint start = multipliers;
-  start.x = CavTranscription(next, nodes - 1).Sample(RemainingPlan(plan, t_into_plan));
+  NodeVector correction = NodeVector::Zero();
+  const NodeVector predicted = plan.At(t_into_plan);
+  const double truth[kStateDim] = {next.r0.x(), next.r0.y(), next.r0.z(), next.v0.x(),
+                                   next.v0.y(), next.v0.z(), next.alpha0.value_or(predicted(kAlpha)),
+                                   next.sigma0.value_or(predicted(kSigma))};
+  for (int i = 0; i < kStateDim; ++i) correction(i) = truth[i] - predicted(i);
+  start.x = to.Sample(RemainingPlan(plan, t_into_plan, correction));
   return start;
 }
 
@@ -165,12 +181,12 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
   for (int cycle = 1;; ++cycle) {
     if (!closed || plan_t0 + plan.FinalTime() - t < min_remaining) {
       env.max_time = o.max_time_s;  // open loop to impact
-      leg = PropagateToImpact(nominal, x, t, PlanControl(plan, plan_t0), env);
+      leg = PropagateToImpact(nominal, x, t, PlanControl(nominal, plan, plan_t0), env);
       Append(leg, &ts, &vs);
       break;
     }
     env.max_time = t + o.cycle_s;
-    leg = PropagateToImpact(nominal, x, t, PlanControl(plan, plan_t0), env);
+    leg = PropagateToImpact(nominal, x, t, PlanControl(nominal, plan, plan_t0), env);
     Append(leg, &ts, &vs);
     if (leg.impacted) break;
     t = leg.impact_time;  // the end of the cycle
@@ -195,8 +211,11 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
       CaseSeed seed{p, o.nodes, std::move(start)};
       CaseSolver::Options ro = o.solver;
       ro.verify = false;
-      // A plan that arrives after its cycle is of no use: bound the solve.
-      ro.ipopt.max_cpu_seconds = o.max_solve_seconds > 0 ? o.max_solve_seconds : o.cycle_s;
+      // A plan that arrives after its budget is of no use in flight: Ipopt
+      // gets what is left of it after the seed was built (wall clock).
+      const double budget = o.max_solve_seconds > 0 ? o.max_solve_seconds : o.cycle_s;
+      const double spent = std::chrono::duration<double>(Clock::now() - t_solve).count();
+      ro.ipopt.max_wall_seconds = std::max(budget - spent, 1e-3);
       const CaseResult r = SolveCase(ro, p, o.nodes, &seed);
       c.status = r.summary.status;
       c.iterations = r.TotalIterations();

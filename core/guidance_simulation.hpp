@@ -32,8 +32,10 @@ struct GuidanceSimulation {
     double speed_window_mps = 0.0;
     /// Solver of the initial plan (from the program's guess) and the re-solves.
     CaseSolver::Options solver;
-    /// A re-solve is stopped (and counts as failed) after this CPU time;
-    /// <= 0 = one cycle, since a later plan is of no use in flight.
+    /// The budget of one re-solve, wall clock from the true state to the new
+    /// plan: Ipopt does not begin an iteration that would end past it, and a
+    /// re-solve stopped so counts as failed (max_time). <= 0 = one cycle,
+    /// since a later plan is of no use in flight.
     double max_solve_seconds = 0.0;
     /// Seed the re-solves with the previous solve's multipliers too.
     bool warm_duals = true;

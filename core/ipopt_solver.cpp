@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <optional>
 #include <sstream>
 
 namespace cavopt {
@@ -24,10 +25,31 @@ double Clip(double v) { return std::clamp(v, -kIpoptInf, kIpoptInf); }
 // The adapter from our Nlp to Ipopt's TNLP.
 class TnlpAdapter : public Ipopt::TNLP {
  public:
-  TnlpAdapter(const Nlp& nlp, const StartPoint& start, bool with_duals,
+  using Clock = std::chrono::steady_clock;
+  TnlpAdapter(const Nlp& nlp, const StartPoint& start, bool with_duals, double max_wall_seconds,
               IpoptSolver::Summary* out)
       : nlp_(nlp), start_(start), with_duals_(with_duals), out_(out) {
     nlp_.Bounds(&x_lo_, &x_up_, &g_lo_, &g_up_);
+    last_iteration_end_ = Clock::now();
+    if (max_wall_seconds > 0)
+      deadline_ = last_iteration_end_ + std::chrono::duration_cast<Clock::duration>(
+                                            std::chrono::duration<double>(max_wall_seconds));
+  }
+  bool DeadlinePassed() const { return deadline_passed_; }
+
+  // Called by Ipopt after every iteration; false stops it. An iteration that
+  // could end past the deadline (judged by twice the longest one so far: a
+  // restoration step or an inertia correction costs more) is not begun, so
+  // the call returns within its budget.
+  bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
+                             Number, Number, Number, Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
+    if (!deadline_) return true;
+    const Clock::time_point now = Clock::now();
+    longest_iteration_ = std::max(longest_iteration_, now - last_iteration_end_);
+    last_iteration_end_ = now;
+    if (now + 2 * longest_iteration_ > *deadline_) deadline_passed_ = true;
+    return !deadline_passed_;
   }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac, Index& nnz_h,
@@ -128,6 +150,10 @@ class TnlpAdapter : public Ipopt::TNLP {
   bool with_duals_;
   IpoptSolver::Summary* out_;
   Eigen::VectorXd x_lo_, x_up_, g_lo_, g_up_;
+  std::optional<Clock::time_point> deadline_;
+  Clock::time_point last_iteration_end_;
+  Clock::duration longest_iteration_{0};
+  bool deadline_passed_ = false;
 };
 
 SolveStatus FromIpopt(Ipopt::ApplicationReturnStatus s) {
@@ -297,13 +323,20 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
     summary->ipopt_status = "Ipopt initialization failed";
     return;
   }
-  Ipopt::SmartPtr<Ipopt::TNLP> tnlp = new TnlpAdapter(nlp, start, with_duals, summary);
+  // Ipopt's SmartPtr is intrusive: it takes the object from new.
+  Ipopt::SmartPtr<TnlpAdapter> adapter =
+      new TnlpAdapter(nlp, start, with_duals, options.max_wall_seconds, summary);
+  Ipopt::SmartPtr<Ipopt::TNLP> tnlp = Ipopt::GetRawPtr(adapter);
   const auto t0 = std::chrono::steady_clock::now();
   const Ipopt::ApplicationReturnStatus rc = app->OptimizeTNLP(tnlp);
   summary->solve_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary->status = FromIpopt(rc);
   summary->ipopt_status = IpoptName(rc);
+  if (rc == Ipopt::User_Requested_Stop && adapter->DeadlinePassed()) {
+    summary->status = SolveStatus::kMaxTime;
+    summary->ipopt_status = "User_Requested_Stop (max_wall_seconds)";
+  }
   if (Ipopt::SmartPtr<Ipopt::SolveStatistics> st = app->Statistics(); IsValid(st)) {
     summary->iterations = st->IterationCount();
     Number dual_inf, constr_viol, compl_, kkt;

@@ -102,14 +102,24 @@ PropagationResult PropagateToImpact(const CavParameters& params, const State<dou
   return out;
 }
 
-ControlLaw InterpolatedControl(const LglTrajectory& solution) {
+ControlLaw InterpolatedControl(const LglTrajectory& solution, double alpha_min,
+                               double alpha_max) {
   // Only the two control columns are interpolated (the hot loop of RK4).
   BarycentricInterpolant u(solution.tau(), solution.values().rightCols(kControlDim));
   const double tf = solution.FinalTime();
-  return [u = std::move(u), tf](double t, const State<double>&) {
-    const double tau = 2.0 * std::min(std::max(t, 0.0), tf) / tf - 1.0;
-    const Eigen::VectorXd v = u(tau);
-    return Control<double>{v(0), v(1)};
+  const Eigen::VectorXd u_final = solution.values().row(solution.NumNodes() - 1).tail(kControlDim);
+  return [u = std::move(u), u_final, tf, alpha_min, alpha_max](double t, const State<double>& x) {
+    if (t <= tf) {
+      const Eigen::VectorXd v = u(2.0 * std::max(t, 0.0) / tf - 1.0);
+      return Control<double>{v(0), v(1)};
+    }
+    // Past tf the rates are held at their final values (spec §8, §10), but
+    // alpha stops at its bounds: a held u_alpha of ~10 deg/s would otherwise
+    // wind alpha through thousands of degrees in a long open-loop flight and
+    // the drag polar (C_D = C_D0 + K C_L^2) would blow the state up.
+    double ua = u_final(0);
+    if ((x[kAlpha] >= alpha_max && ua > 0) || (x[kAlpha] <= alpha_min && ua < 0)) ua = 0.0;
+    return Control<double>{ua, u_final(1)};
   };
 }
 
@@ -118,7 +128,7 @@ Verification VerifyByPropagation(const CavParameters& params, const LglTrajector
   State<double> x0;
   const NodeVector n0 = solution.Node(0);
   for (int i = 0; i < kStateDim; ++i) x0[i] = n0(i);
-  PropagationResult p = PropagateToImpact(params, x0, 0.0, InterpolatedControl(solution), options);
+  PropagationResult p = PropagateToImpact(params, x0, 0.0, InterpolatedControl(solution, params.alpha_min, params.alpha_max), options);
   const NodeVector nf = solution.Node(solution.NumNodes() - 1);
   Verification v;
   v.impacted = p.impacted;

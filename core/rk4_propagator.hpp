@@ -35,8 +35,10 @@ PropagationResult PropagateToImpact(const CavParameters& params, const State<dou
                                     double t0, const ControlLaw& law,
                                     const PropagationOptions& options);
 
-/// The control law of a pseudospectral solution: u(t) interpolated, held past tf.
-ControlLaw InterpolatedControl(const LglTrajectory& solution);
+/// The control law of a pseudospectral solution: u(t) interpolated; past tf
+/// the final rates are held, except that alpha stops at [alpha_min, alpha_max].
+ControlLaw InterpolatedControl(const LglTrajectory& solution, double alpha_min,
+                               double alpha_max);
 
 /// One RK4 step of the SI dynamics under a time-only control.
 State<double> Rk4Step(const State<double>& x, double t, double h,

@@ -211,6 +211,17 @@ def dispersion_label(r):
     return ", ".join(parts) or "unperturbed"
 
 
+def solve_budget(db, study):
+    """The study's re-solve budget [s] (schema v4), or None (one cycle)."""
+    conn = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
+    if "guidance_solve_budget_s" not in [r[1] for r in conn.execute("PRAGMA table_info(job)")]:
+        return None
+    v = conn.execute("SELECT max(j.guidance_solve_budget_s) FROM job j JOIN study_job"
+                     " USING (job_id) JOIN study s USING (study_id) WHERE s.name = ?",
+                     (study,)).fetchone()[0]
+    return v if v and v > 0 else None
+
+
 def guidance_figures(cavopt, db, study, out, written, max_tracks=14):
     csv_dir = os.path.join(out, "csv")
     os.makedirs(csv_dir, exist_ok=True)
@@ -253,6 +264,9 @@ def guidance_figures(cavopt, db, study, out, written, max_tracks=14):
         ax.semilogy(col(c, "t_s"), col(c, "solve_seconds"), ".-", lw=0.6, ms=3, label=labels[j])
     ax.axhline(cycle_s, color="red", ls="--", label=f"cycle length {cycle_s:g} s")
     ax.axhline(1.0, color="gray", ls=":", label="1 s")
+    budget = solve_budget(db, study)
+    if budget:
+        ax.axhline(budget, color="orange", ls="-.", label=f"re-solve budget {budget:g} s")
     ax.set_xlabel("time of the re-solve [s]")
     ax.set_ylabel("solve time [s]")
     ax.set_title(f"{study}: re-solve time per guidance cycle (N = {runs[0]['nodes']})")

@@ -113,7 +113,25 @@ def guidance_table(db, study):
                  f"{100 * r['density_offset']:+.2f} %", f"±{r['speed_window_mps']:g}"]
         cells += [fmt(r[c], p) for c, _, p in GUIDANCE]
         out.append("| " + " | ".join(cells) + " |")
+    out += ["", resolve_statistics(db, study)]
     return "\n".join(out) + "\n"
+
+
+def resolve_statistics(db, study):
+    """One sentence on every re-solve of a guidance study: how many, how many
+    failed or ran out of budget, and their times (median, 99th pct, max)."""
+    c = db.execute("SELECT c.status, c.solve_seconds FROM guidance_cycle c"
+                   " JOIN study_job USING (job_id) JOIN study s USING (study_id)"
+                   " WHERE s.name = ?", (study,)).fetchall()
+    if not c:
+        return ""
+    t = [r["solve_seconds"] for r in c]
+    failed = sum(r["status"] != "converged" for r in c)
+    budget = sum(r["status"] == "max_time" for r in c)
+    return (f"Re-solves: {len(c)}, of which {failed} did not converge ({budget} stopped by"
+            f" their time budget); median {percentile(t, 0.5):.3f} s, 99th percentile"
+            f" {percentile(t, 0.99):.2f} s, longest {max(t):.2f} s;"
+            f" {sum(x > 1.0 for x in t)} took over 1 s.\n")
 
 
 def main():

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/cav_transcription.hpp"
+
 namespace cavopt {
 namespace {
 
@@ -46,6 +48,63 @@ TEST(GuidanceSimulation, DispersionActsOnTheEnvironmentOnly) {
                 (nominal.flown->At(300.0) - dense.flown->At(300.0)).head<3>().norm(),
             1.0);
   EXPECT_LT(dense.e_pos_m, 5000.0);
+}
+
+// The re-solve's seed starts exactly at the true state (node 0 is fixed
+// there) and keeps the plan's end, so the first defects do not see a jump.
+TEST(GuidanceSimulation, ResolveSeedStartsAtTheTrueState) {
+  const CavParameters nominal = CavParameters::Nominal();
+  const CaseResult plan = SolveCase(CaseSolver::Options{}, nominal, 25);
+  ASSERT_TRUE(plan.Converged() && plan.trajectory);
+  const double t = 100.0;
+  const NodeVector predicted = plan.trajectory->At(t);
+  State<double> truth{};
+  for (int i = 0; i < kStateDim; ++i) truth[i] = predicted(i);
+  truth[kX] += 300.0;  // a dispersed vehicle: 300 m off, 2 m/s fast
+  truth[kVy] += 2.0;
+  const CavParameters next = ResolveParameters(nominal, truth, 0.0);
+  const StartPoint seed = ResolveStart(next, 25, *plan.trajectory, t, StartPoint{});
+  const CavTranscription to(next, 24);
+  const LglTrajectory s = to.Decode(seed.x);
+  for (int i = 0; i < kStateDim; ++i) EXPECT_NEAR(s.Node(0)(i), truth[i], 1e-6 * (1 + std::abs(truth[i])));
+  const NodeVector end = plan.trajectory->Node(plan.trajectory->NumNodes() - 1);
+  for (int i = 0; i < kStateDim; ++i)
+    EXPECT_NEAR(s.Node(24)(i), end(i), 1e-6 * (1 + std::abs(end(i))));
+  EXPECT_NEAR(s.FinalTime(), plan.trajectory->FinalTime() - t, 1e-9);
+  // The first nodes' defects are those of the undisturbed seed: the 2 m/s is
+  // spread over the remaining flight. Put between node 0 and node 1 it would
+  // add |D_00| * 2 m/s / v_c = 150 * 2.5e-4 = 0.04 to the node-0 defect.
+  State<double> on_plan{};
+  for (int i = 0; i < kStateDim; ++i) on_plan[i] = predicted(i);
+  const CavParameters same = ResolveParameters(nominal, on_plan, 0.0);
+  const CavTranscription to_same(same, 24);
+  Eigen::VectorXd g(to.NumConstraints()), g_same(to.NumConstraints());
+  to.Constraints(seed.x, &g);
+  to_same.Constraints(ResolveStart(same, 25, *plan.trajectory, t, StartPoint{}).x, &g_same);
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < kStateDim; ++i)
+      EXPECT_LT(std::abs(g(to.DefectRow(k, i)) - g_same(to.DefectRow(k, i))), 1e-2) << k << " " << i;
+}
+
+// A re-solve budget too short for any re-solve: each one stops at it (status
+// max_time), the loop stays closed through resolve_retries failures in a row,
+// then the vehicle flies the last plan open loop to a sane impact.
+TEST(GuidanceSimulation, SolveBudgetAndRetries) {
+  GuidanceSimulation::Options o;
+  o.solver.ipopt.tolerance = 1e-6;
+  o.max_solve_seconds = 0.02;
+  o.resolve_retries = 2;
+  const GuidanceResult g = SimulateGuidance(o, CavParameters::Nominal());
+  ASSERT_TRUE(g.initial_converged);
+  ASSERT_EQ(g.cycles.size(), 3u);  // the first failure and two retries
+  for (const GuidanceCycle& c : g.cycles) {
+    EXPECT_EQ(c.status, SolveStatus::kMaxTime);
+    EXPECT_LT(c.solve_seconds, 0.5);  // stopped near its budget, not after a cycle
+  }
+  EXPECT_EQ(g.t_closed_loop_s, 0.0);  // no re-solve converged: the initial plan was flown
+  ASSERT_TRUE(g.impacted);
+  EXPECT_LT(g.impact_time_s, 1000.0);
+  EXPECT_LT(g.e_pos_m, 50e3);
 }
 
 TEST(GuidanceSimulation, OptionsCheckThemselves) {

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 namespace cavopt {
 namespace {
@@ -107,6 +109,60 @@ TEST(IpoptSolver, SolvesHs71AndReportsIt) {
   IpoptSolver::Solve(lbfgs, nlp, s, &lm);
   EXPECT_TRUE(lm.Converged());
   EXPECT_NEAR(lm.objective, 17.0140173, 1e-5);
+}
+
+// HS71 with a slow Hessian (20 ms per evaluation): iterations long enough to
+// see a wall-clock budget act.
+class SlowHs71 final : public Nlp {
+ public:
+  int NumVariables() const override { return nlp_.NumVariables(); }
+  int NumConstraints() const override { return nlp_.NumConstraints(); }
+  void Bounds(Eigen::VectorXd* xl, Eigen::VectorXd* xu, Eigen::VectorXd* gl,
+              Eigen::VectorXd* gu) const override {
+    nlp_.Bounds(xl, xu, gl, gu);
+  }
+  double Cost(const Eigen::VectorXd& x) const override { return nlp_.Cost(x); }
+  void CostGradient(const Eigen::VectorXd& x, Eigen::VectorXd* g) const override {
+    nlp_.CostGradient(x, g);
+  }
+  void Constraints(const Eigen::VectorXd& x, Eigen::VectorXd* g) const override {
+    nlp_.Constraints(x, g);
+  }
+  const SparsityPattern& JacobianPattern() const override { return nlp_.JacobianPattern(); }
+  void JacobianValues(const Eigen::VectorXd& x, double* v) const override {
+    nlp_.JacobianValues(x, v);
+  }
+  const SparsityPattern& HessianPattern() const override { return nlp_.HessianPattern(); }
+  void HessianValues(const Eigen::VectorXd& x, double s, const Eigen::VectorXd& l,
+                     double* v) const override {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    nlp_.HessianValues(x, s, l, v);
+  }
+
+ private:
+  Hs71 nlp_;
+};
+
+TEST(IpoptSolver, WallClockBudgetStopsTheSolveInTime) {
+  SlowHs71 nlp;
+  StartPoint s;
+  s.x = Eigen::Vector4d(1, 5, 5, 1);
+  IpoptSolver::Summary full;
+  IpoptSolver::Solve(IpoptSolver::Options{}, nlp, s, &full);
+  ASSERT_TRUE(full.Converged());
+  ASSERT_GT(full.iterations, 4);  // > 80 ms of Hessians: longer than the budget below
+
+  IpoptSolver::Options o;
+  o.max_wall_seconds = 0.07;
+  IpoptSolver::Summary cut;
+  IpoptSolver::Solve(o, nlp, s, &cut);
+  EXPECT_EQ(cut.status, SolveStatus::kMaxTime) << cut.Report();
+  EXPECT_FALSE(cut.Converged());
+  EXPECT_LT(cut.iterations, full.iterations);
+  EXPECT_GE(cut.iterations, 1);
+  // No iteration was begun that could end past the budget.
+  EXPECT_LT(cut.solve_seconds, o.max_wall_seconds);
+  EXPECT_EQ(cut.x.size(), 4);  // the last iterate is still reported
 }
 
 TEST(IpoptSolver, BadInputIsAStatusNotAnException) {

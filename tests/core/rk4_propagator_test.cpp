@@ -47,6 +47,29 @@ TEST(Rk4, FindsImpactAtZeroAltitude) {
   EXPECT_DOUBLE_EQ(r.samples->FinalTime(), r.impact_time);
 }
 
+// The control law of a solution: interpolated up to tf; past it the final
+// rates are held, and alpha stops at its bounds instead of winding on.
+TEST(InterpolatedControl, HoldsTheFinalRatesPastTfWithAlphaBounded) {
+  const Eigen::VectorXd tau = Eigen::Vector3d(-1.0, 0.0, 1.0);
+  Eigen::MatrixXd values = Eigen::MatrixXd::Zero(3, kNodeDim);
+  values.col(kStateDim) << 0.01, 0.02, 0.05;      // u_alpha
+  values.col(kStateDim + 1) << -0.1, 0.0, 0.1;    // u_sigma
+  const LglTrajectory sol(tau, 100.0, values);
+  const double amin = 0.0, amax = 0.4;
+  const ControlLaw law = InterpolatedControl(sol, amin, amax);
+  State<double> x{};
+  x[kAlpha] = 0.2;
+  EXPECT_NEAR(law(50.0, x)[0], 0.02, 1e-12);  // the middle node
+  EXPECT_NEAR(law(50.0, x)[1], 0.0, 1e-12);
+  EXPECT_NEAR(law(300.0, x)[0], 0.05, 1e-12);  // held past tf
+  EXPECT_NEAR(law(300.0, x)[1], 0.1, 1e-12);
+  x[kAlpha] = amax;  // at its upper bound: a positive rate stops, sigma rolls on
+  EXPECT_EQ(law(300.0, x)[0], 0.0);
+  EXPECT_NEAR(law(300.0, x)[1], 0.1, 1e-12);
+  x[kAlpha] = amax;  // before tf the solution's own rates apply as they are
+  EXPECT_NEAR(law(100.0, x)[0], 0.05, 1e-12);
+}
+
 TEST(PropagationOptions, Validate) {
   PropagationOptions o;
   std::string why;

@@ -1,7 +1,7 @@
 // Databases written by earlier schema versions are kept as fixtures
 // (fixtures/schema_vN.db, each made by the cavopt of that version: v1 with
-// `cavopt solve --nodes 25 --verify --verify-step 0.05 --db ...`, v2 with
-// `cavopt run` of a one-case study of the same case); each must open,
+// `cavopt solve --nodes 25 --verify --verify-step 0.05 --db ...`, v2 and v3
+// with `cavopt run` of a one-case study of the same case); each must open,
 // migrate to the latest version and keep its data.
 #include <gtest/gtest.h>
 
