@@ -17,7 +17,9 @@ namespace {
 // moved onto the true state at t = 0 by a correction that fades linearly to
 // nothing at the plan's end. Without it the seed jumps between node 0 (fixed
 // to the true state) and node 1, and the LGL differentiation matrix
-// (|D_00| = N(N+1)/4) turns a 1 m/s miss into a scaled defect of ~0.1.
+// (|D_00| = N(N+1)/4 = 612 at M = 50) turns a 1 m/s miss into a scaled
+// defect of 0.08 there. (The seed's other defects, 0.1-0.2 near the end,
+// come from resampling the plan off its own nodes and remain.)
 class RemainingPlan final : public Trajectory {
  public:
   RemainingPlan(const LglTrajectory& plan, double offset, const NodeVector& correction)

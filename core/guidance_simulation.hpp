@@ -92,8 +92,9 @@ struct GuidanceResult {
 /// alpha and sigma held, the V_f window, node-0 path constraints dropped.
 CavParameters ResolveParameters(const CavParameters& nominal, const State<double>& x,
                                 double speed_window_mps);
-/// Its warm start: the rest of `plan` from `t_into_plan` on, sampled on the
-/// new grid, with the multipliers of the solve that made the plan.
+/// Its warm start: the rest of `plan` from `t_into_plan` on, moved onto the
+/// true state at its start (a correction fading to zero at its end), sampled
+/// on the new grid, with the multipliers of the solve that made the plan.
 StartPoint ResolveStart(const CavParameters& next, int nodes, const LglTrajectory& plan,
                         double t_into_plan, const StartPoint& multipliers);
 

@@ -90,11 +90,22 @@ TEST(CaseSpec, GuidanceParametersJoinTheIdentityOnlyWhenSet) {
   EXPECT_TRUE(a.IsValid(&why)) << why;
   ASSERT_TRUE(a.Set("resolve_retries", int64_t{3}, &why));
   EXPECT_EQ(a.GuidanceOptions().resolve_retries, 3);
+  EXPECT_EQ(g.max_solve_seconds, 0.0);  // one cycle by default
+  EXPECT_EQ(a.CanonicalText().find("guidance_solve_budget_s"), std::string::npos);
+  ASSERT_TRUE(a.Set("guidance_solve_budget_s", 1.0, &why));
+  EXPECT_EQ(a.GuidanceOptions().max_solve_seconds, 1.0);
+  EXPECT_NE(a.CanonicalText().find("guidance_solve_budget_s=1\n"), std::string::npos);
+  EXPECT_FALSE(a.Set("guidance_solve_budget_s", -1.0, &why));
+  EXPECT_EQ(why.rfind("guidance_solve_budget_s", 0), 0u) << why;
   // A dispersion means nothing to a plain optimization.
   CaseSpec b;
   ASSERT_TRUE(b.Set("density_offset", 0.05, &why));
   EXPECT_FALSE(b.IsValid(&why));
   EXPECT_EQ(why.rfind("density_offset", 0), 0u);
+  CaseSpec c;
+  ASSERT_TRUE(c.Set("guidance_solve_budget_s", 1.0, &why));
+  EXPECT_FALSE(c.IsValid(&why));
+  EXPECT_EQ(why.rfind("guidance_solve_budget_s", 0), 0u);
 }
 
 TEST(CaseSpec, JsonRoundTripKeepsTheIdentity) {
