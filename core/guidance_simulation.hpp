@@ -33,9 +33,9 @@ struct GuidanceSimulation {
     /// Solver of the initial plan (from the program's guess) and the re-solves.
     CaseSolver::Options solver;
     /// The budget of one re-solve, wall clock from the true state to the new
-    /// plan: Ipopt does not begin an iteration that would end past it, and a
-    /// re-solve stopped so counts as failed (max_time). <= 0 = one cycle,
-    /// since a later plan is of no use in flight.
+    /// plan (IpoptSolver::Options::max_wall_seconds, what is left of it after
+    /// the seed is built); a re-solve stopped by it counts as failed
+    /// (max_time). <= 0 = one cycle, since a later plan is of no use in flight.
     double max_solve_seconds = 0.0;
     /// Seed the re-solves with the previous solve's multipliers too.
     bool warm_duals = true;

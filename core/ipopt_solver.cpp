@@ -38,9 +38,10 @@ class TnlpAdapter : public Ipopt::TNLP {
   bool DeadlinePassed() const { return deadline_passed_; }
 
   // Called by Ipopt after every iteration; false stops it. An iteration that
-  // could end past the deadline (judged by twice the longest one so far: a
-  // restoration step or an inertia correction costs more) is not begun, so
-  // the call returns within its budget.
+  // could end past the deadline, judged by twice the longest one so far, is
+  // not begun. That is a forecast, not a guarantee: one iteration whose
+  // inertia correction needs ~25 factorizations still overruns (seen: 1.33 s
+  // on a 1 s budget, N = 50).
   bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
                              Number, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {

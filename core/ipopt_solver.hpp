@@ -43,9 +43,10 @@ class IpoptSolver {
     double constraint_tolerance = 1e-6;  // Ipopt constr_viol_tol (scaled)
     int max_iterations = 3000;
     double max_cpu_seconds = 1e6;
-    /// Wall-clock deadline of the Ipopt call, checked after every iteration
-    /// (a real-time budget: the guidance loop's); <= 0 = none. A solve
-    /// stopped by it reports kMaxTime.
+    /// Wall-clock budget of the Ipopt call (the guidance loop's real-time
+    /// budget); <= 0 = none. After each iteration Ipopt is stopped if twice
+    /// its longest iteration so far would pass the budget; a solve stopped so
+    /// reports kMaxTime. A single iteration can still overrun it.
     double max_wall_seconds = 0.0;
     int print_level = 0;                 // 0..12, Ipopt's console output
     std::string linear_solver = "mumps";

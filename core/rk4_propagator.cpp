@@ -128,7 +128,8 @@ Verification VerifyByPropagation(const CavParameters& params, const LglTrajector
   State<double> x0;
   const NodeVector n0 = solution.Node(0);
   for (int i = 0; i < kStateDim; ++i) x0[i] = n0(i);
-  PropagationResult p = PropagateToImpact(params, x0, 0.0, InterpolatedControl(solution, params.alpha_min, params.alpha_max), options);
+  const ControlLaw law = InterpolatedControl(solution, params.alpha_min, params.alpha_max);
+  PropagationResult p = PropagateToImpact(params, x0, 0.0, law, options);
   const NodeVector nf = solution.Node(solution.NumNodes() - 1);
   Verification v;
   v.impacted = p.impacted;
