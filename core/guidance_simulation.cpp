@@ -90,6 +90,8 @@ bool GuidanceSimulation::Options::IsValid(std::string* why) const {
   if (!(cycle_s > 0)) return fail("cycle_s: must be > 0");
   if (!(step_s > 0 && step_s <= cycle_s)) return fail("step_s: must lie in (0, cycle_s]");
   if (!(speed_window_mps >= 0)) return fail("speed_window_mps: must be >= 0");
+  if (!(budget_max_hessian_perturbation > 0))
+    return fail("budget_max_hessian_perturbation: must be > 0");
   if (!(max_time_s > 0)) return fail("max_time_s: must be > 0");
   if (!(dispersion.mass_scale > 0 && dispersion.lift_scale > 0 && dispersion.density_scale > 0))
     return fail("dispersion: scales must be > 0");
@@ -218,6 +220,9 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
       const double budget = o.max_solve_seconds > 0 ? o.max_solve_seconds : o.cycle_s;
       const double spent = std::chrono::duration<double>(Clock::now() - t_solve).count();
       ro.ipopt.max_wall_seconds = std::max(budget - spent, 1e-3);
+      if (o.max_solve_seconds > 0)
+        ro.ipopt.max_hessian_perturbation =
+            std::min(ro.ipopt.max_hessian_perturbation, o.budget_max_hessian_perturbation);
       const CaseResult r = SolveCase(ro, p, o.nodes, &seed);
       c.status = r.summary.status;
       c.iterations = r.TotalIterations();

@@ -37,6 +37,11 @@ struct GuidanceSimulation {
     /// the seed is built); a re-solve stopped by it counts as failed
     /// (max_time). <= 0 = one cycle, since a later plan is of no use in flight.
     double max_solve_seconds = 0.0;
+    /// Under an explicit budget (max_solve_seconds > 0) the re-solves' Hessian
+    /// shift is capped here: a re-solve that needs more is failing, and the
+    /// climb to Ipopt's 1e20 alone overran a 1 s budget. 289 logged converged
+    /// re-solves never went past 1e4.
+    double budget_max_hessian_perturbation = 1e4;
     /// Seed the re-solves with the previous solve's multipliers too.
     bool warm_duals = true;
     /// 0 (the thesis, spec §10): the first failed re-solve ends the closed

@@ -38,10 +38,11 @@ class TnlpAdapter : public Ipopt::TNLP {
   bool DeadlinePassed() const { return deadline_passed_; }
 
   // Called by Ipopt after every iteration; false stops it. An iteration that
-  // could end past the deadline, judged by twice the longest one so far, is
-  // not begun. That is a forecast, not a guarantee: one iteration whose
-  // inertia correction needs ~25 factorizations still overruns (seen: 1.33 s
-  // on a 1 s budget, N = 50).
+  // could end past the deadline, judged by three times the longest one so
+  // far, is not begun. That is a forecast, not a guarantee: one iteration
+  // whose inertia correction needs ~25 factorizations can still overrun
+  // (seen with twice the longest and no cap on the Hessian shift: 1.33 s on a
+  // 1 s budget, N = 50).
   bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
                              Number, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
@@ -49,7 +50,7 @@ class TnlpAdapter : public Ipopt::TNLP {
     const Clock::time_point now = Clock::now();
     longest_iteration_ = std::max(longest_iteration_, now - last_iteration_end_);
     last_iteration_end_ = now;
-    if (now + 2 * longest_iteration_ > *deadline_) deadline_passed_ = true;
+    if (now + 3 * longest_iteration_ > *deadline_) deadline_passed_ = true;
     return !deadline_passed_;
   }
 
@@ -242,6 +243,7 @@ bool IpoptSolver::Options::IsValid(std::string* why) const {
     return fail("linear_solver: unknown \"" + linear_solver + "\"");
   if (!(warm_start_bound_push > 0)) return fail("warm_start_bound_push: must be > 0");
   if (!(warm_start_mu_init > 0)) return fail("warm_start_mu_init: must be > 0");
+  if (!(max_hessian_perturbation > 0)) return fail("max_hessian_perturbation: must be > 0");
   if (mumps_pivot_order < 0 || mumps_pivot_order > 7)
     return fail("mumps_pivot_order: must be in 0..7");
   if (mumps_mem_percent < 0) return fail("mumps_mem_percent: must be >= 0");
@@ -291,6 +293,7 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
     o.SetIntegerValue("mumps_pivot_order", options.mumps_pivot_order);
     o.SetIntegerValue("mumps_mem_percent", options.mumps_mem_percent);
   }
+  o.SetNumericValue("max_hessian_perturbation", options.max_hessian_perturbation);
   o.SetStringValue("hessian_approximation",
                    options.exact_hessian ? "exact" : "limited-memory");
   if (with_duals) {

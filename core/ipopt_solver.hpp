@@ -44,8 +44,8 @@ class IpoptSolver {
     int max_iterations = 3000;
     double max_cpu_seconds = 1e6;
     /// Wall-clock budget of the Ipopt call (the guidance loop's real-time
-    /// budget); <= 0 = none. After each iteration Ipopt is stopped if twice
-    /// its longest iteration so far would pass the budget; a solve stopped so
+    /// budget); <= 0 = none. After each iteration Ipopt is stopped if three
+    /// times its longest iteration so far would pass the budget; a solve stopped so
     /// reports kMaxTime. A single iteration can still overrun it.
     double max_wall_seconds = 0.0;
     int print_level = 0;                 // 0..12, Ipopt's console output
@@ -58,6 +58,11 @@ class IpoptSolver {
     /// Barrier parameter to restart from when warm-starting with duals: a
     /// good seed is already near the central path's end.
     double warm_start_mu_init = 1e-5;
+    /// Largest Hessian shift of Ipopt's inertia correction (Ipopt's
+    /// max_hessian_perturbation). Each correction trial is a factorization and
+    /// the shift grows 8-fold per trial, so the climb to Ipopt's 1e20 can
+    /// cost ~25 factorizations in one iteration.
+    double max_hessian_perturbation = 1e20;
     // MUMPS settings. The dense D blocks make the KKT system nearly dense;
     // PORD ordering (4) and a 10 % workspace margin measured fastest here
     // (N = 100: 91 ms per iteration against 130-170 ms for AMD/AMF/SCOTCH and

@@ -120,6 +120,10 @@ TEST(GuidanceSimulation, OptionsCheckThemselves) {
   o = {};
   o.nodes = 2;
   EXPECT_FALSE(o.IsValid(&why));
+  o = {};
+  o.budget_max_hessian_perturbation = 0.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why.rfind("budget_max_hessian_perturbation", 0), 0u);
 }
 
 TEST(GuidanceResult, SolveTimeStatistics) {

@@ -183,6 +183,11 @@ TEST(IpoptSolver, BadInputIsAStatusNotAnException) {
   IpoptSolver::Solve(o, nlp, s, &sum);
   EXPECT_EQ(sum.status, SolveStatus::kInvalidInput);
 
+  IpoptSolver::Options no_shift;
+  no_shift.max_hessian_perturbation = 0.0;
+  EXPECT_FALSE(no_shift.IsValid(&why));
+  EXPECT_EQ(why.rfind("max_hessian_perturbation", 0), 0u);
+
   IpoptSolver::Options few;
   few.max_iterations = 2;
   IpoptSolver::Solve(few, nlp, s, &sum);
