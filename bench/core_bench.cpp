@@ -104,7 +104,8 @@ void BM_GuidanceCycleN50(benchmark::State& state) {
   env.dispersion.density_scale = 1.05;
   State<double> x0{};
   for (int i = 0; i < kStateDim; ++i) x0[i] = plan.trajectory->Node(0)(i);
-  const PropagationResult leg = PropagateToImpact(p, x0, 0.0, InterpolatedControl(*plan.trajectory, p.alpha_min, p.alpha_max), env);
+  const ControlLaw law = InterpolatedControl(*plan.trajectory, p.alpha_min, p.alpha_max);
+  const PropagationResult leg = PropagateToImpact(p, x0, 0.0, law, env);
   const CavParameters next = ResolveParameters(p, leg.final_state, 0.0);
   const StartPoint duals{Eigen::VectorXd(), plan.summary.lambda, plan.summary.z_lo, plan.summary.z_up};
   int iterations = 0;

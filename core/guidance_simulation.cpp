@@ -72,8 +72,13 @@ StartPoint ResolveStart(const CavParameters& next, int nodes, const LglTrajector
   StartPoint start = multipliers;
   NodeVector correction = NodeVector::Zero();
   const NodeVector predicted = plan.At(t_into_plan);
-  const double truth[kStateDim] = {next.r0.x(), next.r0.y(), next.r0.z(), next.v0.x(),
-                                   next.v0.y(), next.v0.z(), next.alpha0.value_or(predicted(kAlpha)),
+  const double truth[kStateDim] = {next.r0.x(),
+                                   next.r0.y(),
+                                   next.r0.z(),
+                                   next.v0.x(),
+                                   next.v0.y(),
+                                   next.v0.z(),
+                                   next.alpha0.value_or(predicted(kAlpha)),
                                    next.sigma0.value_or(predicted(kSigma))};
   for (int i = 0; i < kStateDim; ++i) correction(i) = truth[i] - predicted(i);
   start.x = to.Sample(RemainingPlan(plan, t_into_plan, correction));

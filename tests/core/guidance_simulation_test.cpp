@@ -66,7 +66,8 @@ TEST(GuidanceSimulation, ResolveSeedStartsAtTheTrueState) {
   const StartPoint seed = ResolveStart(next, 25, *plan.trajectory, t, StartPoint{});
   const CavTranscription to(next, 24);
   const LglTrajectory s = to.Decode(seed.x);
-  for (int i = 0; i < kStateDim; ++i) EXPECT_NEAR(s.Node(0)(i), truth[i], 1e-6 * (1 + std::abs(truth[i])));
+  for (int i = 0; i < kStateDim; ++i)
+    EXPECT_NEAR(s.Node(0)(i), truth[i], 1e-6 * (1 + std::abs(truth[i])));
   const NodeVector end = plan.trajectory->Node(plan.trajectory->NumNodes() - 1);
   for (int i = 0; i < kStateDim; ++i)
     EXPECT_NEAR(s.Node(24)(i), end(i), 1e-6 * (1 + std::abs(end(i))));
@@ -83,7 +84,8 @@ TEST(GuidanceSimulation, ResolveSeedStartsAtTheTrueState) {
   to_same.Constraints(ResolveStart(same, 25, *plan.trajectory, t, StartPoint{}).x, &g_same);
   for (int k = 0; k < 3; ++k)
     for (int i = 0; i < kStateDim; ++i)
-      EXPECT_LT(std::abs(g(to.DefectRow(k, i)) - g_same(to.DefectRow(k, i))), 1e-2) << k << " " << i;
+      EXPECT_LT(std::abs(g(to.DefectRow(k, i)) - g_same(to.DefectRow(k, i))), 1e-2)
+          << k << " " << i;
 }
 
 // A re-solve budget too short for any re-solve: each one stops at it (status

@@ -83,10 +83,16 @@ class Hs71 final : public Nlp {
   SparsityPattern jac_, hess_;
 };
 
-TEST(IpoptSolver, SolvesHs71AndReportsIt) {
-  Hs71 nlp;
+// HS71's standard starting point, primal only.
+StartPoint Hs71Start() {
   StartPoint s;
   s.x = Eigen::Vector4d(1, 5, 5, 1);
+  return s;
+}
+
+TEST(IpoptSolver, SolvesHs71AndReportsIt) {
+  Hs71 nlp;
+  const StartPoint s = Hs71Start();
   IpoptSolver::Summary sum;
   IpoptSolver::Solve(IpoptSolver::Options{}, nlp, s, &sum);
   ASSERT_TRUE(sum.Converged()) << sum.Report();
@@ -145,8 +151,7 @@ class SlowHs71 final : public Nlp {
 
 TEST(IpoptSolver, WallClockBudgetStopsTheSolveInTime) {
   SlowHs71 nlp;
-  StartPoint s;
-  s.x = Eigen::Vector4d(1, 5, 5, 1);
+  const StartPoint s = Hs71Start();
   IpoptSolver::Summary full;
   IpoptSolver::Solve(IpoptSolver::Options{}, nlp, s, &full);
   ASSERT_TRUE(full.Converged());
@@ -178,8 +183,7 @@ TEST(IpoptSolver, BadInputIsAStatusNotAnException) {
   std::string why;
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("mu_strategy"), std::string::npos);
-  StartPoint s;
-  s.x = Eigen::Vector4d(1, 5, 5, 1);
+  const StartPoint s = Hs71Start();
   IpoptSolver::Solve(o, nlp, s, &sum);
   EXPECT_EQ(sum.status, SolveStatus::kInvalidInput);
 
