@@ -3,11 +3,15 @@
 // Each solve's Ipopt iterations are reported as a counter.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+#include <stop_token>
+
 #include "cli/blas_threads.hpp"
 #include "core/guidance_simulation.hpp"
 #include "core/rk4_propagator.hpp"
 #include "core/case_solver.hpp"
 #include "core/cav_transcription.hpp"
+#include "core/deadline_runner.hpp"
 
 namespace cavopt {
 namespace {
@@ -88,8 +92,11 @@ void BM_HessianN100(benchmark::State& state) {
 
 // One guidance cycle at N = 50 (spec §10): fly the nominal plan 10 s through
 // a +5 % dense atmosphere, then re-solve from the true state as the guidance
-// loop does (remaining plan and multipliers as the warm start).
+// loop does (remaining plan and multipliers as the warm start). Arg 1 runs
+// the re-solve as the loop does, on DeadlineRunner's thread (a far deadline):
+// what the thread costs.
 void BM_GuidanceCycleN50(benchmark::State& state) {
+  const bool on_thread = state.range(0) != 0;
   const CavParameters p;
   CaseSolver::Options o;
   o.ipopt.tolerance = 1e-6;
@@ -109,9 +116,13 @@ void BM_GuidanceCycleN50(benchmark::State& state) {
   const CavParameters next = ResolveParameters(p, leg.final_state, 0.0);
   const StartPoint duals{Eigen::VectorXd(), plan.summary.lambda, plan.summary.z_lo, plan.summary.z_up};
   int iterations = 0;
+  DeadlineRunner runner;
   for (auto _ : state) {
     CaseSeed seed{next, 50, ResolveStart(next, 50, *plan.trajectory, 10.0, duals)};
-    const CaseResult r = SolveCase(o, next, 50, &seed);
+    const auto solve = [&](std::stop_token) { return SolveCase(o, next, 50, &seed); };
+    const CaseResult r =
+        on_thread ? runner.Run(std::chrono::steady_clock::now() + std::chrono::hours(1), solve).value
+                  : solve(std::stop_token());
     if (!r.Converged()) state.SkipWithError("re-solve did not converge");
     iterations = r.summary.iterations;
   }
@@ -124,7 +135,12 @@ BENCHMARK(BM_WarmQminN50)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_WarmResolveSameN50)->Unit(benchmark::kMillisecond)->Iterations(3);
 BENCHMARK(BM_JacobianN100)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HessianN100)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_GuidanceCycleN50)->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_GuidanceCycleN50)
+    ->ArgName("deadline_thread")
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(5);
 
 }  // namespace
 }  // namespace cavopt

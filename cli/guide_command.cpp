@@ -49,7 +49,7 @@ void AddGuideCommand(CLI::App& app, int* exit_code) {
   c->add_option("--density-offset", a->density_offset, "True rho0 = (1 + this) x nominal")->capture_default_str();
   c->add_option("--tol", a->tol, "Ipopt tol of the solves")->capture_default_str();
   c->add_option("--solve-budget", a->options.max_solve_seconds,
-                "Wall-clock budget of one re-solve [s]; 0: one cycle")
+                "Wall-clock deadline of one re-solve [s], abandoned past it; 0: one cycle")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   c->add_option("--resolve-retries", a->options.resolve_retries,

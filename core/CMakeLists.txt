@@ -19,4 +19,5 @@ add_library(cavopt_core
 )
 target_include_directories(cavopt_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(cavopt_core PRIVATE ${CAVOPT_WARNINGS})
-target_link_libraries(cavopt_core PUBLIC PkgConfig::EIGEN PkgConfig::IPOPT NLopt::nlopt nlohmann_json::nlohmann_json)
+find_package(Threads REQUIRED)  # the re-solve deadline's worker thread
+target_link_libraries(cavopt_core PUBLIC Threads::Threads PkgConfig::EIGEN PkgConfig::IPOPT NLopt::nlopt nlohmann_json::nlohmann_json)

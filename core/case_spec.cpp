@@ -78,7 +78,7 @@ std::vector<ParamInfo> MakeTable() {
        true},
       // Schema v4.
       {"guidance_solve_budget_s", K::kReal, 0.0, 0, 1000, false, {},
-       "wall-clock budget of one re-solve [s]; 0: one guidance cycle", true},
+       "wall-clock deadline of one re-solve [s] (abandoned past it); 0: one guidance cycle", true},
   };
 }
 

@@ -4,8 +4,10 @@
 #include <chrono>
 #include <cstdio>
 #include <sstream>
+#include <utility>
 
 #include "core/cav_transcription.hpp"
+#include "core/deadline_runner.hpp"
 #include "core/rk4_propagator.hpp"
 
 namespace cavopt {
@@ -103,11 +105,12 @@ bool GuidanceSimulation::Options::IsValid(std::string* why) const {
   return solver.IsValid(why);
 }
 
-int GuidanceResult::ConvergedCycles() const {
-  return static_cast<int>(std::count_if(cycles.begin(), cycles.end(), [](const GuidanceCycle& c) {
-    return c.status == SolveStatus::kConverged;
-  }));
+int GuidanceResult::CyclesWith(SolveStatus status) const {
+  const auto ended_so = [status](const GuidanceCycle& c) { return c.status == status; };
+  return static_cast<int>(std::count_if(cycles.begin(), cycles.end(), ended_so));
 }
+
+int GuidanceResult::ConvergedCycles() const { return CyclesWith(SolveStatus::kConverged); }
 
 double GuidanceResult::MedianSolveSeconds() const {
   if (cycles.empty()) return 0.0;
@@ -140,7 +143,9 @@ std::string GuidanceResult::Report(double cycle_s) const {
   };
   line("Initial plan", "%s, tf %.1f s, %.2f s", initial_converged ? "converged" : "FAILED",
        initial_tf_s, initial_solve_seconds);
-  line("Re-solves", "%d (%d converged)", int(cycles.size()), ConvergedCycles());
+  line("Re-solves", "%d (%d converged, %d out of budget, %d abandoned at the deadline)",
+       int(cycles.size()), ConvergedCycles(), CyclesWith(SolveStatus::kMaxTime),
+       CyclesWith(SolveStatus::kAbandoned));
   line("Solve time per cycle", "median %.3f s, max %.3f s", MedianSolveSeconds(), MaxSolveSeconds());
   line("Real-time margin", "%.1f (cycle %.0f s / max solve)", RealTimeMargin(cycle_s), cycle_s);
   line("Impact", "%s at %.1f s", impacted ? "yes" : "NO", impact_time_s);
@@ -187,6 +192,7 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
   std::vector<double> ts;
   std::vector<NodeVector> vs;
   PropagationResult leg;
+  DeadlineRunner runner;  // the re-solves' thread
   for (int cycle = 1;; ++cycle) {
     if (!closed || plan_t0 + plan.FinalTime() - t < min_remaining) {
       env.max_time = o.max_time_s;  // open loop to impact
@@ -228,10 +234,24 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
       if (o.max_solve_seconds > 0)
         ro.ipopt.max_hessian_perturbation =
             std::min(ro.ipopt.max_hessian_perturbation, o.budget_max_hessian_perturbation);
-      const CaseResult r = SolveCase(ro, p, o.nodes, &seed);
-      c.status = r.summary.status;
+      // The budget is also a hard deadline: a re-solve still running then is
+      // abandoned (the vehicle keeps its plan) however far into an iteration.
+      const auto launch = Clock::now();
+      const DeadlineRun<CaseResult> run = runner.Run(
+          t_solve + std::chrono::duration_cast<Clock::duration>(
+                        std::chrono::duration<double>(budget)),
+          [&](std::stop_token stop) {
+            ro.ipopt.stop = std::move(stop);
+            return SolveCase(ro, p, o.nodes, &seed);
+          });
+      const CaseResult& r = run.value;
+      c.status = run.in_time ? r.summary.status : SolveStatus::kAbandoned;
       c.iterations = r.TotalIterations();
-      if (r.Converged() && r.trajectory) {
+      // What the vehicle waited: the seed, then the solve or the deadline
+      // (not the abandoned solve's run to its next iteration's end).
+      c.solve_seconds =
+          std::chrono::duration<double>(launch - t_solve).count() + run.waited_seconds;
+      if (run.in_time && r.Converged() && r.trajectory) {
         plan = *r.trajectory;
         duals = StartPoint{Eigen::VectorXd(), r.summary.lambda, r.summary.z_lo, r.summary.z_up};
         plan_t0 = t;
@@ -242,10 +262,10 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
       }
     } else {
       c.status = SolveStatus::kInvalidInput;
+      c.solve_seconds = std::chrono::duration<double>(Clock::now() - t_solve).count();
       closed = ++failures_in_a_row <= o.resolve_retries;
     }
     if (c.status == SolveStatus::kConverged) failures_in_a_row = 0;
-    c.solve_seconds = std::chrono::duration<double>(Clock::now() - t_solve).count();
     g.cycles.push_back(c);
   }
 

@@ -33,9 +33,11 @@ struct GuidanceSimulation {
     /// Solver of the initial plan (from the program's guess) and the re-solves.
     CaseSolver::Options solver;
     /// The budget of one re-solve, wall clock from the true state to the new
-    /// plan (IpoptSolver::Options::max_wall_seconds, what is left of it after
-    /// the seed is built); a re-solve stopped by it counts as failed
-    /// (max_time). <= 0 = one cycle, since a later plan is of no use in flight.
+    /// plan; <= 0 = one cycle, since a later plan is of no use in flight. It
+    /// acts twice: Ipopt stops early when an iteration could end past it
+    /// (IpoptSolver::Options::max_wall_seconds, what is left after the seed is
+    /// built; status max_time), and a re-solve still running at it is
+    /// abandoned (DeadlineRunner; status abandoned). Either counts as failed.
     double max_solve_seconds = 0.0;
     /// Under an explicit budget (max_solve_seconds > 0) the re-solves' Hessian
     /// shift is capped here: a re-solve that needs more is failing, and the
@@ -61,8 +63,8 @@ struct GuidanceCycle {
   double t_s = 0.0;                  // when it was made (true time)
   State<double> state{};             // the true state it started from, SI
   SolveStatus status = SolveStatus::kInternalError;
-  int iterations = 0;
-  double solve_seconds = 0.0;        // wall clock of the whole re-solve
+  int iterations = 0;                // an abandoned one's: until it stopped
+  double solve_seconds = 0.0;        // wall clock the vehicle waited for it (<= the budget)
   double predicted_tf_s = 0.0;       // impact time the new plan predicts (true time)
 };
 
@@ -86,6 +88,7 @@ struct GuidanceResult {
   double last_plan_start_s = 0.0;
 
   int ConvergedCycles() const;
+  int CyclesWith(SolveStatus status) const;  // re-solves that ended so
   double MedianSolveSeconds() const;
   double MaxSolveSeconds() const;
   /// cycle length / maximum re-solve time; > 1 means real time is kept.

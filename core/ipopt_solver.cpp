@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <optional>
 #include <sstream>
+#include <utility>
 
 namespace cavopt {
 
@@ -27,8 +28,8 @@ class TnlpAdapter : public Ipopt::TNLP {
  public:
   using Clock = std::chrono::steady_clock;
   TnlpAdapter(const Nlp& nlp, const StartPoint& start, bool with_duals, double max_wall_seconds,
-              IpoptSolver::Summary* out)
-      : nlp_(nlp), start_(start), with_duals_(with_duals), out_(out) {
+              std::stop_token stop, IpoptSolver::Summary* out)
+      : nlp_(nlp), start_(start), with_duals_(with_duals), stop_(std::move(stop)), out_(out) {
     nlp_.Bounds(&x_lo_, &x_up_, &g_lo_, &g_up_);
     last_iteration_end_ = Clock::now();
     if (max_wall_seconds > 0)
@@ -36,6 +37,7 @@ class TnlpAdapter : public Ipopt::TNLP {
                                             std::chrono::duration<double>(max_wall_seconds));
   }
   bool DeadlinePassed() const { return deadline_passed_; }
+  bool StopRequested() const { return stop_requested_; }
 
   // Called by Ipopt after every iteration; false stops it. An iteration that
   // could end past the deadline, judged by three times the longest one so
@@ -46,6 +48,10 @@ class TnlpAdapter : public Ipopt::TNLP {
   bool intermediate_callback(Ipopt::AlgorithmMode, Index, Number, Number, Number, Number, Number,
                              Number, Number, Number, Index, const Ipopt::IpoptData*,
                              Ipopt::IpoptCalculatedQuantities*) override {
+    if (stop_.stop_requested()) {
+      stop_requested_ = true;
+      return false;
+    }
     if (!deadline_) return true;
     const Clock::time_point now = Clock::now();
     longest_iteration_ = std::max(longest_iteration_, now - last_iteration_end_);
@@ -150,6 +156,8 @@ class TnlpAdapter : public Ipopt::TNLP {
   const Nlp& nlp_;
   const StartPoint& start_;
   bool with_duals_;
+  std::stop_token stop_;
+  bool stop_requested_ = false;
   IpoptSolver::Summary* out_;
   Eigen::VectorXd x_lo_, x_up_, g_lo_, g_up_;
   std::optional<Clock::time_point> deadline_;
@@ -215,6 +223,7 @@ const char* ToString(SolveStatus s) {
     case SolveStatus::kInfeasible: return "infeasible";
     case SolveStatus::kMaxIterations: return "max_iterations";
     case SolveStatus::kMaxTime: return "max_time";
+    case SolveStatus::kAbandoned: return "abandoned";
     case SolveStatus::kRestorationFailed: return "restoration_failed";
     case SolveStatus::kNumericalFailure: return "numerical_failure";
     case SolveStatus::kInvalidInput: return "invalid_input";
@@ -329,7 +338,7 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
   }
   // Ipopt's SmartPtr is intrusive: it takes the object from new.
   Ipopt::SmartPtr<TnlpAdapter> adapter =
-      new TnlpAdapter(nlp, start, with_duals, options.max_wall_seconds, summary);
+      new TnlpAdapter(nlp, start, with_duals, options.max_wall_seconds, options.stop, summary);
   Ipopt::SmartPtr<Ipopt::TNLP> tnlp = Ipopt::GetRawPtr(adapter);
   const auto t0 = std::chrono::steady_clock::now();
   const Ipopt::ApplicationReturnStatus rc = app->OptimizeTNLP(tnlp);
@@ -337,7 +346,10 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary->status = FromIpopt(rc);
   summary->ipopt_status = IpoptName(rc);
-  if (rc == Ipopt::User_Requested_Stop && adapter->DeadlinePassed()) {
+  if (rc == Ipopt::User_Requested_Stop && adapter->StopRequested()) {
+    summary->status = SolveStatus::kAbandoned;
+    summary->ipopt_status = "User_Requested_Stop (stop requested)";
+  } else if (rc == Ipopt::User_Requested_Stop && adapter->DeadlinePassed()) {
     summary->status = SolveStatus::kMaxTime;
     summary->ipopt_status = "User_Requested_Stop (max_wall_seconds)";
   }

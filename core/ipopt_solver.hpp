@@ -7,6 +7,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <stop_token>
 #include <string>
 #include <utility>
 #include <vector>
@@ -22,6 +23,7 @@ enum class SolveStatus {
   kInfeasible,         // Infeasible_Problem_Detected / converged to infeasible point
   kMaxIterations,
   kMaxTime,
+  kAbandoned,          // stopped on the caller's request (Options::stop): a deadline passed
   kRestorationFailed,
   kNumericalFailure,   // search direction too small, error in step computation, ...
   kInvalidInput,       // options or start point unusable; nothing was solved
@@ -46,8 +48,13 @@ class IpoptSolver {
     /// Wall-clock budget of the Ipopt call (the guidance loop's real-time
     /// budget); <= 0 = none. After each iteration Ipopt is stopped if three
     /// times its longest iteration so far would pass the budget; a solve stopped so
-    /// reports kMaxTime. A single iteration can still overrun it.
+    /// reports kMaxTime. A single iteration can still overrun it; a caller
+    /// that must keep a deadline waits with DeadlineRunner and `stop`.
     double max_wall_seconds = 0.0;
+    /// A stop requested here ends the solve after the iteration in progress
+    /// (kAbandoned); how a caller that stops waiting at a deadline
+    /// (DeadlineRunner) reclaims its thread. Empty = never.
+    std::stop_token stop;
     int print_level = 0;                 // 0..12, Ipopt's console output
     std::string linear_solver = "mumps";
     std::string mu_strategy = "adaptive";  // or "monotone"

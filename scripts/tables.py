@@ -128,9 +128,11 @@ def resolve_statistics(db, study):
     t = [r["solve_seconds"] for r in c]
     failed = sum(r["status"] != "converged" for r in c)
     budget = sum(r["status"] == "max_time" for r in c)
+    abandoned = sum(r["status"] == "abandoned" for r in c)
     return (f"Re-solves: {len(c)}, of which {failed} did not converge ({budget} stopped by"
-            f" their time budget); median {percentile(t, 0.5):.3f} s, 99th percentile"
-            f" {percentile(t, 0.99):.2f} s, longest {max(t):.2f} s;"
+            f" their time budget, {abandoned} abandoned at its deadline);"
+            f" median {percentile(t, 0.5):.3f} s, 99th percentile"
+            f" {percentile(t, 0.99):.2f} s, longest {max(t):.3f} s;"
             f" {sum(x > 1.0 for x in t)} took over 1 s.\n")
 
 

@@ -19,6 +19,7 @@ cavopt_test(core_unit_tests
   core/derived_outputs_test.cpp
   core/rk4_propagator_test.cpp
   core/ipopt_solver_test.cpp
+  core/deadline_runner_test.cpp
   core/case_spec_test.cpp
   core/sha256_test.cpp
 )

@@ -89,8 +89,9 @@ TEST(GuidanceSimulation, ResolveSeedStartsAtTheTrueState) {
 }
 
 // A re-solve budget too short for any re-solve: each one stops at it (status
-// max_time), the loop stays closed through resolve_retries failures in a row,
-// then the vehicle flies the last plan open loop to a sane impact.
+// max_time when Ipopt stops itself, abandoned when the deadline passes first),
+// the loop stays closed through resolve_retries failures in a row, then the
+// vehicle flies the last plan open loop to a sane impact.
 TEST(GuidanceSimulation, SolveBudgetAndRetries) {
   GuidanceSimulation::Options o;
   o.solver.ipopt.tolerance = 1e-6;
@@ -100,12 +101,32 @@ TEST(GuidanceSimulation, SolveBudgetAndRetries) {
   ASSERT_TRUE(g.initial_converged);
   ASSERT_EQ(g.cycles.size(), 3u);  // the first failure and two retries
   for (const GuidanceCycle& c : g.cycles) {
-    EXPECT_EQ(c.status, SolveStatus::kMaxTime);
-    EXPECT_LT(c.solve_seconds, 0.5);  // stopped near its budget, not after a cycle
+    EXPECT_TRUE(c.status == SolveStatus::kMaxTime || c.status == SolveStatus::kAbandoned)
+        << ToString(c.status);
+    // The vehicle never waited past the deadline (allowing 50 ms for a
+    // loaded machine to wake the waiting thread), nor for a whole cycle.
+    EXPECT_LT(c.solve_seconds, o.max_solve_seconds + 0.05);
   }
   EXPECT_EQ(g.t_closed_loop_s, 0.0);  // no re-solve converged: the initial plan was flown
   ASSERT_TRUE(g.impacted);
   EXPECT_LT(g.impact_time_s, 1000.0);
+  EXPECT_LT(g.e_pos_m, 50e3);
+}
+
+// A budget shorter than building the seed: the deadline has passed before
+// Ipopt starts, so the re-solve is abandoned however fast it would have been,
+// and with no retries the first abandoned re-solve ends the closed loop.
+TEST(GuidanceSimulation, ReSolvePastItsDeadlineIsAbandoned) {
+  GuidanceSimulation::Options o;
+  o.solver.ipopt.tolerance = 1e-6;
+  o.max_solve_seconds = 1e-6;
+  const GuidanceResult g = SimulateGuidance(o, CavParameters::Nominal());
+  ASSERT_TRUE(g.initial_converged);
+  ASSERT_EQ(g.cycles.size(), 1u);
+  EXPECT_EQ(g.cycles[0].status, SolveStatus::kAbandoned);
+  EXPECT_EQ(g.ConvergedCycles(), 0);
+  EXPECT_EQ(g.t_closed_loop_s, 0.0);
+  ASSERT_TRUE(g.impacted);
   EXPECT_LT(g.e_pos_m, 50e3);
 }
 

@@ -4,8 +4,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
+#include <stop_token>
 #include <thread>
+#include <utility>
 
 namespace cavopt {
 namespace {
@@ -117,10 +120,11 @@ TEST(IpoptSolver, SolvesHs71AndReportsIt) {
   EXPECT_NEAR(lm.objective, 17.0140173, 1e-5);
 }
 
-// HS71 with a slow Hessian (20 ms per evaluation): iterations long enough to
-// see a wall-clock budget act.
-class SlowHs71 final : public Nlp {
+// HS71 that runs `hook` at every Hessian evaluation (once per iteration):
+// to slow iterations down or to act in the middle of a solve.
+class HookedHs71 final : public Nlp {
  public:
+  explicit HookedHs71(std::function<void()> hook) : hook_(std::move(hook)) {}
   int NumVariables() const override { return nlp_.NumVariables(); }
   int NumConstraints() const override { return nlp_.NumConstraints(); }
   void Bounds(Eigen::VectorXd* xl, Eigen::VectorXd* xu, Eigen::VectorXd* gl,
@@ -141,16 +145,18 @@ class SlowHs71 final : public Nlp {
   const SparsityPattern& HessianPattern() const override { return nlp_.HessianPattern(); }
   void HessianValues(const Eigen::VectorXd& x, double s, const Eigen::VectorXd& l,
                      double* v) const override {
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    hook_();
     nlp_.HessianValues(x, s, l, v);
   }
 
  private:
   Hs71 nlp_;
+  std::function<void()> hook_;
 };
 
 TEST(IpoptSolver, WallClockBudgetStopsTheSolveInTime) {
-  SlowHs71 nlp;
+  // 20 ms per iteration: long enough to see the budget act.
+  HookedHs71 nlp([] { std::this_thread::sleep_for(std::chrono::milliseconds(20)); });
   const StartPoint s = Hs71Start();
   IpoptSolver::Summary full;
   IpoptSolver::Solve(IpoptSolver::Options{}, nlp, s, &full);
@@ -168,6 +174,30 @@ TEST(IpoptSolver, WallClockBudgetStopsTheSolveInTime) {
   // No iteration was begun that could end past the budget.
   EXPECT_LT(cut.solve_seconds, o.max_wall_seconds);
   EXPECT_EQ(cut.x.size(), 4);  // the last iterate is still reported
+}
+
+// A stop requested during the third iteration ends the solve after it, as
+// abandoned; a stop requested before the solve ends it at once.
+TEST(IpoptSolver, StopRequestEndsTheSolveAfterTheIterationInProgress) {
+  std::stop_source source;
+  int hessians = 0;
+  HookedHs71 nlp([&] {
+    if (++hessians == 3) source.request_stop();
+  });
+  const StartPoint s = Hs71Start();
+  IpoptSolver::Options o;
+  o.stop = source.get_token();
+  IpoptSolver::Summary sum;
+  IpoptSolver::Solve(o, nlp, s, &sum);
+  EXPECT_EQ(sum.status, SolveStatus::kAbandoned) << sum.Report();
+  EXPECT_EQ(sum.iterations, 3);
+  EXPECT_EQ(hessians, 3);
+  EXPECT_EQ(sum.x.size(), 4);  // the last iterate is still reported
+
+  IpoptSolver::Summary none;
+  IpoptSolver::Solve(o, nlp, s, &none);  // the stop is still requested
+  EXPECT_EQ(none.status, SolveStatus::kAbandoned);
+  EXPECT_EQ(none.iterations, 0);
 }
 
 TEST(IpoptSolver, BadInputIsAStatusNotAnException) {
