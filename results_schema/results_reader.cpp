@@ -1,6 +1,7 @@
 #include "results_schema/results_reader.hpp"
 
 #include <filesystem>
+#include <limits>
 
 #include "core/lgl.hpp"
 #include "results_schema/schema_migrations.hpp"
@@ -102,6 +103,27 @@ std::optional<SolutionRecord> ResultsReader::Solution(int64_t job_id) const {
   ++i;
   r.stages_json = s.Text(i++);
   return r;
+}
+
+std::optional<FlightRecord> ResultsReader::Flight(int64_t job_id) const {
+  Statement s = db_.Prepare(
+      "SELECT impacted, impact_time_s, e_pos_m, e_speed_mps, downtrack_miss_km,"
+      " crosstrack_miss_km, t_closed_loop_s, t_open_loop_s, dtf_s, cycles, converged_cycles,"
+      " median_solve_s, max_solve_s, real_time_margin FROM guidance_run WHERE job_id = ?");
+  s.Bind(1, job_id);
+  if (!s.Step()) return std::nullopt;
+  constexpr double kNull = std::numeric_limits<double>::quiet_NaN();
+  FlightRecord f;
+  int i = 0;
+  f.impacted = s.Int(i++) != 0;
+  for (double* v : {&f.impact_time_s, &f.e_pos_m, &f.e_speed_mps, &f.downtrack_miss_km,
+                    &f.crosstrack_miss_km, &f.t_closed_loop_s, &f.t_open_loop_s, &f.dtf_s})
+    *v = s.OptionalDouble(i++).value_or(kNull);
+  f.cycles = static_cast<int>(s.Int(i++));
+  f.converged_cycles = static_cast<int>(s.Int(i++));
+  for (double* v : {&f.median_solve_s, &f.max_solve_s, &f.real_time_margin})
+    *v = s.OptionalDouble(i++).value_or(kNull);
+  return f;
 }
 
 NodeTable ResultsReader::Nodes(int64_t job_id) const {

@@ -38,6 +38,17 @@ struct SolutionRecord {
   std::string stages_json;
 };
 
+/// A `guidance_run` row: how a closed-loop flight ended (SI; NULL columns
+/// read as NaN).
+struct FlightRecord {
+  bool impacted = false;
+  double impact_time_s = 0, e_pos_m = 0, e_speed_mps = 0;
+  double downtrack_miss_km = 0, crosstrack_miss_km = 0;
+  double t_closed_loop_s = 0, t_open_loop_s = 0, dtf_s = 0;
+  int cycles = 0, converged_cycles = 0;
+  double median_solve_s = 0, max_solve_s = 0, real_time_margin = 0;
+};
+
 /// Which jobs an export or query covers; the criteria are ANDed.
 struct JobSelector {
   std::string study;              // study name; empty = any
@@ -55,6 +66,8 @@ class ResultsReader {
   JobRecord Job(int64_t job_id) const;
   std::vector<JobRecord> Jobs(const JobSelector& selector) const;
   std::optional<SolutionRecord> Solution(int64_t job_id) const;
+  /// The flight of a guidance job; empty for any other job.
+  std::optional<FlightRecord> Flight(int64_t job_id) const;
   NodeTable Nodes(int64_t job_id) const;
   /// The solution rebuilt as its interpolant (from the node table).
   std::optional<LglTrajectory> Trajectory(int64_t job_id) const;

@@ -338,15 +338,11 @@ void Sweep::Finish(Running& r) {
     (r.seed ? s_.warm_converged : s_.cold_converged) += 1;
     done_.insert(r.job.job_id);
     solved_.push_back({r.job.job_id, r.job.spec});
-    Statement gr = reader_.db().Prepare(
-        "SELECT e_pos_m, e_speed_mps, t_closed_loop_s, max_solve_s, real_time_margin"
-        " FROM guidance_run WHERE job_id = ?");
-    gr.Bind(1, r.job.job_id);
-    if (gr.Step()) {
-      line << "flown: e_pos " << Fmt("%.1f", gr.Double(0)) << " m, e_speed "
-           << Fmt("%.2f", gr.Double(1)) << " m/s, T_CL " << Fmt("%.0f", gr.Double(2))
-           << " s, max re-solve " << Fmt("%.2f", gr.Double(3)) << " s (real-time margin "
-           << Fmt("%.1f", gr.Double(4)) << "); " << Fmt("%.1f", wall) << " s";
+    if (const std::optional<FlightRecord> f = reader_.Flight(r.job.job_id)) {
+      line << "flown: e_pos " << Fmt("%.1f", f->e_pos_m) << " m, e_speed "
+           << Fmt("%.2f", f->e_speed_mps) << " m/s, T_CL " << Fmt("%.0f", f->t_closed_loop_s)
+           << " s, max re-solve " << Fmt("%.2f", f->max_solve_s) << " s (real-time margin "
+           << Fmt("%.1f", f->real_time_margin) << "); " << Fmt("%.1f", wall) << " s";
     } else {
       line << "converged J=" << Fmt("%.6g", solution->metrics.cost_J)
            << " it=" << solution->total_iterations << " " << Fmt("%.2f", wall) << " s "

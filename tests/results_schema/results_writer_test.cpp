@@ -336,6 +336,17 @@ TEST(ResultsWriter, GuidanceFlightIsStoredWhole) {
   EXPECT_EQ(s.Int(6), int64_t(g.cycles.size()));
   EXPECT_EQ(s.Int(7), 1);
   EXPECT_EQ(s.Text(8), "done");
+  // The reader gives the flight back as it was recorded; other jobs have none.
+  const ResultsReader reader(dir.File("g.db"));
+  const std::optional<FlightRecord> f = reader.Flight(job);
+  ASSERT_TRUE(f);
+  EXPECT_TRUE(f->impacted);
+  EXPECT_TRUE(SameBits(f->e_pos_m, g.e_pos_m));
+  EXPECT_TRUE(SameBits(f->t_closed_loop_s, g.t_closed_loop_s));
+  EXPECT_TRUE(SameBits(f->max_solve_s, g.MaxSolveSeconds()));
+  EXPECT_EQ(f->cycles, int(g.cycles.size()));
+  EXPECT_EQ(f->converged_cycles, g.ConvergedCycles());
+  EXPECT_FALSE(reader.Flight(job + 1));
   const std::string id = std::to_string(job);
   EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM guidance_cycle WHERE job_id = " + id),
             int64_t(g.cycles.size()));
@@ -352,7 +363,6 @@ TEST(ResultsWriter, GuidanceFlightIsStoredWhole) {
   EXPECT_TRUE(SameBits(last.Double(1), g.impact_time_s));
 
   // The exports of a guided flight: one row per flight, cycle and step.
-  const ResultsReader reader(dir.File("g.db"));
   auto rows = [&](ExportWhat what, std::string* header) {
     ExportOptions o;
     o.what = what;
