@@ -34,9 +34,9 @@ struct DeadlineRun {
   double stopped_seconds = 0.0;  // until the work had ended (>= waited_seconds)
 };
 
-/// One worker thread, kept for the runner's lifetime: a new thread per call
-/// cost 6 ms of a 88 ms re-solve (bench BM_GuidanceCycleN50), its BLAS
-/// buffers and heap arena made afresh each time.
+/// One worker thread, kept for the runner's lifetime, so that a flight's ~70
+/// re-solves reuse one thread (its BLAS buffers, its heap arena) rather than
+/// start one each.
 class DeadlineRunner {
  public:
   DeadlineRunner() : thread_([this](std::stop_token st) { Loop(st); }) {}
