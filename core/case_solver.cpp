@@ -42,6 +42,34 @@ CaseSeed CaseResult::AsSeed(const CavParameters& params) const {
   return CaseSeed{params, nodes, PointOf(summary)};
 }
 
+CaseResult AdoptSolution(const CavParameters& params, int nodes, const StartPoint& solution,
+                         const std::string& source) {
+  const auto t0 = std::chrono::steady_clock::now();
+  CaseResult r;
+  r.nodes = nodes;
+  r.seed_source = source;
+  const CavTranscription to(params, nodes - 1);
+  if (solution.x.size() != to.NumVariables() || !solution.x.allFinite()) {
+    r.summary.status = SolveStatus::kInvalidInput;
+    r.summary.ipopt_status = "adopted solution: wrong size or non-finite";
+    return r;
+  }
+  IpoptSolver::Summary& s = r.summary;
+  s.status = SolveStatus::kConverged;
+  s.ipopt_status = "adopted (" + source + ")";
+  s.x = solution.x;
+  s.lambda = solution.lambda;
+  s.z_lo = solution.z_lo;
+  s.z_up = solution.z_up;
+  s.objective = to.Cost(s.x);
+  s.max_violation = MaxViolation(to, s.x);
+  r.trajectory = to.Decode(s.x);
+  r.metrics = ComputeMetrics(to, s.x);
+  r.stages.push_back({nodes, s.status, 0, 0.0, s.objective});
+  r.total_seconds = Since(t0);
+  return r;
+}
+
 CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& params,
                      int nodes, const CaseSeed* seed) {
   const auto t0 = std::chrono::steady_clock::now();

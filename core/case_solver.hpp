@@ -72,4 +72,13 @@ struct CaseSolver {
 CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& params,
                      int nodes, const CaseSeed* seed = nullptr);
 
+/// A solution already found for exactly this case (a stored one): what
+/// SolveCase returned for it, without solving again. Status converged with 0
+/// iterations; trajectory, metrics, objective and violation are rebuilt from
+/// the point (Ipopt's own objective is that of its iterate before it is moved
+/// back inside the bounds, ~1e-9 apart), the solver's statistics are left
+/// for the caller to copy.
+CaseResult AdoptSolution(const CavParameters& params, int nodes, const StartPoint& solution,
+                         const std::string& source);
+
 }  // namespace cavopt

@@ -11,6 +11,12 @@
 namespace cavopt {
 
 namespace {
+
+// The guidance keys that shape only the flight, not its initial plan, and
+// are 0 by default (guidance_cycle_s and guidance_step_s are the others).
+constexpr const char* kFlightKeysZeroByDefault[] = {"speed_window_mps", "mass_offset",
+                                                    "ld_offset", "density_offset",
+                                                    "resolve_retries", "guidance_solve_budget_s"};
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kRad = M_PI / 180.0;
 
@@ -313,8 +319,7 @@ bool CaseSpec::IsValid(std::string* why) const {
     return false;
   }
   if (!IsGuidance()) {
-    for (const char* g : {"speed_window_mps", "mass_offset", "ld_offset", "density_offset",
-                          "resolve_retries", "guidance_solve_budget_s"})
+    for (const char* g : kFlightKeysZeroByDefault)
       if (Real(g) != 0.0) {
         if (why) *why = std::string(g) + ": only for mode = \"guidance\"";
         return false;
@@ -343,6 +348,15 @@ std::string CaseSpec::CanonicalText() const {
 }
 
 std::string CaseSpec::Hash() const { return Sha256Hex(CanonicalText()); }
+
+std::string CaseSpec::PlanHash() const {
+  const CaseSpec defaults;
+  CaseSpec plan = *this;
+  std::string why;
+  for (const char* k : kFlightKeysZeroByDefault) plan.Set(k, defaults.Get(k), &why);
+  for (const char* k : {"guidance_cycle_s", "guidance_step_s"}) plan.Set(k, defaults.Get(k), &why);
+  return plan.Hash();
+}
 
 std::string CaseSpec::Label() const {
   const CaseSpec d;

@@ -81,6 +81,10 @@ class CaseSpec {
   /// equal texts mean equal cases.
   std::string CanonicalText() const;
   std::string Hash() const;  // SHA-256 hex of CanonicalText()
+  /// The identity of a guidance job's initial plan: Hash() with the keys
+  /// that shape only the flight (dispersions, V_f window, cycle, step,
+  /// budget, retries) at their defaults. Equal PlanHash, equal plan.
+  std::string PlanHash() const;
   /// One-line description of the parameters that differ from the defaults.
   std::string Label() const;
 

@@ -154,7 +154,8 @@ std::string GuidanceResult::Report(double cycle_s) const {
   return s.str();
 }
 
-GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavParameters& nominal) {
+GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavParameters& nominal,
+                                const CaseResult* initial_plan) {
   using Clock = std::chrono::steady_clock;
   GuidanceResult g;
   std::string why;
@@ -163,7 +164,8 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
   // The plan before launch: the mission as specified, from the program's guess.
   CaseSolver::Options initial_options = o.solver;
   initial_options.verify = false;
-  g.initial = SolveCase(initial_options, nominal, o.nodes);
+  if (initial_plan && initial_plan->nodes == o.nodes) g.initial = *initial_plan;
+  else g.initial = SolveCase(initial_options, nominal, o.nodes);
   const CaseResult& initial = *g.initial;
   g.initial_converged = initial.Converged();
   g.initial_solve_seconds = initial.total_seconds;

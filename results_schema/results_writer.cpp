@@ -205,7 +205,8 @@ void ResultsWriter::RecordResult(int64_t job_id, const CaseSpec& spec, const Cas
 }
 
 void ResultsWriter::RecordGuidance(int64_t job_id, const CaseSpec& spec, const GuidanceResult& g,
-                                   double wall_seconds, std::optional<int> attempt) {
+                                   double wall_seconds, std::optional<int> attempt,
+                                   std::optional<int64_t> plan_job) {
   constexpr double kDeg = 180.0 / M_PI;
   const CavParameters params = spec.Parameters();
   Transaction t(db_);
@@ -262,7 +263,7 @@ void ResultsWriter::RecordGuidance(int64_t job_id, const CaseSpec& spec, const G
   else if (!g.impacted) reason = "no impact before max_time";
   int iterations = g.initial ? g.initial->TotalIterations() : 0;
   for (const GuidanceCycle& gc : g.cycles) iterations += gc.iterations;
-  FinishJob(job_id, reason, wall_seconds, std::nullopt, attempt, iterations);
+  FinishJob(job_id, reason, wall_seconds, plan_job, attempt, iterations);
   t.Commit();
 }
 

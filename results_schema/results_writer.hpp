@@ -44,8 +44,10 @@ class ResultsWriter {
                     std::optional<int> attempt = std::nullopt);
   /// Stores a closed-loop flight (mode = guidance): its initial plan as the
   /// job's solution, and the guidance_run, guidance_cycle, guidance_sample rows.
+  /// `plan_job`: the job whose stored plan the flight took as its initial plan.
   void RecordGuidance(int64_t job_id, const CaseSpec& spec, const GuidanceResult& result,
-                      double wall_seconds, std::optional<int> attempt = std::nullopt);
+                      double wall_seconds, std::optional<int> attempt = std::nullopt,
+                      std::optional<int64_t> plan_job = std::nullopt);
   /// A job that produced no solution (crash, timeout, invalid case).
   void RecordFailure(int64_t job_id, const std::string& reason, double wall_seconds = 0.0);
   /// Jobs left `running` by a killed run go back to pending (their open

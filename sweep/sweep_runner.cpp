@@ -124,6 +124,7 @@ class Sweep {
   void Finish(Running& r);
   void Retry(Pending p, const std::string& outcome, const std::string& reason);
   std::optional<int64_t> NextNeighbour(const Pending& p) const;
+  std::optional<int64_t> PlanSource(const Pending& p) const;
   void Progress(bool force = false);
   void Log(const std::string& line);
 
@@ -240,9 +241,23 @@ std::optional<int64_t> Sweep::NextNeighbour(const Pending& p) const {
   return std::nullopt;
 }
 
+std::optional<int64_t> Sweep::PlanSource(const Pending& p) const {
+  const std::string plan = p.spec.PlanHash();
+  for (const PlanInput& s : solved_)
+    if (s.spec.IsGuidance() && s.spec.PlanHash() == plan) return s.job_id;
+  return std::nullopt;
+}
+
 bool Sweep::Ready(Pending& p, std::optional<int64_t>* seed) {
   *seed = std::nullopt;
   if (p.force_cold) return true;
+  if (p.spec.IsGuidance()) {
+    // A flight whose mission a done flight shares takes that flight's stored
+    // initial plan as its own (the same NLP, solved the same way); if that
+    // attempt fails, the retry solves its own.
+    if (p.tried.empty()) *seed = PlanSource(p);
+    return true;
+  }
   if (p.retry_seed) {
     *seed = p.retry_seed;
     return true;
@@ -342,7 +357,8 @@ void Sweep::Finish(Running& r) {
       line << "flown: e_pos " << Fmt("%.1f", f->e_pos_m) << " m, e_speed "
            << Fmt("%.2f", f->e_speed_mps) << " m/s, T_CL " << Fmt("%.0f", f->t_closed_loop_s)
            << " s, max re-solve " << Fmt("%.2f", f->max_solve_s) << " s (real-time margin "
-           << Fmt("%.1f", f->real_time_margin) << "); " << Fmt("%.1f", wall) << " s";
+           << Fmt("%.1f", f->real_time_margin) << "); " << Fmt("%.1f", wall) << " s"
+           << (r.seed ? ", plan of job " + std::to_string(*r.seed) : std::string());
     } else {
       line << "converged J=" << Fmt("%.6g", solution->metrics.cost_J)
            << " it=" << solution->total_iterations << " " << Fmt("%.2f", wall) << " s "

@@ -14,6 +14,7 @@ int RunWorkerJob(const WorkerJob& w) {
   try {
     std::optional<CaseSeed> seed;
     CaseSpec spec;
+    std::optional<CaseResult> plan;  // a flight's initial plan, taken from its seed job
     {
       const ResultsReader reader(w.db_path);
       spec = reader.Job(w.job_id).spec;
@@ -24,17 +25,31 @@ int RunWorkerJob(const WorkerJob& w) {
           throw std::runtime_error("seed job " + std::to_string(*w.seed_job_id) +
                                    " has no stored NLP solution");
         seed = CaseSeed{s.spec.Parameters(), s.spec.Nodes(), std::move(*point)};
+        if (spec.IsGuidance()) {
+          const std::optional<SolutionRecord> sol = reader.Solution(*w.seed_job_id);
+          if (!s.spec.IsGuidance() || s.spec.PlanHash() != spec.PlanHash() || !sol ||
+              !sol->converged)
+            throw std::runtime_error("seed job " + std::to_string(*w.seed_job_id) +
+                                     " is not a converged plan of this flight's mission");
+          plan = AdoptSolution(spec.Parameters(), spec.Nodes(), seed->point,
+                               "plan of job " + std::to_string(*w.seed_job_id));
+          plan->summary.objective = sol->objective;  // as Ipopt reported it
+          plan->summary.scaled_violation = sol->scaled_violation;
+          plan->summary.dual_infeasibility = sol->dual_infeasibility;
+        }
       }
     }
     if (spec.IsGuidance()) {
-      // A closed-loop flight: its own initial plan, re-solves every cycle.
+      // A closed-loop flight: its initial plan (its own, or the stored plan
+      // of a flight of the same mission), then re-solves every cycle.
       const auto t0 = std::chrono::steady_clock::now();
       GuidanceSimulation::Options go = spec.GuidanceOptions();
       go.solver.ipopt.output_file = w.ipopt_log;
-      const GuidanceResult g = SimulateGuidance(go, spec.Parameters());
+      const GuidanceResult g = SimulateGuidance(go, spec.Parameters(), plan ? &*plan : nullptr);
       const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       ResultsWriter writer(w.db_path);
-      writer.RecordGuidance(w.job_id, spec, g, wall, w.attempt);
+      writer.RecordGuidance(w.job_id, spec, g, wall, w.attempt,
+                            plan ? w.seed_job_id : std::nullopt);
       std::cout << g.Report(go.cycle_s);
       return g.initial_converged && g.impacted ? kWorkerConverged : kWorkerNotConverged;
     }

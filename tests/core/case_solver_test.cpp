@@ -191,6 +191,33 @@ TEST(Branch, PositiveBranchIsTheMirrorImage) {
   }
 }
 
+// A stored solution adopted for the same case is what the solve returned:
+// the same trajectory, metrics and objective to the bit, with no iterations.
+TEST(AdoptSolution, RebuildsTheSolvedCaseWithoutSolving) {
+  const CavParameters p;
+  const CaseResult solved = SolveCase(CaseSolver::Options{}, p, 25);
+  ASSERT_TRUE(solved.Converged() && solved.trajectory);
+  const CaseResult a = AdoptSolution(p, 25, solved.AsSeed(p).point, "plan of job 7");
+  ASSERT_TRUE(a.Converged());
+  ASSERT_TRUE(a.trajectory);
+  EXPECT_EQ(a.TotalIterations(), 0);
+  EXPECT_EQ(a.seed_source, "plan of job 7");
+  // Ipopt reports the objective of its internal iterate, which it then moves
+  // back inside the original bounds (bound_relax_factor 1e-8): equal to that.
+  EXPECT_NEAR(a.summary.objective, solved.summary.objective,
+              1e-8 * std::abs(solved.summary.objective));
+  EXPECT_EQ(a.summary.max_violation, solved.summary.max_violation);
+  EXPECT_EQ(a.metrics.cost_J, solved.metrics.cost_J);
+  EXPECT_EQ(a.metrics.tf_s, solved.metrics.tf_s);
+  EXPECT_EQ(a.metrics.heat_load_mj_m2, solved.metrics.heat_load_mj_m2);
+  EXPECT_EQ(a.summary.lambda, solved.summary.lambda);
+  for (int k = 0; k < 25; ++k) EXPECT_EQ(a.trajectory->Node(k), solved.trajectory->Node(k)) << k;
+  // A point of the wrong grid is refused, not adopted.
+  const CaseResult wrong = AdoptSolution(p, 30, solved.AsSeed(p).point, "x");
+  EXPECT_EQ(wrong.summary.status, SolveStatus::kInvalidInput);
+  EXPECT_FALSE(wrong.trajectory);
+}
+
 TEST(SolveCase, InvalidInputIsReportedNotThrown) {
   CavParameters p;
   p.k1 = -1;

@@ -1,5 +1,8 @@
 #include "core/case_spec.hpp"
 
+#include <utility>
+#include <vector>
+
 #include <gtest/gtest.h>
 
 namespace cavopt {
@@ -106,6 +109,32 @@ TEST(CaseSpec, GuidanceParametersJoinTheIdentityOnlyWhenSet) {
   ASSERT_TRUE(c.Set("guidance_solve_budget_s", 1.0, &why));
   EXPECT_FALSE(c.IsValid(&why));
   EXPECT_EQ(why.rfind("guidance_solve_budget_s", 0), 0u);
+}
+
+// Flights that differ only in what the environment or the loop does share
+// their initial plan; a different mission or grid does not.
+TEST(CaseSpec, PlanHashIgnoresWhatShapesOnlyTheFlight) {
+  std::string why;
+  CaseSpec a;
+  ASSERT_TRUE(a.Set("mode", std::string("guidance"), &why));
+  CaseSpec b = a;
+  for (const auto& [k, v] : std::vector<std::pair<std::string, double>>{
+           {"mass_offset", 0.01}, {"ld_offset", -0.01}, {"density_offset", 0.05},
+           {"speed_window_mps", 500.0}, {"guidance_cycle_s", 20.0}, {"guidance_step_s", 2.0},
+           {"guidance_solve_budget_s", 1.0}})
+    ASSERT_TRUE(b.Set(k, v, &why)) << k << ": " << why;
+  ASSERT_TRUE(b.Set("resolve_retries", int64_t{3}, &why));
+  EXPECT_NE(a.Hash(), b.Hash());
+  EXPECT_EQ(a.PlanHash(), b.PlanHash());
+  CaseSpec c = b;
+  ASSERT_TRUE(c.Set("q_min_kpa", 20.0, &why));
+  EXPECT_NE(c.PlanHash(), b.PlanHash());
+  CaseSpec d = b;
+  ASSERT_TRUE(d.Set("nodes", int64_t{50}, &why));
+  EXPECT_NE(d.PlanHash(), b.PlanHash());
+  CaseSpec e = b;
+  ASSERT_TRUE(e.Set("tolerance", 1e-6, &why));
+  EXPECT_NE(e.PlanHash(), b.PlanHash());
 }
 
 TEST(CaseSpec, JsonRoundTripKeepsTheIdentity) {

@@ -130,6 +130,29 @@ TEST(GuidanceSimulation, ReSolvePastItsDeadlineIsAbandoned) {
   EXPECT_LT(g.e_pos_m, 50e3);
 }
 
+// A flight given its initial plan (adopted from a stored solve of the same
+// mission) flies exactly the flight that solves the plan itself.
+TEST(GuidanceSimulation, GivenInitialPlanFliesTheSameFlight) {
+  GuidanceSimulation::Options o;
+  o.nodes = 25;
+  o.cycle_s = 200.0;  // few re-solves: a quick test
+  o.solver.ipopt.tolerance = 1e-6;
+  o.dispersion.mass_scale = 1.01;
+  const CavParameters p;
+  const GuidanceResult own = SimulateGuidance(o, p);
+  ASSERT_TRUE(own.initial_converged && own.impacted);
+  const CaseResult plan = AdoptSolution(p, 25, own.initial->AsSeed(p).point, "stored");
+  const GuidanceResult given = SimulateGuidance(o, p, &plan);
+  ASSERT_TRUE(given.initial_converged && given.impacted);
+  EXPECT_EQ(given.initial->TotalIterations(), 0);
+  EXPECT_EQ(given.initial_tf_s, own.initial_tf_s);
+  ASSERT_EQ(given.cycles.size(), own.cycles.size());
+  for (size_t i = 0; i < own.cycles.size(); ++i)
+    EXPECT_EQ(given.cycles[i].iterations, own.cycles[i].iterations) << i;
+  EXPECT_EQ(given.e_pos_m, own.e_pos_m);
+  EXPECT_EQ(given.impact_time_s, own.impact_time_s);
+}
+
 TEST(GuidanceSimulation, OptionsCheckThemselves) {
   GuidanceSimulation::Options o;
   std::string why;

@@ -253,5 +253,59 @@ TEST(SweepRunner, BrokenStudyWritesNoDatabase) {
   EXPECT_FALSE(std::filesystem::exists(db));
 }
 
+// Flights of one mission (they differ only in their dispersion) share the
+// initial plan: once one is done, the others adopt its stored plan instead
+// of solving it again, and record where it came from.
+TEST(SweepRunner, FlightsOfOneMissionShareTheInitialPlan) {
+  const StudyDefinition study = Load(R"(
+[study]
+name = "flights"
+[base]
+mode = "guidance"
+nodes = 25
+tolerance = 1e-6
+guidance_cycle_s = 200
+[[sweep]]
+kind = "grid"
+mass_offset = [0.0, 0.01, -0.01, 0.005]
+)");
+  SweepRunner::Options o;
+  o.worker_binary = CAVOPT_BINARY;
+  const std::string db = TempDb("flights");
+  const SweepRunner::Summary s = RunSweep(o, study, db);
+  EXPECT_EQ(s.outcome, SweepRunner::Outcome::kFinished);
+  ASSERT_EQ(s.solved, 4);
+  const ResultsReader r(db);
+  int adopted = 0;
+  for (int64_t id = 1; id <= 4; ++id) {
+    const JobRecord j = r.Job(id);
+    const std::optional<SolutionRecord> sol = r.Solution(id);
+    ASSERT_TRUE(sol && sol->converged) << id;
+    ASSERT_TRUE(r.Flight(id) && r.Flight(id)->impacted) << id;
+    if (!j.seed_job_id) {
+      EXPECT_GT(sol->total_iterations, 0) << id;  // solved its own plan
+      continue;
+    }
+    ++adopted;
+    const int64_t from = *j.seed_job_id;
+    EXPECT_FALSE(r.Job(from).seed_job_id) << "a plan's source solved it itself";
+    EXPECT_EQ(sol->total_iterations, 0) << id;
+    EXPECT_EQ(sol->seed, "plan of job " + std::to_string(from));
+    EXPECT_EQ(Count(r, "SELECT seed_job_id FROM attempt WHERE job_id = " + std::to_string(id)),
+              from);
+    // The plan is the source's, node for node, to the bit.
+    const auto nodes = [&](int64_t job) {
+      Statement q = r.db().Prepare(
+          "SELECT group_concat(printf('%.17g %.17g', t_s, x_m), ';') FROM node WHERE job_id = ?");
+      q.Bind(1, job);
+      q.Step();
+      return q.Text(0);
+    };
+    EXPECT_EQ(nodes(id), nodes(from)) << id;
+  }
+  // Two workers: the first two flights solve their plans, the later two adopt.
+  EXPECT_EQ(adopted, 2);
+}
+
 }  // namespace
 }  // namespace cavopt
