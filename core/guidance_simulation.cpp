@@ -161,7 +161,8 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
   std::string why;
   if (!o.IsValid(&why) || !nominal.IsValid(&why)) return g;
 
-  // The plan before launch: the mission as specified, from the program's guess.
+  // The plan before launch: the mission as specified, from the program's
+  // guess unless the caller has it already.
   CaseSolver::Options initial_options = o.solver;
   initial_options.verify = false;
   if (initial_plan && initial_plan->nodes == o.nodes) g.initial = *initial_plan;

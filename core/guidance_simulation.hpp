@@ -107,9 +107,9 @@ StartPoint ResolveStart(const CavParameters& next, int nodes, const LglTrajector
                         double t_into_plan, const StartPoint& multipliers);
 
 /// Flies the nominal mission of `params` closed loop from its entry state.
-/// `initial_plan`, if given, is the plan before launch, already solved (the
-/// same mission's stored plan, see AdoptSolution); otherwise it is solved
-/// from the program's guess.
+/// `initial_plan`, if given (at options.nodes; another grid is ignored), is
+/// the plan before launch, already solved (the same mission's stored plan,
+/// see AdoptSolution); otherwise it is solved from the program's guess.
 GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& options,
                                 const CavParameters& params,
                                 const CaseResult* initial_plan = nullptr);
