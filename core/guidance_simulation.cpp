@@ -232,14 +232,14 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
       // A plan that arrives after its budget is of no use in flight: Ipopt
       // gets what is left of it after the seed was built (wall clock).
       const double budget = o.max_solve_seconds > 0 ? o.max_solve_seconds : o.cycle_s;
-      const double spent = std::chrono::duration<double>(Clock::now() - t_solve).count();
+      const auto launch = Clock::now();
+      const double spent = std::chrono::duration<double>(launch - t_solve).count();
       ro.ipopt.max_wall_seconds = std::max(budget - spent, 1e-3);
       if (o.max_solve_seconds > 0)
         ro.ipopt.max_hessian_perturbation =
             std::min(ro.ipopt.max_hessian_perturbation, o.budget_max_hessian_perturbation);
       // The budget is also a hard deadline: a re-solve still running then is
       // abandoned (the vehicle keeps its plan) however far into an iteration.
-      const auto launch = Clock::now();
       const DeadlineRun<CaseResult> run = runner.Run(
           t_solve + std::chrono::duration_cast<Clock::duration>(
                         std::chrono::duration<double>(budget)),
@@ -252,8 +252,7 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
       c.iterations = r.TotalIterations();
       // What the vehicle waited: the seed, then the solve or the deadline
       // (not the abandoned solve's run to its next iteration's end).
-      c.solve_seconds =
-          std::chrono::duration<double>(launch - t_solve).count() + run.waited_seconds;
+      c.solve_seconds = spent + run.waited_seconds;
       if (run.in_time && r.Converged() && r.trajectory) {
         plan = *r.trajectory;
         duals = StartPoint{Eigen::VectorXd(), r.summary.lambda, r.summary.z_lo, r.summary.z_up};

@@ -39,9 +39,10 @@ class TnlpAdapter : public Ipopt::TNLP {
   bool DeadlinePassed() const { return deadline_passed_; }
   bool StopRequested() const { return stop_requested_; }
 
-  // Called by Ipopt after every iteration; false stops it. An iteration that
+  // Called by Ipopt after every iteration; false stops it: at once when a
+  // stop was requested (Options::stop), and otherwise before an iteration that
   // could end past the deadline, judged by three times the longest one so
-  // far, is not begun. That is a forecast, not a guarantee: one iteration
+  // far. That is a forecast, not a guarantee: one iteration
   // whose inertia correction needs ~25 factorizations can still overrun
   // (seen with twice the longest and no cap on the Hessian shift: 1.33 s on a
   // 1 s budget, N = 50).

@@ -127,6 +127,7 @@ class Sweep {
   std::optional<int64_t> PlanSource(const Pending& p) const;
   void Progress(bool force = false);
   void Log(const std::string& line);
+  void AddSolved(int64_t job_id, const CaseSpec& spec);
 
   const SweepRunner::Options& o_;
   const StudyDefinition& study_;
@@ -139,6 +140,7 @@ class Sweep {
   std::deque<Pending> queue_;
   std::vector<std::unique_ptr<Running>> running_;
   std::vector<PlanInput> solved_;  // done jobs: seeds for anyone
+  std::map<std::string, int64_t> plan_of_;  // PlanHash -> the first done flight with it
   std::set<int64_t> done_, failed_;
   std::vector<double> attempt_seconds_;
   SweepRunner::Summary s_;
@@ -208,8 +210,7 @@ void Sweep::Prepare() {
   JobSelector sel;
   sel.where = "status = 'done'";
   for (const JobRecord& j : reader_.Jobs(sel)) {
-    solved_.push_back({j.job_id, j.spec});
-    done_.insert(j.job_id);
+    AddSolved(j.job_id, j.spec);
   }
   std::vector<CaseSpec> specs = {study_.base};
   for (const auto& c : cases) specs.push_back(c.spec);
@@ -241,11 +242,16 @@ std::optional<int64_t> Sweep::NextNeighbour(const Pending& p) const {
   return std::nullopt;
 }
 
+void Sweep::AddSolved(int64_t job_id, const CaseSpec& spec) {
+  solved_.push_back({job_id, spec});
+  done_.insert(job_id);
+  if (spec.IsGuidance()) plan_of_.emplace(spec.PlanHash(), job_id);
+}
+
 std::optional<int64_t> Sweep::PlanSource(const Pending& p) const {
-  const std::string plan = p.spec.PlanHash();
-  for (const PlanInput& s : solved_)
-    if (s.spec.IsGuidance() && s.spec.PlanHash() == plan) return s.job_id;
-  return std::nullopt;
+  const auto it = plan_of_.find(p.spec.PlanHash());
+  if (it == plan_of_.end()) return std::nullopt;
+  return it->second;
 }
 
 bool Sweep::Ready(Pending& p, std::optional<int64_t>* seed) {
@@ -351,8 +357,7 @@ void Sweep::Finish(Running& r) {
   if (outcome == "converged") {
     ++s_.solved;
     (r.seed ? s_.warm_converged : s_.cold_converged) += 1;
-    done_.insert(r.job.job_id);
-    solved_.push_back({r.job.job_id, r.job.spec});
+    AddSolved(r.job.job_id, r.job.spec);
     if (const std::optional<FlightRecord> f = reader_.Flight(r.job.job_id)) {
       line << "flown: e_pos " << Fmt("%.1f", f->e_pos_m) << " m, e_speed "
            << Fmt("%.2f", f->e_speed_mps) << " m/s, T_CL " << Fmt("%.0f", f->t_closed_loop_s)
