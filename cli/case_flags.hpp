@@ -1,4 +1,4 @@
-// Command-line flags for every case parameter of core/case_spec.hpp: the
+// Command-line flags for every case parameter of case/case_spec.hpp: the
 // parameter q_min_kpa is the flag --q-min-kpa, and so on.
 #pragma once
 
@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "core/case_spec.hpp"
+#include "case/case_spec.hpp"
 
 namespace cavopt {
 

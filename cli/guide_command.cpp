@@ -1,33 +1,57 @@
 #include "cli/guide_command.hpp"
 
-#include <fstream>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 
+#include "case/case_spec.hpp"
 #include "core/guidance_simulation.hpp"
 
 namespace cavopt {
 
 namespace {
+// `guide` flies the nominal mission; its flags are case parameters of a
+// guidance case, so they share the case table's ranges with study files.
 struct GuideArgs {
-  GuidanceSimulation::Options options;
-  double mass_offset = 0, ld_offset = 0, density_offset = 0;
-  double tol = 1e-6;
-  std::string json_file;
+  std::string nodes = "50", cycle = "10", step = "1", speed_window = "0";
+  std::string mass_offset = "0", ld_offset = "0", density_offset = "0";
+  std::string tol = "1e-6", solve_budget = "0", resolve_retries = "0";
 };
 
-int Run(GuideArgs& a) {
-  GuidanceSimulation::Options& o = a.options;
-  o.dispersion.mass_scale = 1.0 + a.mass_offset;
-  o.dispersion.lift_scale = 1.0 + a.ld_offset;
-  o.dispersion.density_scale = 1.0 + a.density_offset;
-  o.solver.ipopt.tolerance = a.tol;
+bool BuildSpec(const GuideArgs& a, CaseSpec* spec, std::string* why) {
+  CaseSpec s;
+  const std::pair<const char*, const std::string*> values[] = {
+      {"nodes", &a.nodes},
+      {"guidance_cycle_s", &a.cycle},
+      {"guidance_step_s", &a.step},
+      {"speed_window_mps", &a.speed_window},
+      {"mass_offset", &a.mass_offset},
+      {"ld_offset", &a.ld_offset},
+      {"density_offset", &a.density_offset},
+      {"tolerance", &a.tol},
+      {"guidance_solve_budget_s", &a.solve_budget},
+      {"resolve_retries", &a.resolve_retries}};
+  if (!s.Set("mode", std::string("guidance"), why)) return false;
+  for (const auto& [key, text] : values) {
+    ParamValue v;
+    if (!ParseParamValue(*FindCaseParameter(key), *text, &v, why) || !s.Set(key, v, why))
+      return false;
+  }
+  if (!s.IsValid(why)) return false;
+  *spec = std::move(s);
+  return true;
+}
+
+int Run(const GuideArgs& a) {
+  CaseSpec spec;
   std::string why;
-  if (!o.IsValid(&why)) {
+  if (!BuildSpec(a, &spec, &why)) {
     std::cerr << "cavopt guide: " << why << "\n";
     return 2;
   }
-  const GuidanceResult r = SimulateGuidance(o, CavParameters::Nominal());
+  const GuidanceSimulation::Options o = spec.GuidanceOptions();
+  const GuidanceResult r = SimulateGuidance(o, spec.Parameters());
+  if (!r.failure.empty()) std::cerr << "cavopt guide: " << r.failure << "\n";
   std::cout << r.Report(o.cycle_s);
   for (const GuidanceCycle& c : r.cycles)
     std::printf("  cycle %3d  t %7.1f s  %-14s it %3d  %.3f s  tf %.1f s\n", c.index, c.t_s,
@@ -39,22 +63,21 @@ int Run(GuideArgs& a) {
 void AddGuideCommand(CLI::App& app, int* exit_code) {
   auto a = std::make_shared<GuideArgs>();
   CLI::App* c = app.add_subcommand("guide", "Fly the nominal mission closed loop, re-solving every cycle");
-  c->add_option("--nodes", a->options.nodes, "LGL nodes of every solve")->capture_default_str();
-  c->add_option("--cycle", a->options.cycle_s, "Guidance cycle [s]")->capture_default_str();
-  c->add_option("--step", a->options.step_s, "Environment RK4 step [s]")->capture_default_str();
-  c->add_option("--speed-window", a->options.speed_window_mps,
-                "Re-solves accept V(tf) in V_f -/+ this [m/s] (thesis: 500)")->capture_default_str();
-  c->add_option("--mass-offset", a->mass_offset, "True mass = (1 + this) x nominal")->capture_default_str();
-  c->add_option("--ld-offset", a->ld_offset, "True lift = (1 + this) x nominal")->capture_default_str();
-  c->add_option("--density-offset", a->density_offset, "True rho0 = (1 + this) x nominal")->capture_default_str();
-  c->add_option("--tol", a->tol, "Ipopt tol of the solves")->capture_default_str();
-  c->add_option("--solve-budget", a->options.max_solve_seconds,
-                "Wall-clock deadline of one re-solve [s], abandoned past it; 0: one cycle")
-      ->check(CLI::NonNegativeNumber)
-      ->capture_default_str();
-  c->add_option("--resolve-retries", a->options.resolve_retries,
-                "0: a failed re-solve ends the closed loop (thesis); N: retry next cycle")
-      ->capture_default_str();
+  // Each flag is the case parameter named in its help (range: `cavopt solve --help`).
+  auto opt = [&](const char* flag, std::string* v, const char* key) {
+    const ParamInfo* p = FindCaseParameter(key);
+    c->add_option(flag, *v, std::string(p->help) + " [" + key + "]")->capture_default_str();
+  };
+  opt("--nodes", &a->nodes, "nodes");
+  opt("--cycle", &a->cycle, "guidance_cycle_s");
+  opt("--step", &a->step, "guidance_step_s");
+  opt("--speed-window", &a->speed_window, "speed_window_mps");
+  opt("--mass-offset", &a->mass_offset, "mass_offset");
+  opt("--ld-offset", &a->ld_offset, "ld_offset");
+  opt("--density-offset", &a->density_offset, "density_offset");
+  opt("--tol", &a->tol, "tolerance");
+  opt("--solve-budget", &a->solve_budget, "guidance_solve_budget_s");
+  opt("--resolve-retries", &a->resolve_retries, "resolve_retries");
   c->callback([a, exit_code] { *exit_code = Run(*a); });
 }
 

@@ -1,5 +1,7 @@
 // cavopt: parametric design studies of the Common Aero Vehicle.
 #include <CLI/CLI.hpp>
+#include <iostream>
+#include <string>
 
 #include "cli/blas_threads.hpp"
 #include "cli/export_command.hpp"
@@ -16,6 +18,21 @@ int main(int argc, char** argv) {
   cavopt::AddExportCommand(app, &exit_code);
   cavopt::AddStudyCommands(app, &exit_code);
   cavopt::AddGuideCommand(app, &exit_code);
+  // A first word that is no command is named as such (CLI11 would say only
+  // that a subcommand is required).
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    std::string names;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      known = known || sub->get_name() == argv[1];
+      if (!sub->get_group().empty()) names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "cavopt: unknown command '" << argv[1] << "' (commands: " << names
+                << "; cavopt --help)\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

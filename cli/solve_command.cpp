@@ -6,8 +6,9 @@
 
 #include "cli/case_flags.hpp"
 #include "core/case_solver.hpp"
-#include "core/solution_report.hpp"
+#include "case/solution_json.hpp"
 #include "results_schema/results_writer.hpp"
+#include "results_schema/writer_lock.hpp"
 
 namespace cavopt {
 
@@ -36,13 +37,18 @@ int Run(const SolveArgs& a) {
     return 2;
   }
   // Open the store first: a bad --db path fails before minutes of solving.
+  // The writer lock first (the connections close before it is released):
+  // one writing program per database file, `run` included.
+  std::optional<WriterLock> lock;
   std::optional<ResultsWriter> store;
   int64_t job_id = 0;
+  int attempt = 0;
   try {
     if (!a.db_file.empty()) {
+      lock.emplace(a.db_file);
       store.emplace(a.db_file);
       job_id = store->AddJob(spec);
-      store->MarkRunning(job_id);
+      attempt = store->BeginAttempt(job_id, std::nullopt, a.ipopt_log);
     }
   } catch (const std::exception& e) {
     std::cerr << "cavopt solve: " << e.what() << "\n";
@@ -52,8 +58,14 @@ int Run(const SolveArgs& a) {
   if (!a.quiet) std::cout << r.Report();
   try {
     if (store) {
-      store->RecordResult(job_id, spec, r);
-      if (!a.quiet) std::cout << "stored as job " << job_id << " in " << a.db_file << "\n";
+      const bool stored = store->RecordResult(job_id, spec, r, std::nullopt, attempt);
+      store->Checkpoint();
+      if (!a.quiet && stored)
+        std::cout << "stored as job " << job_id << " in " << a.db_file << "\n";
+      else if (!a.quiet)
+        std::cout << "job " << job_id << " in " << a.db_file
+                  << " keeps its stored solution (as good or better); attempt " << attempt
+                  << " recorded\n";
     }
   } catch (const std::exception& e) {
     std::cerr << "cavopt solve: " << e.what() << "\n";

@@ -9,8 +9,12 @@
 #include <memory>
 
 #include "results_schema/results_reader.hpp"
+#include "results_schema/results_writer.hpp"
+#include "results_schema/schema_migrations.hpp"
+#include "sweep/job_kind.hpp"
 #include "sweep/seed_planner.hpp"
 #include "sweep/study_file.hpp"
+#include "sweep/study_plan.hpp"
 #include "sweep/sweep_runner.hpp"
 #include "sweep/worker_job.hpp"
 
@@ -43,35 +47,41 @@ struct PlanArgs {
 int Plan(const PlanArgs& a) {
   StudyDefinition s;
   if (!Load(a.study, &s)) return 2;
-  const std::vector<StudyCase> cases = s.DistinctCases();
   // Plan-local numbers 1..n for the study's cases; stored solutions (with
   // --db) are seeds from the start, shown by their job id.
-  std::vector<PlanInput> todo, solved;
+  std::vector<PlanInput> solved;
   std::map<std::string, int64_t> stored;  // case hash -> job id
-  if (!a.db.empty() && std::filesystem::exists(a.db)) {
-    const ResultsReader r(a.db);
-    JobSelector sel;
-    sel.where = "status = 'done'";
-    for (const JobRecord& j : r.Jobs(sel)) {
-      stored[j.case_hash] = j.job_id;
-      solved.push_back({-j.job_id, j.spec});
+  try {
+    if (!a.db.empty() && std::filesystem::exists(a.db)) {
+      const ResultsReader r(a.db);
+      JobSelector sel;
+      sel.where = std::string("status = '") + ToString(JobStatus::kDone) + "'";
+      for (const JobRecord& j : r.Jobs(sel)) {
+        stored[j.case_hash] = j.job_id;
+        solved.push_back({-j.job_id, j.spec});
+      }
     }
+  } catch (const std::exception& e) {
+    std::cerr << "cavopt plan: " << e.what() << "\n";
+    return 2;
   }
-  int already = 0;
-  for (size_t i = 0; i < cases.size(); ++i) {
-    if (stored.count(cases[i].spec.Hash())) ++already;
-    else todo.push_back({int64_t(i + 1), cases[i].spec, cases[i].cold || cases[i].spec.IsGuidance()});
-  }
-  SeedPlanner::Options po;
-  po.mode = SeedingMode::kNearest;  // cold-only studies mark their cases
+  StudyPlanOptions po;
   po.workers = a.workers;
-  const auto plan = PlanSeeds(po, s.base, todo, solved);
-  std::cout << "study " << s.name << ": " << s.entries.size() << " entries, " << cases.size()
-            << " distinct cases, " << already << " already solved in the database, "
+  const JobKinds kinds;
+  const StudyPlan sp = PlanStudy(
+      s, kinds, [](size_t i, const StudyCase&) { return int64_t(i + 1); },
+      [&](int64_t, const StudyCase& c) -> std::optional<JobStatus> {
+        if (stored.count(c.spec.Hash())) return JobStatus::kDone;
+        return std::nullopt;
+      },
+      solved, po);
+  const std::vector<PlannedJob>& plan = sp.jobs;
+  std::cout << "study " << s.name << ": " << s.entries.size() << " entries, " << sp.cases
+            << " distinct cases, " << sp.already_done << " already solved in the database, "
             << plan.size() << " to run on " << a.workers << " worker(s)\n";
   std::cout << "  #  seed            worker  est. start  est. end  case\n";
   std::map<int64_t, std::string> label;
-  for (const auto& t : todo) label[t.job_id] = t.spec.Label();
+  for (const auto& t : sp.todo) label[t.job_id] = t.spec.Label();
   for (const PlannedJob& p : plan) {
     std::string seed = "cold (guess)";
     if (p.seed) seed = *p.seed < 0 ? "stored job " + std::to_string(-*p.seed)
@@ -104,6 +114,7 @@ int Run(RunArgs& a) {
   try {
     const SweepRunner::Summary sum = RunSweep(a.options, s, a.db);
     if (!a.quiet) std::cout << sum.Report() << "  database         " << a.db << "\n";
+    if (sum.outcome == SweepRunner::Outcome::kStoreUnavailable) return 3;
     if (sum.outcome != SweepRunner::Outcome::kFinished) return 130;
     return sum.failed > 0 ? 1 : 0;
   } catch (const std::exception& e) {
@@ -183,6 +194,26 @@ int Status(const std::string& db) {
   return 0;
 }
 
+int Migrate(const std::string& db) {
+  try {
+    if (!std::filesystem::exists(db)) {
+      std::cerr << "cavopt migrate: no such database: " << db << "\n";
+      return 2;
+    }
+    int before = 0;
+    {
+      const Database d(db, Database::Mode::kReadOnly);
+      before = d.UserVersion();
+    }
+    const ResultsWriter w(db);  // a writer migrates, once
+    std::cout << db << ": schema version " << before << " -> " << LatestSchemaVersion() << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "cavopt migrate: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}
+
 }  // namespace
 
 void AddStudyCommands(CLI::App& app, int* exit_code) {
@@ -207,11 +238,24 @@ void AddStudyCommands(CLI::App& app, int* exit_code) {
       ->check(CLI::Range(1, 256))->capture_default_str();
   r->add_option("--job-timeout", ra->options.job_timeout_s,
                 "Kill a solve after this many seconds and record it failed")
-      ->check(CLI::PositiveNumber)->capture_default_str();
+      ->check(CLI::Validator(
+          [](std::string& v) -> std::string {
+            char* end = nullptr;
+            const double x = std::strtod(v.c_str(), &end);
+            if (v.empty() || *end != '\0' || !(x > 0) || x > 1e7)
+              return "--job-timeout: must be a number of seconds in (0, 1e7] (is " + v + ")";
+            return "";
+          },
+          "SECONDS"))
+      ->capture_default_str();
   r->add_option("--max-warm-attempts", ra->options.max_warm_attempts,
                 "Warm starts tried (nearest solved neighbours first) before a cold start")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
+      ->check(CLI::Range(0, 100))->capture_default_str();
   r->add_flag("--retry-failed", ra->options.retry_failed, "Run again the jobs an earlier run left failed");
+  r->add_option("--busy-timeout", ra->options.busy_timeout_s,
+                "Seconds to wait for another program's write lock on the database; then the run"
+                " stops, losing nothing (exit 3)")
+      ->check(CLI::Range(0.0, 3600.0))->capture_default_str();
   r->add_option("--log-dir", ra->options.log_dir, "Ipopt logs (default: <db>.logs)");
   r->add_flag("--quiet", ra->quiet, "No progress output");
   r->callback([ra, exit_code] { *exit_code = Run(*ra); });
@@ -220,6 +264,11 @@ void AddStudyCommands(CLI::App& app, int* exit_code) {
   CLI::App* s = app.add_subcommand("status", "Summarize a results database");
   s->add_option("--db", *db, "Results database")->required();
   s->callback([db, exit_code] { *exit_code = Status(*db); });
+
+  auto mdb = std::make_shared<std::string>();
+  CLI::App* m = app.add_subcommand("migrate", "Bring a results database to this cavopt's schema version");
+  m->add_option("--db", *mdb, "Results database")->required();
+  m->callback([mdb, exit_code] { *exit_code = Migrate(*mdb); });
 
   auto w = std::make_shared<WorkerJob>();
   auto seed = std::make_shared<int64_t>(0);
@@ -231,6 +280,7 @@ void AddStudyCommands(CLI::App& app, int* exit_code) {
   wk->add_option("--seed-job", *seed);
   wk->add_option("--ipopt-log", w->ipopt_log);
   wk->add_option("--attempt", *attempt);
+  wk->add_option("--busy-timeout", w->busy_timeout_s);
   wk->callback([w, seed, attempt, exit_code] {
     if (*seed > 0) w->seed_job_id = *seed;
     if (*attempt > 0) w->attempt = *attempt;

@@ -11,13 +11,9 @@ add_library(cavopt_core
   continuation.cpp
   derived_outputs.cpp
   case_solver.cpp
-  solution_report.cpp
-  case_spec.cpp
-  sha256.cpp
-  csv_format.cpp
   guidance_simulation.cpp
 )
 target_include_directories(cavopt_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(cavopt_core PRIVATE ${CAVOPT_WARNINGS})
 find_package(Threads REQUIRED)  # the re-solve deadline's worker thread
-target_link_libraries(cavopt_core PUBLIC Threads::Threads PkgConfig::EIGEN PkgConfig::IPOPT NLopt::nlopt nlohmann_json::nlohmann_json)
+target_link_libraries(cavopt_core PUBLIC Threads::Threads PkgConfig::EIGEN PkgConfig::IPOPT NLopt::nlopt)

@@ -42,8 +42,10 @@ CaseSeed CaseResult::AsSeed(const CavParameters& params) const {
   return CaseSeed{params, nodes, PointOf(summary)};
 }
 
-CaseResult AdoptSolution(const CavParameters& params, int nodes, const StartPoint& solution,
-                         const std::string& source) {
+namespace {
+CaseResult AdoptUnguarded(const CavParameters& params, int nodes, const StartPoint& solution,
+                          const std::string& source,
+                          const std::optional<ReportedFigures>& reported) {
   const auto t0 = std::chrono::steady_clock::now();
   CaseResult r;
   r.nodes = nodes;
@@ -51,18 +53,23 @@ CaseResult AdoptSolution(const CavParameters& params, int nodes, const StartPoin
   const CavTranscription to(params, nodes - 1);
   if (solution.x.size() != to.NumVariables() || !solution.x.allFinite()) {
     r.summary.status = SolveStatus::kInvalidInput;
-    r.summary.ipopt_status = "adopted solution: wrong size or non-finite";
+    r.summary.message = "adopted solution: wrong size or non-finite";
     return r;
   }
   IpoptSolver::Summary& s = r.summary;
   s.status = SolveStatus::kConverged;
-  s.ipopt_status = "adopted (" + source + ")";
+  s.message = "adopted (" + source + ")";
   s.x = solution.x;
   s.lambda = solution.lambda;
   s.z_lo = solution.z_lo;
   s.z_up = solution.z_up;
   s.objective = to.Cost(s.x);
   s.max_violation = MaxViolation(to, s.x);
+  if (reported) {  // as Ipopt reported them when it found the solution
+    s.objective = reported->objective;
+    s.scaled_violation = reported->scaled_violation;
+    s.dual_infeasibility = reported->dual_infeasibility;
+  }
   r.trajectory = to.Decode(s.x);
   r.metrics = ComputeMetrics(to, s.x);
   r.stages.push_back({nodes, s.status, 0, 0.0, s.objective});
@@ -70,8 +77,8 @@ CaseResult AdoptSolution(const CavParameters& params, int nodes, const StartPoin
   return r;
 }
 
-CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& params,
-                     int nodes, const CaseSeed* seed) {
+CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameters& params,
+                          int nodes, const CaseSeed* seed) {
   const auto t0 = std::chrono::steady_clock::now();
   CaseResult r;
   r.nodes = nodes;
@@ -79,7 +86,7 @@ CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& pa
   if (!options.IsValid(&why) || !params.IsValid(&why) || nodes < 3) {
     if (nodes < 3) why = "nodes: must be >= 3";
     r.summary.status = SolveStatus::kInvalidInput;
-    r.summary.ipopt_status = why;
+    r.summary.message = why;
     return r;
   }
 
@@ -119,7 +126,7 @@ CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& pa
     }
     if (!s.Converged()) {  // a failed rung: the case fails with that reason
       r.summary = std::move(s);
-      r.summary.ipopt_status += " (at continuation rung M=" + std::to_string(rungs[i]) + ")";
+      r.summary.message += " (at continuation rung M=" + std::to_string(rungs[i]) + ")";
       r.total_seconds = Since(t0);
       return r;
     }
@@ -131,6 +138,41 @@ CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& pa
   r.total_seconds = Since(t0);
   return r;
 }
+
+// An exception from below (a transcription of an unusable case, a bad seed
+// grid) becomes the result's status and message: outcomes are data.
+CaseResult Failed(int nodes, SolveStatus status, const std::string& what) {
+  CaseResult r;
+  r.nodes = nodes;
+  r.summary.status = status;
+  r.summary.message = what;
+  return r;
+}
+}  // namespace
+
+CaseResult AdoptSolution(const CavParameters& params, int nodes, const StartPoint& solution,
+                         const std::string& source, const std::optional<ReportedFigures>& reported) {
+  try {
+    return AdoptUnguarded(params, nodes, solution, source, reported);
+  } catch (const std::invalid_argument& e) {
+    return Failed(nodes, SolveStatus::kInvalidInput, e.what());
+  } catch (const std::exception& e) {
+    return Failed(nodes, SolveStatus::kInternalError, e.what());
+  }
+}
+
+CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& params, int nodes,
+                     const CaseSeed* seed) {
+  try {
+    return SolveUnguarded(options, params, nodes, seed);
+  } catch (const std::invalid_argument& e) {
+    return Failed(nodes, SolveStatus::kInvalidInput, e.what());
+  } catch (const std::exception& e) {
+    return Failed(nodes, SolveStatus::kInternalError, e.what());
+  }
+}
+
+bool CaseResult::IsSolutionUsable() const { return trajectory.has_value(); }
 
 std::string CaseResult::Report() const {
   std::ostringstream s;

@@ -46,6 +46,8 @@ struct CaseResult {
   std::string seed_source;     // "guess" or "seed(M=...)"
 
   bool Converged() const { return summary.Converged(); }
+  /// A trajectory exists (converged or not): it can be stored, plotted, verified.
+  bool IsSolutionUsable() const;
   int TotalIterations() const;
   /// The solution as a seed for a neighbouring case.
   CaseSeed AsSeed(const CavParameters& params) const;
@@ -69,6 +71,8 @@ struct CaseSolver {
 };
 
 /// Solves a case at M = `nodes` from `seed`, or from the program's own guess.
+/// Never throws: an unusable case or seed is a status (kInvalidInput) and a
+/// message in the summary.
 CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& params,
                      int nodes, const CaseSeed* seed = nullptr);
 
@@ -77,8 +81,13 @@ CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& pa
 /// iterations; trajectory, metrics, objective and violation are rebuilt from
 /// the point (Ipopt's own objective is that of its iterate before it is moved
 /// back inside the bounds, ~1e-9 apart), the solver's statistics are left
-/// for the caller to copy.
+/// for the caller to copy. `reported`: the figures Ipopt reported when it
+/// found the solution, kept instead of the recomputed ones.
+struct ReportedFigures {
+  double objective = 0.0, scaled_violation = 0.0, dual_infeasibility = 0.0;
+};
 CaseResult AdoptSolution(const CavParameters& params, int nodes, const StartPoint& solution,
-                         const std::string& source);
+                         const std::string& source,
+                         const std::optional<ReportedFigures>& reported = std::nullopt);
 
 }  // namespace cavopt

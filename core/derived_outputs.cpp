@@ -123,6 +123,36 @@ NodeTable MakeSampleTable(const CavParameters& params, const LglTrajectory& tr,
   return t;
 }
 
+double AltitudeM(const State<double>& x, const ModelConstants& model) {
+  return Eigen::Vector3d(x[kX], x[kY], x[kZ]).norm() - model.re;
+}
+
+std::vector<std::string> PropagatedTableColumns() {
+  return {"t_s",       "x_m",       "y_m",       "z_m",         "vx_mps",    "vy_mps",      "vz_mps",
+          "alpha_deg", "sigma_deg", "altitude_km", "speed_mps", "downtrack_km", "crosstrack_km"};
+}
+
+NodeTable MakePropagatedTable(const CavParameters& p, const SampledTrajectory& samples) {
+  const TrackFrame frame(p.r0, p.v0, p.model.re);
+  NodeTable t;
+  t.columns = PropagatedTableColumns();
+  const Eigen::Index n = samples.times().size();
+  t.rows.resize(n, static_cast<Eigen::Index>(t.columns.size()));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const auto v = samples.values().row(i);
+    const Eigen::Vector3d r = v.head<3>().transpose();
+    t.rows(i, 0) = samples.times()(i);
+    for (int c = 0; c < 6; ++c) t.rows(i, 1 + c) = v(c);
+    t.rows(i, 7) = v(kAlpha) * kDeg;
+    t.rows(i, 8) = v(kSigma) * kDeg;
+    t.rows(i, 9) = (r.norm() - p.model.re) / 1e3;
+    t.rows(i, 10) = v.segment<3>(3).norm();
+    t.rows(i, 11) = frame.DowntrackM(r) / 1e3;
+    t.rows(i, 12) = frame.CrosstrackM(r) / 1e3;
+  }
+  return t;
+}
+
 Eigen::VectorXd UniformTimes(double tf, double dt) {
   const auto n = static_cast<Eigen::Index>(std::floor(tf / dt + 1e-9));
   const bool tail = tf - double(n) * dt > 1e-9 * std::max(1.0, tf);

@@ -37,6 +37,15 @@ NodeTable MakeNodeTable(const CavParameters& params, const LglTrajectory& trajec
 /// them, the heat load interpolated from its node values.
 NodeTable MakeSampleTable(const CavParameters& params, const LglTrajectory& trajectory,
                           const Eigen::VectorXd& times);
+/// Altitude |r| - Re of a state [m].
+double AltitudeM(const State<double>& x, const ModelConstants& model);
+
+/// The columns of a propagated (RK4) trajectory's table, in order: the state
+/// in SI, alpha and sigma in degrees, altitude, speed, downtrack, crosstrack.
+std::vector<std::string> PropagatedTableColumns();
+/// A propagated trajectory (verification, or a guided flight) as that table.
+NodeTable MakePropagatedTable(const CavParameters& params, const SampledTrajectory& samples);
+
 /// 0, dt, 2 dt, ... and tf itself as the last time.
 Eigen::VectorXd UniformTimes(double tf, double dt);
 

@@ -154,12 +154,16 @@ std::string GuidanceResult::Report(double cycle_s) const {
   return s.str();
 }
 
-GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavParameters& nominal,
-                                const CaseResult* initial_plan) {
+namespace {
+GuidanceResult FlyUnguarded(const GuidanceSimulation::Options& o, const CavParameters& nominal,
+                            const CaseResult* initial_plan) {
   using Clock = std::chrono::steady_clock;
   GuidanceResult g;
   std::string why;
-  if (!o.IsValid(&why) || !nominal.IsValid(&why)) return g;
+  if (!o.IsValid(&why) || !nominal.IsValid(&why)) {
+    g.failure = "invalid flight: " + why;
+    return g;
+  }
 
   // The plan before launch: the mission as specified, from the program's
   // guess unless the caller has it already.
@@ -170,7 +174,11 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
   const CaseResult& initial = *g.initial;
   g.initial_converged = initial.Converged();
   g.initial_solve_seconds = initial.total_seconds;
-  if (!initial.trajectory) return g;
+  if (!initial.trajectory) {
+    g.failure = "the initial plan has no trajectory: " + std::string(ToString(initial.summary.status)) +
+                " (" + initial.summary.message + ")";
+    return g;
+  }
   g.initial_tf_s = initial.trajectory->FinalTime();
 
   LglTrajectory plan = *initial.trajectory;
@@ -278,6 +286,9 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
   const Eigen::Vector3d v(leg.final_state[kVx], leg.final_state[kVy], leg.final_state[kVz]);
   g.e_pos_m = (r - nominal.rf).norm();
   g.e_speed_mps = std::abs(v.norm() - nominal.speed_f);
+  const TrackFrame frame(nominal.r0, nominal.v0, nominal.model.re);
+  g.downtrack_miss_km = (frame.DowntrackM(r) - frame.DowntrackM(nominal.rf)) / 1e3;
+  g.crosstrack_miss_km = (frame.SignedCrosstrackM(r) - frame.SignedCrosstrackM(nominal.rf)) / 1e3;
   g.predicted_tf_s = plan_t0 + plan.FinalTime();
   g.dtf_s = g.impact_time_s - g.predicted_tf_s;
   g.t_open_loop_s = g.impact_time_s - g.t_closed_loop_s;
@@ -288,6 +299,19 @@ GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& o, const CavP
   g.last_plan = plan;
   g.last_plan_start_s = plan_t0;
   return g;
+}
+
+}  // namespace
+
+GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& options,
+                                const CavParameters& params, const CaseResult* initial_plan) {
+  try {
+    return FlyUnguarded(options, params, initial_plan);
+  } catch (const std::exception& e) {  // outcomes are data: the flight says why it ended
+    GuidanceResult g;
+    g.failure = std::string("the flight failed: ") + e.what();
+    return g;
+  }
 }
 
 }  // namespace cavopt

@@ -69,6 +69,9 @@ struct GuidanceCycle {
 };
 
 struct GuidanceResult {
+  /// Empty when the flight was flown; otherwise why it could not be (invalid
+  /// options or mission, or an initial plan without a trajectory).
+  std::string failure;
   std::optional<CaseResult> initial;  // the plan before launch
   bool initial_converged = false;
   double initial_solve_seconds = 0.0;
@@ -79,6 +82,8 @@ struct GuidanceResult {
   State<double> impact_state{};
   double e_pos_m = 0.0;              // |r(impact) - r_f|
   double e_speed_mps = 0.0;          // | |v(impact)| - V_f |
+  double downtrack_miss_km = 0.0;    // impact minus target downtrack (spec §9)
+  double crosstrack_miss_km = 0.0;   // the same for the signed crosstrack
   double t_closed_loop_s = 0.0;      // time of the last converged re-solve (T_CL)
   double t_open_loop_s = 0.0;        // impact time - T_CL (T_OL)
   double predicted_tf_s = 0.0;       // the last plan's impact time
@@ -110,6 +115,7 @@ StartPoint ResolveStart(const CavParameters& next, int nodes, const LglTrajector
 /// `initial_plan`, if given (at options.nodes; another grid is ignored), is
 /// the plan before launch, already solved (the same mission's stored plan,
 /// see AdoptSolution); otherwise it is solved from the program's guess.
+/// Never throws: a flight that could not be flown says why in `failure`.
 GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& options,
                                 const CavParameters& params,
                                 const CaseResult* initial_plan = nullptr);

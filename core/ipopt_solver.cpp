@@ -276,12 +276,12 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
   std::string why;
   if (!options.IsValid(&why)) {
     summary->status = SolveStatus::kInvalidInput;
-    summary->ipopt_status = "invalid options: " + why;
+    summary->message = "invalid options: " + why;
     return;
   }
   if (start.x.size() != nlp.NumVariables() || !start.x.allFinite()) {
     summary->status = SolveStatus::kInvalidInput;
-    summary->ipopt_status = "invalid start point: wrong size or non-finite";
+    summary->message = "invalid start point: wrong size or non-finite";
     return;
   }
   const bool with_duals = options.warm_start && start.HasMultipliers() &&
@@ -328,13 +328,13 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
     if (!value.empty() && *end == '\0' && o.SetNumericValue(name, dv, true, false)) continue;
     if (!o.SetStringValue(name, value, true, false)) {
       summary->status = SolveStatus::kInvalidInput;
-      summary->ipopt_status = "invalid Ipopt option " + name + "=" + value;
+      summary->message = "invalid Ipopt option " + name + "=" + value;
       return;
     }
   }
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     summary->status = SolveStatus::kInvalidInput;
-    summary->ipopt_status = "Ipopt initialization failed";
+    summary->message = "Ipopt initialization failed";
     return;
   }
   // Ipopt's SmartPtr is intrusive: it takes the object from new.
@@ -342,17 +342,27 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
       new TnlpAdapter(nlp, start, with_duals, options.max_wall_seconds, options.stop, summary);
   Ipopt::SmartPtr<Ipopt::TNLP> tnlp = Ipopt::GetRawPtr(adapter);
   const auto t0 = std::chrono::steady_clock::now();
-  const Ipopt::ApplicationReturnStatus rc = app->OptimizeTNLP(tnlp);
+  Ipopt::ApplicationReturnStatus rc = Ipopt::Internal_Error;
+  try {
+    rc = app->OptimizeTNLP(tnlp);
+  } catch (const std::exception& e) {  // outcomes are data: nothing escapes a solve
+    summary->solve_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    summary->status = SolveStatus::kInternalError;
+    summary->message = std::string("exception during the solve: ") + e.what();
+    return;
+  }
   summary->solve_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   summary->status = FromIpopt(rc);
   summary->ipopt_status = IpoptName(rc);
+  summary->message = summary->ipopt_status;
   if (rc == Ipopt::User_Requested_Stop && adapter->StopRequested()) {
     summary->status = SolveStatus::kAbandoned;
-    summary->ipopt_status = "User_Requested_Stop (stop requested)";
+    summary->message = "User_Requested_Stop (stop requested)";
   } else if (rc == Ipopt::User_Requested_Stop && adapter->DeadlinePassed()) {
     summary->status = SolveStatus::kMaxTime;
-    summary->ipopt_status = "User_Requested_Stop (max_wall_seconds)";
+    summary->message = "User_Requested_Stop (max_wall_seconds)";
   }
   if (Ipopt::SmartPtr<Ipopt::SolveStatistics> st = app->Statistics(); IsValid(st)) {
     summary->iterations = st->IterationCount();
@@ -367,11 +377,15 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
   if (summary->x.size() == nlp.NumVariables()) summary->max_violation = MaxViolation(nlp, summary->x);
 }
 
+bool IpoptSolver::Summary::IsSolutionUsable() const {
+  return x.size() > 0 && x.allFinite();
+}
+
 std::string IpoptSolver::Summary::Report() const {
   std::ostringstream s;
   char line[160];
   std::snprintf(line, sizeof line, "%-22s %s (%s)\n", "Status", ToString(status),
-                ipopt_status.c_str());
+                message.c_str());
   s << line;
   std::snprintf(line, sizeof line, "%-22s %d\n", "Iterations", iterations);
   s << line;

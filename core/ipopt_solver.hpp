@@ -88,7 +88,10 @@ class IpoptSolver {
 
   struct Summary {
     SolveStatus status = SolveStatus::kInternalError;
-    std::string ipopt_status;  // Ipopt's own name for the return code
+    std::string ipopt_status;  // Ipopt's own name for its return code; empty if Ipopt did not run
+    /// What happened, in words: Ipopt's name with our qualification
+    /// ("User_Requested_Stop (max_wall_seconds)"), or why nothing was solved.
+    std::string message;
     int iterations = 0;
     double objective = 0.0;
     double scaled_violation = 0.0;  // Ipopt's constraint violation (scaled NLP)
@@ -99,6 +102,9 @@ class IpoptSolver {
     Eigen::VectorXd x, lambda, z_lo, z_up;  // the final iterate and multipliers
 
     bool Converged() const { return status == SolveStatus::kConverged; }
+    /// An iterate exists and is finite (converged or not): it can be
+    /// decoded, inspected or used as a seed.
+    bool IsSolutionUsable() const;
     /// A few aligned lines, in the manner of Ceres' FullReport.
     std::string Report() const;
   };

@@ -16,9 +16,12 @@ add_library(cavopt_store
   schema_migrations.cpp
   results_writer.cpp
   results_reader.cpp
+  record_io.cpp
+  job_state.cpp
+  writer_lock.cpp
   csv_export.cpp
 )
 target_include_directories(cavopt_store PUBLIC ${PROJECT_SOURCE_DIR}
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_options(cavopt_store PRIVATE ${CAVOPT_WARNINGS})
-target_link_libraries(cavopt_store PUBLIC cavopt_core PkgConfig::SQLITE3)
+target_link_libraries(cavopt_store PUBLIC cavopt_case PkgConfig::SQLITE3)

@@ -1,6 +1,6 @@
 #include "results_schema/csv_export.hpp"
 
-#include "core/csv_format.hpp"
+#include "case/csv_format.hpp"
 
 namespace cavopt {
 

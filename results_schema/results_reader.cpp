@@ -1,17 +1,21 @@
 #include "results_schema/results_reader.hpp"
 
 #include <filesystem>
-#include <limits>
 
 #include "core/lgl.hpp"
+#include "results_schema/record_io.hpp"
 #include "results_schema/schema_migrations.hpp"
 
 namespace cavopt {
 
 namespace {
-Database OpenExisting(const std::string& path) {
+Database OpenExisting(const std::string& path, double busy_timeout_s) {
   if (!std::filesystem::exists(path)) throw SqliteError("no such database: " + path);
-  return Database(path);
+  if (!std::filesystem::is_regular_file(path)) throw SqliteError("not a regular file: " + path);
+  Database db(path, Database::Mode::kReadOnly, busy_timeout_s);
+  db.Exec("PRAGMA query_only = ON");
+  CheckSchemaCurrent(db);
+  return db;
 }
 
 Eigen::VectorXd ToEigen(const std::vector<double>& v) {
@@ -19,9 +23,8 @@ Eigen::VectorXd ToEigen(const std::vector<double>& v) {
 }
 }  // namespace
 
-ResultsReader::ResultsReader(const std::string& path) : db_(OpenExisting(path)) {
-  MigrateSchema(db_);
-}
+ResultsReader::ResultsReader(const std::string& path, double busy_timeout_s)
+    : db_(OpenExisting(path, busy_timeout_s)) {}
 
 std::vector<int64_t> ResultsReader::SelectJobs(const JobSelector& sel) const {
   std::string sql = "SELECT job_id FROM job WHERE 1";
@@ -37,7 +40,15 @@ std::vector<int64_t> ResultsReader::SelectJobs(const JobSelector& sel) const {
   }
   if (!sel.where.empty()) sql += " AND (" + sel.where + ")";
   sql += " ORDER BY job_id";
-  Statement s = db_.Prepare(sql);
+  std::optional<Statement> prepared;
+  try {
+    prepared.emplace(db_.Prepare(sql));
+  } catch (const SqliteError& e) {
+    if (sel.where.empty()) throw;
+    throw SqliteError("--where \"" + sel.where + "\" is not one SQL condition on job columns: " +
+                      e.what());
+  }
+  Statement& s = *prepared;
   if (!sel.study.empty()) s.Bind(s.ParameterIndex(":study"), sel.study);
   std::vector<int64_t> ids;
   while (s.Step()) ids.push_back(s.Int(0));
@@ -54,7 +65,9 @@ JobRecord ResultsReader::Job(int64_t job_id) const {
   j.job_id = s.Int(0);
   j.case_hash = s.Text(1);
   j.label = s.Text(2);
-  j.status = s.Text(3);
+  if (!ParseJobStatus(s.Text(3), &j.status))
+    throw SqliteError(db_.path() + ": job " + std::to_string(job_id) + " has an unknown status '" +
+                      s.Text(3) + "'");
   j.attempts = static_cast<int>(s.Int(4));
   if (!s.IsNull(5)) j.seed_job_id = s.Int(5);
   if (!s.IsNull(6)) j.failure_reason = s.Text(6);
@@ -72,58 +85,15 @@ std::vector<JobRecord> ResultsReader::Jobs(const JobSelector& selector) const {
 }
 
 std::optional<SolutionRecord> ResultsReader::Solution(int64_t job_id) const {
-  Statement s = db_.Prepare(
-      "SELECT converged, status, ipopt_status, seed, cost_J, term1, term2, term3, total, tf_s,"
-      " alpha_max_deg, heat_load_mj_m2, max_crosstrack_km, max_q_kpa, min_q_kpa, max_accel_g,"
-      " max_heat_rate_w_m2, iterations, total_iterations, solve_seconds, total_seconds,"
-      " objective, max_violation, scaled_violation, dual_infeasibility, e_pos_m, e_speed_mps,"
-      " impact_time_s, impacted, stages_json FROM solution WHERE job_id = ?");
-  s.Bind(1, job_id);
-  if (!s.Step()) return std::nullopt;
-  SolutionRecord r;
-  int i = 0;
-  r.converged = s.Int(i++) != 0;
-  r.status = s.Text(i++);
-  r.ipopt_status = s.Text(i++);
-  r.seed = s.Text(i++);
-  SolutionMetrics& m = r.metrics;
-  for (double* v : {&m.cost_J, &m.term1, &m.term2, &m.term3, &m.total, &m.tf_s,
-                    &m.alpha_max_deg, &m.heat_load_mj_m2, &m.max_crosstrack_km, &m.max_q_kpa,
-                    &m.min_q_kpa, &m.max_accel_g, &m.max_heat_rate_w_m2})
-    *v = s.Double(i++);
-  r.iterations = static_cast<int>(s.Int(i++));
-  r.total_iterations = static_cast<int>(s.Int(i++));
-  for (double* v : {&r.solve_seconds, &r.total_seconds, &r.objective, &r.max_violation,
-                    &r.scaled_violation, &r.dual_infeasibility})
-    *v = s.Double(i++);
-  r.e_pos_m = s.OptionalDouble(i++);
-  r.e_speed_mps = s.OptionalDouble(i++);
-  r.impact_time_s = s.OptionalDouble(i++);
-  if (!s.IsNull(i)) r.impacted = s.Int(i) != 0;
-  ++i;
-  r.stages_json = s.Text(i++);
-  return r;
+  return ReadRecord(db_, "solution", job_id, SolutionFields());
 }
 
 std::optional<FlightRecord> ResultsReader::Flight(int64_t job_id) const {
-  Statement s = db_.Prepare(
-      "SELECT impacted, impact_time_s, e_pos_m, e_speed_mps, downtrack_miss_km,"
-      " crosstrack_miss_km, t_closed_loop_s, t_open_loop_s, dtf_s, cycles, converged_cycles,"
-      " median_solve_s, max_solve_s, real_time_margin FROM guidance_run WHERE job_id = ?");
-  s.Bind(1, job_id);
-  if (!s.Step()) return std::nullopt;
-  constexpr double kNull = std::numeric_limits<double>::quiet_NaN();
-  FlightRecord f;
-  int i = 0;
-  f.impacted = s.Int(i++) != 0;
-  for (double* v : {&f.impact_time_s, &f.e_pos_m, &f.e_speed_mps, &f.downtrack_miss_km,
-                    &f.crosstrack_miss_km, &f.t_closed_loop_s, &f.t_open_loop_s, &f.dtf_s})
-    *v = s.OptionalDouble(i++).value_or(kNull);
-  f.cycles = static_cast<int>(s.Int(i++));
-  f.converged_cycles = static_cast<int>(s.Int(i++));
-  for (double* v : {&f.median_solve_s, &f.max_solve_s, &f.real_time_margin})
-    *v = s.OptionalDouble(i++).value_or(kNull);
-  return f;
+  return ReadRecord(db_, "guidance_run", job_id, FlightFields());
+}
+
+std::vector<CycleRecord> ResultsReader::Cycles(int64_t job_id) const {
+  return ReadRecords(db_, "guidance_cycle", job_id, CycleFields(), "cycle");
 }
 
 NodeTable ResultsReader::Nodes(int64_t job_id) const {

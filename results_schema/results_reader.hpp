@@ -1,5 +1,7 @@
-// The reading side of the results store: jobs, solutions, nodes and NLP
-// points back as the core's types, and job selection for exports.
+// The reading side of the results store: jobs, solutions, flights, nodes and
+// NLP points back as the core's and the case layer's types, and job
+// selection for exports. Read-only: it opens the file read-only and in
+// query-only mode, and never migrates (a writer does that, once).
 #pragma once
 
 #include <cstdint>
@@ -7,46 +9,25 @@
 #include <string>
 #include <vector>
 
-#include "core/case_spec.hpp"
+#include "case/case_spec.hpp"
+#include "case/result_records.hpp"
 #include "core/derived_outputs.hpp"
 #include "core/ipopt_solver.hpp"
 #include "core/trajectory.hpp"
+#include "results_schema/job_state.hpp"
 #include "results_schema/sqlite_db.hpp"
 
 namespace cavopt {
 
 struct JobRecord {
   int64_t job_id = 0;
-  std::string case_hash, label, status;
+  std::string case_hash, label;
+  JobStatus status = JobStatus::kPending;
   int attempts = 0;
   std::optional<int64_t> seed_job_id;
   std::optional<std::string> failure_reason;
   std::optional<double> wall_seconds;
   CaseSpec spec;
-};
-
-/// A `solution` row.
-struct SolutionRecord {
-  bool converged = false;
-  std::string status, ipopt_status, seed;
-  SolutionMetrics metrics;
-  int iterations = 0, total_iterations = 0;
-  double solve_seconds = 0, total_seconds = 0, objective = 0;
-  double max_violation = 0, scaled_violation = 0, dual_infeasibility = 0;
-  std::optional<double> e_pos_m, e_speed_mps, impact_time_s;
-  std::optional<bool> impacted;
-  std::string stages_json;
-};
-
-/// A `guidance_run` row: how a closed-loop flight ended (SI; NULL columns
-/// read as NaN).
-struct FlightRecord {
-  bool impacted = false;
-  double impact_time_s = 0, e_pos_m = 0, e_speed_mps = 0;
-  double downtrack_miss_km = 0, crosstrack_miss_km = 0;
-  double t_closed_loop_s = 0, t_open_loop_s = 0, dtf_s = 0;
-  int cycles = 0, converged_cycles = 0;
-  double median_solve_s = 0, max_solve_s = 0, real_time_margin = 0;
 };
 
 /// Which jobs an export or query covers; the criteria are ANDed.
@@ -59,8 +40,11 @@ struct JobSelector {
 
 class ResultsReader {
  public:
-  /// Opens an existing database (migrating an older schema forward).
-  explicit ResultsReader(const std::string& path);
+  /// Opens an existing database of this build's schema version. Throws
+  /// SqliteError for a missing file, a foreign or newer one, and for an older
+  /// schema (naming the command that migrates it); writes nothing.
+  explicit ResultsReader(const std::string& path,
+                         double busy_timeout_s = Database::kDefaultBusyTimeoutS);
 
   std::vector<int64_t> SelectJobs(const JobSelector& selector) const;
   JobRecord Job(int64_t job_id) const;
@@ -68,6 +52,8 @@ class ResultsReader {
   std::optional<SolutionRecord> Solution(int64_t job_id) const;
   /// The flight of a guidance job; empty for any other job.
   std::optional<FlightRecord> Flight(int64_t job_id) const;
+  /// A guided flight's re-solves, in order.
+  std::vector<CycleRecord> Cycles(int64_t job_id) const;
   NodeTable Nodes(int64_t job_id) const;
   /// The solution rebuilt as its interpolant (from the node table).
   std::optional<LglTrajectory> Trajectory(int64_t job_id) const;

@@ -2,19 +2,26 @@
 // transaction: its solution row, all its nodes, samples and NLP point appear
 // together or not at all.
 //
-//   ResultsWriter w("results.db");       // created or migrated to the latest schema
+//   ResultsWriter w("results.db");       // created, or migrated to the latest schema, once
 //   int64_t job = w.AddJob(spec);        // the same case twice is the same job
 //   w.MarkRunning(job);
 //   w.RecordResult(job, spec, result);   // or w.RecordFailure(job, "why")
+//
+// A job kind with rows of its own writes them inside RecordJob (one
+// transaction with the job's closing), with WriteSolution, WriteTable and the
+// declared records of results_schema/record_io.hpp.
 #pragma once
 
 #include <cstdint>
 #include <optional>
 #include <string>
 
+#include <functional>
+
+#include "case/case_spec.hpp"
 #include "core/case_solver.hpp"
-#include "core/case_spec.hpp"
-#include "core/guidance_simulation.hpp"
+#include "core/derived_outputs.hpp"
+#include "results_schema/job_state.hpp"
 #include "results_schema/sqlite_db.hpp"
 
 namespace cavopt {
@@ -23,9 +30,20 @@ struct StudyRecord {
   std::string name, description, file_path, file_text;
 };
 
+/// How a job that ran ends: done (no reason) or failed, and the attempt
+/// (if any) closed with it.
+struct JobEnd {
+  std::string failure_reason;  // empty = done
+  double wall_seconds = 0.0;
+  std::optional<int64_t> seed_job_id;  // whose solution seeded it
+  std::optional<int> attempt;          // the attempt row to close
+  std::optional<int> iterations;
+};
+
 class ResultsWriter {
  public:
-  explicit ResultsWriter(const std::string& path);
+  explicit ResultsWriter(const std::string& path,
+                         double busy_timeout_s = Database::kDefaultBusyTimeoutS);
 
   /// The study's id; a study of the same name and file text is reused.
   int64_t AddStudy(const StudyRecord& study);
@@ -37,17 +55,23 @@ class ResultsWriter {
   /// status = running, attempts + 1, started_at = now, seed recorded.
   void MarkRunning(int64_t job_id, std::optional<int64_t> seed_job_id = std::nullopt);
   /// Stores a solve that ran (converged or not); job status done or failed.
+  /// A job that already has a converged solution keeps it unless this one
+  /// converged to a lower J; the attempt is closed either way, saying so.
   /// With `attempt`, that attempt row is closed in the same transaction, so
   /// a run killed right after the solve still knows how the attempt ended.
-  void RecordResult(int64_t job_id, const CaseSpec& spec, const CaseResult& result,
+  /// True if this result was stored.
+  bool RecordResult(int64_t job_id, const CaseSpec& spec, const CaseResult& result,
                     std::optional<int64_t> seed_job_id = std::nullopt,
                     std::optional<int> attempt = std::nullopt);
-  /// Stores a closed-loop flight (mode = guidance): its initial plan as the
-  /// job's solution, and the guidance_run, guidance_cycle, guidance_sample rows.
-  /// `plan_job`: the job whose stored plan the flight took as its initial plan.
-  void RecordGuidance(int64_t job_id, const CaseSpec& spec, const GuidanceResult& result,
-                      double wall_seconds, std::optional<int> attempt = std::nullopt,
-                      std::optional<int64_t> plan_job = std::nullopt);
+  /// In one transaction: `rows` writes the job's result rows (with the
+  /// Write* members or db()), then the job and its attempt are closed as `end` says.
+  void RecordJob(int64_t job_id, const std::function<void()>& rows, const JobEnd& end);
+  /// The solution of a solve: its `solution`, `node`, `sample` and
+  /// `nlp_point` rows (replacing earlier ones). Inside RecordJob.
+  void WriteSolution(int64_t job_id, const CavParameters& params, const CaseResult& result);
+  /// A per-job table's rows, numbered by `index_column` from 0.
+  void WriteTable(const std::string& table, const char* index_column, int64_t job_id,
+                  const NodeTable& rows);
   /// A job that produced no solution (crash, timeout, invalid case).
   void RecordFailure(int64_t job_id, const std::string& reason, double wall_seconds = 0.0);
   /// Jobs left `running` by a killed run go back to pending (their open
@@ -58,8 +82,8 @@ class ResultsWriter {
   /// MarkRunning plus a new `attempt` row; returns the attempt's number.
   int BeginAttempt(int64_t job_id, std::optional<int64_t> seed_job_id,
                    const std::string& ipopt_log);
-  /// Closes an attempt. outcome: converged, not_converged, crashed, timeout, interrupted.
-  void EndAttempt(int64_t job_id, int attempt, const std::string& outcome,
+  /// Closes an attempt that is still open (a closed one is left as it is).
+  void EndAttempt(int64_t job_id, int attempt, AttemptOutcome outcome,
                   const std::string& reason, std::optional<int> iterations, double wall_seconds);
   /// A job interrupted by the user goes back to pending.
   void MarkPending(int64_t job_id);
@@ -70,13 +94,12 @@ class ResultsWriter {
   void EndRun(int64_t run_id, const std::string& outcome, int done, int failed);
 
   Database& db() { return db_; }
+  /// The WAL folded into the database file (after a run: the .db alone holds
+  /// every committed result).
+  bool Checkpoint() { return db_.Checkpoint(); }
 
  private:
-  void WriteSolutionRows(int64_t job_id, const CavParameters& params, const CaseResult& r);
-  /// Job status done (reason empty) or failed, and its attempt closed.
-  void FinishJob(int64_t job_id, const std::string& reason, double wall_seconds,
-                 std::optional<int64_t> seed, std::optional<int> attempt,
-                 std::optional<int> iterations);
+  void FinishJob(int64_t job_id, const JobEnd& end);
   Database db_;
 };
 

@@ -35,4 +35,25 @@ void MigrateSchema(Database& db, int target) {
   }
 }
 
+void CheckSchemaCurrent(Database& db) {
+  const int latest = LatestSchemaVersion();
+  const int version = db.UserVersion();
+  if (version == latest) return;
+  if (version > latest)
+    throw SqliteError(db.path() + ": schema version " + std::to_string(version) +
+                      " is newer than this cavopt's " + std::to_string(latest) +
+                      "; use a newer cavopt");
+  if (version <= 0) {
+    Statement s = db.Prepare("SELECT count(*) FROM sqlite_schema");
+    s.Step();
+    throw SqliteError(db.path() + (s.Int(0) == 0 ? ": an empty database, not a cavopt results database"
+                                                  : ": not a cavopt results database (user_version " +
+                                                        std::to_string(version) + ")"));
+  }
+  throw SqliteError(db.path() + ": schema version " + std::to_string(version) +
+                    " is older than this cavopt's " + std::to_string(latest) +
+                    "; migrate it with `cavopt migrate --db " + db.path() +
+                    "` (run and solve --db migrate too)");
+}
+
 }  // namespace cavopt

@@ -14,4 +14,8 @@ int LatestSchemaVersion();
 /// this build or is not a cavopt database.
 void MigrateSchema(Database& db, int target = -1);
 
+/// For readers: throws SqliteError unless the database is at this build's
+/// version (an older one names `cavopt migrate`, which brings it forward).
+void CheckSchemaCurrent(Database& db);
+
 }  // namespace cavopt

@@ -6,18 +6,39 @@
 
 namespace cavopt {
 
+bool SqliteError::IsUnavailable() const {
+  switch (code_ & 0xff) {
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED:
+    case SQLITE_FULL:
+    case SQLITE_IOERR:
+    case SQLITE_READONLY:
+    case SQLITE_CANTOPEN:
+    case SQLITE_PROTOCOL:
+      return true;
+    default:
+      return false;
+  }
+}
+
 Statement::Statement(sqlite3* db, const std::string& sql) : db_(db) {
   sqlite3_stmt* s = nullptr;
-  const int rc = sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr);
+  const char* tail = nullptr;
+  const int rc = sqlite3_prepare_v2(db, sql.c_str(), -1, &s, &tail);
   stmt_.reset(s);
   if (rc != SQLITE_OK)
-    throw SqliteError(std::string("cannot prepare SQL (") + sqlite3_errmsg(db) + "): " + sql);
+    throw SqliteError(std::string("cannot prepare SQL (") + sqlite3_errmsg(db) + "): " + sql,
+                      sqlite3_extended_errcode(db));
+  // One statement only: text after it (a `;` and more) would be ignored.
+  if (tail && std::string(tail).find_first_not_of(" \t\r\n;") != std::string::npos)
+    throw SqliteError("one SQL statement expected, found more after ';': " + sql, SQLITE_MISUSE);
 }
 
 void Statement::Check(int rc, const char* what) const {
   if (rc == SQLITE_OK) return;
   throw SqliteError(std::string(what) + " failed (" + sqlite3_errmsg(db_) + ") in: " +
-                    sqlite3_sql(stmt_.get()));
+                        sqlite3_sql(stmt_.get()),
+                    sqlite3_extended_errcode(db_));
 }
 
 Statement& Statement::Bind(int i, double v) {
@@ -94,7 +115,7 @@ std::vector<double> Statement::Blob(int i) const {
   return v;
 }
 
-Database::Database(const std::string& path, Mode mode) : path_(path) {
+Database::Database(const std::string& path, Mode mode, double busy_timeout_s) : path_(path) {
   sqlite3* d = nullptr;
   const int flags = mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY
                                             : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
@@ -102,8 +123,10 @@ Database::Database(const std::string& path, Mode mode) : path_(path) {
   db_.reset(d);
   if (rc != SQLITE_OK)
     throw SqliteError("cannot open database " + path + ": " +
-                      (d ? sqlite3_errmsg(d) : sqlite3_errstr(rc)));
-  sqlite3_busy_timeout(d, 30000);  // a reader or the other writer holds the lock briefly
+                          (d ? sqlite3_errmsg(d) : sqlite3_errstr(rc)),
+                      rc);
+  busy_timeout_ms_ = static_cast<int>(busy_timeout_s * 1000);
+  sqlite3_busy_timeout(d, busy_timeout_ms_);
   Exec("PRAGMA foreign_keys = ON");
   if (mode == Mode::kReadWrite) {
     // WAL: readers (the sqlite3 shell, an export) never block the run's
@@ -118,8 +141,25 @@ void Database::Exec(const std::string& sql) {
   if (sqlite3_exec(db_.get(), sql.c_str(), nullptr, nullptr, &err) != SQLITE_OK) {
     const std::string msg = err ? err : "unknown error";
     sqlite3_free(err);
-    throw SqliteError(path_ + ": " + msg + " in: " + sql.substr(0, 200));
+    throw SqliteError(path_ + ": " + msg + " in: " + sql.substr(0, 200),
+                      sqlite3_extended_errcode(db_.get()));
   }
+}
+
+bool Database::Checkpoint() {
+  // TRUNCATE waits for readers (through the busy handler): a reader that
+  // keeps a transaction open (a sqlite3 shell) would hold the run's end for
+  // the whole busy timeout. So a short wait, then what can be copied now.
+  sqlite3_busy_timeout(db_.get(), 2000);
+  int log = 0, done = 0;
+  int rc = sqlite3_wal_checkpoint_v2(db_.get(), nullptr, SQLITE_CHECKPOINT_TRUNCATE, &log, &done);
+  if (rc == SQLITE_BUSY)
+    rc = sqlite3_wal_checkpoint_v2(db_.get(), nullptr, SQLITE_CHECKPOINT_PASSIVE, &log, &done);
+  sqlite3_busy_timeout(db_.get(), busy_timeout_ms_);
+  if (rc != SQLITE_OK && rc != SQLITE_BUSY)
+    throw SqliteError(path_ + ": checkpoint failed (" + sqlite3_errmsg(db_.get()) + ")",
+                      sqlite3_extended_errcode(db_.get()));
+  return rc == SQLITE_OK && log == done;
 }
 
 Statement Database::Prepare(const std::string& sql) const {
@@ -132,7 +172,7 @@ Statement Database::Prepare(const std::string& sql) const {
 
 int64_t Database::LastInsertId() const { return sqlite3_last_insert_rowid(db_.get()); }
 
-int Database::UserVersion() {
+int Database::UserVersion() const {
   Statement s = Prepare("PRAGMA user_version");
   s.Step();
   return static_cast<int>(s.Int(0));

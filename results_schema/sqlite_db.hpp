@@ -15,7 +15,17 @@ namespace cavopt {
 
 class SqliteError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit SqliteError(const std::string& what, int code = 0)
+      : std::runtime_error(what), code_(code) {}
+  /// SQLite's primary result code (SQLITE_BUSY, SQLITE_FULL, ...); 0 if none.
+  int code() const { return code_; }
+  /// The database could not be reached or written (busy, locked, full, an
+  /// I/O error, read-only): nothing is wrong with the data or the solve,
+  /// and a later attempt may succeed.
+  bool IsUnavailable() const;
+
+ private:
+  int code_ = 0;
 };
 
 class Statement {
@@ -64,13 +74,20 @@ class Database {
  public:
   enum class Mode { kReadWrite, kReadOnly };
   /// Opens (creating it in kReadWrite mode) with foreign keys on, a busy
-  /// timeout and, for writers, WAL journaling.
-  explicit Database(const std::string& path, Mode mode = Mode::kReadWrite);
+  /// timeout (waiting for another writer's lock that long, then SQLITE_BUSY)
+  /// and, for writers, WAL journaling.
+  explicit Database(const std::string& path, Mode mode = Mode::kReadWrite,
+                    double busy_timeout_s = kDefaultBusyTimeoutS);
+  static constexpr double kDefaultBusyTimeoutS = 30.0;
+  /// Copies every committed transaction from the WAL into the database file
+  /// itself and empties the WAL: the .db file then holds all on its own.
+  /// False if a reader's open transaction kept part of it in the WAL.
+  bool Checkpoint();
 
   void Exec(const std::string& sql);
   Statement Prepare(const std::string& sql) const;
   int64_t LastInsertId() const;
-  int UserVersion();
+  int UserVersion() const;
   const std::string& path() const { return path_; }
   sqlite3* handle() const { return db_.get(); }
 
@@ -79,6 +96,7 @@ class Database {
     void operator()(sqlite3* d) const { sqlite3_close_v2(d); }
   };
   std::string path_;
+  int busy_timeout_ms_ = 30000;
   std::unique_ptr<sqlite3, Closer> db_;
 };
 

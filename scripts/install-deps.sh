@@ -5,7 +5,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev coinor-libipopt-dev libmumps-seq-dev libopenblas-dev
-  libnlopt-cxx-dev libsqlite3-dev sqlite3
+  libnlopt-cxx-dev libsqlite3-dev sqlite3 nettle-dev
   nlohmann-json3-dev libcli11-dev libtoml11-dev
   libgtest-dev libbenchmark-dev
   python3 python3-matplotlib gnuplot-nox

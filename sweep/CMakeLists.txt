@@ -1,6 +1,10 @@
 add_library(cavopt_sweep
   study_file.cpp
   seed_planner.cpp
+  study_plan.cpp
+  job_kinds.cpp
+  optimize_job.cpp
+  guidance_job.cpp
   worker_process.cpp
   worker_job.cpp
   sweep_runner.cpp

@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "core/case_spec.hpp"
+#include "case/case_spec.hpp"
 #include "sweep/study_file.hpp"
 
 namespace cavopt {

@@ -6,7 +6,8 @@
 #include <map>
 #include <cmath>
 #include <random>
-#include <regex>
+#include <cctype>
+#include <cstdio>
 #include <set>
 #include <sstream>
 #include <toml.hpp>
@@ -15,11 +16,32 @@ namespace cavopt {
 
 namespace {
 
+// Where a value starts in its file, in O(1): toml11's location() counts the
+// lines from the start of the file and copies the value's whole line, so
+// calling it for every value of a long list is quadratic in the file size.
+size_t OffsetOf(const toml::value& v) {
+  const auto* r = dynamic_cast<const toml::detail::region*>(toml::detail::get_region(v));
+  if (!r || !r->is_ok()) return 0;
+  return static_cast<size_t>(r->first() - r->begin());
+}
+
 struct Context {
   std::string file;
   std::vector<StudyError>* errors;
+  std::vector<size_t> line_starts;  // offsets of each line's first character
+  explicit Context(std::string f, std::vector<StudyError>* e, const std::string& text)
+      : file(std::move(f)), errors(e) {
+    line_starts.push_back(0);
+    for (size_t i = 0; i < text.size(); ++i)
+      if (text[i] == '\n') line_starts.push_back(i + 1);
+  }
+  int Line(const toml::value& v) const {
+    const size_t off = OffsetOf(v);
+    return static_cast<int>(std::upper_bound(line_starts.begin(), line_starts.end(), off) -
+                            line_starts.begin());
+  }
   void Error(const toml::value& at, const std::string& key, const std::string& message) const {
-    errors->push_back({file, static_cast<int>(at.location().line()), key, message});
+    errors->push_back({file, Line(at), key, message});
   }
 };
 
@@ -36,10 +58,55 @@ std::vector<std::pair<std::string, const toml::value*>> Ordered(const toml::valu
   std::vector<std::pair<std::string, const toml::value*>> v;
   for (const auto& [k, x] : table.as_table()) v.emplace_back(k, &x);
   std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) {
-    const auto la = a.second->location().line(), lb = b.second->location().line();
-    return la != lb ? la < lb : a.first < b.first;
+    const size_t oa = OffsetOf(*a.second), ob = OffsetOf(*b.second);
+    return oa != ob ? oa < ob : a.first < b.first;
   });
   return v;
+}
+
+// The deepest nesting of arrays and inline tables, outside strings and
+// comments, and the line where it is first passed `limit` (0 if never): a
+// bound checked before the recursive TOML parser sees the text.
+int NestingTooDeep(const std::string& t, int limit) {
+  int depth = 0, line = 1;
+  for (size_t i = 0; i < t.size(); ++i) {
+    const char c = t[i];
+    if (c == '\n') ++line;
+    else if (c == '#') {
+      while (i + 1 < t.size() && t[i + 1] != '\n') ++i;
+    } else if (c == '"' || c == '\'') {
+      const bool multi = t.compare(i, 3, std::string(3, c)) == 0;
+      const std::string close = multi ? std::string(3, c) : std::string(1, c);
+      i += close.size();
+      while (i < t.size() && t.compare(i, close.size(), close) != 0) {
+        if (t[i] == '\n') ++line;
+        if (c == '"' && t[i] == '\\') ++i;  // an escaped character
+        ++i;
+      }
+      i += close.size() - 1;
+    } else if (c == '[' || c == '{') {
+      if (++depth > limit) return line;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return 0;
+}
+
+// A study name: letters, digits, _ and -, not too long (a loop: std::regex
+// recurses per character and overflows the stack on long input).
+bool IsStudyName(const std::string& s) {
+  if (s.empty() || s.size() > StudyLimits::kMaxNameLength) return false;
+  for (char c : s)
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_' && c != '-') return false;
+  return true;
+}
+
+std::string TooManyCases(double n) {
+  char b[160];
+  std::snprintf(b, sizeof b, "expands into %.0f cases; a study may have at most %zu", n,
+                StudyLimits::kMaxCases);
+  return b;
 }
 
 // A TOML scalar as a parameter value of `info`'s kind; false after reporting.
@@ -85,7 +152,7 @@ bool ValueList(const Context& cx, const std::string& key, const toml::value& v,
   if (!v.is_array()) {
     ParamValue p;
     if (!ToParamValue(cx, key, v, &p)) return false;
-    out->push_back({key, p, int(v.location().line())});
+    out->push_back({key, p, cx.Line(v)});
     return true;
   }
   if (v.as_array().empty()) {
@@ -95,7 +162,7 @@ bool ValueList(const Context& cx, const std::string& key, const toml::value& v,
   bool ok = true;
   for (const toml::value& x : v.as_array()) {
     ParamValue p;
-    if (ToParamValue(cx, key, x, &p)) out->push_back({key, p, int(x.location().line())});
+    if (ToParamValue(cx, key, x, &p)) out->push_back({key, p, cx.Line(x)});
     else ok = false;
   }
   return ok;
@@ -193,7 +260,7 @@ bool ParseMonteCarlo(const Context& cx, const toml::value& block, Block* out) {
     }
     Distribution d;
     d.key = key;
-    d.line = int(v->location().line());
+    d.line = cx.Line(*v);
     const auto& t = v->as_table();
     const auto di = t.find("distribution");
     const std::string name = di != t.end() && di->second.is_string() ? std::string(di->second.as_string()) : "";
@@ -225,6 +292,10 @@ bool ParseMonteCarlo(const Context& cx, const toml::value& block, Block* out) {
     if (ok) cx.Error(block, "runs", "a monte_carlo block needs runs = N");
     return false;
   }
+  if (double(runs) * double(std::max<size_t>(nodes.size(), 1)) > double(StudyLimits::kMaxCases)) {
+    cx.Error(block, "runs", "the block " + TooManyCases(double(runs) * double(std::max<size_t>(nodes.size(), 1))));
+    return false;
+  }
   if (!ok) return false;
   Draws draws(static_cast<uint64_t>(seed));
   for (int64_t r = 0; r < runs; ++r) {
@@ -246,7 +317,7 @@ bool ParseMonteCarlo(const Context& cx, const toml::value& block, Block* out) {
 }
 
 bool ParseSweep(const Context& cx, const toml::value& block, Block* out) {
-  out->line = static_cast<int>(block.location().line());
+  out->line = cx.Line(block);
   if (!block.is_table()) {
     cx.Error(block, "sweep", "each [[sweep]] must be a table");
     return false;
@@ -287,6 +358,15 @@ bool ParseSweep(const Context& cx, const toml::value& block, Block* out) {
     } else lists.push_back(values);
   }
   std::vector<Overrides>& out_cases = out->cases;
+  double count = kind == "grid" ? 1.0 : 0.0;
+  for (const auto& values : lists)
+    count = kind == "grid" ? count * double(values.size()) : count + double(values.size());
+  if (kind == "list" && cases && cases->is_array()) count = double(cases->as_array().size());
+  count *= double(std::max<size_t>(nodes.size(), 1));
+  if (count > double(StudyLimits::kMaxCases)) {
+    cx.Error(block, "sweep", "this " + kind + " block " + TooManyCases(count));
+    return false;
+  }
   if (kind == "grid") {
     out_cases = {Overrides{}};
     for (const auto& values : lists) {
@@ -321,7 +401,7 @@ bool ParseSweep(const Context& cx, const toml::value& block, Block* out) {
       Overrides o;
       for (const auto& [key, v] : Ordered(c)) {
         ParamValue p;
-        if (ToParamValue(cx, key, *v, &p)) o.push_back({key, p, int(v->location().line())});
+        if (ToParamValue(cx, key, *v, &p)) o.push_back({key, p, cx.Line(*v)});
         else ok = false;
       }
       out_cases.push_back(std::move(o));
@@ -337,7 +417,12 @@ bool LoadStudy(const std::string& path, std::vector<std::string>* chain, StudyDe
 
 bool ParseStudy(const std::string& text, const std::string& path, std::vector<std::string>* chain,
                 StudyDefinition* study, std::vector<StudyError>* errors) {
-  const Context cx{path, errors};
+  const Context cx(path, errors, text);
+  if (const int line = NestingTooDeep(text, StudyLimits::kMaxNesting)) {
+    errors->push_back({path, line, "", "arrays or inline tables nested deeper than " +
+                                           std::to_string(StudyLimits::kMaxNesting)});
+    return false;
+  }
   toml::value root;
   try {
     std::istringstream in(text);
@@ -372,7 +457,7 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
               cx.Error(f, "study.include", "must be a list of file names");
               continue;
             }
-            includes.push_back({f.as_string(), int(f.location().line())});
+            includes.push_back({f.as_string(), cx.Line(f)});
           }
         } else if (k == "name" || k == "description" || k == "seeding") {
           if (!x->is_string()) {
@@ -381,8 +466,13 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
           }
           const std::string str = x->as_string();
           if (k == "name") {
-            if (!std::regex_match(str, std::regex("[A-Za-z0-9_-]+")))
-              cx.Error(*x, "study.name", "must be letters, digits, _ or - (is \"" + str + "\")");
+            if (!IsStudyName(str))
+              cx.Error(*x, "study.name",
+                       "must be 1 to " + std::to_string(StudyLimits::kMaxNameLength) +
+                           " letters, digits, _ or - (is \"" +
+                           (str.size() > 80 ? str.substr(0, 80) + "...\", " +
+                                                  std::to_string(str.size()) + " characters"
+                                            : str + "\"") + ")");
             s.name = str;
           } else if (k == "description") {
             s.description = str;
@@ -400,7 +490,7 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
         cx.Error(*v, "base", "must be a table of case parameters");
         continue;
       }
-      base_line = static_cast<int>(v->location().line());
+      base_line = cx.Line(*v);
       for (const auto& [k, x] : Ordered(*v)) {
         ParamValue p;
         std::string why;
@@ -431,6 +521,12 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
   }
   const bool cold = s.seeding == SeedingMode::kCold;
   if (blocks.empty() && includes.empty()) s.entries.push_back({s.base, base_line, cold});
+  size_t total = 0;
+  for (const Block& b : blocks) total += b.cases.size();
+  if (total > StudyLimits::kMaxCases) {
+    errors->push_back({path, 1, "sweep", "the study " + TooManyCases(double(total))});
+    return false;
+  }
   for (const Block& b : blocks)
     for (const Overrides& o : b.cases) {
       StudyCase c{s.base, b.line, cold};
@@ -454,10 +550,25 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
       errors->push_back({path, line, "study.include", "includes itself: " + inc});
       continue;
     }
+    if (static_cast<int>(chain->size()) >= StudyLimits::kMaxIncludeDepth) {
+      errors->push_back({path, line, "study.include",
+                         "includes nested deeper than " + std::to_string(StudyLimits::kMaxIncludeDepth)});
+      continue;
+    }
     StudyDefinition part;
     std::vector<StudyError> part_errors;
     if (!LoadStudy(inc, chain, &part, &part_errors)) {
+      // A file that cannot be read at all is named where it is included.
+      for (StudyError& e : part_errors)
+        if (e.line == 0 && e.file == inc)
+          e = {path, line, "study.include", "\"" + file + "\": " + inc + ": " + e.message};
       errors->insert(errors->end(), part_errors.begin(), part_errors.end());
+      continue;
+    }
+    if (s.entries.size() + part.entries.size() > StudyLimits::kMaxCases) {
+      errors->push_back({path, line, "study.include",
+                         "with \"" + file + "\" the study " +
+                             TooManyCases(double(s.entries.size() + part.entries.size()))});
       continue;
     }
     s.entries.insert(s.entries.end(), part.entries.begin(), part.entries.end());
@@ -472,15 +583,40 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
 
 bool LoadStudy(const std::string& path, std::vector<std::string>* chain, StudyDefinition* study,
                std::vector<StudyError>* errors) {
+  // Regular files only (a FIFO would block, /dev/zero never end), and only
+  // up to the size limit.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    errors->assign(1, {path, 0, "", "cannot read the file: no such file"});
+    return false;
+  }
+  if (!std::filesystem::is_regular_file(status)) {
+    errors->assign(1, {path, 0, "", "not a regular file"});
+    return false;
+  }
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!ec && size > StudyLimits::kMaxFileBytes) {
+    errors->assign(1, {path, 0, "", "the file has " + std::to_string(size) +
+                                        " bytes; a study file may have at most " +
+                                        std::to_string(StudyLimits::kMaxFileBytes)});
+    return false;
+  }
   std::ifstream f(path, std::ios::binary);
   if (!f) {
     errors->assign(1, {path, 0, "", "cannot read the file"});
     return false;
   }
-  std::stringstream buf;
-  buf << f.rdbuf();
+  std::string text(std::min<size_t>(ec ? 0 : size, StudyLimits::kMaxFileBytes), '\0');
+  f.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<size_t>(f.gcount()));
+  if (f.peek() != std::char_traits<char>::eof()) {
+    errors->assign(1, {path, 0, "", "the file grew while it was read, or exceeds " +
+                                        std::to_string(StudyLimits::kMaxFileBytes) + " bytes"});
+    return false;
+  }
   chain->push_back(std::filesystem::path(path).lexically_normal().string());
-  const bool ok = ParseStudy(buf.str(), path, chain, study, errors);
+  const bool ok = ParseStudy(text, path, chain, study, errors);
   chain->pop_back();
   return ok;
 }
@@ -508,6 +644,12 @@ std::vector<StudyCase> StudyDefinition::DistinctCases() const {
 bool ParseStudyText(const std::string& text, const std::string& path, StudyDefinition* study,
                     std::vector<StudyError>* errors) {
   errors->clear();
+  if (text.size() > StudyLimits::kMaxFileBytes) {
+    errors->push_back({path, 0, "", "the text has " + std::to_string(text.size()) +
+                                        " bytes; a study file may have at most " +
+                                        std::to_string(StudyLimits::kMaxFileBytes)});
+    return false;
+  }
   std::vector<std::string> chain = {std::filesystem::path(path).lexically_normal().string()};
   return ParseStudy(text, path, &chain, study, errors);
 }

@@ -32,9 +32,20 @@
 #include <string>
 #include <vector>
 
-#include "core/case_spec.hpp"
+#include "case/case_spec.hpp"
 
 namespace cavopt {
+
+/// The bounds every study file is held to, so that no input can exhaust
+/// memory or time: checked before parsing (size, kind of file, nesting) or
+/// before expanding (cases), each with its number in the message.
+struct StudyLimits {
+  static constexpr size_t kMaxFileBytes = 1 << 20;  // 1 MiB per study file
+  static constexpr int kMaxNesting = 32;            // arrays and inline tables
+  static constexpr size_t kMaxCases = 50000;        // entries of a study, includes too
+  static constexpr size_t kMaxNameLength = 64;      // study.name
+  static constexpr int kMaxIncludeDepth = 16;
+};
 
 /// One problem in a study file.
 struct StudyError {

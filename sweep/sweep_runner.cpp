@@ -1,8 +1,6 @@
 #include "sweep/sweep_runner.hpp"
 
-#include <fcntl.h>
 #include <signal.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -17,7 +15,10 @@
 
 #include "results_schema/results_reader.hpp"
 #include "results_schema/results_writer.hpp"
+#include "results_schema/writer_lock.hpp"
+#include "sweep/job_kind.hpp"
 #include "sweep/seed_planner.hpp"
+#include "sweep/study_plan.hpp"
 #include "sweep/worker_job.hpp"
 #include "sweep/worker_process.hpp"
 
@@ -50,28 +51,6 @@ class InterruptScope {
   struct sigaction old_int_ {}, old_term_ {};
 };
 
-// One `cavopt run` per database at a time: a second would reset the first's
-// running jobs. The lock dies with the process (and is not inherited by
-// workers: O_CLOEXEC), so a killed run never leaves a stale lock.
-class RunLock {
- public:
-  explicit RunLock(const std::string& db_path) {
-    const std::string path = db_path + ".lock";
-    fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw std::runtime_error("cannot create " + path);
-    if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
-      close(fd_);
-      throw std::runtime_error("another `cavopt run` is using " + db_path);
-    }
-  }
-  ~RunLock() { close(fd_); }
-  RunLock(const RunLock&) = delete;
-  RunLock& operator=(const RunLock&) = delete;
-
- private:
-  int fd_ = -1;
-};
-
 using Clock = std::chrono::steady_clock;
 double Since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
@@ -84,13 +63,11 @@ std::string SelfExe() {
 struct Pending {
   int64_t job_id = 0;
   CaseSpec spec;
-  std::optional<int64_t> planned_seed;
-  std::optional<int64_t> retry_seed;  // set by a failed attempt
-  bool cold = false;                  // the study asks for cold starts only
+  AttemptHistory history;
+  bool cold = false;  // no neighbour seeds (the study's seeding, or the job's kind)
   bool force_cold = false;
   bool tried_cold = false;
   int warm_tries = 0;
-  std::set<int64_t> tried;
 };
 
 struct Running {
@@ -113,7 +90,7 @@ class Sweep {
  public:
   Sweep(const SweepRunner::Options& o, const StudyDefinition& study, const std::string& db_path)
       : o_(o), study_(study), db_path_(std::filesystem::absolute(db_path).string()),
-        lock_(db_path_), writer_(db_path_), reader_(db_path_) {}
+        lock_(db_path_), writer_(db_path_, o.busy_timeout_s), reader_(db_path_, o.busy_timeout_s) {}
 
   SweepRunner::Summary Run();
 
@@ -122,31 +99,33 @@ class Sweep {
   bool Ready(Pending& p, std::optional<int64_t>* seed);
   void Start(Pending p, std::optional<int64_t> seed);
   void Finish(Running& r);
-  void Retry(Pending p, const std::string& outcome, const std::string& reason);
+  void Retry(Pending p, AttemptOutcome outcome, const std::string& reason);
   std::optional<int64_t> NextNeighbour(const Pending& p) const;
-  std::optional<int64_t> PlanSource(const Pending& p) const;
   void Progress(bool force = false);
+  void StopForStore(const std::string& why);
   void Log(const std::string& line);
   void AddSolved(int64_t job_id, const CaseSpec& spec);
 
   const SweepRunner::Options& o_;
   const StudyDefinition& study_;
   std::string db_path_;
-  RunLock lock_;
+  WriterLock lock_;  // before the connections: released after they close
   ResultsWriter writer_;
   ResultsReader reader_;
   std::string log_dir_, binary_;
   std::unique_ptr<CaseDistance> distance_;
   std::deque<Pending> queue_;
   std::vector<std::unique_ptr<Running>> running_;
+  JobKinds kinds_;
   std::vector<PlanInput> solved_;  // done jobs: seeds for anyone
-  std::map<std::string, int64_t> plan_of_;  // PlanHash -> the first done flight with it
   std::set<int64_t> done_, failed_;
+  int pending_again_ = 0;  // jobs whose worker could not store its result
   std::vector<double> attempt_seconds_;
   SweepRunner::Summary s_;
   Clock::time_point t0_ = Clock::now(), last_progress_{};
   int total_ = 0;
   int64_t study_id_ = 0;
+  bool stop_ = false;  // the database could not be written: no new jobs
 };
 
 void Sweep::Log(const std::string& line) {
@@ -154,6 +133,13 @@ void Sweep::Log(const std::string& line) {
   if (o_.live_progress) *o_.log << "\r\033[K";
   *o_.log << line << "\n";
   Progress(true);
+}
+
+void Sweep::StopForStore(const std::string& why) {
+  if (!stop_) Log("the database could not be written (" + why + "): no new jobs; resume with the same command");
+  stop_ = true;
+  s_.outcome = SweepRunner::Outcome::kStoreUnavailable;
+  s_.stopped_because = why;
 }
 
 void Sweep::Progress(bool force) {
@@ -196,39 +182,36 @@ void Sweep::Prepare() {
   const auto [study_id, job_ids] = add(study_);
   study_id_ = study_id;
   for (const StudyDefinition& inc : study_.included) add(inc);
-  const std::vector<StudyCase> cases = study_.DistinctCases();
-  s_.cases = total_ = static_cast<int>(cases.size());
-  std::vector<PlanInput> todo;
-  for (size_t i = 0; i < cases.size(); ++i) {
-    const StudyCase& c = cases[i];
-    const int64_t id = job_ids[i];
-    const std::string status = reader_.Job(id).status;
-    if (status == "done") ++s_.already_done;
-    else if (status == "failed" && !o_.retry_failed) ++s_.failed;
-    else todo.push_back({id, c.spec, c.cold || c.spec.IsGuidance()});
-  }
   JobSelector sel;
-  sel.where = "status = 'done'";
-  for (const JobRecord& j : reader_.Jobs(sel)) {
-    AddSolved(j.job_id, j.spec);
-  }
+  sel.where = std::string("status = '") + ToString(JobStatus::kDone) + "'";
+  for (const JobRecord& j : reader_.Jobs(sel)) AddSolved(j.job_id, j.spec);
+  const std::vector<StudyCase> cases = study_.DistinctCases();
   std::vector<CaseSpec> specs = {study_.base};
   for (const auto& c : cases) specs.push_back(c.spec);
   for (const auto& j : solved_) specs.push_back(j.spec);
   distance_ = std::make_unique<CaseDistance>(specs);
 
-  SeedPlanner::Options po;
-  po.mode = SeedingMode::kNearest;  // cold-only studies mark their cases
+  StudyPlanOptions po;
   po.workers = o_.workers;
+  po.retry_failed = o_.retry_failed;
+  const StudyPlan plan = PlanStudy(
+      study_, kinds_, [&](size_t i, const StudyCase&) { return job_ids[i]; },
+      [&](int64_t id, const StudyCase&) { return std::optional(reader_.Job(id).status); },
+      solved_, po);
+  s_.cases = total_ = plan.cases;
+  s_.already_done = plan.already_done;
+  s_.failed = plan.already_failed;
   std::map<int64_t, const PlanInput*> by_id;
-  for (const auto& t : todo) by_id[t.job_id] = &t;
-  for (const PlannedJob& pj : PlanSeeds(po, study_.base, todo, solved_)) {
+  for (const auto& t : plan.todo) by_id[t.job_id] = &t;
+  for (const PlannedJob& pj : plan.jobs) {
     writer_.SetPlannedSeed(pj.job_id, pj.seed);
     Pending p;
     p.job_id = pj.job_id;
     p.spec = by_id[pj.job_id]->spec;
     p.cold = by_id[pj.job_id]->cold;
-    p.planned_seed = pj.seed;
+    p.history.job_id = pj.job_id;
+    p.history.planned_seed = pj.seed;
+    kinds_.For(p.spec).OnQueued(p.job_id, p.spec);
     queue_.push_back(std::move(p));
   }
   Log("study " + study_.name + ": " + std::to_string(total_) + " cases, " +
@@ -238,46 +221,24 @@ void Sweep::Prepare() {
 
 std::optional<int64_t> Sweep::NextNeighbour(const Pending& p) const {
   for (int64_t id : NearestFirst(*distance_, p.spec, solved_))
-    if (!p.tried.count(id) && id != p.job_id) return id;
+    if (!p.history.tried.count(id) && id != p.job_id) return id;
   return std::nullopt;
 }
 
 void Sweep::AddSolved(int64_t job_id, const CaseSpec& spec) {
   solved_.push_back({job_id, spec});
   done_.insert(job_id);
-  if (spec.IsGuidance()) plan_of_.emplace(spec.PlanHash(), job_id);
-}
-
-std::optional<int64_t> Sweep::PlanSource(const Pending& p) const {
-  const auto it = plan_of_.find(p.spec.PlanHash());
-  if (it == plan_of_.end()) return std::nullopt;
-  return it->second;
+  kinds_.For(spec).OnDone(job_id, spec);
 }
 
 bool Sweep::Ready(Pending& p, std::optional<int64_t>* seed) {
   *seed = std::nullopt;
   if (p.force_cold) return true;
-  if (p.spec.IsGuidance()) {
-    // A flight whose mission a done flight shares takes that flight's stored
-    // initial plan as its own (the same NLP, solved the same way); if that
-    // attempt fails, the retry solves its own.
-    if (p.tried.empty()) *seed = PlanSource(p);
-    return true;
-  }
-  if (p.retry_seed) {
-    *seed = p.retry_seed;
-    return true;
-  }
-  if (!p.planned_seed) return true;
-  if (done_.count(*p.planned_seed)) {
-    *seed = p.planned_seed;
-    return true;
-  }
-  if (failed_.count(*p.planned_seed)) {  // its seed failed: the nearest that did not
-    *seed = NextNeighbour(p);
-    return true;
-  }
-  return false;  // the seed is still to be solved
+  SeedContext context;
+  context.is_done = [&](int64_t id) { return done_.count(id) > 0; };
+  context.is_failed = [&](int64_t id) { return failed_.count(id) > 0; };
+  context.next_neighbour = [&] { return NextNeighbour(p); };
+  return kinds_.For(p.spec).ChooseSeed(p.spec, p.history, context, seed);
 }
 
 void Sweep::Start(Pending p, std::optional<int64_t> seed) {
@@ -289,10 +250,19 @@ void Sweep::Start(Pending p, std::optional<int64_t> seed) {
   const std::string out_file = (dir / (stem + ".out")).string();
   const std::string rel =
       std::filesystem::relative(ipopt_log, std::filesystem::path(db_path_).parent_path()).string();
-  const int attempt = writer_.BeginAttempt(p.job_id, seed, rel);
+  int attempt = 0;
+  try {
+    attempt = writer_.BeginAttempt(p.job_id, seed, rel);
+  } catch (const SqliteError& e) {
+    if (!e.IsUnavailable()) throw;
+    StopForStore(e.what());  // nothing was written: the job waits for the next run
+    queue_.push_front(std::move(p));
+    return;
+  }
   std::vector<std::string> argv = {binary_, "worker", "--db", db_path_, "--job",
                                    std::to_string(p.job_id), "--attempt", std::to_string(attempt),
-                                   "--ipopt-log", ipopt_log};
+                                   "--ipopt-log", ipopt_log, "--busy-timeout",
+                                   Fmt("%.17g", o_.busy_timeout_s)};
   if (seed) {
     argv.push_back("--seed-job");
     argv.push_back(std::to_string(*seed));
@@ -303,19 +273,20 @@ void Sweep::Start(Pending p, std::optional<int64_t> seed) {
       Running{std::move(p), std::move(proc), attempt, seed, Clock::now(), false, out_file}));
 }
 
-void Sweep::Retry(Pending p, const std::string& outcome, const std::string& reason) {
+void Sweep::Retry(Pending p, AttemptOutcome outcome, const std::string& reason) {
   std::optional<int64_t> next;
   if (p.warm_tries < o_.max_warm_attempts && !p.cold)
     next = NextNeighbour(p);
-  p.retry_seed = std::nullopt;
+  p.history.retry_seed = std::nullopt;
   p.force_cold = false;
   if (next) {
-    p.retry_seed = next;
+    p.history.retry_seed = next;
   } else if (!p.tried_cold) {
     p.force_cold = true;
   } else {
     // Out of options: the job stays failed, with the last reason.
-    if (outcome != "not_converged") writer_.RecordFailure(p.job_id, reason);
+    // A solve that ran stored its own failure; the others are recorded here.
+    if (outcome != AttemptOutcome::kNotConverged) writer_.RecordFailure(p.job_id, reason);
     failed_.insert(p.job_id);
     ++s_.failed;
     return;
@@ -325,59 +296,63 @@ void Sweep::Retry(Pending p, const std::string& outcome, const std::string& reas
 
 void Sweep::Finish(Running& r) {
   const double wall = Since(r.started);
-  std::string outcome, reason;
-  std::optional<int> iterations;
-  const auto solution = reader_.Solution(r.job.job_id);
+  AttemptOutcome outcome;
+  std::string reason;
+  const JobRecord stored = reader_.Job(r.job.job_id);
+  // A worker that could not store its result (busy past the timeout, disk
+  // full): not a try of the job's; it waits for the next run, and so do the rest.
+  if (stored.status != JobStatus::kDone && !r.timed_out && r.process.Exited() &&
+      r.process.ExitCode() == kWorkerStoreUnavailable) {
+    const std::string last = LastLineOf(r.out_file);
+    reason = last.empty() ? "the worker could not write the database (its message could not be saved)"
+                          : last;
+    writer_.EndAttempt(r.job.job_id, r.attempt, AttemptOutcome::kInterrupted, reason,
+                       std::nullopt, wall);
+    writer_.MarkPending(r.job.job_id);
+    Log("job " + std::to_string(r.job.job_id) + " [" + r.job.spec.Label() + "] not stored: " + reason);
+    ++pending_again_;
+    StopForStore(reason);
+    return;
+  }
   // What the database says wins: a worker killed (timeout) just after it
-  // committed a converged result has still solved its job.
-  const bool stored_done = reader_.Job(r.job.job_id).status == "done";
-  if (stored_done) {
-    outcome = "converged";
+  // committed a converged result has still solved its job. A worker that
+  // stored a result closed its attempt in the same transaction; the run
+  // closes only the attempts of workers that stored nothing.
+  if (stored.status == JobStatus::kDone) {
+    outcome = AttemptOutcome::kConverged;
   } else if (r.timed_out) {
-    outcome = "timeout";
+    outcome = AttemptOutcome::kTimeout;
     reason = "timeout: killed after " + Fmt("%.0f", o_.job_timeout_s) + " s";
-  } else if (r.process.Exited() && r.process.ExitCode() == kWorkerConverged) {
-    outcome = "converged";
   } else if (r.process.Exited() && r.process.ExitCode() == kWorkerNotConverged) {
-    outcome = "not_converged";
+    outcome = AttemptOutcome::kNotConverged;
     // The worker stored why (a solve's status, or a guided flight's failure).
-    reason = reader_.Job(r.job.job_id).failure_reason.value_or("not converged");
+    reason = stored.failure_reason.value_or("not converged");
   } else {
-    outcome = "crashed";
+    outcome = AttemptOutcome::kCrashed;
     const std::string last = LastLineOf(r.out_file);
     reason = "worker " + r.process.Describe() + (last.empty() ? "" : ": " + last);
   }
-  if (solution && (outcome == "converged" || outcome == "not_converged"))
-    iterations = solution->total_iterations;
-  writer_.EndAttempt(r.job.job_id, r.attempt, outcome, reason, iterations, wall);
+  if (outcome == AttemptOutcome::kTimeout || outcome == AttemptOutcome::kCrashed)
+    writer_.EndAttempt(r.job.job_id, r.attempt, outcome, reason, std::nullopt, wall);
   attempt_seconds_.push_back(wall);
 
   std::ostringstream line;
   line << "job " << r.job.job_id << " [" << r.job.spec.Label() << "] ";
-  if (outcome == "converged") {
+  if (outcome == AttemptOutcome::kConverged) {
     ++s_.solved;
     (r.seed ? s_.warm_converged : s_.cold_converged) += 1;
     AddSolved(r.job.job_id, r.job.spec);
-    if (const std::optional<FlightRecord> f = reader_.Flight(r.job.job_id)) {
-      line << "flown: e_pos " << Fmt("%.1f", f->e_pos_m) << " m, e_speed "
-           << Fmt("%.2f", f->e_speed_mps) << " m/s, T_CL " << Fmt("%.0f", f->t_closed_loop_s)
-           << " s, max re-solve " << Fmt("%.2f", f->max_solve_s) << " s (real-time margin "
-           << Fmt("%.1f", f->real_time_margin) << "); " << Fmt("%.1f", wall) << " s"
-           << (r.seed ? ", plan of job " + std::to_string(*r.seed) : std::string());
-    } else {
-      line << "converged J=" << Fmt("%.6g", solution->metrics.cost_J)
-           << " it=" << solution->total_iterations << " " << Fmt("%.2f", wall) << " s "
-           << (r.seed ? "warm from job " + std::to_string(*r.seed) : std::string("cold"));
-    }
+    line << kinds_.For(r.job.spec).DoneLine(reader_, r.job.job_id, wall, r.seed);
     Log(line.str());
     return;
   }
-  line << outcome << " (" << reason << ") " << Fmt("%.2f", wall) << " s, attempt " << r.attempt
+  line << ToString(outcome) << " (" << reason << ") " << Fmt("%.2f", wall) << " s, attempt "
+       << r.attempt
        << (r.seed ? " warm from job " + std::to_string(*r.seed) : std::string(" cold"));
   Log(line.str());
   Pending p = std::move(r.job);
   if (r.seed) {
-    p.tried.insert(*r.seed);
+    p.history.tried.insert(*r.seed);
     ++p.warm_tries;
   } else {
     p.tried_cold = true;
@@ -396,8 +371,8 @@ SweepRunner::Summary Sweep::Run() {
       for (auto& r : running_) {
         r->process.Kill();
         while (!r->process.Poll()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        writer_.EndAttempt(r->job.job_id, r->attempt, "interrupted", "aborted by the user",
-                           std::nullopt, Since(r->started));
+        writer_.EndAttempt(r->job.job_id, r->attempt, AttemptOutcome::kInterrupted,
+                           "aborted by the user", std::nullopt, Since(r->started));
         writer_.MarkPending(r->job.job_id);
         ++aborted;
       }
@@ -411,7 +386,7 @@ SweepRunner::Summary Sweep::Run() {
           " running (Ctrl-C again to abort them)");
     }
     // Dispatch: the first queued job whose seed is ready, in plan order.
-    while (g_interrupts == 0 && static_cast<int>(running_.size()) < o_.workers) {
+    while (g_interrupts == 0 && !stop_ && static_cast<int>(running_.size()) < o_.workers) {
       auto it = queue_.begin();
       std::optional<int64_t> seed;
       for (; it != queue_.end(); ++it)
@@ -427,7 +402,7 @@ SweepRunner::Summary Sweep::Run() {
       queue_.erase(it);
       Start(std::move(p), seed);
     }
-    if (running_.empty() && (queue_.empty() || g_interrupts > 0)) break;
+    if (running_.empty() && (queue_.empty() || g_interrupts > 0 || stop_)) break;
     for (size_t i = 0; i < running_.size();) {
       Running& r = *running_[i];
       if (!r.timed_out && Since(r.started) > o_.job_timeout_s) {
@@ -437,7 +412,15 @@ SweepRunner::Summary Sweep::Run() {
       if (r.process.Poll()) {
         std::unique_ptr<Running> done = std::move(running_[i]);
         running_.erase(running_.begin() + long(i));
-        Finish(*done);
+        try {
+          Finish(*done);
+        } catch (const SqliteError& e) {
+          // The run's own write failed: the attempt stays open and is closed
+          // as interrupted by the next run, which solves the job again.
+          if (!e.IsUnavailable()) throw;
+          ++pending_again_;
+          StopForStore(e.what());
+        }
       } else {
         ++i;
       }
@@ -445,15 +428,25 @@ SweepRunner::Summary Sweep::Run() {
     Progress();
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
-  if (s_.outcome != SweepRunner::Outcome::kAborted && g_interrupts > 0)
+  if (s_.outcome == SweepRunner::Outcome::kFinished && g_interrupts > 0)
     s_.outcome = SweepRunner::Outcome::kInterrupted;
-  s_.pending = static_cast<int>(queue_.size()) + aborted;
+  s_.pending = static_cast<int>(queue_.size()) + aborted + pending_again_;
   if (o_.log && o_.live_progress) *o_.log << "\r\033[K" << std::flush;
-  writer_.EndRun(run_id,
-                 s_.outcome == SweepRunner::Outcome::kFinished      ? "finished"
-                 : s_.outcome == SweepRunner::Outcome::kInterrupted ? "interrupted"
-                                                                    : "aborted",
-                 s_.solved, s_.failed);
+  try {
+    writer_.EndRun(run_id,
+                   s_.outcome == SweepRunner::Outcome::kFinished ? "finished"
+                   : s_.outcome == SweepRunner::Outcome::kAborted ? "aborted"
+                                                                  : "interrupted",
+                   s_.solved, s_.failed);
+    // Every committed result into the .db file itself: a copy of it alone
+    // is the whole database.
+    writer_.Checkpoint();
+  } catch (const SqliteError& e) {
+    if (!e.IsUnavailable()) throw;
+    s_.outcome = SweepRunner::Outcome::kStoreUnavailable;
+    if (s_.stopped_because.empty()) s_.stopped_because = e.what();
+    Log(std::string("the run's end could not be recorded: ") + e.what());
+  }
   s_.wall_seconds = Since(t0_);
   s_.log_dir = log_dir_;
   return s_;
@@ -469,12 +462,17 @@ bool SweepRunner::Options::IsValid(std::string* why) const {
   if (workers < 1 || workers > 256) return fail("workers: must be in [1, 256]");
   if (!(job_timeout_s > 0)) return fail("job_timeout_s: must be > 0");
   if (max_warm_attempts < 0) return fail("max_warm_attempts: must be >= 0");
+  if (!(busy_timeout_s >= 0 && busy_timeout_s <= 3600))
+    return fail("busy_timeout_s: must lie in [0, 3600] seconds");
   return true;
 }
 
 std::string SweepRunner::Summary::Report() const {
   std::ostringstream s;
+  const std::string stopped =
+      "stopped: the database could not be written (" + stopped_because + "); resume with the same command";
   const char* o = outcome == Outcome::kFinished      ? "finished"
+                  : outcome == Outcome::kStoreUnavailable ? stopped.c_str()
                   : outcome == Outcome::kInterrupted ? "interrupted (resume with the same command)"
                                                      : "aborted (resume with the same command)";
   s << "Sweep " << o << "\n"

@@ -24,6 +24,9 @@ struct SweepRunner {
     /// neighbours) before a cold start from the program's own guess.
     int max_warm_attempts = 2;
     bool retry_failed = false;   // re-run jobs an earlier run left failed
+    /// How long the run and its workers wait for another program's write
+    /// lock on the database before the run stops (nothing is lost).
+    double busy_timeout_s = 30.0;
     std::string worker_binary;   // empty: this program (/proc/self/exe)
     std::string log_dir;         // empty: "<database>.logs" next to it
     std::ostream* log = nullptr; // one line per finished job; null = silent
@@ -31,7 +34,9 @@ struct SweepRunner {
     bool IsValid(std::string* why) const;
   };
 
-  enum class Outcome { kFinished, kInterrupted, kAborted };
+  /// kStoreUnavailable: the database could not be written (busy past
+  /// busy_timeout_s, disk full, I/O error); the run stopped, losing nothing.
+  enum class Outcome { kFinished, kInterrupted, kAborted, kStoreUnavailable };
 
   struct Summary {
     Outcome outcome = Outcome::kFinished;
@@ -42,6 +47,7 @@ struct SweepRunner {
     int warm_converged = 0, cold_converged = 0;
     double wall_seconds = 0.0;
     std::string log_dir;
+    std::string stopped_because;  // kStoreUnavailable: the database's error
     std::string Report() const;
   };
 };

@@ -15,6 +15,8 @@ struct WorkerJob {
   std::optional<int64_t> seed_job_id;  // none: the program's own guess
   std::string ipopt_log;               // Ipopt's full output goes here
   std::optional<int> attempt;          // the attempt row to close with the result
+  /// How long to wait for another program's write lock before giving up.
+  double busy_timeout_s = 30.0;
 };
 
 /// Exit codes of a worker process.
@@ -22,6 +24,9 @@ enum WorkerExit : int {
   kWorkerConverged = 0,
   kWorkerNotConverged = 1,  // the solve ran; its result is stored, status failed
   kWorkerError = 2,         // nothing stored: the message is the last line of its output
+  /// Nothing stored because the database could not be written (busy past
+  /// the timeout, disk full, I/O error): not the job's fault, not a try.
+  kWorkerStoreUnavailable = 3,
 };
 
 /// Runs the job; never throws (errors are reported on stderr).

@@ -20,10 +20,12 @@ cavopt_test(core_unit_tests
   core/rk4_propagator_test.cpp
   core/ipopt_solver_test.cpp
   core/deadline_runner_test.cpp
-  core/case_spec_test.cpp
-  core/sha256_test.cpp
+  core/continuation_test.cpp
 )
+cavopt_test(case_tests case/case_spec_test.cpp case/sha256_test.cpp)
+target_link_libraries(case_tests PRIVATE cavopt_case)
 cavopt_test(core_solve_tests core/case_solver_test.cpp core/guidance_simulation_test.cpp)
+target_link_libraries(core_solve_tests PRIVATE cavopt_case)
 cavopt_test(cli_tests cli/solve_command_test.cpp cli/export_command_test.cpp cli/study_commands_test.cpp)
 target_compile_definitions(cli_tests PRIVATE CAVOPT_BINARY="$<TARGET_FILE:cavopt>"
   CAVOPT_STUDIES="${PROJECT_SOURCE_DIR}/studies"
@@ -33,6 +35,7 @@ cavopt_test(store_tests
   results_schema/results_writer_test.cpp
   results_schema/csv_export_test.cpp
   results_schema/schema_migrations_test.cpp
+  results_schema/record_io_test.cpp
 )
 target_link_libraries(store_tests PRIVATE cavopt_store)
 target_compile_definitions(store_tests PRIVATE
@@ -41,6 +44,10 @@ cavopt_test(sweep_tests
   sweep/study_file_test.cpp
   sweep/seed_planner_test.cpp
   sweep/sweep_runner_test.cpp
+  sweep/guidance_job_test.cpp
+  sweep/worker_job_test.cpp
+  sweep/worker_process_test.cpp
+  sweep/job_kinds_test.cpp
 )
 target_link_libraries(sweep_tests PRIVATE cavopt_sweep)
 target_compile_definitions(sweep_tests PRIVATE
@@ -53,3 +60,7 @@ add_test(NAME scripts.report_scripts
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/report_scripts_test.py
                  $<TARGET_FILE:cavopt> ${CMAKE_CURRENT_SOURCE_DIR}/sweep/fixtures/small_n30.toml)
 set_tests_properties(scripts.report_scripts PROPERTIES TIMEOUT 300 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+
+# The layering of docs/architecture.md, checked on the sources.
+add_test(NAME architecture.layering
+         COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/layering_test.sh ${PROJECT_SOURCE_DIR})

@@ -223,7 +223,7 @@ TEST(SolveCase, InvalidInputIsReportedNotThrown) {
   p.k1 = -1;
   const CaseResult r = SolveCase(CaseSolver::Options{}, p, 25);
   EXPECT_EQ(r.summary.status, SolveStatus::kInvalidInput);
-  EXPECT_NE(r.summary.ipopt_status.find("k1"), std::string::npos);
+  EXPECT_NE(r.summary.message.find("k1"), std::string::npos);
   EXPECT_FALSE(r.Converged());
   const CaseResult r2 = SolveCase(CaseSolver::Options{}, CavParameters{}, 2);
   EXPECT_EQ(r2.summary.status, SolveStatus::kInvalidInput);

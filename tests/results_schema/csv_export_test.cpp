@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "core/csv_format.hpp"
+#include "case/csv_format.hpp"
 #include "results_schema/results_writer.hpp"
 #include "tests/results_schema/store_test_support.hpp"
 

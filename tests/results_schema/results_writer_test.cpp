@@ -18,8 +18,8 @@ namespace {
 using testing::SmallSolvedCase;
 using testing::TempDir;
 
-// Bitwise equality, so -0.0 vs 0.0 or a last-bit change would fail.
-bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+using testing::Count;
+using testing::SameBits;
 
 // In a forked child: stores `count` copies of the case (k2 = 1, 2, ...),
 // each a whole job, then exits; never returns into the test framework.
@@ -41,12 +41,6 @@ bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
   _exit(0);
 }
 
-int64_t Count(Database& db, const std::string& sql) {
-  Statement s = db.Prepare(sql);
-  s.Step();
-  return s.Int(0);
-}
-
 TEST(ResultsWriter, StoredCaseReadsBackBitForBit) {
   const auto& c = SmallSolvedCase();
   ASSERT_TRUE(c.result.Converged());
@@ -61,7 +55,7 @@ TEST(ResultsWriter, StoredCaseReadsBackBitForBit) {
   }
   const ResultsReader r(path);
   const JobRecord j = r.Job(job);
-  EXPECT_EQ(j.status, "done");
+  EXPECT_EQ(j.status, JobStatus::kDone);
   EXPECT_EQ(j.attempts, 1);
   EXPECT_EQ(j.case_hash, c.spec.Hash());
   EXPECT_EQ(j.spec.CanonicalText(), c.spec.CanonicalText());
@@ -294,91 +288,6 @@ TEST(SchemaMigrations, RefusesNewerOrForeignDatabases) {
   }
   EXPECT_THROW(ResultsWriter(dir.File("foreign.db")), SqliteError);
   EXPECT_THROW(ResultsReader(dir.File("missing.db")), SqliteError);
-}
-
-}  // namespace
-}  // namespace cavopt
-
-namespace cavopt {
-namespace {
-
-// A guided flight stored and read back: every cycle, the flown samples, the
-// initial plan as the job's solution.
-TEST(ResultsWriter, GuidanceFlightIsStoredWhole) {
-  CaseSpec spec;
-  std::string why;
-  ASSERT_TRUE(spec.Set("mode", std::string("guidance"), &why));
-  ASSERT_TRUE(spec.Set("nodes", int64_t{25}, &why));
-  ASSERT_TRUE(spec.Set("guidance_cycle_s", 100.0, &why));  // few re-solves: quick
-  ASSERT_TRUE(spec.Set("guidance_step_s", 2.0, &why));
-  ASSERT_TRUE(spec.Set("mass_offset", 0.01, &why));
-  ASSERT_TRUE(spec.Set("tolerance", 1e-6, &why));
-  const GuidanceResult g = SimulateGuidance(spec.GuidanceOptions(), spec.Parameters());
-  ASSERT_TRUE(g.initial_converged);
-  ASSERT_TRUE(g.impacted);
-  TempDir dir;
-  ResultsWriter w(dir.File("g.db"));
-  const int64_t job = w.AddJob(spec);
-  const int attempt = w.BeginAttempt(job, std::nullopt, "log");
-  w.RecordGuidance(job, spec, g, 12.5, attempt);
-
-  Statement s = w.db().Prepare(
-      "SELECT mass_offset, e_pos_m, e_speed_mps, t_closed_loop_s, t_open_loop_s, dtf_s, cycles,"
-      " impacted, job_status FROM guidance_summary WHERE job_id = ?");
-  s.Bind(1, job);
-  ASSERT_TRUE(s.Step());
-  EXPECT_EQ(s.Double(0), 0.01);
-  EXPECT_TRUE(SameBits(s.Double(1), g.e_pos_m));
-  EXPECT_TRUE(SameBits(s.Double(2), g.e_speed_mps));
-  EXPECT_TRUE(SameBits(s.Double(3), g.t_closed_loop_s));
-  EXPECT_TRUE(SameBits(s.Double(4), g.t_open_loop_s));
-  EXPECT_TRUE(SameBits(s.Double(5), g.dtf_s));
-  EXPECT_EQ(s.Int(6), int64_t(g.cycles.size()));
-  EXPECT_EQ(s.Int(7), 1);
-  EXPECT_EQ(s.Text(8), "done");
-  // The reader gives the flight back as it was recorded; other jobs have none.
-  const ResultsReader reader(dir.File("g.db"));
-  const std::optional<FlightRecord> f = reader.Flight(job);
-  ASSERT_TRUE(f);
-  EXPECT_TRUE(f->impacted);
-  EXPECT_TRUE(SameBits(f->e_pos_m, g.e_pos_m));
-  EXPECT_TRUE(SameBits(f->t_closed_loop_s, g.t_closed_loop_s));
-  EXPECT_TRUE(SameBits(f->max_solve_s, g.MaxSolveSeconds()));
-  EXPECT_EQ(f->cycles, int(g.cycles.size()));
-  EXPECT_EQ(f->converged_cycles, g.ConvergedCycles());
-  EXPECT_FALSE(reader.Flight(job + 1));
-  const std::string id = std::to_string(job);
-  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM guidance_cycle WHERE job_id = " + id),
-            int64_t(g.cycles.size()));
-  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM guidance_sample WHERE job_id = " + id),
-            g.flown->times().size());
-  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM node WHERE job_id = " + id), 25);
-  EXPECT_EQ(Count(w.db(), "SELECT outcome = 'converged' FROM attempt WHERE job_id = " + id), 1);
-  // The last flown sample is the impact, on the ground.
-  Statement last = w.db().Prepare(
-      "SELECT altitude_km, t_s FROM guidance_sample WHERE job_id = ? ORDER BY i DESC LIMIT 1");
-  last.Bind(1, job);
-  ASSERT_TRUE(last.Step());
-  EXPECT_NEAR(last.Double(0), 0.0, 1e-6);
-  EXPECT_TRUE(SameBits(last.Double(1), g.impact_time_s));
-
-  // The exports of a guided flight: one row per flight, cycle and step.
-  auto rows = [&](ExportWhat what, std::string* header) {
-    ExportOptions o;
-    o.what = what;
-    std::ostringstream out;
-    const long n = ExportCsv(reader, o, out);
-    *header = out.str().substr(0, out.str().find('\n'));
-    return n;
-  };
-  std::string header;
-  EXPECT_EQ(rows(ExportWhat::kGuidance, &header), 1);
-  EXPECT_NE(header.find("e_pos_m"), std::string::npos) << header;
-  EXPECT_NE(header.find("t_closed_loop_s"), std::string::npos) << header;
-  EXPECT_EQ(rows(ExportWhat::kCycles, &header), long(g.cycles.size()));
-  EXPECT_NE(header.find("solve_seconds"), std::string::npos) << header;
-  EXPECT_EQ(rows(ExportWhat::kFlown, &header), long(g.flown->times().size()));
-  EXPECT_NE(header.find("mass_offset"), std::string::npos) << header;
 }
 
 }  // namespace

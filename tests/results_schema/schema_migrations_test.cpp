@@ -30,6 +30,18 @@ TEST_P(OldSchema, OpensMigratesAndKeepsItsSolution) {
     Database raw(path, Database::Mode::kReadOnly);
     ASSERT_EQ(raw.UserVersion(), version);
   }
+  // A reader writes nothing: it refuses the old schema and names the command.
+  try {
+    const ResultsReader old(path);
+    ADD_FAILURE() << "a reader opened schema version " << version;
+  } catch (const SqliteError& e) {
+    EXPECT_NE(std::string(e.what()).find("cavopt migrate --db"), std::string::npos) << e.what();
+  }
+  {
+    Database raw(path, Database::Mode::kReadOnly);
+    ASSERT_EQ(raw.UserVersion(), version);
+  }
+  { const ResultsWriter migrate(path); }  // a writer migrates, once
   const ResultsReader r(path);
   EXPECT_EQ(r.db().UserVersion(), LatestSchemaVersion());
   Statement ic = r.db().Prepare("PRAGMA integrity_check");
@@ -39,7 +51,7 @@ TEST_P(OldSchema, OpensMigratesAndKeepsItsSolution) {
   const auto jobs = r.SelectJobs({});
   ASSERT_EQ(jobs.size(), 1u);
   const JobRecord j = r.Job(jobs[0]);
-  EXPECT_EQ(j.status, "done");
+  EXPECT_EQ(j.status, JobStatus::kDone);
   EXPECT_EQ(j.spec.Nodes(), 25);
   const auto s = r.Solution(jobs[0]);
   ASSERT_TRUE(s && s->converged);

@@ -4,11 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <filesystem>
 #include <string>
 
 #include "core/case_solver.hpp"
-#include "core/case_spec.hpp"
+#include "case/case_spec.hpp"
+#include "results_schema/sqlite_db.hpp"
 
 namespace cavopt::testing {
 
@@ -49,5 +51,15 @@ class TempDir {
   static inline int counter_ = 0;
   std::filesystem::path path_;
 };
+
+/// Bitwise equality, so -0.0 vs 0.0 or a last-bit change would fail.
+inline bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+/// The integer a one-value query returns.
+inline int64_t Count(const Database& db, const std::string& sql) {
+  Statement s = db.Prepare(sql);
+  s.Step();
+  return s.Int(0);
+}
 
 }  // namespace cavopt::testing

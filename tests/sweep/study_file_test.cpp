@@ -173,7 +173,7 @@ TEST(StudyFile, MonteCarloIsReproducibleAndSeeded) {
   for (size_t i = 0; i < 20; ++i) EXPECT_EQ(a.entries[i].spec.Hash(), b.entries[i].spec.Hash());
   EXPECT_NE(a.entries[0].spec.Hash(), c.entries[0].spec.Hash());
   EXPECT_EQ(a.DistinctCases().size(), 20u);
-  EXPECT_TRUE(a.entries[0].spec.IsGuidance());
+  EXPECT_EQ(a.entries[0].spec.Text("mode"), "guidance");
   EXPECT_EQ(a.entries[0].spec.Real("ld_offset"), 0.0);  // not drawn: at base
 }
 

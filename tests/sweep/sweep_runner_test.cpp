@@ -62,10 +62,10 @@ q_min_kpa = [11.97, 15.0, 18.0, 21.0]
 
   const ResultsReader r(db);
   const JobRecord crashed = r.Job(2), hung = r.Job(3);
-  EXPECT_EQ(crashed.status, "failed");
+  EXPECT_EQ(crashed.status, JobStatus::kFailed);
   ASSERT_TRUE(crashed.failure_reason);
   EXPECT_NE(crashed.failure_reason->find("signal 11"), std::string::npos) << *crashed.failure_reason;
-  EXPECT_EQ(hung.status, "failed");
+  EXPECT_EQ(hung.status, JobStatus::kFailed);
   ASSERT_TRUE(hung.failure_reason);
   EXPECT_NE(hung.failure_reason->find("timeout"), std::string::npos) << *hung.failure_reason;
   // Warm from the planned seed (job 1, the root), then cold; both recorded.
@@ -303,8 +303,11 @@ mass_offset = [0.0, 0.01, -0.01, 0.005]
     };
     EXPECT_EQ(nodes(id), nodes(from)) << id;
   }
-  // Two workers: the first two flights solve their plans, the later two adopt.
-  EXPECT_EQ(adopted, 2);
+  // The plan decides, not which flight finishes first: the mission's first
+  // flight solves the plan, the other three wait for it and adopt it.
+  EXPECT_EQ(adopted, 3);
+  EXPECT_FALSE(r.Job(1).seed_job_id);
+  for (int64_t id = 2; id <= 4; ++id) EXPECT_EQ(r.Job(id).seed_job_id, 1) << id;
 }
 
 }  // namespace

@@ -1,23 +1,21 @@
-#include "core/case_spec.hpp"
+#include "case/case_spec.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <sstream>
 
-#include "core/csv_format.hpp"
-#include "core/sha256.hpp"
+#include "case/csv_format.hpp"
+#include "case/sha256.hpp"
 
 namespace cavopt {
 
 namespace {
 
-// The guidance keys that shape only the flight, not its initial plan, and
-// are 0 by default (guidance_cycle_s and guidance_step_s are the others).
-constexpr const char* kFlightKeysZeroByDefault[] = {"speed_window_mps", "mass_offset",
-                                                    "ld_offset", "density_offset",
-                                                    "resolve_retries", "guidance_solve_budget_s"};
-constexpr double kInf = std::numeric_limits<double>::infinity();
+// The keys that shape only a guided flight, not its initial plan (PlanHash).
+constexpr const char* kFlightKeys[] = {"speed_window_mps", "mass_offset",     "ld_offset",
+                                       "density_offset",   "resolve_retries", "guidance_solve_budget_s",
+                                       "guidance_cycle_s", "guidance_step_s"};
 constexpr double kRad = M_PI / 180.0;
 
 std::vector<ParamInfo> MakeTable() {
@@ -27,31 +25,31 @@ std::vector<ParamInfo> MakeTable() {
   const IpoptSolver::Options o;
   return {
       {"nodes", K::kInteger, int64_t{100}, 4, 400, false, {}, "LGL nodes M = N + 1"},
-      {"k1", K::kReal, p.k1, 0, kInf, false, {}, "weight of the alpha-deviation term (spec §5)"},
-      {"k2", K::kReal, p.k2, 0, kInf, false, {}, "weight of the u_alpha term"},
-      {"k3", K::kReal, p.k3, 0, kInf, false, {}, "weight of the u_sigma term"},
-      {"q_min_kpa", K::kReal, p.q_min / 1e3, 0, kInf, false, {}, "minimum dynamic pressure [kPa]"},
-      {"heat_load_max_mj_m2", K::kOptionalReal, std::monostate{}, 0, kInf, true, {},
+      {"k1", K::kReal, p.k1, 0, 1e6, false, {}, "weight of the alpha-deviation term (spec §5)"},
+      {"k2", K::kReal, p.k2, 0, 1e6, false, {}, "weight of the u_alpha term"},
+      {"k3", K::kReal, p.k3, 0, 1e6, false, {}, "weight of the u_sigma term"},
+      {"q_min_kpa", K::kReal, p.q_min / 1e3, 0, 1e3, false, {}, "minimum dynamic pressure [kPa]"},
+      {"heat_load_max_mj_m2", K::kOptionalReal, std::monostate{}, 0, 1e5, true, {},
        "heat-load limit Q_max [MJ/m^2]; none = unbounded"},
-      {"ld_max", K::kOptionalReal, std::monostate{}, 0, kInf, true, {},
+      {"ld_max", K::kOptionalReal, std::monostate{}, 0.1, 10, false, {},
        "(L/D)max by the spec §10 rule (sets cd0 and k_polar); none = the vehicle's"},
-      {"mass_kg", K::kReal, m.mass, 0, kInf, true, {}, "vehicle mass [kg]"},
-      {"area_m2", K::kReal, m.area, 0, kInf, true, {}, "reference area S [m^2]"},
-      {"cd0", K::kReal, m.cd0, 0, kInf, true, {}, "zero-lift drag coefficient"},
-      {"k_polar", K::kReal, m.k_polar, 0, kInf, true, {}, "induced-drag factor K"},
-      {"cl_alpha", K::kReal, m.cl_alpha, 0, kInf, true, {}, "lift-curve slope [1/rad]"},
-      {"rho0_kg_m3", K::kReal, m.rho0, 0, kInf, true, {}, "sea-level density [kg/m^3]"},
-      {"scale_height_m", K::kReal, m.scale_height, 0, kInf, true, {}, "density scale height [m]"},
-      {"accel_max_g", K::kReal, p.accel_max_g, 0, kInf, true, {}, "load limit [g0]"},
+      {"mass_kg", K::kReal, m.mass, 1, 1e5, false, {}, "vehicle mass [kg]"},
+      {"area_m2", K::kReal, m.area, 1e-3, 100, false, {}, "reference area S [m^2]"},
+      {"cd0", K::kReal, m.cd0, 1e-3, 2, false, {}, "zero-lift drag coefficient"},
+      {"k_polar", K::kReal, m.k_polar, 1e-3, 10, false, {}, "induced-drag factor K"},
+      {"cl_alpha", K::kReal, m.cl_alpha, 1e-2, 20, false, {}, "lift-curve slope [1/rad]"},
+      {"rho0_kg_m3", K::kReal, m.rho0, 1e-3, 10, false, {}, "sea-level density [kg/m^3]"},
+      {"scale_height_m", K::kReal, m.scale_height, 1e3, 5e4, false, {}, "density scale height [m]"},
+      {"accel_max_g", K::kReal, p.accel_max_g, 0, 1e3, true, {}, "load limit [g0]"},
       {"alpha_max_deg", K::kReal, p.alpha_max / kRad, 0, 90, true, {}, "alpha upper bound [deg]"},
-      {"u_alpha_max_deg_s", K::kReal, p.u_alpha_max / kRad, 0, kInf, true, {},
+      {"u_alpha_max_deg_s", K::kReal, p.u_alpha_max / kRad, 0, 1e3, true, {},
        "|u_alpha| bound [deg/s]"},
-      {"u_sigma_max_deg_s", K::kReal, p.u_sigma_max / kRad, 0, kInf, true, {},
+      {"u_sigma_max_deg_s", K::kReal, p.u_sigma_max / kRad, 0, 1e3, true, {},
        "|u_sigma| bound [deg/s]"},
-      {"speed_f_mps", K::kReal, p.speed_f, 0, kInf, true, {}, "terminal speed [m/s]"},
+      {"speed_f_mps", K::kReal, p.speed_f, 10, 10706.85, false, {}, "terminal speed [m/s]"},
       {"gamma_f_deg", K::kReal, p.gamma_f / kRad, -90, 90, false, {},
        "terminal flight-path angle [deg]"},
-      {"tf_max_s", K::kReal, p.tf_max, 0, kInf, true, {}, "upper bound of tf [s]"},
+      {"tf_max_s", K::kReal, p.tf_max, 0, 1e5, true, {}, "upper bound of tf [s]"},
       {"branch", K::kText, std::string("negative"), 0, 0, false, {"negative", "positive"},
        "mirror optimum branch (spec §11); the thesis flies negative"},
       {"tolerance", K::kReal, o.tolerance, 0, 1, true, {}, "Ipopt tol"},
@@ -65,26 +63,27 @@ std::vector<ParamInfo> MakeTable() {
        "Ipopt mu_strategy"},
       {"linear_solver", K::kText, o.linear_solver, 0, 0, false, {}, "Ipopt linear_solver"},
       {"verify", K::kBoolean, false, 0, 0, false, {}, "RK4 verification to impact (spec §8)"},
-      {"verify_step_s", K::kReal, 0.001, 0, 10, true, {}, "RK4 step h [s]"},
+      {"verify_step_s", K::kReal, 0.001, 0, 1, true, {}, "RK4 step h [s] (at most the 1 s sample interval)"},
       // Schema v3: closed-loop guidance (spec §10, Chapter 6).
       {"mode", K::kText, std::string("optimize"), 0, 0, false, {"optimize", "guidance"},
        "optimize: one solve; guidance: fly closed loop, re-solving every cycle", true},
       {"guidance_cycle_s", K::kReal, 10.0, 0, 1000, true, {}, "guidance cycle [s]", true},
       {"guidance_step_s", K::kReal, 1.0, 0, 100, true, {}, "environment RK4 step [s]", true},
       {"speed_window_mps", K::kReal, 0.0, 0, 1000, false, {},
-       "re-solves accept V(tf) in V_f -/+ this [m/s] (thesis: 500)", true},
+       "re-solves accept V(tf) in V_f -/+ this [m/s] (thesis: 500)", true, "guidance"},
       {"mass_offset", K::kReal, 0.0, -0.5, 0.5, false, {},
-       "true mass = (1 + this) x nominal (environment only)", true},
+       "true mass = (1 + this) x nominal (environment only)", true, "guidance"},
       {"ld_offset", K::kReal, 0.0, -0.5, 0.5, false, {},
-       "true lift = (1 + this) x nominal, i.e. L/D (environment only)", true},
+       "true lift = (1 + this) x nominal, i.e. L/D (environment only)", true, "guidance"},
       {"density_offset", K::kReal, 0.0, -0.5, 0.5, false, {},
-       "true sea-level density = (1 + this) x nominal (environment only)", true},
+       "true sea-level density = (1 + this) x nominal (environment only)", true, "guidance"},
       {"resolve_retries", K::kInteger, int64_t{0}, 0, 1000, false, {},
        "0: a failed re-solve ends the closed loop (thesis); N: retry next cycle, N times in a row",
-       true},
+       true, "guidance"},
       // Schema v4.
       {"guidance_solve_budget_s", K::kReal, 0.0, 0, 1000, false, {},
-       "wall-clock deadline of one re-solve [s] (abandoned past it); 0: one guidance cycle", true},
+       "wall-clock deadline of one re-solve [s] (abandoned past it); 0: one guidance cycle", true,
+       "guidance"},
   };
 }
 
@@ -181,9 +180,14 @@ bool ParseParamValue(const ParamInfo& info, const std::string& text, ParamValue*
         }
         [[fallthrough]];
       case ParamKind::kReal:
+        // Decimal only: stod would also take "0x10", "inf" and "nan".
+        if (text.find_first_not_of("0123456789+-.eE") != std::string::npos)
+          throw std::invalid_argument(text);
         *value = std::stod(text, &used);
         break;
       case ParamKind::kInteger:
+        if (text.find_first_not_of("0123456789+-") != std::string::npos)
+          throw std::invalid_argument(text);
         *value = static_cast<int64_t>(std::stoll(text, &used));
         break;
       case ParamKind::kBoolean:
@@ -273,7 +277,9 @@ CaseSolver::Options CaseSpec::SolverOptions() const {
   return o;
 }
 
-bool CaseSpec::IsGuidance() const { return std::get<std::string>(Get("mode")) == "guidance"; }
+const std::string& CaseSpec::Text(std::string_view name) const {
+  return std::get<std::string>(Get(name));
+}
 
 GuidanceSimulation::Options CaseSpec::GuidanceOptions() const {
   GuidanceSimulation::Options g;
@@ -318,17 +324,31 @@ bool CaseSpec::IsValid(std::string* why) const {
     if (why) *why = inner;
     return false;
   }
-  if (!IsGuidance()) {
-    for (const char* g : kFlightKeysZeroByDefault)
-      if (Real(g) != 0.0) {
-        if (why) *why = std::string(g) + ": only for mode = \"guidance\"";
-        return false;
-      }
-  } else if (Real("guidance_step_s") > Real("guidance_cycle_s")) {
+  // A parameter of one job kind only may not leave its default in another.
+  const auto& t = CaseParameterTable();
+  for (size_t i = 0; i < t.size(); ++i)
+    if (!t[i].only_mode.empty() && values_[i] != t[i].default_value &&
+        Text("mode") != t[i].only_mode) {
+      if (why) *why = std::string(t[i].name) + ": only for mode = \"" + std::string(t[i].only_mode) + "\"";
+      return false;
+    }
+  if (Real("guidance_step_s") > Real("guidance_cycle_s")) {
     if (why) *why = "guidance_step_s: must not exceed guidance_cycle_s";
     return false;
   }
-  return SolverOptions().IsValid(why);
+  const CaseSolver::Options solver = SolverOptions();
+  if (!solver.IsValid(&inner)) {
+    // The verification's fields under the user's key.
+    if (inner.rfind("sample_interval:", 0) == 0 || inner.rfind("step:", 0) == 0) {
+      std::ostringstream m;
+      m << "verify_step_s: must lie in (0, " << solver.verification.sample_interval
+        << "] s, the interval of the stored RK4 samples (is " << Real("verify_step_s") << ")";
+      inner = m.str();
+    }
+    if (why) *why = inner;
+    return false;
+  }
+  return true;
 }
 
 std::string CaseSpec::CanonicalText() const {
@@ -353,8 +373,7 @@ std::string CaseSpec::PlanHash() const {
   const CaseSpec defaults;
   CaseSpec plan = *this;
   std::string why;
-  for (const char* k : kFlightKeysZeroByDefault) plan.Set(k, defaults.Get(k), &why);
-  for (const char* k : {"guidance_cycle_s", "guidance_step_s"}) plan.Set(k, defaults.Get(k), &why);
+  for (const char* k : kFlightKeys) plan.Set(k, defaults.Get(k), &why);
   return plan.Hash();
 }
 

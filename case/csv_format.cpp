@@ -1,4 +1,4 @@
-#include "core/csv_format.hpp"
+#include "case/csv_format.hpp"
 
 #include <cstdio>
 

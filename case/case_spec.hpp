@@ -7,6 +7,9 @@
 //   CaseSpec spec;                                // the spec's nominal case
 //   spec.Set("q_min_kpa", 23.94, &why);
 //   CaseResult r = SolveCase(spec.SolverOptions(), spec.Parameters(), spec.Nodes());
+//
+// This layer knows names, ranges, identity and serialization; the numerical
+// core below it knows none of them.
 //   spec.Hash();                                  // the case's stable identity
 #pragma once
 
@@ -39,6 +42,9 @@ struct ParamInfo {
   /// Parameters added after the first schema leave the identity text when
   /// at their default, so the cases stored before keep their hashes.
   bool added_later = false;
+  /// Non-empty: the parameter belongs to that job kind (`mode`) and must stay
+  /// at its default in any other.
+  std::string_view only_mode = {};
 };
 
 /// Every case parameter, in the canonical order (the order of the hash text
@@ -69,9 +75,10 @@ class CaseSpec {
   int Nodes() const;
   CavParameters Parameters() const;
   CaseSolver::Options SolverOptions() const;
-  /// mode = "guidance": a closed-loop flight (core/guidance_simulation.hpp)
-  /// instead of one optimization.
-  bool IsGuidance() const;
+  /// A text parameter's value (`mode`, `branch`, ...). The job kind of a
+  /// case is its `mode` (sweep/job_kind.hpp).
+  const std::string& Text(std::string_view name) const;
+  /// The closed-loop flight of the case (mode = "guidance").
   GuidanceSimulation::Options GuidanceOptions() const;
   /// Cross-parameter checks (entry q above q_min, ld_max with cd0/k_polar, ...).
   bool IsValid(std::string* why) const;

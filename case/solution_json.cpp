@@ -1,9 +1,10 @@
-#include "core/solution_report.hpp"
+#include "case/solution_json.hpp"
 
 #include <cmath>
 #include <cstdio>
 
-#include "core/csv_format.hpp"
+#include "case/csv_format.hpp"
+#include "case/result_records.hpp"
 
 namespace cavopt {
 
@@ -20,13 +21,22 @@ nlohmann::json StagesJson(const CaseResult& r) {
 
 nlohmann::json SummaryJson(const CavParameters& p, const CaseResult& r) {
   using nlohmann::json;
-  const SolutionMetrics& m = r.metrics;
   json j;
-  j["converged"] = r.Converged();
-  j["status"] = ToString(r.summary.status);
-  j["ipopt_status"] = r.summary.ipopt_status;
+  // Every scalar of the declared solution record, under its column name; a
+  // NULL (no verification) is left out.
+  const SolutionRecord record = SolutionRecordOf(r);
+  for (const Field<SolutionRecord>& f : SolutionFields()) {
+    if (!f.in_json) continue;
+    std::visit(
+        [&](const auto& v) {
+          using V = std::decay_t<decltype(v)>;
+          if constexpr (!std::is_same_v<V, std::monostate>) j[f.name] = v;
+        },
+        f.get(record));
+  }
+  j["converged"] = r.Converged();  // JSON booleans, not the stored 0/1
+  if (r.verification) j["impacted"] = r.verification->impacted;
   j["nodes"] = r.nodes;
-  j["seed"] = r.seed_source;
   j["parameters"] = {
       {"k1", p.k1},
       {"k2", p.k2},
@@ -37,25 +47,6 @@ nlohmann::json SummaryJson(const CavParameters& p, const CaseResult& r) {
       {"cd0", p.model.cd0},
       {"k_polar", p.model.k_polar},
       {"branch", p.branch == BankBranch::kNegative ? "negative" : "positive"}};
-  j["cost_J"] = m.cost_J;
-  j["term1"] = m.term1;
-  j["term2"] = m.term2;
-  j["term3"] = m.term3;
-  j["total"] = m.total;
-  j["tf_s"] = m.tf_s;
-  j["alpha_max_deg"] = m.alpha_max_deg;
-  j["heat_load_mj_m2"] = m.heat_load_mj_m2;
-  j["max_crosstrack_km"] = m.max_crosstrack_km;
-  j["max_q_kpa"] = m.max_q_kpa;
-  j["min_q_kpa"] = m.min_q_kpa;
-  j["max_accel_g"] = m.max_accel_g;
-  j["max_heat_rate_w_m2"] = m.max_heat_rate_w_m2;
-  j["iterations"] = r.summary.iterations;
-  j["total_iterations"] = r.TotalIterations();
-  j["solve_seconds"] = r.summary.solve_seconds;
-  j["total_seconds"] = r.total_seconds;
-  j["max_violation"] = r.summary.max_violation;
-  j["scaled_violation"] = r.summary.scaled_violation;
   j["stages"] = StagesJson(r);
   if (r.guess)
     j["guess"] = {{"miss_km", r.guess->miss_m / 1e3},
@@ -63,12 +54,6 @@ nlohmann::json SummaryJson(const CavParameters& p, const CaseResult& r) {
                   {"impact_gamma_deg", r.guess->impact_gamma * 180 / M_PI},
                   {"impact_time_s", r.guess->impact_time},
                   {"evaluations", r.guess->evaluations}};
-  if (r.verification) {
-    j["e_pos_m"] = r.verification->e_pos_m;
-    j["e_speed_mps"] = r.verification->e_speed_mps;
-    j["impact_time_s"] = r.verification->impact_time_s;
-    j["impacted"] = r.verification->impacted;
-  }
   return j;
 }
 

@@ -12,7 +12,9 @@ namespace cavopt {
 /// The continuation record: one {nodes, status, iterations, seconds, cost_J} per solve.
 nlohmann::json StagesJson(const CaseResult& result);
 
-/// Every scalar of the case: parameters, status, cost terms, maxima, timings.
+/// Every scalar of the case: the fields of its solution record
+/// (case/result_records.hpp) under their column names, the parameters, the
+/// continuation stages and the guess.
 nlohmann::json SummaryJson(const CavParameters& params, const CaseResult& result);
 
 /// CSV (RFC 4180 fields, LF line ends): a header row of unit-named columns, then one row per node,

@@ -1,4 +1,4 @@
-#include "core/case_spec.hpp"
+#include "case/case_spec.hpp"
 
 #include <utility>
 #include <vector>
@@ -84,7 +84,7 @@ TEST(CaseSpec, GuidanceParametersJoinTheIdentityOnlyWhenSet) {
   ASSERT_TRUE(a.Set("mass_offset", 0.01, &why));
   EXPECT_NE(a.CanonicalText().find("mode=guidance\n"), std::string::npos);
   EXPECT_NE(a.CanonicalText().find("mass_offset=0.01"), std::string::npos);
-  EXPECT_TRUE(a.IsGuidance());
+  EXPECT_EQ(a.Text("mode"), "guidance");
   const GuidanceSimulation::Options g = a.GuidanceOptions();
   EXPECT_DOUBLE_EQ(g.dispersion.mass_scale, 1.01);
   EXPECT_EQ(g.dispersion.lift_scale, 1.0);

@@ -1,0 +1,174 @@
+#include "case/result_records.hpp"
+
+#include "case/solution_json.hpp"
+#include "core/derived_outputs.hpp"
+
+namespace cavopt {
+
+const FieldTable<SolutionRecord>& SolutionFields() {
+  using R = SolutionRecord;
+  using M = SolutionMetrics;
+  // In the `solution` table's column order.
+  static const FieldTable<R> fields = {
+      MemberField("converged", &R::converged),
+      MemberField("status", &R::status),
+      MemberField("ipopt_status", &R::ipopt_status),
+      MemberField("seed", &R::seed),
+      MemberField("cost_J", &R::metrics, &M::cost_J),
+      MemberField("term1", &R::metrics, &M::term1),
+      MemberField("term2", &R::metrics, &M::term2),
+      MemberField("term3", &R::metrics, &M::term3),
+      MemberField("total", &R::metrics, &M::total),
+      MemberField("tf_s", &R::metrics, &M::tf_s),
+      MemberField("alpha_max_deg", &R::metrics, &M::alpha_max_deg),
+      MemberField("heat_load_mj_m2", &R::metrics, &M::heat_load_mj_m2),
+      MemberField("max_crosstrack_km", &R::metrics, &M::max_crosstrack_km),
+      MemberField("max_q_kpa", &R::metrics, &M::max_q_kpa),
+      MemberField("min_q_kpa", &R::metrics, &M::min_q_kpa),
+      MemberField("max_accel_g", &R::metrics, &M::max_accel_g),
+      MemberField("max_heat_rate_w_m2", &R::metrics, &M::max_heat_rate_w_m2),
+      MemberField("iterations", &R::iterations),
+      MemberField("total_iterations", &R::total_iterations),
+      MemberField("solve_seconds", &R::solve_seconds),
+      MemberField("total_seconds", &R::total_seconds),
+      MemberField("objective", &R::objective),
+      MemberField("max_violation", &R::max_violation),
+      MemberField("scaled_violation", &R::scaled_violation),
+      MemberField("dual_infeasibility", &R::dual_infeasibility),
+      MemberField("e_pos_m", &R::e_pos_m),
+      MemberField("e_speed_mps", &R::e_speed_mps),
+      MemberField("impact_time_s", &R::impact_time_s),
+      MemberField("impacted", &R::impacted),
+      MemberField("stages_json", &R::stages_json, /*in_json=*/false),  // JSON has `stages`
+  };
+  return fields;
+}
+
+SolutionRecord SolutionRecordOf(const CaseResult& r) {
+  SolutionRecord s;
+  const IpoptSolver::Summary& su = r.summary;
+  s.converged = r.Converged();
+  s.status = ToString(su.status);
+  // The column keeps its name; it holds the solve's message: Ipopt's name
+  // for its return code, qualified by ours, or why Ipopt did not run.
+  s.ipopt_status = su.message;
+  s.seed = r.seed_source;
+  s.metrics = r.metrics;
+  s.iterations = su.iterations;
+  s.total_iterations = r.TotalIterations();
+  s.solve_seconds = su.solve_seconds;
+  s.total_seconds = r.total_seconds;
+  s.objective = su.objective;
+  s.max_violation = su.max_violation;
+  s.scaled_violation = su.scaled_violation;
+  s.dual_infeasibility = su.dual_infeasibility;
+  if (r.verification) {
+    s.e_pos_m = r.verification->e_pos_m;
+    s.e_speed_mps = r.verification->e_speed_mps;
+    s.impact_time_s = r.verification->impact_time_s;
+    s.impacted = r.verification->impacted;
+  }
+  s.stages_json = StagesJson(r).dump();
+  return s;
+}
+
+const FieldTable<FlightRecord>& FlightFields() {
+  using R = FlightRecord;
+  static const FieldTable<R> fields = {
+      MemberField("mass_offset", &R::mass_offset),
+      MemberField("ld_offset", &R::ld_offset),
+      MemberField("density_offset", &R::density_offset),
+      MemberField("speed_window_mps", &R::speed_window_mps),
+      MemberField("impacted", &R::impacted),
+      MemberField("impact_time_s", &R::impact_time_s),
+      MemberField("e_pos_m", &R::e_pos_m),
+      MemberField("e_speed_mps", &R::e_speed_mps),
+      MemberField("downtrack_miss_km", &R::downtrack_miss_km),
+      MemberField("crosstrack_miss_km", &R::crosstrack_miss_km),
+      MemberField("t_closed_loop_s", &R::t_closed_loop_s),
+      MemberField("t_open_loop_s", &R::t_open_loop_s),
+      MemberField("dtf_s", &R::dtf_s),
+      MemberField("predicted_tf_s", &R::predicted_tf_s),
+      MemberField("initial_tf_s", &R::initial_tf_s),
+      MemberField("cycles", &R::cycles),
+      MemberField("converged_cycles", &R::converged_cycles),
+      MemberField("median_solve_s", &R::median_solve_s),
+      MemberField("max_solve_s", &R::max_solve_s),
+      MemberField("real_time_margin", &R::real_time_margin),
+  };
+  return fields;
+}
+
+FlightRecord FlightRecordOf(const CaseSpec& spec, const GuidanceResult& g) {
+  FlightRecord f;
+  f.mass_offset = spec.Real("mass_offset");
+  f.ld_offset = spec.Real("ld_offset");
+  f.density_offset = spec.Real("density_offset");
+  f.speed_window_mps = spec.Real("speed_window_mps");
+  f.impacted = g.impacted;
+  f.impact_time_s = g.impact_time_s;
+  f.e_pos_m = g.e_pos_m;
+  f.e_speed_mps = g.e_speed_mps;
+  f.downtrack_miss_km = g.downtrack_miss_km;
+  f.crosstrack_miss_km = g.crosstrack_miss_km;
+  f.t_closed_loop_s = g.t_closed_loop_s;
+  f.t_open_loop_s = g.t_open_loop_s;
+  f.dtf_s = g.dtf_s;
+  f.predicted_tf_s = g.predicted_tf_s;
+  f.initial_tf_s = g.initial_tf_s;
+  f.cycles = static_cast<int>(g.cycles.size());
+  f.converged_cycles = g.ConvergedCycles();
+  f.median_solve_s = g.MedianSolveSeconds();
+  f.max_solve_s = g.MaxSolveSeconds();
+  f.real_time_margin = g.RealTimeMargin(spec.Real("guidance_cycle_s"));
+  return f;
+}
+
+const FieldTable<CycleRecord>& CycleFields() {
+  using R = CycleRecord;
+  static const FieldTable<R> fields = {
+      MemberField("cycle", &R::cycle),
+      MemberField("t_s", &R::t_s),
+      MemberField("x_m", &R::x_m),
+      MemberField("y_m", &R::y_m),
+      MemberField("z_m", &R::z_m),
+      MemberField("vx_mps", &R::vx_mps),
+      MemberField("vy_mps", &R::vy_mps),
+      MemberField("vz_mps", &R::vz_mps),
+      MemberField("alpha_deg", &R::alpha_deg),
+      MemberField("sigma_deg", &R::sigma_deg),
+      MemberField("altitude_km", &R::altitude_km),
+      MemberField("status", &R::status),
+      MemberField("iterations", &R::iterations),
+      MemberField("solve_seconds", &R::solve_seconds),
+      MemberField("predicted_tf_s", &R::predicted_tf_s),
+  };
+  return fields;
+}
+
+std::vector<CycleRecord> CycleRecordsOf(const CavParameters& params, const GuidanceResult& g) {
+  constexpr double kDeg = 180.0 / M_PI;
+  std::vector<CycleRecord> rows;
+  for (const GuidanceCycle& gc : g.cycles) {
+    CycleRecord c;
+    c.cycle = gc.index;
+    c.t_s = gc.t_s;
+    c.x_m = gc.state[kX];
+    c.y_m = gc.state[kY];
+    c.z_m = gc.state[kZ];
+    c.vx_mps = gc.state[kVx];
+    c.vy_mps = gc.state[kVy];
+    c.vz_mps = gc.state[kVz];
+    c.alpha_deg = gc.state[kAlpha] * kDeg;
+    c.sigma_deg = gc.state[kSigma] * kDeg;
+    c.altitude_km = AltitudeM(gc.state, params.model) / 1e3;
+    c.status = ToString(gc.status);
+    c.iterations = gc.iterations;
+    c.solve_seconds = gc.solve_seconds;
+    if (gc.status == SolveStatus::kConverged) c.predicted_tf_s = gc.predicted_tf_s;
+    rows.push_back(std::move(c));
+  }
+  return rows;
+}
+
+}  // namespace cavopt

@@ -1,0 +1,76 @@
+// mode = "optimize": one case solved (spec §6), warm-started from the
+// planned neighbour's stored NLP solution, into `solution`, `node`, `sample`
+// and `nlp_point` rows.
+#include <cstdio>
+#include <iostream>
+
+#include "core/case_solver.hpp"
+#include "results_schema/results_writer.hpp"
+#include "sweep/job_kind.hpp"
+
+namespace cavopt {
+
+namespace {
+
+class OptimizeJobKind final : public JobKind {
+ public:
+  std::string_view Name() const override { return "optimize"; }
+  bool SeedsFromNeighbours() const override { return true; }
+
+  bool ChooseSeed(const CaseSpec&, const AttemptHistory& h, const SeedContext& c,
+                  std::optional<int64_t>* seed) const override {
+    *seed = std::nullopt;
+    if (h.retry_seed) {
+      *seed = h.retry_seed;
+      return true;
+    }
+    if (!h.planned_seed) return true;  // planned cold
+    if (c.is_done(*h.planned_seed)) {
+      *seed = h.planned_seed;
+      return true;
+    }
+    if (c.is_failed(*h.planned_seed)) {  // its seed failed: the nearest that did not
+      *seed = c.next_neighbour();
+      return true;
+    }
+    return false;  // the seed is still to be solved
+  }
+
+  void OnQueued(int64_t, const CaseSpec&) override {}
+  void OnDone(int64_t, const CaseSpec&) override {}
+
+  int Execute(const WorkerJob& w, const CaseSpec& spec) const override {
+    std::optional<CaseSeed> seed;
+    if (w.seed_job_id) {
+      const ResultsReader reader(w.db_path, w.busy_timeout_s);
+      const JobRecord s = reader.Job(*w.seed_job_id);
+      std::optional<StartPoint> point = reader.NlpPoint(*w.seed_job_id);
+      if (!point)
+        throw std::runtime_error("seed job " + std::to_string(*w.seed_job_id) +
+                                 " has no stored NLP solution");
+      seed = CaseSeed{s.spec.Parameters(), s.spec.Nodes(), std::move(*point)};
+    }
+    CaseSolver::Options options = spec.SolverOptions();
+    options.ipopt.output_file = w.ipopt_log;
+    const CaseResult r = SolveCase(options, spec.Parameters(), spec.Nodes(), seed ? &*seed : nullptr);
+    ResultsWriter writer(w.db_path, w.busy_timeout_s);
+    writer.RecordResult(w.job_id, spec, r, w.seed_job_id, w.attempt);
+    std::cout << r.Report();
+    return r.Converged() ? kWorkerConverged : kWorkerNotConverged;
+  }
+
+  std::string DoneLine(const ResultsReader& reader, int64_t job_id, double wall,
+                       std::optional<int64_t> seed) const override {
+    const std::optional<SolutionRecord> s = reader.Solution(job_id);
+    char b[160];
+    std::snprintf(b, sizeof b, "converged J=%.6g it=%d %.2f s ", s ? s->metrics.cost_J : 0.0,
+                  s ? s->total_iterations : 0, wall);
+    return b + (seed ? "warm from job " + std::to_string(*seed) : std::string("cold"));
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<JobKind> MakeOptimizeJobKind() { return std::make_unique<OptimizeJobKind>(); }
+
+}  // namespace cavopt
