@@ -54,6 +54,13 @@ SolutionRecord SolutionRecordOf(const CaseResult& r) {
   s.ipopt_status = su.message;
   s.seed = r.seed_source;
   s.metrics = r.metrics;
+  if (!r.IsSolutionUsable()) {
+    // No trajectory, no figures: NULL in the store, not zeros that read as values.
+    static_assert(sizeof(SolutionMetrics) == 13 * sizeof(double), "every metric listed below");
+    const double none = std::numeric_limits<double>::quiet_NaN();
+    s.metrics = SolutionMetrics{none, none, none, none, none, none, none,
+                                none, none, none, none, none, none};
+  }
   s.iterations = su.iterations;
   s.total_iterations = r.TotalIterations();
   s.solve_seconds = su.solve_seconds;

@@ -1,5 +1,6 @@
 #include "cli/export_command.hpp"
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -39,11 +40,21 @@ int Run(const ExportArgs& a) {
     if (a.output == "-") {
       rows = ExportCsv(reader, o, std::cout);
     } else {
-      std::ofstream f(a.output);
-      if (!f) throw std::runtime_error("cannot write " + a.output);
-      rows = ExportCsv(reader, o, f);
-      f.close();
-      if (!f) throw std::runtime_error("cannot write " + a.output);
+      // Written beside the target and renamed: a failed export leaves an
+      // earlier file of that name as it was.
+      const std::string tmp = a.output + ".partial";
+      try {
+        std::ofstream f(tmp);
+        if (!f) throw std::runtime_error("cannot write " + tmp);
+        rows = ExportCsv(reader, o, f);
+        f.close();
+        if (!f) throw std::runtime_error("cannot write " + tmp);
+        std::filesystem::rename(tmp, a.output);
+      } catch (...) {
+        std::error_code ec;
+        std::filesystem::remove(tmp, ec);
+        throw;
+      }
       std::cerr << "wrote " << rows << " rows to " << a.output << "\n";
     }
   } catch (const std::exception& e) {

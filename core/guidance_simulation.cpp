@@ -128,6 +128,9 @@ double GuidanceResult::MaxSolveSeconds() const {
 }
 
 double GuidanceResult::RealTimeMargin(double cycle_s) const {
+  // An abandoned re-solve did not finish by its deadline: real time was not
+  // kept, however short the deadline (its waited time is not its length).
+  if (CyclesWith(SolveStatus::kAbandoned) > 0) return 0.0;
   const double m = MaxSolveSeconds();
   return m > 0 ? cycle_s / m : 0.0;
 }

@@ -96,7 +96,8 @@ struct GuidanceResult {
   int CyclesWith(SolveStatus status) const;  // re-solves that ended so
   double MedianSolveSeconds() const;
   double MaxSolveSeconds() const;
-  /// cycle length / maximum re-solve time; > 1 means real time is kept.
+  /// cycle length / maximum re-solve time; > 1 means real time is kept; 0
+  /// when a re-solve was abandoned at its deadline (its length is unknown).
   double RealTimeMargin(double cycle_s) const;
   std::string Report(double cycle_s) const;
 };

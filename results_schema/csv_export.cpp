@@ -1,5 +1,9 @@
 #include "results_schema/csv_export.hpp"
 
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
 #include "case/csv_format.hpp"
 
 namespace cavopt {
@@ -61,6 +65,19 @@ std::string CasePrefix(Database& db, int64_t job_id) {
 
 long WriteSamples(const ResultsReader& reader, const std::vector<int64_t>& ids, double dt,
                   std::ostream& out) {
+  // The rows this would write, before writing any: a tiny step must be an
+  // error naming the count, not an allocation failure.
+  double rows_needed = 0;
+  for (int64_t id : ids)
+    if (const auto s = reader.Solution(id); s && std::isfinite(s->metrics.tf_s))
+      rows_needed += std::floor(s->metrics.tf_s / dt) + 2;
+  if (rows_needed > double(kMaxSampleRows)) {
+    char b[200];
+    std::snprintf(b, sizeof b,
+                  "--dt %g s would write %.0f rows for %zu case(s); at most %ld: use a larger --dt",
+                  dt, rows_needed, ids.size(), kMaxSampleRows);
+    throw std::runtime_error(b);
+  }
   bool header = false;
   long rows = 0;
   for (int64_t id : ids) {
@@ -115,8 +132,8 @@ std::string LongTableSql(Database& db, const std::string& table, const std::stri
 }  // namespace
 
 bool ExportOptions::IsValid(std::string* why) const {
-  if (!(dt_s > 0.0)) {
-    if (why) *why = "dt_s: must be > 0";
+  if (!(dt_s > 0.0 && dt_s <= 1e5)) {
+    if (why) *why = "dt_s: must lie in (0, 1e5] seconds";
     return false;
   }
   return true;

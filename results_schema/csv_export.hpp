@@ -21,6 +21,10 @@ enum class ExportWhat {
   kFlown,       // the true trajectory of each guided flight
 };
 
+/// The most rows `samples` writes in one export (a 1 ms step over a few
+/// hundred cases); more is an error that names the count.
+constexpr long kMaxSampleRows = 20'000'000;
+
 struct ExportOptions {
   ExportWhat what = ExportWhat::kSummary;
   JobSelector selector;

@@ -1,5 +1,7 @@
 #include "results_schema/results_reader.hpp"
 
+#include <unistd.h>
+
 #include <filesystem>
 
 #include "core/lgl.hpp"
@@ -12,10 +14,28 @@ namespace {
 Database OpenExisting(const std::string& path, double busy_timeout_s) {
   if (!std::filesystem::exists(path)) throw SqliteError("no such database: " + path);
   if (!std::filesystem::is_regular_file(path)) throw SqliteError("not a regular file: " + path);
-  Database db(path, Database::Mode::kReadOnly, busy_timeout_s);
-  db.Exec("PRAGMA query_only = ON");
-  CheckSchemaCurrent(db);
-  return db;
+  // A database in WAL mode needs its -shm file; where it cannot be made
+  // (a read-only mount or folder) and nobody can be writing, read it immutable.
+  const bool writable_dir =
+      access(std::filesystem::absolute(path).parent_path().c_str(), W_OK) == 0 &&
+      access(path.c_str(), W_OK) == 0;
+  for (const Database::Mode mode : {Database::Mode::kReadOnly, Database::Mode::kImmutable}) {
+    try {
+      Database db(path, mode, busy_timeout_s);
+      db.Exec("PRAGMA query_only = ON");
+      CheckSchemaCurrent(db);
+      return db;
+    } catch (const SqliteError& e) {
+      const int c = e.code() & 0xff;
+      if (mode == Database::Mode::kImmutable || writable_dir ||
+          (c != SQLITE_CANTOPEN && c != SQLITE_READONLY && c != SQLITE_IOERR)) {
+        const std::string what = e.what();
+        if (what.find(path) != std::string::npos) throw;
+        throw SqliteError(path + ": not a readable cavopt results database (" + what + ")", e.code());
+      }
+    }
+  }
+  throw SqliteError("cannot open " + path);
 }
 
 Eigen::VectorXd ToEigen(const std::vector<double>& v) {

@@ -83,9 +83,12 @@ void ResultsWriter::LinkJob(int64_t study_id, int64_t job_id, int position) {
 }
 
 void ResultsWriter::MarkRunning(int64_t job_id, std::optional<int64_t> seed) {
+  // A job with a converged solution keeps the seed of that solution until a
+  // better one replaces it (the attempt row has the new try's seed).
   Statement s = db_.Prepare(
-      "UPDATE job SET status = ?, attempts = attempts + 1, started_at = ?,"
-      " finished_at = NULL, seed_job_id = ? WHERE job_id = ?");
+      "UPDATE job SET status = ?, attempts = attempts + 1, started_at = ?, finished_at = NULL,"
+      " seed_job_id = CASE WHEN EXISTS (SELECT 1 FROM solution s WHERE s.job_id = job.job_id"
+      " AND s.converged) THEN seed_job_id ELSE ? END WHERE job_id = ?");
   s.Bind(1, ToString(JobStatus::kRunning)).Bind(2, UtcNow());
   if (seed) s.Bind(3, *seed); else s.BindNull(3);
   s.Bind(4, job_id).Run();

@@ -117,9 +117,24 @@ std::vector<double> Statement::Blob(int i) const {
 
 Database::Database(const std::string& path, Mode mode, double busy_timeout_s) : path_(path) {
   sqlite3* d = nullptr;
-  const int flags = mode == Mode::kReadOnly ? SQLITE_OPEN_READONLY
-                                            : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
-  const int rc = sqlite3_open_v2(path.c_str(), &d, flags, nullptr);
+  int flags = mode == Mode::kReadWrite ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE
+                                       : SQLITE_OPEN_READONLY;
+  std::string name = path;
+  if (mode == Mode::kImmutable) {
+    flags |= SQLITE_OPEN_URI;
+    name = "file:";
+    for (const char c : path) {  // a URI path: %-escape what would end it
+      if (c == '%' || c == '?' || c == '#') {
+        char esc[4];
+        std::snprintf(esc, sizeof esc, "%%%02X", static_cast<unsigned char>(c));
+        name += esc;
+      } else {
+        name += c;
+      }
+    }
+    name += "?immutable=1";
+  }
+  const int rc = sqlite3_open_v2(name.c_str(), &d, flags, nullptr);
   db_.reset(d);
   if (rc != SQLITE_OK)
     throw SqliteError("cannot open database " + path + ": " +

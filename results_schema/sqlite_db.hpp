@@ -72,7 +72,9 @@ class Statement {
 
 class Database {
  public:
-  enum class Mode { kReadWrite, kReadOnly };
+  /// kImmutable: read-only for a file nobody can write (a read-only mount):
+  /// SQLite then reads it without the WAL's shared memory, which it cannot create.
+  enum class Mode { kReadWrite, kReadOnly, kImmutable };
   /// Opens (creating it in kReadWrite mode) with foreign keys on, a busy
   /// timeout (waiting for another writer's lock that long, then SQLITE_BUSY)
   /// and, for writers, WAL journaling.

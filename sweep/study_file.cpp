@@ -418,6 +418,17 @@ bool LoadStudy(const std::string& path, std::vector<std::string>* chain, StudyDe
 bool ParseStudy(const std::string& text, const std::string& path, std::vector<std::string>* chain,
                 StudyDefinition* study, std::vector<StudyError>* errors) {
   const Context cx(path, errors, text);
+  for (size_t i = 1; i < cx.line_starts.size() + 1; ++i) {
+    const size_t begin = cx.line_starts[i - 1];
+    const size_t end = i < cx.line_starts.size() ? cx.line_starts[i] : text.size();
+    if (end - begin > StudyLimits::kMaxLineBytes + 1) {
+      errors->push_back({path, static_cast<int>(i), "",
+                         "the line has " + std::to_string(end - begin) + " characters; at most " +
+                             std::to_string(StudyLimits::kMaxLineBytes) +
+                             " (split a long list over several lines)"});
+      return false;
+    }
+  }
   if (const int line = NestingTooDeep(text, StudyLimits::kMaxNesting)) {
     errors->push_back({path, line, "", "arrays or inline tables nested deeper than " +
                                            std::to_string(StudyLimits::kMaxNesting)});

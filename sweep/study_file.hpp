@@ -42,6 +42,9 @@ namespace cavopt {
 struct StudyLimits {
   static constexpr size_t kMaxFileBytes = 1 << 20;  // 1 MiB per study file
   static constexpr int kMaxNesting = 32;            // arrays and inline tables
+  /// toml11 scans a value's whole line for each value it reads, so a long
+  /// line costs its length squared; lists can be split over lines.
+  static constexpr size_t kMaxLineBytes = 8192;
   static constexpr size_t kMaxCases = 50000;        // entries of a study, includes too
   static constexpr size_t kMaxNameLength = 64;      // study.name
   static constexpr int kMaxIncludeDepth = 16;

@@ -26,7 +26,9 @@ cavopt_test(case_tests case/case_spec_test.cpp case/sha256_test.cpp)
 target_link_libraries(case_tests PRIVATE cavopt_case)
 cavopt_test(core_solve_tests core/case_solver_test.cpp core/guidance_simulation_test.cpp)
 target_link_libraries(core_solve_tests PRIVATE cavopt_case)
-cavopt_test(cli_tests cli/solve_command_test.cpp cli/export_command_test.cpp cli/study_commands_test.cpp)
+cavopt_test(cli_tests cli/solve_command_test.cpp cli/export_command_test.cpp cli/study_commands_test.cpp
+  cli/hardening_test.cpp)
+target_link_libraries(cli_tests PRIVATE cavopt_store)
 target_compile_definitions(cli_tests PRIVATE CAVOPT_BINARY="$<TARGET_FILE:cavopt>"
   CAVOPT_STUDIES="${PROJECT_SOURCE_DIR}/studies"
   CAVOPT_SWEEP_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/sweep/fixtures")
@@ -36,6 +38,7 @@ cavopt_test(store_tests
   results_schema/csv_export_test.cpp
   results_schema/schema_migrations_test.cpp
   results_schema/record_io_test.cpp
+  results_schema/read_only_mount_test.cpp
 )
 target_link_libraries(store_tests PRIVATE cavopt_store)
 target_compile_definitions(store_tests PRIVATE
@@ -48,6 +51,8 @@ cavopt_test(sweep_tests
   sweep/worker_job_test.cpp
   sweep/worker_process_test.cpp
   sweep/job_kinds_test.cpp
+  sweep/store_faults_test.cpp
+  sweep/study_limits_test.cpp
 )
 target_link_libraries(sweep_tests PRIVATE cavopt_sweep)
 target_compile_definitions(sweep_tests PRIVATE
@@ -64,3 +69,9 @@ set_tests_properties(scripts.report_scripts PROPERTIES TIMEOUT 300 ENVIRONMENT O
 # The layering of docs/architecture.md, checked on the sources.
 add_test(NAME architecture.layering
          COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/layering_test.sh ${PROJECT_SOURCE_DIR})
+
+# A few hundred mutants of a valid study file through `cavopt validate`.
+add_test(NAME sweep.validate_fuzz
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep/validate_fuzz_test.py
+                 $<TARGET_FILE:cavopt> 300)
+set_tests_properties(sweep.validate_fuzz PROPERTIES TIMEOUT 600)

@@ -184,5 +184,19 @@ TEST(GuidanceResult, SolveTimeStatistics) {
   EXPECT_NEAR(g.RealTimeMargin(9.0), 10.0, 1e-12);
 }
 
+// A re-solve abandoned at its deadline did not keep real time, however short
+// the deadline was (a lone abandoned re-solve reported a margin of 8447).
+TEST(GuidanceResult, AnAbandonedReSolveMeansRealTimeWasNotKept) {
+  GuidanceResult g;
+  GuidanceCycle c;
+  c.status = SolveStatus::kAbandoned;
+  c.solve_seconds = 0.00118;  // the waited time up to a 1.2 ms deadline
+  g.cycles.push_back(c);
+  EXPECT_EQ(g.RealTimeMargin(10.0), 0.0);
+  c.status = SolveStatus::kConverged;
+  g.cycles.assign(1, c);
+  EXPECT_GT(g.RealTimeMargin(10.0), 1.0);
+}
+
 }  // namespace
 }  // namespace cavopt

@@ -102,6 +102,43 @@ TEST(ResultsWriter, StoredCaseReadsBackBitForBit) {
             c.result.verification->samples->times().size());
 }
 
+// A stored converged solution is replaced only by a converged one of lower
+// J; each attempt is closed either way, and a kept solution keeps its seed.
+TEST(ResultsWriter, AStoredSolutionIsReplacedOnlyByABetterOne) {
+  const auto& c = SmallSolvedCase();
+  ASSERT_TRUE(c.result.Converged());
+  TempDir dir;
+  ResultsWriter w(dir.File("r.db"));
+  const int64_t job = w.AddJob(c.spec);
+  const int seed_job = static_cast<int>(w.AddJob(CaseSpec()));
+  auto cost = [&] { return ResultsReader(dir.File("r.db")).Solution(job)->metrics.cost_J; };
+  const int a1 = w.BeginAttempt(job, seed_job, "log");
+  EXPECT_TRUE(w.RecordResult(job, c.spec, c.result, seed_job, a1));
+  CaseResult worse = c.result;
+  worse.metrics.cost_J *= 1.01;
+  const int a2 = w.BeginAttempt(job, std::nullopt, "log");
+  EXPECT_FALSE(w.RecordResult(job, c.spec, worse, std::nullopt, a2));
+  EXPECT_EQ(cost(), c.result.metrics.cost_J);
+  CaseResult failed = c.result;
+  failed.summary.status = SolveStatus::kMaxIterations;
+  failed.metrics.cost_J *= 0.5;  // lower, but not converged
+  const int a3 = w.BeginAttempt(job, std::nullopt, "log");
+  EXPECT_FALSE(w.RecordResult(job, c.spec, failed, std::nullopt, a3));
+  EXPECT_EQ(cost(), c.result.metrics.cost_J);
+  const ResultsReader r(dir.File("r.db"));
+  EXPECT_EQ(r.Job(job).status, JobStatus::kDone);
+  EXPECT_EQ(r.Job(job).seed_job_id, seed_job);  // the kept solution's seed
+  CaseResult better = c.result;
+  better.metrics.cost_J *= 0.99;
+  const int a4 = w.BeginAttempt(job, std::nullopt, "log");
+  EXPECT_TRUE(w.RecordResult(job, c.spec, better, std::nullopt, a4));
+  EXPECT_EQ(cost(), better.metrics.cost_J);
+  EXPECT_FALSE(r.Job(job).seed_job_id);
+  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM attempt WHERE job_id = " + std::to_string(job)), 4);
+  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM attempt WHERE outcome = 'running'"), 0);
+  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM attempt WHERE reason LIKE 'not stored:%'"), 2);
+}
+
 TEST(ResultsWriter, SameCaseIsOneJobAndOverlappingStudiesShareIt) {
   TempDir dir;
   ResultsWriter w(dir.File("r.db"));
