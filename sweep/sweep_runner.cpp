@@ -440,12 +440,16 @@ SweepRunner::Summary Sweep::Run() {
                    s_.solved, s_.failed);
     // Every committed result into the .db file itself: a copy of it alone
     // is the whole database.
-    writer_.Checkpoint();
+    if (!writer_.Checkpoint())
+      Log("a reader holds part of the results in " + db_path_ +
+          "-wal (safe there; folded into the .db file by the next command that writes)");
   } catch (const SqliteError& e) {
     if (!e.IsUnavailable()) throw;
     s_.outcome = SweepRunner::Outcome::kStoreUnavailable;
     if (s_.stopped_because.empty()) s_.stopped_because = e.what();
-    Log(std::string("the run's end could not be recorded: ") + e.what());
+    Log(std::string("the run's end could not be recorded (") + e.what() +
+        "); every committed result is safe in " + db_path_ + "-wal: keep it beside " + db_path_ +
+        " (a copy of the .db alone lacks them) until a command that writes folds it in");
   }
   s_.wall_seconds = Since(t0_);
   s_.log_dir = log_dir_;

@@ -10,6 +10,7 @@
 #include <ostream>
 
 #include "core/cav_transcription.hpp"
+#include "core/lgl.hpp"
 
 namespace cavopt {
 namespace {
@@ -35,15 +36,24 @@ void ExpectFeasible(const CavParameters& p, const CaseResult& r) {
   const double sin_gamma = xf.head<3>().dot(xf.segment<3>(3)) / (xf.head<3>().norm() * xf.segment<3>(3).norm());
   EXPECT_NEAR(sin_gamma, std::sin(p.gamma_f), 1e-6);
   EXPECT_NEAR(xf(kAlpha), p.alpha_f, 1e-12);
+  constexpr double kPosMax = 9.6227e6, kVelMax = 10706.85;  // spec §4
   for (int k = 0; k <= last; ++k) {
     const NodeVector v = t.Node(k);
     EXPECT_GE(v(kAlpha), -1e-9) << "node " << k;
     EXPECT_LE(v(kAlpha), 25 * kDeg + 1e-9) << "node " << k;
+    EXPECT_LE(std::abs(v(kSigma)), 6 * M_PI + 1e-9) << "node " << k;
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_LE(std::abs(v(i)), kPosMax) << "node " << k;
+      EXPECT_LE(std::abs(v(3 + i)), kVelMax) << "node " << k;
+    }
     State<double> s;
     for (int i = 0; i < kStateDim; ++i) s[i] = v(i);
     const FlightPoint<double> fp = EvaluateFlightPoint(s, p.model);
     EXPECT_GE(fp.q, p.q_min * (1 - 1e-6)) << "node " << k;
     EXPECT_GE(fp.radius, p.model.re * (1 - 1e-9)) << "node " << k;
+    EXPECT_LE(fp.radius, kPosMax) << "node " << k;
+    EXPECT_GE(fp.speed, 10.0 * (1 - 1e-6)) << "node " << k;
+    EXPECT_LE(fp.speed, kVelMax * (1 + 1e-9)) << "node " << k;
     EXPECT_LE(SensedAcceleration(fp, p.model), p.accel_max_g * p.model.g0 * (1 + 1e-6));
     EXPECT_LE(std::abs(v(kStateDim + kUAlpha)), p.u_alpha_max * (1 + 1e-9));
     EXPECT_LE(std::abs(v(kStateDim + kUSigma)), p.u_sigma_max * (1 + 1e-9));
@@ -51,6 +61,24 @@ void ExpectFeasible(const CavParameters& p, const CaseResult& r) {
   if (p.heat_load_max) {
     EXPECT_LE(r.metrics.heat_load_mj_m2 * 1e6, *p.heat_load_max * (1 + 1e-6));
   }
+}
+
+// J by the spec's formula (§5, Eq. 2.28) written out here in SI, on the LGL
+// quadrature, with time in the canonical unit sqrt(Re^3/mu): an evaluation
+// independent of the transcription's cost code.
+double SpecCost(const CavParameters& p, const LglTrajectory& t) {
+  const LglGrid g = MakeLglGrid(t.NumNodes() - 1);
+  const double time_unit = std::sqrt(std::pow(p.model.re, 3) / p.model.mu);
+  const double alpha_hat = std::sqrt(p.model.cd0 / p.model.k_polar) / p.model.cl_alpha;
+  double sum = 0.0;
+  for (int k = 0; k < t.NumNodes(); ++k) {
+    const NodeVector v = t.Node(k);
+    const double a = (v(kAlpha) - alpha_hat) / (p.alpha_max / 2);
+    const double ua = v(kStateDim + kUAlpha) / p.u_alpha_max;
+    const double us = v(kStateDim + kUSigma) / p.u_sigma_max;
+    sum += g.weights(k) * (p.k1 * a * a + p.k2 * ua * ua + p.k3 * us * us);
+  }
+  return 0.5 * t.FinalTime() / time_unit * sum;
 }
 
 struct Case {
@@ -70,9 +98,8 @@ TEST_P(ColdSolve, ConvergesFromOwnGuessAndMeetsEveryConstraint) {
   // No tf window here: spec §11, local optima differ in tf by over 100 s
   // (M = 25 lands near 520 s, M = 100 with k3 = 1 near 786 s); the thesis's
   // 600-700 s is checked on the nominal M = 100 answer below.
-  EXPECT_GT(r.metrics.tf_s, 0.0);
-  EXPECT_NEAR(r.metrics.cost_J, p.k1 * r.metrics.term1 + p.k2 * r.metrics.term2 + p.k3 * r.metrics.term3, 1e-12);
-  EXPECT_NEAR(r.metrics.cost_J, r.summary.objective, 1e-10);
+  EXPECT_NEAR(r.metrics.cost_J, SpecCost(p, *r.trajectory), 1e-9 * r.metrics.cost_J);
+  EXPECT_LE(r.summary.dual_infeasibility, 1e-6);  // Ipopt's default dual_inf_tol
 }
 
 INSTANTIATE_TEST_SUITE_P(NodeCounts, ColdSolve,
@@ -131,8 +158,34 @@ TEST(NominalSolution, HasTheThesisFeatures) {
     }
   }
   EXPECT_GE(maxima, 1);
-  // The lowest-cost optimum we found for this case (see initial_guess.hpp).
-  EXPECT_LT(r.metrics.cost_J, 4.6e-3);
+  // The optimum itself, pinned on both sides. J = 0.00449762 on two machines
+  // (docs/results.md from another one prints the same 6 digits); Ipopt's
+  // tol = 1e-8 bounds the optimality error far below that. The nearest other
+  // local optimum known is J = 0.0045197 (+0.49 %), another branch +10 %
+  // (spec §11). A band of 2e-5 relative admits solver and rounding noise and
+  // rejects any other optimum, or a cost formula off by 0.002 %.
+  EXPECT_NEAR(r.metrics.cost_J, 0.00449762, 2e-5 * 0.00449762);
+  EXPECT_NEAR(tf, 668.82, 1.0);
+  EXPECT_NEAR(r.metrics.heat_load_mj_m2, 2304.5, 1.0);
+  EXPECT_LE(r.summary.dual_infeasibility, 1e-8);  // converged to the tol asked for
+  EXPECT_NEAR(r.metrics.cost_J, SpecCost(p, t), 1e-9 * r.metrics.cost_J);
+}
+
+// A heat-limited case at M = 100 (thesis §5.4): Q_max = 2000 MJ/m^2 binds
+// (the free optimum loads 2304.5), so the answer sits on the limit and costs
+// more than the free one; every bound and boundary value holds.
+TEST(HeatLimitedSolution, SitsOnItsHeatLoadLimitAndMeetsEveryConstraint) {
+  CavParameters p;
+  p.heat_load_max = 2000e6;
+  const CaseResult r = SolveCase(CaseSolver::Options{}, p, 100);
+  ExpectFeasible(p, r);
+  EXPECT_NEAR(r.metrics.heat_load_mj_m2, 2000.0, 1e-6 * 2000.0);
+  EXPECT_GT(r.metrics.cost_J, 0.00449762);  // a tighter limit cannot make J better
+  // Cold, this finds J = 0.0045717 (tf 622 s); the thesis study, seeded
+  // from a neighbour, lands on 0.0046574 (tf 847 s; docs/results.md).
+  EXPECT_LT(r.metrics.cost_J, 1.1 * 0.00449762);
+  EXPECT_LE(r.summary.dual_infeasibility, 1e-6);
+  EXPECT_NEAR(r.metrics.cost_J, SpecCost(p, *r.trajectory), 1e-9 * r.metrics.cost_J);
 }
 
 TEST(Verification, TerminalErrorsFallAsNodesGrow) {
@@ -146,8 +199,10 @@ TEST(Verification, TerminalErrorsFallAsNodesGrow) {
   EXPECT_TRUE(r50.verification->impacted);
   EXPECT_TRUE(r100.verification->impacted);
   EXPECT_LT(r100.verification->e_pos_m, r50.verification->e_pos_m);
-  EXPECT_LT(r100.verification->e_pos_m, 100.0);
-  EXPECT_LT(r100.verification->e_speed_mps, 500.0);  // the mission's window
+  // Seen: 10.7 m and 1.03 m/s at M = 100 (23 km and 100 m/s at M = 50); the
+  // bounds leave room for another machine's rounding, not for a regression.
+  EXPECT_LT(r100.verification->e_pos_m, 20.0);
+  EXPECT_LT(r100.verification->e_speed_mps, 5.0);
   EXPECT_NEAR(r100.verification->impact_time_s, r100.metrics.tf_s, 5.0);
 }
 

@@ -113,3 +113,52 @@ TEST(CavModel, JacobiIntegralIsConservedByRk4WithoutAtmosphere) {
 
 }  // namespace
 }  // namespace cavopt
+
+namespace cavopt {
+namespace {
+
+// The aerodynamics and heating against values computed by hand (Python,
+// from spec §1-§2 with its constants) at one point: 40 km above the
+// equator, 6000 m/s due east, alpha = 10 deg. The derivative tests check the
+// code against itself; these check the formulas (the 3.15 of the heating
+// law, the squared C_L of the polar, the direction of lift and drag).
+TEST(CavModel, AerodynamicsAndHeatingMatchHandComputedValues) {
+  const ModelConstants c;
+  State<double> x{};
+  x[kX] = c.re + 40000.0;
+  x[kVy] = 6000.0;
+  x[kAlpha] = 10.0 * M_PI / 180.0;
+  const FlightPoint<double> p = EvaluateFlightPoint(x, c);
+  auto near = [](double got, double want) { EXPECT_NEAR(got, want, 1e-12 * std::abs(want)); };
+  near(c.CircularSpeed(), 7905.356380163582);  // sqrt(mu / Re) [m/s]
+  near(p.rho, 0.0037634387154999492);          // rho0 exp(-h / H) [kg/m^3]
+  near(p.q, 67741.89687899909);                // rho V^2 / 2 [Pa]
+  near(p.lift, 7093.914852510029);             // q S C_La alpha [N]
+  near(p.drag, 2985.8626498024555);            // q S (C_D0 + K C_L^2) [N]
+  near(HeatRate(p, c), 4647248.049322949);     // K_q sqrt(rho/rho0) (V/v_c)^3.15 [W/m^2]
+  near(SensedAcceleration(p, c), 11.203330188447827);  // sqrt(L^2 + D^2) / m [m/s^2]
+  // Drag opposes v; with sigma = 0 lift points up (radially out here).
+  EXPECT_NEAR(p.drag_vec.y, -p.drag, 1e-9);
+  EXPECT_NEAR(p.drag_vec.x, 0.0, 1e-9);
+  EXPECT_NEAR(p.lift_vec.x, p.lift, 1e-9);
+  EXPECT_NEAR(p.lift_vec.z, 0.0, 1e-9);
+  // sigma = +90 deg turns it toward r x v (+z: north of this eastward flight).
+  x[kSigma] = M_PI / 2;
+  const FlightPoint<double> banked = EvaluateFlightPoint(x, c);
+  EXPECT_NEAR(banked.lift_vec.z, p.lift, 1e-9);
+  EXPECT_NEAR(banked.lift_vec.x, 0.0, 1e-9);
+  // Eq. 2.21 in the rotating frame, term by term.
+  x[kSigma] = 0.0;
+  const State<double> f = StateDerivative(x, Control<double>{0.01, -0.02}, c);
+  const double r = c.re + 40000.0, w = c.omega;
+  near(f[kVx], 7093.914852510029 / c.mass - c.mu / (r * r) + 2 * w * 6000.0 + w * w * r);
+  near(f[kVy], -2985.8626498024555 / c.mass);
+  EXPECT_EQ(f[kVz], 0.0);
+  EXPECT_EQ(f[kX], 0.0);
+  EXPECT_EQ(f[kY], 6000.0);
+  EXPECT_EQ(f[kAlpha], 0.01);
+  EXPECT_EQ(f[kSigma], -0.02);
+}
+
+}  // namespace
+}  // namespace cavopt

@@ -103,9 +103,13 @@ TEST(GuidanceSimulation, SolveBudgetAndRetries) {
   for (const GuidanceCycle& c : g.cycles) {
     EXPECT_TRUE(c.status == SolveStatus::kMaxTime || c.status == SolveStatus::kAbandoned)
         << ToString(c.status);
-    // The vehicle never waited past the deadline (allowing 50 ms for a
-    // loaded machine to wake the waiting thread), nor for a whole cycle.
-    EXPECT_LT(c.solve_seconds, o.max_solve_seconds + 0.05);
+    // Timing-free: an abandoned re-solve was waited for up to its deadline
+    // (the runner wakes at or after it), and no re-solve held the vehicle a
+    // whole cycle. How close to the deadline it wakes is the benchmark's.
+    if (c.status == SolveStatus::kAbandoned) {
+      EXPECT_GE(c.solve_seconds, o.max_solve_seconds);
+    }
+    EXPECT_LT(c.solve_seconds, o.cycle_s);
   }
   EXPECT_EQ(g.t_closed_loop_s, 0.0);  // no re-solve converged: the initial plan was flown
   ASSERT_TRUE(g.impacted);

@@ -171,8 +171,9 @@ TEST(IpoptSolver, WallClockBudgetStopsTheSolveInTime) {
   EXPECT_FALSE(cut.Converged());
   EXPECT_LT(cut.iterations, full.iterations);
   EXPECT_GE(cut.iterations, 1);
-  // No iteration was begun that could end past the budget.
-  EXPECT_LT(cut.solve_seconds, o.max_wall_seconds);
+  // Not asserted: that the budget is never overrun. The solver does not
+  // promise it (one iteration can run past its forecast; DeadlineRunner is
+  // what keeps a deadline), and a loaded machine would make it flaky.
   EXPECT_EQ(cut.x.size(), 4);  // the last iterate is still reported
 }
 

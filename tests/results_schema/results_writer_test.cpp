@@ -90,7 +90,14 @@ TEST(ResultsWriter, StoredCaseReadsBackBitForBit) {
   ASSERT_TRUE(p);
   ASSERT_EQ(p->x.size(), c.result.summary.x.size());
   EXPECT_EQ(std::memcmp(p->x.data(), c.result.summary.x.data(), sizeof(double) * p->x.size()), 0);
-  EXPECT_EQ(p->lambda.size(), c.result.summary.lambda.size());
+  // The multipliers seed warm starts: every one back to the bit.
+  const auto same = [](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+    return a.size() == b.size() &&
+           std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<size_t>(a.size())) == 0;
+  };
+  EXPECT_TRUE(same(p->lambda, c.result.summary.lambda));
+  EXPECT_TRUE(same(p->z_lo, c.result.summary.z_lo));
+  EXPECT_TRUE(same(p->z_up, c.result.summary.z_up));
 
   // The interpolant rebuilt from the stored nodes flies the same trajectory.
   const auto tr = r.Trajectory(job);
@@ -214,21 +221,19 @@ TEST(ResultsWriter, SigkillInsideTransactionLeavesNoPartialJob) {
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
-    // Child: the same writes RecordResult makes, then killed half-way.
+    // Child: the writer's own job transaction, killed after it has written
+    // every row of the job (solution, nodes, samples, NLP point) and before
+    // it commits.
     try {
-    ResultsWriter w(path);
-    Transaction t(w.db());
-    w.db().Exec("INSERT INTO solution (job_id, converged, status, ipopt_status, seed, iterations,"
-                " total_iterations, stages_json) VALUES (" + std::to_string(victim) +
-                ", 1, 'converged', 'x', 'guess', 1, 1, '[]')");
-    for (int k = 0; k < 10; ++k)
-      w.db().Exec("INSERT INTO node (job_id, k, t_s, x_m, y_m, z_m, vx_mps, vy_mps, vz_mps,"
-                  " alpha_deg, sigma_deg, u_alpha_deg_s, u_sigma_deg_s, altitude_km, speed_mps,"
-                  " gamma_deg, q_kpa, qdot_w_m2, heat_load_mj_m2, accel_g, energy_gj,"
-                  " downtrack_km, crosstrack_km, crosstrack_signed_km) VALUES (" +
-                  std::to_string(victim) + ", " + std::to_string(k) +
-                  ", 0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0)");
-    raise(SIGKILL);
+      ResultsWriter w(path);
+      CaseSpec other = c.spec;
+      std::string why;
+      other.Set("k1", 2.0, &why);
+      JobEnd end;
+      w.RecordJob(victim, [&] {
+        w.WriteSolution(victim, other.Parameters(), c.result);
+        raise(SIGKILL);
+      }, end);
     } catch (...) {
     }
     _exit(1);
@@ -243,8 +248,10 @@ TEST(ResultsWriter, SigkillInsideTransactionLeavesNoPartialJob) {
   ASSERT_TRUE(ic.Step());
   EXPECT_EQ(ic.Text(0), "ok");
   const std::string v = std::to_string(victim);
-  EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM node WHERE job_id = " + v), 0);
-  EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM solution WHERE job_id = " + v), 0);
+  for (const char* table : {"solution", "node", "sample", "nlp_point"})
+    EXPECT_EQ(Count(r.db(), std::string("SELECT count(*) FROM ") + table + " WHERE job_id = " + v), 0)
+        << table;
+  EXPECT_EQ(Count(r.db(), "SELECT status = 'pending' FROM job WHERE job_id = " + v), 1);
   EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM node WHERE job_id = " + std::to_string(first)), 25);
 }
 
@@ -264,9 +271,10 @@ TEST(ResultsWriter, SigkillDuringBusyWritingKeepsJobsWhole) {
     for (int i = 0; i < 400 && Count(r.db(), "SELECT count(*) FROM solution") < 3; ++i) usleep(20000);
     usleep(7000);
   }
-  kill(pid, SIGKILL);
+  ASSERT_EQ(kill(pid, SIGKILL), 0);
   int status = 0;
-  waitpid(pid, &status, 0);
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the writer ended before it was killed";
   const ResultsReader r(path);
   Statement ic = r.db().Prepare("PRAGMA integrity_check");
   ASSERT_TRUE(ic.Step());
@@ -275,6 +283,10 @@ TEST(ResultsWriter, SigkillDuringBusyWritingKeepsJobsWhole) {
   // No solution without all its nodes and its done status, no done job without them.
   EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM solution s WHERE (SELECT count(*) FROM node n"
                           " WHERE n.job_id = s.job_id) != 25"), 0);
+  EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM solution s WHERE NOT EXISTS (SELECT 1 FROM"
+                          " nlp_point p WHERE p.job_id = s.job_id)"), 0);
+  EXPECT_EQ(Count(r.db(), "SELECT count(DISTINCT n) FROM (SELECT count(*) AS n FROM sample"
+                          " GROUP BY job_id)"), 1);  // every stored job has all its samples
   EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM job WHERE status = 'done'"),
             Count(r.db(), "SELECT count(*) FROM solution"));
   EXPECT_LE(Count(r.db(), "SELECT count(*) FROM job WHERE status = 'running'"), 1);

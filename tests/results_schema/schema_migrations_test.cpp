@@ -5,6 +5,11 @@
 // migrate to the latest version and keep its data.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
+#include <functional>
+#include <map>
+
 #include <filesystem>
 
 #include "results_schema/results_reader.hpp"
@@ -75,6 +80,95 @@ TEST_P(OldSchema, OpensMigratesAndKeepsItsSolution) {
   other.Set("k3", 1.0, &why);
   EXPECT_NE(w.AddJob(other), jobs[0]);
   EXPECT_EQ(w.AddJob(j.spec), jobs[0]);  // the old case keeps its identity
+}
+
+// Every row of every table of `db`, as text ("table|col=value|..."), in a
+// stable order; REAL values to 17 digits, so equal text means equal bits.
+std::map<std::string, std::vector<std::string>> AllRows(const Database& db) {
+  std::map<std::string, std::vector<std::string>> out;
+  Statement t = db.Prepare("SELECT name FROM sqlite_schema WHERE type = 'table' AND name NOT LIKE 'sqlite_%'");
+  std::vector<std::string> tables;
+  while (t.Step()) tables.push_back(t.Text(0));
+  for (const std::string& table : tables) {
+    Statement s = db.Prepare("SELECT * FROM " + table);
+    while (s.Step()) {
+      std::string row;
+      for (int c = 0; c < s.ColumnCount(); ++c) {
+        row.append("|").append(s.ColumnName(c)).append("=");
+        if (s.ColumnType(c) == SQLITE_FLOAT) {
+          char b[40];
+          std::snprintf(b, sizeof b, "%.17g", s.Double(c));
+          row.append(b);
+        } else if (s.ColumnType(c) == SQLITE_BLOB) {
+          const std::vector<double> v = s.Blob(c);
+          const std::string bytes(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(double));
+          row.append("blob").append(std::to_string(v.size())).append(":").append(
+              std::to_string(std::hash<std::string>{}(bytes)));
+        } else if (!s.IsNull(c)) {
+          row.append(s.Text(c));
+        } else {
+          row.append("NULL");
+        }
+      }
+      out[table].push_back(row);
+    }
+    std::sort(out[table].begin(), out[table].end());  // some tables have no rowid
+  }
+  return out;
+}
+
+// The columns (name, type, default, not-null, key) of each table and the
+// names of the views and indexes: what a migrated and a fresh schema share.
+std::map<std::string, std::string> SchemaShape(const Database& db) {
+  std::map<std::string, std::string> shape;
+  Statement t = db.Prepare("SELECT type, name FROM sqlite_schema WHERE name NOT LIKE 'sqlite_%'");
+  while (t.Step()) {
+    const std::string type = t.Text(0), name = t.Text(1);
+    std::string cols;
+    if (type == "table") {
+      Statement c = db.Prepare("SELECT name, type, coalesce(dflt_value, ''), \"notnull\", pk FROM"
+                               " pragma_table_info('" + name + "') ORDER BY cid");
+      while (c.Step())
+        for (int i = 0; i < 5; ++i) cols.append(c.Text(i)).append(i < 4 ? " " : "; ");
+    }
+    shape[std::string(type).append(" ").append(name)] = cols;
+  }
+  return shape;
+}
+
+// Migration keeps every value of the old tables, to the bit, and ends at the
+// schema a fresh database has (tables, columns, types, defaults, views, indexes).
+TEST_P(OldSchema, MigrationKeepsEveryValueAndReachesTheFreshSchema) {
+  const int version = GetParam();
+  TempDir dir;
+  const std::string path = dir.File("old.db");
+  std::filesystem::copy_file(std::string(CAVOPT_FIXTURES) + "/schema_v" + std::to_string(version) + ".db",
+                             path);
+  const auto before = AllRows(Database(path, Database::Mode::kReadOnly));
+  ASSERT_FALSE(before.at("job").empty());
+  { const ResultsWriter migrate(path); }
+  const Database migrated(path, Database::Mode::kReadOnly);
+  const auto after = AllRows(migrated);
+  for (const auto& [table, rows] : before) {
+    ASSERT_TRUE(after.count(table)) << table << " was dropped";
+    ASSERT_EQ(after.at(table).size(), rows.size()) << table;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      // Every old column=value pair is still in the row (new columns may
+      // follow; the key columns lead, so the sorted orders agree).
+      const std::string& now = after.at(table)[i];
+      size_t at = 0;
+      while (at < rows[i].size()) {
+        const size_t next = rows[i].find('|', at + 1);
+        const std::string pair = rows[i].substr(at, next == std::string::npos ? std::string::npos : next - at);
+        const std::string hay = std::string(now).append("|"), needle = std::string(pair).append("|");
+        EXPECT_NE(hay.find(needle), std::string::npos) << table << " row " << i << ": " << pair;
+        if (next == std::string::npos) break;
+        at = next;
+      }
+    }
+  }
+  { const ResultsWriter fresh(dir.File("fresh.db")); }
+  EXPECT_EQ(SchemaShape(migrated), SchemaShape(Database(dir.File("fresh.db"), Database::Mode::kReadOnly)));
 }
 
 // Every version before the latest has its fixture.

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <thread>
 
 #include "results_schema/results_reader.hpp"
 
@@ -52,7 +53,9 @@ q_min_kpa = [11.97, 15.0, 18.0, 21.0]
   setenv("CAVOPT_REAL", CAVOPT_BINARY, 1);
   SweepRunner::Options o;
   o.worker_binary = kFixtures + "/fake_worker.sh";
-  o.job_timeout_s = 10.0;  // the cold N = 30 root takes ~2 s alone, more on a loaded CI machine
+  // The cold N = 30 root takes ~2 s alone; 30 s leaves a loaded CI machine
+  // (ctest -j2) 15 times that before a real solve would count as hung.
+  o.job_timeout_s = 30.0;
   o.max_warm_attempts = 1;
   const std::string db = TempDb("faults");
   const SweepRunner::Summary s = RunSweep(o, study, db);
@@ -85,17 +88,19 @@ q_min_kpa = [11.97, 15.0, 18.0, 21.0]
   EXPECT_EQ(Count(r, "SELECT outcome = 'finished' FROM run"), 1);
 }
 
-// Polls the database of a running `cavopt run` until `sql` gives 1 (30 s at most).
-void WaitUntil(const std::string& db, const std::string& sql) {
-  for (int i = 0; i < 600; ++i) {
+// Polls the database of a running `cavopt run` until `sql` gives 1; false
+// after 60 s (the caller asserts it: a wait that times out fails the test).
+[[nodiscard]] bool WaitUntil(const std::string& db, const std::string& sql) {
+  for (int i = 0; i < 1200; ++i) {
     usleep(50000);
     if (!std::filesystem::exists(db)) continue;
     try {
       const ResultsReader r(db);
-      if (Count(r, sql) == 1) return;
+      if (Count(r, sql) == 1) return true;
     } catch (const std::exception&) {  // the schema may still be being created
     }
   }
+  return false;
 }
 
 pid_t StartRun(const std::string& study, const std::string& db) {
@@ -126,7 +131,9 @@ TEST(SweepRunner, KilledRunResumesWithEveryCaseSolvedExactlyOnce) {
   ASSERT_GT(pid, 0);
   // Kill it once two jobs are stored and others are in flight.
   std::map<int64_t, std::string> finished_before;
-  WaitUntil(db, "SELECT count(*) >= 2 FROM job WHERE status = 'done'");
+  // ... and a job is in flight, so that its path (left running, solved again) is taken.
+  ASSERT_TRUE(WaitUntil(db, "SELECT sum(status = 'done') >= 2 AND sum(status = 'running') >= 1"
+                            " FROM job"));
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   int status = 0;
   waitpid(pid, &status, 0);
@@ -169,6 +176,8 @@ TEST(SweepRunner, KilledRunResumesWithEveryCaseSolvedExactlyOnce) {
   EXPECT_EQ(Count(r, "SELECT count(*) FROM run"), 2);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM run WHERE outcome = 'interrupted'"), 1);  // the killed one
   EXPECT_EQ(Count(r, "SELECT count(*) FROM run WHERE outcome = 'running'"), 0);
+  // The job in flight at the kill: its attempt closed as interrupted, then solved.
+  EXPECT_GE(Count(r, "SELECT count(*) FROM attempt WHERE outcome = 'interrupted'"), 1);
   // Warm starts take far fewer iterations than the cold one.
   Statement w = r.db().Prepare(
       "SELECT avg(iterations) FILTER (WHERE seed_job_id IS NOT NULL),"
@@ -192,7 +201,7 @@ TEST(SweepRunner, InterruptLetsRunningSolvesFinishThenResumes) {
   const std::string db = TempDb("interrupt");
   const pid_t pid = StartRun(study, db);
   ASSERT_GT(pid, 0);
-  WaitUntil(db, "SELECT count(*) >= 1 FROM job WHERE status = 'done'");  // the cold root
+  ASSERT_TRUE(WaitUntil(db, "SELECT count(*) >= 1 FROM job WHERE status = 'done'"));  // the cold root
   ASSERT_EQ(kill(pid, SIGINT), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
@@ -218,29 +227,46 @@ TEST(SweepRunner, InterruptLetsRunningSolvesFinishThenResumes) {
 }
 
 // A second Ctrl-C aborts the running solves: their jobs go back to pending.
+// Job 3 of the fake worker sleeps a minute, so it is surely in flight when
+// the two Ctrl-Cs come (the signals are sent to this process, where the
+// runner's handler is installed for the run).
 TEST(SweepRunner, SecondInterruptAbortsRunningSolves) {
-  const std::string study = kFixtures + "/small_n30.toml";
+  const StudyDefinition study = Load(R"(
+[study]
+name = "abort"
+[base]
+nodes = 30
+[[sweep]]
+kind = "grid"
+q_min_kpa = [11.97, 15.0, 18.0, 21.0, 24.0]
+)");
+  setenv("CAVOPT_REAL", CAVOPT_BINARY, 1);
+  SweepRunner::Options o;
+  o.worker_binary = kFixtures + "/fake_worker.sh";
+  o.workers = 1;  // job 3 is the only one running when the signals come
+  o.job_timeout_s = 120;  // bounds the test should the signals never come
   const std::string db = TempDb("abort");
-  const pid_t pid = StartRun(study, db);
-  ASSERT_GT(pid, 0);
-  // Until the root is stored and others run.
-  WaitUntil(db, "SELECT sum(status = 'running') >= 1 AND sum(status = 'done') >= 1 FROM job");
-  ASSERT_EQ(kill(pid, SIGINT), 0);
-  usleep(20000);
-  ASSERT_EQ(kill(pid, SIGINT), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
-  EXPECT_EQ(WEXITSTATUS(status), 130);
+  std::thread signals([&] {
+    if (!WaitUntil(db, "SELECT status = 'running' FROM job WHERE job_id = 3")) return;
+    kill(getpid(), SIGINT);
+    usleep(200000);
+    kill(getpid(), SIGINT);
+  });
+  const SweepRunner::Summary s = RunSweep(o, study, db);
+  signals.join();
+  EXPECT_EQ(s.outcome, SweepRunner::Outcome::kAborted);
   const ResultsReader r(db);
+  // Job 3 was running: aborted, its attempt interrupted, the job pending again.
+  EXPECT_EQ(Count(r, "SELECT status = 'pending' FROM job WHERE job_id = 3"), 1);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 3 AND outcome = 'interrupted'"
+                     " AND reason = 'aborted by the user'"), 1);
+  // Jobs 4 and 5 never started: pending with no attempt at all.
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE job_id IN (4, 5) AND status = 'pending'"
+                     " AND attempts = 0"), 2);
+  EXPECT_EQ(s.pending, 3);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'running'"), 0);
-  EXPECT_GE(Count(r, "SELECT count(*) FROM job WHERE status = 'pending'"), 1);
-  EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'pending'") +
-                Count(r, "SELECT count(*) FROM job WHERE status = 'done'"),
-            6);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE outcome = 'running'"), 0);
-  // An aborted run, unless its solves happened to finish between the signals.
-  EXPECT_EQ(Count(r, "SELECT outcome IN ('aborted', 'interrupted') FROM run"), 1);
+  EXPECT_EQ(Count(r, "SELECT outcome = 'aborted' FROM run"), 1);
   EXPECT_EQ(WorkersOf(db), 0);
 }
 
