@@ -246,6 +246,38 @@ TEST(Branch, PositiveBranchIsTheMirrorImage) {
   }
 }
 
+// At M = 100 the positive branch reaches the mirror of the nominal optimum:
+// the same J as the pinned negative one, banking the other way.
+TEST(Branch, PositiveBranchAtM100ReachesTheMirroredNominalOptimum) {
+  CavParameters pos;
+  pos.branch = BankBranch::kPositive;
+  const CaseResult r = SolveCase(CaseSolver::Options{}, pos, 100);
+  ExpectFeasible(pos, r);
+  EXPECT_NEAR(r.metrics.cost_J, 0.00449762, 2e-5 * 0.00449762);
+  const LglTrajectory& t = *r.trajectory;
+  EXPECT_GT(t.Node(t.NumNodes() - 1)(kSigma), 0.0);
+  double z_min = 0.0, z_max = 0.0;
+  for (int k = 0; k < t.NumNodes(); ++k) {
+    z_min = std::min(z_min, t.Node(k)(kZ));
+    z_max = std::max(z_max, t.Node(k)(kZ));
+  }
+  EXPECT_LT(z_min, -100e3);  // south of the equator all the way: the nominal's mirror
+  EXPECT_LE(z_max, 1.0);
+}
+
+// (L/D)max = 2.2 by the spec §10 rule at M = 100: C_L* (so alpha-hat) kept,
+// C_D0 and K rescaled; a vehicle of lower L/D needs more control, J rises.
+TEST(LdMax, LowerLiftToDragAtM100KeepsAlphaHatAndCostsMore) {
+  CavParameters p;
+  p.SetLdMax(2.2);
+  EXPECT_NEAR(p.model.LdMax(), 2.2, 1e-12);
+  EXPECT_NEAR(p.model.ClStar(), std::sqrt(0.043), 1e-12);
+  const CaseResult r = SolveCase(CaseSolver::Options{}, p, 100);
+  ExpectFeasible(p, r);
+  EXPECT_GT(r.metrics.cost_J, 0.00449762);
+  EXPECT_NEAR(r.metrics.cost_J, SpecCost(p, *r.trajectory), 1e-9 * r.metrics.cost_J);
+}
+
 // A stored solution adopted for the same case is what the solve returned:
 // the same trajectory, metrics and objective to the bit, with no iterations.
 TEST(AdoptSolution, RebuildsTheSolvedCaseWithoutSolving) {

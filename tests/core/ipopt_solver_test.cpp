@@ -227,7 +227,74 @@ TEST(IpoptSolver, BadInputIsAStatusNotAnException) {
   few.max_iterations = 2;
   IpoptSolver::Solve(few, nlp, s, &sum);
   EXPECT_EQ(sum.status, SolveStatus::kMaxIterations);
+  EXPECT_EQ(sum.ipopt_status, "Maximum_Iterations_Exceeded");
+  EXPECT_EQ(sum.message, sum.ipopt_status);
   EXPECT_FALSE(sum.Converged());
+  EXPECT_TRUE(sum.IsSolutionUsable());  // an iterate to look at, not an optimum
+}
+
+// HS71 with its product constraint raised to x1 x2 x3 x4 >= 700: on the
+// sphere sum x^2 = 40 the product is at most 100 (AM-GM), so no point is feasible.
+class InfeasibleHs71 final : public Nlp {
+ public:
+  int NumVariables() const override { return base_.NumVariables(); }
+  int NumConstraints() const override { return base_.NumConstraints(); }
+  void Bounds(Eigen::VectorXd* xl, Eigen::VectorXd* xu, Eigen::VectorXd* gl,
+              Eigen::VectorXd* gu) const override {
+    base_.Bounds(xl, xu, gl, gu);
+    (*gl)(0) = 700.0;
+  }
+  double Cost(const Eigen::VectorXd& x) const override { return base_.Cost(x); }
+  void CostGradient(const Eigen::VectorXd& x, Eigen::VectorXd* g) const override {
+    base_.CostGradient(x, g);
+  }
+  void Constraints(const Eigen::VectorXd& x, Eigen::VectorXd* g) const override {
+    base_.Constraints(x, g);
+  }
+  const SparsityPattern& JacobianPattern() const override { return base_.JacobianPattern(); }
+  void JacobianValues(const Eigen::VectorXd& x, double* v) const override {
+    base_.JacobianValues(x, v);
+  }
+  const SparsityPattern& HessianPattern() const override { return base_.HessianPattern(); }
+  void HessianValues(const Eigen::VectorXd& x, double s, const Eigen::VectorXd& l,
+                     double* v) const override {
+    base_.HessianValues(x, s, l, v);
+  }
+
+ private:
+  Hs71 base_;
+};
+
+// Ipopt's outcomes map to our statuses, with Ipopt's name kept beside ours.
+TEST(IpoptSolver, IpoptOutcomesMapToStatusesWithTheirNames) {
+  IpoptSolver::Summary sum;
+  IpoptSolver::Solve(IpoptSolver::Options{}, InfeasibleHs71(), Hs71Start(), &sum);
+  EXPECT_EQ(sum.status, SolveStatus::kInfeasible) << sum.Report();
+  EXPECT_EQ(sum.ipopt_status, "Infeasible_Problem_Detected");
+  EXPECT_FALSE(sum.Converged());
+  EXPECT_GT(sum.max_violation, 1.0);  // the constraint it cannot meet
+
+  IpoptSolver::Solve(IpoptSolver::Options{}, Hs71(), Hs71Start(), &sum);
+  EXPECT_EQ(sum.status, SolveStatus::kConverged);
+  EXPECT_EQ(sum.ipopt_status, "Solve_Succeeded");
+  EXPECT_STREQ(ToString(SolveStatus::kInfeasible), "infeasible");
+  EXPECT_STREQ(ToString(SolveStatus::kMaxIterations), "max_iterations");
+}
+
+// Extra options reach Ipopt by type (integer, number, text); an unknown one
+// is refused as input, before anything is solved, and named.
+TEST(IpoptSolver, ExtraOptionsAreParsedByTypeAndUnknownOnesNamed) {
+  IpoptSolver::Options o;
+  o.extra = {{"max_iter", "3"}, {"tol", "1e-3"}, {"mu_strategy", "monotone"}};
+  IpoptSolver::Summary sum;
+  IpoptSolver::Solve(o, Hs71(), Hs71Start(), &sum);
+  EXPECT_LE(sum.iterations, 3);  // the integer arrived as max_iter
+  o.extra = {{"no_such_ipopt_option", "1"}};
+  IpoptSolver::Solve(o, Hs71(), Hs71Start(), &sum);
+  EXPECT_EQ(sum.status, SolveStatus::kInvalidInput);
+  EXPECT_EQ(sum.iterations, 0);
+  EXPECT_TRUE(sum.ipopt_status.empty());  // Ipopt did not run
+  EXPECT_NE(sum.message.find("no_such_ipopt_option"), std::string::npos) << sum.message;
 }
 
 }  // namespace

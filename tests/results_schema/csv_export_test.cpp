@@ -130,11 +130,27 @@ TEST_F(CsvExport, SamplesAreUniformAndMatchTheNodesAtTheEnds) {
   EXPECT_NEAR(std::stod(rows.back()[ColumnOf(h, "heat_load_mj_m2")]), q_end, 1e-9 * q_end);
 }
 
-TEST_F(CsvExport, PropagatedTrajectoryIsExported) {
+// The RK4 trajectory of the verification, exported row for row and value for
+// value (17 digits read back are the same doubles) from the core's table of it.
+TEST_F(CsvExport, PropagatedTrajectoryIsExportedValueForValue) {
   const auto rows = ParseCsv(Export(ExportWhat::kPropagated));
-  ASSERT_GT(rows.size(), 10u);
-  EXPECT_GE(ColumnOf(rows[0], "speed_mps"), 0);
+  const auto& c = SmallSolvedCase();
+  ASSERT_TRUE(c.result.verification && c.result.verification->samples);
+  const NodeTable want = MakePropagatedTable(c.spec.Parameters(), *c.result.verification->samples);
+  ASSERT_EQ(rows.size(), size_t(want.rows.rows()) + 1);  // the header, then a row per sample
   EXPECT_EQ(ColumnOf(rows[0], "job_id"), 0);
+  for (size_t col = 0; col < want.columns.size(); ++col) {
+    const int at = ColumnOf(rows[0], want.columns[col]);
+    ASSERT_GE(at, 0) << want.columns[col];
+    for (Eigen::Index r = 0; r < want.rows.rows(); ++r)
+      ASSERT_EQ(std::stod(rows[size_t(r) + 1][size_t(at)]), want.rows(r, Eigen::Index(col)))
+          << want.columns[col] << " row " << r;
+  }
+  // The last sample is the impact, on the ground, at the verification's time.
+  const size_t last = rows.size() - 1;
+  EXPECT_NEAR(std::stod(rows[last][size_t(ColumnOf(rows[0], "altitude_km"))]), 0.0, 1e-6);
+  EXPECT_EQ(std::stod(rows[last][size_t(ColumnOf(rows[0], "t_s"))]),
+            c.result.verification->impact_time_s);
 }
 
 // The exported files load in Python's csv module and in gnuplot unedited.

@@ -137,15 +137,22 @@ std::map<std::string, std::string> SchemaShape(const Database& db) {
 }
 
 // Migration keeps every value of the old tables, to the bit, and ends at the
-// schema a fresh database has (tables, columns, types, defaults, views, indexes).
-TEST_P(OldSchema, MigrationKeepsEveryValueAndReachesTheFreshSchema) {
-  const int version = GetParam();
+// schema a fresh database has (tables, columns, types, defaults, views,
+// indexes). Each schema_vN.db fixture, and schema_v3_guidance.db: a v3
+// database written by the v3 program (75442ca~1) with an optimization and a
+// guided flight, so that migration 004 carries guidance rows.
+class MigratedFixture : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
   TempDir dir;
   const std::string path = dir.File("old.db");
-  std::filesystem::copy_file(std::string(CAVOPT_FIXTURES) + "/schema_v" + std::to_string(version) + ".db",
-                             path);
+  std::filesystem::copy_file(std::string(CAVOPT_FIXTURES) + "/" + GetParam(), path);
   const auto before = AllRows(Database(path, Database::Mode::kReadOnly));
   ASSERT_FALSE(before.at("job").empty());
+  if (GetParam() == "schema_v3_guidance.db") {
+    for (const char* t : {"guidance_run", "guidance_cycle", "guidance_sample", "sample"})
+      ASSERT_FALSE(before.at(t).empty()) << t;
+  }
   { const ResultsWriter migrate(path); }
   const Database migrated(path, Database::Mode::kReadOnly);
   const auto after = AllRows(migrated);
@@ -169,7 +176,29 @@ TEST_P(OldSchema, MigrationKeepsEveryValueAndReachesTheFreshSchema) {
   }
   { const ResultsWriter fresh(dir.File("fresh.db")); }
   EXPECT_EQ(SchemaShape(migrated), SchemaShape(Database(dir.File("fresh.db"), Database::Mode::kReadOnly)));
+  // The reader takes the migrated flight back as this program's records.
+  const ResultsReader r(path);
+  for (const JobRecord& j : r.Jobs({})) {
+    if (j.spec.Text("mode") != "guidance") continue;
+    const std::optional<FlightRecord> f = r.Flight(j.job_id);
+    ASSERT_TRUE(f) << j.job_id;
+    EXPECT_TRUE(f->impacted);
+    EXPECT_EQ(size_t(f->cycles), r.Cycles(j.job_id).size());
+    EXPECT_EQ(j.spec.Real("guidance_solve_budget_s"), 0.0);  // 004's default: one cycle
+  }
 }
+
+std::vector<std::string> FixtureFiles() {
+  std::vector<std::string> files;
+  for (int i = 1; i < LatestSchemaVersion(); ++i) files.push_back("schema_v" + std::to_string(i) + ".db");
+  files.push_back("schema_v3_guidance.db");
+  return files;
+}
+INSTANTIATE_TEST_SUITE_P(Fixtures, MigratedFixture, ::testing::ValuesIn(FixtureFiles()),
+                         [](const auto& info) {
+                           std::string n = info.param.substr(0, info.param.size() - 3);
+                           return n;
+                         });
 
 // Every version before the latest has its fixture.
 std::vector<int> OldVersions() {
