@@ -37,8 +37,7 @@ int Run(const SolveArgs& a) {
     return 2;
   }
   // Open the store first: a bad --db path fails before minutes of solving.
-  // The writer lock first (the connections close before it is released):
-  // one writing program per database file, `run` included.
+  // The writer lock first: one writing program per database file, `run` included.
   std::optional<WriterLock> lock;
   std::optional<ResultsWriter> store;
   int64_t job_id = 0;

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <sys/file.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -11,22 +12,38 @@
 
 namespace cavopt {
 
+namespace {
+// The database's canonical path; for a file not made yet, its folder's.
+std::string CanonicalPath(const std::string& db_path) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (fs::exists(db_path, ec)) return fs::canonical(db_path).string();
+  const fs::path p = fs::absolute(db_path);
+  return (fs::canonical(p.parent_path()) / p.filename()).string();
+}
+}  // namespace
+
 WriterLock::WriterLock(const std::string& db_path) {
-  fd_ = open(db_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  const std::string real = CanonicalPath(db_path);
+  struct stat st {};
+  if (stat(real.c_str(), &st) == 0 && st.st_nlink > 1)
+    throw std::runtime_error(db_path + " has " + std::to_string(st.st_nlink) +
+                             " names (hard links); a results database must have one name,"
+                             " since SQLite keeps its WAL beside the name");
+  const std::string lock = real + ".lock";
+  fd_ = open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0)
-    throw std::runtime_error("cannot open " + db_path + " for writing: " + std::strerror(errno));
+    throw std::runtime_error("cannot create the writer lock " + lock + ": " + std::strerror(errno));
   if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int e = errno;
     close(fd_);
     fd_ = -1;
-    std::error_code ec;
-    const std::string real = std::filesystem::canonical(db_path, ec).string();
     throw std::runtime_error(
         e == EWOULDBLOCK
             ? db_path + " is being written by another cavopt (run or solve --db)" +
-                  (ec || real == db_path ? std::string() : ", as " + real) +
+                  (real == db_path ? std::string() : ", as " + real) +
                   "; one writer per database file"
-            : "cannot lock " + db_path + ": " + std::strerror(e));
+            : "cannot lock " + lock + ": " + std::strerror(e));
   }
 }
 

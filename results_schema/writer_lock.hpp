@@ -1,9 +1,16 @@
-// One writing program per database file, whatever name reaches it: an
-// exclusive flock(2) on the database file itself (its inode), so a symlink
-// or a hard link to the same file meets the same lock. `cavopt run` and
-// `cavopt solve --db` hold it while they write; a run's worker processes
-// write under their parent's lock. The lock dies with the process, so a
-// killed run never leaves a stale one.
+// One writing program per database file, whatever name reaches it. The lock
+// is an exclusive flock(2) on a sidecar file named after the database's
+// canonical path (`<canonical path>.lock`), so a symlink meets the same lock;
+// a database with more than one hard link is refused (SQLite keeps its WAL
+// beside the *name*, so two names would mean two WALs for one database).
+// `cavopt run` and `cavopt solve --db` hold it while they write; a run's
+// worker processes write under their parent's lock. The lock dies with the
+// process, so a killed run never leaves a stale one.
+//
+// Why a sidecar and not the database file itself: closing any descriptor of
+// a file drops every POSIX lock this process holds on it, SQLite's included,
+// so a lock descriptor on the database would break other connections of the
+// same process when it is released.
 #pragma once
 
 #include <string>
@@ -12,17 +19,14 @@ namespace cavopt {
 
 class WriterLock {
  public:
-  /// Takes the lock (creating an empty database file if there is none);
-  /// throws std::runtime_error, naming the file, if another program holds it.
+  /// Takes the lock; throws std::runtime_error, naming the file, if another
+  /// program holds it or the database has several hard links.
   explicit WriterLock(const std::string& db_path);
   ~WriterLock();
   WriterLock(const WriterLock&) = delete;
   WriterLock& operator=(const WriterLock&) = delete;
 
  private:
-  // Closed only after every SQLite connection of this process to the file:
-  // closing any descriptor of a file drops the process's POSIX locks on it,
-  // SQLite's included (the owners declare their connections after the lock).
   int fd_ = -1;
 };
 

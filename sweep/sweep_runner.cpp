@@ -109,7 +109,7 @@ class Sweep {
   const SweepRunner::Options& o_;
   const StudyDefinition& study_;
   std::string db_path_;
-  WriterLock lock_;  // before the connections: released after they close
+  WriterLock lock_;  // held for the whole run, its connections' lifetime included
   ResultsWriter writer_;
   ResultsReader reader_;
   std::string log_dir_, binary_;

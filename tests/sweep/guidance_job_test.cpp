@@ -2,6 +2,7 @@
 // database, every row it stores read back against the flight itself.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <sstream>
 
 #include "tests/results_schema/store_test_support.hpp"
@@ -104,6 +105,32 @@ TEST(GuidanceJob, FlightIsStoredWholeWithItsAttempt) {
   EXPECT_NE(header.find("solve_seconds"), std::string::npos) << header;
   EXPECT_EQ(rows(ExportWhat::kFlown, &header), long(g.flown->times().size()));
   EXPECT_NE(header.find("mass_offset"), std::string::npos) << header;
+  // ... and the flown trajectory exported value for value: the core's table
+  // of the flight (17 digits read back are the same doubles).
+  ExportOptions fo;
+  fo.what = ExportWhat::kFlown;
+  std::ostringstream csv;
+  ExportCsv(reader, fo, csv);
+  std::istringstream lines(csv.str());
+  std::string line;
+  std::getline(lines, line);
+  std::vector<std::string> names;
+  {
+    std::istringstream h(line);
+    for (std::string f; std::getline(h, f, ',');) names.push_back(f);
+  }
+  const NodeTable want = MakePropagatedTable(spec.Parameters(), *g.flown);
+  for (Eigen::Index r = 0; std::getline(lines, line); ++r) {
+    std::vector<std::string> fields;
+    std::istringstream in(line);
+    for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
+    ASSERT_EQ(fields.size(), names.size());
+    for (size_t c = 0; c < want.columns.size(); ++c) {
+      const size_t at = size_t(std::find(names.begin(), names.end(), want.columns[c]) - names.begin());
+      ASSERT_LT(at, names.size()) << want.columns[c];
+      ASSERT_EQ(std::stod(fields[at]), want.rows(r, Eigen::Index(c))) << want.columns[c] << " row " << r;
+    }
+  }
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include "results_schema/results_reader.hpp"
+#include "results_schema/results_writer.hpp"
 #include "results_schema/sqlite_db.hpp"
 #include "results_schema/writer_lock.hpp"
 #include "tests/cli/cli_test_support.hpp"
@@ -130,23 +131,54 @@ TEST(StoreFaults, OneDatabaseByTwoNamesHasOneWriter) {
   TempDir dir;
   const std::string db = dir.File("r.db");
   const std::string soft = dir.File("soft.db"), hard = dir.File("hard.db");
+  ASSERT_EQ(Cavopt("run " + kStudy + " --db " + db + " --quiet"), 0);
+  std::filesystem::create_symlink(db, soft);
   {
     const WriterLock first(db);
-    std::filesystem::create_symlink(db, soft);
-    std::filesystem::create_hard_link(db, hard);
     // Another name of the same file meets the same lock, in this process too.
     EXPECT_THROW(WriterLock{soft}, std::runtime_error);
-    EXPECT_THROW(WriterLock{hard}, std::runtime_error);
     std::string out;
     EXPECT_EQ(Cavopt("run " + kStudy + " --db " + soft + " --quiet", &out), 2);
     EXPECT_NE(out.find("being written by another cavopt"), std::string::npos) << out;
-    EXPECT_EQ(Cavopt("solve --nodes 30 --db " + hard + " --quiet", &out), 2);
+    EXPECT_EQ(Cavopt("solve --nodes 30 --db " + soft + " --quiet", &out), 2);
     EXPECT_NE(out.find("being written by another cavopt"), std::string::npos) << out;
   }
   // Released with its holder: a run through the link writes the one file.
   std::string out;
   ASSERT_EQ(Cavopt("run " + kStudy + " --db " + soft + " --quiet", &out), 0) << out;
   ExpectWholeAfterResume(db);
+  // A second name by a hard link would give the database two WAL files:
+  // every writer refuses it, through either name.
+  std::filesystem::create_hard_link(db, hard);
+  for (const std::string& name : {db, hard}) {
+    EXPECT_EQ(Cavopt("run " + kStudy + " --db " + name + " --quiet", &out), 2);
+    EXPECT_NE(out.find("2 names (hard links)"), std::string::npos) << out;
+  }
+  EXPECT_EQ(Cavopt("solve --nodes 30 --db " + hard + " --quiet", &out), 2);
+  EXPECT_NE(out.find("hard links"), std::string::npos) << out;
+}
+
+// A connection of this process stays whole while a run in this process
+// takes and releases its writer lock (a lock descriptor on the database
+// itself would drop the connection's locks when closed).
+TEST(StoreFaults, AReaderOfThisProcessSurvivesARunsWriterLock) {
+  TempDir dir;
+  const std::string db = dir.File("r.db");
+  ASSERT_EQ(Cavopt("run " + kStudy + " --db " + db + " --quiet"), 0);
+  const ResultsReader r(db);
+  EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM job"), 6);
+  for (int i = 0; i < 3; ++i) {
+    const WriterLock lock(db);
+    ResultsWriter w(db);
+    CaseSpec extra;
+    std::string why;
+    extra.Set("k1", 2.0 + i, &why);
+    w.AddJob(extra);
+  }
+  EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM job"), 9);
+  Statement ic = r.db().Prepare("PRAGMA integrity_check");
+  ASSERT_TRUE(ic.Step());
+  EXPECT_EQ(ic.Text(0), "ok");
 }
 
 }  // namespace

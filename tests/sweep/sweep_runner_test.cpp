@@ -86,6 +86,22 @@ q_min_kpa = [11.97, 15.0, 18.0, 21.0]
   }
   EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'running'"), 0);
   EXPECT_EQ(Count(r, "SELECT outcome = 'finished' FROM run"), 1);
+
+  // A rerun leaves failed jobs failed; --retry-failed runs them again (here
+  // with the real worker, which solves them) and keeps their earlier attempts.
+  SweepRunner::Options again;
+  again.worker_binary = CAVOPT_BINARY;
+  const SweepRunner::Summary kept = RunSweep(again, study, db);
+  EXPECT_EQ(kept.failed, 2);
+  EXPECT_EQ(kept.solved, 0);
+  EXPECT_EQ(kept.attempts, 0);
+  again.retry_failed = true;
+  const SweepRunner::Summary retried = RunSweep(again, study, db);
+  EXPECT_EQ(retried.solved, 2);
+  EXPECT_EQ(retried.failed, 0);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'done'"), 4);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2"), 3);  // 2 crashed, 1 converged
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2 AND outcome = 'crashed'"), 2);
 }
 
 // Polls the database of a running `cavopt run` until `sql` gives 1; false
@@ -192,6 +208,33 @@ TEST(SweepRunner, KilledRunResumesWithEveryCaseSolvedExactlyOnce) {
   waitpid(third, &status, 0);
   EXPECT_EQ(WEXITSTATUS(status), 0);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt"), attempts);
+
+  // Against an uninterrupted run of the same study: every case solved from
+  // the same seed case has the same J to the bit. (A case the resume seeded
+  // from another neighbour may land elsewhere: issue 13's reproducibility.)
+  const std::string clean = TempDb("resume-clean");
+  const pid_t whole = StartRun(study, clean);
+  ASSERT_EQ(waitpid(whole, &status, 0), whole);
+  ASSERT_EQ(WEXITSTATUS(status), 0);
+  auto results = [](const std::string& path) {
+    const ResultsReader rr(path);
+    std::map<std::string, std::pair<std::string, double>> out;  // case -> (seed case, J)
+    Statement q = rr.db().Prepare(
+        "SELECT j.case_hash, coalesce(sj.case_hash, 'cold'), s.cost_J FROM job j"
+        " JOIN solution s USING (job_id) LEFT JOIN job sj ON sj.job_id = j.seed_job_id");
+    while (q.Step()) out[q.Text(0)] = {q.Text(1), q.Double(2)};
+    return out;
+  };
+  const auto resumed = results(db), uninterrupted = results(clean);
+  ASSERT_EQ(resumed.size(), uninterrupted.size());
+  int same_seed = 0;
+  for (const auto& [c, seeded] : resumed) {
+    const auto& other = uninterrupted.at(c);
+    if (seeded.first != other.first) continue;
+    ++same_seed;
+    EXPECT_EQ(seeded.second, other.second) << "case " << c.substr(0, 8) << " seeded by " << seeded.first.substr(0, 8);
+  }
+  EXPECT_GE(same_seed, 3) << "too few cases seeded alike to compare";
 }
 
 // Ctrl-C: no new jobs, the running ones finish and are kept; exit 130; the
