@@ -73,6 +73,7 @@ class JobKinds {
   const JobKind& For(const CaseSpec& spec) const;
 
  private:
+  size_t Index(const CaseSpec& spec) const;
   std::vector<std::unique_ptr<JobKind>> kinds_;
 };
 

@@ -10,14 +10,16 @@ JobKinds::JobKinds() {
 }
 
 JobKind& JobKinds::For(const CaseSpec& spec) {
-  const std::string& mode = spec.Text("mode");
-  for (const auto& k : kinds_)
-    if (k->Name() == mode) return *k;
-  throw std::invalid_argument("no job kind for mode = \"" + mode + "\"");
+  return *kinds_[Index(spec)];
 }
 
-const JobKind& JobKinds::For(const CaseSpec& spec) const {
-  return const_cast<JobKinds*>(this)->For(spec);
+const JobKind& JobKinds::For(const CaseSpec& spec) const { return *kinds_[Index(spec)]; }
+
+size_t JobKinds::Index(const CaseSpec& spec) const {
+  const std::string& mode = spec.Text("mode");
+  for (size_t i = 0; i < kinds_.size(); ++i)
+    if (kinds_[i]->Name() == mode) return i;
+  throw std::invalid_argument("no job kind for mode = \"" + mode + "\"");
 }
 
 }  // namespace cavopt

@@ -15,7 +15,7 @@ namespace {
 
 // Hock-Schittkowski 71: min x1 x4 (x1+x2+x3) + x3, x1x2x3x4 >= 25,
 // sum x^2 = 40, 1 <= x <= 5. Optimum f* = 17.0140173.
-class Hs71 final : public Nlp {
+class Hs71 : public Nlp {
  public:
   Hs71() {
     for (int i = 0; i < 2; ++i)
@@ -235,34 +235,13 @@ TEST(IpoptSolver, BadInputIsAStatusNotAnException) {
 
 // HS71 with its product constraint raised to x1 x2 x3 x4 >= 700: on the
 // sphere sum x^2 = 40 the product is at most 100 (AM-GM), so no point is feasible.
-class InfeasibleHs71 final : public Nlp {
+class InfeasibleHs71 final : public Hs71 {
  public:
-  int NumVariables() const override { return base_.NumVariables(); }
-  int NumConstraints() const override { return base_.NumConstraints(); }
   void Bounds(Eigen::VectorXd* xl, Eigen::VectorXd* xu, Eigen::VectorXd* gl,
               Eigen::VectorXd* gu) const override {
-    base_.Bounds(xl, xu, gl, gu);
+    Hs71::Bounds(xl, xu, gl, gu);
     (*gl)(0) = 700.0;
   }
-  double Cost(const Eigen::VectorXd& x) const override { return base_.Cost(x); }
-  void CostGradient(const Eigen::VectorXd& x, Eigen::VectorXd* g) const override {
-    base_.CostGradient(x, g);
-  }
-  void Constraints(const Eigen::VectorXd& x, Eigen::VectorXd* g) const override {
-    base_.Constraints(x, g);
-  }
-  const SparsityPattern& JacobianPattern() const override { return base_.JacobianPattern(); }
-  void JacobianValues(const Eigen::VectorXd& x, double* v) const override {
-    base_.JacobianValues(x, v);
-  }
-  const SparsityPattern& HessianPattern() const override { return base_.HessianPattern(); }
-  void HessianValues(const Eigen::VectorXd& x, double s, const Eigen::VectorXd& l,
-                     double* v) const override {
-    base_.HessianValues(x, s, l, v);
-  }
-
- private:
-  Hs71 base_;
 };
 
 // Ipopt's outcomes map to our statuses, with Ipopt's name kept beside ours.
