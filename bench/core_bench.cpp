@@ -118,7 +118,7 @@ void BM_GuidanceCycleN50(benchmark::State& state) {
   int iterations = 0;
   DeadlineRunner runner;
   for (auto _ : state) {
-    CaseSeed seed{next, 50, ResolveStart(next, 50, *plan.trajectory, 10.0, duals)};
+    CaseSeed seed{next, Mesh::Single(49), ResolveStart(next, Mesh::Single(49), *plan.trajectory, 10.0, duals)};
     const auto solve = [&](std::stop_token) { return SolveCase(o, next, 50, &seed); };
     const CaseResult r =
         on_thread ? runner.Run(std::chrono::steady_clock::now() + std::chrono::hours(1), solve).value

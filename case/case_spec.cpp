@@ -23,6 +23,7 @@ std::vector<ParamInfo> MakeTable() {
   const ModelConstants m;
   const CavParameters p;
   const IpoptSolver::Options o;
+  const MeshRefinement::Options mr;
   return {
       {"nodes", K::kInteger, int64_t{100}, 4, 400, false, {}, "LGL nodes M = N + 1"},
       {"k1", K::kReal, p.k1, 0, 1e6, false, {}, "weight of the alpha-deviation term (spec §5)"},
@@ -84,6 +85,20 @@ std::vector<ParamInfo> MakeTable() {
       {"guidance_solve_budget_s", K::kReal, 0.0, 0, 1000, false, {},
        "wall-clock deadline of one re-solve [s] (abandoned past it); 0: one guidance cycle", true,
        "guidance"},
+      // Schema v5: the segmented mesh (issue 12).
+      {"mesh", K::kText, std::string("fixed"), 0, 0, false, {"fixed", "adaptive"},
+       "fixed: `segments` equal LGL segments; adaptive: refined from there to mesh_tolerance",
+       true},
+      {"segments", K::kInteger, int64_t{1}, 1, 200, false, {},
+       "LGL segments sharing the `nodes` (the starting mesh when adaptive); 1 = the thesis's", true},
+      {"mesh_tolerance", K::kReal, mr.tolerance, 1e-12, 0.1, false, {},
+       "largest estimated relative error per segment (adaptive mesh)", true},
+      {"mesh_max_passes", K::kInteger, int64_t{mr.max_passes}, 0, 100, false, {},
+       "refinement passes after the first solve (adaptive mesh)", true},
+      {"mesh_min_degree", K::kInteger, int64_t{mr.min_degree}, 2, 60, false, {},
+       "degree of the segments a split makes (adaptive mesh)", true},
+      {"mesh_max_degree", K::kInteger, int64_t{mr.max_degree}, 2, 60, false, {},
+       "highest degree before a segment is split (adaptive mesh)", true},
   };
 }
 
@@ -274,6 +289,12 @@ CaseSolver::Options CaseSpec::SolverOptions() const {
   o.ipopt.linear_solver = std::get<std::string>(Get("linear_solver"));
   o.verify = std::get<bool>(Get("verify"));
   o.verification.step = Real("verify_step_s");
+  o.mesh.kind = Text("mesh") == "adaptive" ? MeshOptions::Kind::kAdaptive : MeshOptions::Kind::kFixed;
+  o.mesh.segments = static_cast<int>(std::get<int64_t>(Get("segments")));
+  o.mesh.refinement.tolerance = Real("mesh_tolerance");
+  o.mesh.refinement.max_passes = static_cast<int>(std::get<int64_t>(Get("mesh_max_passes")));
+  o.mesh.refinement.min_degree = static_cast<int>(std::get<int64_t>(Get("mesh_min_degree")));
+  o.mesh.refinement.max_degree = static_cast<int>(std::get<int64_t>(Get("mesh_max_degree")));
   return o;
 }
 
@@ -334,6 +355,17 @@ bool CaseSpec::IsValid(std::string* why) const {
     }
   if (Real("guidance_step_s") > Real("guidance_cycle_s")) {
     if (why) *why = "guidance_step_s: must not exceed guidance_cycle_s";
+    return false;
+  }
+  const int64_t segments = std::get<int64_t>(Get("segments"));
+  if (segments > Nodes() - 1) {
+    if (why)
+      *why = "segments: " + std::to_string(segments) + " segments need at least " +
+             std::to_string(segments + 1) + " nodes (nodes is " + std::to_string(Nodes()) + ")";
+    return false;
+  }
+  if (std::get<int64_t>(Get("mesh_min_degree")) > std::get<int64_t>(Get("mesh_max_degree"))) {
+    if (why) *why = "mesh_min_degree: must not exceed mesh_max_degree";
     return false;
   }
   const CaseSolver::Options solver = SolverOptions();

@@ -40,6 +40,11 @@ const FieldTable<SolutionRecord>& SolutionFields() {
       MemberField("impact_time_s", &R::impact_time_s),
       MemberField("impacted", &R::impacted),
       MemberField("stages_json", &R::stages_json, /*in_json=*/false),  // JSON has `stages`
+      MemberField("segments", &R::segments),
+      MemberField("zero_mode", &R::zero_mode),
+      MemberField("mesh_max_error", &R::mesh_max_error),
+      MemberField("mesh_tolerance_met", &R::mesh_tolerance_met),
+      MemberField("mesh_passes", &R::mesh_passes),
   };
   return fields;
 }
@@ -76,7 +81,84 @@ SolutionRecord SolutionRecordOf(const CaseResult& r) {
     s.impacted = r.verification->impacted;
   }
   s.stages_json = StagesJson(r).dump();
+  s.segments = r.mesh.NumSegments();
+  s.zero_mode = r.mesh.zero_mode();
+  s.mesh_max_error = r.IsSolutionUsable() ? r.MaxMeshError() : std::numeric_limits<double>::quiet_NaN();
+  s.mesh_tolerance_met = r.mesh_tolerance_met;
+  s.mesh_passes = static_cast<int>(r.passes.size());
   return s;
+}
+
+const FieldTable<SegmentRecord>& SegmentFields() {
+  using R = SegmentRecord;
+  static const FieldTable<R> fields = {
+      MemberField("break_start", &R::break_start), MemberField("break_end", &R::break_end),
+      MemberField("t_start_s", &R::t_start_s),     MemberField("t_end_s", &R::t_end_s),
+      MemberField("degree", &R::degree),           MemberField("first_node", &R::first_node),
+      MemberField("max_error", &R::max_error),
+  };
+  return fields;
+}
+
+std::vector<SegmentRecord> SegmentRecordsOf(const CaseResult& r) {
+  std::vector<SegmentRecord> rows;
+  if (!r.trajectory) return rows;
+  const Mesh& m = r.mesh;
+  const double tf = r.trajectory->FinalTime();
+  for (int s = 0; s < m.NumSegments(); ++s) {
+    SegmentRecord x;
+    x.break_start = m.Break(s);
+    x.break_end = m.Break(s + 1);
+    x.t_start_s = x.break_start * tf;
+    x.t_end_s = x.break_end * tf;
+    x.degree = m.Degree(s);
+    x.first_node = m.Offset(s);
+    x.max_error = s < int(r.mesh_errors.size()) ? r.mesh_errors[s]
+                                                : std::numeric_limits<double>::quiet_NaN();
+    rows.push_back(x);
+  }
+  return rows;
+}
+
+Mesh MeshOf(const std::vector<SegmentRecord>& segments, bool zero_mode) {
+  if (segments.empty()) throw std::invalid_argument("a mesh needs at least one segment");
+  std::vector<double> breaks = {segments.front().break_start};
+  std::vector<int> degrees;
+  for (const SegmentRecord& s : segments) {
+    breaks.push_back(s.break_end);
+    degrees.push_back(s.degree);
+  }
+  return Mesh(std::move(breaks), std::move(degrees), zero_mode);
+}
+
+const FieldTable<MeshPassRecord>& MeshPassFields() {
+  using R = MeshPassRecord;
+  static const FieldTable<R> fields = {
+      MemberField("segments", &R::segments),       MemberField("nodes", &R::nodes),
+      MemberField("status", &R::status),           MemberField("iterations", &R::iterations),
+      MemberField("seconds", &R::seconds),         MemberField("cost_J", &R::cost_J),
+      MemberField("max_error", &R::max_error),     MemberField("breaks_json", &R::breaks_json),
+      MemberField("degrees_json", &R::degrees_json),
+  };
+  return fields;
+}
+
+std::vector<MeshPassRecord> MeshPassRecordsOf(const CaseResult& r) {
+  std::vector<MeshPassRecord> rows;
+  for (const MeshPass& p : r.passes) {
+    MeshPassRecord x;
+    x.segments = p.mesh.NumSegments();
+    x.nodes = p.mesh.NumNodes();
+    x.status = ToString(p.status);
+    x.iterations = p.iterations;
+    x.seconds = p.seconds;
+    x.cost_J = p.cost;
+    x.max_error = p.errors.empty() ? std::numeric_limits<double>::quiet_NaN() : p.max_error;
+    x.breaks_json = nlohmann::json(p.mesh.breaks()).dump();
+    x.degrees_json = nlohmann::json(p.mesh.degrees()).dump();
+    rows.push_back(std::move(x));
+  }
+  return rows;
 }
 
 const FieldTable<FlightRecord>& FlightFields() {

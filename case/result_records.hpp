@@ -50,9 +50,39 @@ struct SolutionRecord {
   std::optional<double> e_pos_m, e_speed_mps, impact_time_s;  // with verification
   std::optional<bool> impacted;
   std::string stages_json;  // the continuation record (JSON text)
+  // The final mesh (schema v5).
+  int segments = 1;
+  bool zero_mode = false;
+  double mesh_max_error = 0;
+  bool mesh_tolerance_met = true;
+  int mesh_passes = 1;
 };
 const FieldTable<SolutionRecord>& SolutionFields();
 SolutionRecord SolutionRecordOf(const CaseResult& result);
+
+/// A `mesh_segment` row: one segment of a solution's final mesh (the
+/// segment number is the row's index).
+struct SegmentRecord {
+  double break_start = 0, break_end = 0, t_start_s = 0, t_end_s = 0;
+  int degree = 0, first_node = 0;
+  double max_error = 0;
+};
+const FieldTable<SegmentRecord>& SegmentFields();
+std::vector<SegmentRecord> SegmentRecordsOf(const CaseResult& result);
+/// The mesh the records describe (throws std::invalid_argument if they do not make one).
+Mesh MeshOf(const std::vector<SegmentRecord>& segments, bool zero_mode);
+
+/// A `mesh_pass` row: one solve of the refinement loop (the pass number is
+/// the row's index).
+struct MeshPassRecord {
+  int segments = 0, nodes = 0;
+  std::string status;
+  int iterations = 0;
+  double seconds = 0, cost_J = 0, max_error = 0;
+  std::string breaks_json, degrees_json;
+};
+const FieldTable<MeshPassRecord>& MeshPassFields();
+std::vector<MeshPassRecord> MeshPassRecordsOf(const CaseResult& result);
 
 /// A `guidance_run` row: how a closed-loop flight ended (SI; NULL reads as NaN).
 struct FlightRecord {

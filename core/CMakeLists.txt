@@ -2,6 +2,10 @@ add_library(cavopt_core
   cav_parameters.cpp
   canonical_units.cpp
   lgl.cpp
+  mesh.cpp
+  segmented_interpolant.cpp
+  mesh_error.cpp
+  mesh_refinement.cpp
   barycentric_interpolant.cpp
   trajectory.cpp
   cav_transcription.cpp

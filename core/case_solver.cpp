@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "core/continuation.hpp"
+#include "core/mesh_error.hpp"
 
 namespace cavopt {
 
@@ -17,7 +18,32 @@ StartPoint PointOf(const IpoptSolver::Summary& s) {
 }
 }  // namespace
 
+const char* ToString(MeshOptions::Kind kind) {
+  return kind == MeshOptions::Kind::kAdaptive ? "adaptive" : "fixed";
+}
+
+bool MeshOptions::IsValid(std::string* why) const {
+  if (segments < 1 || segments > 1000) {
+    if (why) *why = "segments: must lie in [1, 1000]";
+    return false;
+  }
+  return refinement.IsValid(why);
+}
+
+Mesh StartingMesh(const MeshOptions& options, int nodes) {
+  // The thesis's single segment has no zero mode; every other mesh has.
+  const bool zero_mode = options.segments > 1 || options.kind == MeshOptions::Kind::kAdaptive;
+  return Mesh::Uniform(options.segments, nodes, zero_mode);
+}
+
+double CaseResult::MaxMeshError() const {
+  double e = 0.0;
+  for (double x : mesh_errors) e = std::max(e, x);
+  return e;
+}
+
 bool CaseSolver::Options::IsValid(std::string* why) const {
+  if (!mesh.IsValid(why)) return false;
   if (!ipopt.IsValid(why)) return false;
   if (!guess.IsValid(why)) return false;
   for (int m : ladder)
@@ -39,18 +65,19 @@ int CaseResult::TotalIterations() const {
 }
 
 CaseSeed CaseResult::AsSeed(const CavParameters& params) const {
-  return CaseSeed{params, nodes, PointOf(summary)};
+  return CaseSeed{params, mesh, PointOf(summary)};
 }
 
 namespace {
-CaseResult AdoptUnguarded(const CavParameters& params, int nodes, const StartPoint& solution,
-                          const std::string& source,
+CaseResult AdoptUnguarded(const CavParameters& params, const Mesh& mesh,
+                          const StartPoint& solution, const std::string& source,
                           const std::optional<ReportedFigures>& reported) {
   const auto t0 = std::chrono::steady_clock::now();
   CaseResult r;
-  r.nodes = nodes;
+  r.nodes = mesh.NumNodes();
+  r.mesh = mesh;
   r.seed_source = source;
-  const CavTranscription to(params, nodes - 1);
+  const CavTranscription to(params, mesh);
   if (solution.x.size() != to.NumVariables() || !solution.x.allFinite()) {
     r.summary.status = SolveStatus::kInvalidInput;
     r.summary.message = "adopted solution: wrong size or non-finite";
@@ -72,9 +99,79 @@ CaseResult AdoptUnguarded(const CavParameters& params, int nodes, const StartPoi
   }
   r.trajectory = to.Decode(s.x);
   r.metrics = ComputeMetrics(to, s.x);
-  r.stages.push_back({nodes, s.status, 0, 0.0, s.objective});
+  r.mesh_errors = EstimateMeshError(to, s.x);
+  r.stages.push_back({r.nodes, mesh.NumSegments(), s.status, 0, 0.0, s.objective});
   r.total_seconds = Since(t0);
   return r;
+}
+
+std::string SeedName(const Mesh& mesh) {
+  std::string name = "seed(M=" + std::to_string(mesh.NumNodes());
+  if (mesh.NumSegments() > 1) name += ",K=" + std::to_string(mesh.NumSegments());
+  return name + ")";
+}
+
+// The final rung: one solve on a fixed mesh, or the refinement loop.
+void SolveOnMesh(const CaseSolver::Options& options, const CavParameters& params,
+                 const Mesh& start_mesh, StartPoint start, CaseResult* r) {
+  const MeshOptions& mo = options.mesh;
+  const bool adaptive = mo.kind == MeshOptions::Kind::kAdaptive;
+  Mesh mesh = start_mesh;
+  std::optional<CavTranscription> kept;  // the last converged pass
+  IpoptSolver::Summary kept_summary;
+  std::string note;
+  for (int pass = 0;; ++pass) {
+    const auto t_pass = std::chrono::steady_clock::now();
+    CavTranscription to(params, mesh);
+    IpoptSolver::Options io = options.ipopt;
+    if (mesh.NumSegments() > 1) io.mumps_pivot_order = options.segmented_mumps_pivot_order;
+    IpoptSolver::Summary s;
+    IpoptSolver::Solve(io, to, start, &s);
+    r->stages.push_back(
+        {mesh.NumNodes(), mesh.NumSegments(), s.status, s.iterations, s.solve_seconds, s.objective});
+    MeshPass mp{pass, mesh, s.status, s.iterations, 0.0, s.objective, 0.0, {}};
+    if (s.x.size() == to.NumVariables() && s.x.allFinite()) {
+      mp.errors = EstimateMeshError(to, s.x);
+      for (double e : mp.errors) mp.max_error = std::max(mp.max_error, e);
+    }
+    mp.seconds = Since(t_pass);
+    r->passes.push_back(mp);
+    const double tol = mo.refinement.tolerance;
+    if (!s.Converged() && kept) {  // a refined mesh failed: keep the last good one
+      note = "refinement pass " + std::to_string(pass) + " ended " + ToString(s.status) +
+             "; the solution of pass " + std::to_string(pass - 1) + " is kept";
+      break;
+    }
+    kept.emplace(std::move(to));
+    kept_summary = std::move(s);
+    if (!adaptive || !kept_summary.Converged() || mp.max_error <= tol) break;
+    if (pass >= mo.refinement.max_passes) {
+      note = "mesh tolerance not met after " + std::to_string(pass) + " refinement passes";
+      break;
+    }
+    const Mesh next = RefineMesh(mesh, mp.errors, mo.refinement);
+    if (next.NumNodes() > mo.refinement.max_nodes) {
+      note = "mesh tolerance not met: the next mesh would have " +
+             std::to_string(next.NumNodes()) + " nodes (mesh_max_nodes " +
+             std::to_string(mo.refinement.max_nodes) + ")";
+      break;
+    }
+    const CavTranscription next_to(params, next);
+    start = TransferSolution(*kept, PointOf(kept_summary), next_to);
+    mesh = next;
+  }
+  const CavTranscription& to = *kept;
+  r->summary = std::move(kept_summary);
+  r->mesh = to.mesh();
+  r->nodes = r->mesh.NumNodes();
+  if (!note.empty()) r->summary.message += " (" + note + ")";
+  if (r->summary.x.size() == to.NumVariables()) {
+    r->trajectory = to.Decode(r->summary.x);
+    r->metrics = ComputeMetrics(to, r->summary.x);
+    r->mesh_errors = EstimateMeshError(to, r->summary.x);
+  }
+  r->mesh_tolerance_met =
+      !adaptive || (r->summary.Converged() && r->MaxMeshError() <= mo.refinement.tolerance);
 }
 
 CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameters& params,
@@ -89,50 +186,46 @@ CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameter
     r.summary.message = why;
     return r;
   }
+  const Mesh target = StartingMesh(options.mesh, nodes);
 
-  // The starting rung: a seed's grid, or the guess sampled on the first rung.
+  // The starting rung: a seed's mesh, or the guess sampled on the first rung.
   std::optional<CavTranscription> from;
   StartPoint point;
   std::vector<int> rungs;
   if (seed) {
-    from.emplace(seed->params, seed->nodes - 1);
+    from.emplace(seed->params, seed->mesh);
     point = seed->point;
-    r.seed_source = "seed(M=" + std::to_string(seed->nodes) + ")";
+    r.seed_source = SeedName(seed->mesh);
   } else {
     r.guess = GenerateInitialGuess(params, options.guess);
     r.seed_source = "guess";
     for (int m : options.ladder)
       if (m < nodes) rungs.push_back(m);
   }
-  rungs.push_back(nodes);
 
-  for (size_t i = 0; i < rungs.size(); ++i) {
-    const bool last = i + 1 == rungs.size();
-    CavTranscription to(params, rungs[i] - 1);
+  // Continuation rungs: single segments that only make a seed.
+  for (int m : rungs) {
+    CavTranscription to(params, m - 1);
     StartPoint start = from ? TransferSolution(*from, point, to)
                             : StartPoint{to.Sample(r.guess->trajectory), {}, {}, {}};
     IpoptSolver::Options io = options.ipopt;
-    if (!last) io.tolerance = std::max(io.tolerance, options.ladder_tolerance);
+    io.tolerance = std::max(io.tolerance, options.ladder_tolerance);
     IpoptSolver::Summary s;
     IpoptSolver::Solve(io, to, start, &s);
-    r.stages.push_back({rungs[i], s.status, s.iterations, s.solve_seconds, s.objective});
-    if (last) {
-      r.summary = std::move(s);
-      if (r.summary.x.size() == to.NumVariables()) {
-        r.trajectory = to.Decode(r.summary.x);
-        r.metrics = ComputeMetrics(to, r.summary.x);
-      }
-      break;
-    }
+    r.stages.push_back({m, 1, s.status, s.iterations, s.solve_seconds, s.objective});
     if (!s.Converged()) {  // a failed rung: the case fails with that reason
       r.summary = std::move(s);
-      r.summary.message += " (at continuation rung M=" + std::to_string(rungs[i]) + ")";
+      r.summary.message += " (at continuation rung M=" + std::to_string(m) + ")";
       r.total_seconds = Since(t0);
       return r;
     }
     point = PointOf(s);
     from.emplace(to);
   }
+  const CavTranscription first(params, target);
+  StartPoint start = from ? TransferSolution(*from, point, first)
+                          : StartPoint{first.Sample(r.guess->trajectory), {}, {}, {}};
+  SolveOnMesh(options, params, target, std::move(start), &r);
   if (options.verify && r.trajectory)
     r.verification = VerifyByPropagation(params, *r.trajectory, options.verification);
   r.total_seconds = Since(t0);
@@ -150,14 +243,14 @@ CaseResult Failed(int nodes, SolveStatus status, const std::string& what) {
 }
 }  // namespace
 
-CaseResult AdoptSolution(const CavParameters& params, int nodes, const StartPoint& solution,
+CaseResult AdoptSolution(const CavParameters& params, const Mesh& mesh, const StartPoint& solution,
                          const std::string& source, const std::optional<ReportedFigures>& reported) {
   try {
-    return AdoptUnguarded(params, nodes, solution, source, reported);
+    return AdoptUnguarded(params, mesh, solution, source, reported);
   } catch (const std::invalid_argument& e) {
-    return Failed(nodes, SolveStatus::kInvalidInput, e.what());
+    return Failed(mesh.NumNodes(), SolveStatus::kInvalidInput, e.what());
   } catch (const std::exception& e) {
-    return Failed(nodes, SolveStatus::kInternalError, e.what());
+    return Failed(mesh.NumNodes(), SolveStatus::kInternalError, e.what());
   }
 }
 
@@ -180,11 +273,24 @@ std::string CaseResult::Report() const {
   s << summary.Report();
   std::snprintf(line, sizeof line, "%-22s %d (%s)\n", "Nodes", nodes, seed_source.c_str());
   s << line;
-  for (const StageRecord& st : stages) {
-    std::snprintf(line, sizeof line, "  stage M=%-4d %-18s %4d it %8.3f s  J=%.6e\n", st.nodes,
-                  ToString(st.status), st.iterations, st.seconds, st.cost);
+  if (mesh.NumSegments() > 1 || passes.size() > 1) {
+    std::snprintf(line, sizeof line, "%-22s %d segments, max error %.2e%s\n", "Mesh",
+                  mesh.NumSegments(), MaxMeshError(),
+                  mesh_tolerance_met ? "" : " (tolerance not met)");
     s << line;
   }
+  for (const StageRecord& st : stages) {
+    std::snprintf(line, sizeof line, "  stage M=%-4d K=%-3d %-18s %4d it %8.3f s  J=%.6e\n",
+                  st.nodes, st.segments, ToString(st.status), st.iterations, st.seconds, st.cost);
+    s << line;
+  }
+  if (passes.size() > 1)
+    for (const MeshPass& p : passes) {
+      std::snprintf(line, sizeof line, "  mesh pass %d: M=%-4d K=%-3d %4d it %7.3f s  error %.2e\n",
+                    p.pass, p.mesh.NumNodes(), p.mesh.NumSegments(), p.iterations, p.seconds,
+                    p.max_error);
+      s << line;
+    }
   const SolutionMetrics& m = metrics;
   std::snprintf(line, sizeof line, "%-22s %.6e (T1 %.4e, T2 %.4e, T3 %.4e)\n", "Cost J", m.cost_J,
                 m.term1, m.term2, m.term3);

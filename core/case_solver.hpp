@@ -14,6 +14,8 @@
 #include "core/derived_outputs.hpp"
 #include "core/initial_guess.hpp"
 #include "core/ipopt_solver.hpp"
+#include "core/mesh.hpp"
+#include "core/mesh_refinement.hpp"
 #include "core/rk4_propagator.hpp"
 
 namespace cavopt {
@@ -21,29 +23,51 @@ namespace cavopt {
 /// A converged solution that seeds another solve (warm start).
 struct CaseSeed {
   CavParameters params;
-  int nodes = 0;       // M of the seed's grid
+  Mesh mesh;           // the seed's mesh (any: it is interpolated onto the target's)
   StartPoint point;    // its primal and dual solution (canonical NLP units)
 };
 
 /// One Ipopt run of a case (a rung of the continuation ladder or the last).
 struct StageRecord {
   int nodes = 0;
+  int segments = 1;
   SolveStatus status = SolveStatus::kInternalError;
   int iterations = 0;
   double seconds = 0.0;
   double cost = 0.0;
 };
 
+/// One solve of the mesh-refinement loop and the error estimate of its answer.
+struct MeshPass {
+  int pass = 0;  // 0 = the starting mesh
+  Mesh mesh;
+  SolveStatus status = SolveStatus::kInternalError;
+  int iterations = 0;
+  double seconds = 0.0;            // the solve and the estimate
+  double cost = 0.0;
+  double max_error = 0.0;          // largest segment error (mesh_error.hpp)
+  std::vector<double> errors;      // per segment
+};
+
 struct CaseResult {
-  int nodes = 0;
-  IpoptSolver::Summary summary;  // of the final solve at `nodes`
+  int nodes = 0;                 // the final mesh's node count
+  Mesh mesh;                     // the final mesh
+  IpoptSolver::Summary summary;  // of the final solve on `mesh`
   std::vector<StageRecord> stages;
+  /// The refinement loop's passes (one for a fixed mesh), and whether the
+  /// final mesh meets the tolerance (always true for a fixed mesh).
+  std::vector<MeshPass> passes;
+  bool mesh_tolerance_met = true;
+  /// The final solution's estimated error per segment (mesh_error.hpp).
+  std::vector<double> mesh_errors;
   std::optional<GuessResult> guess;  // when the program made its own guess
   std::optional<LglTrajectory> trajectory;
   SolutionMetrics metrics;
   std::optional<Verification> verification;
   double total_seconds = 0.0;  // guess + all stages + verification
   std::string seed_source;     // "guess" or "seed(M=...)"
+
+  double MaxMeshError() const;
 
   bool Converged() const { return summary.Converged(); }
   /// A trajectory exists (converged or not): it can be stored, plotted, verified.
@@ -54,8 +78,22 @@ struct CaseResult {
   std::string Report() const;
 };
 
+/// Which mesh a case is solved on (issue 12). Fixed: `segments` equal
+/// segments sharing the case's nodes (one = the thesis's global segment).
+/// Adaptive: that mesh to start with, refined until every segment's error
+/// estimate meets refinement.tolerance or refinement.max_passes is spent.
+struct MeshOptions {
+  enum class Kind { kFixed, kAdaptive };
+  Kind kind = Kind::kFixed;
+  int segments = 1;
+  MeshRefinement::Options refinement;
+  bool IsValid(std::string* why) const;
+};
+const char* ToString(MeshOptions::Kind kind);
+
 struct CaseSolver {
   struct Options {
+    MeshOptions mesh;
     IpoptSolver::Options ipopt;
     GuessOptions guess;
     /// Node counts solved in turn before the target when starting from the
@@ -64,17 +102,26 @@ struct CaseSolver {
     std::vector<int> ladder = {25, 50};
     /// Tolerance of the intermediate rungs (they only make a seed).
     double ladder_tolerance = 1e-6;
+    /// MUMPS ordering on meshes of more than one segment: their KKT is
+    /// block-banded, where METIS (5) measured 19 ms per iteration against
+    /// PORD's 35 ms (M = 201, K = 20); the global segment keeps
+    /// ipopt.mumps_pivot_order.
+    int segmented_mumps_pivot_order = 5;
     bool verify = false;
     PropagationOptions verification;  // h = 0.001 s by default (spec §8)
     bool IsValid(std::string* why) const;
   };
 };
 
-/// Solves a case at M = `nodes` from `seed`, or from the program's own guess.
+/// Solves a case on options.mesh with `nodes` nodes in all (the starting
+/// mesh's, when adaptive) from `seed`, or from the program's own guess.
 /// Never throws: an unusable case or seed is a status (kInvalidInput) and a
 /// message in the summary.
 CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& params,
                      int nodes, const CaseSeed* seed = nullptr);
+
+/// The starting mesh of options.mesh for `nodes` nodes.
+Mesh StartingMesh(const MeshOptions& options, int nodes);
 
 /// A solution already found for exactly this case (a stored one): what
 /// SolveCase returned for it, without solving again. Status converged with 0
@@ -86,7 +133,7 @@ CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& pa
 struct ReportedFigures {
   double objective = 0.0, scaled_violation = 0.0, dual_infeasibility = 0.0;
 };
-CaseResult AdoptSolution(const CavParameters& params, int nodes, const StartPoint& solution,
+CaseResult AdoptSolution(const CavParameters& params, const Mesh& mesh, const StartPoint& solution,
                          const std::string& source,
                          const std::optional<ReportedFigures>& reported = std::nullopt);
 

@@ -40,9 +40,14 @@ std::array<T, kNodeDim> Seed(const std::array<double, kNodeDim>& z) {
 }  // namespace
 
 CavTranscription::CavTranscription(const CavParameters& params, int degree)
-    : params_(params), units_(params.model), grid_(MakeLglGrid(degree)),
-      num_nodes_(degree + 1) {
-  if (degree < 2) throw std::invalid_argument("CavTranscription: degree N must be >= 2");
+    : CavTranscription(params, degree >= 2 ? Mesh::Single(degree)
+                                           : throw std::invalid_argument(
+                                                 "CavTranscription: degree N must be >= 2")) {}
+
+CavTranscription::CavTranscription(const CavParameters& params, const Mesh& mesh)
+    : params_(params), units_(params.model), mesh_(mesh), num_nodes_(mesh.NumNodes()),
+      num_zero_modes_(mesh.zero_mode() ? kStateDim * mesh.NumSegments() : 0) {
+  if (num_nodes_ < 3) throw std::invalid_argument("CavTranscription: a mesh needs >= 3 nodes");
   std::string why;
   if (!params.IsValid(&why)) throw std::invalid_argument("CavTranscription: " + why);
   ctx_.c = units_.Scale(params.model);
@@ -60,7 +65,31 @@ CavTranscription::CavTranscription(const CavParameters& params, int degree)
   for (int j = 3; j < 6; ++j) to_canonical_[j] = 1.0 / units_.velocity;
   to_canonical_[kAlpha] = to_canonical_[kSigma] = 1.0;
   to_canonical_[kStateDim + kUAlpha] = to_canonical_[kStateDim + kUSigma] = units_.time;
+  for (int s = 0; s < mesh_.NumSegments(); ++s) grids_.push_back(MakeLglGrid(mesh_.Degree(s)));
+  node_weight_.assign(num_nodes_, 0.0);
+  for (int s = 0; s < mesh_.NumSegments(); ++s)
+    for (int j = 0; j <= mesh_.Degree(s); ++j)
+      node_weight_[mesh_.Offset(s) + j] += mesh_.Fraction(s) * grids_[s].weights(j);
+  BuildRows();
   BuildPatterns();
+}
+
+void CavTranscription::BuildRows() {
+  int row = 0;
+  path_base_.assign(num_nodes_, -1);
+  defect_base_.resize(mesh_.NumSegments());
+  for (int s = 0; s < mesh_.NumSegments(); ++s) {
+    defect_base_[s].resize(mesh_.Degree(s) + 1);
+    for (int j = 0; j <= mesh_.Degree(s); ++j) {
+      defect_base_[s][j] = row;
+      row += kStateDim;
+      if (s == 0 || j > 0) {  // a shared node's path rows come with its first segment
+        path_base_[mesh_.Offset(s) + j] = row;
+        row += kNumPath;
+      }
+    }
+  }
+  gamma_row_ = row + 1;  // the heat row, then the flight-path angle row
 }
 
 std::array<double, kNodeDim> CavTranscription::NodeVars(const Eigen::VectorXd& z, int k) const {
@@ -100,11 +129,18 @@ void CavTranscription::Bounds(Eigen::VectorXd* x_lo, Eigen::VectorXd* x_up,
   if (p.sigma0) (*x_lo)(Var(0, kSigma)) = (*x_up)(Var(0, kSigma)) = *p.sigma0;
   (*x_lo)(TfIndex()) = p.tf_min / units_.time;
   (*x_up)(TfIndex()) = p.tf_max / units_.time;
+  for (int v = TfIndex() + 1; v < n; ++v) {  // zero modes are free
+    (*x_lo)(v) = -kInf;
+    (*x_up)(v) = kInf;
+  }
 
   g_lo->resize(m);
   g_up->resize(m);
+  for (int s = 0; s < mesh_.NumSegments(); ++s)
+    for (int j = 0; j <= mesh_.Degree(s); ++j)
+      for (int i = 0; i < kStateDim; ++i)
+        (*g_lo)(DefectRow(s, j, i)) = (*g_up)(DefectRow(s, j, i)) = 0.0;
   for (int k = 0; k < num_nodes_; ++k) {
-    for (int i = 0; i < kStateDim; ++i) (*g_lo)(DefectRow(k, i)) = (*g_up)(DefectRow(k, i)) = 0.0;
     (*g_lo)(PathRow(k, kPathRadius)) = 1.0;  // |r| >= Re
     (*g_up)(PathRow(k, kPathRadius)) = p.position_bound / units_.length;
     (*g_lo)(PathRow(k, kPathSpeed)) = p.speed_min / units_.velocity;
@@ -133,7 +169,7 @@ double CavTranscription::Cost(const Eigen::VectorXd& z) const {
   for (int k = 0; k < num_nodes_; ++k) {
     const auto v = NodeVars(z, k);
     const auto t = CostTerms(v, ctx_);
-    sum += grid_.weights(k) * (ctx_.k1 * t[0] + ctx_.k2 * t[1] + ctx_.k3 * t[2]);
+    sum += node_weight_[k] * (ctx_.k1 * t[0] + ctx_.k2 * t[1] + ctx_.k3 * t[2]);
   }
   return h * sum;  // spec Eq. 4.20
 }
@@ -143,7 +179,7 @@ void CavTranscription::CostGradient(const Eigen::VectorXd& z, Eigen::VectorXd* g
   const double h = 0.5 * z(TfIndex());
   double sum = 0.0;
   for (int k = 0; k < num_nodes_; ++k) {
-    const double w = grid_.weights(k);
+    const double w = node_weight_[k];
     const double ea = (z(Var(k, kAlpha)) - ctx_.alpha_hat) / ctx_.half_alpha_max;
     const double ua = z(Var(k, kStateDim + kUAlpha)) / ctx_.u_alpha_max;
     const double us = z(Var(k, kStateDim + kUSigma)) / ctx_.u_sigma_max;
@@ -157,17 +193,29 @@ void CavTranscription::CostGradient(const Eigen::VectorXd& z, Eigen::VectorXd* g
 
 void CavTranscription::Constraints(const Eigen::VectorXd& z, Eigen::VectorXd* g) const {
   g->resize(NumConstraints());
-  const double h = 0.5 * z(TfIndex());
-  Eigen::MatrixXd xs(num_nodes_, kStateDim);
-  for (int k = 0; k < num_nodes_; ++k)
-    for (int i = 0; i < kStateDim; ++i) xs(k, i) = z(Var(k, i));
-  const Eigen::MatrixXd dx = grid_.d * xs;
+  const double tf = z(TfIndex());
+  const double h = 0.5 * tf;
+  std::vector<NodeValues<double>> nodes(num_nodes_);
   double heat = 0.0;
   for (int k = 0; k < num_nodes_; ++k) {
-    const NodeValues<double> n = EvaluateNode(NodeVars(z, k), ctx_);
-    for (int i = 0; i < kStateDim; ++i) (*g)(DefectRow(k, i)) = dx(k, i) - h * n.f[i];
-    for (int p = 0; p < kNumPath; ++p) (*g)(PathRow(k, p)) = n.path[p];
-    heat += grid_.weights(k) * n.heat_rate;
+    nodes[k] = EvaluateNode(NodeVars(z, k), ctx_);
+    for (int p = 0; p < kNumPath; ++p) (*g)(PathRow(k, p)) = nodes[k].path[p];
+    heat += node_weight_[k] * nodes[k].heat_rate;
+  }
+  for (int s = 0; s < mesh_.NumSegments(); ++s) {  // spec §6: D x - h_s f = 0
+    const int m = mesh_.Degree(s) + 1, o = mesh_.Offset(s);
+    const double hs = 0.5 * tf * mesh_.Fraction(s);
+    Eigen::MatrixXd xs(m, kStateDim);
+    for (int k = 0; k < m; ++k)
+      for (int i = 0; i < kStateDim; ++i) xs(k, i) = z(Var(o + k, i));
+    const Eigen::MatrixXd dx = grids_[s].d * xs;
+    for (int k = 0; k < m; ++k)
+      for (int i = 0; i < kStateDim; ++i)
+        (*g)(DefectRow(s, k, i)) = dx(k, i) - hs * nodes[o + k].f[i];
+    if (num_zero_modes_)
+      for (int k = 0; k < m; ++k)
+        for (int i = 0; i < kStateDim; ++i)
+          (*g)(DefectRow(s, k, i)) -= z(ZeroModeIndex(s, i)) * grids_[s].legendre(k);
   }
   (*g)(HeatRow()) = h * heat;
   State<double> xf;
@@ -176,31 +224,36 @@ void CavTranscription::Constraints(const Eigen::VectorXd& z, Eigen::VectorXd* g)
 }
 
 void CavTranscription::BuildPatterns() {
-  const int m = num_nodes_, tf = TfIndex();
+  const int tf = TfIndex();
   auto add = [](SparsityPattern& s, int r, int c) {
     s.rows.push_back(r);
     s.cols.push_back(c);
   };
   // The order here is the order JacobianValues writes in.
-  for (int k = 0; k < m; ++k) {
-    for (int i = 0; i < kStateDim; ++i) {
-      const int row = DefectRow(k, i);
-      for (int l = 0; l < m; ++l)
-        if (l != k) add(jac_, row, Var(l, i));
-      for (int j : DefectDeps(i)) add(jac_, row, Var(k, j));
-      add(jac_, row, tf);
+  for (int s = 0; s < mesh_.NumSegments(); ++s) {
+    const int m = mesh_.Degree(s) + 1, o = mesh_.Offset(s);
+    for (int k = 0; k < m; ++k) {
+      for (int i = 0; i < kStateDim; ++i) {
+        const int row = DefectRow(s, k, i);
+        for (int l = 0; l < m; ++l)
+          if (l != k) add(jac_, row, Var(o + l, i));
+        for (int j : DefectDeps(i)) add(jac_, row, Var(o + k, j));
+        add(jac_, row, tf);
+        if (num_zero_modes_) add(jac_, row, ZeroModeIndex(s, i));
+      }
+      if (s == 0 || k > 0)
+        for (int p = 0; p < kNumPath; ++p)
+          for (int j : PathDeps(p)) add(jac_, PathRow(o + k, p), Var(o + k, j));
     }
-    for (int p = 0; p < kNumPath; ++p)
-      for (int j : PathDeps(p)) add(jac_, PathRow(k, p), Var(k, j));
   }
-  for (int k = 0; k < m; ++k)
+  for (int k = 0; k < num_nodes_; ++k)
     for (int j = 0; j < 6; ++j) add(jac_, HeatRow(), Var(k, j));
   add(jac_, HeatRow(), tf);
-  for (int j = 0; j < 6; ++j) add(jac_, GammaRow(), Var(m - 1, j));
+  for (int j = 0; j < 6; ++j) add(jac_, GammaRow(), Var(num_nodes_ - 1, j));
 
   // Hessian: a dense 10x10 lower triangle per node plus the tf row; tf enters
   // the Lagrangian only linearly, so (tf, tf) is structurally zero.
-  for (int k = 0; k < m; ++k) {
+  for (int k = 0; k < num_nodes_; ++k) {
     for (int i = 0; i < kNodeDim; ++i)
       for (int j = 0; j <= i; ++j) add(hess_, Var(k, i), Var(k, j));
     for (int j = 0; j < kNodeDim; ++j) add(hess_, tf, Var(k, j));
@@ -209,31 +262,38 @@ void CavTranscription::BuildPatterns() {
 
 void CavTranscription::JacobianValues(const Eigen::VectorXd& z, double* values) const {
   using J1 = Jet1<kNodeDim>;
-  const int m = num_nodes_;
-  const double h = 0.5 * z(TfIndex());
-  std::vector<NodeValues<J1>> nodes(m);
+  const double tf = z(TfIndex());
+  const double h = 0.5 * tf;
+  std::vector<NodeValues<J1>> nodes(num_nodes_);
+  for (int k = 0; k < num_nodes_; ++k) nodes[k] = EvaluateNode(Seed<J1>(NodeVars(z, k)), ctx_);
   int e = 0;
-  for (int k = 0; k < m; ++k) {
-    nodes[k] = EvaluateNode(Seed<J1>(NodeVars(z, k)), ctx_);
-    const NodeValues<J1>& n = nodes[k];
-    for (int i = 0; i < kStateDim; ++i) {
-      for (int l = 0; l < m; ++l)
-        if (l != k) values[e++] = grid_.d(k, l);
-      for (int j : DefectDeps(i)) values[e++] = (j == i ? grid_.d(k, k) : 0.0) - h * n.f[i].g[j];
-      values[e++] = -0.5 * n.f[i].v;
+  for (int s = 0; s < mesh_.NumSegments(); ++s) {
+    const int m = mesh_.Degree(s) + 1, o = mesh_.Offset(s);
+    const double frac = mesh_.Fraction(s), hs = 0.5 * tf * frac;
+    const Eigen::MatrixXd& d = grids_[s].d;
+    for (int k = 0; k < m; ++k) {
+      const NodeValues<J1>& n = nodes[o + k];
+      for (int i = 0; i < kStateDim; ++i) {
+        for (int l = 0; l < m; ++l)
+          if (l != k) values[e++] = d(k, l);
+        for (int j : DefectDeps(i)) values[e++] = (j == i ? d(k, k) : 0.0) - hs * n.f[i].g[j];
+        values[e++] = -0.5 * frac * n.f[i].v;
+        if (num_zero_modes_) values[e++] = -grids_[s].legendre(k);
+      }
+      if (s == 0 || k > 0)
+        for (int p = 0; p < kNumPath; ++p)
+          for (int j : PathDeps(p)) values[e++] = n.path[p].g[j];
     }
-    for (int p = 0; p < kNumPath; ++p)
-      for (int j : PathDeps(p)) values[e++] = n.path[p].g[j];
   }
   double heat = 0.0;
-  for (int k = 0; k < m; ++k) {
-    const double w = grid_.weights(k);
+  for (int k = 0; k < num_nodes_; ++k) {
+    const double w = node_weight_[k];
     for (int j = 0; j < 6; ++j) values[e++] = h * w * nodes[k].heat_rate.g[j];
     heat += w * nodes[k].heat_rate.v;
   }
   values[e++] = 0.5 * heat;
   State<J1> xf;
-  const auto zf = Seed<J1>(NodeVars(z, m - 1));
+  const auto zf = Seed<J1>(NodeVars(z, num_nodes_ - 1));
   for (int i = 0; i < kStateDim; ++i) xf[i] = zf[i];
   const J1 sg = SinFlightPathAngle(xf);
   for (int j = 0; j < 6; ++j) values[e++] = sg.g[j];
@@ -242,20 +302,26 @@ void CavTranscription::JacobianValues(const Eigen::VectorXd& z, double* values) 
 void CavTranscription::HessianValues(const Eigen::VectorXd& z, double obj_factor,
                                      const Eigen::VectorXd& lambda, double* values) const {
   using J2 = Jet2<kNodeDim>;
-  const int m = num_nodes_;
   const double h = 0.5 * z(TfIndex());
   const double lam_heat = lambda(HeatRow());
+  // Each node's defect multipliers, weighted by the fraction of their
+  // segment (h_s = h * fraction); a shared node has two sets.
+  Eigen::MatrixXd lam_f = Eigen::MatrixXd::Zero(num_nodes_, kStateDim);
+  for (int s = 0; s < mesh_.NumSegments(); ++s)
+    for (int j = 0; j <= mesh_.Degree(s); ++j)
+      for (int i = 0; i < kStateDim; ++i)
+        lam_f(mesh_.Offset(s) + j, i) += mesh_.Fraction(s) * lambda(DefectRow(s, j, i));
   int e = 0;
-  for (int k = 0; k < m; ++k) {
-    const double w = grid_.weights(k);
+  for (int k = 0; k < num_nodes_; ++k) {
+    const double w = node_weight_[k];
     const auto zk = Seed<J2>(NodeVars(z, k));
     const NodeValues<J2> n = EvaluateNode(zk, ctx_);
     // psi is multiplied by tf/2 in the Lagrangian; pi is not (see header).
     J2 psi = (obj_factor * w) * n.integrand + (lam_heat * w) * n.heat_rate;
-    for (int i = 0; i < kStateDim; ++i) psi = psi - lambda(DefectRow(k, i)) * n.f[i];
+    for (int i = 0; i < kStateDim; ++i) psi = psi - lam_f(k, i) * n.f[i];
     J2 pi(0.0);
     for (int p = 0; p < kNumPath; ++p) pi = pi + lambda(PathRow(k, p)) * n.path[p];
-    if (k == m - 1) {
+    if (k == num_nodes_ - 1) {
       State<J2> x;
       for (int i = 0; i < kStateDim; ++i) x[i] = zk[i];
       pi = pi + lambda(GammaRow()) * SinFlightPathAngle(x);
@@ -268,12 +334,14 @@ void CavTranscription::HessianValues(const Eigen::VectorXd& z, double obj_factor
 
 Eigen::VectorXd CavTranscription::Sample(const Trajectory& trajectory) const {
   const double tf = trajectory.FinalTime();
+  const Eigen::VectorXd tau = NodeTaus(mesh_);
   Eigen::VectorXd z(NumVariables());
   for (int k = 0; k < num_nodes_; ++k) {
-    const NodeVector v = trajectory.At(0.5 * (grid_.tau(k) + 1.0) * tf);
+    const NodeVector v = trajectory.At(0.5 * (tau(k) + 1.0) * tf);
     for (int j = 0; j < kNodeDim; ++j) z(Var(k, j)) = v(j) * to_canonical_[j];
   }
   z(TfIndex()) = tf / units_.time;
+  for (int v = TfIndex() + 1; v < NumVariables(); ++v) z(v) = 0.0;
   return z;
 }
 
@@ -281,7 +349,7 @@ LglTrajectory CavTranscription::Decode(const Eigen::VectorXd& z) const {
   Eigen::MatrixXd values(num_nodes_, kNodeDim);
   for (int k = 0; k < num_nodes_; ++k)
     for (int j = 0; j < kNodeDim; ++j) values(k, j) = z(Var(k, j)) / to_canonical_[j];
-  return LglTrajectory(grid_.tau, z(TfIndex()) * units_.time, std::move(values));
+  return LglTrajectory(mesh_, z(TfIndex()) * units_.time, std::move(values));
 }
 
 }  // namespace cavopt

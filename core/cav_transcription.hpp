@@ -1,8 +1,15 @@
 // The Legendre pseudospectral transcription of the CAV problem (spec §6) into
-// a sparse NLP in canonical units (spec §7). Decision vector, node-major:
-// z = (x_0, u_0, x_1, u_1, ..., x_N, u_N, tf), 10 M + 1 entries.
-// Constraint rows, node-major: for each node k the 8 dynamic defects then the
-// 4 path constraints (|r|, V, q, a); then the heat load; then sin(gamma(tf)).
+// a sparse NLP in canonical units (spec §7), on a Mesh of K LGL segments
+// (issue 12). Decision vector, node-major over the mesh's M nodes:
+// z = (x_0, u_0, x_1, u_1, ..., x_{M-1}, u_{M-1}, tf), 10 M + 1 entries, then
+// with the mesh's zero mode 8 per segment (eps_{s,i}: defect i of segment s
+// is D x - h_s f_i - eps_{s,i} L_N(tau_k)).
+// Adjacent segments share their boundary node (one variable, no continuity
+// row) and each collocates the dynamics there from its own side, as PSOPT
+// does for LGL breakpoints. Constraint rows, in order of segment and local
+// node: the node's 8 dynamic defects of that segment, then, at a node's first
+// appearance, its 4 path constraints (|r|, V, q, a); then the heat load; then
+// sin(gamma(tf)). With one segment this is exactly the thesis's NLP.
 #pragma once
 
 #include <Eigen/Core>
@@ -10,6 +17,7 @@
 #include "core/canonical_units.hpp"
 #include "core/cav_parameters.hpp"
 #include "core/lgl.hpp"
+#include "core/mesh.hpp"
 #include "core/nlp.hpp"
 #include "core/node_functions.hpp"
 #include "core/trajectory.hpp"
@@ -18,11 +26,13 @@ namespace cavopt {
 
 class CavTranscription final : public Nlp {
  public:
-  /// degree N >= 2: M = N + 1 LGL nodes.
+  /// One global segment of degree N >= 2: M = N + 1 LGL nodes.
   CavTranscription(const CavParameters& params, int degree);
+  /// Any mesh of at least 3 nodes whose segments have degree >= 1.
+  CavTranscription(const CavParameters& params, const Mesh& mesh);
 
-  int NumVariables() const override { return kNodeDim * num_nodes_ + 1; }
-  int NumConstraints() const override { return kRowsPerNode * num_nodes_ + 2; }
+  int NumVariables() const override { return kNodeDim * num_nodes_ + 1 + num_zero_modes_; }
+  int NumConstraints() const override { return gamma_row_ + 1; }
   void Bounds(Eigen::VectorXd* x_lo, Eigen::VectorXd* x_up, Eigen::VectorXd* g_lo,
               Eigen::VectorXd* g_up) const override;
   double Cost(const Eigen::VectorXd& z) const override;
@@ -40,30 +50,44 @@ class CavTranscription final : public Nlp {
   /// The SI trajectory a decision vector stands for.
   LglTrajectory Decode(const Eigen::VectorXd& z) const;
 
-  const LglGrid& grid() const { return grid_; }
+  const Mesh& mesh() const { return mesh_; }
+  /// Segment s's LGL grid on [-1, 1].
+  const LglGrid& Grid(int s) const { return grids_[s]; }
+  /// Node k's weight W_k in integral f dt ~ (tf / 2) sum_k W_k f_k: the sum
+  /// over the segments holding it of (segment fraction) x (LGL weight).
+  double NodeWeight(int k) const { return node_weight_[k]; }
   const CanonicalUnits& units() const { return units_; }
   const NodeContext& context() const { return ctx_; }
   int NumNodes() const { return num_nodes_; }
   int Var(int node, int j) const { return kNodeDim * node + j; }
   int TfIndex() const { return kNodeDim * num_nodes_; }
-  int DefectRow(int node, int i) const { return kRowsPerNode * node + i; }
-  int PathRow(int node, int p) const { return kRowsPerNode * node + kStateDim + p; }
-  int HeatRow() const { return kRowsPerNode * num_nodes_; }
-  int GammaRow() const { return kRowsPerNode * num_nodes_ + 1; }
+  /// The zero-mode variable of state i in segment s (mesh().zero_mode() only).
+  int ZeroModeIndex(int s, int i) const { return TfIndex() + 1 + kStateDim * s + i; }
+  /// Defect i of local node j in segment s (global node mesh().Offset(s) + j).
+  int DefectRow(int s, int j, int i) const { return defect_base_[s][j] + i; }
+  int PathRow(int node, int p) const { return path_base_[node] + p; }
+  int HeatRow() const { return gamma_row_ - 1; }
+  int GammaRow() const { return gamma_row_; }
 
   /// Node vector k (state and control) in canonical units.
   std::array<double, kNodeDim> NodeVars(const Eigen::VectorXd& z, int k) const;
 
-  static constexpr int kRowsPerNode = kStateDim + kNumPath;
 
  private:
+  void BuildRows();
   void BuildPatterns();
 
   CavParameters params_;
   CanonicalUnits units_;
   NodeContext ctx_;
-  LglGrid grid_;
+  Mesh mesh_;
+  std::vector<LglGrid> grids_;
   int num_nodes_;
+  int num_zero_modes_ = 0;
+  std::vector<double> node_weight_;
+  std::vector<std::vector<int>> defect_base_;  // [segment][local node]
+  std::vector<int> path_base_;                 // [node]
+  int gamma_row_ = 0;
   SparsityPattern jac_, hess_;
   // Per-node variable scale from SI to canonical, index j of a node vector.
   std::array<double, kNodeDim> to_canonical_;

@@ -11,7 +11,8 @@
 namespace cavopt {
 
 /// The start point for `to` from a solution (primal and dual) of `from`.
-/// Same node count: copied as is. Otherwise interpolated as described above.
+/// Same mesh: copied as is. Otherwise interpolated, segment by segment, as
+/// described above; the meshes need not share any break.
 StartPoint TransferSolution(const CavTranscription& from, const StartPoint& solution,
                             const CavTranscription& to);
 

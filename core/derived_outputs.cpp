@@ -60,11 +60,12 @@ std::vector<std::string> NodeTableColumns() {
           "sigma_deg",    "u_alpha_deg_s", "u_sigma_deg_s", "altitude_km",
           "speed_mps",    "gamma_deg",     "q_kpa",         "qdot_w_m2",
           "heat_load_mj_m2", "accel_g",    "energy_gj",     "downtrack_km",
-          "crosstrack_km", "crosstrack_signed_km"};
+          "crosstrack_km", "crosstrack_signed_km", "segment"};
 }
 
 namespace {
 constexpr int kHeatLoadColumn = 16;
+constexpr int kSegmentColumn = 22;
 
 // Every column but the heat load (an integral, filled by the caller).
 template <typename Row>
@@ -99,10 +100,21 @@ NodeTable MakeNodeTable(const CavParameters& params, const LglTrajectory& tr) {
   const Eigen::VectorXd times = tr.Times();
   const TrackFrame frame(params.r0, params.v0, params.model.re);
   t.rows.resize(m, static_cast<int>(t.columns.size()));
-  for (int k = 0; k < m; ++k) FillPointColumns(t.rows.row(k), times(k), tr.Node(k), params.model, frame);
-  const LglGrid g = MakeLglGrid(m - 1);
-  t.rows.col(kHeatLoadColumn) =
-      CumulativeIntegral(g, t.rows.col(15), 0.5 * tr.FinalTime()) / 1e6;
+  for (int k = 0; k < m; ++k) {
+    FillPointColumns(t.rows.row(k), times(k), tr.Node(k), params.model, frame);
+    t.rows(k, kSegmentColumn) = tr.mesh().SegmentOfNode(k);
+  }
+  // The heat load, segment by segment, each from where the last one ended.
+  const Mesh& mesh = tr.mesh();
+  double start = 0.0;
+  for (int s = 0; s < mesh.NumSegments(); ++s) {
+    const int o = mesh.Offset(s), n = mesh.Degree(s);
+    const Eigen::VectorXd q =
+        CumulativeIntegral(MakeLglGrid(n), t.rows.col(15).segment(o, n + 1),
+                           0.5 * tr.FinalTime() * mesh.Fraction(s));
+    t.rows.col(kHeatLoadColumn).segment(o, n + 1) = (q.array() + start) / 1e6;
+    start += q(n);
+  }
   return t;
 }
 
@@ -110,7 +122,7 @@ NodeTable MakeSampleTable(const CavParameters& params, const LglTrajectory& tr,
                           const Eigen::VectorXd& times) {
   const NodeTable nodes = MakeNodeTable(params, tr);
   // The heat load is the polynomial through its node values, like the state.
-  const BarycentricInterpolant heat(tr.tau(), nodes.rows.col(kHeatLoadColumn));
+  const SegmentedInterpolant heat(tr.mesh(), nodes.rows.col(kHeatLoadColumn));
   NodeTable t;
   t.columns = nodes.columns;
   const TrackFrame frame(params.r0, params.v0, params.model.re);
@@ -118,7 +130,9 @@ NodeTable MakeSampleTable(const CavParameters& params, const LglTrajectory& tr,
   for (Eigen::Index i = 0; i < times.size(); ++i) {
     const double ti = std::clamp(times(i), 0.0, tr.FinalTime());
     FillPointColumns(t.rows.row(i), ti, tr.At(ti), params.model, frame);
-    t.rows(i, kHeatLoadColumn) = heat.Component(2.0 * ti / tr.FinalTime() - 1.0, 0);
+    const double tau = 2.0 * ti / tr.FinalTime() - 1.0;
+    t.rows(i, kHeatLoadColumn) = heat.Component(tau, 0);
+    t.rows(i, kSegmentColumn) = tr.mesh().SegmentAt(std::clamp(tau, -1.0, 1.0));
   }
   return t;
 }
@@ -172,7 +186,7 @@ SolutionMetrics ComputeMetrics(const CavTranscription& tr, const Eigen::VectorXd
   s.min_q_kpa = HUGE_VAL;
   double heat = 0.0;
   for (int k = 0; k < tr.NumNodes(); ++k) {
-    const double w = tr.grid().weights(k);
+    const double w = tr.NodeWeight(k);
     const auto v = tr.NodeVars(z, k);
     const auto terms = CostTerms(v, ctx);
     s.term1 += h * w * terms[0];

@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "core/cav_transcription.hpp"
+#include "core/continuation.hpp"
 #include "core/deadline_runner.hpp"
 #include "core/rk4_propagator.hpp"
 
@@ -68,9 +69,9 @@ CavParameters ResolveParameters(const CavParameters& nominal, const State<double
   return p;
 }
 
-StartPoint ResolveStart(const CavParameters& next, int nodes, const LglTrajectory& plan,
+StartPoint ResolveStart(const CavParameters& next, const Mesh& mesh, const LglTrajectory& plan,
                         double t_into_plan, const StartPoint& multipliers) {
-  const CavTranscription to(next, nodes - 1);
+  const CavTranscription to(next, mesh);
   StartPoint start = multipliers;
   NodeVector correction = NodeVector::Zero();
   const NodeVector predicted = plan.At(t_into_plan);
@@ -172,7 +173,12 @@ GuidanceResult FlyUnguarded(const GuidanceSimulation::Options& o, const CavParam
   // guess unless the caller has it already.
   CaseSolver::Options initial_options = o.solver;
   initial_options.verify = false;
-  if (initial_plan && initial_plan->nodes == o.nodes) g.initial = *initial_plan;
+  // Re-solves run on the fixed mesh of o.nodes and solver.mesh.segments: a
+  // refinement loop per cycle would not fit the cycle, and the remaining
+  // flight shrinks under any mesh refined for the whole of it.
+  const Mesh resolve_mesh = StartingMesh(o.solver.mesh, o.nodes);
+  const bool adaptive = o.solver.mesh.kind == MeshOptions::Kind::kAdaptive;
+  if (initial_plan && (adaptive || initial_plan->mesh == resolve_mesh)) g.initial = *initial_plan;
   else g.initial = SolveCase(initial_options, nominal, o.nodes);
   const CaseResult& initial = *g.initial;
   g.initial_converged = initial.Converged();
@@ -190,6 +196,13 @@ GuidanceResult FlyUnguarded(const GuidanceSimulation::Options& o, const CavParam
   // as they are (with the shifted primal below).
   StartPoint duals{Eigen::VectorXd(), initial.summary.lambda, initial.summary.z_lo,
                    initial.summary.z_up};
+  if (!(initial.mesh == resolve_mesh) && initial.summary.IsSolutionUsable() && duals.HasMultipliers()) {
+    const StartPoint moved = TransferSolution(CavTranscription(nominal, initial.mesh),
+                                              StartPoint{initial.summary.x, duals.lambda,
+                                                         duals.z_lo, duals.z_up},
+                                              CavTranscription(nominal, resolve_mesh));
+    duals = StartPoint{Eigen::VectorXd(), moved.lambda, moved.z_lo, moved.z_up};
+  }
   double plan_t0 = 0.0;
   const double min_remaining = o.min_remaining_s < 0 ? o.cycle_s : o.min_remaining_s;
   PropagationOptions env;
@@ -235,11 +248,12 @@ GuidanceResult FlyUnguarded(const GuidanceSimulation::Options& o, const CavParam
     c.state = x;
     std::string invalid;
     if (p.IsValid(&invalid)) {
-      StartPoint start = ResolveStart(p, o.nodes, plan, t - plan_t0, duals);
+      StartPoint start = ResolveStart(p, resolve_mesh, plan, t - plan_t0, duals);
       if (!o.warm_duals) start.lambda = start.z_lo = start.z_up = Eigen::VectorXd();
-      CaseSeed seed{p, o.nodes, std::move(start)};
+      CaseSeed seed{p, resolve_mesh, std::move(start)};
       CaseSolver::Options ro = o.solver;
       ro.verify = false;
+      ro.mesh.kind = MeshOptions::Kind::kFixed;
       // A plan that arrives after its budget is of no use in flight: Ipopt
       // gets what is left of it after the seed was built (wall clock).
       const double budget = o.max_solve_seconds > 0 ? o.max_solve_seconds : o.cycle_s;

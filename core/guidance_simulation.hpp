@@ -21,7 +21,8 @@ namespace cavopt {
 
 struct GuidanceSimulation {
   struct Options {
-    int nodes = 50;                 // M of every solve
+    int nodes = 50;                 // M of every solve (re-solves: solver.mesh.segments
+                                    // fixed segments; the plan may be adaptive)
     double cycle_s = 10.0;          // guidance cycle
     double step_s = 1.0;            // RK4 step of the environment
     /// Re-solving stops when the plan has less than this left [s]; < 0 = one cycle.
@@ -109,11 +110,12 @@ CavParameters ResolveParameters(const CavParameters& nominal, const State<double
 /// Its warm start: the rest of `plan` from `t_into_plan` on, moved onto the
 /// true state at its start (a correction fading to zero at its end), sampled
 /// on the new grid, with the multipliers of the solve that made the plan.
-StartPoint ResolveStart(const CavParameters& next, int nodes, const LglTrajectory& plan,
+StartPoint ResolveStart(const CavParameters& next, const Mesh& mesh, const LglTrajectory& plan,
                         double t_into_plan, const StartPoint& multipliers);
 
 /// Flies the nominal mission of `params` closed loop from its entry state.
-/// `initial_plan`, if given (at options.nodes; another grid is ignored), is
+/// `initial_plan`, if given (on the re-solve mesh, or any mesh when the
+/// solver's mesh is adaptive; another is ignored), is
 /// the plan before launch, already solved (the same mission's stored plan,
 /// see AdoptSolution); otherwise it is solved from the program's guess.
 /// Never throws: a flight that could not be flown says why in `failure`.

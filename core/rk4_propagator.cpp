@@ -105,7 +105,7 @@ PropagationResult PropagateToImpact(const CavParameters& params, const State<dou
 ControlLaw InterpolatedControl(const LglTrajectory& solution, double alpha_min,
                                double alpha_max) {
   // Only the two control columns are interpolated (the hot loop of RK4).
-  BarycentricInterpolant u(solution.tau(), solution.values().rightCols(kControlDim));
+  SegmentedInterpolant u(solution.mesh(), solution.values().rightCols(kControlDim));
   const double tf = solution.FinalTime();
   const Eigen::VectorXd u_final = solution.values().row(solution.NumNodes() - 1).tail(kControlDim);
   return [u = std::move(u), u_final, tf, alpha_min, alpha_max](double t, const State<double>& x) {

@@ -5,10 +5,11 @@
 
 namespace cavopt {
 
-LglTrajectory::LglTrajectory(const Eigen::VectorXd& tau, double tf, Eigen::MatrixXd values)
-    : tf_(tf), interp_(tau, std::move(values)) {
-  if (interp_.values().cols() != kNodeDim)
+LglTrajectory::LglTrajectory(const Mesh& mesh, double tf, Eigen::MatrixXd values)
+    : tf_(tf), values_(std::move(values)), tau_(NodeTaus(mesh)) {
+  if (values_.cols() != kNodeDim)
     throw std::invalid_argument("LglTrajectory: values need 10 columns");
+  interp_ = SegmentedInterpolant(mesh, values_);
 }
 
 NodeVector LglTrajectory::At(double t) const {
@@ -17,7 +18,7 @@ NodeVector LglTrajectory::At(double t) const {
 }
 
 Eigen::VectorXd LglTrajectory::Times() const {
-  return (tau().array() + 1.0) * (0.5 * tf_);
+  return (tau_.array() + 1.0) * (0.5 * tf_);
 }
 
 SampledTrajectory::SampledTrajectory(Eigen::VectorXd times, Eigen::MatrixXd values)

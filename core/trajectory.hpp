@@ -4,8 +4,9 @@
 
 #include <Eigen/Core>
 
-#include "core/barycentric_interpolant.hpp"
 #include "core/cav_model.hpp"
+#include "core/mesh.hpp"
+#include "core/segmented_interpolant.hpp"
 
 namespace cavopt {
 
@@ -21,27 +22,32 @@ class Trajectory {
   virtual NodeVector At(double t) const = 0;
 };
 
-/// A pseudospectral solution: the values at the LGL nodes and the polynomial
-/// through them (barycentric Lagrange interpolation in tau, spec §6, §8).
+/// A pseudospectral solution: the values at the mesh's LGL nodes and, on each
+/// segment, the polynomial through its nodes (barycentric Lagrange
+/// interpolation, spec §6, §8). One segment is the thesis's global polynomial.
 class LglTrajectory final : public Trajectory {
  public:
   LglTrajectory() = default;
-  /// tau: LGL nodes on [-1, 1]; values: one row per node, SI.
-  LglTrajectory(const Eigen::VectorXd& tau, double tf, Eigen::MatrixXd values);
+  /// values: one row per mesh node, SI.
+  LglTrajectory(const Mesh& mesh, double tf, Eigen::MatrixXd values);
 
   double FinalTime() const override { return tf_; }
   NodeVector At(double t) const override;
 
-  int NumNodes() const { return static_cast<int>(values().rows()); }
-  const Eigen::MatrixXd& values() const { return interp_.values(); }
-  const Eigen::VectorXd& tau() const { return interp_.nodes(); }
+  int NumNodes() const { return static_cast<int>(values_.rows()); }
+  const Eigen::MatrixXd& values() const { return values_; }
+  const Mesh& mesh() const { return interp_.mesh(); }
+  /// Node positions in global tau = 2 t / tf - 1.
+  const Eigen::VectorXd& tau() const { return tau_; }
   /// Node times t_k = (tau_k + 1) tf / 2 (t0 = 0).
   Eigen::VectorXd Times() const;
-  NodeVector Node(int k) const { return values().row(k).transpose(); }
+  NodeVector Node(int k) const { return values_.row(k).transpose(); }
 
  private:
   double tf_ = 0.0;
-  BarycentricInterpolant interp_;
+  Eigen::MatrixXd values_;
+  Eigen::VectorXd tau_;
+  SegmentedInterpolant interp_;
 };
 
 /// Dense samples joined by straight lines (a propagated trajectory).

@@ -147,7 +147,33 @@ std::optional<LglTrajectory> ResultsReader::Trajectory(int64_t job_id) const {
     values.col(c) = t.rows.col(col) * (c >= 6 ? kRad : 1.0);
   }
   const double tf = t.rows(m - 1, t.Column("t_s"));
-  return LglTrajectory(MakeLglGrid(static_cast<int>(m) - 1).tau, tf, std::move(values));
+  const std::optional<Mesh> mesh = SolutionMesh(job_id);
+  if (!mesh || mesh->NumNodes() != m) return std::nullopt;
+  return LglTrajectory(*mesh, tf, std::move(values));
+}
+
+std::optional<Mesh> ResultsReader::SolutionMesh(int64_t job_id) const {
+  const std::optional<SolutionRecord> s = Solution(job_id);
+  if (!s) return std::nullopt;
+  const std::vector<SegmentRecord> segments =
+      ReadRecords(db_, "mesh_segment", job_id, SegmentFields(), "segment");
+  if (segments.empty()) {  // written before schema v5: one global segment
+    Statement n = db_.Prepare("SELECT count(*) FROM node WHERE job_id = ?");
+    n.Bind(1, job_id);
+    n.Step();
+    const int64_t m = n.Int(0);
+    if (m < 3) return std::nullopt;
+    return Mesh::Single(static_cast<int>(m) - 1);
+  }
+  try {
+    return MeshOf(segments, s->zero_mode);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(db_.path() + ": job " + std::to_string(job_id) + ": stored mesh: " + e.what());
+  }
+}
+
+std::vector<MeshPassRecord> ResultsReader::MeshPasses(int64_t job_id) const {
+  return ReadRecords(db_, "mesh_pass", job_id, MeshPassFields(), "pass");
 }
 
 std::optional<StartPoint> ResultsReader::NlpPoint(int64_t job_id) const {

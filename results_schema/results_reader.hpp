@@ -57,6 +57,11 @@ class ResultsReader {
   NodeTable Nodes(int64_t job_id) const;
   /// The solution rebuilt as its interpolant (from the node table).
   std::optional<LglTrajectory> Trajectory(int64_t job_id) const;
+  /// The mesh of the job's stored solution (one global segment for a
+  /// solution stored before schema v5); nullopt without a solution.
+  std::optional<Mesh> SolutionMesh(int64_t job_id) const;
+  /// The refinement passes of the job's stored solution, in order.
+  std::vector<MeshPassRecord> MeshPasses(int64_t job_id) const;
   /// The stored NLP solution, for warm starts.
   std::optional<StartPoint> NlpPoint(int64_t job_id) const;
 

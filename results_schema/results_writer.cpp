@@ -99,6 +99,8 @@ void ResultsWriter::WriteSolution(int64_t job_id, const CavParameters& params,
   // A re-solve of a job replaces its previous solution (and, by cascade, nodes).
   db_.Prepare("DELETE FROM solution WHERE job_id = ?").Bind(1, job_id).Run();
   InsertRecord(db_, "solution", job_id, SolutionFields(), SolutionRecordOf(r));
+  InsertRecords(db_, "mesh_segment", "segment", job_id, SegmentFields(), SegmentRecordsOf(r));
+  InsertRecords(db_, "mesh_pass", "pass", job_id, MeshPassFields(), MeshPassRecordsOf(r));
   if (r.trajectory) WriteTable("node", "k", job_id, MakeNodeTable(params, *r.trajectory));
   if (r.verification && r.verification->samples)
     WriteTable("sample", "i", job_id, MakePropagatedTable(params, *r.verification->samples));

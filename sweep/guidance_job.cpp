@@ -105,11 +105,12 @@ class GuidanceJobKind final : public JobKind {
     const JobRecord s = reader.Job(*w.seed_job_id);
     const std::optional<StartPoint> point = reader.NlpPoint(*w.seed_job_id);
     const std::optional<SolutionRecord> sol = reader.Solution(*w.seed_job_id);
-    if (!point || s.spec.Text("mode") != spec.Text("mode") ||
+    const std::optional<Mesh> mesh = reader.SolutionMesh(*w.seed_job_id);
+    if (!point || !mesh || s.spec.Text("mode") != spec.Text("mode") ||
         s.spec.PlanHash() != spec.PlanHash() || !sol || !sol->converged)
       throw std::runtime_error("seed job " + std::to_string(*w.seed_job_id) +
                                " is not a converged plan of this flight's mission");
-    return AdoptSolution(spec.Parameters(), spec.Nodes(), *point,
+    return AdoptSolution(spec.Parameters(), *mesh, *point,
                          "plan of job " + std::to_string(*w.seed_job_id),
                          ReportedFigures{sol->objective, sol->scaled_violation,
                                          sol->dual_infeasibility});

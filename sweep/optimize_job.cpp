@@ -45,10 +45,12 @@ class OptimizeJobKind final : public JobKind {
       const ResultsReader reader(w.db_path, w.busy_timeout_s);
       const JobRecord s = reader.Job(*w.seed_job_id);
       std::optional<StartPoint> point = reader.NlpPoint(*w.seed_job_id);
-      if (!point)
+      const std::optional<Mesh> mesh = reader.SolutionMesh(*w.seed_job_id);
+      if (!point || !mesh)
         throw std::runtime_error("seed job " + std::to_string(*w.seed_job_id) +
                                  " has no stored NLP solution");
-      seed = CaseSeed{s.spec.Parameters(), s.spec.Nodes(), std::move(*point)};
+      // A seed on another mesh is interpolated onto this case's (continuation.hpp).
+      seed = CaseSeed{s.spec.Parameters(), *mesh, std::move(*point)};
     }
     CaseSolver::Options options = spec.SolverOptions();
     options.ipopt.output_file = w.ipopt_log;

@@ -284,7 +284,7 @@ TEST(AdoptSolution, RebuildsTheSolvedCaseWithoutSolving) {
   const CavParameters p;
   const CaseResult solved = SolveCase(CaseSolver::Options{}, p, 25);
   ASSERT_TRUE(solved.Converged() && solved.trajectory);
-  const CaseResult a = AdoptSolution(p, 25, solved.AsSeed(p).point, "plan of job 7");
+  const CaseResult a = AdoptSolution(p, Mesh::Single(24), solved.AsSeed(p).point, "plan of job 7");
   ASSERT_TRUE(a.Converged());
   ASSERT_TRUE(a.trajectory);
   EXPECT_EQ(a.TotalIterations(), 0);
@@ -300,7 +300,7 @@ TEST(AdoptSolution, RebuildsTheSolvedCaseWithoutSolving) {
   EXPECT_EQ(a.summary.lambda, solved.summary.lambda);
   for (int k = 0; k < 25; ++k) EXPECT_EQ(a.trajectory->Node(k), solved.trajectory->Node(k)) << k;
   // A point of the wrong grid is refused, not adopted.
-  const CaseResult wrong = AdoptSolution(p, 30, solved.AsSeed(p).point, "x");
+  const CaseResult wrong = AdoptSolution(p, Mesh::Single(29), solved.AsSeed(p).point, "x");
   EXPECT_EQ(wrong.summary.status, SolveStatus::kInvalidInput);
   EXPECT_FALSE(wrong.trajectory);
 }

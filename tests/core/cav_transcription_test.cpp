@@ -161,7 +161,7 @@ TEST(CavTranscription, SampleAndDecodeRoundTripInSi) {
   Eigen::MatrixXd values(10, kNodeDim);
   for (int k = 0; k < 10; ++k)
     for (int j = 0; j < kNodeDim; ++j) values(k, j) = 1000.0 * (j + 1) + k;
-  const LglTrajectory traj(t.grid().tau, 650.0, values);
+  const LglTrajectory traj(t.mesh(), 650.0, values);
   const Eigen::VectorXd z = t.Sample(traj);
   EXPECT_NEAR(z(t.TfIndex()) * t.units().time, 650.0, 1e-9);
   const LglTrajectory back = t.Decode(z);

@@ -38,7 +38,7 @@ TEST(NodeTable, ColumnsCarryUnitsAndValuesAreSi) {
     v.row(k) << r * std::cos(ang), r * std::sin(ang), 0, -7000 * std::sin(ang),
         7000 * std::cos(ang), 0, 0.2, -1.0, 0.001, 0.0;
   }
-  const LglTrajectory tr(g.tau, 600.0, v);
+  const LglTrajectory tr(Mesh::Single(g.n), 600.0, v);
   const NodeTable t = MakeNodeTable(p, tr);
   ASSERT_EQ(t.rows.rows(), m);
   ASSERT_EQ(static_cast<int>(t.columns.size()), t.rows.cols());

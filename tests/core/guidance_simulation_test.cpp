@@ -63,7 +63,7 @@ TEST(GuidanceSimulation, ResolveSeedStartsAtTheTrueState) {
   truth[kX] += 300.0;  // a dispersed vehicle: 300 m off, 2 m/s fast
   truth[kVy] += 2.0;
   const CavParameters next = ResolveParameters(nominal, truth, 0.0);
-  const StartPoint seed = ResolveStart(next, 25, *plan.trajectory, t, StartPoint{});
+  const StartPoint seed = ResolveStart(next, Mesh::Single(24), *plan.trajectory, t, StartPoint{});
   const CavTranscription to(next, 24);
   const LglTrajectory s = to.Decode(seed.x);
   for (int i = 0; i < kStateDim; ++i)
@@ -81,10 +81,10 @@ TEST(GuidanceSimulation, ResolveSeedStartsAtTheTrueState) {
   const CavTranscription to_same(same, 24);
   Eigen::VectorXd g(to.NumConstraints()), g_same(to.NumConstraints());
   to.Constraints(seed.x, &g);
-  to_same.Constraints(ResolveStart(same, 25, *plan.trajectory, t, StartPoint{}).x, &g_same);
+  to_same.Constraints(ResolveStart(same, Mesh::Single(24), *plan.trajectory, t, StartPoint{}).x, &g_same);
   for (int k = 0; k < 3; ++k)
     for (int i = 0; i < kStateDim; ++i)
-      EXPECT_LT(std::abs(g(to.DefectRow(k, i)) - g_same(to.DefectRow(k, i))), 1e-2)
+      EXPECT_LT(std::abs(g(to.DefectRow(0, k, i)) - g_same(to.DefectRow(0, k, i))), 1e-2)
           << k << " " << i;
 }
 
@@ -145,7 +145,7 @@ TEST(GuidanceSimulation, GivenInitialPlanFliesTheSameFlight) {
   const CavParameters p;
   const GuidanceResult own = SimulateGuidance(o, p);
   ASSERT_TRUE(own.initial_converged && own.impacted);
-  const CaseResult plan = AdoptSolution(p, 25, own.initial->AsSeed(p).point, "stored");
+  const CaseResult plan = AdoptSolution(p, Mesh::Single(24), own.initial->AsSeed(p).point, "stored");
   const GuidanceResult given = SimulateGuidance(o, p, &plan);
   ASSERT_TRUE(given.initial_converged && given.impacted);
   EXPECT_EQ(given.initial->TotalIterations(), 0);

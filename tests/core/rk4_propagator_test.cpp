@@ -50,11 +50,10 @@ TEST(Rk4, FindsImpactAtZeroAltitude) {
 // The control law of a solution: interpolated up to tf; past it the final
 // rates are held, and alpha stops at its bounds instead of winding on.
 TEST(InterpolatedControl, HoldsTheFinalRatesPastTfWithAlphaBounded) {
-  const Eigen::VectorXd tau = Eigen::Vector3d(-1.0, 0.0, 1.0);
   Eigen::MatrixXd values = Eigen::MatrixXd::Zero(3, kNodeDim);
   values.col(kStateDim) << 0.01, 0.02, 0.05;      // u_alpha
   values.col(kStateDim + 1) << -0.1, 0.0, 0.1;    // u_sigma
-  const LglTrajectory sol(tau, 100.0, values);
+  const LglTrajectory sol(Mesh::Single(2), 100.0, values);  // LGL N = 2: tau = -1, 0, 1
   const double amin = 0.0, amax = 0.4;
   const ControlLaw law = InterpolatedControl(sol, amin, amax);
   State<double> x{};

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <functional>
 #include <map>
@@ -68,6 +69,13 @@ TEST_P(OldSchema, OpensMigratesAndKeepsItsSolution) {
   const CavParameters p = j.spec.Parameters();
   EXPECT_LT((tr->At(tr->FinalTime()).head<3>() - p.rf).norm(), 1.0);
   EXPECT_EQ(tr->FinalTime(), s->metrics.tf_s);
+  // Schema v5: an older solution is the thesis's single segment, and seeds as one.
+  EXPECT_EQ(j.spec.Text("mesh"), "fixed");
+  EXPECT_EQ(s->segments, 1);
+  EXPECT_FALSE(s->zero_mode);
+  EXPECT_TRUE(std::isnan(s->mesh_max_error));
+  EXPECT_EQ(r.SolutionMesh(jobs[0]), Mesh::Single(24));
+  EXPECT_EQ(r.Nodes(jobs[0]).rows.col(r.Nodes(jobs[0]).Column("segment")).maxCoeff(), 0.0);
   ASSERT_TRUE(r.NlpPoint(jobs[0]).has_value());
 
   // The views answer and a new job can be written next to the old one.
@@ -140,7 +148,10 @@ std::map<std::string, std::string> SchemaShape(const Database& db) {
 // schema a fresh database has (tables, columns, types, defaults, views,
 // indexes). Each schema_vN.db fixture, and schema_v3_guidance.db: a v3
 // database written by the v3 program (75442ca~1) with an optimization and a
-// guided flight, so that migration 004 carries guidance rows.
+// guided flight, so that migration 004 carries guidance rows; and
+// schema_v4_guidance.db, written by the v4 program (f755a84) from
+// fixtures/schema_v4_guidance.toml: two optimizations (one seeded) and a
+// flight with a re-solve budget, for migration 005.
 class MigratedFixture : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
@@ -149,7 +160,7 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
   std::filesystem::copy_file(std::string(CAVOPT_FIXTURES) + "/" + GetParam(), path);
   const auto before = AllRows(Database(path, Database::Mode::kReadOnly));
   ASSERT_FALSE(before.at("job").empty());
-  if (GetParam() == "schema_v3_guidance.db") {
+  if (GetParam().find("_guidance") != std::string::npos) {
     for (const char* t : {"guidance_run", "guidance_cycle", "guidance_sample", "sample"})
       ASSERT_FALSE(before.at(t).empty()) << t;
   }
@@ -184,7 +195,9 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
     ASSERT_TRUE(f) << j.job_id;
     EXPECT_TRUE(f->impacted);
     EXPECT_EQ(size_t(f->cycles), r.Cycles(j.job_id).size());
-    EXPECT_EQ(j.spec.Real("guidance_solve_budget_s"), 0.0);  // 004's default: one cycle
+    // 004's default (one cycle) for a v3 flight; the v4 fixture flew a 5 s budget.
+    EXPECT_EQ(j.spec.Real("guidance_solve_budget_s"), GetParam() == "schema_v4_guidance.db" ? 5.0 : 0.0);
+    EXPECT_EQ(r.SolutionMesh(j.job_id), Mesh::Single(j.spec.Nodes() - 1));
   }
 }
 
@@ -192,6 +205,7 @@ std::vector<std::string> FixtureFiles() {
   std::vector<std::string> files;
   for (int i = 1; i < LatestSchemaVersion(); ++i) files.push_back("schema_v" + std::to_string(i) + ".db");
   files.push_back("schema_v3_guidance.db");
+  files.push_back("schema_v4_guidance.db");
   return files;
 }
 INSTANTIATE_TEST_SUITE_P(Fixtures, MigratedFixture, ::testing::ValuesIn(FixtureFiles()),
