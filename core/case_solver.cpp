@@ -55,6 +55,10 @@ bool CaseSolver::Options::IsValid(std::string* why) const {
     if (why) *why = "ladder_tolerance: must be > 0";
     return false;
   }
+  if (!(coarse_pass_tolerance > 0)) {
+    if (why) *why = "coarse_pass_tolerance: must be > 0";
+    return false;
+  }
   return verification.IsValid(why);
 }
 
@@ -120,18 +124,22 @@ void SolveOnMesh(const CaseSolver::Options& options, const CavParameters& params
   std::optional<CavTranscription> kept;  // the last converged pass
   IpoptSolver::Summary kept_summary;
   std::string note;
+  // Coarse passes (loose Ipopt tolerance) while the mesh is far from its own.
+  const bool can_be_coarse = adaptive && options.ipopt.tolerance < options.coarse_pass_tolerance;
+  bool coarse = can_be_coarse;
   for (int pass = 0;; ++pass) {
     const auto t_pass = std::chrono::steady_clock::now();
     CavTranscription to(params, mesh);
     IpoptSolver::Options io = options.ipopt;
     if (mesh.NumSegments() > 1) io.mumps_pivot_order = options.segmented_mumps_pivot_order;
+    if (coarse) io.tolerance = std::max(io.tolerance, options.coarse_pass_tolerance);
     IpoptSolver::Summary s;
     IpoptSolver::Solve(io, to, start, &s);
     r->stages.push_back(
         {mesh.NumNodes(), mesh.NumSegments(), s.status, s.iterations, s.solve_seconds, s.objective});
-    MeshPass mp{pass, mesh, s.status, s.iterations, 0.0, s.objective, 0.0, {}};
+    MeshPass mp{pass, mesh, s.status, s.iterations, 0.0, s.objective, 0.0, {}, {}};
     if (s.x.size() == to.NumVariables() && s.x.allFinite()) {
-      mp.errors = EstimateMeshError(to, s.x);
+      mp.errors = EstimateMeshError(to, s.x, &mp.peaks);
       for (double e : mp.errors) mp.max_error = std::max(mp.max_error, e);
     }
     mp.seconds = Since(t_pass);
@@ -144,21 +152,34 @@ void SolveOnMesh(const CaseSolver::Options& options, const CavParameters& params
     }
     kept.emplace(std::move(to));
     kept_summary = std::move(s);
-    if (!adaptive || !kept_summary.Converged() || mp.max_error <= tol) break;
-    if (pass >= mo.refinement.max_passes) {
-      note = "mesh tolerance not met after " + std::to_string(pass) + " refinement passes";
+    if (!adaptive || !kept_summary.Converged()) break;
+    // Stop here (met, out of passes, or the next mesh too large) ...
+    std::string why_stop;
+    std::optional<Mesh> next;
+    if (mp.max_error > tol) {
+      if (pass >= mo.refinement.max_passes) {
+        why_stop = "mesh tolerance not met after " + std::to_string(pass) + " refinement passes";
+      } else {
+        next = RefineMesh(mesh, mp.errors, mo.refinement, &mp.peaks);
+        if (next->NumNodes() > mo.refinement.max_nodes)
+          why_stop = "mesh tolerance not met: the next mesh would have " +
+                     std::to_string(next->NumNodes()) + " nodes (mesh_max_nodes " +
+                     std::to_string(mo.refinement.max_nodes) + ")";
+      }
+    }
+    if (mp.max_error <= tol || !why_stop.empty()) {
+      if (coarse) {  // ... but first solve this mesh once more at the full tolerance
+        coarse = false;
+        start = PointOf(kept_summary);
+        continue;
+      }
+      note = why_stop;
       break;
     }
-    const Mesh next = RefineMesh(mesh, mp.errors, mo.refinement);
-    if (next.NumNodes() > mo.refinement.max_nodes) {
-      note = "mesh tolerance not met: the next mesh would have " +
-             std::to_string(next.NumNodes()) + " nodes (mesh_max_nodes " +
-             std::to_string(mo.refinement.max_nodes) + ")";
-      break;
-    }
-    const CavTranscription next_to(params, next);
+    coarse = can_be_coarse && mp.max_error > 10 * tol;
+    const CavTranscription next_to(params, *next);
     start = TransferSolution(*kept, PointOf(kept_summary), next_to);
-    mesh = next;
+    mesh = *next;
   }
   const CavTranscription& to = *kept;
   r->summary = std::move(kept_summary);

@@ -30,10 +30,12 @@ Eigen::MatrixXd LglIntegrationMatrix(int n) {
   return ip * coeff;
 }
 
-std::vector<double> EstimateMeshError(const CavTranscription& t, const Eigen::VectorXd& z) {
+std::vector<double> EstimateMeshError(const CavTranscription& t, const Eigen::VectorXd& z,
+                                      std::vector<double>* peaks) {
   const Mesh& mesh = t.mesh();
   const double tf = z(t.TfIndex());
   std::vector<double> errors(mesh.NumSegments(), 0.0);
+  if (peaks) peaks->assign(mesh.NumSegments(), 0.0);
   for (int s = 0; s < mesh.NumSegments(); ++s) {
     const int n = mesh.Degree(s), o = mesh.Offset(s);
     Eigen::MatrixXd nodes(n + 1, kNodeDim);
@@ -62,6 +64,20 @@ std::vector<double> EstimateMeshError(const CavTranscription& t, const Eigen::Ve
       e = std::max(e, (integrated.col(i) - x.col(i)).cwiseAbs().maxCoeff() / scale);
     }
     errors[s] = e;
+    if (peaks) {  // the polynomial's degree N <= N + 1: fine.d differentiates it exactly
+      // Interior points only: at the ends the residual is the zero mode's
+      // eps L_N(+-1) = +-eps, the largest it gets on the coarse nodes.
+      const Eigen::MatrixXd residual = fine.d * x - hs * f;
+      double worst = -1.0;
+      for (int l = 1; l <= n; ++l)
+        for (int i = 0; i < kStateDim; ++i) {
+          const double r = std::abs(residual(l, i)) / (1.0 + x.col(i).cwiseAbs().maxCoeff());
+          if (r > worst) {
+            worst = r;
+            (*peaks)[s] = fine.tau(l);
+          }
+        }
+    }
   }
   return errors;
 }

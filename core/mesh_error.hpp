@@ -23,8 +23,12 @@ namespace cavopt {
 /// the LGL grid of degree n: exact for polynomials of degree <= n.
 Eigen::MatrixXd LglIntegrationMatrix(int n);
 
-/// The estimated relative error of each segment of `z`'s solution.
+/// The estimated relative error of each segment of `z`'s solution. With
+/// `peaks`, also where in each segment (local tau) the dynamics' residual
+/// |dX/dt - f| of its polynomial, scaled alike, is largest on those points: a
+/// control switch or a kink, where a split belongs.
 std::vector<double> EstimateMeshError(const CavTranscription& transcription,
-                                      const Eigen::VectorXd& z);
+                                      const Eigen::VectorXd& z,
+                                      std::vector<double>* peaks = nullptr);
 
 }  // namespace cavopt

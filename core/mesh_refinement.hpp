@@ -22,6 +22,10 @@ struct MeshRefinement {
     /// segments of min_degree when it would need more.
     int min_degree = 4;
     int max_degree = 10;
+    /// A segment over the tolerance is refined for this fraction of it, so
+    /// that one pass rather than several gets it under (ASSET's safety
+    /// factor; 1 = the Patterson-Hager-Rao rule as published).
+    double target_fraction = 1.0;
     /// A refined mesh may not grow past this many nodes (the loop stops).
     int max_nodes = 2000;
     bool IsValid(std::string* why) const;
@@ -29,11 +33,16 @@ struct MeshRefinement {
 };
 
 /// The next mesh: segments within tolerance are kept; a segment of N + 1
-/// nodes with error e > tol needs P = ceil(ln(e / tol) / ln(N + 1)) more nodes:
+/// nodes with error e > tol needs P = ceil(ln(e / (target_fraction tol)) / ln(N + 1)) more nodes:
 /// its degree is raised by P if that stays within max_degree, else it is
 /// split into max(ceil((N + 1 + P) / (min_degree + 1)), 2) equal segments of
 /// min_degree. Returns the same mesh when every segment meets the tolerance.
+/// With `peaks` (local tau per segment, mesh_error.hpp), a split puts one
+/// break at the peak when it lies inside the middle 90 % of the segment, and
+/// divides the two sides evenly: a kink in the solution (a control reaching
+/// its bound) then sits on a break instead of inside a polynomial.
 Mesh RefineMesh(const Mesh& mesh, const std::vector<double>& errors,
-                const MeshRefinement::Options& options);
+                const MeshRefinement::Options& options,
+                const std::vector<double>* peaks = nullptr);
 
 }  // namespace cavopt
