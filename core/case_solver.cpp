@@ -55,10 +55,6 @@ bool CaseSolver::Options::IsValid(std::string* why) const {
     if (why) *why = "ladder_tolerance: must be > 0";
     return false;
   }
-  if (!(coarse_pass_tolerance > 0)) {
-    if (why) *why = "coarse_pass_tolerance: must be > 0";
-    return false;
-  }
   return verification.IsValid(why);
 }
 
@@ -124,15 +120,11 @@ void SolveOnMesh(const CaseSolver::Options& options, const CavParameters& params
   std::optional<CavTranscription> kept;  // the last converged pass
   IpoptSolver::Summary kept_summary;
   std::string note;
-  // Coarse passes (loose Ipopt tolerance) while the mesh is far from its own.
-  const bool can_be_coarse = adaptive && options.ipopt.tolerance < options.coarse_pass_tolerance;
-  bool coarse = can_be_coarse;
   for (int pass = 0;; ++pass) {
     const auto t_pass = std::chrono::steady_clock::now();
     CavTranscription to(params, mesh);
     IpoptSolver::Options io = options.ipopt;
     if (mesh.NumSegments() > 1) io.mumps_pivot_order = options.segmented_mumps_pivot_order;
-    if (coarse) io.tolerance = std::max(io.tolerance, options.coarse_pass_tolerance);
     IpoptSolver::Summary s;
     IpoptSolver::Solve(io, to, start, &s);
     r->stages.push_back(
@@ -153,7 +145,7 @@ void SolveOnMesh(const CaseSolver::Options& options, const CavParameters& params
     kept.emplace(std::move(to));
     kept_summary = std::move(s);
     if (!adaptive || !kept_summary.Converged()) break;
-    // Stop here (met, out of passes, or the next mesh too large) ...
+    // Stop here: met, out of passes, or the next mesh too large.
     std::string why_stop;
     std::optional<Mesh> next;
     if (mp.max_error > tol) {
@@ -168,15 +160,9 @@ void SolveOnMesh(const CaseSolver::Options& options, const CavParameters& params
       }
     }
     if (mp.max_error <= tol || !why_stop.empty()) {
-      if (coarse) {  // ... but first solve this mesh once more at the full tolerance
-        coarse = false;
-        start = PointOf(kept_summary);
-        continue;
-      }
       note = why_stop;
       break;
     }
-    coarse = can_be_coarse && mp.max_error > 10 * tol;
     const CavTranscription next_to(params, *next);
     start = TransferSolution(*kept, PointOf(kept_summary), next_to);
     mesh = *next;

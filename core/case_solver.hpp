@@ -108,11 +108,6 @@ struct CaseSolver {
     /// PORD's 35 ms (M = 201, K = 20); the global segment keeps
     /// ipopt.mumps_pivot_order.
     int segmented_mumps_pivot_order = 5;
-    /// Ipopt tol of a refinement pass whose mesh is still far from its
-    /// tolerance (its estimate above 10 x mesh tolerance before the solve is
-    /// unknown: the first pass and any after such a one); the last passes
-    /// use ipopt.tolerance. They only make the next mesh and its seed.
-    double coarse_pass_tolerance = 1e-6;
     bool verify = false;
     PropagationOptions verification;  // h = 0.001 s by default (spec §8)
     bool IsValid(std::string* why) const;

@@ -51,7 +51,7 @@ Mesh RefineMesh(const Mesh& mesh, const std::vector<double>& errors,
   for (int s = 0; s < mesh.NumSegments(); ++s) {
     const int n = mesh.Degree(s);
     const double lo = mesh.Break(s), hi = mesh.Break(s + 1);
-    if (!(errors[s] > o.tolerance)) {  // a NaN error refines too
+    if (errors[s] <= o.tolerance) {  // a NaN error (no usable solution) refines
       breaks.push_back(hi);
       degrees.push_back(n);
       continue;

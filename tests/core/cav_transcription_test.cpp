@@ -32,6 +32,7 @@ Eigen::VectorXd RandomPoint(const CavTranscription& t, std::mt19937& rng) {
     z(t.Var(k, 9)) = 20 * u(rng);
   }
   z(t.TfIndex()) = 0.8 + 0.1 * u(rng);
+  for (int v = t.TfIndex() + 1; v < t.NumVariables(); ++v) z(v) = 1e-3 * u(rng);  // zero modes
   return z;
 }
 
@@ -51,9 +52,11 @@ Eigen::VectorXd FivePoint(const Eigen::VectorXd& z, int i, const F& f) {
   return (at(-2) - 8.0 * at(-1) + 8.0 * at(1) - at(2)) / (12.0 * h);
 }
 
-class TranscriptionDerivatives : public ::testing::Test {
+// The thesis's single segment (N = 6), three uneven segments with the zero
+// mode, and two without it: every row and variable kind of the transcription.
+class TranscriptionDerivatives : public ::testing::TestWithParam<Mesh> {
  protected:
-  TranscriptionDerivatives() : params_(MakeParams()), t_(params_, 6) {}
+  TranscriptionDerivatives() : params_(MakeParams()), t_(params_, GetParam()) {}
   static CavParameters MakeParams() {
     CavParameters p;
     p.heat_load_max = 2.0e9;
@@ -64,7 +67,7 @@ class TranscriptionDerivatives : public ::testing::Test {
   CavTranscription t_;
 };
 
-TEST_F(TranscriptionDerivatives, PatternsAreDuplicateFreeAndHessianIsLower) {
+TEST_P(TranscriptionDerivatives, PatternsAreDuplicateFreeAndHessianIsLower) {
   std::set<std::pair<int, int>> seen;
   const SparsityPattern& j = t_.JacobianPattern();
   for (int e = 0; e < j.NumNonZeros(); ++e) {
@@ -80,7 +83,7 @@ TEST_F(TranscriptionDerivatives, PatternsAreDuplicateFreeAndHessianIsLower) {
   }
 }
 
-TEST_F(TranscriptionDerivatives, CostGradientMatchesFiniteDifferences) {
+TEST_P(TranscriptionDerivatives, CostGradientMatchesFiniteDifferences) {
   std::mt19937 rng(1);
   for (int trial = 0; trial < 3; ++trial) {
     const Eigen::VectorXd z = RandomPoint(t_, rng);
@@ -97,7 +100,7 @@ TEST_F(TranscriptionDerivatives, CostGradientMatchesFiniteDifferences) {
   }
 }
 
-TEST_F(TranscriptionDerivatives, JacobianMatchesFiniteDifferences) {
+TEST_P(TranscriptionDerivatives, JacobianMatchesFiniteDifferences) {
   std::mt19937 rng(2);
   const SparsityPattern& p = t_.JacobianPattern();
   for (int trial = 0; trial < 3; ++trial) {
@@ -119,7 +122,7 @@ TEST_F(TranscriptionDerivatives, JacobianMatchesFiniteDifferences) {
   }
 }
 
-TEST_F(TranscriptionDerivatives, HessianOfLagrangianMatchesFiniteDifferences) {
+TEST_P(TranscriptionDerivatives, HessianOfLagrangianMatchesFiniteDifferences) {
   std::mt19937 rng(3);
   std::normal_distribution<double> n(0, 1);
   const SparsityPattern& p = t_.HessianPattern();
@@ -154,6 +157,15 @@ TEST_F(TranscriptionDerivatives, HessianOfLagrangianMatchesFiniteDifferences) {
     }
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Meshes, TranscriptionDerivatives,
+                         ::testing::Values(Mesh::Single(6), Mesh({0.0, 0.3, 0.55, 1.0}, {2, 3, 2}, true),
+                                           Mesh({0.0, 0.4, 1.0}, {3, 2}, false)),
+                         [](const auto& info) {
+                           return info.index == 0 ? std::string("Single") :
+                                  info.index == 1 ? std::string("ThreeSegmentsZeroMode")
+                                                  : std::string("TwoSegments");
+                         });
 
 TEST(CavTranscription, SampleAndDecodeRoundTripInSi) {
   const CavParameters p;
