@@ -1,0 +1,127 @@
+// Solves on segmented and adaptive meshes (issue 12): each answer checked for
+// convergence and every constraint and boundary value (solution_checks.hpp),
+// and the refinement loop for where it stops.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "core/case_solver.hpp"
+#include "core/mesh_error.hpp"
+#include "tests/core/solution_checks.hpp"
+
+namespace cavopt {
+namespace {
+
+CaseSolver::Options Adaptive(int segments, double tolerance) {
+  CaseSolver::Options o;
+  o.mesh.kind = MeshOptions::Kind::kAdaptive;
+  o.mesh.segments = segments;
+  o.mesh.refinement.tolerance = tolerance;
+  o.ladder = {25};
+  return o;
+}
+
+// A solution on one segmented mesh warm-starts a neighbouring case on
+// another: interpolated primal and duals, far fewer iterations than cold.
+TEST(SegmentedSolve, ASeedOnOneMeshWarmStartsAnother) {
+  const CavParameters p = CavParameters::Nominal();
+  CaseSolver::Options four;
+  four.mesh.segments = 4;
+  const CaseResult base = SolveCase(four, p, 41);
+  ExpectFeasible(p, base);
+  EXPECT_EQ(base.mesh, Mesh::Uniform(4, 41, true));
+  EXPECT_NEAR(base.metrics.cost_J, SpecCost(p, *base.trajectory), 1e-9 * base.metrics.cost_J);
+
+  CavParameters q = p;
+  q.q_min *= 1.02;
+  CaseSolver::Options six;
+  six.mesh.segments = 6;
+  const CaseSeed seed = base.AsSeed(p);
+  const CaseResult warm = SolveCase(six, q, 49, &seed);
+  ExpectFeasible(q, warm);
+  EXPECT_EQ(warm.mesh, Mesh::Uniform(6, 49, true));
+  EXPECT_EQ(warm.seed_source, "seed(M=41,K=4)");
+  EXPECT_EQ(warm.stages.size(), 1u);  // no continuation ladder from a seed
+  const CaseResult cold = SolveCase(six, q, 49);
+  ExpectFeasible(q, cold);
+  EXPECT_LT(warm.TotalIterations(), cold.summary.iterations);
+}
+
+TEST(AdaptiveMesh, StopsWhenEverySegmentMeetsTheTolerance) {
+  const CavParameters p = CavParameters::Nominal();
+  const CaseResult r = SolveCase(Adaptive(4, 1e-3), p, 41);
+  ExpectFeasible(p, r);
+  EXPECT_TRUE(r.mesh_tolerance_met) << r.Report();
+  EXPECT_LE(r.MaxMeshError(), 1e-3);
+  ASSERT_GE(r.passes.size(), 2u);  // the 4 x 10 start is ~1e-1 off
+  EXPECT_GT(r.passes.front().max_error, 1e-3);
+  EXPECT_LE(r.passes.back().max_error, 1e-3);
+  for (size_t i = 0; i + 1 < r.passes.size(); ++i) {  // every pass before the last was over
+    EXPECT_GT(r.passes[i].max_error, 1e-3) << "pass " << i;
+    EXPECT_GE(r.passes[i + 1].mesh.NumNodes(), r.passes[i].mesh.NumNodes());
+  }
+  EXPECT_EQ(r.mesh, r.passes.back().mesh);
+  // The stored estimate is that of the final solution on the final mesh.
+  const CavTranscription t(p, r.mesh);
+  EXPECT_EQ(EstimateMeshError(t, r.summary.x), r.mesh_errors);
+  EXPECT_NEAR(r.metrics.cost_J, SpecCost(p, *r.trajectory), 1e-9 * r.metrics.cost_J);
+}
+
+TEST(AdaptiveMesh, StopsAtItsPassLimitAndSaysSo) {
+  const CavParameters p = CavParameters::Nominal();
+  CaseSolver::Options o = Adaptive(4, 1e-9);
+  o.mesh.refinement.max_passes = 1;
+  const CaseResult r = SolveCase(o, p, 41);
+  ExpectFeasible(p, r);  // the answer of the last pass, converged
+  EXPECT_FALSE(r.mesh_tolerance_met);
+  EXPECT_EQ(r.passes.size(), 2u);
+  EXPECT_GT(r.MaxMeshError(), 1e-9);
+  EXPECT_NE(r.summary.message.find("mesh tolerance not met after 1 refinement passes"),
+            std::string::npos)
+      << r.summary.message;
+}
+
+TEST(AdaptiveMesh, StopsBeforeTheNodeLimit) {
+  const CavParameters p = CavParameters::Nominal();
+  CaseSolver::Options o = Adaptive(4, 1e-9);
+  o.mesh.refinement.max_nodes = 60;
+  const CaseResult r = SolveCase(o, p, 41);
+  ExpectFeasible(p, r);
+  EXPECT_FALSE(r.mesh_tolerance_met);
+  EXPECT_LE(r.nodes, 60);
+  EXPECT_NE(r.summary.message.find("mesh_max_nodes 60"), std::string::npos) << r.summary.message;
+}
+
+// The acceptance case: the nominal mission on an adaptive mesh reaches the
+// 100-node global optimum (J = 0.00449762, within 0.5 %) and verifies by RK4
+// to <= 10 m at the default tolerance (1e-5) and <= 1 m at 1e-6 (which
+// takes more than the default 12 passes: the last ones add a node or two
+// to the terminal dive's segments).
+struct Accuracy {
+  double tolerance, e_pos_max;
+  int max_passes;
+};
+class NominalAdaptive : public ::testing::TestWithParam<Accuracy> {};
+
+TEST_P(NominalAdaptive, ReachesTheGlobalOptimumAndVerifies) {
+  const auto [tolerance, e_pos_max, max_passes] = GetParam();
+  const CavParameters p = CavParameters::Nominal();
+  CaseSolver::Options o = Adaptive(10, tolerance);
+  o.mesh.refinement.max_passes = max_passes;
+  o.verify = true;
+  const CaseResult r = SolveCase(o, p, 81);
+  ExpectFeasible(p, r);
+  EXPECT_TRUE(r.mesh_tolerance_met) << r.Report();
+  EXPECT_NEAR(r.metrics.cost_J, 0.00449762, 0.005 * 0.00449762) << r.Report();
+  ASSERT_TRUE(r.verification);
+  EXPECT_TRUE(r.verification->impacted);
+  EXPECT_LE(r.verification->e_pos_m, e_pos_max) << r.Report();
+  EXPECT_LE(r.verification->e_speed_mps, 1.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Tolerances, NominalAdaptive,
+                         ::testing::Values(Accuracy{1e-5, 10.0, 12}, Accuracy{1e-6, 1.0, 24}),
+                         [](const auto& info) { return info.index == 0 ? "Default" : "Tight"; });
+
+}  // namespace
+}  // namespace cavopt
