@@ -12,6 +12,7 @@
 #include "core/case_solver.hpp"
 #include "core/cav_transcription.hpp"
 #include "core/deadline_runner.hpp"
+#include "bench/guidance_leg.hpp"
 
 namespace cavopt {
 namespace {
@@ -97,29 +98,18 @@ void BM_HessianN100(benchmark::State& state) {
 // what the thread costs.
 void BM_GuidanceCycleN50(benchmark::State& state) {
   const bool on_thread = state.range(0) != 0;
-  const CavParameters p;
   CaseSolver::Options o;
   o.ipopt.tolerance = 1e-6;
-  const CaseResult plan = SolveCase(o, p, 50);
-  if (!plan.Converged()) {
+  const std::optional<GuidanceLeg> cycle = MakeGuidanceLeg(o, 50);
+  if (!cycle) {
     state.SkipWithError("plan did not converge");
     return;
   }
-  PropagationOptions env;
-  env.step = 1.0;
-  env.max_time = 10.0;
-  env.dispersion.density_scale = 1.05;
-  State<double> x0{};
-  for (int i = 0; i < kStateDim; ++i) x0[i] = plan.trajectory->Node(0)(i);
-  const ControlLaw law = InterpolatedControl(*plan.trajectory, p.alpha_min, p.alpha_max);
-  const PropagationResult leg = PropagateToImpact(p, x0, 0.0, law, env);
-  const CavParameters next = ResolveParameters(p, leg.final_state, 0.0);
-  const StartPoint duals{Eigen::VectorXd(), plan.summary.lambda, plan.summary.z_lo, plan.summary.z_up};
   int iterations = 0;
   DeadlineRunner runner;
   for (auto _ : state) {
-    CaseSeed seed{next, Mesh::Single(49), ResolveStart(next, Mesh::Single(49), *plan.trajectory, 10.0, duals)};
-    const auto solve = [&](std::stop_token) { return SolveCase(o, next, 50, &seed); };
+    const CaseSeed seed = cycle->Seed();
+    const auto solve = [&](std::stop_token) { return SolveCase(o, cycle->next, 50, &seed); };
     const CaseResult r =
         on_thread ? runner.Run(std::chrono::steady_clock::now() + std::chrono::hours(1), solve).value
                   : solve(std::stop_token());

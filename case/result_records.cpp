@@ -45,6 +45,7 @@ const FieldTable<SolutionRecord>& SolutionFields() {
       MemberField("mesh_max_error", &R::mesh_max_error),
       MemberField("mesh_tolerance_met", &R::mesh_tolerance_met),
       MemberField("mesh_passes", &R::mesh_passes),
+      MemberField("mesh_nodes", &R::mesh_nodes),
   };
   return fields;
 }
@@ -86,6 +87,7 @@ SolutionRecord SolutionRecordOf(const CaseResult& r) {
   s.mesh_max_error = r.IsSolutionUsable() ? r.MaxMeshError() : std::numeric_limits<double>::quiet_NaN();
   s.mesh_tolerance_met = r.mesh_tolerance_met;
   s.mesh_passes = static_cast<int>(r.passes.size());
+  s.mesh_nodes = r.IsSolutionUsable() ? r.mesh.NumNodes() : r.nodes;
   return s;
 }
 

@@ -56,6 +56,7 @@ struct SolutionRecord {
   double mesh_max_error = 0;
   bool mesh_tolerance_met = true;
   int mesh_passes = 1;
+  int mesh_nodes = 0;
 };
 const FieldTable<SolutionRecord>& SolutionFields();
 SolutionRecord SolutionRecordOf(const CaseResult& result);

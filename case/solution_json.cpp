@@ -12,6 +12,7 @@ nlohmann::json StagesJson(const CaseResult& r) {
   nlohmann::json stages = nlohmann::json::array();
   for (const StageRecord& s : r.stages)
     stages.push_back({{"nodes", s.nodes},
+                      {"segments", s.segments},
                       {"status", ToString(s.status)},
                       {"iterations", s.iterations},
                       {"seconds", s.seconds},
@@ -35,6 +36,21 @@ nlohmann::json SummaryJson(const CavParameters& p, const CaseResult& r) {
         f.get(record));
   }
   j["converged"] = r.Converged();  // JSON booleans, not the stored 0/1
+  j["zero_mode"] = r.mesh.zero_mode();
+  j["mesh_tolerance_met"] = r.mesh_tolerance_met;
+  // The final mesh and every refinement pass, as the store's mesh_segment
+  // and mesh_pass tables hold them.
+  json segments = json::array();
+  for (const SegmentRecord& sr : SegmentRecordsOf(r))
+    segments.push_back({{"t_start_s", sr.t_start_s}, {"t_end_s", sr.t_end_s},
+                        {"degree", sr.degree}, {"max_error", sr.max_error}});
+  j["mesh"] = {{"breaks", r.mesh.breaks()}, {"degrees", r.mesh.degrees()}, {"segments", segments}};
+  json passes = json::array();
+  for (const MeshPassRecord& pr : MeshPassRecordsOf(r))
+    passes.push_back({{"segments", pr.segments}, {"nodes", pr.nodes}, {"status", pr.status},
+                      {"iterations", pr.iterations}, {"seconds", pr.seconds},
+                      {"cost_J", pr.cost_J}, {"max_error", pr.max_error}});
+  j["passes"] = passes;
   if (r.verification) j["impacted"] = r.verification->impacted;
   j["nodes"] = r.nodes;
   j["parameters"] = {

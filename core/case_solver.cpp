@@ -193,7 +193,11 @@ CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameter
     r.summary.message = why;
     return r;
   }
-  const Mesh target = StartingMesh(options.mesh, nodes);
+  // An adaptive case seeded from a segmented solution starts on the seed's
+  // mesh: it is already refined for a neighbouring trajectory.
+  const bool adaptive = options.mesh.kind == MeshOptions::Kind::kAdaptive;
+  const Mesh target = adaptive && seed && seed->mesh.zero_mode() ? seed->mesh
+                                                                 : StartingMesh(options.mesh, nodes);
 
   // The starting rung: a seed's mesh, or the guess sampled on the first rung.
   std::optional<CavTranscription> from;

@@ -25,6 +25,9 @@ RESULTS = [("cost_J", "J", "{:.6g}"), ("term1", "Term1", "{:.5g}"),
            ("total_iterations", "iterations", "{:d}"),
            ("total_seconds", "solve [s]", "{:.2f}")]
 VERIFY = [("e_pos_m", "e_pos [m]", "{:.1f}"), ("e_speed_mps", "e_speed [m/s]", "{:.2f}")]
+# The final mesh, for studies on segmented or adaptive meshes.
+MESH = [("segments", "K", "{:d}"), ("mesh_nodes", "M final", "{:d}"),
+        ("mesh_passes", "passes", "{:d}"), ("mesh_max_error", "mesh error", "{:.1e}")]
 
 
 def fmt(value, pattern):
@@ -52,6 +55,8 @@ def study_table(db, study):
         return ""
     swept = swept_columns(rows) if rows else []
     results = RESULTS + (VERIFY if any(r["e_pos_m"] is not None for r in rows) else [])
+    if any(r["mesh"] != "fixed" or r["segments"] > 1 for r in rows):
+        results = results + MESH
     header = [h for _, h in swept] + [h for _, h, _ in results]
     out = ["| " + " | ".join(header) + " |",
            "|" + "|".join(["---:"] * len(header)) + "|"]
@@ -60,6 +65,8 @@ def study_table(db, study):
         cells += [fmt(r[c], p) for c, _, p in results]
         if not r["converged"]:
             cells[len(swept)] += " (not converged)"
+        elif r["mesh"] == "adaptive" and not r["mesh_tolerance_met"]:
+            cells[len(swept)] += " (mesh tolerance not met)"
         out.append("| " + " | ".join(cells) + " |")
     for label, reason in failed:
         out.append(f"\nFailed: `{label}`: {reason}")

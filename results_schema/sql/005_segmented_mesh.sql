@@ -14,6 +14,7 @@ ALTER TABLE solution ADD COLUMN zero_mode INTEGER NOT NULL DEFAULT 0;
 ALTER TABLE solution ADD COLUMN mesh_max_error REAL;         -- largest segment error estimate
 ALTER TABLE solution ADD COLUMN mesh_tolerance_met INTEGER;  -- 1 for a fixed mesh
 ALTER TABLE solution ADD COLUMN mesh_passes INTEGER NOT NULL DEFAULT 1;
+ALTER TABLE solution ADD COLUMN mesh_nodes INTEGER;          -- of the final mesh
 
 -- Which segment a node belongs to (a shared node: the earlier one).
 ALTER TABLE node ADD COLUMN segment REAL NOT NULL DEFAULT 0;
@@ -48,9 +49,28 @@ CREATE TABLE mesh_pass (
   PRIMARY KEY (job_id, pass)
 ) WITHOUT ROWID;
 
+-- Older rows: the final mesh is the job's own single segment.
+UPDATE solution SET mesh_nodes = (SELECT nodes FROM job WHERE job.job_id = solution.job_id);
+
+-- The summaries gain the mesh: its kind, final segments, nodes and estimate.
+DROP VIEW study_summary;
+DROP VIEW solution_summary;
+CREATE VIEW solution_summary AS
+SELECT j.job_id, j.label, j.status AS job_status, j.attempts, j.seed_job_id,
+       j.nodes, j.k1, j.k2, j.k3, j.q_min_kpa, j.heat_load_max_mj_m2, j.ld_max, j.branch,
+       s.converged, s.status, s.cost_J, s.term1, s.term2, s.term3, s.total, s.tf_s,
+       s.alpha_max_deg, s.heat_load_mj_m2, s.max_crosstrack_km, s.max_q_kpa, s.min_q_kpa,
+       s.max_accel_g, s.max_heat_rate_w_m2, s.iterations, s.total_iterations,
+       s.solve_seconds, s.total_seconds, s.max_violation, s.e_pos_m, s.e_speed_mps,
+       s.ipopt_status, j.wall_seconds, j.case_hash, j.mode,
+       j.mesh, s.segments, s.mesh_nodes, s.mesh_max_error, s.mesh_tolerance_met, s.mesh_passes
+FROM job j JOIN solution s USING (job_id);
+CREATE VIEW study_summary AS
+SELECT st.name AS study, sj.position, ss.*
+FROM study st JOIN study_job sj USING (study_id) JOIN solution_summary ss USING (job_id);
+
 CREATE VIEW mesh_summary AS
 SELECT j.job_id, j.label, j.mesh, j.nodes AS start_nodes, j.segments AS start_segments,
-       j.mesh_tolerance, s.segments, s.mesh_passes, s.mesh_max_error, s.mesh_tolerance_met,
-       (SELECT count(*) FROM node n WHERE n.job_id = j.job_id) AS nodes,
-       s.cost_J, s.e_pos_m, s.total_seconds
+       j.mesh_tolerance, s.segments, s.mesh_nodes, s.mesh_passes, s.mesh_max_error,
+       s.mesh_tolerance_met, s.cost_J, s.e_pos_m, s.total_seconds
 FROM job j JOIN solution s USING (job_id);

@@ -109,6 +109,74 @@ TEST(ResultsWriter, StoredCaseReadsBackBitForBit) {
             c.result.verification->samples->times().size());
 }
 
+// An adaptive solution keeps its mesh: the segments, the passes and each
+// node's segment are stored, and the reader rebuilds the same mesh, the same
+// interpolant and a seed that another case on another mesh can use.
+TEST(ResultsWriter, AnAdaptiveSolutionKeepsItsMeshAndPasses) {
+  CaseSpec spec;
+  std::string why;
+  ASSERT_TRUE(spec.Set("mesh", std::string("adaptive"), &why)) << why;
+  ASSERT_TRUE(spec.Set("nodes", int64_t{41}, &why)) << why;
+  ASSERT_TRUE(spec.Set("segments", int64_t{4}, &why)) << why;
+  ASSERT_TRUE(spec.Set("mesh_tolerance", 1e-3, &why)) << why;
+  ASSERT_TRUE(spec.IsValid(&why)) << why;
+  EXPECT_NE(spec.Hash(), CaseSpec().Hash());
+  CaseSolver::Options o = spec.SolverOptions();
+  o.ladder = {25};
+  const CaseResult r = SolveCase(o, spec.Parameters(), spec.Nodes());
+  ASSERT_TRUE(r.Converged() && r.mesh_tolerance_met) << r.Report();
+  ASSERT_GT(r.passes.size(), 1u);
+  TempDir dir;
+  const std::string path = dir.File("a.db");
+  int64_t job = 0;
+  {
+    ResultsWriter w(path);
+    job = w.AddJob(spec);
+    w.MarkRunning(job);
+    w.RecordResult(job, spec, r);
+  }
+  const ResultsReader reader(path);
+  EXPECT_EQ(reader.Job(job).spec.Text("mesh"), "adaptive");
+  const std::optional<Mesh> mesh = reader.SolutionMesh(job);
+  ASSERT_TRUE(mesh);
+  EXPECT_EQ(*mesh, r.mesh);  // breaks to the bit, degrees, zero mode
+  const auto s = reader.Solution(job);
+  ASSERT_TRUE(s);
+  EXPECT_EQ(s->segments, r.mesh.NumSegments());
+  EXPECT_EQ(s->mesh_nodes, r.nodes);
+  EXPECT_EQ(s->mesh_passes, int(r.passes.size()));
+  EXPECT_TRUE(SameBits(s->mesh_max_error, r.MaxMeshError()));
+  const std::vector<MeshPassRecord> passes = reader.MeshPasses(job);
+  ASSERT_EQ(passes.size(), r.passes.size());
+  for (size_t i = 0; i < passes.size(); ++i) {
+    EXPECT_EQ(passes[i].nodes, r.passes[i].mesh.NumNodes()) << i;
+    EXPECT_EQ(passes[i].iterations, r.passes[i].iterations) << i;
+    EXPECT_TRUE(SameBits(passes[i].max_error, r.passes[i].max_error)) << i;
+  }
+  const NodeTable nodes = reader.Nodes(job);
+  const int seg = nodes.Column("segment");
+  ASSERT_GE(seg, 0);
+  for (int k = 0; k < r.nodes; ++k) EXPECT_EQ(nodes.rows(k, seg), r.mesh.SegmentOfNode(k)) << k;
+  EXPECT_EQ(Count(reader.db(), "SELECT count(*) FROM mesh_segment WHERE job_id = " + std::to_string(job)),
+            r.mesh.NumSegments());
+  EXPECT_EQ(Count(reader.db(), "SELECT count(*) FROM mesh_summary WHERE mesh_tolerance_met AND job_id = " +
+                                   std::to_string(job)),
+            1);
+  const auto tr = reader.Trajectory(job);
+  ASSERT_TRUE(tr);
+  for (double t : {0.0, 100.0, 333.3, 600.0, tr->FinalTime()})
+    EXPECT_LT((tr->At(t) - r.trajectory->At(t)).head<6>().cwiseAbs().maxCoeff(), 1e-6) << t;
+  // The stored point and mesh seed a fixed two-segment case.
+  const auto point = reader.NlpPoint(job);
+  ASSERT_TRUE(point);
+  const CaseSeed seed{spec.Parameters(), *mesh, *point};
+  CaseSolver::Options two;
+  two.mesh.segments = 2;
+  const CaseResult warm = SolveCase(two, spec.Parameters(), 31, &seed);
+  EXPECT_TRUE(warm.Converged()) << warm.Report();
+  EXPECT_EQ(warm.mesh, Mesh::Uniform(2, 31, true));
+}
+
 // A stored converged solution is replaced only by a converged one of lower
 // J; each attempt is closed either way, and a kept solution keeps its seed.
 TEST(ResultsWriter, AStoredSolutionIsReplacedOnlyByABetterOne) {

@@ -1,0 +1,133 @@
+// Benchmarks of issue 12 (segmented and adaptive meshes). Medians over
+// repetitions: scripts/bench.sh --benchmark_filter=Mesh
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+
+#include "bench/guidance_leg.hpp"
+#include "core/case_solver.hpp"
+#include "core/rk4_propagator.hpp"
+
+namespace cavopt {
+namespace {
+
+// The adaptive start of studies/thesis_adaptive.toml: 81 nodes in 10 segments.
+CaseSolver::Options AdaptiveOptions() {
+  CaseSolver::Options o;
+  o.mesh.kind = MeshOptions::Kind::kAdaptive;
+  o.mesh.segments = 10;
+  return o;
+}
+
+void Counters(benchmark::State& state, const CaseResult& r) {
+  state.counters["ipopt_iterations"] = r.TotalIterations();
+  state.counters["passes"] = static_cast<double>(r.passes.size());
+  state.counters["nodes"] = r.nodes;
+  state.counters["J"] = r.metrics.cost_J;
+  state.counters["tolerance_met"] = r.mesh_tolerance_met;
+}
+
+// Cold nominal on an adaptive mesh: guess, the M = 25 rung, refinement to
+// the default tolerance. The RK4 check runs once, outside the timing.
+void BM_MeshColdNominalAdaptive(benchmark::State& state) {
+  const CavParameters p;
+  CaseResult r;
+  for (auto _ : state) {
+    r = SolveCase(AdaptiveOptions(), p, 81);
+    if (!r.Converged()) state.SkipWithError("cold adaptive solve did not converge");
+  }
+  Counters(state, r);
+  if (r.trajectory)
+    state.counters["e_pos_m"] = VerifyByPropagation(p, *r.trajectory, PropagationOptions{}).e_pos_m;
+}
+
+// Warm: the neighbouring case of the q_min study (11.97 -> 23.94 kPa) from
+// the nominal adaptive solution, starting on its mesh.
+void BM_MeshWarmNeighbourAdaptive(benchmark::State& state) {
+  const CavParameters p;
+  const CaseResult base = SolveCase(AdaptiveOptions(), p, 81);
+  if (!base.Converged()) {
+    state.SkipWithError("seed solve did not converge");
+    return;
+  }
+  const CaseSeed seed = base.AsSeed(p);
+  CavParameters q = p;
+  q.q_min = 23940.0;
+  CaseResult r;
+  for (auto _ : state) {
+    r = SolveCase(AdaptiveOptions(), q, 81, &seed);
+    if (!r.Converged()) state.SkipWithError("warm solve did not converge");
+  }
+  Counters(state, r);
+}
+
+// One closed-loop re-solve as the guidance loop makes it, on K segments of
+// 51 nodes in all (K = 1: the thesis's global segment), at the guidance
+// study's tolerance (1e-6): a 10 s leg through a +5 % dense atmosphere, then
+// the re-solve from the remaining plan and its multipliers.
+void BM_MeshGuidanceResolve(benchmark::State& state) {
+  const int segments = static_cast<int>(state.range(0));
+  CaseSolver::Options o;
+  o.ipopt.tolerance = 1e-6;
+  o.mesh.segments = segments;
+  const int nodes = 51;
+  const std::optional<GuidanceLeg> cycle = MakeGuidanceLeg(o, nodes);
+  if (!cycle) {
+    state.SkipWithError("plan did not converge");
+    return;
+  }
+  int iterations = 0;
+  for (auto _ : state) {
+    const CaseSeed seed = cycle->Seed();
+    const CaseResult r = SolveCase(o, cycle->next, nodes, &seed);
+    if (!r.Converged()) state.SkipWithError("re-solve did not converge");
+    iterations = r.summary.iterations;
+  }
+  state.counters["ipopt_iterations"] = iterations;
+}
+
+// Cost of one Ipopt iteration against the total node count, averaged over
+// a whole warm solve as a study makes it: the neighbouring case q_min =
+// 13 kPa from the M = 50 nominal solution (primal and duals) interpolated
+// onto the mesh. Arg 0: the node count; arg 1: 0 = one global segment, else
+// segments of degree 10. (The first iterations from a cold point cost several
+// factorizations each, Ipopt's inertia correction, and would dominate a
+// short fixed-iteration count.)
+void BM_MeshIterationCost(benchmark::State& state) {
+  const int nodes = static_cast<int>(state.range(0));
+  const bool segmented = state.range(1) != 0;
+  const CavParameters p;
+  static const CaseResult kBase = SolveCase(CaseSolver::Options{}, CavParameters{}, 50);
+  const Mesh mesh = segmented ? Mesh::Uniform((nodes - 1) / 10, nodes, true) : Mesh::Single(nodes - 1);
+  const CaseSeed seed{p, kBase.mesh, kBase.AsSeed(p).point};
+  CavParameters q = p;
+  q.q_min = 13000.0;
+  CaseSolver::Options o;
+  o.mesh.segments = mesh.NumSegments();
+  double per_iteration = 0.0;
+  int iterations = 0;
+  for (auto _ : state) {
+    const CaseResult r = SolveCase(o, q, nodes, &seed);
+    if (!r.Converged()) state.SkipWithError("warm solve did not converge");
+    iterations = std::max(1, r.summary.iterations);
+    per_iteration = r.summary.solve_seconds / iterations;
+    state.SetIterationTime(per_iteration);
+  }
+  state.counters["ms_per_iteration"] = 1e3 * per_iteration;
+  state.counters["ipopt_iterations"] = iterations;
+}
+
+BENCHMARK(BM_MeshColdNominalAdaptive)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_MeshWarmNeighbourAdaptive)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_MeshGuidanceResolve)->ArgName("segments")->Arg(1)->Arg(5)->Arg(10)
+    ->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_MeshIterationCost)
+    ->ArgNames({"nodes", "segmented"})
+    ->ArgsProduct({{51, 101, 151, 201, 301, 401}, {1}})
+    ->ArgsProduct({{51, 101, 151, 201}, {0}})
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);
+
+}  // namespace
+}  // namespace cavopt
