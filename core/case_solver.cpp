@@ -125,6 +125,8 @@ void SolveOnMesh(const CaseSolver::Options& options, const CavParameters& params
     CavTranscription to(params, mesh);
     IpoptSolver::Options io = options.ipopt;
     if (mesh.NumSegments() > 1) io.mumps_pivot_order = options.segmented_mumps_pivot_order;
+    if (pass > 0)
+      io.max_iterations = std::min(io.max_iterations, mo.refinement.pass_max_iterations);
     IpoptSolver::Summary s;
     IpoptSolver::Solve(io, to, start, &s);
     r->stages.push_back(

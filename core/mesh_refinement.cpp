@@ -17,6 +17,7 @@ bool MeshRefinement::Options::IsValid(std::string* why) const {
   if (max_degree < min_degree || max_degree > 60)
     return fail("mesh_max_degree: must lie in [mesh_min_degree, 60]");
   if (max_nodes < 3) return fail("mesh_max_nodes: must be >= 3");
+  if (pass_max_iterations < 1) return fail("pass_max_iterations: must be >= 1");
   if (!(target_fraction > 0 && target_fraction <= 1))
     return fail("mesh_target_fraction: must lie in (0, 1]");
   return true;

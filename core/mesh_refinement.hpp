@@ -26,6 +26,12 @@ struct MeshRefinement {
     /// that one pass rather than several gets it under (ASSET's safety
     /// factor; 1 = the Patterson-Hager-Rao rule as published).
     double target_fraction = 1.0;
+    /// Ipopt iterations allowed to each pass after the first (at most the
+    /// solver's own limit). A pass warm-started from the last mesh takes
+    /// at most ~200 in studies/thesis_adaptive.toml; one that needs more has
+    /// most likely left the last answer's basin,
+    /// and the last converged pass is kept instead.
+    int pass_max_iterations = 500;
     /// A refined mesh may not grow past this many nodes (the loop stops).
     int max_nodes = 2000;
     bool IsValid(std::string* why) const;

@@ -81,6 +81,24 @@ TEST(AdaptiveMesh, StopsAtItsPassLimitAndSaysSo) {
       << r.summary.message;
 }
 
+// A refinement pass that does not converge (here: one Ipopt iteration
+// allowed) ends the loop with the last converged pass's answer.
+TEST(AdaptiveMesh, AFailedPassKeepsTheLastConvergedOne) {
+  const CavParameters p = CavParameters::Nominal();
+  CaseSolver::Options o = Adaptive(4, 1e-9);
+  o.mesh.refinement.pass_max_iterations = 1;
+  const CaseResult r = SolveCase(o, p, 41);
+  ExpectFeasible(p, r);
+  ASSERT_EQ(r.passes.size(), 2u);
+  EXPECT_EQ(r.passes[1].status, SolveStatus::kMaxIterations);
+  EXPECT_EQ(r.mesh, r.passes[0].mesh);
+  EXPECT_EQ(r.summary.objective, r.passes[0].cost);
+  EXPECT_FALSE(r.mesh_tolerance_met);
+  EXPECT_NE(r.summary.message.find("refinement pass 1 ended max_iterations; the solution of pass 0 is kept"),
+            std::string::npos)
+      << r.summary.message;
+}
+
 TEST(AdaptiveMesh, StopsBeforeTheNodeLimit) {
   const CavParameters p = CavParameters::Nominal();
   CaseSolver::Options o = Adaptive(4, 1e-9);
