@@ -28,7 +28,7 @@ struct MeshRefinement {
     double target_fraction = 1.0;
     /// Ipopt iterations allowed to each pass after the first (at most the
     /// solver's own limit). A pass warm-started from the last mesh takes
-    /// at most ~200 in studies/thesis_adaptive.toml; one that needs more has
+    /// at most ~200 in the adaptive thesis study; one that needs more has
     /// most likely left the last answer's basin,
     /// and the last converged pass is kept instead.
     int pass_max_iterations = 500;
