@@ -195,11 +195,10 @@ CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameter
     r.summary.message = why;
     return r;
   }
-  // An adaptive case seeded from a segmented solution starts on the seed's
-  // mesh: it is already refined for a neighbouring trajectory.
-  const bool adaptive = options.mesh.kind == MeshOptions::Kind::kAdaptive;
-  const Mesh target = adaptive && seed && seed->mesh.zero_mode() ? seed->mesh
-                                                                 : StartingMesh(options.mesh, nodes);
+  // Seeded or not, a case starts on its own starting mesh: starting on a
+  // seed's refined mesh was measured no faster over the adaptive thesis
+  // study and moved six of its cases to worse optima (1100 MJ/m^2 failed).
+  const Mesh target = StartingMesh(options.mesh, nodes);
 
   // The starting rung: a seed's mesh, or the guess sampled on the first rung.
   std::optional<CavTranscription> from;

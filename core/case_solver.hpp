@@ -115,8 +115,8 @@ struct CaseSolver {
 };
 
 /// Solves a case on options.mesh with `nodes` nodes in all (the starting
-/// mesh's, when adaptive) from `seed`, or from the program's own guess. An
-/// adaptive case seeded from a segmented solution starts on the seed's mesh.
+/// mesh's, when adaptive) from `seed` (on any mesh: it is interpolated), or
+/// from the program's own guess.
 /// Never throws: an unusable case or seed is a status (kInvalidInput) and a
 /// message in the summary.
 CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& params,
