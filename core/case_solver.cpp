@@ -18,10 +18,6 @@ StartPoint PointOf(const IpoptSolver::Summary& s) {
 }
 }  // namespace
 
-const char* ToString(MeshOptions::Kind kind) {
-  return kind == MeshOptions::Kind::kAdaptive ? "adaptive" : "fixed";
-}
-
 bool MeshOptions::IsValid(std::string* why) const {
   if (segments < 1 || segments > 1000) {
     if (why) *why = "segments: must lie in [1, 1000]";
@@ -119,6 +115,7 @@ void SolveOnMesh(const CaseSolver::Options& options, const CavParameters& params
   Mesh mesh = start_mesh;
   std::optional<CavTranscription> kept;  // the last converged pass
   IpoptSolver::Summary kept_summary;
+  std::vector<double> kept_errors;
   std::string note;
   for (int pass = 0;; ++pass) {
     const auto t_pass = std::chrono::steady_clock::now();
@@ -146,6 +143,7 @@ void SolveOnMesh(const CaseSolver::Options& options, const CavParameters& params
     }
     kept.emplace(std::move(to));
     kept_summary = std::move(s);
+    kept_errors = mp.errors;
     if (!adaptive || !kept_summary.Converged()) break;
     // Stop here: met, out of passes, or the next mesh too large.
     std::string why_stop;
@@ -177,7 +175,7 @@ void SolveOnMesh(const CaseSolver::Options& options, const CavParameters& params
   if (r->summary.x.size() == to.NumVariables()) {
     r->trajectory = to.Decode(r->summary.x);
     r->metrics = ComputeMetrics(to, r->summary.x);
-    r->mesh_errors = EstimateMeshError(to, r->summary.x);
+    r->mesh_errors = std::move(kept_errors);  // the kept pass's estimate
   }
   r->mesh_tolerance_met =
       !adaptive || (r->summary.Converged() && r->MaxMeshError() <= mo.refinement.tolerance);

@@ -90,7 +90,6 @@ struct MeshOptions {
   MeshRefinement::Options refinement;
   bool IsValid(std::string* why) const;
 };
-const char* ToString(MeshOptions::Kind kind);
 
 struct CaseSolver {
   struct Options {

@@ -70,6 +70,7 @@ CavTranscription::CavTranscription(const CavParameters& params, const Mesh& mesh
   for (int s = 0; s < mesh_.NumSegments(); ++s)
     for (int j = 0; j <= mesh_.Degree(s); ++j)
       node_weight_[mesh_.Offset(s) + j] += mesh_.Fraction(s) * grids_[s].weights(j);
+  node_tau_ = NodeTaus(mesh_);
   BuildRows();
   BuildPatterns();
 }
@@ -334,10 +335,9 @@ void CavTranscription::HessianValues(const Eigen::VectorXd& z, double obj_factor
 
 Eigen::VectorXd CavTranscription::Sample(const Trajectory& trajectory) const {
   const double tf = trajectory.FinalTime();
-  const Eigen::VectorXd tau = NodeTaus(mesh_);
   Eigen::VectorXd z(NumVariables());
   for (int k = 0; k < num_nodes_; ++k) {
-    const NodeVector v = trajectory.At(0.5 * (tau(k) + 1.0) * tf);
+    const NodeVector v = trajectory.At(0.5 * (node_tau_(k) + 1.0) * tf);
     for (int j = 0; j < kNodeDim; ++j) z(Var(k, j)) = v(j) * to_canonical_[j];
   }
   z(TfIndex()) = tf / units_.time;

@@ -85,6 +85,7 @@ class CavTranscription final : public Nlp {
   int num_nodes_;
   int num_zero_modes_ = 0;
   std::vector<double> node_weight_;
+  Eigen::VectorXd node_tau_;  // global tau of each node
   std::vector<std::vector<int>> defect_base_;  // [segment][local node]
   std::vector<int> path_base_;                 // [node]
   int gamma_row_ = 0;

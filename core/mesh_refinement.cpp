@@ -18,8 +18,6 @@ bool MeshRefinement::Options::IsValid(std::string* why) const {
     return fail("mesh_max_degree: must lie in [mesh_min_degree, 60]");
   if (max_nodes < 3) return fail("mesh_max_nodes: must be >= 3");
   if (pass_max_iterations < 1) return fail("pass_max_iterations: must be >= 1");
-  if (!(target_fraction > 0 && target_fraction <= 1))
-    return fail("mesh_target_fraction: must lie in (0, 1]");
   return true;
 }
 
@@ -57,8 +55,7 @@ Mesh RefineMesh(const Mesh& mesh, const std::vector<double>& errors,
       degrees.push_back(n);
       continue;
     }
-    const double target = o.tolerance * o.target_fraction;
-    const double ratio = std::isfinite(errors[s]) ? errors[s] / target : 1e6;
+    const double ratio = std::isfinite(errors[s]) ? errors[s] / o.tolerance : 1e6;
     const int p = std::max(1, static_cast<int>(std::ceil(std::log(ratio) / std::log(n + 1.0))));
     if (n + p <= o.max_degree) {
       breaks.push_back(hi);

@@ -22,10 +22,6 @@ struct MeshRefinement {
     /// segments of min_degree when it would need more.
     int min_degree = 4;
     int max_degree = 10;
-    /// A segment over the tolerance is refined for this fraction of it, so
-    /// that one pass rather than several gets it under (ASSET's safety
-    /// factor; 1 = the Patterson-Hager-Rao rule as published).
-    double target_fraction = 1.0;
     /// Ipopt iterations allowed to each pass after the first (at most the
     /// solver's own limit). A pass warm-started from the last mesh takes
     /// at most ~200 in the adaptive thesis study; one that needs more has
@@ -39,7 +35,7 @@ struct MeshRefinement {
 };
 
 /// The next mesh: segments within tolerance are kept; a segment of N + 1
-/// nodes with error e > tol needs P = ceil(ln(e / (target_fraction tol)) / ln(N + 1)) more nodes:
+/// nodes with error e > tol needs P = ceil(ln(e / tol) / ln(N + 1)) more nodes:
 /// its degree is raised by P if that stays within max_degree, else it is
 /// split into max(ceil((N + 1 + P) / (min_degree + 1)), 2) equal segments of
 /// min_degree. Returns the same mesh when every segment meets the tolerance.
