@@ -7,6 +7,7 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <set>
 
 #include "results_schema/results_reader.hpp"
 #include "results_schema/results_writer.hpp"
@@ -16,6 +17,7 @@
 #include "sweep/study_file.hpp"
 #include "sweep/study_plan.hpp"
 #include "sweep/sweep_runner.hpp"
+#include "sweep/trend_check.hpp"
 #include "sweep/worker_job.hpp"
 
 namespace cavopt {
@@ -41,57 +43,54 @@ int Validate(const std::string& path) {
 
 struct PlanArgs {
   std::string study, db;
-  int workers = 2;
 };
 
 int Plan(const PlanArgs& a) {
   StudyDefinition s;
   if (!Load(a.study, &s)) return 2;
-  // Plan-local numbers 1..n for the study's cases; stored solutions (with
-  // --db) are seeds from the start, shown by their job id.
-  std::vector<PlanInput> solved;
-  std::map<std::string, int64_t> stored;  // case hash -> job id
+  // Plan-local numbers 1..n for the study's cases; with --db, the cases
+  // already solved there are marked (the plan itself does not depend on it).
+  std::map<std::string, JobStatus> stored;  // case hash -> status
   try {
     if (!a.db.empty() && std::filesystem::exists(a.db)) {
       const ResultsReader r(a.db);
-      JobSelector sel;
-      sel.where = std::string("status = '") + ToString(JobStatus::kDone) + "'";
-      for (const JobRecord& j : r.Jobs(sel)) {
-        stored[j.case_hash] = j.job_id;
-        solved.push_back({-j.job_id, j.spec});
-      }
+      for (const JobRecord& j : r.Jobs(JobSelector{{}, {}, {}, false})) stored[j.case_hash] = j.status;
     }
   } catch (const std::exception& e) {
     std::cerr << "cavopt plan: " << e.what() << "\n";
     return 2;
   }
-  StudyPlanOptions po;
-  po.workers = a.workers;
   const JobKinds kinds;
   const StudyPlan sp = PlanStudy(
       s, kinds, [](size_t i, const StudyCase&) { return int64_t(i + 1); },
       [&](int64_t, const StudyCase& c) -> std::optional<JobStatus> {
-        if (stored.count(c.spec.Hash())) return JobStatus::kDone;
-        return std::nullopt;
+        const auto it = stored.find(c.spec.Hash());
+        if (it == stored.end()) return std::nullopt;
+        return it->second;
       },
-      solved, po);
-  const std::vector<PlannedJob>& plan = sp.jobs;
+      StudyPlanOptions{});
+  const SearchPolicy& policy = s.search;
+  std::string extra;
+  for (const std::string& e : policy.extra_starts) extra += (extra.empty() ? "" : ", ") + e;
   std::cout << "study " << s.name << ": " << s.entries.size() << " entries, " << sp.cases
             << " distinct cases, " << sp.already_done << " already solved in the database, "
-            << plan.size() << " to run on " << a.workers << " worker(s)\n";
+            << sp.todo.size() << " to solve\n"
+            << "search: round 1 from the planned seed" << (extra.empty() ? "" : " and " + extra)
+            << "; up to " << policy.polish_passes << " polishing round(s)\n";
   std::cout << "  #  seed            worker  est. start  est. end  case\n";
   std::map<int64_t, std::string> label;
-  for (const auto& t : sp.todo) label[t.job_id] = t.spec.Label();
-  for (const PlannedJob& p : plan) {
-    std::string seed = "cold (guess)";
-    if (p.seed) seed = *p.seed < 0 ? "stored job " + std::to_string(-*p.seed)
-                                    : "#" + std::to_string(*p.seed);
+  std::set<int64_t> todo;
+  for (const auto& t : sp.cases_in_order) label[t.job_id] = t.spec.Label();
+  for (const auto& t : sp.todo) todo.insert(t.job_id);
+  for (const PlannedJob& p : sp.jobs) {
+    const std::string seed = p.seed ? "#" + std::to_string(*p.seed) : "cold (guess)";
     char buf[160];
     std::snprintf(buf, sizeof buf, "%3lld  %-15s %6d  %10.1f  %8.1f  ", (long long)p.job_id,
                   seed.c_str(), p.worker + 1, p.est_start, p.est_finish);
-    std::cout << buf << label[p.job_id] << "\n";
+    std::cout << buf << label[p.job_id] << (todo.count(p.job_id) ? "" : "  (stored)") << "\n";
   }
-  std::cout << "(times in units of a short warm solve at N = 100)\n";
+  std::cout << "(first solves only; times in units of a short warm solve at N = 100, for "
+            << StudyPlan::kPlanWidth << " workers: the plan is the same for any --workers)\n";
   return 0;
 }
 
@@ -165,6 +164,17 @@ int Status(const std::string& db) {
       std::printf("  %-20s %3lld cases: %3lld done, %3lld failed, %3lld to run  (last run %s)\n",
                   studies.Text(0).c_str(), (long long)studies.Int(1), (long long)studies.Int(2),
                   (long long)studies.Int(3), (long long)studies.Int(4), studies.Text(5).c_str());
+    if (scalar("SELECT count(*) FROM case_optima") > 0)
+      std::printf("optima: %.0f case(s) with more than one local optimum found; %.0f at a neighbour"
+                  " fixed point, %.0f stopped by the pass limit\n",
+                  scalar("SELECT count(*) FROM case_optima WHERE distinct_optima > 1"),
+                  scalar("SELECT count(*) FROM job WHERE optimum_check = 'fixed_point'"),
+                  scalar("SELECT count(*) FROM job WHERE optimum_check = 'pass_limit'"));
+    const TrendReport trends = CheckTrends(r);
+    std::printf("trend checks: %d one-parameter sweep(s), %d adjacent pair(s), %zu against the"
+                " expected direction%s\n",
+                trends.sweeps, trends.pairs, trends.flags.size(), trends.flags.empty() ? "" : ":");
+    for (const TrendFlag& f : trends.flags) std::cout << "  " << f.ToString() << "\n";
     Statement runs = d.Prepare(
         "SELECT run_id, started_at, coalesce(finished_at, '-'), outcome, jobs_done, jobs_failed"
         " FROM run ORDER BY run_id DESC LIMIT 5");
@@ -225,8 +235,7 @@ void AddStudyCommands(CLI::App& app, int* exit_code) {
   auto pa = std::make_shared<PlanArgs>();
   CLI::App* p = app.add_subcommand("plan", "Print a study's jobs and who seeds whom, without solving");
   p->add_option("study", pa->study, "Study file (TOML)")->required();
-  p->add_option("--db", pa->db, "Count the solutions already in this database as seeds");
-  p->add_option("--workers", pa->workers, "Worker processes")->check(CLI::Range(1, 256))->capture_default_str();
+  p->add_option("--db", pa->db, "Mark the cases already stored in this database");
   p->callback([pa, exit_code] { *exit_code = Plan(*pa); });
 
   auto ra = std::make_shared<RunArgs>();
@@ -248,9 +257,6 @@ void AddStudyCommands(CLI::App& app, int* exit_code) {
           },
           "SECONDS"))
       ->capture_default_str();
-  r->add_option("--max-warm-attempts", ra->options.max_warm_attempts,
-                "Warm starts tried (nearest solved neighbours first) before a cold start")
-      ->check(CLI::Range(0, 100))->capture_default_str();
   r->add_flag("--retry-failed", ra->options.retry_failed, "Run again the jobs an earlier run left failed");
   r->add_option("--busy-timeout", ra->options.busy_timeout_s,
                 "Seconds to wait for another program's write lock on the database; then the run"
@@ -281,6 +287,7 @@ void AddStudyCommands(CLI::App& app, int* exit_code) {
   wk->add_option("--ipopt-log", w->ipopt_log);
   wk->add_option("--attempt", *attempt);
   wk->add_option("--busy-timeout", w->busy_timeout_s);
+  wk->add_option("--seed-perturbation", w->seed_perturbation);
   wk->callback([w, seed, attempt, exit_code] {
     if (*seed > 0) w->seed_job_id = *seed;
     if (*attempt > 0) w->attempt = *attempt;

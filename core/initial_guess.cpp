@@ -1,5 +1,6 @@
 #include "core/initial_guess.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <nlopt.hpp>
 
@@ -32,7 +33,37 @@ bool GuessOptions::IsValid(std::string* why) const {
   if (max_evaluations < 1) return fail("max_evaluations: must be >= 1");
   if (!(miss_scale > 0 && speed_scale > 0 && gamma_scale > 0))
     return fail("miss_scale, speed_scale, gamma_scale: must be > 0");
+  if (!(bank_scale > 0 && reversal_scale > 0)) return fail("bank_scale, reversal_scale: must be > 0");
   return true;
+}
+
+namespace {
+struct Variant {
+  const char* name;
+  double bank, reversal;
+};
+constexpr Variant kVariants[] = {{"guess", 1.0, 1.0},          {"bank_low", 0.75, 1.0},
+                                 {"bank_high", 1.25, 1.0},     {"reversal_early", 1.0, 0.6},
+                                 {"reversal_late", 1.0, 1.6},  {"low_late", 0.6, 1.6}};
+}  // namespace
+
+const std::vector<std::string>& GuessVariantNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const Variant& x : kVariants) v.emplace_back(x.name);
+    return v;
+  }();
+  return names;
+}
+
+bool ApplyGuessVariant(const std::string& name, GuessOptions* o) {
+  for (const Variant& x : kVariants)
+    if (name == x.name) {
+      o->bank_scale = x.bank;
+      o->reversal_scale = x.reversal;
+      return true;
+    }
+  return false;
 }
 
 GuessResult FlyProfile(const CavParameters& params, const BankProfile& profile,
@@ -103,7 +134,10 @@ GuessResult GenerateInitialGuess(const CavParameters& params, const GuessOptions
   constexpr double d = M_PI / 180;
   const std::vector<double> lo{-180 * d, 0.0, -270 * d, 0.0};
   const std::vector<double> hi{180 * d, 1000.0, 270 * d, 2000.0};
-  const std::vector<std::vector<double>> starts{{146 * d, 20.0, -94 * d, 218.0}};
+  const double b = options.bank_scale, r = options.reversal_scale;
+  auto inside = [&](double v, int i) { return std::clamp(v, 0.99 * lo[i], 0.99 * hi[i]); };
+  const std::vector<std::vector<double>> starts{
+      {inside(146 * d * b, 0), inside(20.0 * r, 1), inside(-94 * d * b, 2), inside(218.0 * r, 3)}};
   std::vector<double> best;
   double best_f = HUGE_VAL;
   for (const auto& x0 : starts) {

@@ -23,6 +23,7 @@
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "core/cav_parameters.hpp"
 #include "core/trajectory.hpp"
@@ -36,8 +37,24 @@ struct GuessOptions {
   double miss_scale = 50e3;     // [m] weight of the impact miss
   double speed_scale = 2000.0;  // [m/s]
   double gamma_scale = 1.0;     // [rad]
+  /// Variants of the search's start (multi-start, issue 13): both bank
+  /// magnitudes scaled by bank_scale (kept inside the bounds), both switch
+  /// times by reversal_scale. 1, 1 is the start above.
+  double bank_scale = 1.0;
+  double reversal_scale = 1.0;
   bool IsValid(std::string* why) const;
 };
+
+/// The named starts of the guess: "guess" (the start above), "bank_low" and
+/// "bank_high" (bank magnitudes x0.75, x1.25), "reversal_early" and
+/// "reversal_late" (switch times x0.6, x1.6), and "low_late" (x0.6 and
+/// x1.6: at k3 = 100 it finds J = 0.03788 with alpha on its 25 deg bound,
+/// where the others find 0.03923). The mirror branch is a symmetry, not a
+/// variant.
+const std::vector<std::string>& GuessVariantNames();
+/// Sets o's bank_scale and reversal_scale for the named variant; false if
+/// there is no such variant (o untouched).
+bool ApplyGuessVariant(const std::string& name, GuessOptions* o);
 
 struct BankProfile {
   double sigma1 = -M_PI / 2, t1 = 100.0;  // first bank and when it is reached

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "core/lgl.hpp"
 #include "results_schema/record_io.hpp"
@@ -186,6 +187,65 @@ std::optional<StartPoint> ResultsReader::NlpPoint(int64_t job_id) const {
   p.z_lo = ToEigen(s.Blob(2));
   p.z_up = ToEigen(s.Blob(3));
   return p;
+}
+
+std::optional<ResultsReader::StoredPoint> ResultsReader::AttemptPoint(int64_t job_id,
+                                                                     int attempt) const {
+  Statement s = db_.Prepare(
+      "SELECT x, lambda, z_lower, z_upper, breaks_json, degrees_json, zero_mode FROM attempt_point"
+      " WHERE job_id = ? AND attempt = ?");
+  s.Bind(1, job_id).Bind(2, int64_t{attempt});
+  if (!s.Step()) return std::nullopt;
+  StartPoint p;
+  p.x = ToEigen(s.Blob(0));
+  p.lambda = ToEigen(s.Blob(1));
+  p.z_lo = ToEigen(s.Blob(2));
+  p.z_up = ToEigen(s.Blob(3));
+  try {
+    return StoredPoint{std::move(p), Mesh(nlohmann::json::parse(s.Text(4)).get<std::vector<double>>(),
+                                          nlohmann::json::parse(s.Text(5)).get<std::vector<int>>(),
+                                          s.Int(6) != 0)};
+  } catch (const std::exception& e) {
+    throw std::runtime_error(db_.path() + ": job " + std::to_string(job_id) + " attempt " +
+                             std::to_string(attempt) + ": stored point's mesh: " + e.what());
+  }
+}
+
+namespace {
+AttemptRecord ReadAttempt(Statement& s) {
+  AttemptRecord a;
+  a.job_id = s.Int(0);
+  a.attempt = static_cast<int>(s.Int(1));
+  if (!s.IsNull(2)) a.study_id = s.Int(2);
+  if (!s.IsNull(3)) a.round = static_cast<int>(s.Int(3));
+  a.start = s.IsNull(4) ? (s.IsNull(5) ? "guess" : "planned") : s.Text(4);
+  if (!s.IsNull(5)) a.seed_job_id = s.Int(5);
+  if (!s.IsNull(6)) a.seed_attempt = static_cast<int>(s.Int(6));
+  if (!ParseAttemptOutcome(s.Text(7), &a.outcome)) a.outcome = AttemptOutcome::kInterrupted;
+  if (!s.IsNull(8)) a.cost_J = s.Double(8);
+  a.converged = !s.IsNull(9) && s.Int(9) != 0;
+  a.kept = s.Int(10) != 0;
+  return a;
+}
+constexpr const char* kAttemptColumns =
+    "SELECT job_id, attempt, study_id, round, start, seed_job_id, seed_attempt, outcome, cost_J,"
+    " coalesce(converged, outcome = 'converged'), kept FROM attempt";
+}  // namespace
+
+std::vector<AttemptRecord> ResultsReader::Attempts(std::optional<int64_t> job_id) const {
+  Statement s = db_.Prepare(std::string(kAttemptColumns) +
+                            (job_id ? " WHERE job_id = ?" : "") + " ORDER BY job_id, attempt");
+  if (job_id) s.Bind(1, *job_id);
+  std::vector<AttemptRecord> out;
+  while (s.Step()) out.push_back(ReadAttempt(s));
+  return out;
+}
+
+std::optional<AttemptRecord> ResultsReader::Attempt(int64_t job_id, int attempt) const {
+  Statement s = db_.Prepare(std::string(kAttemptColumns) + " WHERE job_id = ? AND attempt = ?");
+  s.Bind(1, job_id).Bind(2, int64_t{attempt});
+  if (!s.Step()) return std::nullopt;
+  return ReadAttempt(s);
 }
 
 }  // namespace cavopt

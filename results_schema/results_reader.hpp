@@ -13,6 +13,7 @@
 #include "case/result_records.hpp"
 #include "core/derived_outputs.hpp"
 #include "core/ipopt_solver.hpp"
+#include "core/mesh.hpp"
 #include "core/trajectory.hpp"
 #include "results_schema/job_state.hpp"
 #include "results_schema/sqlite_db.hpp"
@@ -28,6 +29,20 @@ struct JobRecord {
   std::optional<std::string> failure_reason;
   std::optional<double> wall_seconds;
   CaseSpec spec;
+};
+
+/// One row of `attempt`: a try at a job, from a seed or a guess.
+struct AttemptRecord {
+  int64_t job_id = 0;
+  int attempt = 0;
+  std::optional<int64_t> study_id;
+  std::optional<int> round;  // none: written before schema v6, or outside a plan
+  std::string start;         // "planned", "guess", a guess variant, "polish"
+  std::optional<int64_t> seed_job_id;
+  std::optional<int> seed_attempt;
+  AttemptOutcome outcome = AttemptOutcome::kRunning;
+  std::optional<double> cost_J;
+  bool converged = false, kept = false;
 };
 
 /// Which jobs an export or query covers; the criteria are ANDed.
@@ -64,6 +79,16 @@ class ResultsReader {
   std::vector<MeshPassRecord> MeshPasses(int64_t job_id) const;
   /// The stored NLP solution, for warm starts.
   std::optional<StartPoint> NlpPoint(int64_t job_id) const;
+  /// One of the job's solutions as it was when attempt `attempt` found it
+  /// (attempt_point, schema v6): the NLP point and its mesh.
+  struct StoredPoint {
+    StartPoint point;
+    Mesh mesh;
+  };
+  std::optional<StoredPoint> AttemptPoint(int64_t job_id, int attempt) const;
+  /// The attempts of one job, or of every job (job_id none), by job and number.
+  std::vector<AttemptRecord> Attempts(std::optional<int64_t> job_id = std::nullopt) const;
+  std::optional<AttemptRecord> Attempt(int64_t job_id, int attempt) const;
 
   Database& db() const { return db_; }
 

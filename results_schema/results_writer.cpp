@@ -1,6 +1,7 @@
 #include "results_schema/results_writer.hpp"
 
 #include <cstdio>
+#include <nlohmann/json.hpp>
 
 #include "case/result_records.hpp"
 #include "case/sha256.hpp"
@@ -154,24 +155,38 @@ void ResultsWriter::RecordJob(int64_t job_id, const std::function<void()>& rows,
 bool ResultsWriter::RecordResult(int64_t job_id, const CaseSpec& spec, const CaseResult& r,
                                  std::optional<int64_t> seed, std::optional<int> attempt) {
   // A stored converged solution is replaced only by a better one (lower J);
-  // the attempt that found a worse one is recorded all the same.
+  // the attempt that found a worse one is recorded all the same. The
+  // comparison and the write are one write transaction: two workers on one
+  // job (starts of one round) cannot both find themselves better.
+  Transaction t(db_);
   std::optional<double> stored_j;
   {
     Statement q = db_.Prepare("SELECT cost_J FROM solution WHERE job_id = ? AND converged = 1");
     q.Bind(1, job_id);
     if (q.Step() && !q.IsNull(0)) stored_j = q.Double(0);
   }
-  if (stored_j && !(r.Converged() && r.metrics.cost_J < *stored_j)) {
+  const bool keep = !stored_j || (r.Converged() && r.metrics.cost_J < *stored_j);
+  // What the attempt found, kept or not (case_optima).
+  auto note_attempt = [&](bool kept) {
+    if (!attempt) return;
+    Statement a = db_.Prepare(
+        "UPDATE attempt SET cost_J = ?, tf_s = ?, converged = ?, kept = ? WHERE job_id = ? AND attempt = ?");
+    if (r.trajectory) a.Bind(1, r.metrics.cost_J).Bind(2, r.metrics.tf_s);
+    else a.BindNull(1).BindNull(2);
+    a.Bind(3, int64_t{r.Converged()}).Bind(4, int64_t{kept}).Bind(5, job_id).Bind(6, *attempt).Run();
+    if (r.Converged() && r.summary.x.size() > 0) WriteAttemptPoint(job_id, *attempt, r);
+  };
+  if (!keep) {
     char why[200];
     std::snprintf(why, sizeof why,
                   "not stored: the stored solution (J = %.10g) is as good or better than this"
                   " one (%s, J = %.10g)",
                   *stored_j, ToString(r.summary.status), r.metrics.cost_J);
-    Transaction t(db_);
     if (attempt)
       EndAttempt(job_id, *attempt,
                  r.Converged() ? AttemptOutcome::kConverged : AttemptOutcome::kNotConverged, why,
                  r.TotalIterations(), r.total_seconds);
+    note_attempt(false);
     // The job keeps its solution, its seed and its status.
     db_.Prepare("UPDATE job SET status = ?, finished_at = ? WHERE job_id = ?")
         .Bind(1, ToString(JobStatus::kDone)).Bind(2, UtcNow()).Bind(3, job_id).Run();
@@ -186,8 +201,22 @@ bool ResultsWriter::RecordResult(int64_t job_id, const CaseSpec& spec, const Cas
   end.seed_job_id = seed;
   end.attempt = attempt;
   end.iterations = r.TotalIterations();
-  RecordJob(job_id, [&] { WriteSolution(job_id, spec.Parameters(), r); }, end);
+  WriteSolution(job_id, spec.Parameters(), r);
+  note_attempt(r.Converged());
+  FinishJob(job_id, end);
+  t.Commit();
   return true;
+}
+
+void ResultsWriter::WriteAttemptPoint(int64_t job_id, int attempt, const CaseResult& r) {
+  const IpoptSolver::Summary& su = r.summary;
+  db_.Prepare(
+         "INSERT OR REPLACE INTO attempt_point (job_id, attempt, x, lambda, z_lower, z_upper,"
+         " breaks_json, degrees_json, zero_mode) VALUES (?,?,?,?,?,?,?,?,?)")
+      .Bind(1, job_id).Bind(2, int64_t{attempt}).BindBlob(3, ToVector(su.x))
+      .BindBlob(4, ToVector(su.lambda)).BindBlob(5, ToVector(su.z_lo)).BindBlob(6, ToVector(su.z_up))
+      .Bind(7, nlohmann::json(r.mesh.breaks()).dump()).Bind(8, nlohmann::json(r.mesh.degrees()).dump())
+      .Bind(9, int64_t{r.mesh.zero_mode()}).Run();
 }
 
 void ResultsWriter::RecordFailure(int64_t job_id, const std::string& reason, double wall) {
@@ -215,6 +244,13 @@ int ResultsWriter::ResetInterrupted() {
 
 int ResultsWriter::BeginAttempt(int64_t job_id, std::optional<int64_t> seed,
                                 const std::string& ipopt_log) {
+  AttemptStart start;
+  start.seed_job_id = seed;
+  return BeginAttempt(job_id, start, ipopt_log);
+}
+
+int ResultsWriter::BeginAttempt(int64_t job_id, const AttemptStart& a, const std::string& ipopt_log) {
+  const std::optional<int64_t> seed = a.seed_job_id;
   Transaction t(db_);
   MarkRunning(job_id, seed);
   Statement q = db_.Prepare("SELECT attempts FROM job WHERE job_id = ?");
@@ -223,11 +259,15 @@ int ResultsWriter::BeginAttempt(int64_t job_id, std::optional<int64_t> seed,
   const int n = static_cast<int>(q.Int(0));
   q.Reset();
   Statement s = db_.Prepare(
-      "INSERT INTO attempt (job_id, attempt, seed_job_id, started_at, ipopt_log)"
-      " VALUES (?, ?, ?, ?, ?)");
+      "INSERT INTO attempt (job_id, attempt, seed_job_id, started_at, ipopt_log, seed_attempt,"
+      " study_id, round, start) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
   s.Bind(1, job_id).Bind(2, n);
   if (seed) s.Bind(3, *seed); else s.BindNull(3);
-  s.Bind(4, UtcNow()).Bind(5, ipopt_log).Run();
+  s.Bind(4, UtcNow()).Bind(5, ipopt_log);
+  if (a.seed_attempt) s.Bind(6, int64_t{*a.seed_attempt}); else s.BindNull(6);
+  if (a.study_id) s.Bind(7, *a.study_id); else s.BindNull(7);
+  if (a.round) s.Bind(8, int64_t{*a.round}); else s.BindNull(8);
+  s.Bind(9, !a.start.empty() ? a.start : seed ? std::string("neighbour") : std::string("guess")).Run();
   t.Commit();
   return n;
 }
@@ -257,6 +297,84 @@ void ResultsWriter::SetPlannedSeed(int64_t job_id, std::optional<int64_t> seed) 
   Statement s = db_.Prepare("UPDATE job SET planned_seed_job_id = ? WHERE job_id = ?");
   if (seed) s.Bind(1, *seed); else s.BindNull(1);
   s.Bind(2, job_id).Run();
+}
+
+void ResultsWriter::SettleJob(int64_t job_id, bool complete, const std::string& reason) {
+  Statement q = db_.Prepare("SELECT count(*) FROM solution WHERE job_id = ? AND converged = 1");
+  q.Bind(1, job_id);
+  q.Step();
+  const bool solved = q.Int(0) > 0;
+  q.Reset();
+  if (solved) {
+    db_.Prepare("UPDATE job SET status = ?, failure_reason = NULL WHERE job_id = ?")
+        .Bind(1, ToString(JobStatus::kDone)).Bind(2, job_id).Run();
+  } else if (!complete) {
+    MarkPending(job_id);
+  } else {
+    db_.Prepare("UPDATE job SET status = ?, failure_reason = coalesce(failure_reason, ?),"
+                " finished_at = coalesce(finished_at, ?) WHERE job_id = ?")
+        .Bind(1, ToString(JobStatus::kFailed)).Bind(2, reason).Bind(3, UtcNow()).Bind(4, job_id).Run();
+  }
+}
+
+std::optional<int> ResultsWriter::SolutionVersion(int64_t job_id, std::optional<int> as_of_round) {
+  // The kept attempts' J only fall (a solution is replaced by a better one),
+  // so the solution as of a round is its kept attempt of lowest J so far.
+  Statement q = db_.Prepare(
+      "SELECT (SELECT a.attempt FROM attempt a JOIN attempt_point p USING (job_id, attempt)"
+      "         WHERE a.job_id = s.job_id AND a.kept = 1 AND coalesce(a.round, 0) <= ?"
+      "         ORDER BY a.cost_J, a.attempt LIMIT 1),"
+      "       (SELECT max(attempt) FROM attempt a WHERE a.job_id = s.job_id AND a.outcome = 'converged'),"
+      "       EXISTS (SELECT 1 FROM attempt a WHERE a.job_id = s.job_id AND a.kept = 1)"
+      " FROM solution s WHERE s.job_id = ? AND s.converged = 1");
+  q.Bind(1, int64_t{as_of_round.value_or(1 << 30)}).Bind(2, job_id);
+  if (!q.Step()) return std::nullopt;
+  if (!q.IsNull(0)) return static_cast<int>(q.Int(0));
+  if (q.Int(2) != 0) return std::nullopt;  // kept attempts exist, none by that round
+  // A solution stored before schema v6 (or without an attempt): its point is
+  // entered under its last converged attempt, so later starts can name it.
+  const int version = q.IsNull(1) ? 0 : static_cast<int>(q.Int(1));
+  q.Reset();
+  // Its mesh: the stored segments, or (before schema v5) one global segment.
+  std::vector<double> breaks = {0.0};
+  std::vector<int> degrees;
+  bool zero_mode = false;
+  {
+    Statement m = db_.Prepare(
+        "SELECT break_end, degree, (SELECT zero_mode FROM solution WHERE job_id = ?)"
+        " FROM mesh_segment WHERE job_id = ? ORDER BY segment");
+    m.Bind(1, job_id).Bind(2, job_id);
+    while (m.Step()) {
+      breaks.push_back(m.Double(0));
+      degrees.push_back(static_cast<int>(m.Int(1)));
+      zero_mode = m.Int(2) != 0;
+    }
+  }
+  if (degrees.empty()) {
+    Statement n = db_.Prepare("SELECT count(*) FROM node WHERE job_id = ?");
+    n.Bind(1, job_id);
+    n.Step();
+    breaks.push_back(1.0);
+    degrees.push_back(static_cast<int>(n.Int(0)) - 1);
+  }
+  Transaction t(db_);
+  db_.Prepare(
+         "INSERT OR REPLACE INTO attempt_point (job_id, attempt, x, lambda, z_lower, z_upper,"
+         " breaks_json, degrees_json, zero_mode)"
+         " SELECT n.job_id, ?, n.x, n.lambda, n.z_lower, n.z_upper, ?, ?, ? FROM nlp_point n WHERE n.job_id = ?")
+      .Bind(1, int64_t{version}).Bind(2, nlohmann::json(breaks).dump())
+      .Bind(3, nlohmann::json(degrees).dump()).Bind(4, int64_t{zero_mode}).Bind(5, job_id).Run();
+  if (version > 0)
+    db_.Prepare("UPDATE attempt SET kept = 1, converged = 1,"
+                " cost_J = coalesce(cost_J, (SELECT cost_J FROM solution WHERE job_id = ?))"
+                " WHERE job_id = ? AND attempt = ?")
+        .Bind(1, job_id).Bind(2, job_id).Bind(3, int64_t{version}).Run();
+  t.Commit();
+  return version;
+}
+
+void ResultsWriter::SetOptimumCheck(int64_t job_id, const std::string& check) {
+  db_.Prepare("UPDATE job SET optimum_check = ? WHERE job_id = ?").Bind(1, check).Bind(2, job_id).Run();
 }
 
 int64_t ResultsWriter::BeginRun(std::optional<int64_t> study_id, int workers) {

@@ -30,6 +30,18 @@ struct StudyRecord {
   std::string name, description, file_path, file_text;
 };
 
+/// What an attempt starts from, for its `attempt` row (schema v6): the seed
+/// job and which of its solutions (its attempt number), the study whose plan
+/// asked for it, the round (1 = first solve, 2... = polishing) and the kind
+/// of start ("neighbour", "guess" or a guess variant's name).
+struct AttemptStart {
+  std::optional<int64_t> seed_job_id;
+  std::optional<int> seed_attempt;
+  std::optional<int64_t> study_id;
+  std::optional<int> round;
+  std::string start;  // empty: "neighbour" or "guess", as the seed says
+};
+
 /// How a job that ran ends: done (no reason) or failed, and the attempt
 /// (if any) closed with it.
 struct JobEnd {
@@ -82,12 +94,23 @@ class ResultsWriter {
   /// MarkRunning plus a new `attempt` row; returns the attempt's number.
   int BeginAttempt(int64_t job_id, std::optional<int64_t> seed_job_id,
                    const std::string& ipopt_log);
+  int BeginAttempt(int64_t job_id, const AttemptStart& start, const std::string& ipopt_log);
   /// Closes an attempt that is still open (a closed one is left as it is).
   void EndAttempt(int64_t job_id, int attempt, AttemptOutcome outcome,
                   const std::string& reason, std::optional<int> iterations, double wall_seconds);
   /// A job interrupted by the user goes back to pending.
   void MarkPending(int64_t job_id);
   void SetPlannedSeed(int64_t job_id, std::optional<int64_t> seed_job_id);
+  /// After a run's tasks on a job: done if it has a converged solution,
+  /// else failed (with `reason` if it has none yet); a job with tasks still
+  /// to run goes back to pending.
+  void SettleJob(int64_t job_id, bool complete, const std::string& reason);
+  /// The attempt whose solution the job holds now (or held at the end of
+  /// round `as_of_round` of a plan), its point kept in `attempt_point` (a
+  /// solution stored before schema v6 is entered there under its last
+  /// converged attempt, or 0). None: no converged solution (by then).
+  std::optional<int> SolutionVersion(int64_t job_id, std::optional<int> as_of_round = std::nullopt);
+  void SetOptimumCheck(int64_t job_id, const std::string& check);
 
   /// `run` rows: one per `cavopt run`.
   int64_t BeginRun(std::optional<int64_t> study_id, int workers);
@@ -100,6 +123,7 @@ class ResultsWriter {
 
  private:
   void FinishJob(int64_t job_id, const JobEnd& end);
+  void WriteAttemptPoint(int64_t job_id, int attempt, const CaseResult& r);
   Database db_;
 };
 

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # The main job: install, build, then run every design study of the thesis
-# (studies/thesis.toml: 31 cases at up to 100 nodes, ~2 minutes on 2 cores)
-# and the same studies on adaptive meshes (studies/thesis_adaptive.toml, ~3
-# minutes), each into its own database, and write their CSVs, figures and
-# tables.
+# (studies/thesis.toml: 31 cases at up to 100 nodes, ~5 minutes on 2 cores
+# with neighbour polishing) and the same studies on adaptive meshes
+# (studies/thesis_adaptive.toml), each into its own database, and write
+# their CSVs, figures, tables and status (with the trend checks); then check
+# that docs/results.md's tables agree with this run (exit 4 if not).
 #   scripts/run.sh                      # the thesis, global and adaptive
 #   scripts/run.sh studies/quick.toml   # any other study
 # Re-running resumes: solved cases are kept, only missing ones are solved.
@@ -25,6 +26,7 @@ for study in "${studies[@]}"; do
   if [ "$rc" -gt 1 ]; then exit "$rc"; fi
   "$cavopt" export --db "$db" --what summary -o "$out/${name}_summary.csv"
   /usr/bin/python3 "$root/scripts/tables.py" --db "$db" > "$out/${name}_tables.md"
+  "$cavopt" status --db "$db" > "$out/${name}_status.txt"
   figures="$out/figures"
   [ "$name" = "thesis" ] || figures="$out/figures_$name"
   /usr/bin/python3 "$root/scripts/figures.py" --db "$db" --out "$figures" --cavopt "$cavopt" > /dev/null
@@ -32,6 +34,14 @@ for study in "${studies[@]}"; do
   echo "Database:  $db   (sqlite3 $db 'select * from solution_summary')"
   echo "CSV:       $out/${name}_summary.csv and $figures/csv/ (per study: samples, summary, nodes)"
   echo "Tables:    $out/${name}_tables.md"
+  echo "Status:    $out/${name}_status.txt (optima found, trend checks)"
   echo "Figures:   $figures/*.png"
   echo "Ipopt logs: $db.logs/"
 done
+dbs=()
+for study in "${studies[@]}"; do dbs+=(--db "$out/$(basename "$study" .toml).db"); done
+echo
+if ! /usr/bin/python3 "$root/scripts/check_results_doc.py" --doc "$root/docs/results.md" "${dbs[@]}"; then
+  echo "docs/results.md disagrees with this run (above): regenerate it from $out/*_tables.md" >&2
+  exit 4
+fi

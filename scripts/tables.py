@@ -25,6 +25,9 @@ RESULTS = [("cost_J", "J", "{:.6g}"), ("term1", "Term1", "{:.5g}"),
            ("total_iterations", "iterations", "{:d}"),
            ("total_seconds", "solve [s]", "{:.2f}")]
 VERIFY = [("e_pos_m", "e_pos [m]", "{:.1f}"), ("e_speed_mps", "e_speed [m/s]", "{:.2f}")]
+# What the search found (schema v6): distinct local optima among the case's
+# converged attempts, and whether polishing ended at a fixed point.
+SEARCH = [("distinct_optima", "optima", "{:d}"), ("optimum_check", "check", "{}")]
 # The final mesh, for studies on segmented or adaptive meshes.
 MESH = [("segments", "K", "{:d}"), ("mesh_nodes", "M final", "{:d}"),
         ("mesh_passes", "passes", "{:d}"), ("mesh_max_error", "mesh error", "{:.1e}")]
@@ -35,6 +38,8 @@ def fmt(value, pattern):
         return "—"
     if pattern == "{:d}":
         return str(int(value))
+    if pattern == "{}":
+        return str(value).replace("_", " ")
     return pattern.format(value)
 
 
@@ -45,8 +50,16 @@ def swept_columns(rows):
 
 
 def study_table(db, study):
-    rows = db.execute(
-        "SELECT * FROM study_summary WHERE study = ? ORDER BY position", (study,)).fetchall()
+    search = db.execute(
+        "SELECT count(*) FROM sqlite_schema WHERE name = 'case_optima'").fetchone()[0] > 0
+    if search:
+        rows = db.execute(
+            "SELECT ss.*, co.distinct_optima, j.optimum_check FROM study_summary ss"
+            " JOIN job j ON j.job_id = ss.job_id LEFT JOIN case_optima co ON co.job_id = ss.job_id"
+            " WHERE ss.study = ? ORDER BY ss.position", (study,)).fetchall()
+    else:
+        rows = db.execute(
+            "SELECT * FROM study_summary WHERE study = ? ORDER BY position", (study,)).fetchall()
     failed = db.execute(
         "SELECT j.label, coalesce(j.failure_reason, j.status) FROM study s"
         " JOIN study_job USING (study_id) JOIN job j USING (job_id)"
@@ -57,6 +70,8 @@ def study_table(db, study):
     results = RESULTS + (VERIFY if any(r["e_pos_m"] is not None for r in rows) else [])
     if any(r["mesh"] != "fixed" or r["segments"] > 1 for r in rows):
         results = results + MESH
+    if search:
+        results = results + SEARCH
     header = [h for _, h in swept] + [h for _, h, _ in results]
     out = ["| " + " | ".join(header) + " |",
            "|" + "|".join(["---:"] * len(header)) + "|"]

@@ -8,6 +8,7 @@ add_library(cavopt_sweep
   worker_process.cpp
   worker_job.cpp
   sweep_runner.cpp
+  trend_check.cpp
 )
 target_include_directories(cavopt_sweep PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(cavopt_sweep PRIVATE ${CAVOPT_WARNINGS})

@@ -47,8 +47,13 @@ class GuidanceJobKind final : public JobKind {
   }
 
   void OnDone(int64_t job_id, const CaseSpec& spec) override {
-    auto [it, added] = plan_of_.emplace(spec.PlanHash(), job_id);
-    if (!added) it->second = std::min(it->second, job_id);  // any done flight's plan is the same
+    // The mission's first flight in plan order is the plan's source once it
+    // is done; until then the first flight done (each done flight's plan is
+    // the same).
+    const std::string mission = spec.PlanHash();
+    const auto owner = first_of_.find(mission);
+    if (owner != first_of_.end() && owner->second == job_id) plan_of_[mission] = job_id;
+    else plan_of_.emplace(mission, job_id);
   }
 
   int Execute(const WorkerJob& w, const CaseSpec& spec) const override {

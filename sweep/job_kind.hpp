@@ -28,15 +28,14 @@ namespace cavopt {
 struct AttemptHistory {
   int64_t job_id = 0;
   std::optional<int64_t> planned_seed;  // the plan's seed (sweep/seed_planner.hpp)
-  std::optional<int64_t> retry_seed;    // set after a failed attempt
   std::set<int64_t> tried;              // seeds already tried
 };
 
 /// The run's view of the other jobs, for a kind's seed choice.
 struct SeedContext {
+  /// Whether a job's first solve (its planned start, and the cold one after
+  /// it if that failed) has ended with a solution, or without one.
   std::function<bool(int64_t)> is_done, is_failed;
-  /// The nearest done job not yet tried as this job's seed.
-  std::function<std::optional<int64_t>()> next_neighbour;
 };
 
 class JobKind {

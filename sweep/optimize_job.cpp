@@ -1,16 +1,28 @@
-// mode = "optimize": one case solved (spec §6), warm-started from the
-// planned neighbour's stored NLP solution, into `solution`, `node`, `sample`
-// and `nlp_point` rows.
+// mode = "optimize": one start of a case (spec §6): warm from a neighbour's
+// stored NLP solution (the one the plan names), or cold from a guess variant;
+// kept in `solution`, `node`, `sample` and `nlp_point` if it is the best yet.
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 
 #include "core/case_solver.hpp"
+#include "core/initial_guess.hpp"
 #include "results_schema/results_writer.hpp"
 #include "sweep/job_kind.hpp"
 
 namespace cavopt {
 
 namespace {
+
+// x_k (1 + e u_k), u_k in [-1, 1] a fixed function of k: the same
+// perturbation in every run, so that a check with it is reproducible too.
+void PerturbSeed(double e, Eigen::VectorXd* x) {
+  for (Eigen::Index k = 0; k < x->size(); ++k) {
+    const double h = std::sin(12.9898 * double(k + 1)) * 43758.5453;
+    const double u = 2.0 * (h - std::floor(h)) - 1.0;
+    (*x)[k] *= 1.0 + e * u;
+  }
+}
 
 class OptimizeJobKind final : public JobKind {
  public:
@@ -20,19 +32,12 @@ class OptimizeJobKind final : public JobKind {
   bool ChooseSeed(const CaseSpec&, const AttemptHistory& h, const SeedContext& c,
                   std::optional<int64_t>* seed) const override {
     *seed = std::nullopt;
-    if (h.retry_seed) {
-      *seed = h.retry_seed;
-      return true;
-    }
     if (!h.planned_seed) return true;  // planned cold
     if (c.is_done(*h.planned_seed)) {
       *seed = h.planned_seed;
       return true;
     }
-    if (c.is_failed(*h.planned_seed)) {  // its seed failed: the nearest that did not
-      *seed = c.next_neighbour();
-      return true;
-    }
+    if (c.is_failed(*h.planned_seed)) return true;  // its seed failed: from the guess
     return false;  // the seed is still to be solved
   }
 
@@ -44,15 +49,28 @@ class OptimizeJobKind final : public JobKind {
     if (w.seed_job_id) {
       const ResultsReader reader(w.db_path, w.busy_timeout_s);
       const JobRecord s = reader.Job(*w.seed_job_id);
-      std::optional<StartPoint> point = reader.NlpPoint(*w.seed_job_id);
-      const std::optional<Mesh> mesh = reader.SolutionMesh(*w.seed_job_id);
+      std::optional<StartPoint> point;
+      std::optional<Mesh> mesh;
+      if (w.seed_attempt) {  // exactly the solution the plan named
+        if (auto stored = reader.AttemptPoint(*w.seed_job_id, *w.seed_attempt)) {
+          point = std::move(stored->point);
+          mesh = std::move(stored->mesh);
+        }
+      } else {
+        point = reader.NlpPoint(*w.seed_job_id);
+        mesh = reader.SolutionMesh(*w.seed_job_id);
+      }
       if (!point || !mesh)
         throw std::runtime_error("seed job " + std::to_string(*w.seed_job_id) +
+                                 (w.seed_attempt ? " attempt " + std::to_string(*w.seed_attempt) : "") +
                                  " has no stored NLP solution");
+      if (w.seed_perturbation > 0) PerturbSeed(w.seed_perturbation, &point->x);
       // A seed on another mesh is interpolated onto this case's (continuation.hpp).
       seed = CaseSeed{s.spec.Parameters(), *mesh, std::move(*point)};
     }
     CaseSolver::Options options = spec.SolverOptions();
+    if (!seed && !w.start.empty() && w.start != "planned" && !ApplyGuessVariant(w.start, &options.guess))
+      throw std::runtime_error("unknown start \"" + w.start + "\"");
     options.ipopt.output_file = w.ipopt_log;
     const CaseResult r = SolveCase(options, spec.Parameters(), spec.Nodes(), seed ? &*seed : nullptr);
     ResultsWriter writer(w.db_path, w.busy_timeout_s);

@@ -173,6 +173,35 @@ std::vector<PlannedJob> PlanSeeds(const SeedPlanner::Options& o, const CaseSpec&
   return plan;
 }
 
+std::vector<std::vector<int64_t>> PolishNeighbours(const std::vector<PlanInput>& cases, double reach,
+                                                   int max_neighbours) {
+  std::vector<CaseSpec> specs;
+  for (const PlanInput& c : cases) specs.push_back(c.spec);
+  const CaseDistance dist(specs);
+  std::vector<CaseDistance::Point> points;
+  for (const CaseSpec& c : specs) points.push_back(dist.At(c));
+  std::vector<std::vector<int64_t>> out(cases.size());
+  for (size_t i = 0; i < cases.size(); ++i) {
+    std::vector<std::pair<double, size_t>> by;
+    for (size_t j = 0; j < cases.size(); ++j) {
+      if (j == i) continue;
+      const double d = dist.Between(points[i], points[j]);
+      if (d < 1e3 && d > 0) by.emplace_back(d, j);
+    }
+    // Distances equal but for rounding (both sides of an even sweep) tie.
+    std::stable_sort(by.begin(), by.end(), [](const auto& a, const auto& b) {
+      return std::llround(a.first * 1e9) < std::llround(b.first * 1e9);
+    });
+    for (const auto& [d, j] : by) {
+      if (d > reach * by.front().first * (1 + 1e-12) ||
+          static_cast<int>(out[i].size()) >= max_neighbours)
+        break;
+      out[i].push_back(cases[j].job_id);
+    }
+  }
+  return out;
+}
+
 std::vector<int64_t> NearestFirst(const CaseDistance& distance, const CaseSpec& spec,
                                   const std::vector<PlanInput>& candidates) {
   std::vector<std::pair<double, int64_t>> v;

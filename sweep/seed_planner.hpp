@@ -85,7 +85,15 @@ std::vector<PlannedJob> PlanSeeds(const SeedPlanner::Options& options, const Cas
                                   const std::vector<PlanInput>& todo,
                                   const std::vector<PlanInput>& solved);
 
-/// The candidates ordered by distance to `spec`, nearest first (retries).
+/// The polishing neighbours of each case (issue 13), in the order of
+/// `cases`: the cases at its least distance and those within `reach` times
+/// it (both sides of a one-parameter sweep, the nearest of a list), at most
+/// `max_neighbours`, nearest first (ties in the order of `cases`); never a
+/// case of the other branch.
+std::vector<std::vector<int64_t>> PolishNeighbours(const std::vector<PlanInput>& cases, double reach,
+                                                   int max_neighbours);
+
+/// The candidates ordered by distance to `spec`, nearest first.
 std::vector<int64_t> NearestFirst(const CaseDistance& distance, const CaseSpec& spec,
                                   const std::vector<PlanInput>& candidates);
 

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <toml.hpp>
 
+#include "core/initial_guess.hpp"
+
 namespace cavopt {
 
 namespace {
@@ -492,8 +494,42 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
           } else {
             cx.Error(*x, "study.seeding", "must be \"nearest\" or \"cold\" (is \"" + str + "\")");
           }
+        } else if (k == "extra_starts") {
+          s.search.extra_starts.clear();
+          if (!x->is_array()) {
+            cx.Error(*x, "study.extra_starts", "must be a list of start names");
+            continue;
+          }
+          for (const toml::value& f : x->as_array()) {
+            GuessOptions g;
+            if (!f.is_string() || !ApplyGuessVariant(f.as_string(), &g)) {
+              std::string names;
+              for (const std::string& n : GuessVariantNames()) names += (names.empty() ? "" : ", ") + n;
+              cx.Error(f, "study.extra_starts", "each start must be one of " + names);
+              continue;
+            }
+            if (std::find(s.search.extra_starts.begin(), s.search.extra_starts.end(), f.as_string()) ==
+                s.search.extra_starts.end())
+              s.search.extra_starts.push_back(f.as_string());
+          }
+        } else if (k == "polish_passes") {
+          if (!x->is_integer() || x->as_integer() < 0 || x->as_integer() > 20) {
+            cx.Error(*x, "study.polish_passes", "must be an integer in [0, 20]");
+            continue;
+          }
+          s.search.polish_passes = static_cast<int>(x->as_integer());
+        } else if (k == "seed_perturbation") {
+          const double e = x->is_floating() ? x->as_floating()
+                           : x->is_integer() ? double(x->as_integer()) : -1.0;
+          if (!(e >= 0 && e <= 1e-3)) {
+            cx.Error(*x, "study.seed_perturbation", "must be a number in [0, 1e-3]");
+            continue;
+          }
+          s.search.seed_perturbation = e;
         } else {
-          cx.Error(*x, "study." + k, "unknown key (name, description, seeding, include)");
+          cx.Error(*x, "study." + k,
+                   "unknown key (name, description, seeding, extra_starts, polish_passes,"
+                   " seed_perturbation, include)");
         }
       }
     } else if (key == "base") {
@@ -670,6 +706,23 @@ bool LoadStudyFile(const std::string& path, StudyDefinition* study,
   errors->clear();
   std::vector<std::string> chain;
   return LoadStudy(path, &chain, study, errors);
+}
+
+bool SearchPolicy::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  for (const std::string& n : extra_starts) {
+    GuessOptions g;
+    if (!ApplyGuessVariant(n, &g)) return fail("extra_starts: no start named \"" + n + "\"");
+  }
+  if (polish_passes < 0 || polish_passes > 20) return fail("polish_passes: must lie in [0, 20]");
+  if (!(neighbour_reach >= 1)) return fail("neighbour_reach: must be >= 1");
+  if (max_neighbours < 1) return fail("max_neighbours: must be >= 1");
+  if (!(seed_perturbation >= 0 && seed_perturbation <= 1e-3))
+    return fail("seed_perturbation: must lie in [0, 1e-3]");
+  return true;
 }
 
 }  // namespace cavopt

@@ -6,6 +6,10 @@
 //   name = "qmin"                   # letters, digits, _ and -
 //   description = "Effect of q_min (thesis §5.3)"
 //   seeding = "nearest"             # or "cold": every case from the program's own guess
+//   extra_starts = ["guess"]        # round 1 starts besides the planned neighbour (default none):
+//                                   # guess, bank_low, bank_high, reversal_early, reversal_late
+//   polish_passes = 3               # rounds of re-solving from neighbours' solutions (0 = off)
+//   seed_perturbation = 0.0         # relative perturbation of every seed (a robustness check)
 //   include = ["weights.toml"]      # other study files (relative to this one) whose
 //                                   # cases join this study's, each keeping its own
 //                                   # base and seeding and registered under its name
@@ -68,10 +72,35 @@ struct StudyCase {
 
 enum class SeedingMode { kNearest, kCold };
 
+/// How hard a study searches for each case's optimum (issue 13); from the
+/// top-level study file's [study] table (an included file's are ignored).
+/// Round 1 solves each case from its planned neighbour and from each of
+/// `extra_starts` (the program's guess and its variants, core/initial_guess.hpp);
+/// each later round (at most `polish_passes`) re-solves every case from each
+/// neighbour's solution it has not started from yet, and keeps what is better.
+struct SearchPolicy {
+  /// Defaults by measurement on studies/thesis.toml (2 workers; issue 13's
+  /// note): the guess start cost 258 worker-s there and improved one case
+  /// (1.8 %); polishing cost 277 and improved five (up to 12 %). Both
+  /// together take the study from 111 s to 399 s, over the 3x budget;
+  /// polishing alone stays inside it.
+  std::vector<std::string> extra_starts = {};
+  int polish_passes = 3;
+  /// Neighbours of a case for polishing: the cases at its least distance
+  /// and those within `neighbour_reach` times it (both sides of a sweep).
+  double neighbour_reach = 1.5;
+  int max_neighbours = 4;
+  /// Every seed's primal point multiplied by (1 + e u), u in [-1, 1] fixed
+  /// per variable: a check that the chosen optima do not hang on rounding.
+  double seed_perturbation = 0.0;
+  bool IsValid(std::string* why) const;
+};
+
 struct StudyDefinition {
   std::string name, description;
   std::string file_path, file_text;
   SeedingMode seeding = SeedingMode::kNearest;
+  SearchPolicy search;
   CaseSpec base;
   /// The expansion in file order, duplicates included (the thesis's weight
   /// study has 12 entries and 10 distinct cases).

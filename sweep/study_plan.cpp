@@ -1,26 +1,51 @@
 #include "sweep/study_plan.hpp"
 
+#include <algorithm>
+
 namespace cavopt {
 
 StudyPlan PlanStudy(const StudyDefinition& study, const JobKinds& kinds,
                     const std::function<int64_t(size_t, const StudyCase&)>& id_of,
                     const std::function<std::optional<JobStatus>(int64_t, const StudyCase&)>& status_of,
-                    const std::vector<PlanInput>& solved, const StudyPlanOptions& o) {
+                    const StudyPlanOptions& o) {
   StudyPlan plan;
   const std::vector<StudyCase> cases = study.DistinctCases();
   plan.cases = static_cast<int>(cases.size());
+  struct Entry {
+    std::string hash;
+    PlanInput input;
+    bool todo;
+  };
+  std::vector<Entry> entries;
   for (size_t i = 0; i < cases.size(); ++i) {
     const StudyCase& c = cases[i];
     const int64_t id = id_of(i, c);
     const std::optional<JobStatus> status = status_of(id, c);
-    if (status == JobStatus::kDone) ++plan.already_done;
-    else if (status == JobStatus::kFailed && !o.retry_failed) ++plan.already_failed;
-    else plan.todo.push_back({id, c.spec, c.cold || !kinds.For(c.spec).SeedsFromNeighbours()});
+    bool todo = true;
+    if (status == JobStatus::kDone) {
+      ++plan.already_done;
+      todo = false;
+    } else if (status == JobStatus::kFailed && !o.retry_failed) {
+      ++plan.already_failed;
+      todo = false;
+    }
+    entries.push_back({c.spec.Hash(), {id, c.spec, c.cold || !kinds.For(c.spec).SeedsFromNeighbours()}, todo});
   }
+  // The case hash orders the cases: neither the file's order nor what is
+  // stored changes the plan.
+  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.hash < b.hash; });
+  std::vector<PlanInput> all;
+  for (const Entry& e : entries) all.push_back(e.input);
   SeedPlanner::Options po;
   po.mode = SeedingMode::kNearest;  // cold-only studies mark their cases
-  po.workers = o.workers;
-  plan.jobs = PlanSeeds(po, study.base, plan.todo, solved);
+  po.workers = StudyPlan::kPlanWidth;
+  plan.jobs = PlanSeeds(po, study.base, all, {});
+  for (const PlannedJob& j : plan.jobs)
+    for (const Entry& e : entries)
+      if (e.input.job_id == j.job_id) {
+        plan.cases_in_order.push_back(e.input);
+        if (e.todo) plan.todo.push_back(e.input);
+      }
   return plan;
 }
 

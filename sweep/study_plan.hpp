@@ -1,6 +1,12 @@
-// The plan of a study against what a database already holds: which of its
-// distinct cases still need solving, and who seeds whom. The one function
-// behind both `cavopt plan` (which solves nothing) and `cavopt run`.
+// The plan of a study: who seeds whom, and which of its distinct cases still
+// need their first solve against what a database already holds. The one
+// function behind both `cavopt plan` (which solves nothing) and `cavopt run`.
+//
+// The plan is a function of the study's cases alone: they are planned in the
+// order of their case hashes, all of them (solved before or not), for a pool
+// of kPlanWidth workers whatever the run's own worker count. So the same
+// study file gives the same seeds with 1, 2 or 4 workers, in any case order,
+// and after a kill and resume (issue 13).
 #pragma once
 
 #include <cstdint>
@@ -16,24 +22,24 @@
 namespace cavopt {
 
 struct StudyPlan {
-  std::vector<PlanInput> todo;      // the cases to solve, in study order
-  std::vector<PlannedJob> jobs;     // their seeds and estimated schedule
-  int cases = 0;                    // distinct cases of the study
-  int already_done = 0;             // solved before (by any study)
-  int already_failed = 0;           // failed before, and not retried
+  static constexpr int kPlanWidth = 2;
+  std::vector<PlanInput> cases_in_order;  // every distinct case, in plan order
+  std::vector<PlannedJob> jobs;           // the seed of each, in the same order
+  std::vector<PlanInput> todo;            // those whose first solve is still to run
+  int cases = 0;                          // distinct cases of the study
+  int already_done = 0;                   // solved before (by any study)
+  int already_failed = 0;                 // failed before, and not retried
 };
 
 struct StudyPlanOptions {
-  int workers = 2;
   bool retry_failed = false;
 };
 
 /// `id_of(i, c)` names the study's i-th distinct case (a job id, or a plan-
-/// local number); `status_of(id, c)` is its stored status, if it is stored;
-/// `solved` are the done jobs available as seeds from the start.
+/// local number); `status_of(id, c)` is its stored status, if it is stored.
 StudyPlan PlanStudy(const StudyDefinition& study, const JobKinds& kinds,
                     const std::function<int64_t(size_t, const StudyCase&)>& id_of,
                     const std::function<std::optional<JobStatus>(int64_t, const StudyCase&)>& status_of,
-                    const std::vector<PlanInput>& solved, const StudyPlanOptions& options);
+                    const StudyPlanOptions& options);
 
 }  // namespace cavopt

@@ -60,21 +60,42 @@ std::string SelfExe() {
   return std::filesystem::read_symlink("/proc/self/exe").string();
 }
 
-struct Pending {
+// One start of one job (issue 13): round 1 is the planned start ("planned":
+// warm from the planned seed, or cold where the plan starts the case cold)
+// and the study's extra starts (guess variants); rounds 2... are polishing
+// starts ("polish") from a neighbour's solution, named exactly (seed_attempt).
+struct Task {
   int64_t job_id = 0;
-  CaseSpec spec;
+  int round = 1;
+  std::string start;
+  std::optional<int64_t> seed;      // fixed, or for "planned" chosen when it is ready
+  std::optional<int> seed_attempt;  // which of the seed's solutions
+  bool seed_chosen = false;
+};
+
+// A job's place in the plan and its first solve: the planned start, then,
+// if it was warm and failed, the cold "guess" start. The first solve's
+// solution seeds the job's dependants, whatever its other starts find.
+struct JobState {
+  PlanInput input;
+  std::optional<int64_t> planned_seed;
   AttemptHistory history;
-  bool cold = false;  // no neighbour seeds (the study's seeding, or the job's kind)
-  bool force_cold = false;
-  bool tried_cold = false;
-  int warm_tries = 0;
+  bool polishable = false;     // neighbours' solutions may improve it
+  bool primary_finished = false;      // the first solve has ended
+  std::optional<int> primary_result;  // with this attempt's solution
+  bool planned_done = false, planned_seeded = false;
+  std::optional<int> planned_ok;      // the planned start converged
+  bool has_guess = false, guess_finished = false;  // a cold "guess" start besides
+  std::optional<int> guess_result;
+  int outstanding = 0;         // its tasks queued or running
+  bool touched = false;        // this run started a task of it
+  std::string last_reason;
 };
 
 struct Running {
-  Pending job;
+  Task task;
   WorkerProcess process;
   int attempt = 0;
-  std::optional<int64_t> seed;
   Clock::time_point started;
   bool timed_out = false;
   std::string out_file;
@@ -84,6 +105,10 @@ std::string Fmt(const char* f, double v) {
   char b[64];
   std::snprintf(b, sizeof b, f, v);
   return b;
+}
+
+bool IsFinal(AttemptOutcome o) {
+  return o != AttemptOutcome::kRunning && o != AttemptOutcome::kInterrupted;
 }
 
 class Sweep {
@@ -96,15 +121,17 @@ class Sweep {
 
  private:
   void Prepare();
-  bool Ready(Pending& p, std::optional<int64_t>* seed);
-  void Start(Pending p, std::optional<int64_t> seed);
+  void QueueRoundOne(JobState& j, const std::vector<AttemptRecord>& attempts, bool retry);
+  bool NextRound();
+  bool Ready(Task& t);
+  void Start(Task t);
   void Finish(Running& r);
-  void Retry(Pending p, AttemptOutcome outcome, const std::string& reason);
-  std::optional<int64_t> NextNeighbour(const Pending& p) const;
+  void AfterFirstSolve(JobState& j);
+  void Conclude();
   void Progress(bool force = false);
   void StopForStore(const std::string& why);
   void Log(const std::string& line);
-  void AddSolved(int64_t job_id, const CaseSpec& spec);
+  std::set<std::pair<int64_t, int>> Tried(int64_t job_id) const;
 
   const SweepRunner::Options& o_;
   const StudyDefinition& study_;
@@ -113,19 +140,20 @@ class Sweep {
   ResultsWriter writer_;
   ResultsReader reader_;
   std::string log_dir_, binary_;
-  std::unique_ptr<CaseDistance> distance_;
-  std::deque<Pending> queue_;
+  std::deque<Task> queue_;
   std::vector<std::unique_ptr<Running>> running_;
   JobKinds kinds_;
-  std::vector<PlanInput> solved_;  // done jobs: seeds for anyone
-  std::set<int64_t> done_, failed_;
-  int pending_again_ = 0;  // jobs whose worker could not store its result
+  std::map<int64_t, JobState> jobs_;
+  std::vector<int64_t> order_;                       // plan order
+  std::map<int64_t, std::vector<int64_t>> neighbours_;  // polishing
+  int round_ = 1;
+  int pending_again_ = 0;  // tasks whose worker could not store its result
   std::vector<double> attempt_seconds_;
   SweepRunner::Summary s_;
   Clock::time_point t0_ = Clock::now(), last_progress_{};
-  int total_ = 0;
   int64_t study_id_ = 0;
-  bool stop_ = false;  // the database could not be written: no new jobs
+  bool stop_ = false;  // the database could not be written: no new tasks
+  bool counting_ = false;  // first solves that end now are this run's
 };
 
 void Sweep::Log(const std::string& line) {
@@ -147,16 +175,17 @@ void Sweep::Progress(bool force) {
   if (!force && Since(last_progress_) < 0.5) return;
   last_progress_ = Clock::now();
   std::ostringstream s;
-  s << "\r\033[K[" << s_.solved + s_.already_done << " done, " << s_.failed << " failed / "
-    << total_ << "]";
+  int done = 0;
+  for (const auto& [id, j] : jobs_) done += j.primary_result.has_value();
+  s << "\r\033[K[round " << round_ << ": " << done << " solved / " << jobs_.size() << "]";
   for (const auto& r : running_)
-    s << " job " << r->job.job_id << " (" << Fmt("%.0f", Since(r->started)) << " s)";
+    s << " job " << r->task.job_id << " (" << Fmt("%.0f", Since(r->started)) << " s)";
   const size_t left = queue_.size() + running_.size();
   if (!attempt_seconds_.empty() && left > 0) {
     double mean = 0;
     for (double x : attempt_seconds_) mean += x;
     mean /= double(attempt_seconds_.size());
-    s << " ETA " << Fmt("%.0f", mean * double(left) / o_.workers) << " s";
+    s << " round ETA " << Fmt("%.0f", mean * double(left) / o_.workers) << " s";
   }
   *o_.log << s.str() << std::flush;
 }
@@ -182,198 +211,365 @@ void Sweep::Prepare() {
   const auto [study_id, job_ids] = add(study_);
   study_id_ = study_id;
   for (const StudyDefinition& inc : study_.included) add(inc);
-  JobSelector sel;
-  sel.where = std::string("status = '") + ToString(JobStatus::kDone) + "'";
-  for (const JobRecord& j : reader_.Jobs(sel)) AddSolved(j.job_id, j.spec);
-  const std::vector<StudyCase> cases = study_.DistinctCases();
-  std::vector<CaseSpec> specs = {study_.base};
-  for (const auto& c : cases) specs.push_back(c.spec);
-  for (const auto& j : solved_) specs.push_back(j.spec);
-  distance_ = std::make_unique<CaseDistance>(specs);
 
   StudyPlanOptions po;
-  po.workers = o_.workers;
   po.retry_failed = o_.retry_failed;
   const StudyPlan plan = PlanStudy(
       study_, kinds_, [&](size_t i, const StudyCase&) { return job_ids[i]; },
-      [&](int64_t id, const StudyCase&) { return std::optional(reader_.Job(id).status); },
-      solved_, po);
-  s_.cases = total_ = plan.cases;
+      [&](int64_t id, const StudyCase&) { return std::optional(reader_.Job(id).status); }, po);
+  s_.cases = plan.cases;
   s_.already_done = plan.already_done;
-  s_.failed = plan.already_failed;
-  std::map<int64_t, const PlanInput*> by_id;
-  for (const auto& t : plan.todo) by_id[t.job_id] = &t;
-  for (const PlannedJob& pj : plan.jobs) {
-    writer_.SetPlannedSeed(pj.job_id, pj.seed);
-    Pending p;
-    p.job_id = pj.job_id;
-    p.spec = by_id[pj.job_id]->spec;
-    p.cold = by_id[pj.job_id]->cold;
-    p.history.job_id = pj.job_id;
-    p.history.planned_seed = pj.seed;
-    kinds_.For(p.spec).OnQueued(p.job_id, p.spec);
-    queue_.push_back(std::move(p));
+  const SearchPolicy& policy = study_.search;
+  std::vector<PlanInput> polishable;
+  for (size_t i = 0; i < plan.cases_in_order.size(); ++i) {
+    const PlanInput& in = plan.cases_in_order[i];
+    JobState j;
+    j.input = in;
+    j.planned_seed = plan.jobs[i].seed;
+    j.history.job_id = in.job_id;
+    j.history.planned_seed = j.planned_seed;
+    j.polishable = !in.cold && policy.polish_passes > 0;
+    if (j.polishable) polishable.push_back(in);
+    writer_.SetPlannedSeed(in.job_id, j.planned_seed);
+    kinds_.For(in.spec).OnQueued(in.job_id, in.spec);
+    order_.push_back(in.job_id);
+    jobs_.emplace(in.job_id, std::move(j));
   }
-  Log("study " + study_.name + ": " + std::to_string(total_) + " cases, " +
-      std::to_string(s_.already_done) + " already solved, " + std::to_string(queue_.size()) +
-      " to run on " + std::to_string(o_.workers) + " worker(s); logs in " + log_dir_);
+  const auto near = PolishNeighbours(polishable, policy.neighbour_reach, policy.max_neighbours);
+  for (size_t i = 0; i < polishable.size(); ++i) neighbours_[polishable[i].job_id] = near[i];
+
+  // What this study's plan already ran (a resumed run): the round it was in,
+  // and which starts of the first solves are done.
+  std::map<int64_t, std::vector<AttemptRecord>> mine;
+  for (const AttemptRecord& a : reader_.Attempts())
+    if (a.study_id == study_id_ && a.round && jobs_.count(a.job_id)) {
+      mine[a.job_id].push_back(a);
+      round_ = std::max(round_, *a.round);
+    }
+  std::set<int64_t> todo;
+  for (const PlanInput& t : plan.todo) todo.insert(t.job_id);
+  for (int64_t id : order_) {
+    JobState& j = jobs_.at(id);
+    const JobRecord rec = reader_.Job(id);
+    const bool retry = o_.retry_failed && rec.status == JobStatus::kFailed;
+    if (!todo.count(id) && !mine.count(id)) {
+      // Solved (or failed) before, by another study's run or an older cavopt.
+      j.primary_finished = j.planned_done = j.guess_finished = true;
+      j.primary_result = writer_.SolutionVersion(id);
+      if (j.primary_result) kinds_.For(j.input.spec).OnDone(id, j.input.spec);
+      continue;
+    }
+    QueueRoundOne(j, mine[id], retry);
+  }
+  int queued = static_cast<int>(queue_.size());
+  if (round_ > 1) {
+    // Killed while polishing: the first solves are complete; the round it
+    // was in is rebuilt as it was planned, less the starts already made.
+    queue_.clear();
+    for (auto& [id, j] : jobs_) j.outstanding = 0;
+    --round_;
+    NextRound();
+    queued = static_cast<int>(queue_.size());
+  }
+  Log("study " + study_.name + ": " + std::to_string(s_.cases) + " cases, " +
+      std::to_string(s_.already_done) + " already solved, " + std::to_string(queued) +
+      " start(s) of round " + std::to_string(round_) + " to run on " +
+      std::to_string(o_.workers) + " worker(s); logs in " + log_dir_);
 }
 
-std::optional<int64_t> Sweep::NextNeighbour(const Pending& p) const {
-  for (int64_t id : NearestFirst(*distance_, p.spec, solved_))
-    if (!p.history.tried.count(id) && id != p.job_id) return id;
-  return std::nullopt;
+// The first solve's starts: the planned one and the study's extra starts,
+// less those this study's plan already made (their outcome is final).
+void Sweep::QueueRoundOne(JobState& j, const std::vector<AttemptRecord>& attempts, bool retry) {
+  const int64_t id = j.input.job_id;
+  auto made = [&](const std::string& start) -> const AttemptRecord* {
+    const AttemptRecord* last = nullptr;
+    for (const AttemptRecord& a : attempts)
+      if (a.round == 1 && a.start == start && IsFinal(a.outcome) && !(retry && !a.converged))
+        last = &a;
+    return last;
+  };
+  std::vector<std::string> starts = {"planned"};
+  if (kinds_.For(j.input.spec).SeedsFromNeighbours() && !j.input.cold)
+    for (const std::string& e : study_.search.extra_starts)
+      if (e != "guess" || j.planned_seed) starts.push_back(e);  // a cold plan is the guess
+  for (const std::string& st : starts) {
+    if (st == "guess") j.has_guess = true;
+    if (const AttemptRecord* a = made(st)) {
+      if (st == "planned") {
+        j.planned_done = true;
+        j.planned_seeded = a->seed_job_id.has_value();
+        if (a->converged) j.planned_ok = a->attempt;
+        j.history.tried.insert(a->seed_job_id.value_or(0));
+      } else if (st == "guess") {
+        j.guess_finished = true;
+        if (a->converged) j.guess_result = a->attempt;
+      }
+      continue;
+    }
+    queue_.push_back({id, 1, st, std::nullopt, std::nullopt, st != "planned"});
+    ++j.outstanding;
+  }
+  // A warm planned start that failed before the kill: its cold fallback.
+  if (j.planned_done && j.planned_seeded && !j.planned_ok && !j.has_guess) {
+    j.has_guess = true;
+    if (const AttemptRecord* a = made("guess")) {
+      j.guess_finished = true;
+      if (a->converged) j.guess_result = a->attempt;
+    } else {
+      queue_.push_back({id, 1, "guess", std::nullopt, std::nullopt, true});
+      ++j.outstanding;
+    }
+  }
+  AfterFirstSolve(j);
 }
 
-void Sweep::AddSolved(int64_t job_id, const CaseSpec& spec) {
-  solved_.push_back({job_id, spec});
-  done_.insert(job_id);
-  kinds_.For(spec).OnDone(job_id, spec);
+// Whether the first solve has ended: the planned start converged, or it
+// failed (cold: no solution), or it failed warm and the cold start ended.
+void Sweep::AfterFirstSolve(JobState& j) {
+  if (j.primary_finished || !j.planned_done) return;
+  if (j.planned_ok) {
+    j.primary_finished = true;
+    j.primary_result = j.planned_ok;
+  } else if (!j.planned_seeded) {
+    j.primary_finished = true;
+  } else if (j.guess_finished) {
+    j.primary_finished = true;
+    j.primary_result = j.guess_result;
+  }
+  if (!j.primary_finished || !j.primary_result) return;
+  kinds_.For(j.input.spec).OnDone(j.input.job_id, j.input.spec);
+  if (!counting_) return;  // ended in an earlier run
+  ++s_.solved;
+  (j.primary_result == j.planned_ok && j.planned_seeded ? s_.warm_converged : s_.cold_converged) += 1;
 }
 
-bool Sweep::Ready(Pending& p, std::optional<int64_t>* seed) {
-  *seed = std::nullopt;
-  if (p.force_cold) return true;
+std::set<std::pair<int64_t, int>> Sweep::Tried(int64_t job_id) const {
+  std::set<std::pair<int64_t, int>> out;
+  for (const AttemptRecord& a : reader_.Attempts(job_id))
+    if (a.seed_job_id && a.seed_attempt && IsFinal(a.outcome)) out.insert({*a.seed_job_id, *a.seed_attempt});
+  return out;
+}
+
+// Polishing: the next round's starts, from each neighbour's solution as it
+// was at the end of this round, where the case has not started from that
+// solution before. False when there is none (a fixed point) or the passes
+// are spent.
+bool Sweep::NextRound() {
+  if (round_ >= 1 + study_.search.polish_passes) return false;
+  const int as_of = round_;
+  std::map<int64_t, std::optional<int>> version;
+  for (int64_t id : order_) version[id] = writer_.SolutionVersion(id, as_of);
+  std::vector<Task> tasks;
+  for (int64_t id : order_) {
+    if (!jobs_.at(id).polishable) continue;
+    const auto tried = Tried(id);
+    for (int64_t n : neighbours_[id]) {
+      const std::optional<int> v = version[n];
+      if (!v || tried.count({n, *v})) continue;
+      tasks.push_back({id, as_of + 1, "polish", n, *v, true});
+    }
+  }
+  if (tasks.empty()) return false;
+  round_ = as_of + 1;
+  for (Task& t : tasks) {
+    ++jobs_.at(t.job_id).outstanding;
+    queue_.push_back(std::move(t));
+  }
+  Log("round " + std::to_string(round_) + " (polishing): " + std::to_string(tasks.size()) +
+      " start(s) from neighbours' solutions");
+  return true;
+}
+
+bool Sweep::Ready(Task& t) {
+  if (t.seed_chosen) return true;
+  JobState& j = jobs_.at(t.job_id);
   SeedContext context;
-  context.is_done = [&](int64_t id) { return done_.count(id) > 0; };
-  context.is_failed = [&](int64_t id) { return failed_.count(id) > 0; };
-  context.next_neighbour = [&] { return NextNeighbour(p); };
-  return kinds_.For(p.spec).ChooseSeed(p.spec, p.history, context, seed);
+  context.is_done = [&](int64_t id) {
+    const auto it = jobs_.find(id);
+    return it != jobs_.end() && it->second.primary_finished && it->second.primary_result;
+  };
+  context.is_failed = [&](int64_t id) {
+    const auto it = jobs_.find(id);
+    return it == jobs_.end() || (it->second.primary_finished && !it->second.primary_result);
+  };
+  std::optional<int64_t> seed;
+  if (!kinds_.For(j.input.spec).ChooseSeed(j.input.spec, j.history, context, &seed)) return false;
+  t.seed = seed;
+  t.seed_chosen = true;
+  // The planned seed failed, and the job has its cold guess start anyway:
+  // the first solve is that start (the same solve need not run twice).
+  if (!seed && j.planned_seed && j.has_guess) t.start.clear();
+  // The solution the seed's first solve found (a plan of a guided mission).
+  if (seed && jobs_.count(*seed)) t.seed_attempt = jobs_.at(*seed).primary_result;
+  return true;
 }
 
-void Sweep::Start(Pending p, std::optional<int64_t> seed) {
-  const int next_attempt = reader_.Job(p.job_id).attempts + 1;
+void Sweep::Start(Task t) {
+  const int next_attempt = reader_.Job(t.job_id).attempts + 1;
   const std::string stem =
-      "job-" + std::to_string(p.job_id) + "-attempt-" + std::to_string(next_attempt);
+      "job-" + std::to_string(t.job_id) + "-attempt-" + std::to_string(next_attempt);
   const std::filesystem::path dir(log_dir_);
   const std::string ipopt_log = (dir / (stem + ".ipopt.log")).string();
   const std::string out_file = (dir / (stem + ".out")).string();
   const std::string rel =
       std::filesystem::relative(ipopt_log, std::filesystem::path(db_path_).parent_path()).string();
+  AttemptStart as;
+  as.seed_job_id = t.seed;
+  as.seed_attempt = t.seed_attempt;
+  as.study_id = study_id_;
+  as.round = t.round;
+  as.start = t.start;
   int attempt = 0;
   try {
-    attempt = writer_.BeginAttempt(p.job_id, seed, rel);
+    attempt = writer_.BeginAttempt(t.job_id, as, rel);
   } catch (const SqliteError& e) {
     if (!e.IsUnavailable()) throw;
-    StopForStore(e.what());  // nothing was written: the job waits for the next run
-    queue_.push_front(std::move(p));
+    StopForStore(e.what());  // nothing was written: the start waits for the next run
+    queue_.push_front(std::move(t));
     return;
   }
   std::vector<std::string> argv = {binary_, "worker", "--db", db_path_, "--job",
-                                   std::to_string(p.job_id), "--attempt", std::to_string(attempt),
+                                   std::to_string(t.job_id), "--attempt", std::to_string(attempt),
                                    "--ipopt-log", ipopt_log, "--busy-timeout",
                                    Fmt("%.17g", o_.busy_timeout_s)};
-  if (seed) {
+  if (t.seed) {
     argv.push_back("--seed-job");
-    argv.push_back(std::to_string(*seed));
+    argv.push_back(std::to_string(*t.seed));
+    if (study_.search.seed_perturbation > 0) {
+      argv.push_back("--seed-perturbation");
+      argv.push_back(Fmt("%.17g", study_.search.seed_perturbation));
+    }
   }
   WorkerProcess proc(argv, out_file);
   ++s_.attempts;
+  jobs_.at(t.job_id).touched = true;
   running_.push_back(std::make_unique<Running>(
-      Running{std::move(p), std::move(proc), attempt, seed, Clock::now(), false, out_file}));
-}
-
-void Sweep::Retry(Pending p, AttemptOutcome outcome, const std::string& reason) {
-  std::optional<int64_t> next;
-  if (p.warm_tries < o_.max_warm_attempts && !p.cold)
-    next = NextNeighbour(p);
-  p.history.retry_seed = std::nullopt;
-  p.force_cold = false;
-  if (next) {
-    p.history.retry_seed = next;
-  } else if (!p.tried_cold) {
-    p.force_cold = true;
-  } else {
-    // Out of options: the job stays failed, with the last reason.
-    // A solve that ran stored its own failure; the others are recorded here.
-    if (outcome != AttemptOutcome::kNotConverged) writer_.RecordFailure(p.job_id, reason);
-    failed_.insert(p.job_id);
-    ++s_.failed;
-    return;
-  }
-  queue_.push_front(std::move(p));
+      Running{std::move(t), std::move(proc), attempt, Clock::now(), false, out_file}));
 }
 
 void Sweep::Finish(Running& r) {
   const double wall = Since(r.started);
-  AttemptOutcome outcome;
-  std::string reason;
-  const JobRecord stored = reader_.Job(r.job.job_id);
+  const Task& t = r.task;
+  JobState& j = jobs_.at(t.job_id);
+  const std::optional<AttemptRecord> closed = reader_.Attempt(t.job_id, r.attempt);
+  const bool stored = closed && closed->outcome != AttemptOutcome::kRunning;
   // A worker that could not store its result (busy past the timeout, disk
   // full): not a try of the job's; it waits for the next run, and so do the rest.
-  if (stored.status != JobStatus::kDone && !r.timed_out && r.process.Exited() &&
+  if (!stored && !r.timed_out && r.process.Exited() &&
       r.process.ExitCode() == kWorkerStoreUnavailable) {
     const std::string last = LastLineOf(r.out_file);
-    reason = last.empty() ? "the worker could not write the database (its message could not be saved)"
-                          : last;
-    writer_.EndAttempt(r.job.job_id, r.attempt, AttemptOutcome::kInterrupted, reason,
-                       std::nullopt, wall);
-    writer_.MarkPending(r.job.job_id);
-    Log("job " + std::to_string(r.job.job_id) + " [" + r.job.spec.Label() + "] not stored: " + reason);
+    const std::string reason =
+        last.empty() ? "the worker could not write the database (its message could not be saved)" : last;
+    writer_.EndAttempt(t.job_id, r.attempt, AttemptOutcome::kInterrupted, reason, std::nullopt, wall);
+    writer_.SettleJob(t.job_id, false, reason);
+    Log("job " + std::to_string(t.job_id) + " [" + j.input.spec.Label() + "] not stored: " + reason);
     ++pending_again_;
     StopForStore(reason);
     return;
   }
   // What the database says wins: a worker killed (timeout) just after it
-  // committed a converged result has still solved its job. A worker that
-  // stored a result closed its attempt in the same transaction; the run
-  // closes only the attempts of workers that stored nothing.
-  if (stored.status == JobStatus::kDone) {
-    outcome = AttemptOutcome::kConverged;
+  // committed its result has still made its attempt. A worker that stored a
+  // result closed its attempt in the same transaction; the run closes only
+  // the attempts of workers that stored nothing.
+  AttemptOutcome outcome;
+  std::string reason;
+  if (stored) {
+    outcome = closed->outcome;
+    if (!closed->converged) reason = reader_.Job(t.job_id).failure_reason.value_or("not converged");
   } else if (r.timed_out) {
     outcome = AttemptOutcome::kTimeout;
     reason = "timeout: killed after " + Fmt("%.0f", o_.job_timeout_s) + " s";
-  } else if (r.process.Exited() && r.process.ExitCode() == kWorkerNotConverged) {
-    outcome = AttemptOutcome::kNotConverged;
-    // The worker stored why (a solve's status, or a guided flight's failure).
-    reason = stored.failure_reason.value_or("not converged");
   } else {
     outcome = AttemptOutcome::kCrashed;
     const std::string last = LastLineOf(r.out_file);
     reason = "worker " + r.process.Describe() + (last.empty() ? "" : ": " + last);
   }
-  if (outcome == AttemptOutcome::kTimeout || outcome == AttemptOutcome::kCrashed)
-    writer_.EndAttempt(r.job.job_id, r.attempt, outcome, reason, std::nullopt, wall);
+  if (!stored) writer_.EndAttempt(t.job_id, r.attempt, outcome, reason, std::nullopt, wall);
   attempt_seconds_.push_back(wall);
+  const bool converged = stored && closed->converged;
+  if (!converged) j.last_reason = reason;
+  --j.outstanding;
+
+  if (t.round == 1 && t.start == "planned") {
+    j.history.tried.insert(t.seed.value_or(0));
+    j.planned_done = true;
+    j.planned_seeded = t.seed.has_value();
+    if (converged) j.planned_ok = r.attempt;
+    if (!converged && t.seed && !j.has_guess) {  // the cold start after a failed warm one
+      j.has_guess = true;
+      ++j.outstanding;
+      queue_.push_front({t.job_id, 1, "guess", std::nullopt, std::nullopt, true});
+    }
+  } else if (t.round == 1 && t.start == "guess") {
+    j.guess_finished = true;
+    if (converged) j.guess_result = r.attempt;
+  }
+  AfterFirstSolve(j);
+  if (j.outstanding == 0) writer_.SettleJob(t.job_id, j.primary_finished, j.last_reason);
 
   std::ostringstream line;
-  line << "job " << r.job.job_id << " [" << r.job.spec.Label() << "] ";
-  if (outcome == AttemptOutcome::kConverged) {
-    ++s_.solved;
-    (r.seed ? s_.warm_converged : s_.cold_converged) += 1;
-    AddSolved(r.job.job_id, r.job.spec);
-    line << kinds_.For(r.job.spec).DoneLine(reader_, r.job.job_id, wall, r.seed);
-    Log(line.str());
-    return;
-  }
-  line << ToString(outcome) << " (" << reason << ") " << Fmt("%.2f", wall) << " s, attempt "
-       << r.attempt
-       << (r.seed ? " warm from job " + std::to_string(*r.seed) : std::string(" cold"));
-  Log(line.str());
-  Pending p = std::move(r.job);
-  if (r.seed) {
-    p.history.tried.insert(*r.seed);
-    ++p.warm_tries;
+  line << "job " << t.job_id << " [" << j.input.spec.Label() << "] round " << t.round << " "
+       << t.start << ": ";
+  if (converged && closed->kept) {
+    line << kinds_.For(j.input.spec).DoneLine(reader_, t.job_id, wall, t.seed);
+  } else if (converged) {
+    line << "converged J=" << Fmt("%.6g", closed->cost_J.value_or(0.0)) << " " << Fmt("%.2f", wall)
+         << " s " << (t.seed ? "warm from job " + std::to_string(*t.seed) : std::string("cold"))
+         << ", not kept: the solution's J is as low or lower";
   } else {
-    p.tried_cold = true;
+    line << ToString(outcome) << " (" << reason << ") " << Fmt("%.2f", wall) << " s, attempt "
+         << r.attempt << (t.seed ? " warm from job " + std::to_string(*t.seed) : std::string(" cold"));
   }
-  Retry(std::move(p), outcome, reason);
+  Log(line.str());
+}
+
+// After the last round: each case's polishing verdict, the run's figures.
+void Sweep::Conclude() {
+  int fixed = 0, improved = 0;
+  double largest = 0.0;
+  for (int64_t id : order_) {
+    const JobState& j = jobs_.at(id);
+    if (!j.polishable) {
+      writer_.SetOptimumCheck(id, "not_polished");
+      continue;
+    }
+    bool at_fixed_point = true;
+    const auto tried = Tried(id);
+    for (int64_t n : neighbours_[id])
+      if (const auto v = writer_.SolutionVersion(n); v && !tried.count({n, *v})) at_fixed_point = false;
+    writer_.SetOptimumCheck(id, at_fixed_point ? "fixed_point" : "pass_limit");
+    fixed += at_fixed_point;
+    // What polishing bought: the best J of the first solves against the final one.
+    Statement q = reader_.db().Prepare(
+        "SELECT (SELECT min(cost_J) FROM attempt WHERE job_id = ? AND converged = 1 AND"
+        "        coalesce(round, 0) <= 1), (SELECT cost_J FROM solution WHERE job_id = ? AND converged = 1)");
+    q.Bind(1, id).Bind(2, id);
+    if (q.Step() && !q.IsNull(0) && !q.IsNull(1) && q.Double(1) < q.Double(0) * (1 - 1e-9)) {
+      ++improved;
+      largest = std::max(largest, 1.0 - q.Double(1) / q.Double(0));
+    }
+  }
+  s_.rounds = round_;
+  s_.fixed_point_cases = fixed;
+  s_.polish_improved = improved;
+  s_.polish_largest_gain = largest;
 }
 
 SweepRunner::Summary Sweep::Run() {
   Prepare();
+  counting_ = true;
   const int64_t run_id = writer_.BeginRun(study_id_, o_.workers);
   InterruptScope interrupts;
   bool announced = false;
-  int aborted = 0;  // running jobs a second Ctrl-C sent back to pending
+  int aborted = 0;  // running starts a second Ctrl-C sent back to pending
   for (;;) {
     if (g_interrupts >= 2) {
       for (auto& r : running_) {
         r->process.Kill();
         while (!r->process.Poll()) std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        writer_.EndAttempt(r->job.job_id, r->attempt, AttemptOutcome::kInterrupted,
+        writer_.EndAttempt(r->task.job_id, r->attempt, AttemptOutcome::kInterrupted,
                            "aborted by the user", std::nullopt, Since(r->started));
-        writer_.MarkPending(r->job.job_id);
+        writer_.SettleJob(r->task.job_id, false, "");
         ++aborted;
       }
       running_.clear();
@@ -385,24 +581,27 @@ SweepRunner::Summary Sweep::Run() {
       Log("interrupted: no new jobs; waiting for " + std::to_string(running_.size()) +
           " running (Ctrl-C again to abort them)");
     }
-    // Dispatch: the first queued job whose seed is ready, in plan order.
+    // Dispatch: the first queued start that is ready, in plan order.
     while (g_interrupts == 0 && !stop_ && static_cast<int>(running_.size()) < o_.workers) {
       auto it = queue_.begin();
-      std::optional<int64_t> seed;
       for (; it != queue_.end(); ++it)
-        if (Ready(*it, &seed)) break;
-      if (it == queue_.end()) {
-        // Everything waits on a seed in flight, or (a seed's own seed failed
-        // and nothing is running) on nothing: start the first cold.
-        if (!running_.empty() || queue_.empty()) break;
-        it = queue_.begin();
-        seed = std::nullopt;
-      }
-      Pending p = std::move(*it);
+        if (Ready(*it)) break;
+      if (it == queue_.end()) break;  // everything waits on a first solve in flight
+      Task t = std::move(*it);
       queue_.erase(it);
-      Start(std::move(p), seed);
+      if (t.start.empty()) {  // dropped by Ready: the first solve waits for the guess start
+        JobState& j = jobs_.at(t.job_id);
+        j.planned_done = j.planned_seeded = true;
+        --j.outstanding;
+        AfterFirstSolve(j);
+        continue;
+      }
+      Start(std::move(t));
     }
-    if (running_.empty() && (queue_.empty() || g_interrupts > 0 || stop_)) break;
+    if (running_.empty() && (queue_.empty() || g_interrupts > 0 || stop_)) {
+      if (g_interrupts > 0 || stop_ || !NextRound()) break;
+      continue;
+    }
     for (size_t i = 0; i < running_.size();) {
       Running& r = *running_[i];
       if (!r.timed_out && Since(r.started) > o_.job_timeout_s) {
@@ -416,7 +615,7 @@ SweepRunner::Summary Sweep::Run() {
           Finish(*done);
         } catch (const SqliteError& e) {
           // The run's own write failed: the attempt stays open and is closed
-          // as interrupted by the next run, which solves the job again.
+          // as interrupted by the next run, which makes that start again.
           if (!e.IsUnavailable()) throw;
           ++pending_again_;
           StopForStore(e.what());
@@ -431,8 +630,16 @@ SweepRunner::Summary Sweep::Run() {
   if (s_.outcome == SweepRunner::Outcome::kFinished && g_interrupts > 0)
     s_.outcome = SweepRunner::Outcome::kInterrupted;
   s_.pending = static_cast<int>(queue_.size()) + aborted + pending_again_;
+  // Failed: the cases whose first solve ended without a solution and that
+  // no later start solved either.
+  for (const auto& [id, j] : jobs_) {
+    if (!j.primary_finished) continue;
+    const std::optional<SolutionRecord> sol = reader_.Solution(id);
+    s_.failed += !(sol && sol->converged);
+  }
   if (o_.log && o_.live_progress) *o_.log << "\r\033[K" << std::flush;
   try {
+    if (s_.outcome == SweepRunner::Outcome::kFinished) Conclude();
     writer_.EndRun(run_id,
                    s_.outcome == SweepRunner::Outcome::kFinished ? "finished"
                    : s_.outcome == SweepRunner::Outcome::kAborted ? "aborted"
@@ -465,7 +672,6 @@ bool SweepRunner::Options::IsValid(std::string* why) const {
   };
   if (workers < 1 || workers > 256) return fail("workers: must be in [1, 256]");
   if (!(job_timeout_s > 0)) return fail("job_timeout_s: must be > 0");
-  if (max_warm_attempts < 0) return fail("max_warm_attempts: must be >= 0");
   if (!(busy_timeout_s >= 0 && busy_timeout_s <= 3600))
     return fail("busy_timeout_s: must lie in [0, 3600] seconds");
   return true;
@@ -484,6 +690,9 @@ std::string SweepRunner::Summary::Report() const {
     << "  solved now       " << solved << " (" << warm_converged << " warm, " << cold_converged
     << " cold) in " << attempts << " attempt(s)\n"
     << "  failed           " << failed << "\n"
+    << "  rounds           " << rounds << " (" << polish_improved
+    << " case(s) improved by polishing, the most by " << Fmt("%.3g", 100 * polish_largest_gain)
+    << " %; " << fixed_point_cases << " at a neighbour fixed point)\n"
     << "  still pending    " << pending << "\n"
     << "  wall time        " << Fmt("%.1f", wall_seconds) << " s\n"
     << "  logs             " << log_dir << "\n";

@@ -20,9 +20,6 @@ struct SweepRunner {
     /// A solve running longer is killed and recorded as a timeout. N = 100
     /// solves take seconds; the default only catches a hung solver.
     double job_timeout_s = 900.0;
-    /// Warm attempts (the planned seed, then the next-nearest solved
-    /// neighbours) before a cold start from the program's own guess.
-    int max_warm_attempts = 2;
     bool retry_failed = false;   // re-run jobs an earlier run left failed
     /// How long the run and its workers wait for another program's write
     /// lock on the database before the run stops (nothing is lost).
@@ -44,7 +41,11 @@ struct SweepRunner {
     int already_done = 0; // skipped: solved before this run (by any study)
     int solved = 0, failed = 0, pending = 0;  // by this run / left over
     int attempts = 0;
-    int warm_converged = 0, cold_converged = 0;
+    int warm_converged = 0, cold_converged = 0;  // how the first solves ended
+    int rounds = 0;             // 1 + polishing rounds run
+    int polish_improved = 0;    // cases whose J polishing lowered
+    double polish_largest_gain = 0.0;  // the largest relative fall of J
+    int fixed_point_cases = 0;  // no neighbour's final solution improves them
     double wall_seconds = 0.0;
     std::string log_dir;
     std::string stopped_because;  // kStoreUnavailable: the database's error

@@ -10,12 +10,18 @@ namespace cavopt {
 int RunWorkerJob(const WorkerJob& w) {
   try {
     CaseSpec spec;
+    WorkerJob job = w;
     {
       const ResultsReader reader(w.db_path, w.busy_timeout_s);
       spec = reader.Job(w.job_id).spec;
+      if (w.attempt)
+        if (const std::optional<AttemptRecord> a = reader.Attempt(w.job_id, *w.attempt)) {
+          job.seed_attempt = a->seed_attempt;
+          job.start = a->start;
+        }
     }
     const JobKinds kinds;
-    return kinds.For(spec).Execute(w, spec);
+    return kinds.For(spec).Execute(job, spec);
   } catch (const SqliteError& e) {
     std::cerr << (e.IsUnavailable() ? "database unavailable: " : "worker error: ") << e.what()
               << std::endl;

@@ -15,6 +15,13 @@ struct WorkerJob {
   std::optional<int64_t> seed_job_id;  // none: the program's own guess
   std::string ipopt_log;               // Ipopt's full output goes here
   std::optional<int> attempt;          // the attempt row to close with the result
+  /// From the attempt row (schema v6): which of the seed job's solutions to
+  /// start from (none: its current one), and for a start without a seed,
+  /// which guess (core/initial_guess.hpp GuessVariantNames).
+  std::optional<int> seed_attempt;
+  std::string start;
+  /// Relative perturbation of the seed's primal point (study seed_perturbation).
+  double seed_perturbation = 0.0;
   /// How long to wait for another program's write lock before giving up.
   double busy_timeout_s = 30.0;
 };

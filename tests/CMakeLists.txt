@@ -56,6 +56,8 @@ cavopt_test(sweep_tests
   sweep/job_kinds_test.cpp
   sweep/store_faults_test.cpp
   sweep/study_limits_test.cpp
+  sweep/search_policy_test.cpp
+  sweep/trend_check_test.cpp
 )
 target_link_libraries(sweep_tests PRIVATE cavopt_sweep)
 target_compile_definitions(sweep_tests PRIVATE

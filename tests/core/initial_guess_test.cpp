@@ -63,5 +63,33 @@ TEST(InitialGuess, OptionsCheckThemselves) {
   EXPECT_NE(why.find("step"), std::string::npos) << why;
 }
 
+// The named variants of the search's start (multi-start): each is a
+// different start, and the one that found the k3 = 100 optimum on its alpha
+// bound (issue 13) starts from lower banks and later switches.
+TEST(InitialGuess, VariantsStartTheSearchElsewhere) {
+  const auto& names = GuessVariantNames();
+  ASSERT_EQ(names.size(), 6u);
+  EXPECT_EQ(names.front(), "guess");
+  GuessOptions o;
+  EXPECT_TRUE(ApplyGuessVariant("low_late", &o));
+  EXPECT_EQ(o.bank_scale, 0.6);
+  EXPECT_EQ(o.reversal_scale, 1.6);
+  EXPECT_FALSE(ApplyGuessVariant("mirror", &o));  // the branch is not a variant
+  EXPECT_EQ(o.bank_scale, 0.6);                   // untouched
+  EXPECT_TRUE(ApplyGuessVariant("guess", &o));
+  EXPECT_EQ(o.bank_scale, 1.0);
+  std::string why;
+  o.bank_scale = 0.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("bank_scale"), std::string::npos) << why;
+  // Another start, another shaped profile, still a flyable guess.
+  const CavParameters p;
+  GuessOptions a, b;
+  ASSERT_TRUE(ApplyGuessVariant("low_late", &b));
+  const GuessResult ga = GenerateInitialGuess(p, a), gb = GenerateInitialGuess(p, b);
+  EXPECT_GT(std::abs(ga.profile.t2 - gb.profile.t2) + std::abs(ga.profile.sigma1 - gb.profile.sigma1), 1e-3);
+  EXPECT_LT(gb.miss_m, 100e3);
+}
+
 }  // namespace
 }  // namespace cavopt

@@ -214,6 +214,74 @@ TEST(ResultsWriter, AStoredSolutionIsReplacedOnlyByABetterOne) {
   EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM attempt WHERE reason LIKE 'not stored:%'"), 2);
 }
 
+// Schema v6: each converged attempt's J, tf and point are kept; the
+// solution's version is its kept attempt of lowest J (as of a round, too);
+// a solution stored without an attempt point is entered under its attempt.
+TEST(ResultsWriter, EveryConvergedAttemptKeepsItsPointAndTheSolutionNamesItsAttempt) {
+  const auto& c = SmallSolvedCase();
+  ASSERT_TRUE(c.result.Converged());
+  TempDir dir;
+  ResultsWriter w(dir.File("r.db"));
+  const int64_t job = w.AddJob(c.spec);
+  EXPECT_FALSE(w.SolutionVersion(job));  // nothing solved yet
+  AttemptStart first;
+  first.round = 1;
+  first.start = "planned";
+  const int a1 = w.BeginAttempt(job, first, "log");
+  ASSERT_TRUE(w.RecordResult(job, c.spec, c.result, std::nullopt, a1));
+  EXPECT_EQ(w.SolutionVersion(job), a1);
+  CaseResult worse = c.result;
+  worse.metrics.cost_J *= 1.01;
+  worse.summary.x *= 1.5;  // tell the points apart
+  AttemptStart polish;
+  polish.round = 2;
+  polish.start = "polish";
+  polish.seed_job_id = job;
+  polish.seed_attempt = a1;
+  const int a2 = w.BeginAttempt(job, polish, "log");
+  EXPECT_FALSE(w.RecordResult(job, c.spec, worse, std::nullopt, a2));
+  CaseResult better = c.result;
+  better.metrics.cost_J *= 0.99;
+  const int a3 = w.BeginAttempt(job, polish, "log");
+  EXPECT_TRUE(w.RecordResult(job, c.spec, better, std::nullopt, a3));
+  EXPECT_EQ(w.SolutionVersion(job), a3);
+  EXPECT_EQ(w.SolutionVersion(job, 1), a1);  // as it was after round 1
+  const ResultsReader r(dir.File("r.db"));
+  const auto attempts = r.Attempts(job);
+  ASSERT_EQ(attempts.size(), 3u);
+  EXPECT_EQ(attempts[1].start, "polish");
+  EXPECT_EQ(attempts[1].round, 2);
+  EXPECT_EQ(attempts[1].seed_attempt, a1);
+  EXPECT_TRUE(attempts[1].converged);
+  EXPECT_FALSE(attempts[1].kept);
+  ASSERT_TRUE(attempts[1].cost_J);
+  EXPECT_EQ(*attempts[1].cost_J, worse.metrics.cost_J);
+  EXPECT_TRUE(attempts[2].kept);
+  // The not-kept attempt's point is its own, with its mesh.
+  const auto p2 = r.AttemptPoint(job, a2);
+  ASSERT_TRUE(p2);
+  EXPECT_EQ(p2->point.x, worse.summary.x);
+  EXPECT_EQ(p2->mesh, c.result.mesh);
+  EXPECT_EQ(r.AttemptPoint(job, a1)->point.x, c.result.summary.x);
+  {
+    Statement v = r.db().Prepare("SELECT distinct_optima, converged_attempts, best_J, solution_J FROM case_optima");
+    ASSERT_TRUE(v.Step());
+    EXPECT_EQ(v.Int(0), 3);
+    EXPECT_EQ(v.Int(1), 3);
+    EXPECT_EQ(v.Double(2), better.metrics.cost_J);
+    EXPECT_EQ(v.Double(3), better.metrics.cost_J);
+  }  // (a statement left stepping would hold the reader's snapshot)
+
+  // A solution stored without an attempt (as before schema v6).
+  const int64_t other = w.AddJob(CaseSpec());
+  w.RecordResult(other, CaseSpec(), c.result);
+  EXPECT_EQ(w.SolutionVersion(other), 0);
+  const auto p0 = r.AttemptPoint(other, 0);
+  ASSERT_TRUE(p0);
+  EXPECT_EQ(p0->point.x, c.result.summary.x);
+  EXPECT_EQ(p0->mesh, c.result.mesh);
+}
+
 TEST(ResultsWriter, SameCaseIsOneJobAndOverlappingStudiesShareIt) {
   TempDir dir;
   ResultsWriter w(dir.File("r.db"));

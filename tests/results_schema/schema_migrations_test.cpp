@@ -54,8 +54,10 @@ TEST_P(OldSchema, OpensMigratesAndKeepsItsSolution) {
   ASSERT_TRUE(ic.Step());
   EXPECT_EQ(ic.Text(0), "ok");
 
+  // One verified optimization (schema_v5.db also has a seeded and an
+  // adaptive one after it, fixtures/schema_v5.toml).
   const auto jobs = r.SelectJobs({});
-  ASSERT_EQ(jobs.size(), 1u);
+  ASSERT_EQ(jobs.size(), version == 5 ? 3u : 1u);
   const JobRecord j = r.Job(jobs[0]);
   EXPECT_EQ(j.status, JobStatus::kDone);
   EXPECT_EQ(j.spec.Nodes(), 25);
@@ -73,7 +75,9 @@ TEST_P(OldSchema, OpensMigratesAndKeepsItsSolution) {
   EXPECT_EQ(j.spec.Text("mesh"), "fixed");
   EXPECT_EQ(s->segments, 1);
   EXPECT_FALSE(s->zero_mode);
-  EXPECT_TRUE(std::isnan(s->mesh_max_error));
+  if (version < 5) {  // v5 estimates every mesh
+    EXPECT_TRUE(std::isnan(s->mesh_max_error));
+  }
   EXPECT_EQ(r.SolutionMesh(jobs[0]), Mesh::Single(24));
   EXPECT_EQ(r.Nodes(jobs[0]).rows.col(r.Nodes(jobs[0]).Column("segment")).maxCoeff(), 0.0);
   ASSERT_TRUE(r.NlpPoint(jobs[0]).has_value());
@@ -81,7 +85,8 @@ TEST_P(OldSchema, OpensMigratesAndKeepsItsSolution) {
   // The views answer and a new job can be written next to the old one.
   Statement v = r.db().Prepare("SELECT count(*) FROM solution_summary");
   ASSERT_TRUE(v.Step());
-  EXPECT_EQ(v.Int(0), 1);
+  EXPECT_EQ(v.Int(0), int64_t(jobs.size()));
+  v.Reset();
   ResultsWriter w(path);
   CaseSpec other;
   std::string why;

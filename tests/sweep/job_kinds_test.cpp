@@ -19,33 +19,31 @@ TEST(JobKinds, EveryModeTheCaseLayerAcceptsHasItsKind) {
   }
 }
 
-SeedContext Context(std::set<int64_t> done, std::set<int64_t> failed,
-                    std::optional<int64_t> neighbour) {
+SeedContext Context(std::set<int64_t> done, std::set<int64_t> failed) {
   SeedContext c;
   c.is_done = [done](int64_t id) { return done.count(id) > 0; };
   c.is_failed = [failed](int64_t id) { return failed.count(id) > 0; };
-  c.next_neighbour = [neighbour] { return neighbour; };
   return c;
 }
 
-TEST(OptimizeJobKind, WaitsForItsPlannedSeedAndFallsBackWhenItFails) {
+TEST(OptimizeJobKind, WaitsForItsPlannedSeedAndStartsColdWhenItFails) {
   const JobKinds kinds;
   const CaseSpec spec;
   const JobKind& k = kinds.For(spec);
   EXPECT_TRUE(k.SeedsFromNeighbours());
   AttemptHistory h;
   std::optional<int64_t> seed = 99;
-  EXPECT_TRUE(k.ChooseSeed(spec, h, Context({}, {}, 7), &seed));  // planned cold
+  EXPECT_TRUE(k.ChooseSeed(spec, h, Context({}, {}), &seed));  // planned cold
   EXPECT_FALSE(seed);
   h.planned_seed = 3;
-  EXPECT_FALSE(k.ChooseSeed(spec, h, Context({}, {}, 7), &seed));  // 3 still solving: wait
-  EXPECT_TRUE(k.ChooseSeed(spec, h, Context({3}, {}, 7), &seed));
+  EXPECT_FALSE(k.ChooseSeed(spec, h, Context({}, {}), &seed));  // 3 still solving: wait
+  EXPECT_TRUE(k.ChooseSeed(spec, h, Context({3}, {}), &seed));
   EXPECT_EQ(seed, 3);
-  EXPECT_TRUE(k.ChooseSeed(spec, h, Context({}, {3}, 7), &seed));  // 3 failed: nearest done
-  EXPECT_EQ(seed, 7);
-  h.retry_seed = 5;  // after a failed attempt, the retry's seed comes first
-  EXPECT_TRUE(k.ChooseSeed(spec, h, Context({3}, {}, 7), &seed));
-  EXPECT_EQ(seed, 5);
+  seed = 99;
+  // 3 failed: cold, from the guess (a choice among other neighbours would
+  // hang on which finished first; polishing tries them all later)
+  EXPECT_TRUE(k.ChooseSeed(spec, h, Context({}, {3}), &seed));
+  EXPECT_FALSE(seed);
 }
 
 TEST(GuidanceJobKind, TheMissionsFirstFlightSolvesThePlanTheOthersAdoptIt) {
@@ -65,19 +63,19 @@ TEST(GuidanceJobKind, TheMissionsFirstFlightSolvesThePlanTheOthersAdoptIt) {
   hb.job_id = 12;
   ho.job_id = 13;
   std::optional<int64_t> seed = 99;
-  EXPECT_TRUE(k.ChooseSeed(a, ha, Context({}, {}, 7), &seed));
+  EXPECT_TRUE(k.ChooseSeed(a, ha, Context({}, {}), &seed));
   EXPECT_FALSE(seed);  // the mission's first flight solves the plan
-  EXPECT_FALSE(k.ChooseSeed(b, hb, Context({}, {}, 7), &seed));  // the others wait for it
-  EXPECT_TRUE(k.ChooseSeed(other, ho, Context({}, {}, 7), &seed));
+  EXPECT_FALSE(k.ChooseSeed(b, hb, Context({}, {}), &seed));  // the others wait for it
+  EXPECT_TRUE(k.ChooseSeed(other, ho, Context({}, {}), &seed));
   EXPECT_FALSE(seed);  // the first of its own mission
   k.OnDone(11, a);
-  EXPECT_TRUE(k.ChooseSeed(b, hb, Context({11}, {}, 7), &seed));
+  EXPECT_TRUE(k.ChooseSeed(b, hb, Context({11}, {}), &seed));
   EXPECT_EQ(seed, 11);
   k.OnDone(12, b);  // a later flight of the mission does not replace the first
-  EXPECT_TRUE(k.ChooseSeed(b, hb, Context({11, 12}, {}, 7), &seed));
+  EXPECT_TRUE(k.ChooseSeed(b, hb, Context({11, 12}, {}), &seed));
   EXPECT_EQ(seed, 11);
   hb.tried.insert(11);  // the adopted plan failed once: the retry solves its own
-  EXPECT_TRUE(k.ChooseSeed(b, hb, Context({11, 12}, {}, 7), &seed));
+  EXPECT_TRUE(k.ChooseSeed(b, hb, Context({11, 12}, {}), &seed));
   EXPECT_FALSE(seed);
 }
 
@@ -93,8 +91,8 @@ TEST(GuidanceJobKind, AFailedFirstFlightLetsTheOthersSolveTheirOwn) {
   AttemptHistory hb;
   hb.job_id = 2;
   std::optional<int64_t> seed;
-  EXPECT_FALSE(k.ChooseSeed(b, hb, Context({}, {}, std::nullopt), &seed));
-  EXPECT_TRUE(k.ChooseSeed(b, hb, Context({}, {1}, std::nullopt), &seed));
+  EXPECT_FALSE(k.ChooseSeed(b, hb, Context({}, {}), &seed));
+  EXPECT_TRUE(k.ChooseSeed(b, hb, Context({}, {1}), &seed));
   EXPECT_FALSE(seed);
 }
 

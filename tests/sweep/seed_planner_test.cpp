@@ -1,5 +1,7 @@
 #include "sweep/seed_planner.hpp"
 
+#include "sweep/study_plan.hpp"
+
 #include <gtest/gtest.h>
 
 #include <map>
@@ -113,6 +115,62 @@ TEST(NearestFirst, OrdersByDistance) {
   const CaseDistance d(specs);
   const auto order = NearestFirst(d, With({{"k1", 4.0}}), Inputs(specs));
   EXPECT_EQ(order, (std::vector<int64_t>{2, 3, 1}));
+}
+
+TEST(PolishNeighbours, BothSidesOfASweepAndTheNearestOfTheRest) {
+  std::vector<CaseSpec> specs;
+  for (double q : {11.97, 23.94, 35.91, 47.88}) specs.push_back(With({{"q_min_kpa", q}}));
+  specs.push_back(With({{"k3", 10.0}}));  // another axis, from the nominal
+  const auto n = PolishNeighbours(Inputs(specs), 1.5, 4);
+  ASSERT_EQ(n.size(), 5u);
+  EXPECT_EQ(n[1], (std::vector<int64_t>{1, 3}));  // 23.94: both sides (a tie: in case order)
+  EXPECT_EQ(n[2], (std::vector<int64_t>{2, 4}));
+  EXPECT_EQ(n[3], (std::vector<int64_t>{3}));     // the end of the sweep: one side
+  // k3 = 10, off the q_min axis: the nominal it was swept from first, then
+  // the q_min cases within 1.5 times that distance.
+  EXPECT_EQ(n[4], (std::vector<int64_t>{1, 2, 3, 4}));
+  EXPECT_EQ(PolishNeighbours(Inputs(specs), 1.5, 1)[1], (std::vector<int64_t>{1}));  // the cap
+  // A mirror-branch case has no neighbour on the other branch.
+  specs.push_back(With({{"branch", std::string("positive")}}));
+  EXPECT_TRUE(PolishNeighbours(Inputs(specs), 1.5, 4)[5].empty());
+}
+
+// The plan depends on the study's cases only: not on their order in the
+// file, on what is stored, or on the run's worker count.
+TEST(PlanStudy, TheSameSeedsInAnyCaseOrderAndWhateverIsStored) {
+  auto study = [](const std::string& qmin) {
+    StudyDefinition s;
+    std::vector<StudyError> e;
+    EXPECT_TRUE(ParseStudyText("[study]\nname = \"p\"\n[[sweep]]\nkind = \"grid\"\nq_min_kpa = " + qmin +
+                                   "\nk3 = [0.1, 1.0]\n", "p.toml", &s, &e));
+    return s;
+  };
+  const JobKinds kinds;
+  // Seeds by case hash, so that plans of differently numbered cases compare.
+  auto seeds = [&](const StudyDefinition& s, bool some_done) {
+    const auto cases = s.DistinctCases();
+    const StudyPlan p = PlanStudy(
+        s, kinds, [](size_t i, const StudyCase&) { return int64_t(i + 1); },
+        [&](int64_t id, const StudyCase&) -> std::optional<JobStatus> {
+          if (some_done && id % 2 == 0) return JobStatus::kDone;
+          return std::nullopt;
+        },
+        StudyPlanOptions{});
+    EXPECT_EQ(p.cases_in_order.size(), cases.size());
+    EXPECT_EQ(p.todo.size(), some_done ? cases.size() / 2 : cases.size());
+    std::map<std::string, std::string> out;
+    for (const PlannedJob& j : p.jobs)
+      out[cases[size_t(j.job_id - 1)].spec.Hash()] =
+          j.seed ? cases[size_t(*j.seed - 1)].spec.Hash() : "cold";
+    return out;
+  };
+  const auto a = seeds(study("[11.97, 23.94, 35.91]"), false);
+  EXPECT_EQ(a.size(), 6u);
+  EXPECT_EQ(seeds(study("[35.91, 11.97, 23.94]"), false), a);
+  EXPECT_EQ(seeds(study("[11.97, 23.94, 35.91]"), true), a);
+  int cold = 0;
+  for (const auto& [c, s] : a) cold += s == "cold";
+  EXPECT_EQ(cold, 1);  // the base case alone
 }
 
 }  // namespace

@@ -35,13 +35,17 @@ int Cavopt(const std::string& args, std::string* out = nullptr) {
   return r.rc;
 }
 
-// The resumed study is whole: every case solved exactly once, no attempt
-// counted against a job for the store's fault, none crashed or left open.
+// The resumed study is whole: every case solved, no start made twice (the
+// same round, start and seed solution of a job), no attempt counted against
+// a job for the store's fault, none crashed or left open.
 void ExpectWholeAfterResume(const std::string& db) {
   const ResultsReader r(db);
   EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM job WHERE status = 'done'"), 6);
   EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM solution WHERE converged"), 6);
-  EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM attempt WHERE outcome = 'converged'"), 6);
+  EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM (SELECT job_id FROM attempt WHERE outcome NOT IN"
+                          " ('running', 'interrupted') GROUP BY job_id, round, start, seed_job_id,"
+                          " seed_attempt HAVING count(*) > 1)"), 0);
+  EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM job WHERE optimum_check IS NULL"), 0);  // finished
   EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM attempt WHERE outcome IN ('crashed', 'running')"), 0);
   EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM job WHERE failure_reason IS NOT NULL"), 0);
   Statement ic = r.db().Prepare("PRAGMA integrity_check");

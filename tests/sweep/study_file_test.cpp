@@ -144,6 +144,36 @@ TEST(StudyFile, StructuralMistakesAreErrors) {
   EXPECT_EQ(e.size(), 2u);
 }
 
+TEST(StudyFile, SearchPolicyKeysAreReadAndChecked) {
+  StudyDefinition s = Parse("[study]\nname = \"p\"\n");
+  EXPECT_TRUE(s.search.extra_starts.empty());  // the defaults
+  EXPECT_EQ(s.search.polish_passes, 3);
+  EXPECT_EQ(s.search.seed_perturbation, 0.0);
+  std::string why;
+  EXPECT_TRUE(s.search.IsValid(&why)) << why;
+  s = Parse("[study]\nname = \"p\"\nextra_starts = [\"bank_low\", \"reversal_late\", \"bank_low\"]\n"
+            "polish_passes = 0\nseed_perturbation = 1e-10\n");
+  EXPECT_EQ(s.search.extra_starts, (std::vector<std::string>{"bank_low", "reversal_late"}));
+  EXPECT_EQ(s.search.polish_passes, 0);
+  EXPECT_EQ(s.search.seed_perturbation, 1e-10);
+  // Each mistake names its line and key.
+  auto e = Errors("[study]\nname = \"p\"\nextra_starts = [\"guess\", \"mirror\"]\n");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].line, 3);
+  EXPECT_EQ(e[0].key, "study.extra_starts");
+  EXPECT_NE(e[0].message.find("bank_high"), std::string::npos) << e[0].message;  // lists the names
+  e = Errors("[study]\nname = \"p\"\npolish_passes = -1\nseed_perturbation = 0.5\n");
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_EQ(e[0].key, "study.polish_passes");
+  EXPECT_EQ(e[0].line, 3);
+  EXPECT_EQ(e[1].key, "study.seed_perturbation");
+  EXPECT_EQ(e[1].line, 4);
+  SearchPolicy bad;
+  bad.extra_starts = {"nope"};
+  EXPECT_FALSE(bad.IsValid(&why));
+  EXPECT_NE(why.find("extra_starts"), std::string::npos);
+}
+
 TEST(StudyFile, MissingFileIsAnError) {
   StudyDefinition s;
   std::vector<StudyError> errors;

@@ -44,6 +44,7 @@ TEST(SweepRunner, CrashedAndHungSolvesAreRecordedAndTheRunGoesOn) {
   const StudyDefinition study = Load(R"(
 [study]
 name = "faults"
+polish_passes = 0
 [base]
 nodes = 30
 [[sweep]]
@@ -56,7 +57,6 @@ q_min_kpa = [11.97, 15.0, 18.0, 21.0]
   // The cold N = 30 root takes ~2 s alone; 30 s leaves a loaded CI machine
   // (ctest -j2) 15 times that before a real solve would count as hung.
   o.job_timeout_s = 30.0;
-  o.max_warm_attempts = 1;
   const std::string db = TempDb("faults");
   const SweepRunner::Summary s = RunSweep(o, study, db);
   EXPECT_EQ(s.outcome, SweepRunner::Outcome::kFinished);
@@ -71,11 +71,15 @@ q_min_kpa = [11.97, 15.0, 18.0, 21.0]
   EXPECT_EQ(hung.status, JobStatus::kFailed);
   ASSERT_TRUE(hung.failure_reason);
   EXPECT_NE(hung.failure_reason->find("timeout"), std::string::npos) << *hung.failure_reason;
-  // Warm from the planned seed (job 1, the root), then cold; both recorded.
+  // Its planned start, warm from the planned seed, then the cold one after
+  // it; both recorded.
   EXPECT_EQ(crashed.attempts, 2);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2 AND outcome = 'crashed'"), 2);
-  EXPECT_EQ(Count(r, "SELECT seed_job_id FROM attempt WHERE job_id = 2 AND attempt = 1"), 1);
-  EXPECT_EQ(Count(r, "SELECT seed_job_id IS NULL FROM attempt WHERE job_id = 2 AND attempt = 2"), 1);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt a JOIN job j USING (job_id) WHERE a.job_id = 2"
+                     " AND a.start = 'planned' AND a.round = 1"
+                     " AND a.seed_job_id IS j.planned_seed_job_id"), 1);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2 AND start = 'guess'"
+                     " AND seed_job_id IS NULL"), 1);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 3 AND outcome = 'timeout'"), 2);
   // The others converged, with constraints satisfied.
   for (int64_t id : {1, 4}) {
@@ -100,8 +104,9 @@ q_min_kpa = [11.97, 15.0, 18.0, 21.0]
   EXPECT_EQ(retried.solved, 2);
   EXPECT_EQ(retried.failed, 0);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'done'"), 4);
-  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2"), 3);  // 2 crashed, 1 converged
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2"), 3);  // 2 crashed, 1 solved
   EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2 AND outcome = 'crashed'"), 2);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2 AND outcome = 'converged'"), 1);
 }
 
 // Polls the database of a running `cavopt run` until `sql` gives 1; false
@@ -140,14 +145,38 @@ int WorkersOf(const std::string& db) {
   return n;
 }
 
-TEST(SweepRunner, KilledRunResumesWithEveryCaseSolvedExactlyOnce) {
+// Per case: its chosen J (as stored, to the bit), the case that seeded the
+// chosen solution, and how it was found. Two runs that agree here chose the
+// same optima by the same way.
+std::map<std::string, std::string> Outcomes(const std::string& path) {
+  const ResultsReader rr(path);
+  std::map<std::string, std::string> out;
+  Statement q = rr.db().Prepare(
+      "SELECT j.case_hash, printf('%.17g', s.cost_J), coalesce(sj.case_hash, 'cold'),"
+      " coalesce(a.start, '?'), coalesce(a.round, 0), j.optimum_check FROM job j"
+      " JOIN solution s USING (job_id) LEFT JOIN job sj ON sj.job_id = j.seed_job_id"
+      " LEFT JOIN attempt a ON a.job_id = j.job_id AND a.kept = 1 AND a.cost_J = s.cost_J");
+  while (q.Step())
+    out[q.Text(0)] = q.Text(1) + " seed " + q.Text(2).substr(0, 8) + " " + q.Text(3) + " round " +
+                     std::to_string(q.Int(4)) + " " + q.Text(5);
+  return out;
+}
+
+// Starts made twice: the same round, start and seed solution of one job,
+// each with a final outcome.
+int64_t Repeated(const ResultsReader& r) {
+  return Count(r, "SELECT count(*) FROM (SELECT job_id FROM attempt WHERE outcome NOT IN"
+                  " ('running', 'interrupted') GROUP BY job_id, round, start, seed_job_id,"
+                  " seed_attempt HAVING count(*) > 1)");
+}
+
+TEST(SweepRunner, KilledRunResumesWithTheResultsOfAnUninterruptedRun) {
   const std::string study = kFixtures + "/small_n30.toml";
   const std::string db = TempDb("resume");
   const pid_t pid = StartRun(study, db);
   ASSERT_GT(pid, 0);
-  // Kill it once two jobs are stored and others are in flight.
-  std::map<int64_t, std::string> finished_before;
-  // ... and a job is in flight, so that its path (left running, solved again) is taken.
+  // Kill it once two jobs are stored and a start is in flight, so that its
+  // path (left running, made again) is taken.
   ASSERT_TRUE(WaitUntil(db, "SELECT sum(status = 'done') >= 2 AND sum(status = 'running') >= 1"
                             " FROM job"));
   ASSERT_EQ(kill(pid, SIGKILL), 0);
@@ -156,13 +185,14 @@ TEST(SweepRunner, KilledRunResumesWithEveryCaseSolvedExactlyOnce) {
   ASSERT_TRUE(WIFSIGNALED(status));
   usleep(200000);
   EXPECT_EQ(WorkersOf(db), 0) << "a worker outlived its run";
-  int done_before = 0;
+  std::map<int64_t, std::string> finished_before;  // final attempts before the kill
   {
     const ResultsReader r(db);
-    Statement s = r.db().Prepare("SELECT job_id, finished_at FROM job WHERE status = 'done'");
+    Statement s = r.db().Prepare(
+        "SELECT job_id * 1000 + attempt, finished_at FROM attempt WHERE outcome != 'running'");
     while (s.Step()) finished_before[s.Int(0)] = s.Text(1);
-    done_before = int(finished_before.size());
-    EXPECT_LT(done_before, 6) << "the run finished before it could be killed";
+    EXPECT_LT(Count(r, "SELECT count(*) FROM job WHERE status = 'done'"), 6)
+        << "the run finished before it could be killed";
   }
 
   const pid_t again = StartRun(study, db);
@@ -177,24 +207,22 @@ TEST(SweepRunner, KilledRunResumesWithEveryCaseSolvedExactlyOnce) {
   EXPECT_EQ(Count(r, "SELECT count(*) FROM job"), 6);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'done'"), 6);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM solution WHERE converged"), 6);
-  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE outcome = 'converged'"), 6);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE outcome = 'running'"), 0);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM (SELECT job_id FROM node GROUP BY job_id HAVING count(*) = 30)"), 6);
-  // What was done before the kill was not solved again.
-  for (const auto& [id, at] : finished_before) {
-    const JobRecord j = r.Job(id);
-    EXPECT_EQ(j.attempts, 1) << id;
-    Statement s = r.db().Prepare("SELECT finished_at FROM job WHERE job_id = ?");
-    s.Bind(1, id);
-    s.Step();
-    EXPECT_EQ(s.Text(0), at) << id;
+  // What was made before the kill was not made again, and nothing twice.
+  EXPECT_EQ(Repeated(r), 0);
+  for (const auto& [key, at] : finished_before) {
+    Statement s = r.db().Prepare("SELECT finished_at FROM attempt WHERE job_id * 1000 + attempt = ?");
+    s.Bind(1, key);
+    ASSERT_TRUE(s.Step());
+    EXPECT_EQ(s.Text(0), at) << key;
   }
   EXPECT_EQ(Count(r, "SELECT count(*) FROM run"), 2);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM run WHERE outcome = 'interrupted'"), 1);  // the killed one
   EXPECT_EQ(Count(r, "SELECT count(*) FROM run WHERE outcome = 'running'"), 0);
-  // The job in flight at the kill: its attempt closed as interrupted, then solved.
+  // The start in flight at the kill: its attempt closed as interrupted, then made again.
   EXPECT_GE(Count(r, "SELECT count(*) FROM attempt WHERE outcome = 'interrupted'"), 1);
-  // Warm starts take far fewer iterations than the cold one.
+  // Warm starts take far fewer iterations than cold ones.
   Statement w = r.db().Prepare(
       "SELECT avg(iterations) FILTER (WHERE seed_job_id IS NOT NULL),"
       " avg(iterations) FILTER (WHERE seed_job_id IS NULL) FROM attempt WHERE outcome = 'converged'");
@@ -203,38 +231,18 @@ TEST(SweepRunner, KilledRunResumesWithEveryCaseSolvedExactlyOnce) {
 
   // A third run has nothing to do.
   const int64_t attempts = Count(r, "SELECT count(*) FROM attempt");
-  EXPECT_EQ(attempts, 6 + Count(r, "SELECT count(*) FROM attempt WHERE outcome = 'interrupted'"));
   const pid_t third = StartRun(study, db);
   waitpid(third, &status, 0);
   EXPECT_EQ(WEXITSTATUS(status), 0);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt"), attempts);
 
-  // Against an uninterrupted run of the same study: every case solved from
-  // the same seed case has the same J to the bit. (A case the resume seeded
-  // from another neighbour may land elsewhere: issue 13's reproducibility.)
+  // Against an uninterrupted run of the same study: every case has the
+  // same J to the bit, from the same seed, found by the same start.
   const std::string clean = TempDb("resume-clean");
   const pid_t whole = StartRun(study, clean);
   ASSERT_EQ(waitpid(whole, &status, 0), whole);
   ASSERT_EQ(WEXITSTATUS(status), 0);
-  auto results = [](const std::string& path) {
-    const ResultsReader rr(path);
-    std::map<std::string, std::pair<std::string, double>> out;  // case -> (seed case, J)
-    Statement q = rr.db().Prepare(
-        "SELECT j.case_hash, coalesce(sj.case_hash, 'cold'), s.cost_J FROM job j"
-        " JOIN solution s USING (job_id) LEFT JOIN job sj ON sj.job_id = j.seed_job_id");
-    while (q.Step()) out[q.Text(0)] = {q.Text(1), q.Double(2)};
-    return out;
-  };
-  const auto resumed = results(db), uninterrupted = results(clean);
-  ASSERT_EQ(resumed.size(), uninterrupted.size());
-  int same_seed = 0;
-  for (const auto& [c, seeded] : resumed) {
-    const auto& other = uninterrupted.at(c);
-    if (seeded.first != other.first) continue;
-    ++same_seed;
-    EXPECT_EQ(seeded.second, other.second) << "case " << c.substr(0, 8) << " seeded by " << seeded.first.substr(0, 8);
-  }
-  EXPECT_GE(same_seed, 3) << "too few cases seeded alike to compare";
+  EXPECT_EQ(Outcomes(db), Outcomes(clean));
 }
 
 // Ctrl-C: no new jobs, the running ones finish and are kept; exit 130; the
@@ -250,15 +258,12 @@ TEST(SweepRunner, InterruptLetsRunningSolvesFinishThenResumes) {
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status));
   EXPECT_EQ(WEXITSTATUS(status), 130);
-  int64_t done = 0;
   {
     const ResultsReader r(db);
-    done = Count(r, "SELECT count(*) FROM job WHERE status = 'done'");
-    EXPECT_GE(done, 1);
-    // Nothing left half-done: the in-flight solves finished and were stored.
+    EXPECT_GE(Count(r, "SELECT count(*) FROM job WHERE status = 'done'"), 1);
+    // Nothing left half-done: the in-flight starts finished and were stored.
     EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'running'"), 0);
-    EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE outcome != 'converged'"), 0);
-    EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt"), done);
+    EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE outcome IN ('running', 'interrupted')"), 0);
     EXPECT_EQ(Count(r, "SELECT outcome = 'interrupted' FROM run"), 1);
   }
   const pid_t again = StartRun(study, db);
@@ -266,7 +271,8 @@ TEST(SweepRunner, InterruptLetsRunningSolvesFinishThenResumes) {
   EXPECT_EQ(WEXITSTATUS(status), 0);
   const ResultsReader r(db);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'done'"), 6);
-  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt"), 6);  // none solved twice
+  EXPECT_EQ(Repeated(r), 0);  // no start made twice
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE outcome = 'interrupted'"), 0);
 }
 
 // A second Ctrl-C aborts the running solves: their jobs go back to pending.
@@ -277,6 +283,8 @@ TEST(SweepRunner, SecondInterruptAbortsRunningSolves) {
   const StudyDefinition study = Load(R"(
 [study]
 name = "abort"
+extra_starts = []
+polish_passes = 0
 [base]
 nodes = 30
 [[sweep]]
@@ -303,10 +311,10 @@ q_min_kpa = [11.97, 15.0, 18.0, 21.0, 24.0]
   EXPECT_EQ(Count(r, "SELECT status = 'pending' FROM job WHERE job_id = 3"), 1);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 3 AND outcome = 'interrupted'"
                      " AND reason = 'aborted by the user'"), 1);
-  // Jobs 4 and 5 never started: pending with no attempt at all.
-  EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE job_id IN (4, 5) AND status = 'pending'"
-                     " AND attempts = 0"), 2);
-  EXPECT_EQ(s.pending, 3);
+  // The jobs after it in the plan never started: pending with no attempt at all.
+  const int64_t never = Count(r, "SELECT count(*) FROM job WHERE attempts = 0");
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE attempts = 0 AND status = 'pending'"), never);
+  EXPECT_EQ(s.pending, never + 1);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'running'"), 0);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE outcome = 'running'"), 0);
   EXPECT_EQ(Count(r, "SELECT outcome = 'aborted' FROM run"), 1);
@@ -373,10 +381,15 @@ mass_offset = [0.0, 0.01, -0.01, 0.005]
     EXPECT_EQ(nodes(id), nodes(from)) << id;
   }
   // The plan decides, not which flight finishes first: the mission's first
-  // flight solves the plan, the other three wait for it and adopt it.
+  // flight in plan order (the least case hash) solves the plan, the other
+  // three wait for it and adopt it.
   EXPECT_EQ(adopted, 3);
-  EXPECT_FALSE(r.Job(1).seed_job_id);
-  for (int64_t id = 2; id <= 4; ++id) EXPECT_EQ(r.Job(id).seed_job_id, 1) << id;
+  const int64_t owner = Count(r, "SELECT job_id FROM job ORDER BY case_hash LIMIT 1");
+  EXPECT_FALSE(r.Job(owner).seed_job_id);
+  for (int64_t id = 1; id <= 4; ++id) {
+    if (id == owner) continue;
+    EXPECT_EQ(r.Job(id).seed_job_id, owner) << id;
+  }
 }
 
 }  // namespace

@@ -1,0 +1,42 @@
+// Trend checks of one-parameter sweeps (issue 13): where J moves against the
+// direction a user would expect from a limit being tightened or loosened, a
+// weight raised or the vehicle made better. A flag says where to look (a case
+// that landed on another local optimum, most often), not that it is wrong.
+//
+//   for (const TrendFlag& f : CheckTrends(reader)) std::cout << f.ToString() << "\n";
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "results_schema/results_reader.hpp"
+
+namespace cavopt {
+
+/// The expected sign of dJ/dp for a case parameter: +1 (J rises with it: a
+/// weight, a floor such as q_min), -1 (J falls: a ceiling such as Q_max or
+/// the load limit, a better (L/D)max), none (no expectation: nodes, mass...).
+std::optional<int> ExpectedTrend(const std::string& parameter);
+
+struct TrendFlag {
+  std::string study, parameter;
+  double from_value = 0, to_value = 0;  // the parameter, in its study-file unit (inf = none)
+  double from_J = 0, to_J = 0;
+  int64_t from_job = 0, to_job = 0;
+  std::string ToString() const;
+};
+
+struct TrendReport {
+  int sweeps = 0;  // (study, parameter) sweeps checked
+  int pairs = 0;   // adjacent pairs of cases checked
+  std::vector<TrendFlag> flags;
+};
+
+/// Per registered study: its cases that differ from the study's most common
+/// value of every parameter in one parameter alone, ordered by it; each
+/// adjacent pair of converged cases whose J moves against ExpectedTrend by
+/// more than `tolerance` (relative) is flagged.
+TrendReport CheckTrends(const ResultsReader& reader, double tolerance = 1e-6);
+
+}  // namespace cavopt

@@ -1,0 +1,209 @@
+// Issue 13 end to end, on real solves at N = 30 (where the CAV problem has
+// local optima enough to matter): multi-start finds what a single start
+// misses, polishing ends at a fixed point that an independent re-solve
+// confirms, and the chosen optima do not depend on the worker count, the
+// case order in the file or a 1e-10 perturbation of the seeds.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+
+#include "core/case_solver.hpp"
+#include "results_schema/results_reader.hpp"
+#include "sweep/seed_planner.hpp"
+#include "sweep/sweep_runner.hpp"
+
+namespace cavopt {
+namespace {
+
+std::string TempDb(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("cavopt-search-" + std::to_string(getpid()) + "-" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return (dir / "r.db").string();
+}
+
+StudyDefinition Load(const std::string& text) {
+  StudyDefinition s;
+  std::vector<StudyError> errors;
+  EXPECT_TRUE(ParseStudyText(text, "test.toml", &s, &errors))
+      << (errors.empty() ? "" : errors[0].ToString());
+  return s;
+}
+
+// Six cases; `policy` goes into [study], `qmin` and `k3` are the sweep's
+// lists in the order given.
+std::string Study(const std::string& policy, const std::string& qmin = "[11.97, 17.0, 23.94]",
+                  const std::string& k3 = "[0.1, 0.5]") {
+  return "[study]\nname = \"search\"\n" + policy + "\n[base]\nnodes = 30\n[[sweep]]\nkind = \"grid\"\n" +
+         "q_min_kpa = " + qmin + "\nk3 = " + k3 + "\n";
+}
+
+std::string RunInto(const StudyDefinition& study, int workers, const std::string& name) {
+  SweepRunner::Options o;
+  o.worker_binary = CAVOPT_BINARY;
+  o.workers = workers;
+  const std::string db = TempDb(name);
+  const SweepRunner::Summary s = RunSweep(o, study, db);
+  EXPECT_EQ(s.outcome, SweepRunner::Outcome::kFinished);
+  EXPECT_EQ(s.failed, 0);
+  return db;
+}
+
+struct Chosen {
+  double J = 0;
+  std::string seed_case, start, check;
+  int round = 0;
+  bool operator==(const Chosen&) const = default;
+};
+// Per case hash: the stored optimum and how it was found.
+std::map<std::string, Chosen> Outcomes(const std::string& db) {
+  const ResultsReader r(db);
+  std::map<std::string, Chosen> out;
+  Statement q = r.db().Prepare(
+      "SELECT j.case_hash, s.cost_J, coalesce(sj.case_hash, 'cold'), a.start, a.round,"
+      " j.optimum_check FROM job j JOIN solution s USING (job_id)"
+      " LEFT JOIN job sj ON sj.job_id = j.seed_job_id"
+      " JOIN attempt a ON a.job_id = j.job_id AND a.kept = 1 AND a.cost_J = s.cost_J"
+      " WHERE s.converged");
+  while (q.Step()) out[q.Text(0)] = {q.Double(1), q.Text(2), q.Text(3), q.Text(5), int(q.Int(4))};
+  return out;
+}
+
+// The default policy's run, shared by the tests that read it.
+class SearchPolicyRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { db_ = new std::string(RunInto(Load(Study("")), 2, "default")); }
+  static void TearDownTestSuite() {
+    delete db_;
+    db_ = nullptr;
+  }
+  static std::string* db_;
+};
+std::string* SearchPolicyRun::db_ = nullptr;
+
+TEST_F(SearchPolicyRun, SameOptimaWithOneOrFourWorkersAndInAnyCaseOrder) {
+  const auto two = Outcomes(*db_);
+  ASSERT_EQ(two.size(), 6u);
+  // Another case order in the file (and so other job ids), one worker.
+  const auto one = Outcomes(RunInto(Load(Study("", "[23.94, 11.97, 17.0]", "[0.5, 0.1]")), 1, "one"));
+  const auto four = Outcomes(RunInto(Load(Study("")), 4, "four"));
+  for (const auto& [c, x] : two) {
+    ASSERT_TRUE(one.count(c) && four.count(c)) << c;
+    EXPECT_EQ(one.at(c), x) << c.substr(0, 8) << " J " << x.J << " against " << one.at(c).J;
+    EXPECT_EQ(four.at(c), x) << c.substr(0, 8) << " J " << x.J << " against " << four.at(c).J;
+  }
+}
+
+// A 1e-10 perturbation of every seed picks the same optima (J within 1e-6)
+// when the search is thorough: all six guess starts and polishing to the
+// fixed point. (With the default policy, polishing alone, it does not on
+// this study: measured, 2 of its 6 cases land on other optima; issue 13's
+// note.) Both runs must end at the fixed point.
+TEST(SearchPolicy, PerturbedSeedsPickTheSameOptimaWhenTheSearchIsThorough) {
+  const std::string thorough =
+      "extra_starts = [\"guess\", \"bank_low\", \"bank_high\", \"reversal_early\", \"reversal_late\","
+      " \"low_late\"]\npolish_passes = 10\n";
+  const auto base = Outcomes(RunInto(Load(Study(thorough)), 2, "thorough"));
+  const auto perturbed =
+      Outcomes(RunInto(Load(Study(thorough + "seed_perturbation = 1e-10\n")), 2, "perturbed"));
+  ASSERT_EQ(base.size(), 6u);
+  ASSERT_EQ(perturbed.size(), base.size());
+  for (const auto& [c, x] : base) {
+    EXPECT_NEAR(perturbed.at(c).J, x.J, 1e-6 * x.J) << c.substr(0, 8);
+    EXPECT_EQ(x.check, "fixed_point") << c.substr(0, 8);
+    EXPECT_EQ(perturbed.at(c).check, "fixed_point") << c.substr(0, 8);
+  }
+}
+
+// At the fixed point no neighbour's final solution improves any case: each
+// case solved again here, in-process, from each neighbour's stored solution
+// lands at or above its stored J.
+TEST_F(SearchPolicyRun, PolishingEndsWhereNoNeighbourImprovesAnyCase) {
+  const ResultsReader r(*db_);
+  std::vector<PlanInput> cases;
+  for (const JobRecord& j : r.Jobs({})) cases.push_back({j.job_id, j.spec, false});
+  ASSERT_EQ(cases.size(), 6u);
+  const auto neighbours = PolishNeighbours(cases, 1.5, 4);
+  int checked = 0, fixed = 0;
+  for (size_t i = 0; i < cases.size(); ++i) {
+    Statement q = r.db().Prepare("SELECT optimum_check FROM job WHERE job_id = ?");
+    q.Bind(1, cases[i].job_id);
+    ASSERT_TRUE(q.Step());
+    if (q.Text(0) != "fixed_point") continue;
+    ++fixed;
+    const double stored = r.Solution(cases[i].job_id)->metrics.cost_J;
+    EXPECT_FALSE(neighbours[i].empty());
+    for (int64_t n : neighbours[i]) {
+      const CaseSeed seed{r.Job(n).spec.Parameters(), *r.SolutionMesh(n), *r.NlpPoint(n)};
+      const CaseResult again =
+          SolveCase(cases[i].spec.SolverOptions(), cases[i].spec.Parameters(), 30, &seed);
+      if (!again.Converged()) continue;
+      ++checked;
+      EXPECT_GE(again.metrics.cost_J, stored * (1 - 1e-7))
+          << "job " << cases[i].job_id << " from job " << n;
+    }
+  }
+  // Three polishing passes reach the fixed point for most of these cases.
+  EXPECT_GE(fixed, 3);
+  EXPECT_GE(checked, fixed);
+}
+
+TEST_F(SearchPolicyRun, EveryAttemptIsKeptAndTheSolutionIsTheBest) {
+  const ResultsReader r(*db_);
+  Statement q = r.db().Prepare(
+      "SELECT count(*), sum(abs(best_J - solution_J) <= 1e-12 * solution_J), sum(distinct_optima),"
+      " sum(converged_attempts) FROM case_optima");
+  ASSERT_TRUE(q.Step());
+  EXPECT_EQ(q.Int(0), 6);
+  EXPECT_EQ(q.Int(1), 6);   // solution = the best converged attempt
+  EXPECT_GE(q.Int(2), 6);
+  EXPECT_GE(q.Int(3), 12);  // polishing: two starts per case at least
+  // Every converged attempt's J, tf and seed are there.
+  Statement a = r.db().Prepare(
+      "SELECT count(*) FROM attempt WHERE converged = 1 AND (cost_J IS NULL OR tf_s IS NULL"
+      " OR round IS NULL OR start IS NULL OR (start IN ('planned', 'polish') AND seed_job_id IS NOT NULL"
+      " AND seed_attempt IS NULL))");
+  ASSERT_TRUE(a.Step());
+  EXPECT_EQ(a.Int(0), 0);
+}
+
+// q_min = 23.94 kPa at N = 30: warm from the nominal case a single start
+// lands on J ~ 8.1e-3; the program's own guess finds ~7.2e-3. (Measured on
+// the project's machine; a machine where both starts agree makes this test
+// fail, and then the pair no longer shows what it is here to show.)
+TEST(SearchPolicy, MultiStartFindsTheBetterOfTwoLocalOptima) {
+  const std::string lists = "[11.97, 23.94]";
+  const auto single =
+      Outcomes(RunInto(Load(Study("extra_starts = []\npolish_passes = 0", lists, "[0.1]")), 2, "single"));
+  const std::string db = RunInto(Load(Study("extra_starts = [\"guess\"]", lists, "[0.1]")), 2, "multi");
+  const auto multi = Outcomes(db);
+  ASSERT_EQ(single.size(), 2u);
+  ASSERT_EQ(multi.size(), 2u);
+  int better = 0;
+  for (const auto& [c, x] : single) {
+    EXPECT_LE(multi.at(c).J, x.J * (1 + 1e-9)) << c.substr(0, 8);
+    better += multi.at(c).J < x.J * (1 - 1e-3);
+  }
+  EXPECT_GE(better, 1);
+  {  // both optima of the case are kept
+    const ResultsReader rr(db);
+    Statement o = rr.db().Prepare("SELECT max(distinct_optima) FROM case_optima");
+    ASSERT_TRUE(o.Step());
+    EXPECT_GE(o.Int(0), 2);
+  }
+  // The better answer is a converged, feasible solution.
+  const ResultsReader r(db);
+  for (const JobRecord& j : r.Jobs({})) {
+    const auto s = r.Solution(j.job_id);
+    ASSERT_TRUE(s && s->converged);
+    EXPECT_LE(s->max_violation, 1e-6);
+    EXPECT_GE(s->metrics.min_q_kpa, j.spec.Real("q_min_kpa") - 1e-6);
+  }
+}
+
+}  // namespace
+}  // namespace cavopt

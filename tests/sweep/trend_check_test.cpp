@@ -1,0 +1,76 @@
+// Trend checks (sweep/trend_check.hpp) on a store with known costs.
+#include "sweep/trend_check.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+
+#include "results_schema/results_writer.hpp"
+
+namespace cavopt {
+namespace {
+
+TEST(TrendCheck, ExpectedDirections) {
+  EXPECT_EQ(ExpectedTrend("q_min_kpa"), +1);           // a floor: tighter costs
+  EXPECT_EQ(ExpectedTrend("heat_load_max_mj_m2"), -1); // a ceiling: looser helps
+  EXPECT_EQ(ExpectedTrend("ld_max"), -1);
+  EXPECT_EQ(ExpectedTrend("k3"), +1);
+  EXPECT_FALSE(ExpectedTrend("nodes"));
+  EXPECT_FALSE(ExpectedTrend("mass_kg"));
+}
+
+// A q_min sweep whose middle case is too cheap and a Q_max sweep (with the
+// unlimited case as its loosest end) that is monotone but for one pair.
+TEST(TrendCheck, FlagsThePairsThatMoveAgainstTheExpectedDirection) {
+  const auto dir = std::filesystem::temp_directory_path() / ("cavopt-trend-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string db = (dir / "r.db").string();
+  {
+    ResultsWriter w(db);
+    const int64_t study = w.AddStudy({"s", "", "s.toml", "text"});
+    int position = 0;
+    auto add = [&](const char* key, ParamValue v, double J) {
+      CaseSpec spec;
+      std::string why;
+      if (key) {
+        EXPECT_TRUE(spec.Set(key, v, &why)) << why;
+      }
+      EXPECT_TRUE(spec.Set("nodes", int64_t{20}, &why));
+      const int64_t job = w.AddJob(spec);
+      w.LinkJob(study, job, position++);
+      CaseResult r;
+      r.nodes = 20;
+      r.mesh = Mesh::Single(19);
+      r.summary.status = SolveStatus::kConverged;
+      w.RecordResult(job, spec, r);
+      // The cost as a solve would have stored it (without a trajectory the
+      // writer leaves the figures empty).
+      w.db().Prepare("UPDATE solution SET cost_J = ? WHERE job_id = ?").Bind(1, J).Bind(2, job).Run();
+      return job;
+    };
+    add(nullptr, {}, 0.0045);                 // the base: q_min 11.97, no Q_max
+    add("q_min_kpa", 23.94, 0.0040);          // cheaper than the base: flagged
+    add("q_min_kpa", 35.91, 0.0052);
+    add("heat_load_max_mj_m2", 2000.0, 0.0046);
+    add("heat_load_max_mj_m2", 1600.0, 0.0044);  // cheaper than 2000: flagged
+    add("heat_load_max_mj_m2", 1200.0, 0.0300);
+  }
+  const ResultsReader r(db);
+  const TrendReport t = CheckTrends(r);
+  EXPECT_EQ(t.sweeps, 2);
+  EXPECT_EQ(t.pairs, 5);  // 2 along q_min, 3 along Q_max (1200, 1600, 2000, none)
+  ASSERT_EQ(t.flags.size(), 2u);
+  EXPECT_EQ(t.flags[0].parameter, "q_min_kpa");
+  EXPECT_DOUBLE_EQ(t.flags[0].from_value, 11.97);
+  EXPECT_DOUBLE_EQ(t.flags[0].to_value, 23.94);
+  EXPECT_EQ(t.flags[1].parameter, "heat_load_max_mj_m2");
+  EXPECT_DOUBLE_EQ(t.flags[1].from_value, 1600.0);
+  EXPECT_DOUBLE_EQ(t.flags[1].to_value, 2000.0);
+  EXPECT_NE(t.flags[1].ToString().find("1600 -> 2000"), std::string::npos) << t.flags[1].ToString();
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace cavopt
