@@ -72,6 +72,10 @@ int Plan(const PlanArgs& a) {
   const SearchPolicy& policy = s.search;
   std::string extra;
   for (const std::string& e : policy.extra_starts) extra += (extra.empty() ? "" : ", ") + e;
+  int own = 0;  // cases whose study file asks for starts of its own
+  for (const StudyCase& c : s.DistinctCases()) own += !c.cold && !c.extra_starts.empty();
+  if (own > 0 && extra.empty()) extra = "their study file's extra starts (" + std::to_string(own) + " cases)";
+  else if (own > 0) extra += ", and their study file's for " + std::to_string(own) + " cases";
   std::cout << "study " << s.name << ": " << s.entries.size() << " entries, " << sp.cases
             << " distinct cases, " << sp.already_done << " already solved in the database, "
             << sp.todo.size() << " to solve\n"

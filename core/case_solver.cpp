@@ -193,10 +193,13 @@ CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameter
     r.summary.message = why;
     return r;
   }
-  // Seeded or not, a case starts on its own starting mesh: starting on a
-  // seed's refined mesh was measured no faster over the adaptive thesis
-  // study and moved six of its cases to worse optima (1100 MJ/m^2 failed).
-  const Mesh target = StartingMesh(options.mesh, nodes);
+  // A case starts on its own starting mesh unless asked to start on its
+  // seed's (start_on_seed_mesh): that was measured no faster over the
+  // adaptive thesis study's first solves and moved six of its cases to worse
+  // optima (1100 MJ/m^2 failed).
+  const bool on_seed = seed && options.start_on_seed_mesh &&
+                       options.mesh.kind == MeshOptions::Kind::kAdaptive;
+  const Mesh target = on_seed ? seed->mesh : StartingMesh(options.mesh, nodes);
 
   // The starting rung: a seed's mesh, or the guess sampled on the first rung.
   std::optional<CavTranscription> from;

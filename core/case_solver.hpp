@@ -107,6 +107,13 @@ struct CaseSolver {
     /// PORD's 35 ms (M = 201, K = 20); the global segment keeps
     /// ipopt.mumps_pivot_order.
     int segmented_mumps_pivot_order = 5;
+    /// Adaptive meshes: refine from the seed's own mesh instead of the
+    /// starting mesh. Measured (issue 12's warm neighbour, q_min 11.97 ->
+    /// 23.94 kPa): 0.55 s and 2 passes against 3.0 s and 13, same optimum;
+    /// but over the adaptive thesis study's first solves it moved six cases
+    /// to worse optima, so it is for polishing starts (issue 13), where a
+    /// worse answer is simply not kept and the seed's mesh keeps its skips.
+    bool start_on_seed_mesh = false;
     bool verify = false;
     PropagationOptions verification;  // h = 0.001 s by default (spec §8)
     bool IsValid(std::string* why) const;

@@ -2,6 +2,7 @@
 """Checks that the tables of a results document agree with a fresh run.
 
     scripts/check_results_doc.py --doc docs/results.md --db results/thesis.db [--db ...]
+    scripts/check_results_doc.py --doc docs/results.md --db ... --write   # replace them
 
 Each table of the document that follows a heading naming a study file
 (`studies/....toml`) is compared, cell by cell as printed, with the table
@@ -23,8 +24,9 @@ import tables  # noqa: E402
 MACHINE = {"iterations", "solve [s]"}
 
 
-def parse_tables(text):
-    """[(study file, header, rows)] for each table after a heading naming a study file."""
+def parse_tables(text, spans=None):
+    """[(study file, header, rows)] for each table after a heading naming a
+    study file; with `spans`, also their (first, end) line numbers."""
     out, study, lines = [], None, text.splitlines()
     i = 0
     while i < len(lines):
@@ -34,11 +36,14 @@ def parse_tables(text):
             study = m.group(1) if m else None
         elif line.startswith("|") and study and i + 1 < len(lines) and lines[i + 1].startswith("|-"):
             header = [c.strip() for c in line.strip("|").split("|")]
-            rows, i = [], i + 2
+            first, i = i, i + 2
+            rows = []
             while i < len(lines) and lines[i].startswith("|"):
                 rows.append([c.strip() for c in lines[i].strip("|").split("|")])
                 i += 1
             out.append((study, header, rows))
+            if spans is not None:
+                spans.append((first, i))
             study = None  # one table per heading
             continue
         i += 1
@@ -50,16 +55,20 @@ def main():
     ap.add_argument("--doc", required=True)
     ap.add_argument("--db", action="append", required=True)
     ap.add_argument("--root", default=os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+    ap.add_argument("--write", action="store_true", help="replace the tables by the fresh ones")
     args = ap.parse_args()
     with open(args.doc, encoding="utf-8") as f:
-        doc = parse_tables(f.read())
+        text = f.read()
+    spans = []
+    doc = parse_tables(text, spans)
+    replaced = text.splitlines()
     dbs = []
     for path in args.db:
         db = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
         db.row_factory = sqlite3.Row
         dbs.append(db)
     problems, missing, checked = [], [], 0
-    for study_file, header, rows in doc:
+    for n, (study_file, header, rows) in enumerate(doc):
         with open(os.path.join(args.root, study_file), "rb") as f:
             name = tomllib.load(f)["study"]["name"]
         fresh = ""
@@ -71,6 +80,13 @@ def main():
             missing.append(name)
             continue
         (_, fresh_header, fresh_rows), = parse_tables(f"# `{study_file}`\n" + fresh)
+        if args.write:
+            first, end = spans[n]
+            table = [l for l in fresh.splitlines() if l.startswith("|")]
+            replaced[first:end] = table
+            shift = len(table) - (end - first)
+            spans[n + 1:] = [(a + shift, b + shift) for a, b in spans[n + 1:]]
+            continue
         if fresh_header != header:
             problems.append(f"{name}: columns differ:\n  document: {header}\n  fresh:    {fresh_header}")
             continue
@@ -83,6 +99,12 @@ def main():
                 checked += 1
                 if a[k] != b[k]:
                     problems.append(f"{name}: row {a[0]}: {header[k]} is {a[k]} in the document, {b[k]} fresh")
+    if args.write:
+        with open(args.doc, "w", encoding="utf-8") as f:
+            f.write("\n".join(replaced) + "\n")
+        print(f"{args.doc}: {len(doc) - len(missing)} tables written"
+              + (f"; not in these databases: {', '.join(missing)}" if missing else ""))
+        return
     for p in problems:
         print(p)
     print(f"{args.doc}: {len(doc)} tables, {checked} cells checked, {len(problems)} disagreement(s)"

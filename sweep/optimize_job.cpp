@@ -69,6 +69,10 @@ class OptimizeJobKind final : public JobKind {
       seed = CaseSeed{s.spec.Parameters(), *mesh, std::move(*point)};
     }
     CaseSolver::Options options = spec.SolverOptions();
+    // A polishing start refines from the neighbour's mesh, where its
+    // solution lives; interpolated onto the coarse starting mesh it would
+    // first be re-solved there, and land elsewhere.
+    options.start_on_seed_mesh = w.start == "polish";
     if (!seed && !w.start.empty() && w.start != "planned" && !ApplyGuessVariant(w.start, &options.guess))
       throw std::runtime_error("unknown start \"" + w.start + "\"");
     options.ipopt.output_file = w.ipopt_log;

@@ -567,7 +567,8 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
     errors->push_back({path, base_line, key, "base case: " + message});
   }
   const bool cold = s.seeding == SeedingMode::kCold;
-  if (blocks.empty() && includes.empty()) s.entries.push_back({s.base, base_line, cold});
+  if (blocks.empty() && includes.empty())
+    s.entries.push_back({s.base, base_line, cold, s.search.extra_starts});
   size_t total = 0;
   for (const Block& b : blocks) total += b.cases.size();
   if (total > StudyLimits::kMaxCases) {
@@ -576,7 +577,7 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
   }
   for (const Block& b : blocks)
     for (const Overrides& o : b.cases) {
-      StudyCase c{s.base, b.line, cold};
+      StudyCase c{s.base, b.line, cold, s.search.extra_starts};
       for (const Override& x : o) c.spec.Set(x.key, x.value, &why);
       if (!c.spec.IsValid(&why)) {
         if (why == base_why) continue;  // reported once, for the base
@@ -682,9 +683,17 @@ std::string StudyError::ToString() const {
 
 std::vector<StudyCase> StudyDefinition::DistinctCases() const {
   std::vector<StudyCase> out;
-  std::set<std::string> seen;
-  for (const StudyCase& c : entries)
-    if (seen.insert(c.spec.Hash()).second) out.push_back(c);
+  std::map<std::string, size_t> seen;  // hash -> index in out
+  for (const StudyCase& c : entries) {
+    const auto [it, added] = seen.emplace(c.spec.Hash(), out.size());
+    if (added) {
+      out.push_back(c);
+      continue;
+    }
+    std::vector<std::string>& e = out[it->second].extra_starts;
+    for (const std::string& x : c.extra_starts)
+      if (std::find(e.begin(), e.end(), x) == e.end()) e.push_back(x);
+  }
   return out;
 }
 

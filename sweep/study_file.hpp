@@ -68,12 +68,17 @@ struct StudyCase {
   CaseSpec spec;
   int line = 0;  // the sweep block's line (the [base] line for the base case)
   bool cold = false;  // from a study with seeding = "cold"
+  /// The extra starts its study file asks for (SearchPolicy::extra_starts;
+  /// a case of several files has them all).
+  std::vector<std::string> extra_starts;
 };
 
 enum class SeedingMode { kNearest, kCold };
 
-/// How hard a study searches for each case's optimum (issue 13); from the
-/// top-level study file's [study] table (an included file's are ignored).
+/// How hard a study searches for each case's optimum (issue 13), from the
+/// [study] table. The top-level file's policy governs the run; an included
+/// file's extra_starts are added for its own cases (so the weights study
+/// can ask for the start that finds its k3 = 100 optimum).
 /// Round 1 solves each case from its planned neighbour and from each of
 /// `extra_starts` (the program's guess and its variants, core/initial_guess.hpp);
 /// each later round (at most `polish_passes`) re-solves every case from each

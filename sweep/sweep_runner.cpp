@@ -3,6 +3,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -79,6 +80,7 @@ struct Task {
 struct JobState {
   PlanInput input;
   std::optional<int64_t> planned_seed;
+  std::vector<std::string> extra_starts;  // the run's and its own study file's
   AttemptHistory history;
   bool polishable = false;     // neighbours' solutions may improve it
   bool primary_finished = false;      // the first solve has ended
@@ -220,12 +222,18 @@ void Sweep::Prepare() {
   s_.cases = plan.cases;
   s_.already_done = plan.already_done;
   const SearchPolicy& policy = study_.search;
+  std::map<std::string, std::vector<std::string>> extras;  // case hash -> its files' extra starts
+  for (const StudyCase& c : study_.DistinctCases()) extras[c.spec.Hash()] = c.extra_starts;
   std::vector<PlanInput> polishable;
   for (size_t i = 0; i < plan.cases_in_order.size(); ++i) {
     const PlanInput& in = plan.cases_in_order[i];
     JobState j;
     j.input = in;
     j.planned_seed = plan.jobs[i].seed;
+    j.extra_starts = policy.extra_starts;
+    for (const std::string& e : extras[in.spec.Hash()])
+      if (std::find(j.extra_starts.begin(), j.extra_starts.end(), e) == j.extra_starts.end())
+        j.extra_starts.push_back(e);
     j.history.job_id = in.job_id;
     j.history.planned_seed = j.planned_seed;
     j.polishable = !in.cold && policy.polish_passes > 0;
@@ -290,7 +298,7 @@ void Sweep::QueueRoundOne(JobState& j, const std::vector<AttemptRecord>& attempt
   };
   std::vector<std::string> starts = {"planned"};
   if (kinds_.For(j.input.spec).SeedsFromNeighbours() && !j.input.cold)
-    for (const std::string& e : study_.search.extra_starts)
+    for (const std::string& e : j.extra_starts)
       if (e != "guess" || j.planned_seed) starts.push_back(e);  // a cold plan is the guess
   for (const std::string& st : starts) {
     if (st == "guess") j.has_guess = true;

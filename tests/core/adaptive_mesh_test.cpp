@@ -67,6 +67,28 @@ TEST(AdaptiveMesh, StopsWhenEverySegmentMeetsTheTolerance) {
   EXPECT_NEAR(r.metrics.cost_J, SpecCost(p, *r.trajectory), 1e-9 * r.metrics.cost_J);
 }
 
+// A polishing start (start_on_seed_mesh) refines from the seed's own mesh;
+// a first solve starts on the case's starting mesh.
+TEST(AdaptiveMesh, ASeedsMeshIsTheStartWhenAsked) {
+  const CavParameters p = CavParameters::Nominal();
+  const CaseResult base = SolveCase(Adaptive(4, 1e-3), p, 41);
+  ExpectFeasible(p, base);
+  ASSERT_NE(base.mesh, Mesh::Uniform(4, 41, true));  // refined
+  CavParameters q = p;
+  q.q_min *= 1.02;
+  const CaseSeed seed = base.AsSeed(p);
+  CaseSolver::Options o = Adaptive(4, 1e-3);
+  const CaseResult own = SolveCase(o, q, 41, &seed);
+  ExpectFeasible(q, own);
+  EXPECT_EQ(own.passes.front().mesh, Mesh::Uniform(4, 41, true));
+  o.start_on_seed_mesh = true;
+  const CaseResult on_seed = SolveCase(o, q, 41, &seed);
+  ExpectFeasible(q, on_seed);
+  EXPECT_EQ(on_seed.passes.front().mesh, base.mesh);
+  EXPECT_TRUE(on_seed.mesh_tolerance_met);
+  EXPECT_LE(on_seed.passes.size(), own.passes.size());
+}
+
 TEST(AdaptiveMesh, StopsAtItsPassLimitAndSaysSo) {
   const CavParameters p = CavParameters::Nominal();
   CaseSolver::Options o = Adaptive(4, 1e-9);

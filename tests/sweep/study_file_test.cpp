@@ -168,6 +168,14 @@ TEST(StudyFile, SearchPolicyKeysAreReadAndChecked) {
   EXPECT_EQ(e[0].line, 3);
   EXPECT_EQ(e[1].key, "study.seed_perturbation");
   EXPECT_EQ(e[1].line, 4);
+  // The extra starts of a file go with its cases; a case of two files has both.
+  StudyDefinition two = Parse("[study]\nname = \"p\"\nextra_starts = [\"bank_low\"]\n[[sweep]]\n"
+                              "kind = \"list\"\ncases = [ {}, { k1 = 10.0 } ]\n");
+  ASSERT_EQ(two.entries.size(), 2u);
+  EXPECT_EQ(two.entries[1].extra_starts, std::vector<std::string>{"bank_low"});
+  two.entries.push_back(two.entries[0]);
+  two.entries.back().extra_starts = {"low_late", "bank_low"};
+  EXPECT_EQ(two.DistinctCases()[0].extra_starts, (std::vector<std::string>{"bank_low", "low_late"}));
   SearchPolicy bad;
   bad.extra_starts = {"nope"};
   EXPECT_FALSE(bad.IsValid(&why));
