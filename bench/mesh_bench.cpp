@@ -42,7 +42,9 @@ void BM_MeshColdNominalAdaptive(benchmark::State& state) {
 }
 
 // Warm: the neighbouring case of the q_min study (11.97 -> 23.94 kPa) from
-// the nominal adaptive solution, starting on its mesh.
+// the nominal adaptive solution. Arg 0: refined from the case's own starting
+// mesh (a study's first solve); 1: from the seed's mesh (start_on_seed_mesh,
+// a polishing start).
 void BM_MeshWarmNeighbourAdaptive(benchmark::State& state) {
   const CavParameters p;
   const CaseResult base = SolveCase(AdaptiveOptions(), p, 81);
@@ -53,9 +55,11 @@ void BM_MeshWarmNeighbourAdaptive(benchmark::State& state) {
   const CaseSeed seed = base.AsSeed(p);
   CavParameters q = p;
   q.q_min = 23940.0;
+  CaseSolver::Options o = AdaptiveOptions();
+  o.start_on_seed_mesh = state.range(0) != 0;
   CaseResult r;
   for (auto _ : state) {
-    r = SolveCase(AdaptiveOptions(), q, 81, &seed);
+    r = SolveCase(o, q, 81, &seed);
     if (!r.Converged()) state.SkipWithError("warm solve did not converge");
   }
   Counters(state, r);
@@ -118,7 +122,8 @@ void BM_MeshIterationCost(benchmark::State& state) {
 }
 
 BENCHMARK(BM_MeshColdNominalAdaptive)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_MeshWarmNeighbourAdaptive)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_MeshWarmNeighbourAdaptive)->ArgName("on_seed_mesh")->Arg(0)->Arg(1)
+    ->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_MeshGuidanceResolve)->ArgName("segments")->Arg(1)->Arg(5)->Arg(10)
     ->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_MeshIterationCost)
