@@ -177,16 +177,23 @@ std::vector<MeshPassRecord> ResultsReader::MeshPasses(int64_t job_id) const {
   return ReadRecords(db_, "mesh_pass", job_id, MeshPassFields(), "pass");
 }
 
-std::optional<StartPoint> ResultsReader::NlpPoint(int64_t job_id) const {
-  Statement s = db_.Prepare("SELECT x, lambda, z_lower, z_upper FROM nlp_point WHERE job_id = ?");
-  s.Bind(1, job_id);
-  if (!s.Step()) return std::nullopt;
+namespace {
+// The four vectors of a stored NLP point, from the statement's first columns.
+StartPoint PointOfRow(Statement& s) {
   StartPoint p;
   p.x = ToEigen(s.Blob(0));
   p.lambda = ToEigen(s.Blob(1));
   p.z_lo = ToEigen(s.Blob(2));
   p.z_up = ToEigen(s.Blob(3));
   return p;
+}
+}  // namespace
+
+std::optional<StartPoint> ResultsReader::NlpPoint(int64_t job_id) const {
+  Statement s = db_.Prepare("SELECT x, lambda, z_lower, z_upper FROM nlp_point WHERE job_id = ?");
+  s.Bind(1, job_id);
+  if (!s.Step()) return std::nullopt;
+  return PointOfRow(s);
 }
 
 std::optional<ResultsReader::StoredPoint> ResultsReader::AttemptPoint(int64_t job_id,
@@ -196,11 +203,7 @@ std::optional<ResultsReader::StoredPoint> ResultsReader::AttemptPoint(int64_t jo
       " WHERE job_id = ? AND attempt = ?");
   s.Bind(1, job_id).Bind(2, int64_t{attempt});
   if (!s.Step()) return std::nullopt;
-  StartPoint p;
-  p.x = ToEigen(s.Blob(0));
-  p.lambda = ToEigen(s.Blob(1));
-  p.z_lo = ToEigen(s.Blob(2));
-  p.z_up = ToEigen(s.Blob(3));
+  StartPoint p = PointOfRow(s);
   try {
     return StoredPoint{std::move(p), Mesh(nlohmann::json::parse(s.Text(4)).get<std::vector<double>>(),
                                           nlohmann::json::parse(s.Text(5)).get<std::vector<int>>(),
