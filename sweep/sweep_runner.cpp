@@ -275,8 +275,9 @@ void Sweep::Prepare() {
     // was in is rebuilt as it was planned, less the starts already made.
     queue_.clear();
     for (auto& [id, j] : jobs_) j.outstanding = 0;
-    --round_;
-    NextRound();
+    const int was = round_--;
+    // Nothing left of it: it was complete, and the run goes on after it.
+    if (!NextRound()) round_ = was;
     queued = static_cast<int>(queue_.size());
   }
   Log("study " + study_.name + ": " + std::to_string(s_.cases) + " cases, " +
