@@ -1,11 +1,13 @@
 #include "cli/solve_command.hpp"
 
+#include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "cli/case_flags.hpp"
 #include "core/case_solver.hpp"
+#include "core/initial_guess.hpp"
 #include "case/solution_json.hpp"
 #include "results_schema/results_writer.hpp"
 #include "results_schema/writer_lock.hpp"
@@ -17,6 +19,7 @@ namespace {
 struct SolveArgs {
   std::unique_ptr<CaseFlags> flags;
   std::string json_file, csv_file, ipopt_log, db_file;
+  std::vector<std::string> starts = {"guess"};  // guess variants, each a start
   int print_level = 0;
   bool quiet = false;
 };
@@ -36,40 +39,74 @@ int Run(const SolveArgs& a) {
     std::cerr << "cavopt solve: invalid options: " << why << "\n";
     return 2;
   }
+  for (const std::string& st : a.starts) {
+    GuessOptions g;
+    if (!ApplyGuessVariant(st, &g)) {
+      std::string names;
+      for (const std::string& n : GuessVariantNames()) names += (names.empty() ? "" : ", ") + n;
+      std::cerr << "cavopt solve: --starts: no start named \"" << st << "\" (" << names << ")\n";
+      return 2;
+    }
+  }
   // Open the store first: a bad --db path fails before minutes of solving.
   // The writer lock first: one writing program per database file, `run` included.
   std::optional<WriterLock> lock;
   std::optional<ResultsWriter> store;
   int64_t job_id = 0;
-  int attempt = 0;
   try {
     if (!a.db_file.empty()) {
       lock.emplace(a.db_file);
       store.emplace(a.db_file);
       job_id = store->AddJob(spec);
-      attempt = store->BeginAttempt(job_id, std::nullopt, a.ipopt_log);
     }
   } catch (const std::exception& e) {
     std::cerr << "cavopt solve: " << e.what() << "\n";
     return 2;
   }
-  const CaseResult r = SolveCase(o, p, spec.Nodes());
+  // Each start in turn (multi-start, issue 13); the best converged one is
+  // the answer, and with --db each is an attempt and the best is kept.
+  CaseResult r;
+  bool have = false;
+  for (const std::string& st : a.starts) {
+    CaseSolver::Options os = o;
+    ApplyGuessVariant(st, &os.guess);
+    if (a.starts.size() > 1 && !a.ipopt_log.empty()) os.ipopt.output_file = a.ipopt_log + "." + st;
+    int attempt = 0;
+    try {
+      if (store) {
+        AttemptStart as;
+        as.start = st;
+        attempt = store->BeginAttempt(job_id, as, os.ipopt.output_file);
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "cavopt solve: " << e.what() << "\n";
+      return 2;
+    }
+    CaseResult one = SolveCase(os, p, spec.Nodes());
+    if (a.starts.size() > 1 && !a.quiet)
+      std::printf("start %-15s %-18s J = %.10g (%d iterations, %.2f s)\n", st.c_str(),
+                  ToString(one.summary.status), one.metrics.cost_J, one.TotalIterations(),
+                  one.total_seconds);
+    try {
+      if (store) {
+        const bool stored = store->RecordResult(job_id, spec, one, std::nullopt, attempt);
+        if (!a.quiet && stored)
+          std::cout << "stored as job " << job_id << " in " << a.db_file << "\n";
+        else if (!a.quiet)
+          std::cout << "job " << job_id << " in " << a.db_file
+                    << " keeps its stored solution (as good or better); attempt " << attempt
+                    << " recorded\n";
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "cavopt solve: " << e.what() << "\n";
+      return 2;
+    }
+    const bool better = one.Converged() && (!r.Converged() || one.metrics.cost_J < r.metrics.cost_J);
+    if (!have || better) r = std::move(one);
+    have = true;
+  }
+  if (store) store->Checkpoint();
   if (!a.quiet) std::cout << r.Report();
-  try {
-    if (store) {
-      const bool stored = store->RecordResult(job_id, spec, r, std::nullopt, attempt);
-      store->Checkpoint();
-      if (!a.quiet && stored)
-        std::cout << "stored as job " << job_id << " in " << a.db_file << "\n";
-      else if (!a.quiet)
-        std::cout << "job " << job_id << " in " << a.db_file
-                  << " keeps its stored solution (as good or better); attempt " << attempt
-                  << " recorded\n";
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "cavopt solve: " << e.what() << "\n";
-    return 2;
-  }
   if (!a.json_file.empty()) {
     std::ofstream f(a.json_file);
     f << SummaryJson(p, r).dump(2) << "\n";
@@ -99,7 +136,11 @@ void AddSolveCommand(CLI::App& app, int* exit_code) {
   c->add_option("--json", args->json_file, "Write the JSON summary here");
   c->add_option("--csv", args->csv_file, "Write the per-node CSV here");
   c->add_option("--db", args->db_file, "Store the case in this results database (SQLite)");
-  c->add_option("--ipopt-log", args->ipopt_log, "Write Ipopt's full output here");
+  c->add_option("--ipopt-log", args->ipopt_log, "Write Ipopt's full output here (<file>.<start> for several starts)");
+  c->add_option("--starts", args->starts,
+                "Solve from each of these guess starts and keep the best converged one: guess,"
+                " bank_low, bank_high, reversal_early, reversal_late, low_late")
+      ->delimiter(',')->capture_default_str();
   c->add_option("--print-level", args->print_level, "Ipopt print_level (0-12)")
       ->check(CLI::Range(0, 12))->capture_default_str();
   c->add_flag("--quiet", args->quiet, "Print nothing but errors");

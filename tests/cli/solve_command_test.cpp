@@ -9,6 +9,8 @@
 #include <string>
 #include <sys/wait.h>
 
+#include "results_schema/results_reader.hpp"
+
 namespace {
 
 int RunCli(const std::string& args) {
@@ -66,6 +68,38 @@ TEST(SolveCommand, BadArgumentsExitTwo) {
   EXPECT_EQ(RunCli("solve --k1 -3"), 2);
   EXPECT_EQ(RunCli("solve --q-min-kpa 500"), 2);  // above the entry dynamic pressure
   EXPECT_EQ(RunCli("frobnicate"), 2);
+}
+
+// --starts: each guess start solved and recorded; the answer is the best.
+// (q_min = 23.94 kPa at M = 30 has several optima: the guess finds one,
+// low_late a lower one, measured.)
+TEST(SolveCommand, SeveralStartsKeepTheBestConvergedOne) {
+  const auto dir = TempDir() / "starts";
+  std::filesystem::create_directories(dir);
+  const auto db = dir / "s.db", json_path = dir / "s.json";
+  ASSERT_EQ(RunCli("solve --nodes 30 --q-min-kpa 23.94 --starts guess,low_late --db " + db.string() +
+                   " --json " + json_path.string()),
+            0);
+  std::ifstream jf(json_path);
+  const double json_J = nlohmann::json::parse(jf)["cost_J"].get<double>();
+  const cavopt::ResultsReader r(db.string());
+  const auto attempts = r.Attempts();
+  ASSERT_EQ(attempts.size(), 2u);
+  EXPECT_EQ(attempts[0].start, "guess");
+  EXPECT_EQ(attempts[1].start, "low_late");
+  double best = 1e300;
+  for (const auto& a : attempts) {
+    ASSERT_TRUE(a.converged && a.cost_J);
+    best = std::min(best, *a.cost_J);
+  }
+  const auto sol = r.Solution(attempts[0].job_id);
+  ASSERT_TRUE(sol && sol->converged);
+  EXPECT_EQ(sol->metrics.cost_J, best);
+  EXPECT_EQ(json_J, best);
+  EXPECT_LE(sol->max_violation, 1e-6);
+  EXPECT_GE(sol->metrics.min_q_kpa, 23.94 - 1e-6);
+  EXPECT_EQ(RunCli("solve --nodes 30 --starts guess,mirror"), 2);  // not a start
+  std::filesystem::remove_all(dir);
 }
 
 TEST(SolveCommand, NonConvergenceExitsOne) {
