@@ -1,6 +1,7 @@
 #include "sweep/study_plan.hpp"
 
 #include <algorithm>
+#include <map>
 
 namespace cavopt {
 
@@ -40,12 +41,13 @@ StudyPlan PlanStudy(const StudyDefinition& study, const JobKinds& kinds,
   po.mode = SeedingMode::kNearest;  // cold-only studies mark their cases
   po.workers = StudyPlan::kPlanWidth;
   plan.jobs = PlanSeeds(po, study.base, all, {});
-  for (const PlannedJob& j : plan.jobs)
-    for (const Entry& e : entries)
-      if (e.input.job_id == j.job_id) {
-        plan.cases_in_order.push_back(e.input);
-        if (e.todo) plan.todo.push_back(e.input);
-      }
+  std::map<int64_t, const Entry*> by_id;
+  for (const Entry& e : entries) by_id[e.input.job_id] = &e;
+  for (const PlannedJob& j : plan.jobs) {
+    const Entry& e = *by_id.at(j.job_id);
+    plan.cases_in_order.push_back(e.input);
+    if (e.todo) plan.todo.push_back(e.input);
+  }
   return plan;
 }
 

@@ -72,6 +72,7 @@ struct Task {
   std::optional<int64_t> seed;      // fixed, or for "planned" chosen when it is ready
   std::optional<int> seed_attempt;  // which of the seed's solutions
   bool seed_chosen = false;
+  bool dropped = false;  // a planned start that need not run (Ready says why)
 };
 
 // A job's place in the plan and its first solve: the planned start, then,
@@ -407,7 +408,7 @@ bool Sweep::Ready(Task& t) {
   t.seed_chosen = true;
   // The planned seed failed, and the job has its cold guess start anyway:
   // the first solve is that start (the same solve need not run twice).
-  if (!seed && j.planned_seed && j.has_guess) t.start.clear();
+  if (!seed && j.planned_seed && j.has_guess) t.dropped = true;
   // The solution the seed's first solve found (a plan of a guided mission).
   if (seed && jobs_.count(*seed)) t.seed_attempt = jobs_.at(*seed).primary_result;
   return true;
@@ -536,6 +537,8 @@ void Sweep::Finish(Running& r) {
 void Sweep::Conclude() {
   int fixed = 0, improved = 0;
   double largest = 0.0;
+  std::map<int64_t, std::optional<int>> version;  // each job's final solution
+  for (int64_t id : order_) version[id] = writer_.SolutionVersion(id);
   for (int64_t id : order_) {
     const JobState& j = jobs_.at(id);
     if (!j.polishable) {
@@ -545,7 +548,7 @@ void Sweep::Conclude() {
     bool at_fixed_point = true;
     const auto tried = Tried(id);
     for (int64_t n : neighbours_[id])
-      if (const auto v = writer_.SolutionVersion(n); v && !tried.count({n, *v})) at_fixed_point = false;
+      if (const auto v = version.at(n); v && !tried.count({n, *v})) at_fixed_point = false;
     writer_.SetOptimumCheck(id, at_fixed_point ? "fixed_point" : "pass_limit");
     fixed += at_fixed_point;
     // What polishing bought: the best J of the first solves against the final one.
@@ -598,7 +601,7 @@ SweepRunner::Summary Sweep::Run() {
       if (it == queue_.end()) break;  // everything waits on a first solve in flight
       Task t = std::move(*it);
       queue_.erase(it);
-      if (t.start.empty()) {  // dropped by Ready: the first solve waits for the guess start
+      if (t.dropped) {  // the first solve waits for the guess start instead
         JobState& j = jobs_.at(t.job_id);
         j.planned_done = j.planned_seeded = true;
         --j.outstanding;

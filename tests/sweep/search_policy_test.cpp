@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <optional>
 
 #include "core/case_solver.hpp"
 #include "results_schema/results_reader.hpp"
@@ -76,14 +77,10 @@ std::map<std::string, Chosen> Outcomes(const std::string& db) {
 // The default policy's run, shared by the tests that read it.
 class SearchPolicyRun : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { db_ = new std::string(RunInto(Load(Study("")), 2, "default")); }
-  static void TearDownTestSuite() {
-    delete db_;
-    db_ = nullptr;
-  }
-  static std::string* db_;
+  static void SetUpTestSuite() { db_ = RunInto(Load(Study("")), 2, "default"); }
+  static void TearDownTestSuite() { db_.reset(); }
+  static inline std::optional<std::string> db_;
 };
-std::string* SearchPolicyRun::db_ = nullptr;
 
 TEST_F(SearchPolicyRun, SameOptimaWithOneOrFourWorkersAndInAnyCaseOrder) {
   const auto two = Outcomes(*db_);
