@@ -4,6 +4,7 @@
 #include <string>
 
 #include "cli/blas_threads.hpp"
+#include "cli/cluster_commands.hpp"
 #include "cli/export_command.hpp"
 #include "cli/guide_command.hpp"
 #include "cli/solve_command.hpp"
@@ -18,6 +19,7 @@ int main(int argc, char** argv) {
   cavopt::AddExportCommand(app, &exit_code);
   cavopt::AddStudyCommands(app, &exit_code);
   cavopt::AddGuideCommand(app, &exit_code);
+  cavopt::AddClusterCommands(app, &exit_code);
   // A first word that is no command is named as such (CLI11 would say only
   // that a subcommand is required).
   if (argc > 1 && argv[1][0] != '-') {

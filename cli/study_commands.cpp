@@ -15,7 +15,9 @@
 #include "sweep/job_kind.hpp"
 #include "sweep/seed_planner.hpp"
 #include "sweep/study_file.hpp"
+#include "sweep/slurm_submit.hpp"
 #include "sweep/study_plan.hpp"
+#include "sweep/study_shards.hpp"
 #include "sweep/sweep_runner.hpp"
 #include "sweep/trend_check.hpp"
 #include "sweep/worker_job.hpp"
@@ -43,6 +45,7 @@ int Validate(const std::string& path) {
 
 struct PlanArgs {
   std::string study, db;
+  int shards = 0;
 };
 
 int Plan(const PlanArgs& a) {
@@ -81,7 +84,10 @@ int Plan(const PlanArgs& a) {
             << sp.todo.size() << " to solve\n"
             << "search: round 1 from the planned seed" << (extra.empty() ? "" : " and " + extra)
             << "; up to " << policy.polish_passes << " polishing round(s)\n";
-  std::cout << "  #  seed            worker  est. start  est. end  case\n";
+  const std::map<int64_t, int> shard_of = AssignShards(sp.jobs, a.shards);
+  const std::map<int64_t, int> wave_of = a.shards ? FirstSolveWaves(sp.jobs, shard_of) : std::map<int64_t, int>{};
+  std::cout << "  #  seed            worker  est. start  est. end  " << (a.shards ? "shard  wave  " : "")
+            << "case\n";
   std::map<int64_t, std::string> label;
   std::set<int64_t> todo;
   for (const auto& t : sp.cases_in_order) label[t.job_id] = t.spec.Label();
@@ -91,7 +97,18 @@ int Plan(const PlanArgs& a) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "%3lld  %-15s %6d  %10.1f  %8.1f  ", (long long)p.job_id,
                   seed.c_str(), p.worker + 1, p.est_start, p.est_finish);
-    std::cout << buf << label[p.job_id] << (todo.count(p.job_id) ? "" : "  (stored)") << "\n";
+    std::cout << buf;
+    if (a.shards) {
+      std::snprintf(buf, sizeof buf, "%5d  %4d  ", shard_of.at(p.job_id), wave_of.at(p.job_id));
+      std::cout << buf;
+    }
+    std::cout << label[p.job_id] << (todo.count(p.job_id) ? "" : "  (stored)") << "\n";
+  }
+  if (a.shards) {
+    int waves = 0;
+    for (const auto& [id, w] : wave_of) waves = std::max(waves, w);
+    std::cout << "(" << a.shards << " shards: the first solves take " << waves
+              << " wave(s), polishing one more per round)\n";
   }
   std::cout << "(first solves only; times in units of a short warm solve at N = 100, for "
             << StudyPlan::kPlanWidth << " workers: the plan is the same for any --workers)\n";
@@ -102,11 +119,22 @@ struct RunArgs {
   std::string study, db;
   SweepRunner::Options options;
   bool quiet = false;
+  std::string shard;  // "I/N"
 };
 
 int Run(RunArgs& a) {
   StudyDefinition s;
   if (!Load(a.study, &s)) return 2;
+  if (!a.shard.empty()) {
+    int i = 0, n = 0;
+    char tail = 0;
+    if (std::sscanf(a.shard.c_str(), "%d/%d%c", &i, &n, &tail) != 2 || n < 1 || i < 1 || i > n) {
+      std::cerr << "cavopt run: --shard: must be I/N with 1 <= I <= N (is " << a.shard << ")\n";
+      return 2;
+    }
+    a.options.shard_index = i;
+    a.options.shard_count = n;
+  }
   std::string why;
   if (!a.options.IsValid(&why)) {
     std::cerr << "cavopt run: " << why << "\n";
@@ -194,6 +222,7 @@ int Status(const std::string& db) {
                   scalar("SELECT sum(impacted) FROM guidance_run"),
                   scalar("SELECT max(e_pos_m) FROM guidance_run WHERE impacted"),
                   scalar("SELECT max(max_solve_s) FROM guidance_run"));
+    std::cout << SlurmProgress(db);
     Statement f = d.Prepare("SELECT job_id, label, coalesce(failure_reason, status) FROM failed_jobs");
     bool header = false;
     while (f.Step()) {
@@ -240,6 +269,8 @@ void AddStudyCommands(CLI::App& app, int* exit_code) {
   CLI::App* p = app.add_subcommand("plan", "Print a study's jobs and who seeds whom, without solving");
   p->add_option("study", pa->study, "Study file (TOML)")->required();
   p->add_option("--db", pa->db, "Mark the cases already stored in this database");
+  p->add_option("--shards", pa->shards, "Show each case's shard and wave when cut into this many shards")
+      ->check(CLI::Range(1, 10000));
   p->callback([pa, exit_code] { *exit_code = Plan(*pa); });
 
   auto ra = std::make_shared<RunArgs>();
@@ -267,6 +298,9 @@ void AddStudyCommands(CLI::App& app, int* exit_code) {
                 " stops, losing nothing (exit 3)")
       ->check(CLI::Range(0.0, 3600.0))->capture_default_str();
   r->add_option("--log-dir", ra->options.log_dir, "Ipopt logs (default: <db>.logs)");
+  r->add_option("--shard", ra->shard,
+                "I/N: solve only shard I's share of the study's next wave, then stop (cavopt merge"
+                " brings shards together; cavopt submit does it all on Slurm)");
   r->add_flag("--quiet", ra->quiet, "No progress output");
   r->callback([ra, exit_code] { *exit_code = Run(*ra); });
 

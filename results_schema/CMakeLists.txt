@@ -15,6 +15,7 @@ add_library(cavopt_store
   sqlite_db.cpp
   schema_migrations.cpp
   results_writer.cpp
+  database_merge.cpp
   results_reader.cpp
   record_io.cpp
   job_state.cpp

@@ -260,7 +260,7 @@ int ResultsWriter::BeginAttempt(int64_t job_id, const AttemptStart& a, const std
   q.Reset();
   Statement s = db_.Prepare(
       "INSERT INTO attempt (job_id, attempt, seed_job_id, started_at, ipopt_log, seed_attempt,"
-      " study_id, round, start) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      " study_id, round, start, uid) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, lower(hex(randomblob(16))))");
   s.Bind(1, job_id).Bind(2, n);
   if (seed) s.Bind(3, *seed); else s.BindNull(3);
   s.Bind(4, UtcNow()).Bind(5, ipopt_log);
@@ -377,10 +377,18 @@ void ResultsWriter::SetOptimumCheck(int64_t job_id, const std::string& check) {
   db_.Prepare("UPDATE job SET optimum_check = ? WHERE job_id = ?").Bind(1, check).Bind(2, job_id).Run();
 }
 
-int64_t ResultsWriter::BeginRun(std::optional<int64_t> study_id, int workers) {
-  Statement s = db_.Prepare("INSERT INTO run (study_id, started_at, workers) VALUES (?, ?, ?)");
+int64_t ResultsWriter::BeginRun(std::optional<int64_t> study_id, int workers,
+                                std::optional<std::pair<int, int>> shard) {
+  // The uid survives copies of the database, so a merged shard's runs are
+  // told apart from the runs it was copied with.
+  Statement s = db_.Prepare(
+      "INSERT INTO run (study_id, started_at, workers, uid, shard, shard_count)"
+      " VALUES (?, ?, ?, lower(hex(randomblob(16))), ?, ?)");
   if (study_id) s.Bind(1, *study_id); else s.BindNull(1);
-  s.Bind(2, UtcNow()).Bind(3, workers).Run();
+  s.Bind(2, UtcNow()).Bind(3, workers);
+  if (shard) s.Bind(4, int64_t{shard->first}).Bind(5, int64_t{shard->second});
+  else s.BindNull(4).BindNull(5);
+  s.Run();
   return db_.LastInsertId();
 }
 

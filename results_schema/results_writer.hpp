@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <string>
 
 #include <functional>
@@ -112,8 +113,10 @@ class ResultsWriter {
   std::optional<int> SolutionVersion(int64_t job_id, std::optional<int> as_of_round = std::nullopt);
   void SetOptimumCheck(int64_t job_id, const std::string& check);
 
-  /// `run` rows: one per `cavopt run`.
-  int64_t BeginRun(std::optional<int64_t> study_id, int workers);
+  /// `run` rows: one per `cavopt run`; `shard` = (index, count), 1-based,
+  /// for a run of one shard of a study.
+  int64_t BeginRun(std::optional<int64_t> study_id, int workers,
+                   std::optional<std::pair<int, int>> shard = std::nullopt);
   void EndRun(int64_t run_id, const std::string& outcome, int done, int failed);
 
   Database& db() { return db_; }

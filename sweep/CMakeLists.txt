@@ -2,6 +2,7 @@ add_library(cavopt_sweep
   study_file.cpp
   seed_planner.cpp
   study_plan.cpp
+  study_shards.cpp
   job_kinds.cpp
   optimize_job.cpp
   guidance_job.cpp
@@ -9,6 +10,7 @@ add_library(cavopt_sweep
   worker_job.cpp
   sweep_runner.cpp
   trend_check.cpp
+  slurm_submit.cpp
 )
 target_include_directories(cavopt_sweep PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(cavopt_sweep PRIVATE ${CAVOPT_WARNINGS})

@@ -20,6 +20,7 @@
 #include "sweep/job_kind.hpp"
 #include "sweep/seed_planner.hpp"
 #include "sweep/study_plan.hpp"
+#include "sweep/study_shards.hpp"
 #include "sweep/worker_job.hpp"
 #include "sweep/worker_process.hpp"
 
@@ -124,6 +125,8 @@ class Sweep {
 
  private:
   void Prepare();
+  void SelectWave();
+  int ShardOf(const Task& t, int index_in_round) const;
   void QueueRoundOne(JobState& j, const std::vector<AttemptRecord>& attempts, bool retry);
   bool NextRound();
   bool Ready(Task& t);
@@ -149,6 +152,7 @@ class Sweep {
   std::map<int64_t, JobState> jobs_;
   std::vector<int64_t> order_;                       // plan order
   std::map<int64_t, std::vector<int64_t>> neighbours_;  // polishing
+  std::map<int64_t, int> shard_of_;  // a sharded run: each case's first-solve shard
   int round_ = 1;
   int pending_again_ = 0;  // tasks whose worker could not store its result
   std::vector<double> attempt_seconds_;
@@ -222,6 +226,7 @@ void Sweep::Prepare() {
       [&](int64_t id, const StudyCase&) { return std::optional(reader_.Job(id).status); }, po);
   s_.cases = plan.cases;
   s_.already_done = plan.already_done;
+  if (o_.shard_count > 0) shard_of_ = AssignShards(plan.jobs, o_.shard_count);
   const SearchPolicy& policy = study_.search;
   std::map<std::string, std::vector<std::string>> extras;  // case hash -> its files' extra starts
   for (const StudyCase& c : study_.DistinctCases()) extras[c.spec.Hash()] = c.extra_starts;
@@ -388,6 +393,37 @@ bool Sweep::NextRound() {
   Log("round " + std::to_string(round_) + " (polishing): " + std::to_string(tasks.size()) +
       " start(s) from neighbours' solutions");
   return true;
+}
+
+// A sharded run: round 1's starts belong to their case's shard (chains stay
+// in one shard), a polishing round's are dealt out in turn.
+int Sweep::ShardOf(const Task& t, int index_in_round) const {
+  if (t.round == 1) return shard_of_.at(t.job_id);
+  return index_in_round % o_.shard_count + 1;
+}
+
+// A sharded run (sweep/study_shards.hpp): the next wave's starts, and of
+// them this shard's. A round whose starts are all made gives way to the next.
+void Sweep::SelectWave() {
+  if (queue_.empty()) NextRound();
+  s_.wave_starts.assign(size_t(o_.shard_count), 0);
+  s_.starts_left = static_cast<int>(queue_.size());
+  std::deque<Task> mine;
+  int index = 0;
+  for (Task& t : queue_) {
+    const int shard = ShardOf(t, index++);
+    if (Ready(t) && !t.dropped) ++s_.wave_starts[size_t(shard - 1)];
+    if (shard == o_.shard_index) {
+      mine.push_back(std::move(t));
+    } else {
+      --jobs_.at(t.job_id).outstanding;
+    }
+  }
+  queue_ = std::move(mine);
+  if (o_.wave_dry_run) return;
+  Log("shard " + std::to_string(o_.shard_index) + "/" + std::to_string(o_.shard_count) + ": " +
+      std::to_string(s_.wave_starts[size_t(o_.shard_index - 1)]) + " start(s) ready in round " +
+      std::to_string(round_) + ", " + std::to_string(queue_.size()) + " of its own in all");
 }
 
 bool Sweep::Ready(Task& t) {
@@ -569,8 +605,18 @@ void Sweep::Conclude() {
 
 SweepRunner::Summary Sweep::Run() {
   Prepare();
+  const bool sharded = o_.shard_count > 0;
+  if (sharded) {
+    SelectWave();
+    if (o_.wave_dry_run) {
+      s_.wall_seconds = Since(t0_);
+      s_.log_dir = log_dir_;
+      return s_;
+    }
+  }
   counting_ = true;
-  const int64_t run_id = writer_.BeginRun(study_id_, o_.workers);
+  const int64_t run_id = writer_.BeginRun(
+      study_id_, o_.workers, sharded ? std::optional(std::pair{o_.shard_index, o_.shard_count}) : std::nullopt);
   InterruptScope interrupts;
   bool announced = false;
   int aborted = 0;  // running starts a second Ctrl-C sent back to pending
@@ -594,11 +640,15 @@ SweepRunner::Summary Sweep::Run() {
           " running (Ctrl-C again to abort them)");
     }
     // Dispatch: the first queued start that is ready, in plan order.
+    bool none_ready = false;
     while (g_interrupts == 0 && !stop_ && static_cast<int>(running_.size()) < o_.workers) {
       auto it = queue_.begin();
       for (; it != queue_.end(); ++it)
         if (Ready(*it)) break;
-      if (it == queue_.end()) break;  // everything waits on a first solve in flight
+      if (it == queue_.end()) {  // everything waits on a first solve in flight
+        none_ready = true;       // (a shard: or on another shard's)
+        break;
+      }
       Task t = std::move(*it);
       queue_.erase(it);
       if (t.dropped) {  // the first solve waits for the guess start instead
@@ -610,8 +660,9 @@ SweepRunner::Summary Sweep::Run() {
       }
       Start(std::move(t));
     }
+    if (sharded && running_.empty() && (queue_.empty() || none_ready)) break;  // the wave's end
     if (running_.empty() && (queue_.empty() || g_interrupts > 0 || stop_)) {
-      if (g_interrupts > 0 || stop_ || !NextRound()) break;
+      if (g_interrupts > 0 || stop_ || sharded || !NextRound()) break;
       continue;
     }
     for (size_t i = 0; i < running_.size();) {
@@ -651,7 +702,7 @@ SweepRunner::Summary Sweep::Run() {
   }
   if (o_.log && o_.live_progress) *o_.log << "\r\033[K" << std::flush;
   try {
-    if (s_.outcome == SweepRunner::Outcome::kFinished) Conclude();
+    if (s_.outcome == SweepRunner::Outcome::kFinished && !sharded) Conclude();
     writer_.EndRun(run_id,
                    s_.outcome == SweepRunner::Outcome::kFinished ? "finished"
                    : s_.outcome == SweepRunner::Outcome::kAborted ? "aborted"
@@ -686,6 +737,11 @@ bool SweepRunner::Options::IsValid(std::string* why) const {
   if (!(job_timeout_s > 0)) return fail("job_timeout_s: must be > 0");
   if (!(busy_timeout_s >= 0 && busy_timeout_s <= 3600))
     return fail("busy_timeout_s: must lie in [0, 3600] seconds");
+  if (shard_count < 0 || shard_count > 100000) return fail("shard_count: must be in [0, 100000]");
+  if (shard_count == 0 && (shard_index != 0 || wave_dry_run))
+    return fail("shard_index: a shard (or a wave's dry run) needs shard_count");
+  if (shard_count > 0 && !wave_dry_run && (shard_index < 1 || shard_index > shard_count))
+    return fail("shard_index: must be in [1, shard_count]");
   return true;
 }
 

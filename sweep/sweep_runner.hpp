@@ -9,6 +9,7 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 #include "sweep/study_file.hpp"
 
@@ -28,6 +29,14 @@ struct SweepRunner {
     std::string log_dir;         // empty: "<database>.logs" next to it
     std::ostream* log = nullptr; // one line per finished job; null = silent
     bool live_progress = false;  // redraw a status line (for a terminal)
+    /// Shard `shard_index` (1-based) of `shard_count`: run only this shard's
+    /// share of the study's next wave, and stop (sweep/study_shards.hpp).
+    /// 0 of 0: the whole study.
+    int shard_index = 0, shard_count = 0;
+    /// With shard_count: start nothing; count each shard's ready starts of
+    /// the next wave (Summary::wave_starts) and write nothing but the
+    /// study's registration.
+    bool wave_dry_run = false;
     bool IsValid(std::string* why) const;
   };
 
@@ -47,6 +56,10 @@ struct SweepRunner {
     double polish_largest_gain = 0.0;  // the largest relative fall of J
     int fixed_point_cases = 0;  // no neighbour's final solution improves them
     double wall_seconds = 0.0;
+    /// A wave's dry run: shard i's starts ready now (index i - 1), and the
+    /// starts left in the study (0: the study is complete).
+    std::vector<int> wave_starts;
+    int starts_left = 0;
     std::string log_dir;
     std::string stopped_because;  // kStoreUnavailable: the database's error
     std::string Report() const;

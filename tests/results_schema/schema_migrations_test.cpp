@@ -54,10 +54,10 @@ TEST_P(OldSchema, OpensMigratesAndKeepsItsSolution) {
   ASSERT_TRUE(ic.Step());
   EXPECT_EQ(ic.Text(0), "ok");
 
-  // One verified optimization (schema_v5.db also has a seeded and an
+  // One verified optimization (schema_v5.db and _v6.db also have a seeded and an
   // adaptive one after it, fixtures/schema_v5.toml).
   const auto jobs = r.SelectJobs({});
-  ASSERT_EQ(jobs.size(), version == 5 ? 3u : 1u);
+  ASSERT_EQ(jobs.size(), version >= 5 ? 3u : 1u);
   const JobRecord j = r.Job(jobs[0]);
   EXPECT_EQ(j.status, JobStatus::kDone);
   EXPECT_EQ(j.spec.Nodes(), 25);
