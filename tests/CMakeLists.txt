@@ -42,6 +42,7 @@ cavopt_test(store_tests
   results_schema/schema_migrations_test.cpp
   results_schema/record_io_test.cpp
   results_schema/read_only_mount_test.cpp
+  results_schema/database_merge_test.cpp
 )
 target_link_libraries(store_tests PRIVATE cavopt_store)
 target_compile_definitions(store_tests PRIVATE
@@ -50,6 +51,7 @@ cavopt_test(sweep_tests
   sweep/study_file_test.cpp
   sweep/seed_planner_test.cpp
   sweep/sweep_runner_test.cpp
+  sweep/study_shards_test.cpp
   sweep/guidance_job_test.cpp
   sweep/worker_job_test.cpp
   sweep/worker_process_test.cpp
@@ -80,3 +82,16 @@ add_test(NAME sweep.validate_fuzz
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/sweep/validate_fuzz_test.py
                  $<TARGET_FILE:cavopt> 300)
 set_tests_properties(sweep.validate_fuzz PROPERTIES TIMEOUT 600)
+
+# A real single-node Slurm cluster (munge, slurmctld, slurmd), started and
+# stopped by the tests themselves, for `cavopt submit` (issue 14).
+add_test(NAME cluster.start COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_cluster.sh start)
+add_test(NAME cluster.stop COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_cluster.sh stop)
+set_tests_properties(cluster.start PROPERTIES FIXTURES_SETUP slurm)
+set_tests_properties(cluster.stop PROPERTIES FIXTURES_CLEANUP slurm)
+add_test(NAME cluster.submit
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cluster/submit_test.py
+                 $<TARGET_FILE:cavopt> ${CMAKE_CURRENT_SOURCE_DIR}/cluster/twelve_n30.toml
+                 ${CMAKE_CURRENT_BINARY_DIR}/cluster-submit)
+set_tests_properties(cluster.submit PROPERTIES FIXTURES_REQUIRED slurm RESOURCE_LOCK slurm TIMEOUT 1500
+                     SKIP_RETURN_CODE 77 ENVIRONMENT OPENBLAS_NUM_THREADS=1)

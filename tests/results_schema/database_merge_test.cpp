@@ -1,0 +1,186 @@
+// `cavopt merge` (issue 14): shards of one study into one database.
+// Idempotence, conflicting duplicates (the better converged solution wins and
+// every attempt is kept), a seed's attempt renumbered with it, and refusals
+// (another schema version, another study) that write nothing.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "results_schema/database_merge.hpp"
+#include "results_schema/results_reader.hpp"
+#include "results_schema/results_writer.hpp"
+#include "results_schema/schema_migrations.hpp"
+#include "tests/results_schema/store_test_support.hpp"
+
+namespace cavopt {
+namespace {
+
+using testing::Count;
+using testing::SmallSolvedCase;
+using testing::TempDir;
+
+const StudyRecord kStudy{"merge", "merge test", "merge.toml", "[study]\nname = \"merge\"\n"};
+
+CaseSpec Case(double q_min_kpa) {
+  CaseSpec s = SmallSolvedCase().spec;
+  std::string why;
+  EXPECT_TRUE(s.Set("q_min_kpa", q_min_kpa, &why)) << why;
+  return s;
+}
+
+// A shard that solved the cases `q_min` (one attempt each, J scaled by
+// `scale`), the second seeded by the first's attempt.
+void WriteShard(const std::string& path, const std::vector<double>& q_min, double scale,
+                const StudyRecord& study = kStudy) {
+  ResultsWriter w(path);
+  const int64_t sid = w.AddStudy(study);
+  std::optional<std::pair<int64_t, int>> seed;
+  for (size_t i = 0; i < q_min.size(); ++i) {
+    const CaseSpec spec = Case(q_min[i]);
+    const int64_t job = w.AddJob(spec);
+    w.LinkJob(sid, job, static_cast<int>(i));
+    AttemptStart a;
+    a.study_id = sid;
+    a.round = 1;
+    a.start = "planned";
+    if (seed) {
+      a.seed_job_id = seed->first;
+      a.seed_attempt = seed->second;
+    }
+    const int n = w.BeginAttempt(job, a, "log");
+    CaseResult r = SmallSolvedCase().result;
+    r.metrics.cost_J *= scale;
+    ASSERT_TRUE(w.RecordResult(job, spec, r, a.seed_job_id, n));
+    seed = {job, n};
+  }
+  const int64_t run = w.BeginRun(sid, 1, std::pair{1, 2});
+  w.EndRun(run, "finished", int(q_min.size()), 0);
+  w.Checkpoint();
+}
+
+double CostOf(const std::string& db, double q_min) {
+  const ResultsReader r(db);
+  for (const JobRecord& j : r.Jobs({}))
+    if (j.spec.Real("q_min_kpa") == q_min) return r.Solution(j.job_id)->metrics.cost_J;
+  ADD_FAILURE() << "no case at q_min " << q_min;
+  return 0;
+}
+
+TEST(DatabaseMerge, MergingAShardTwiceChangesNothing) {
+  ASSERT_TRUE(SmallSolvedCase().result.Converged());
+  TempDir dir;
+  WriteShard(dir.File("a.db"), {12.0, 15.0}, 1.0);
+  WriteShard(dir.File("b.db"), {18.0}, 1.0);
+  const std::string out = dir.File("out.db");
+  const DatabaseMerge::Summary first = MergeShards({}, out, {dir.File("a.db"), dir.File("b.db")});
+  EXPECT_EQ(first.shards, 2);
+  EXPECT_EQ(first.jobs_added, 3);
+  EXPECT_EQ(first.attempts_added, 3);
+  EXPECT_EQ(first.solutions_added, 3);
+  EXPECT_EQ(first.runs_added, 2);
+  Database before(out, Database::Mode::kReadOnly);
+  const int64_t nodes = Count(before, "SELECT count(*) FROM node");
+  EXPECT_GT(nodes, 0);
+  const DatabaseMerge::Summary again = MergeShards({}, out, {dir.File("a.db"), dir.File("b.db")});
+  EXPECT_EQ(again.jobs_added, 0);
+  EXPECT_EQ(again.attempts_added, 0);
+  EXPECT_EQ(again.attempts_present, 3);
+  EXPECT_EQ(again.runs_added, 0);
+  EXPECT_EQ(again.solutions_added + again.solutions_replaced, 0);
+  Database d(out, Database::Mode::kReadOnly);
+  EXPECT_EQ(Count(d, "SELECT count(*) FROM job"), 3);
+  EXPECT_EQ(Count(d, "SELECT count(*) FROM attempt"), 3);
+  EXPECT_EQ(Count(d, "SELECT count(*) FROM attempt_point"), 3);
+  EXPECT_EQ(Count(d, "SELECT count(*) FROM node"), nodes);
+  EXPECT_EQ(Count(d, "SELECT count(*) FROM study"), 1);
+  EXPECT_EQ(Count(d, "SELECT count(*) FROM study_job"), 3);
+  EXPECT_EQ(Count(d, "SELECT count(*) FROM shard_merge"), 4);
+  EXPECT_EQ(Count(d, "SELECT count(*) FROM job WHERE status = 'done'"), 3);
+  Statement ic = d.Prepare("PRAGMA integrity_check");
+  ASSERT_TRUE(ic.Step());
+  EXPECT_EQ(ic.Text(0), "ok");
+  // The seeded attempt names its seed's attempt under the merged numbering.
+  EXPECT_EQ(Count(d, "SELECT count(*) FROM attempt a JOIN attempt s ON s.job_id = a.seed_job_id"
+                     " AND s.attempt = a.seed_attempt"),
+            1);
+  // A merged database reads and serves a seed as a local one does.
+  const ResultsReader r(out);
+  for (const JobRecord& j : r.Jobs({})) {
+    ASSERT_TRUE(r.Solution(j.job_id) && r.Solution(j.job_id)->converged);
+    EXPECT_TRUE(r.AttemptPoint(j.job_id, 1).has_value());
+  }
+}
+
+TEST(DatabaseMerge, ConflictingDuplicatesKeepTheBetterSolutionAndEveryAttempt) {
+  TempDir dir;
+  WriteShard(dir.File("worse.db"), {12.0, 15.0}, 1.10);
+  WriteShard(dir.File("better.db"), {15.0}, 0.90);
+  WriteShard(dir.File("same.db"), {12.0}, 1.10);
+  const std::string out = dir.File("out.db");
+  MergeShards({}, out, {dir.File("worse.db")});
+  const double J = SmallSolvedCase().result.metrics.cost_J;
+  EXPECT_DOUBLE_EQ(CostOf(out, 15.0), 1.10 * J);
+  const DatabaseMerge::Summary s = MergeShards({}, out, {dir.File("better.db"), dir.File("same.db")});
+  EXPECT_EQ(s.solutions_replaced, 1);  // q_min 15: 0.9 J beats 1.1 J
+  EXPECT_EQ(s.solutions_kept, 1);      // q_min 12: a tie keeps the one there
+  EXPECT_EQ(s.attempts_added, 2);
+  EXPECT_DOUBLE_EQ(CostOf(out, 15.0), 0.90 * J);
+  EXPECT_DOUBLE_EQ(CostOf(out, 12.0), 1.10 * J);
+  // The worse shard merged last changes nothing but its attempts (none new).
+  MergeShards({}, out, {dir.File("worse.db")});
+  EXPECT_DOUBLE_EQ(CostOf(out, 15.0), 0.90 * J);
+  Database d(out, Database::Mode::kReadOnly);
+  EXPECT_EQ(Count(d, "SELECT count(*) FROM attempt"), 4);
+  // Both attempts of each case are numbered 1 and 2, and the job counts them.
+  EXPECT_EQ(Count(d, "SELECT count(DISTINCT job_id || ':' || attempt) FROM attempt"), 4);
+  EXPECT_EQ(Count(d, "SELECT sum(attempts) FROM job"), 4);
+  EXPECT_EQ(Count(d, "SELECT count(*) FROM case_optima WHERE converged_attempts = 2"), 2);
+  // The stored solution is the one of the better attempt (its nodes too).
+  const ResultsReader r(out);
+  for (const JobRecord& j : r.Jobs({})) {
+    const auto sol = r.Solution(j.job_id);
+    ASSERT_TRUE(sol);
+    Statement best = r.db().Prepare("SELECT min(cost_J) FROM attempt WHERE job_id = ? AND converged = 1");
+    best.Bind(1, j.job_id);
+    ASSERT_TRUE(best.Step());
+    EXPECT_DOUBLE_EQ(sol->metrics.cost_J, best.Double(0));
+    EXPECT_EQ(r.Nodes(j.job_id).rows.rows(), SmallSolvedCase().spec.Nodes());
+  }
+}
+
+TEST(DatabaseMerge, RefusesAnotherSchemaVersionAnotherStudyAndWritesNothing) {
+  TempDir dir;
+  WriteShard(dir.File("a.db"), {12.0}, 1.0);
+  const std::string out = dir.File("out.db");
+  MergeShards({}, out, {dir.File("a.db")});
+  const auto size = std::filesystem::file_size(out);
+  auto refused = [&](const std::vector<std::string>& shards, const std::string& words) {
+    try {
+      MergeShards({}, out, shards);
+      ADD_FAILURE() << "merged: " << shards.back();
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(shards.back()), std::string::npos) << e.what();
+    }
+  };
+  // An older schema (the v6 fixture), named with the command that brings it forward.
+  std::filesystem::copy_file(std::string(CAVOPT_FIXTURES) + "/schema_v6.db", dir.File("v6.db"));
+  WriteShard(dir.File("b.db"), {15.0}, 1.0);
+  refused({dir.File("b.db"), dir.File("v6.db")}, "schema version 6");
+  refused({dir.File("v6.db")}, "cavopt migrate --db");
+  // Another study (another file text, same name).
+  StudyRecord other = kStudy;
+  other.file_text += "# changed\n";
+  WriteShard(dir.File("other.db"), {18.0}, 1.0, other);
+  refused({dir.File("b.db"), dir.File("other.db")}, "Only shards of one study are merged");
+  refused({out}, "is the output database itself");
+  refused({dir.File("missing.db")}, "no such file");
+  // Nothing of b.db (checked first, and fine) was merged either.
+  Database d(out, Database::Mode::kReadOnly);
+  EXPECT_EQ(Count(d, "SELECT count(*) FROM job"), 1);
+  EXPECT_EQ(Count(d, "SELECT count(*) FROM shard_merge"), 1);
+  EXPECT_EQ(std::filesystem::file_size(out), size);
+}
+
+}  // namespace
+}  // namespace cavopt
