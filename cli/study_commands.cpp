@@ -105,13 +105,31 @@ int Plan(const PlanArgs& a) {
     std::cout << label[p.job_id] << (todo.count(p.job_id) ? "" : "  (stored)") << "\n";
   }
   if (a.shards) {
-    int waves = 0;
-    for (const auto& [id, w] : wave_of) waves = std::max(waves, w);
-    std::cout << "(" << a.shards << " shards: the first solves take " << waves
-              << " wave(s), polishing one more per round)\n";
+    // Per wave: its cases and the estimated work of its busiest shard (the
+    // wave's length), against a perfect spread of all the work.
+    std::map<int, std::map<int, double>> work;  // wave -> shard -> estimate
+    std::map<int, int> count;
+    double total = 0;
+    for (const PlannedJob& p : sp.jobs) {
+      const double c = p.est_finish - p.est_start;
+      work[wave_of.at(p.job_id)][shard_of.at(p.job_id)] += c;
+      ++count[wave_of.at(p.job_id)];
+      total += c;
+    }
+    double span = 0;
+    for (const auto& [w, shards] : work) {
+      double busiest = 0;
+      for (const auto& [sh, c] : shards) busiest = std::max(busiest, c);
+      span += busiest;
+      std::printf("wave %d: %d case(s) on %zu shard(s), busiest shard %.1f units\n", w, count[w],
+                  shards.size(), busiest);
+    }
+    std::printf("(%d shards: the first solves take %zu wave(s), %.1f units of the busiest shards"
+                " against %.1f if spread evenly; polishing takes one wave more per round)\n",
+                a.shards, work.size(), span, total / a.shards);
   }
   std::cout << "(first solves only; times in units of a short warm solve at N = 100, for "
-            << StudyPlan::kPlanWidth << " workers: the plan is the same for any --workers)\n";
+            << s.search.plan_width << " workers (the study's plan_width): the plan is the same for any --workers)\n";
   return 0;
 }
 

@@ -9,6 +9,7 @@ packages=(
   nlohmann-json3-dev libcli11-dev libtoml11-dev
   libgtest-dev libbenchmark-dev
   python3 python3-matplotlib gnuplot-nox
+  slurmctld slurmd slurm-client munge procps
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -518,6 +518,12 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
             continue;
           }
           s.search.polish_passes = static_cast<int>(x->as_integer());
+        } else if (k == "plan_width") {
+          if (!x->is_integer() || x->as_integer() < 1 || x->as_integer() > 1024) {
+            cx.Error(*x, "study.plan_width", "must be an integer in [1, 1024]");
+            continue;
+          }
+          s.search.plan_width = static_cast<int>(x->as_integer());
         } else if (k == "seed_perturbation") {
           const double e = x->is_floating() ? x->as_floating()
                            : x->is_integer() ? double(x->as_integer()) : -1.0;
@@ -529,7 +535,7 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
         } else {
           cx.Error(*x, "study." + k,
                    "unknown key (name, description, seeding, extra_starts, polish_passes,"
-                   " seed_perturbation, include)");
+                   " plan_width, seed_perturbation, include)");
         }
       }
     } else if (key == "base") {
@@ -727,6 +733,7 @@ bool SearchPolicy::IsValid(std::string* why) const {
     if (!ApplyGuessVariant(n, &g)) return fail("extra_starts: no start named \"" + n + "\"");
   }
   if (polish_passes < 0 || polish_passes > 20) return fail("polish_passes: must lie in [0, 20]");
+  if (plan_width < 1 || plan_width > 1024) return fail("plan_width: must lie in [1, 1024]");
   if (!(neighbour_reach >= 1)) return fail("neighbour_reach: must be >= 1");
   if (max_neighbours < 1) return fail("max_neighbours: must be >= 1");
   if (!(seed_perturbation >= 0 && seed_perturbation <= 1e-3))

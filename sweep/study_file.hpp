@@ -9,6 +9,8 @@
 //   extra_starts = ["guess"]        # round 1 starts besides the planned neighbour (default none):
 //                                   # guess, bank_low, bank_high, reversal_early, reversal_late
 //   polish_passes = 3               # rounds of re-solving from neighbours' solutions (0 = off)
+//   plan_width = 2                  # the pool the seeds are planned for (wider: shorter
+//                                   # warm-start chains, for a cluster; sweep/study_shards.hpp)
 //   seed_perturbation = 0.0         # relative perturbation of every seed (a robustness check)
 //   include = ["weights.toml"]      # other study files (relative to this one) whose
 //                                   # cases join this study's, each keeping its own
@@ -91,6 +93,11 @@ struct SearchPolicy {
   /// polishing alone stays inside it.
   std::vector<std::string> extra_starts = {};
   int polish_passes = 3;
+  /// The seeds are planned for a pool this wide, whatever runs them (so
+  /// they depend on the study file alone). A wider plan has shorter
+  /// warm-start chains and more cold starts: what a cluster needs
+  /// (`cavopt plan --shards` shows the waves it takes).
+  int plan_width = 2;
   /// Neighbours of a case for polishing: the cases at its least distance
   /// and those within `neighbour_reach` times it (both sides of a sweep).
   double neighbour_reach = 1.5;

@@ -39,7 +39,7 @@ StudyPlan PlanStudy(const StudyDefinition& study, const JobKinds& kinds,
   for (const Entry& e : entries) all.push_back(e.input);
   SeedPlanner::Options po;
   po.mode = SeedingMode::kNearest;  // cold-only studies mark their cases
-  po.workers = StudyPlan::kPlanWidth;
+  po.workers = study.search.plan_width;
   plan.jobs = PlanSeeds(po, study.base, all, {});
   std::map<int64_t, const Entry*> by_id;
   for (const Entry& e : entries) by_id[e.input.job_id] = &e;

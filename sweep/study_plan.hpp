@@ -4,7 +4,7 @@
 //
 // The plan is a function of the study's cases alone: they are planned in the
 // order of their case hashes, all of them (solved before or not), for a pool
-// of kPlanWidth workers whatever the run's own worker count. So the same
+// of the study's plan_width workers whatever the run's own worker count. So the same
 // study file gives the same seeds with 1, 2 or 4 workers, in any case order,
 // and after a kill and resume (issue 13).
 #pragma once
@@ -22,7 +22,6 @@
 namespace cavopt {
 
 struct StudyPlan {
-  static constexpr int kPlanWidth = 2;
   std::vector<PlanInput> cases_in_order;  // every distinct case, in plan order
   std::vector<PlannedJob> jobs;           // the seed of each, in the same order
   std::vector<PlanInput> todo;            // those whose first solve is still to run

@@ -84,14 +84,19 @@ add_test(NAME sweep.validate_fuzz
 set_tests_properties(sweep.validate_fuzz PROPERTIES TIMEOUT 600)
 
 # A real single-node Slurm cluster (munge, slurmctld, slurmd), started and
-# stopped by the tests themselves, for `cavopt submit` (issue 14).
+# stopped by the tests themselves, for `cavopt submit` (issue 14). Private:
+# its configuration and state in one folder, its own ports.
+set(CAVOPT_TEST_SLURM_DIR /tmp/cavopt-test-slurm)
 add_test(NAME cluster.start COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_cluster.sh start)
 add_test(NAME cluster.stop COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/slurm_cluster.sh stop)
-set_tests_properties(cluster.start PROPERTIES FIXTURES_SETUP slurm)
-set_tests_properties(cluster.stop PROPERTIES FIXTURES_CLEANUP slurm)
+set_tests_properties(cluster.start PROPERTIES FIXTURES_SETUP slurm
+                     ENVIRONMENT CAVOPT_TEST_SLURM_DIR=${CAVOPT_TEST_SLURM_DIR})
+set_tests_properties(cluster.stop PROPERTIES FIXTURES_CLEANUP slurm
+                     ENVIRONMENT CAVOPT_TEST_SLURM_DIR=${CAVOPT_TEST_SLURM_DIR})
 add_test(NAME cluster.submit
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cluster/submit_test.py
                  $<TARGET_FILE:cavopt> ${CMAKE_CURRENT_SOURCE_DIR}/cluster/twelve_n30.toml
                  ${CMAKE_CURRENT_BINARY_DIR}/cluster-submit)
 set_tests_properties(cluster.submit PROPERTIES FIXTURES_REQUIRED slurm RESOURCE_LOCK slurm TIMEOUT 1500
-                     SKIP_RETURN_CODE 77 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+                     SKIP_RETURN_CODE 77
+                     ENVIRONMENT "OPENBLAS_NUM_THREADS=1;SLURM_CONF=${CAVOPT_TEST_SLURM_DIR}/slurm.conf")

@@ -4,13 +4,19 @@
 # tests themselves (ctest fixtures). Needs root. Configuration after
 # ../shared/notes/slurm-single-node.md.
 #
-#   slurm_cluster.sh start   # writes /etc/slurm/slurm.conf, starts the daemons, waits for the node
+#   slurm_cluster.sh start   # its own configuration and state in $dir, daemons started, node up
 #   slurm_cluster.sh stop    # stops them (by their pid files)
+#
+# The cluster is private: its configuration, state, logs and pid files live in
+# $dir (clients find it through SLURM_CONF=$dir/slurm.conf), and its daemons
+# listen on ports of their own, so a machine's real Slurm is never touched. A
+# munged already running is used as it is (it is the host's authentication).
 set -euo pipefail
 
-conf=/etc/slurm/slurm.conf
+dir=${CAVOPT_TEST_SLURM_DIR:-/tmp/cavopt-test-slurm}
+conf=$dir/slurm.conf
 stop() {
-  for f in /run/slurmd.pid /run/slurmctld.pid /run/munge/munged.pid; do
+  for f in "$dir/slurmd.pid" "$dir/slurmctld.pid" "$dir/munged.pid"; do
     if [ -f "$f" ]; then
       pid=$(cat "$f")
       kill "$pid" 2>/dev/null || true
@@ -28,8 +34,9 @@ start() {
   done
   stop
   cpus=$(nproc)
-  mkdir -p /etc/slurm /var/lib/slurm/slurmctld /var/lib/slurm/slurmd /var/log/slurm /run/munge
-  chown slurm:slurm /var/lib/slurm/slurmctld /var/lib/slurm/slurmd /var/log/slurm
+  rm -rf "$dir"
+  mkdir -p "$dir/state" "$dir/spool" /run/munge
+  chown slurm:slurm "$dir" "$dir/state" "$dir/spool"
   chown munge:munge /run/munge
   [ -f /etc/munge/munge.key ] || { mungekey --create --keyfile=/etc/munge/munge.key 2>/dev/null ||
     dd if=/dev/urandom of=/etc/munge/munge.key bs=1024 count=1 2>/dev/null; }
@@ -37,6 +44,8 @@ start() {
   cat > "$conf" <<CONF
 ClusterName=cavopt-test
 SlurmctldHost=localhost
+SlurmctldPort=16817
+SlurmdPort=16818
 SlurmUser=slurm
 AuthType=auth/munge
 MpiDefault=none
@@ -47,21 +56,25 @@ SelectType=select/cons_tres
 SelectTypeParameters=CR_Core
 ReturnToService=2
 MailProg=/bin/true
-StateSaveLocation=/var/lib/slurm/slurmctld
-SlurmdSpoolDir=/var/lib/slurm/slurmd
-SlurmctldPidFile=/run/slurmctld.pid
-SlurmdPidFile=/run/slurmd.pid
-SlurmctldLogFile=/var/log/slurm/slurmctld.log
-SlurmdLogFile=/var/log/slurm/slurmd.log
+StateSaveLocation=$dir/state
+SlurmdSpoolDir=$dir/spool
+SlurmctldPidFile=$dir/slurmctld.pid
+SlurmdPidFile=$dir/slurmd.pid
+SlurmctldLogFile=$dir/slurmctld.log
+SlurmdLogFile=$dir/slurmd.log
 AccountingStorageType=accounting_storage/none
 JobAcctGatherType=jobacct_gather/none
 MinJobAge=2
 NodeName=localhost CPUs=$cpus State=UNKNOWN
 PartitionName=debug Nodes=ALL Default=YES MaxTime=INFINITE State=UP
 CONF
-  runuser -u munge -- /usr/sbin/munged
-  /usr/sbin/slurmctld
-  /usr/sbin/slurmd -N localhost
+  if ! pgrep -x munged >/dev/null; then
+    runuser -u munge -- /usr/sbin/munged
+    cp /run/munge/munged.pid "$dir/munged.pid" 2>/dev/null || pgrep -x munged > "$dir/munged.pid"
+  fi
+  export SLURM_CONF=$conf
+  /usr/sbin/slurmctld -f "$conf"
+  /usr/sbin/slurmd -f "$conf" -N localhost
   for _ in $(seq 100); do
     if sinfo --noheader -o '%t' 2>/dev/null | grep -qE '^(idle|mix|alloc)'; then
       echo "slurm_cluster.sh: cluster up ($cpus CPUs)"; return 0
@@ -70,7 +83,7 @@ CONF
   done
   echo "slurm_cluster.sh: the node did not come up; sinfo says:" >&2
   sinfo >&2 || true
-  tail -20 /var/log/slurm/slurmctld.log /var/log/slurm/slurmd.log >&2 || true
+  tail -20 "$dir/slurmctld.log" "$dir/slurmd.log" >&2 || true
   exit 1
 }
 
