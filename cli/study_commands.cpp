@@ -84,8 +84,7 @@ int Plan(const PlanArgs& a) {
             << sp.todo.size() << " to solve\n"
             << "search: round 1 from the planned seed" << (extra.empty() ? "" : " and " + extra)
             << "; up to " << policy.polish_passes << " polishing round(s)\n";
-  const std::map<int64_t, int> shard_of = AssignShards(sp.jobs, a.shards);
-  const std::map<int64_t, int> wave_of = a.shards ? FirstSolveWaves(sp.jobs, shard_of) : std::map<int64_t, int>{};
+  const std::map<int64_t, ShardPlace> place = AssignShards(sp.jobs, a.shards);
   std::cout << "  #  seed            worker  est. start  est. end  " << (a.shards ? "shard  wave  " : "")
             << "case\n";
   std::map<int64_t, std::string> label;
@@ -99,7 +98,7 @@ int Plan(const PlanArgs& a) {
                   seed.c_str(), p.worker + 1, p.est_start, p.est_finish);
     std::cout << buf;
     if (a.shards) {
-      std::snprintf(buf, sizeof buf, "%5d  %4d  ", shard_of.at(p.job_id), wave_of.at(p.job_id));
+      std::snprintf(buf, sizeof buf, "%5d  %4d  ", place.at(p.job_id).shard, place.at(p.job_id).wave);
       std::cout << buf;
     }
     std::cout << label[p.job_id] << (todo.count(p.job_id) ? "" : "  (stored)") << "\n";
@@ -112,8 +111,8 @@ int Plan(const PlanArgs& a) {
     double total = 0;
     for (const PlannedJob& p : sp.jobs) {
       const double c = p.est_finish - p.est_start;
-      work[wave_of.at(p.job_id)][shard_of.at(p.job_id)] += c;
-      ++count[wave_of.at(p.job_id)];
+      work[place.at(p.job_id).wave][place.at(p.job_id).shard] += c;
+      ++count[place.at(p.job_id).wave];
       total += c;
     }
     double span = 0;

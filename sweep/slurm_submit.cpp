@@ -15,6 +15,7 @@
 
 #include "case/sha256.hpp"
 #include "results_schema/database_merge.hpp"
+#include "results_schema/sqlite_db.hpp"
 #include "results_schema/writer_lock.hpp"
 #include "sweep/sweep_runner.hpp"
 
@@ -238,6 +239,9 @@ SlurmSubmit::Summary SubmitStudy(const SlurmSubmit::Options& o, const std::strin
   if (!o.dry_run) lock = std::make_unique<WriterLock>(db);
   const Scratch scratch;
   const std::string work = scratch.File("merged.db");
+  // The merged database is copied as a file: results still in a WAL beside
+  // it (a local run killed on it) are folded in first.
+  if (fs::exists(db + "-wal") && fs::file_size(db + "-wal") > 0 && !o.dry_run) Database(db).Checkpoint();
   if (fs::exists(db)) fs::copy_file(db, work);
   const std::vector<std::string> shards = UnmergedShards(dir);
   if (!shards.empty()) {

@@ -8,6 +8,7 @@
 #include <csignal>
 #include <cstdio>
 #include <deque>
+#include <limits>
 #include <filesystem>
 #include <map>
 #include <set>
@@ -152,7 +153,7 @@ class Sweep {
   std::map<int64_t, JobState> jobs_;
   std::vector<int64_t> order_;                       // plan order
   std::map<int64_t, std::vector<int64_t>> neighbours_;  // polishing
-  std::map<int64_t, int> shard_of_;  // a sharded run: each case's first-solve shard
+  std::map<int64_t, ShardPlace> place_;  // a sharded run: each case's first solve
   int round_ = 1;
   int pending_again_ = 0;  // tasks whose worker could not store its result
   std::vector<double> attempt_seconds_;
@@ -226,7 +227,7 @@ void Sweep::Prepare() {
       [&](int64_t id, const StudyCase&) { return std::optional(reader_.Job(id).status); }, po);
   s_.cases = plan.cases;
   s_.already_done = plan.already_done;
-  if (o_.shard_count > 0) shard_of_ = AssignShards(plan.jobs, o_.shard_count);
+  if (o_.shard_count > 0) place_ = AssignShards(plan.jobs, o_.shard_count);
   const SearchPolicy& policy = study_.search;
   std::map<std::string, std::vector<std::string>> extras;  // case hash -> its files' extra starts
   for (const StudyCase& c : study_.DistinctCases()) extras[c.spec.Hash()] = c.extra_starts;
@@ -398,7 +399,7 @@ bool Sweep::NextRound() {
 // A sharded run: round 1's starts belong to their case's shard (chains stay
 // in one shard), a polishing round's are dealt out in turn.
 int Sweep::ShardOf(const Task& t, int index_in_round) const {
-  if (t.round == 1) return shard_of_.at(t.job_id);
+  if (t.round == 1) return place_.at(t.job_id).shard;
   return index_in_round % o_.shard_count + 1;
 }
 
@@ -408,12 +409,17 @@ void Sweep::SelectWave() {
   if (queue_.empty()) NextRound();
   s_.wave_starts.assign(size_t(o_.shard_count), 0);
   s_.starts_left = static_cast<int>(queue_.size());
+  // The wave of the first solves: the earliest of those still to end.
+  int wave = std::numeric_limits<int>::max();
+  for (const auto& [id, j] : jobs_)
+    if (!j.primary_finished && place_.count(id)) wave = std::min(wave, place_.at(id).wave);
   std::deque<Task> mine;
   int index = 0;
   for (Task& t : queue_) {
     const int shard = ShardOf(t, index++);
-    if (Ready(t) && !t.dropped) ++s_.wave_starts[size_t(shard - 1)];
-    if (shard == o_.shard_index) {
+    const bool now = t.round > 1 || place_.at(t.job_id).wave <= wave;
+    if (now && Ready(t) && !t.dropped) ++s_.wave_starts[size_t(shard - 1)];
+    if (now && shard == o_.shard_index) {
       mine.push_back(std::move(t));
     } else {
       --jobs_.at(t.job_id).outstanding;

@@ -149,10 +149,12 @@ TEST(StudyFile, SearchPolicyKeysAreReadAndChecked) {
   EXPECT_TRUE(s.search.extra_starts.empty());  // the defaults
   EXPECT_EQ(s.search.polish_passes, 3);
   EXPECT_EQ(s.search.seed_perturbation, 0.0);
+  EXPECT_EQ(s.search.plan_width, 2);
   std::string why;
   EXPECT_TRUE(s.search.IsValid(&why)) << why;
   s = Parse("[study]\nname = \"p\"\nextra_starts = [\"bank_low\", \"reversal_late\", \"bank_low\"]\n"
-            "polish_passes = 0\nseed_perturbation = 1e-10\n");
+            "polish_passes = 0\nseed_perturbation = 1e-10\nplan_width = 50\n");
+  EXPECT_EQ(s.search.plan_width, 50);
   EXPECT_EQ(s.search.extra_starts, (std::vector<std::string>{"bank_low", "reversal_late"}));
   EXPECT_EQ(s.search.polish_passes, 0);
   EXPECT_EQ(s.search.seed_perturbation, 1e-10);
@@ -168,6 +170,10 @@ TEST(StudyFile, SearchPolicyKeysAreReadAndChecked) {
   EXPECT_EQ(e[0].line, 3);
   EXPECT_EQ(e[1].key, "study.seed_perturbation");
   EXPECT_EQ(e[1].line, 4);
+  e = Errors("[study]\nname = \"p\"\nplan_width = 0\n");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].key, "study.plan_width");
+  EXPECT_EQ(e[0].line, 3);
   // The extra starts of a file go with its cases; a case of two files has both.
   StudyDefinition two = Parse("[study]\nname = \"p\"\nextra_starts = [\"bank_low\"]\n[[sweep]]\n"
                               "kind = \"list\"\ncases = [ {}, { k1 = 10.0 } ]\n");

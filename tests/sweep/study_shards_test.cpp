@@ -29,28 +29,36 @@ PlannedJob Job(int64_t id, std::optional<int64_t> seed, double start, double end
 }
 
 TEST(StudyShards, ChainsStayInTheirSeedsShardUpToItsShare) {
-  // A root and a chain of five equal solves, plus a second root: 7 units of
-  // work, 3.5 per shard of two.
+  // A root and a chain of five equal solves, plus a second root with one
+  // dependant: 7 units of work, 3.5 per shard of two.
   const std::vector<PlannedJob> plan = {Job(1, std::nullopt, 0, 1), Job(2, 1, 1, 2), Job(3, 2, 2, 3),
                                         Job(4, 3, 3, 4),            Job(5, 4, 4, 5), Job(6, std::nullopt, 0, 1),
                                         Job(7, 6, 1, 2)};
-  const auto shard = AssignShards(plan, 2);
-  EXPECT_EQ(shard.at(1), 1);
-  EXPECT_EQ(shard.at(2), 1);
-  EXPECT_EQ(shard.at(3), 1);  // 3 units: within the share
-  EXPECT_EQ(shard.at(4), 2);  // a fourth would pass it: the least loaded shard
-  EXPECT_EQ(shard.at(5), 2);
-  EXPECT_EQ(shard.at(6), 2);  // a root goes to the least loaded (2 against 3)
-  EXPECT_EQ(shard.at(7), 1);  // its seed's shard would pass 3.5; a tie goes to the lower number
-  const auto wave = FirstSolveWaves(plan, shard);
-  EXPECT_EQ(wave.at(1), 1);
-  EXPECT_EQ(wave.at(3), 1);
-  EXPECT_EQ(wave.at(4), 2);  // its seed is in shard 1
-  EXPECT_EQ(wave.at(5), 2);  // its seed is in its own shard, in wave 2
-  EXPECT_EQ(wave.at(6), 1);
-  EXPECT_EQ(wave.at(7), 2);
+  const auto place = AssignShards(plan, 2, 4.0);
+  auto at = [&](int64_t id) { return place.at(id); };
+  EXPECT_EQ(at(1), (ShardPlace{1, 1}));
+  EXPECT_EQ(at(2), (ShardPlace{1, 1}));
+  EXPECT_EQ(at(3), (ShardPlace{1, 1}));  // 3 units: within the share
+  EXPECT_EQ(at(4), (ShardPlace{1, 2}));  // a fourth would pass it: the next wave's lightest shard
+  EXPECT_EQ(at(5), (ShardPlace{1, 2}));  // (a tie: the lower number); its chain goes on there
+  EXPECT_EQ(at(6), (ShardPlace{2, 1}));  // a root goes to the shard lightest in wave 1
+  EXPECT_EQ(at(7), (ShardPlace{2, 1}));  // and its dependant stays with it
+  // With waves that cost nothing, splitting the chain over more of them is
+  // no shorter either (k = 2's share, 1.75, gives five waves of 1): the same.
+  EXPECT_EQ(AssignShards(plan, 2, 0.0), place);
   // One shard: everything in one wave.
-  for (const auto& [id, w] : FirstSolveWaves(plan, AssignShards(plan, 1))) EXPECT_EQ(w, 1) << id;
+  for (const auto& [id, p] : AssignShards(plan, 1)) EXPECT_EQ(p, (ShardPlace{1, 1})) << id;
+  // A fan: a root and eight dependants on 4 shards. The root's shard keeps
+  // its share of wave 1; the rest go to wave 2, over all four shards, the
+  // root's own included.
+  std::vector<PlannedJob> fan = {Job(1, std::nullopt, 0, 2)};
+  for (int i = 2; i <= 9; ++i) fan.push_back(Job(i, 1, 2, 3));
+  const auto f = AssignShards(fan, 4, 0.5);
+  std::map<int, int> per_shard_in_wave2;
+  for (const auto& [id, p] : f)
+    if (p.wave == 2) ++per_shard_in_wave2[p.shard];
+  EXPECT_EQ(f.at(1), (ShardPlace{1, 1}));
+  EXPECT_EQ(per_shard_in_wave2.size(), 4u);
 }
 
 TEST(StudyShards, OptionsNameTheShardFields) {
