@@ -318,6 +318,8 @@ void AddStudyCommands(CLI::App& app, int* exit_code) {
   r->add_option("--shard", ra->shard,
                 "I/N: solve only shard I's share of the study's next wave, then stop (cavopt merge"
                 " brings shards together; cavopt submit does it all on Slurm)");
+  r->add_option("--publish", ra->options.shard_publish,
+                "With --shard: when the wave is done, write what this shard added to this file (for cavopt merge)");
   r->add_flag("--quiet", ra->quiet, "No progress output");
   r->callback([ra, exit_code] { *exit_code = Run(*ra); });
 

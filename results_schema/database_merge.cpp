@@ -319,6 +319,48 @@ void ShardMerge::Run() {
 
 }  // namespace
 
+ShardBaseline ReadShardBaseline(const std::string& db_path) {
+  ShardBaseline b;
+  if (!std::filesystem::exists(db_path)) return b;
+  const Database db(db_path, Database::Mode::kReadOnly);
+  if (db.UserVersion() < 7) return b;
+  Statement a = db.Prepare("SELECT uid FROM attempt WHERE uid IS NOT NULL");
+  while (a.Step()) b.attempts.insert(a.Text(0));
+  Statement r = db.Prepare("SELECT uid FROM run WHERE uid IS NOT NULL");
+  while (r.Step()) b.runs.insert(r.Text(0));
+  return b;
+}
+
+void WriteShardDelta(const std::string& db_path, const std::string& out_path, const ShardBaseline& baseline) {
+  const std::string part = out_path + ".part";
+  std::filesystem::remove(part);
+  {
+    const Database src(db_path, Database::Mode::kReadOnly);
+    src.Prepare("VACUUM INTO ?").Bind(1, part).Run();
+  }
+  {
+    Database d(part);
+    {
+      Transaction t(d);
+      d.Exec("CREATE TEMP TABLE before_attempt (uid TEXT PRIMARY KEY); CREATE TEMP TABLE before_run (uid TEXT PRIMARY KEY)");
+      for (const std::string& u : baseline.attempts)
+        d.Prepare("INSERT INTO before_attempt VALUES (?)").Bind(1, u).Run();
+      for (const std::string& u : baseline.runs) d.Prepare("INSERT INTO before_run VALUES (?)").Bind(1, u).Run();
+      d.Exec("DELETE FROM attempt_point WHERE EXISTS (SELECT 1 FROM attempt a WHERE a.job_id = attempt_point.job_id"
+             " AND a.attempt = attempt_point.attempt AND a.uid IN (SELECT uid FROM before_attempt))");
+      d.Exec("DELETE FROM attempt WHERE uid IN (SELECT uid FROM before_attempt)");
+      d.Exec("DELETE FROM run WHERE uid IN (SELECT uid FROM before_run)");
+      d.Exec("DELETE FROM shard_merge");
+      const std::vector<std::string> tables = SolutionTables(d);
+      for (auto t2 = tables.rbegin(); t2 != tables.rend(); ++t2)
+        d.Exec("DELETE FROM " + *t2 + " WHERE job_id NOT IN (SELECT job_id FROM attempt)");
+      t.Commit();
+    }
+    d.Exec("VACUUM");
+  }
+  std::filesystem::rename(part, out_path);
+}
+
 DatabaseMerge::Summary MergeShards(const DatabaseMerge::Options& o, const std::string& out_path,
                                    const std::vector<std::string>& shard_paths) {
   const WriterLock lock(out_path);

@@ -11,6 +11,7 @@
 // (by name and file hash), are refused before anything is written.
 #pragma once
 
+#include <set>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,20 @@ struct DatabaseMerge {
     std::string Report() const;
   };
 };
+
+/// What a database held before a shard's run: the uids of its attempts and
+/// runs (the shard started as a copy of the merged database).
+struct ShardBaseline {
+  std::set<std::string> attempts, runs;
+};
+ShardBaseline ReadShardBaseline(const std::string& db_path);
+
+/// Writes to `out_path` (atomically: a `.part` file renamed) what the shard
+/// `db_path` added to its baseline: its new attempts with their points, its
+/// runs, the solutions of the cases it made attempts of, and every case and
+/// study row (small). Merged into the database the baseline was a copy of,
+/// it gives what the whole shard would, at a fraction of the size.
+void WriteShardDelta(const std::string& db_path, const std::string& out_path, const ShardBaseline& baseline);
 
 /// Merges each shard into `out_path` (created if missing), one transaction
 /// per shard. Throws SqliteError or std::runtime_error naming the file for a

@@ -150,8 +150,8 @@ std::string Header(const SlurmSubmit::Options& o, const std::string& name, const
 
 // One array task: a copy of the merged database on node-local scratch (SQLite's
 // WAL does not work over a network file system), this shard's share of the
-// wave solved into it, then published beside the others. A task that does not
-// finish publishes nothing: its starts run again in the next wave.
+// wave solved into it, then what it added published beside the others. A task
+// that does not finish publishes nothing: its starts run again in the next wave.
 std::string TaskScript(const SlurmSubmit::Options& o, const std::string& name, const std::string& wave_dir,
                        const std::string& bin, const std::string& study, const std::string& db) {
   std::ostringstream s;
@@ -161,12 +161,12 @@ std::string TaskScript(const SlurmSubmit::Options& o, const std::string& name, c
     << "trap 'rm -rf \"$SCRATCH\"' EXIT\n"
     << "cp " << Quote(db) << " \"$SCRATCH/shard.db\"\n"
     << "rc=0\n"
+    << "# The shard's additions are published (atomically) only when its wave is done;\n"
+    << "# exit 1 means some cases failed, each recorded with its reason: the shard is whole.\n"
     << Quote(bin) << " run " << Quote(study) << " --db \"$SCRATCH/shard.db\" --shard \"$I/" << o.tasks
-    << "\" --workers " << o.workers_per_task << " --quiet || rc=$?\n"
-    << "# 1: some cases failed (recorded as failed, with their reasons): the shard is whole.\n"
-    << "if [ \"$rc\" -gt 1 ]; then exit \"$rc\"; fi\n"
-    << "cp \"$SCRATCH/shard.db\" " << Quote(wave_dir) << "/shard-$I.db.part\n"
-    << "mv " << Quote(wave_dir) << "/shard-$I.db.part " << Quote(wave_dir) << "/shard-$I.db\n";
+    << "\" --workers " << o.workers_per_task << " --quiet --publish " << Quote(wave_dir)
+    << "/shard-$I.db || rc=$?\n"
+    << "if [ \"$rc\" -gt 1 ]; then exit \"$rc\"; fi\n";
   return s.str();
 }
 

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "results_schema/database_merge.hpp"
 #include "results_schema/results_reader.hpp"
 #include "results_schema/results_writer.hpp"
 #include "results_schema/writer_lock.hpp"
@@ -158,6 +159,7 @@ class Sweep {
   int pending_again_ = 0;  // tasks whose worker could not store its result
   std::vector<double> attempt_seconds_;
   SweepRunner::Summary s_;
+  ShardBaseline baseline_;  // a shard: what its database held before the run
   Clock::time_point t0_ = Clock::now(), last_progress_{};
   int64_t study_id_ = 0;
   bool stop_ = false;  // the database could not be written: no new tasks
@@ -610,6 +612,7 @@ void Sweep::Conclude() {
 }
 
 SweepRunner::Summary Sweep::Run() {
+  if (!o_.shard_publish.empty()) baseline_ = ReadShardBaseline(db_path_);
   Prepare();
   const bool sharded = o_.shard_count > 0;
   if (sharded) {
@@ -727,6 +730,8 @@ SweepRunner::Summary Sweep::Run() {
         "); every committed result is safe in " + db_path_ + "-wal: keep it beside " + db_path_ +
         " (a copy of the .db alone lacks them) until a command that writes folds it in");
   }
+  if (sharded && !o_.shard_publish.empty() && s_.outcome == SweepRunner::Outcome::kFinished)
+    WriteShardDelta(db_path_, o_.shard_publish, baseline_);
   s_.wall_seconds = Since(t0_);
   s_.log_dir = log_dir_;
   return s_;
@@ -748,6 +753,8 @@ bool SweepRunner::Options::IsValid(std::string* why) const {
     return fail("shard_index: a shard (or a wave's dry run) needs shard_count");
   if (shard_count > 0 && !wave_dry_run && (shard_index < 1 || shard_index > shard_count))
     return fail("shard_index: must be in [1, shard_count]");
+  if (!shard_publish.empty() && (shard_count == 0 || wave_dry_run))
+    return fail("shard_publish: only a shard's run publishes");
   return true;
 }
 

@@ -33,6 +33,9 @@ struct SweepRunner {
     /// share of the study's next wave, and stop (sweep/study_shards.hpp).
     /// 0 of 0: the whole study.
     int shard_index = 0, shard_count = 0;
+    /// A shard that finishes its wave writes what it added here (an atomic
+    /// rename; results_schema/database_merge.hpp, WriteShardDelta).
+    std::string shard_publish;
     /// With shard_count: start nothing; count each shard's ready starts of
     /// the next wave (Summary::wave_starts) and write nothing but the
     /// study's registration.

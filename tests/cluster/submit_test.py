@@ -69,7 +69,8 @@ def compare(a, b):
 
 
 def shard_worker():
-    """(pid of a shard's worker process, its shard number), or None."""
+    """A shard's worker process that is solving, in a wave of two tasks or
+    more: (pid, array job id, array task id, tasks in the array), or None."""
     for pid in os.listdir("/proc"):
         if not pid.isdigit():
             continue
@@ -77,11 +78,11 @@ def shard_worker():
             argv = open(f"/proc/{pid}/cmdline", "rb").read().split(b"\0")
             if b"worker" not in argv or not any(b"cavopt-shard-" in a for a in argv):
                 continue
-            ppid = open(f"/proc/{pid}/stat").read().rsplit(")", 1)[1].split()[1]
-            parent = open(f"/proc/{ppid}/cmdline", "rb").read().split(b"\0")
-            shard = parent[parent.index(b"--shard") + 1].decode()
-            return int(pid), int(shard.split("/")[0])
-        except (OSError, ValueError, IndexError):
+            env = dict(e.split(b"=", 1) for e in open(f"/proc/{pid}/environ", "rb").read().split(b"\0") if b"=" in e)
+            count = int(env[b"SLURM_ARRAY_TASK_COUNT"])
+            if count >= 2:
+                return int(pid), env[b"SLURM_ARRAY_JOB_ID"].decode(), int(env[b"SLURM_ARRAY_TASK_ID"]), count
+        except (OSError, ValueError, KeyError):
             continue
     return None
 
@@ -113,21 +114,21 @@ def main():
 
     # 2. One array task cancelled mid-solve, then the study submitted again.
     db2 = os.path.join(work, "cancelled.db")
-    out = submit(cavopt, study, db2)
-    array = re.search(r"array job (\d+)", out).group(1)
-    wait(lambda: shard_worker() is not None, 120, "a shard's worker to be solving")
-    pid, shard = shard_worker()
-    print(f"cancelling array task {array}_{shard} while its worker {pid} solves")
-    subprocess.run(["scancel", f"{array}_{shard}"], check=True)
+    submit(cavopt, study, db2)
+    wait(lambda: shard_worker() is not None, 300, "a shard's worker to be solving in a wave of 2 tasks or more")
+    pid, array, task, count = shard_worker()
+    print(f"cancelling array task {array}_{task} (of {count}) while its worker {pid} solves")
+    subprocess.run(["scancel", f"{array}_{task}"], check=True)
 
     def stuck():
         q = queue(db2)
         return len(q) == 1 and q[0][1] == "PENDING" and "DependencyNeverSatisfied" in q[0][2]
     wait(stuck, 300, "the wave's merge job to wait on a dependency that cannot be met")
-    assert not os.path.exists(os.path.join(db2 + ".slurm", "wave-1", f"shard-{shard}.db")), \
-        "a cancelled task published its shard"
+    published = [n for w in os.listdir(db2 + ".slurm") for n in os.listdir(os.path.join(db2 + ".slurm", w))
+                 if re.match(r"shard-\d+\.db$", n)]
+    assert len(published) == count - 1, f"{published}: the cancelled task published its shard, or another did not"
     out = submit(cavopt, study, db2)
-    assert "cancelling job" in out and "merged 3 shard(s)" in out, out
+    assert "cancelling job" in out and f"merged {count - 1} shard(s)" in out, out
     finished_study(db2)
     compare(local, db2)
     con = sqlite3.connect(db2)

@@ -138,10 +138,15 @@ TEST(StudyShards, AStudyRunInWavesOfShardsGivesTheLocalAnswers) {
       o.workers = 1;
       o.shard_index = i;
       o.shard_count = shards;
+      o.shard_publish = shard_db + ".delta";  // what it added (as `cavopt submit`'s tasks do)
       const SweepRunner::Summary s = RunSweep(o, study, shard_db);
       ASSERT_EQ(s.outcome, SweepRunner::Outcome::kFinished);
       EXPECT_GE(s.attempts, plan.wave_starts[size_t(i - 1)]);
-      published.push_back(shard_db);
+      ASSERT_TRUE(fs::exists(o.shard_publish));
+      if (waves > 0) {
+        EXPECT_LT(fs::file_size(o.shard_publish), fs::file_size(shard_db)) << "a delta as big as the shard";
+      }
+      published.push_back(o.shard_publish);
     }
     ASSERT_FALSE(published.empty()) << "starts left, but no shard can run one";
     MergeShards({}, merged, published);
