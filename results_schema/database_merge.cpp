@@ -80,21 +80,30 @@ Sol SolutionOf(const Database& db, const std::string& schema, int64_t job) {
   return out;
 }
 
-void CheckShard(const std::string& path, const std::string& out_canonical,
-                const std::set<StudyKey>& studies) {
+// A shard's studies, once it is known to be a cavopt database of this
+// schema version (else an error naming it).
+std::set<StudyKey> ShardStudies(const std::string& path, const std::string& out_canonical) {
   namespace fs = std::filesystem;
   if (!fs::exists(path)) throw std::runtime_error("shard " + path + ": no such file");
   if (fs::weakly_canonical(path) == out_canonical)
     throw std::runtime_error("shard " + path + " is the output database itself");
-  Database db(path, Database::Mode::kReadOnly);
-  const int v = db.UserVersion();
-  if (v != LatestSchemaVersion())
-    throw std::runtime_error("shard " + path + " has schema version " + std::to_string(v) +
-                             "; this cavopt merges version " + std::to_string(LatestSchemaVersion()) +
-                             (v < LatestSchemaVersion() ? " (bring it forward with `cavopt migrate --db " + path + "`)"
-                                                        : " (it was written by a newer cavopt)"));
-  CheckSchemaCurrent(db);
-  for (const StudyKey& k : Studies(db))
+  try {
+    Database db(path, Database::Mode::kReadOnly);
+    const int v = db.UserVersion();
+    if (v != LatestSchemaVersion())
+      throw std::runtime_error("schema version " + std::to_string(v) + "; this cavopt merges version " +
+                               std::to_string(LatestSchemaVersion()) +
+                               (v < LatestSchemaVersion() ? " (bring it forward with `cavopt migrate --db " + path + "`)"
+                                                          : " (it was written by a newer cavopt)"));
+    CheckSchemaCurrent(db);
+    return Studies(db);
+  } catch (const std::exception& e) {
+    throw std::runtime_error("shard " + path + " has " + e.what());
+  }
+}
+
+void CheckStudies(const std::string& path, const std::set<StudyKey>& theirs, const std::set<StudyKey>& studies) {
+  for (const StudyKey& k : theirs)
     if (!studies.count(k)) {
       std::string have;
       for (const StudyKey& o : studies) have += (have.empty() ? "" : ", ") + o.first + " (" + o.second.substr(0, 12) + ")";
@@ -363,17 +372,21 @@ void WriteShardDelta(const std::string& db_path, const std::string& out_path, co
 
 DatabaseMerge::Summary MergeShards(const DatabaseMerge::Options& o, const std::string& out_path,
                                    const std::vector<std::string>& shard_paths) {
+  // Every shard is checked before anything is written (the output included).
+  std::set<StudyKey> studies;
+  if (std::filesystem::exists(out_path)) {
+    const Database out(out_path, Database::Mode::kReadOnly);
+    if (out.UserVersion() > 0) studies = Studies(out);
+  }
+  const std::string out_canonical = std::filesystem::weakly_canonical(out_path).string();
+  for (const std::string& p : shard_paths) {
+    const std::set<StudyKey> theirs = ShardStudies(p, out_canonical);
+    if (studies.empty()) studies = theirs;  // a new output takes the first shard's study
+    CheckStudies(p, theirs, studies);
+  }
   const WriterLock lock(out_path);
   ResultsWriter writer(out_path, o.busy_timeout_s);
   Database& db = writer.db();
-  // Every shard is checked before anything is written.
-  std::set<StudyKey> studies = Studies(db);
-  if (studies.empty() && !shard_paths.empty()) {
-    const Database first(shard_paths.front(), Database::Mode::kReadOnly);
-    if (first.UserVersion() == LatestSchemaVersion()) studies = Studies(first);
-  }
-  const std::string out_canonical = std::filesystem::weakly_canonical(out_path).string();
-  for (const std::string& p : shard_paths) CheckShard(p, out_canonical, studies);
   DatabaseMerge::Summary total;
   for (const std::string& p : shard_paths) ShardMerge(db, p, &total).Run();
   writer.Checkpoint();

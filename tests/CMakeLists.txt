@@ -30,7 +30,7 @@ cavopt_test(core_solve_tests core/case_solver_test.cpp core/guidance_simulation_
   core/adaptive_mesh_test.cpp)
 target_link_libraries(core_solve_tests PRIVATE cavopt_case)
 cavopt_test(cli_tests cli/solve_command_test.cpp cli/export_command_test.cpp cli/study_commands_test.cpp
-  cli/hardening_test.cpp)
+  cli/hardening_test.cpp cli/cluster_commands_test.cpp)
 target_link_libraries(cli_tests PRIVATE cavopt_store)
 target_compile_definitions(cli_tests PRIVATE CAVOPT_BINARY="$<TARGET_FILE:cavopt>"
   CAVOPT_STUDIES="${PROJECT_SOURCE_DIR}/studies"
