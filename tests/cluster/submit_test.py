@@ -115,15 +115,22 @@ def main():
     # 2. One array task cancelled mid-solve, then the study submitted again.
     db2 = os.path.join(work, "cancelled.db")
     submit(cavopt, study, db2)
-    wait(lambda: shard_worker() is not None, 300, "a shard's worker to be solving in a wave of 2 tasks or more")
-    pid, array, task, count = shard_worker()
-    print(f"cancelling array task {array}_{task} (of {count}) while its worker {pid} solves")
-    subprocess.run(["scancel", f"{array}_{task}"], check=True)
 
     def stuck():
         q = queue(db2)
         return len(q) == 1 and q[0][1] == "PENDING" and "DependencyNeverSatisfied" in q[0][2]
-    wait(stuck, 300, "the wave's merge job to wait on a dependency that cannot be met")
+    for _ in range(5):  # a task can end between being seen solving and the scancel: try a later wave
+        wait(lambda: shard_worker() is not None, 300, "a shard's worker to be solving in a wave of 2 tasks or more")
+        pid, array, task, count = shard_worker()
+        print(f"cancelling array task {array}_{task} (of {count}) while its worker {pid} solves")
+        subprocess.run(["scancel", f"{array}_{task}"])
+        try:
+            wait(stuck, 60, "the wave's merge job to wait on a dependency that cannot be met")
+            break
+        except AssertionError:
+            print("the task had finished; trying a later wave")
+    else:
+        raise AssertionError("no array task could be cancelled mid-solve")
     published = [n for w in os.listdir(db2 + ".slurm") for n in os.listdir(os.path.join(db2 + ".slurm", w))
                  if re.match(r"shard-\d+\.db$", n)]
     assert len(published) == count - 1, f"{published}: the cancelled task published its shard, or another did not"
