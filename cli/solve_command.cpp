@@ -71,6 +71,7 @@ int Run(const SolveArgs& a) {
     CaseSolver::Options os = o;
     ApplyGuessVariant(st, &os.guess);
     if (a.starts.size() > 1 && !a.ipopt_log.empty()) os.ipopt.output_file = a.ipopt_log + "." + st;
+    if (!os.ipopt.output_file.empty()) std::ofstream(os.ipopt.output_file, std::ios::trunc);  // each call appends
     int attempt = 0;
     try {
       if (store) {

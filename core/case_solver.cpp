@@ -121,6 +121,7 @@ void SolveOnMesh(const CaseSolver::Options& options, const CavParameters& params
     const auto t_pass = std::chrono::steady_clock::now();
     CavTranscription to(params, mesh);
     IpoptSolver::Options io = options.ipopt;
+    io.append_output = true;  // every rung and pass in the log
     if (mesh.NumSegments() > 1) io.mumps_pivot_order = options.segmented_mumps_pivot_order;
     if (pass > 0)
       io.max_iterations = std::min(io.max_iterations, mo.refinement.pass_max_iterations);
@@ -222,6 +223,7 @@ CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameter
     StartPoint start = from ? TransferSolution(*from, point, to)
                             : StartPoint{to.Sample(r.guess->trajectory), {}, {}, {}};
     IpoptSolver::Options io = options.ipopt;
+    io.append_output = true;  // every rung and pass in the log
     io.tolerance = std::max(io.tolerance, options.ladder_tolerance);
     IpoptSolver::Summary s;
     IpoptSolver::Solve(io, to, start, &s);

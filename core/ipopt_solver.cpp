@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <fstream>
 #include <optional>
 #include <sstream>
 #include <utility>
@@ -272,6 +273,22 @@ double MaxViolation(const Nlp& nlp, const Eigen::VectorXd& x) {
 
 void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint& start,
                         Summary* summary) {
+  if (options.append_output && !options.output_file.empty()) {
+    // Debian's Ipopt (3.11) always truncates its output file: this call
+    // writes a file of its own (closed when its application is released),
+    // then appended to the log.
+    Options once = options;
+    once.append_output = false;
+    once.output_file = options.output_file + ".call";
+    Solve(once, nlp, start, summary);
+    {
+      std::ifstream in(once.output_file, std::ios::binary);
+      std::ofstream out(options.output_file, std::ios::binary | std::ios::app);
+      if (in && in.peek() != std::ifstream::traits_type::eof()) out << in.rdbuf();
+    }
+    std::remove(once.output_file.c_str());
+    return;
+  }
   *summary = Summary{};
   std::string why;
   if (!options.IsValid(&why)) {

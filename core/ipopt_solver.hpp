@@ -78,6 +78,9 @@ class IpoptSolver {
     int mumps_mem_percent = 10;
     /// If set, Ipopt's full iteration log goes to this file.
     std::string output_file;
+    /// Append this call's log to output_file instead of replacing it (a
+    /// continuation ladder and a mesh's refinement passes keep every call's).
+    bool append_output = false;
     int file_print_level = 5;
     /// Any further Ipopt option by name, e.g. {"mumps_pivot_order", "5"};
     /// the value is passed as an integer, a number or a string, as it parses.

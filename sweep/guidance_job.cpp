@@ -3,6 +3,7 @@
 // same mission (CaseSpec::PlanHash); it stores the plan as the job's
 // solution and the `guidance_run`, `guidance_cycle` and `guidance_sample` rows.
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 #include <algorithm>
 #include <chrono>
@@ -62,6 +63,7 @@ class GuidanceJobKind final : public JobKind {
     const auto t0 = std::chrono::steady_clock::now();
     GuidanceSimulation::Options go = spec.GuidanceOptions();
     go.solver.ipopt.output_file = w.ipopt_log;
+    if (!w.ipopt_log.empty()) std::ofstream(w.ipopt_log, std::ios::trunc);  // each re-solve appends
     const CavParameters params = spec.Parameters();
     const GuidanceResult g = SimulateGuidance(go, params, plan ? &*plan : nullptr);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

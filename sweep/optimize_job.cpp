@@ -3,6 +3,7 @@
 // kept in `solution`, `node`, `sample` and `nlp_point` if it is the best yet.
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <iostream>
 
 #include "core/case_solver.hpp"
@@ -76,6 +77,7 @@ class OptimizeJobKind final : public JobKind {
     if (!seed && !w.start.empty() && w.start != "planned" && !ApplyGuessVariant(w.start, &options.guess))
       throw std::runtime_error("unknown start \"" + w.start + "\"");
     options.ipopt.output_file = w.ipopt_log;
+    if (!w.ipopt_log.empty()) std::ofstream(w.ipopt_log, std::ios::trunc);  // each Ipopt call appends
     const CaseResult r = SolveCase(options, spec.Parameters(), spec.Nodes(), seed ? &*seed : nullptr);
     ResultsWriter writer(w.db_path, w.busy_timeout_s);
     writer.RecordResult(w.job_id, spec, r, w.seed_job_id, w.attempt);

@@ -7,6 +7,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <unistd.h>
 #include <ostream>
 
 #include "core/cav_transcription.hpp"
@@ -47,6 +51,27 @@ INSTANTIATE_TEST_SUITE_P(NodeCounts, ColdSolve,
                                          info.param.k3 == 1.0 ? "1" : "0p1");
                            return std::string(name);
                          });
+
+// Every Ipopt call of a solve (the continuation rungs, the final one) is in
+// the log: Debian's Ipopt truncates its output file, so each call appends.
+TEST(IpoptLog, KeepsEveryCallOfTheLadder) {
+  const std::string log = (std::filesystem::temp_directory_path() /
+                           ("cavopt-ipopt-log-" + std::to_string(getpid()) + ".log")).string();
+  std::ofstream(log) << "an earlier line\n";
+  CaseSolver::Options o;
+  o.ipopt.output_file = log;
+  const CaseResult r = SolveCase(o, CavParameters{}, 50);
+  ASSERT_TRUE(r.Converged());
+  ASSERT_GE(r.stages.size(), 2u);  // 25 -> 50
+  std::stringstream text;
+  text << std::ifstream(log).rdbuf();
+  int exits = 0;
+  for (size_t at = 0; (at = text.str().find("EXIT:", at)) != std::string::npos; ++at) ++exits;
+  EXPECT_EQ(exits, static_cast<int>(r.stages.size())) << text.str().substr(0, 2000);
+  EXPECT_EQ(text.str().rfind("an earlier line", 0), 0u);  // appended to, not replaced
+  EXPECT_FALSE(std::filesystem::exists(log + ".call"));
+  std::filesystem::remove(log);
+}
 
 // The nominal M = 100 answer has the features the thesis reports.
 TEST(NominalSolution, HasTheThesisFeatures) {
