@@ -95,7 +95,6 @@ std::set<StudyKey> ShardStudies(const std::string& path, const std::string& out_
                                std::to_string(LatestSchemaVersion()) +
                                (v < LatestSchemaVersion() ? " (bring it forward with `cavopt migrate --db " + path + "`)"
                                                           : " (it was written by a newer cavopt)"));
-    CheckSchemaCurrent(db);
     return Studies(db);
   } catch (const std::exception& e) {
     throw std::runtime_error("shard " + path + " has " + e.what());

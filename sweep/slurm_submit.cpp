@@ -18,6 +18,7 @@
 #include "results_schema/sqlite_db.hpp"
 #include "results_schema/writer_lock.hpp"
 #include "sweep/sweep_runner.hpp"
+#include "sweep/worker_process.hpp"
 
 namespace cavopt {
 
@@ -183,8 +184,6 @@ std::string MergeScript(const SlurmSubmit::Options& o, const std::string& name, 
   return s.str();
 }
 
-std::string SelfExe() { return fs::read_symlink("/proc/self/exe").string(); }
-
 }  // namespace
 
 std::string SlurmFolder(const std::string& db_path) { return fs::absolute(db_path).string() + ".slurm"; }
@@ -209,7 +208,7 @@ SlurmSubmit::Summary SubmitStudy(const SlurmSubmit::Options& o, const std::strin
   const std::string study_abs = fs::absolute(study_path).string();
   const std::string dir = SlurmFolder(db);
   const std::string name = JobName(db);
-  const std::string bin = o.binary.empty() ? SelfExe() : o.binary;
+  const std::string bin = o.binary.empty() ? SelfExecutable() : o.binary;
   auto log = [&](const std::string& line) {
     if (o.log) *o.log << line << "\n";
   };

@@ -60,10 +60,6 @@ double Since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-std::string SelfExe() {
-  return std::filesystem::read_symlink("/proc/self/exe").string();
-}
-
 // One start of one job (issue 13): round 1 is the planned start ("planned":
 // warm from the planned seed, or cold where the plan starts the case cold)
 // and the study's extra starts (guess variants); rounds 2... are polishing
@@ -203,7 +199,7 @@ void Sweep::Progress(bool force) {
 void Sweep::Prepare() {
   log_dir_ = o_.log_dir.empty() ? db_path_ + ".logs" : o_.log_dir;
   std::filesystem::create_directories(log_dir_);
-  binary_ = o_.worker_binary.empty() ? SelfExe() : o_.worker_binary;
+  binary_ = o_.worker_binary.empty() ? SelfExecutable() : o_.worker_binary;
   const int reset = writer_.ResetInterrupted();
   if (reset > 0) Log(std::to_string(reset) + " job(s) left running by an interrupted run: pending again");
 

@@ -7,10 +7,13 @@
 #include <unistd.h>
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
 namespace cavopt {
+
+std::string SelfExecutable() { return std::filesystem::read_symlink("/proc/self/exe").string(); }
 
 WorkerProcess::WorkerProcess(const std::vector<std::string>& argv, const std::string& output_file) {
   std::vector<char*> args;

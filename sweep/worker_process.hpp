@@ -14,6 +14,9 @@
 
 namespace cavopt {
 
+/// The path of this program (/proc/self/exe): what runs a worker or a task.
+std::string SelfExecutable();
+
 class WorkerProcess {
  public:
   /// Starts `argv[0]` with `argv` in a new process group (so the terminal's
