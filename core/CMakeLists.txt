@@ -1,6 +1,5 @@
 add_library(cavopt_core
   cav_parameters.cpp
-  canonical_units.cpp
   lgl.cpp
   mesh.cpp
   segmented_interpolant.cpp

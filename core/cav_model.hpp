@@ -37,8 +37,8 @@ template <class T> V3<T> Position(const State<T>& x) { return {x[kX], x[kY], x[k
 template <class T> V3<T> Velocity(const State<T>& x) { return {x[kVx], x[kVy], x[kVz]}; }
 
 /// Exponential atmosphere, spec §2: rho = rho0 exp(-(|r| - Re)/H).
-template <class T>
-T Density(const T& radius, const ModelConstants& c) {
+template <class T, class S>
+T Density(const T& radius, const BasicModelConstants<S>& c) {
   using std::exp;
   return c.rho0 * exp((c.re - radius) / c.scale_height);
 }
@@ -54,8 +54,8 @@ struct FlightPoint {
 /// Aerodynamics of spec §2: drag opposes v; lift is normal to v, turned by
 /// sigma from the (r, v)-plane "up" direction w3 toward w2 = r x v / |r x v|.
 /// density_scale multiplies rho (1 except in dispersed simulations).
-template <class T>
-FlightPoint<T> EvaluateFlightPoint(const State<T>& x, const ModelConstants& c,
+template <class T, class S>
+FlightPoint<T> EvaluateFlightPoint(const State<T>& x, const BasicModelConstants<S>& c,
                                    double density_scale = 1.0) {
   using std::cos;
   using std::sin;
@@ -87,14 +87,14 @@ struct Dispersion {
 };
 
 /// State derivative, spec §2 Eq. 2.21 (rotating frame, Earth-relative v).
-template <class T>
+template <class T, class S>
 State<T> StateDerivative(const State<T>& x, const Control<T>& u,
-                         const ModelConstants& c, const Dispersion& d = {}) {
+                         const BasicModelConstants<S>& c, const Dispersion& d = {}) {
   const FlightPoint<T> p = EvaluateFlightPoint(x, c, d.density_scale);
   const T inv_r3 = c.mu / (p.radius * p.radius * p.radius);
-  const double inv_m = 1.0 / (c.mass * d.mass_scale);
+  const S inv_m = 1.0 / (c.mass * d.mass_scale);
   const V3<T> a = inv_m * (d.lift_scale * p.lift_vec + p.drag_vec);
-  const double w = c.omega;
+  const S w = c.omega;
   State<T> f;
   f[kX] = x[kVx];
   f[kY] = x[kVy];
@@ -108,16 +108,16 @@ State<T> StateDerivative(const State<T>& x, const Control<T>& u,
 }
 
 /// Sensed acceleration magnitude sqrt(L^2 + D^2)/m, spec §2.
-template <class T>
-T SensedAcceleration(const FlightPoint<T>& p, const ModelConstants& c) {
+template <class T, class S>
+T SensedAcceleration(const FlightPoint<T>& p, const BasicModelConstants<S>& c) {
   using std::sqrt;
   return sqrt(p.lift * p.lift + p.drag * p.drag) / c.mass;
 }
 
 /// Detra-Kemp-Riddell stagnation heating rate, spec §2:
 /// Qdot = K_q sqrt(rho/rho0) (V/v_c)^3.15.
-template <class T>
-T HeatRate(const FlightPoint<T>& p, const ModelConstants& c) {
+template <class T, class S>
+T HeatRate(const FlightPoint<T>& p, const BasicModelConstants<S>& c) {
   using std::pow;
   using std::sqrt;
   return c.kq * sqrt(p.rho / c.rho0) * pow(p.speed / c.CircularSpeed(), 3.15);

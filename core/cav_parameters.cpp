@@ -5,11 +5,6 @@
 
 namespace cavopt {
 
-double ModelConstants::CircularSpeed() const { return std::sqrt(mu / re); }
-double ModelConstants::ClStar() const { return std::sqrt(cd0 / k_polar); }
-double ModelConstants::AlphaHat() const { return ClStar() / cl_alpha; }
-double ModelConstants::LdMax() const { return ClStar() / (2.0 * cd0); }
-
 void CavParameters::SetLdMax(double ld_max) {
   const double cl_star = model.ClStar();  // held fixed, spec §10
   model.cd0 = cl_star / (2.0 * ld_max);

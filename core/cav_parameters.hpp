@@ -5,6 +5,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <optional>
 #include <string>
 
@@ -13,25 +14,29 @@ namespace cavopt {
 /// Vehicle and environment constants in one consistent unit system. The model
 /// functions are unit-agnostic: fed SI constants they work in SI, fed the
 /// canonical constants of spec §7 (see canonical_units.hpp) they work there.
-struct ModelConstants {
-  double mass = 687.0;             // m [kg]                     spec §1
-  double area = 0.6;               // S [m^2]
-  double cd0 = 0.043;              // C_D0
-  double k_polar = 1.0;            // K, C_D = C_D0 + K C_L^2
-  double cl_alpha = 1.0;           // C_Lalpha [1/rad]
-  double rho0 = 1.225;             // sea-level density [kg/m^3]
-  double scale_height = 6914.0;    // H [m]
-  double omega = 7.29e-5;          // Earth rotation rate [rad/s], about +z
-  double re = 6378145.0;           // Earth radius [m]
-  double mu = 3.986e14;            // gravitational parameter [m^3/s^2]
-  double kq = 1.9987e8;            // stagnation heating constant [W/m^2]
-  double g0 = 9.80665;             // load-limit gravity [m/s^2]
+/// S is double everywhere except in the post-optimal sensitivities, which run
+/// the model with a Jet here to differentiate J with respect to a constant.
+template <class S>
+struct BasicModelConstants {
+  S mass = 687.0;             // m [kg]                     spec §1
+  S area = 0.6;               // S [m^2]
+  S cd0 = 0.043;              // C_D0
+  S k_polar = 1.0;            // K, C_D = C_D0 + K C_L^2
+  S cl_alpha = 1.0;           // C_Lalpha [1/rad]
+  S rho0 = 1.225;             // sea-level density [kg/m^3]
+  S scale_height = 6914.0;    // H [m]
+  S omega = 7.29e-5;          // Earth rotation rate [rad/s], about +z
+  S re = 6378145.0;           // Earth radius [m]
+  S mu = 3.986e14;            // gravitational parameter [m^3/s^2]
+  S kq = 1.9987e8;            // stagnation heating constant [W/m^2]
+  S g0 = 9.80665;             // load-limit gravity [m/s^2]
 
-  double CircularSpeed() const;    // v_c = sqrt(mu/Re)
-  double ClStar() const;           // C_L* = sqrt(C_D0/K)
-  double AlphaHat() const;         // alpha of max L/D [rad]
-  double LdMax() const;            // C_L*/(2 C_D0)
+  S CircularSpeed() const { using std::sqrt; return sqrt(mu / re); }  // v_c = sqrt(mu/Re)
+  S ClStar() const { using std::sqrt; return sqrt(cd0 / k_polar); }    // C_L* = sqrt(C_D0/K)
+  S AlphaHat() const { return ClStar() / cl_alpha; }                  // alpha of max L/D [rad]
+  S LdMax() const { return ClStar() / (2.0 * cd0); }                  // C_L*/(2 C_D0)
 };
+using ModelConstants = BasicModelConstants<double>;
 
 /// Which of the two mirror-image optimum branches (spec §11) a case aims for.
 enum class BankBranch { kNegative, kPositive };

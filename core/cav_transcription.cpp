@@ -50,17 +50,7 @@ CavTranscription::CavTranscription(const CavParameters& params, const Mesh& mesh
   if (num_nodes_ < 3) throw std::invalid_argument("CavTranscription: a mesh needs >= 3 nodes");
   std::string why;
   if (!params.IsValid(&why)) throw std::invalid_argument("CavTranscription: " + why);
-  ctx_.c = units_.Scale(params.model);
-  ctx_.alpha_hat = params.model.AlphaHat();
-  ctx_.half_alpha_max = 0.5 * params.alpha_max;
-  ctx_.u_alpha_max = params.u_alpha_max * units_.time;
-  ctx_.u_sigma_max = params.u_sigma_max * units_.time;
-  ctx_.k1 = params.k1;
-  ctx_.k2 = params.k2;
-  ctx_.k3 = params.k3;
-  ctx_.q_scale = units_.pressure / 1e4;
-  ctx_.accel_scale = units_.accel / params.model.g0;
-  ctx_.heat_load_scale = units_.heat_load / 1e9;
+  ctx_ = MakeNodeContext(NodeContextInputsOf(params));
   for (int j = 0; j < 3; ++j) to_canonical_[j] = 1.0 / units_.length;
   for (int j = 3; j < 6; ++j) to_canonical_[j] = 1.0 / units_.velocity;
   to_canonical_[kAlpha] = to_canonical_[kSigma] = 1.0;

@@ -5,21 +5,55 @@
 
 #include <array>
 
+#include "core/canonical_units.hpp"
 #include "core/cav_model.hpp"
 
 namespace cavopt {
 
-/// Canonical constants and scale factors shared by all nodes.
-struct NodeContext {
-  ModelConstants c;        // canonical model constants (spec §7)
-  double alpha_hat = 0.0;  // rad
-  double half_alpha_max = 0.0;
-  double u_alpha_max = 0.0, u_sigma_max = 0.0;  // rad per canonical time
-  double k1 = 1.0, k2 = 1.0, k3 = 0.1;
+/// Canonical constants and scale factors shared by all nodes. S is double in
+/// the NLP, a Jet in the post-optimal sensitivities (cost_sensitivity.hpp).
+template <class S>
+struct BasicNodeContext {
+  BasicModelConstants<S> c;  // canonical model constants (spec §7)
+  S alpha_hat = 0.0;         // rad
+  S half_alpha_max = 0.0;
+  S u_alpha_max = 0.0, u_sigma_max = 0.0;  // rad per canonical time
+  S k1 = 1.0, k2 = 1.0, k3 = 0.1;
   // Row scales: q in units of 10 kPa, a in g0, heat load in GJ/m^2. They only
   // make the constraint rows O(1) for the solver; bounds are scaled alike.
-  double q_scale = 1.0, accel_scale = 1.0, heat_load_scale = 1.0;
+  S q_scale = 1.0, accel_scale = 1.0, heat_load_scale = 1.0;
 };
+using NodeContext = BasicNodeContext<double>;
+
+/// The case's numbers a NodeContext is made of, SI (angles in rad).
+template <class S>
+struct NodeContextInputs {
+  BasicModelConstants<S> model;
+  S alpha_max, u_alpha_max, u_sigma_max;
+  S k1, k2, k3;
+};
+inline NodeContextInputs<double> NodeContextInputsOf(const CavParameters& p) {
+  return {p.model, p.alpha_max, p.u_alpha_max, p.u_sigma_max, p.k1, p.k2, p.k3};
+}
+
+/// The canonical context of a case (spec §7 scaling; spec §5 normalizations).
+template <class S>
+BasicNodeContext<S> MakeNodeContext(const NodeContextInputs<S>& in) {
+  const BasicCanonicalUnits<S> units(in.model);
+  BasicNodeContext<S> ctx;
+  ctx.c = units.Scale(in.model);
+  ctx.alpha_hat = in.model.AlphaHat();
+  ctx.half_alpha_max = 0.5 * in.alpha_max;
+  ctx.u_alpha_max = in.u_alpha_max * units.time;
+  ctx.u_sigma_max = in.u_sigma_max * units.time;
+  ctx.k1 = in.k1;
+  ctx.k2 = in.k2;
+  ctx.k3 = in.k3;
+  ctx.q_scale = units.pressure / 1e4;
+  ctx.accel_scale = units.accel / in.model.g0;
+  ctx.heat_load_scale = units.heat_load / 1e9;
+  return ctx;
+}
 
 enum PathIndex { kPathRadius = 0, kPathSpeed, kPathQ, kPathAccel, kNumPath };
 
@@ -32,8 +66,8 @@ struct NodeValues {
 };
 
 /// z = (x, u) of one node.
-template <class T>
-NodeValues<T> EvaluateNode(const std::array<T, kNodeDim>& z, const NodeContext& ctx) {
+template <class T, class S>
+NodeValues<T> EvaluateNode(const std::array<T, kNodeDim>& z, const BasicNodeContext<S>& ctx) {
   State<T> x;
   for (int i = 0; i < kStateDim; ++i) x[i] = z[i];
   const Control<T> u{z[kStateDim + kUAlpha], z[kStateDim + kUSigma]};
