@@ -8,6 +8,7 @@ add_library(cavopt_core
   barycentric_interpolant.cpp
   trajectory.cpp
   cav_transcription.cpp
+  costate_estimate.cpp
   ipopt_solver.cpp
   rk4_propagator.cpp
   initial_guess.cpp

@@ -4,6 +4,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/costate_estimate.hpp"
 #include "core/jet.hpp"
 
 namespace cavopt {
@@ -56,10 +57,7 @@ CavTranscription::CavTranscription(const CavParameters& params, const Mesh& mesh
   to_canonical_[kAlpha] = to_canonical_[kSigma] = 1.0;
   to_canonical_[kStateDim + kUAlpha] = to_canonical_[kStateDim + kUSigma] = units_.time;
   for (int s = 0; s < mesh_.NumSegments(); ++s) grids_.push_back(MakeLglGrid(mesh_.Degree(s)));
-  node_weight_.assign(num_nodes_, 0.0);
-  for (int s = 0; s < mesh_.NumSegments(); ++s)
-    for (int j = 0; j <= mesh_.Degree(s); ++j)
-      node_weight_[mesh_.Offset(s) + j] += mesh_.Fraction(s) * grids_[s].weights(j);
+  node_weight_ = NodeWeights(mesh_, grids_);
   node_tau_ = NodeTaus(mesh_);
   BuildRows();
   BuildPatterns();

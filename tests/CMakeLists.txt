@@ -23,6 +23,7 @@ cavopt_test(core_unit_tests
   core/continuation_test.cpp
   core/initial_guess_test.cpp
   core/segmented_mesh_test.cpp
+  core/costate_estimate_test.cpp
 )
 cavopt_test(case_tests case/case_spec_test.cpp case/sha256_test.cpp)
 target_link_libraries(case_tests PRIVATE cavopt_case)
