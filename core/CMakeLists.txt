@@ -9,6 +9,8 @@ add_library(cavopt_core
   trajectory.cpp
   cav_transcription.cpp
   costate_estimate.cpp
+  solution_certificate.cpp
+  cost_sensitivity.cpp
   ipopt_solver.cpp
   rk4_propagator.cpp
   initial_guess.cpp

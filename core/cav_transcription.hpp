@@ -57,6 +57,7 @@ class CavTranscription final : public Nlp {
   /// over the segments holding it of (segment fraction) x (LGL weight).
   double NodeWeight(int k) const { return node_weight_[k]; }
   const CanonicalUnits& units() const { return units_; }
+  const CavParameters& params() const { return params_; }
   const NodeContext& context() const { return ctx_; }
   int NumNodes() const { return num_nodes_; }
   int Var(int node, int j) const { return kNodeDim * node + j; }

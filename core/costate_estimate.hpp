@@ -9,7 +9,9 @@
 // with w^s the segment's own LGL weights, in the NLP's cost unit per state
 // unit, and a path constraint's multiplier M_k maps to the density
 //   mu(t_k) = M_k / ((tf / 2) W_k).
-// A shared node has an estimate from each side; they differ by the discrete
+// On each segment the estimate is freed of its component along L_N(tau_k),
+// the discrete adjoint's null mode (see the .cpp). A shared node has an
+// estimate from each side; they differ by the discrete
 // adjoint's residual there, and the node takes their mean.
 #pragma once
 

@@ -28,7 +28,7 @@ cavopt_test(core_unit_tests
 cavopt_test(case_tests case/case_spec_test.cpp case/sha256_test.cpp)
 target_link_libraries(case_tests PRIVATE cavopt_case)
 cavopt_test(core_solve_tests core/case_solver_test.cpp core/guidance_simulation_test.cpp
-  core/adaptive_mesh_test.cpp)
+  core/adaptive_mesh_test.cpp core/cost_sensitivity_test.cpp)
 target_link_libraries(core_solve_tests PRIVATE cavopt_case)
 cavopt_test(cli_tests cli/solve_command_test.cpp cli/export_command_test.cpp cli/study_commands_test.cpp
   cli/hardening_test.cpp cli/cluster_commands_test.cpp)

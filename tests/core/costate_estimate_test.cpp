@@ -225,19 +225,27 @@ TEST(CostateEstimate, ErrorFallsAsTheMeshIsRefined) {
   }
 }
 
-// The mapping's sign and weight: a wrong sign or a missing 1/w would put the
-// estimate off by a factor that no tolerance above forgives.
-TEST(CostateEstimate, MapsByMinusMultiplierOverLocalWeight) {
-  const Mesh mesh({0.0, 0.5, 1.0}, {2, 3}, true);
+// The mapping's sign and weight, and the null mode: multipliers
+// Lambda_j = -w_j p(tau_j) map to p itself (p of degree < N has no L_N
+// component), and adding any multiple of w_j L_N(tau_j) changes nothing.
+TEST(CostateEstimate, MapsByMinusMultiplierOverLocalWeightAndDropsTheNullMode) {
+  const Mesh mesh({0.0, 0.5, 1.0}, {2, 3}, false);
   const std::vector<LglGrid> grids = {MakeLglGrid(2), MakeLglGrid(3)};
-  const CostateEstimate e = EstimateCostates(mesh, grids, 2, [](int s, int j, int i) {
-    return (s == 0 && j == 2) ? 3.0 * (i + 1) : (s == 1 && j == 0 ? 1.0 * (i + 1) : 0.5);
-  });
-  EXPECT_DOUBLE_EQ(e.lambda(0, 0), -0.5 / grids[0].weights(0));
-  // Node 2 is shared: the mean of -3/w_2 (segment 0) and -1/w_0 (segment 1).
-  EXPECT_DOUBLE_EQ(e.lambda(2, 1), 0.5 * (-6.0 / grids[0].weights(2) - 2.0 / grids[1].weights(0)));
-  EXPECT_DOUBLE_EQ(e.side_jump(2), std::abs(-6.0 / grids[0].weights(2) + 2.0 / grids[1].weights(0)));
-  EXPECT_EQ(e.side_jump(1), 0.0);
+  // p = 1 + tau on segment 0 (2 at its end), 2 + tau on segment 1 (1 at its start).
+  auto p = [](int s, double tau) { return s == 0 ? 1.0 + tau : 2.0 + tau; };
+  for (double null_mode : {0.0, 7.5}) {
+    const CostateEstimate e = EstimateCostates(mesh, grids, 2, [&](int s, int j, int i) {
+      const LglGrid& g = grids[s];
+      return -g.weights(j) * (i + 1) * p(s, g.tau(j)) + null_mode * g.weights(j) * g.legendre(j);
+    });
+    EXPECT_NEAR(e.lambda(0, 0), 0.0, 1e-12);
+    EXPECT_NEAR(e.lambda(1, 1), 2.0, 1e-12);  // segment 0's midpoint: 2 x (1 + 0)
+    // Node 2 is shared: the mean of 2 (segment 0) and 1 (segment 1), x 2 for state 1.
+    EXPECT_NEAR(e.lambda(2, 1), 3.0, 1e-12);
+    EXPECT_NEAR(e.side_jump(2), 2.0, 1e-12);
+    EXPECT_NEAR(e.lambda(5, 0), 3.0, 1e-12);
+    EXPECT_EQ(e.side_jump(1), 0.0);
+  }
 }
 
 }  // namespace
