@@ -223,6 +223,34 @@ bool ParseParamValue(const ParamInfo& info, const std::string& text, ParamValue*
   return CheckParamValue(info, value, why);
 }
 
+StudyKeyUnit StudyKeyOf(CaseParameter p) {
+  using C = CaseParameter;
+  switch (p) {
+    case C::kK1: return {"k1", 1.0};
+    case C::kK2: return {"k2", 1.0};
+    case C::kK3: return {"k3", 1.0};
+    case C::kQMin: return {"q_min_kpa", 1e3};
+    case C::kHeatLoadMax: return {"heat_load_max_mj_m2", 1e6};
+    case C::kLdMax: return {"ld_max", 1.0};
+    case C::kMass: return {"mass_kg", 1.0};
+    case C::kArea: return {"area_m2", 1.0};
+    case C::kCd0: return {"cd0", 1.0};
+    case C::kKPolar: return {"k_polar", 1.0};
+    case C::kClAlpha: return {"cl_alpha", 1.0};
+    case C::kRho0: return {"rho0_kg_m3", 1.0};
+    case C::kScaleHeight: return {"scale_height_m", 1.0};
+    case C::kAccelMax: return {"accel_max_g", 1.0};
+    case C::kAlphaMax: return {"alpha_max_deg", kRad};
+    case C::kUAlphaMax: return {"u_alpha_max_deg_s", kRad};
+    case C::kUSigmaMax: return {"u_sigma_max_deg_s", kRad};
+    case C::kSpeedF: return {"speed_f_mps", 1.0};
+    case C::kGammaF: return {"gamma_f_deg", kRad};
+    case C::kTfMax: return {"tf_max_s", 1.0};
+    case C::kCount: break;
+  }
+  return {"?", 1.0};
+}
+
 CaseSpec::CaseSpec() {
   for (const ParamInfo& p : CaseParameterTable()) values_.push_back(p.default_value);
 }

@@ -53,6 +53,15 @@ const std::vector<ParamInfo>& CaseParameterTable();
 /// nullptr if no parameter has this name.
 const ParamInfo* FindCaseParameter(std::string_view name);
 
+/// The study-file key of a parameter a sensitivity is given for
+/// (core/cost_sensitivity.hpp), and how many SI units one unit of that key is
+/// (1e3 for q_min_kpa): dJ per key unit = dJ per SI unit x si_per_unit.
+struct StudyKeyUnit {
+  const char* name;
+  double si_per_unit;
+};
+StudyKeyUnit StudyKeyOf(CaseParameter p);
+
 /// Human-readable value, as a study file would write it ("none" if unset).
 std::string FormatParamValue(const ParamValue& v);
 /// Parses text (a CLI flag's value) as a value of the parameter's kind.

@@ -46,8 +46,42 @@ const FieldTable<SolutionRecord>& SolutionFields() {
       MemberField("mesh_tolerance_met", &R::mesh_tolerance_met),
       MemberField("mesh_passes", &R::mesh_passes),
       MemberField("mesh_nodes", &R::mesh_nodes),
+      MemberField("certified", &R::certified),
+      {"certificate",  // NULL, not '', without one
+       [](const R& r) -> FieldValue {
+         if (r.certificate.empty()) return std::monostate{};
+         return r.certificate;
+       },
+       [](R* r, const FieldValue& f) { record_detail::FromField(f, &r->certificate); }},
+      MemberField("hamiltonian_spread", &R::hamiltonian_spread),
+      MemberField("hamiltonian_deviation", &R::hamiltonian_deviation),
+      MemberField("hamiltonian_scale_per_s", &R::hamiltonian_scale_per_s),
+      MemberField("transversality_sigma_f", &R::transversality_sigma_f),
+      MemberField("transversality_v_f", &R::transversality_v_f),
+      MemberField("transversality_initial", &R::transversality_initial),
+      MemberField("breakpoint_jump", &R::breakpoint_jump),
   };
   return fields;
+}
+
+const FieldTable<SensitivityRecord>& SensitivityFields() {
+  using R = SensitivityRecord;
+  static const FieldTable<R> fields = {
+      MemberField("parameter", &R::parameter),
+      MemberField("dj_dp", &R::dj_dp),
+      MemberField("active", &R::active),
+      MemberField("multiplier_sum", &R::multiplier_sum),
+  };
+  return fields;
+}
+
+std::vector<SensitivityRecord> SensitivityRecordsOf(const CaseResult& r) {
+  std::vector<SensitivityRecord> out;
+  for (const CostSensitivity& s : r.sensitivities) {
+    const StudyKeyUnit key = StudyKeyOf(s.parameter);
+    out.push_back({key.name, s.dj_dp * key.si_per_unit, s.active, s.multiplier_sum * key.si_per_unit});
+  }
+  return out;
 }
 
 SolutionRecord SolutionRecordOf(const CaseResult& r) {
@@ -88,6 +122,17 @@ SolutionRecord SolutionRecordOf(const CaseResult& r) {
   s.mesh_tolerance_met = r.mesh_tolerance_met;
   s.mesh_passes = static_cast<int>(r.passes.size());
   s.mesh_nodes = r.IsSolutionUsable() ? r.mesh.NumNodes() : r.nodes;
+  if (const auto& c = r.certificate) {
+    s.certified = c->passed;
+    s.certificate = c->verdict;
+    s.hamiltonian_spread = c->hamiltonian_spread;
+    s.hamiltonian_deviation = c->hamiltonian_deviation;
+    s.hamiltonian_scale_per_s = c->hamiltonian_scale;
+    s.transversality_sigma_f = c->transversality_sigma_f;
+    s.transversality_v_f = c->transversality_v_f;
+    s.transversality_initial = c->transversality_initial;
+    s.breakpoint_jump = c->breakpoint_jump;
+  }
   return s;
 }
 

@@ -57,6 +57,12 @@ struct SolutionRecord {
   bool mesh_tolerance_met = true;
   int mesh_passes = 1;
   int mesh_nodes = 0;
+  // The certificate (schema v8, issue 15); NULL without one.
+  std::optional<bool> certified;
+  std::string certificate;  // the verdict: "pass" or "fail: ..." ("" = none)
+  std::optional<double> hamiltonian_spread, hamiltonian_deviation, hamiltonian_scale_per_s;
+  std::optional<double> transversality_sigma_f, transversality_v_f, transversality_initial;
+  std::optional<double> breakpoint_jump;
 };
 const FieldTable<SolutionRecord>& SolutionFields();
 SolutionRecord SolutionRecordOf(const CaseResult& result);
@@ -84,6 +90,17 @@ struct MeshPassRecord {
 };
 const FieldTable<MeshPassRecord>& MeshPassFields();
 std::vector<MeshPassRecord> MeshPassRecordsOf(const CaseResult& result);
+
+/// A `solution_sensitivity` row: dJ/dp for one case parameter, under its
+/// study-file name and per unit of it (dJ/dq_min per kPa for q_min_kpa).
+struct SensitivityRecord {
+  std::string parameter;
+  double dj_dp = 0;
+  int active = 0;             // constraints of this bound that hold
+  double multiplier_sum = 0;  // their share of dj_dp
+};
+const FieldTable<SensitivityRecord>& SensitivityFields();
+std::vector<SensitivityRecord> SensitivityRecordsOf(const CaseResult& result);
 
 /// A `guidance_run` row: how a closed-loop flight ended (SI; NULL reads as NaN).
 struct FlightRecord {

@@ -64,6 +64,17 @@ nlohmann::json SummaryJson(const CavParameters& p, const CaseResult& r) {
       {"k_polar", p.model.k_polar},
       {"branch", p.branch == BankBranch::kNegative ? "negative" : "positive"}};
   j["stages"] = StagesJson(r);
+  // dJ/dp per unit of each study-file key (issue 15); with its bound's
+  // active constraints where the key is a bound.
+  json sens = json::object(), active = json::object();
+  for (const SensitivityRecord& sr : SensitivityRecordsOf(r)) {
+    sens[sr.parameter] = std::isfinite(sr.dj_dp) ? json(sr.dj_dp) : json(nullptr);
+    if (sr.active > 0) active[sr.parameter] = {{"constraints", sr.active}, {"multiplier_sum", sr.multiplier_sum}};
+  }
+  if (!sens.empty()) {
+    j["sensitivities"] = sens;
+    j["active_bounds"] = active;
+  }
   if (r.guess)
     j["guess"] = {{"miss_km", r.guess->miss_m / 1e3},
                   {"impact_speed_mps", r.guess->impact_speed},

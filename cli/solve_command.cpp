@@ -118,7 +118,7 @@ int Run(const SolveArgs& a) {
   }
   if (!a.csv_file.empty() && r.trajectory) {
     std::ofstream f(a.csv_file);
-    WriteCsv(f, MakeNodeTable(p, *r.trajectory));
+    WriteCsv(f, MakeNodeTable(p, *r.trajectory, r.certificate ? &*r.certificate : nullptr));
     if (!f) {
       std::cerr << "cavopt solve: cannot write " << a.csv_file << "\n";
       return 2;

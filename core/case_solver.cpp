@@ -42,6 +42,10 @@ bool CaseSolver::Options::IsValid(std::string* why) const {
   if (!mesh.IsValid(why)) return false;
   if (!ipopt.IsValid(why)) return false;
   if (!guess.IsValid(why)) return false;
+  if (!certificate.IsValid(why)) {
+    if (why) *why = "certificate." + *why;
+    return false;
+  }
   for (int m : ladder)
     if (m < 3) {
       if (why) *why = "ladder: node counts must be >= 3";
@@ -65,6 +69,16 @@ CaseSeed CaseResult::AsSeed(const CavParameters& params) const {
 }
 
 namespace {
+// The certificate and sensitivities of the solution in r->summary (issue 15).
+void Certify(const SolutionCertificate::Options& options, const CavTranscription& to,
+             CaseResult* r) {
+  const IpoptSolver::Summary& s = r->summary;
+  if (!s.IsSolutionUsable() || s.lambda.size() != to.NumConstraints()) return;
+  const StartPoint point{s.x, s.lambda, s.z_lo, s.z_up};
+  r->certificate = CertifySolution(options, to, point);
+  r->sensitivities = CostSensitivities(to, point);
+}
+
 CaseResult AdoptUnguarded(const CavParameters& params, const Mesh& mesh,
                           const StartPoint& solution, const std::string& source,
                           const std::optional<ReportedFigures>& reported) {
@@ -95,6 +109,7 @@ CaseResult AdoptUnguarded(const CavParameters& params, const Mesh& mesh,
   }
   r.trajectory = to.Decode(s.x);
   r.metrics = ComputeMetrics(to, s.x);
+  Certify({}, to, &r);
   r.mesh_errors = EstimateMeshError(to, s.x);
   r.stages.push_back({r.nodes, mesh.NumSegments(), s.status, 0, 0.0, s.objective});
   r.total_seconds = Since(t0);
@@ -176,6 +191,7 @@ void SolveOnMesh(const CaseSolver::Options& options, const CavParameters& params
   if (r->summary.x.size() == to.NumVariables()) {
     r->trajectory = to.Decode(r->summary.x);
     r->metrics = ComputeMetrics(to, r->summary.x);
+    Certify(options.certificate, to, r);
     r->mesh_errors = std::move(kept_errors);  // the kept pass's estimate
   }
   r->mesh_tolerance_met =
@@ -323,6 +339,13 @@ std::string CaseResult::Report() const {
   s << line;
   std::snprintf(line, sizeof line, "%-22s %.1f km\n", "Max crosstrack", m.max_crosstrack_km);
   s << line;
+  if (certificate) {
+    std::snprintf(line, sizeof line, "%-22s %s (H spread %.2e, transversality %.2e)\n",
+                  "Certificate", certificate->passed ? "pass" : "fail",
+                  certificate->hamiltonian_spread, certificate->MaxTransversality());
+    s << line;
+    if (!certificate->passed) s << "  " << certificate->verdict << "\n";
+  }
   if (verification) {
     std::snprintf(line, sizeof line, "%-22s e_pos %.3f m, e_speed %.3f m/s (impact %.2f s)\n",
                   "RK4 verification", verification->e_pos_m, verification->e_speed_mps,

@@ -11,12 +11,14 @@
 #include <vector>
 
 #include "core/cav_parameters.hpp"
+#include "core/cost_sensitivity.hpp"
 #include "core/derived_outputs.hpp"
 #include "core/initial_guess.hpp"
 #include "core/ipopt_solver.hpp"
 #include "core/mesh.hpp"
 #include "core/mesh_refinement.hpp"
 #include "core/rk4_propagator.hpp"
+#include "core/solution_certificate.hpp"
 
 namespace cavopt {
 
@@ -65,6 +67,10 @@ struct CaseResult {
   std::optional<LglTrajectory> trajectory;
   SolutionMetrics metrics;
   std::optional<Verification> verification;
+  /// The optimality evidence and dJ/dp (issue 15), for a usable solution
+  /// with multipliers.
+  std::optional<SolutionCertificate> certificate;
+  std::vector<CostSensitivity> sensitivities;
   double total_seconds = 0.0;  // guess + all stages + verification
   std::string seed_source;     // "guess" or "seed(M=...)"
 
@@ -115,7 +121,8 @@ struct CaseSolver {
     /// worse answer is simply not kept and the seed's mesh keeps its skips.
     bool start_on_seed_mesh = false;
     bool verify = false;
-    PropagationOptions verification;  // h = 0.001 s by default (spec §8)
+    PropagationOptions verification;
+    SolutionCertificate::Options certificate;  // h = 0.001 s by default (spec §8)
     bool IsValid(std::string* why) const;
   };
 };

@@ -4,6 +4,7 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace cavopt {
 
@@ -60,12 +61,28 @@ std::vector<std::string> NodeTableColumns() {
           "sigma_deg",    "u_alpha_deg_s", "u_sigma_deg_s", "altitude_km",
           "speed_mps",    "gamma_deg",     "q_kpa",         "qdot_w_m2",
           "heat_load_mj_m2", "accel_g",    "energy_gj",     "downtrack_km",
-          "crosstrack_km", "crosstrack_signed_km", "segment"};
+          "crosstrack_km", "crosstrack_signed_km", "segment",
+          "lambda_x_per_m", "lambda_y_per_m", "lambda_z_per_m",
+          "lambda_vx_per_mps", "lambda_vy_per_mps", "lambda_vz_per_mps",
+          "lambda_alpha_per_rad", "lambda_sigma_per_rad",
+          "mu_radius_per_m_s", "mu_speed_per_mps_s", "mu_q_per_pa_s", "mu_accel_per_g_s",
+          "hamiltonian_per_s"};
 }
 
 namespace {
 constexpr int kHeatLoadColumn = 16;
 constexpr int kSegmentColumn = 22;
+constexpr int kCostateColumn = 23;  // 8 costates, 4 path multipliers, H
+
+void FillCertificateColumns(const SolutionCertificate* c, NodeTable* t) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const int m = static_cast<int>(t->rows.rows());
+  t->rows.rightCols(kStateDim + kNumPath + 1).setConstant(nan);
+  if (!c || c->costate.rows() != m) return;
+  t->rows.middleCols(kCostateColumn, kStateDim) = c->costate;
+  t->rows.middleCols(kCostateColumn + kStateDim, kNumPath) = c->path_multiplier;
+  t->rows.col(kCostateColumn + kStateDim + kNumPath) = c->hamiltonian;
+}
 
 // Every column but the heat load (an integral, filled by the caller).
 template <typename Row>
@@ -93,7 +110,8 @@ void FillPointColumns(Row row, double t, const NodeVector& v, const ModelConstan
 }
 }  // namespace
 
-NodeTable MakeNodeTable(const CavParameters& params, const LglTrajectory& tr) {
+NodeTable MakeNodeTable(const CavParameters& params, const LglTrajectory& tr,
+                        const SolutionCertificate* certificate) {
   NodeTable t;
   t.columns = NodeTableColumns();
   const int m = tr.NumNodes();
@@ -115,6 +133,7 @@ NodeTable MakeNodeTable(const CavParameters& params, const LglTrajectory& tr) {
     t.rows.col(kHeatLoadColumn).segment(o, n + 1) = (q.array() + start) / 1e6;
     start += q(n);
   }
+  FillCertificateColumns(certificate, &t);
   return t;
 }
 
@@ -134,6 +153,7 @@ NodeTable MakeSampleTable(const CavParameters& params, const LglTrajectory& tr,
     t.rows(i, kHeatLoadColumn) = heat.Component(tau, 0);
     t.rows(i, kSegmentColumn) = tr.mesh().SegmentAt(std::clamp(tau, -1.0, 1.0));
   }
+  FillCertificateColumns(nullptr, &t);
   return t;
 }
 

@@ -9,6 +9,7 @@
 
 #include "core/cav_parameters.hpp"
 #include "core/cav_transcription.hpp"
+#include "core/solution_certificate.hpp"
 #include "core/trajectory.hpp"
 
 namespace cavopt {
@@ -29,12 +30,18 @@ struct NodeTable {
   Eigen::MatrixXd rows;              // one row per node
   int Column(const std::string& name) const;  // -1 if absent
 };
-/// The node table's column names, in order.
+/// The node table's column names, in order. The last 13 are the
+/// certificate's (issue 15): the costates lambda_x_per_m ... lambda_sigma_per_rad
+/// (J per unit of the state), the path multipliers mu_radius_per_m_s ...
+/// mu_accel_per_g_s (J per unit of the constraint per second, Ipopt's sign)
+/// and hamiltonian_per_s; NaN without a certificate.
 std::vector<std::string> NodeTableColumns();
-NodeTable MakeNodeTable(const CavParameters& params, const LglTrajectory& trajectory);
+NodeTable MakeNodeTable(const CavParameters& params, const LglTrajectory& trajectory,
+                        const SolutionCertificate* certificate = nullptr);
 /// The same columns at arbitrary times (clamped to [0, tf]): state and
 /// control by barycentric interpolation, the derived outputs recomputed from
-/// them, the heat load interpolated from its node values.
+/// them, the heat load interpolated from its node values; the certificate's
+/// columns NaN (they exist at the nodes only).
 NodeTable MakeSampleTable(const CavParameters& params, const LglTrajectory& trajectory,
                           const Eigen::VectorXd& times);
 /// Altitude |r| - Re of a state [m].

@@ -19,12 +19,16 @@
 namespace cavopt {
 
 struct SolutionCertificate {
-  /// The verdict's thresholds.
+  /// The verdict's thresholds. Measured on the nominal case: adaptive meshes
+  /// (zero mode) reach spreads of 2e-4 to 9e-4 and transversality residuals
+  /// below 1e-3; the thesis's global segment 0.03 (M = 100) and 0.10 (M = 50),
+  /// with end-point costates off by 0.2 to 0.8 (the LGL end-point estimates;
+  /// Garg et al. 2010), so it fails, as it should.
   struct Options {
     /// Largest (max H - min H) / Hamiltonian scale (see below).
-    double max_hamiltonian_spread = 0.05;
+    double max_hamiltonian_spread = 0.01;
     /// Largest relative residual of a transversality condition.
-    double max_transversality = 0.05;
+    double max_transversality = 0.01;
     bool IsValid(std::string* why) const;
   };
 

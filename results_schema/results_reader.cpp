@@ -177,6 +177,10 @@ std::vector<MeshPassRecord> ResultsReader::MeshPasses(int64_t job_id) const {
   return ReadRecords(db_, "mesh_pass", job_id, MeshPassFields(), "pass");
 }
 
+std::vector<SensitivityRecord> ResultsReader::Sensitivities(int64_t job_id) const {
+  return ReadRecords(db_, "solution_sensitivity", job_id, SensitivityFields(), "position");
+}
+
 namespace {
 // The four vectors of a stored NLP point, from the statement's first columns.
 StartPoint PointOfRow(Statement& s) {

@@ -77,6 +77,9 @@ class ResultsReader {
   std::optional<Mesh> SolutionMesh(int64_t job_id) const;
   /// The refinement passes of the job's stored solution, in order.
   std::vector<MeshPassRecord> MeshPasses(int64_t job_id) const;
+  /// dJ/dp of the job's stored solution per study-file key (schema v8; empty
+  /// for a solution stored before it or without multipliers).
+  std::vector<SensitivityRecord> Sensitivities(int64_t job_id) const;
   /// The stored NLP solution, for warm starts.
   std::optional<StartPoint> NlpPoint(int64_t job_id) const;
   /// One of the job's solutions as it was when attempt `attempt` found it

@@ -102,7 +102,11 @@ void ResultsWriter::WriteSolution(int64_t job_id, const CavParameters& params,
   InsertRecord(db_, "solution", job_id, SolutionFields(), SolutionRecordOf(r));
   InsertRecords(db_, "mesh_segment", "segment", job_id, SegmentFields(), SegmentRecordsOf(r));
   InsertRecords(db_, "mesh_pass", "pass", job_id, MeshPassFields(), MeshPassRecordsOf(r));
-  if (r.trajectory) WriteTable("node", "k", job_id, MakeNodeTable(params, *r.trajectory));
+  InsertRecords(db_, "solution_sensitivity", "position", job_id, SensitivityFields(),
+                SensitivityRecordsOf(r));
+  if (r.trajectory)
+    WriteTable("node", "k", job_id,
+               MakeNodeTable(params, *r.trajectory, r.certificate ? &*r.certificate : nullptr));
   if (r.verification && r.verification->samples)
     WriteTable("sample", "i", job_id, MakePropagatedTable(params, *r.verification->samples));
   const IpoptSolver::Summary& su = r.summary;

@@ -76,12 +76,32 @@ TEST(ResultsWriter, StoredCaseReadsBackBitForBit) {
                       {*s->e_speed_mps, c.result.verification->e_speed_mps}})
     EXPECT_TRUE(SameBits(x, y)) << x << " vs " << y;
   EXPECT_TRUE(s->converged);
+  // The certificate and every sensitivity, under the study-file names.
+  ASSERT_TRUE(c.result.certificate);
+  EXPECT_EQ(s->certificate, c.result.certificate->verdict);
+  ASSERT_TRUE(s->certified && s->hamiltonian_spread);
+  EXPECT_EQ(*s->certified, c.result.certificate->passed);
+  EXPECT_TRUE(SameBits(*s->hamiltonian_spread, c.result.certificate->hamiltonian_spread));
+  const std::vector<SensitivityRecord> sens = r.Sensitivities(job);
+  ASSERT_EQ(sens.size(), size_t(CaseParameter::kCount));
+  for (size_t i = 0; i < sens.size(); ++i) {
+    const CostSensitivity& cs = c.result.sensitivities[i];
+    const StudyKeyUnit key = StudyKeyOf(cs.parameter);
+    EXPECT_EQ(sens[i].parameter, key.name);
+    EXPECT_TRUE(SameBits(sens[i].dj_dp, cs.dj_dp * key.si_per_unit)) << key.name;
+    EXPECT_EQ(sens[i].active, cs.active) << key.name;
+    EXPECT_NE(FindCaseParameter(key.name), nullptr) << key.name;  // a real study-file key
+  }
   EXPECT_EQ(s->iterations, c.result.summary.iterations);
   EXPECT_EQ(s->ipopt_status, c.result.summary.ipopt_status);
 
   const NodeTable stored = r.Nodes(job);
-  const NodeTable made = MakeNodeTable(c.spec.Parameters(), *c.result.trajectory);
+  ASSERT_TRUE(c.result.certificate);  // its costates and H are stored with the nodes
+  const NodeTable made =
+      MakeNodeTable(c.spec.Parameters(), *c.result.trajectory, &*c.result.certificate);
   ASSERT_EQ(stored.columns, made.columns);
+  ASSERT_TRUE(std::isfinite(stored.rows(3, stored.Column("hamiltonian_per_s"))));
+  ASSERT_TRUE(std::isfinite(stored.rows(3, stored.Column("lambda_vx_per_mps"))));
   ASSERT_EQ(stored.rows.rows(), 25);
   for (Eigen::Index i = 0; i < made.rows.size(); ++i)
     ASSERT_TRUE(SameBits(stored.rows.data()[i], made.rows.data()[i])) << i;
