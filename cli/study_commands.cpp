@@ -224,6 +224,14 @@ int Status(const std::string& db) {
                 " expected direction%s\n",
                 trends.sweeps, trends.pairs, trends.flags.size(), trends.flags.empty() ? "" : ":");
     for (const TrendFlag& f : trends.flags) std::cout << "  " << f.ToString() << "\n";
+    if (!trends.sensitivities.empty()) {
+      std::printf("sensitivity checks: %zu case(s), dJ/dp against the neighbours' secant; %d"
+                  " disagree (other sign, or more than a factor 2)%s\n",
+                  trends.sensitivities.size(), trends.SensitivityDisagreements(),
+                  trends.SensitivityDisagreements() ? ":" : "");
+      for (const SensitivityComparison& c : trends.sensitivities)
+        if (!c.agrees) std::cout << "  " << c.ToString() << "\n";
+    }
     Statement runs = d.Prepare(
         "SELECT run_id, started_at, coalesce(finished_at, '-'), outcome, jobs_done, jobs_failed"
         " FROM run ORDER BY run_id DESC LIMIT 5");

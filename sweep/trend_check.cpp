@@ -49,9 +49,41 @@ std::string TrendFlag::ToString() const {
   return b;
 }
 
+std::string SensitivityComparison::ToString() const {
+  char b[320];
+  std::snprintf(b, sizeof b, "%s: %s = %g (job %lld): dJ/dp %.4g, neighbours' secant %.4g%s",
+                study.c_str(), parameter.c_str(), value, (long long)job, dj_dp, secant,
+                agrees ? "" : ": disagree");
+  return b;
+}
+
+int TrendReport::SensitivityDisagreements() const {
+  int n = 0;
+  for (const SensitivityComparison& s : sensitivities) n += s.agrees ? 0 : 1;
+  return n;
+}
+
+namespace {
+bool Agree(double a, double b, double negligible) {
+  if (std::abs(a) <= negligible && std::abs(b) <= negligible) return true;
+  if (a * b <= 0.0) return false;
+  const double r = a / b;
+  return r >= 0.5 && r <= 2.0;
+}
+
+// The case's stored dJ/dp for `parameter`, if any.
+std::optional<double> StoredSensitivity(const ResultsReader& reader, int64_t job,
+                                        const std::string& parameter) {
+  for (const SensitivityRecord& s : reader.Sensitivities(job))
+    if (s.parameter == parameter && std::isfinite(s.dj_dp)) return s.dj_dp;
+  return std::nullopt;
+}
+}  // namespace
+
 TrendReport CheckTrends(const ResultsReader& reader, double tolerance) {
   TrendReport report;
   std::set<std::tuple<std::string, int64_t, int64_t>> seen;
+  std::set<std::pair<std::string, int64_t>> compared;
   Statement studies = reader.db().Prepare("SELECT study_id, name FROM study ORDER BY study_id");
   while (studies.Step()) {
     const std::string name = studies.Text(1);
@@ -96,6 +128,19 @@ TrendReport CheckTrends(const ResultsReader& reader, double tolerance) {
         if (const auto v = Numeric(c->spec, param)) line.emplace_back(*v, c);
       std::sort(line.begin(), line.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
       if (line.size() < 2) continue;
+      const bool has_sensitivities = reader.db().UserVersion() >= 8;
+      for (size_t i = 0; has_sensitivities && i < line.size(); ++i) {
+        const size_t lo = i == 0 ? 0 : i - 1, hi = i + 1 == line.size() ? i : i + 1;
+        const double plo = line[lo].first, phi = line[hi].first;
+        if (!std::isfinite(plo) || !std::isfinite(phi) || !std::isfinite(line[i].first)) continue;
+        const Case& c = *line[i].second;
+        const std::optional<double> d = StoredSensitivity(reader, c.job, param);
+        if (!d || !compared.insert({param, c.job}).second) continue;  // an including study's repeat
+        SensitivityComparison cmp{name, param, line[i].first, c.job, c.J, *d, 0.0, false};
+        cmp.secant = (line[hi].second->J - line[lo].second->J) / (phi - plo);
+        cmp.agrees = Agree(cmp.dj_dp, cmp.secant, 1e-6 * std::abs(c.J) / std::max(std::abs(cmp.value), 1e-300));
+        report.sensitivities.push_back(cmp);
+      }
       ++report.sweeps;
       for (size_t i = 1; i < line.size(); ++i) {
         const Case& a = *line[i - 1].second;

@@ -5,6 +5,8 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <map>
+#include <tuple>
 
 #include "results_schema/results_writer.hpp"
 
@@ -69,6 +71,54 @@ TEST(TrendCheck, FlagsThePairsThatMoveAgainstTheExpectedDirection) {
   EXPECT_DOUBLE_EQ(t.flags[1].from_value, 1600.0);
   EXPECT_DOUBLE_EQ(t.flags[1].to_value, 2000.0);
   EXPECT_NE(t.flags[1].ToString().find("1600 -> 2000"), std::string::npos) << t.flags[1].ToString();
+  std::filesystem::remove_all(dir);
+}
+
+// Each case's stored dJ/dp against its neighbours' secant: the middle one has
+// the wrong sign (as a case on another local optimum would), the ends agree.
+TEST(TrendCheck, SetsEachSensitivityAgainstTheNeighboursSecant) {
+  const auto dir = std::filesystem::temp_directory_path() / ("cavopt-sens-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string db = (dir / "r.db").string();
+  std::map<double, int64_t> job_of;
+  {
+    ResultsWriter w(db);
+    const int64_t study = w.AddStudy({"s", "", "s.toml", "text"});
+    int position = 0;
+    for (auto [q_kpa, J, dj_per_kpa] : {std::tuple{11.97, 0.0045, 4.0e-5},
+                                        {23.94, 0.0050, -7.0e-5},
+                                        {35.91, 0.0062, 1.1e-4}}) {
+      CaseSpec spec;
+      std::string why;
+      EXPECT_TRUE(spec.Set("q_min_kpa", q_kpa, &why)) << why;
+      const int64_t job = w.AddJob(spec);
+      job_of[q_kpa] = job;
+      w.LinkJob(study, job, position++);
+      CaseResult r;
+      r.nodes = 100;
+      r.mesh = Mesh::Single(99);
+      r.summary.status = SolveStatus::kConverged;
+      r.sensitivities.push_back({CaseParameter::kQMin, dj_per_kpa / 1e3, 0, 0.0});  // per Pa
+      w.RecordResult(job, spec, r);
+      w.db().Prepare("UPDATE solution SET cost_J = ? WHERE job_id = ?").Bind(1, J).Bind(2, job).Run();
+    }
+  }
+  const ResultsReader r(db);
+  const TrendReport t = CheckTrends(r);
+  ASSERT_EQ(t.sensitivities.size(), 3u);
+  EXPECT_EQ(t.SensitivityDisagreements(), 1);
+  for (const SensitivityComparison& c : t.sensitivities) {
+    EXPECT_EQ(c.parameter, "q_min_kpa");
+    if (c.value == 23.94) {
+      EXPECT_FALSE(c.agrees);
+      EXPECT_EQ(c.job, job_of[23.94]);
+      EXPECT_NEAR(c.secant, (0.0062 - 0.0045) / (35.91 - 11.97), 1e-15);
+      EXPECT_NEAR(c.dj_dp, -7.0e-5, 1e-18);
+    } else {
+      EXPECT_TRUE(c.agrees) << c.ToString();
+    }
+  }
   std::filesystem::remove_all(dir);
 }
 
