@@ -6,7 +6,8 @@
 
 Each table of the document that follows a heading naming a study file
 (`studies/....toml`) is compared, cell by cell as printed, with the table
-scripts/tables.py makes of that study from the databases; the columns that
+scripts/tables.py makes of that study from the databases (its sensitivity
+table where the heading says "sensitivities"); the columns that
 measure the machine rather than the answer (iterations, solve time) are left
 out. Prints every disagreement; exit status 1 if there is one, 2 if a study
 of the document is in none of the databases.
@@ -25,15 +26,18 @@ MACHINE = {"iterations", "solve [s]"}
 
 
 def parse_tables(text, spans=None):
-    """[(study file, header, rows)] for each table after a heading naming a
-    study file; with `spans`, also their (first, end) line numbers."""
-    out, study, lines = [], None, text.splitlines()
+    """[(study file, kind, header, rows)] for each table after a heading
+    naming a study file (kind "sensitivity" where the heading says
+    "sensitivities", else "study"); with `spans`, also their (first, end)
+    line numbers."""
+    out, study, kind, lines = [], None, "study", text.splitlines()
     i = 0
     while i < len(lines):
         line = lines[i]
         if line.startswith("#"):
             m = re.search(r"`(studies/[^`]+\.toml)`", line)
             study = m.group(1) if m else None
+            kind = "sensitivity" if "sensitivities" in line.lower() else "study"
         elif line.startswith("|") and study and i + 1 < len(lines) and lines[i + 1].startswith("|-"):
             header = [c.strip() for c in line.strip("|").split("|")]
             first, i = i, i + 2
@@ -41,7 +45,7 @@ def parse_tables(text, spans=None):
             while i < len(lines) and lines[i].startswith("|"):
                 rows.append([c.strip() for c in lines[i].strip("|").split("|")])
                 i += 1
-            out.append((study, header, rows))
+            out.append((study, kind, header, rows))
             if spans is not None:
                 spans.append((first, i))
             study = None  # one table per heading
@@ -68,18 +72,18 @@ def main():
         db.row_factory = sqlite3.Row
         dbs.append(db)
     problems, missing, checked = [], [], 0
-    for n, (study_file, header, rows) in enumerate(doc):
+    for n, (study_file, kind, header, rows) in enumerate(doc):
         with open(os.path.join(args.root, study_file), "rb") as f:
             name = tomllib.load(f)["study"]["name"]
         fresh = ""
         for db in dbs:
-            fresh = tables.study_table(db, name)
+            fresh = (tables.sensitivity_table if kind == "sensitivity" else tables.study_table)(db, name)
             if fresh:
                 break
         if not fresh:
             missing.append(name)
             continue
-        (_, fresh_header, fresh_rows), = parse_tables(f"# `{study_file}`\n" + fresh)
+        (_, _, fresh_header, fresh_rows), = parse_tables(f"# `{study_file}`\n" + fresh)
         if args.write:
             first, end = spans[n]
             table = [l for l in fresh.splitlines() if l.startswith("|")]

@@ -102,6 +102,24 @@ def panel_plot(traj, labels, panels, title, path, written):
     save(fig, path, written)
 
 
+def tangent_marks(ax, cases, column, finite):
+    """A short tangent at each case with the slope dJ/dp of its certificate
+    (solution_sensitivity, schema v8): where it leaves the curve, the case
+    or a neighbour sits on another local optimum."""
+    if not finite or "dj_dp" not in cases[0]:
+        return
+    span = (finite[-1][0] - finite[0][0]) or 1.0
+    first = True
+    for x in cases:
+        if x[column] is None or x.get("dj_dp") is None:
+            continue
+        dx = 0.12 * span
+        xs = [x[column] - dx, x[column] + dx]
+        ax.plot(xs, [x["cost_J"] - x["dj_dp"] * dx, x["cost_J"] + x["dj_dp"] * dx], "-",
+                color="tab:red", lw=1.2, alpha=0.8, label="dJ/dp (envelope theorem)" if first else None)
+        first = False
+
+
 def cost_plot(cases, params, study, path, written):
     fig, ax = plt.subplots(figsize=(7, 4.5))
     if len(params) > 1 and all(p[0] in ("k1", "k2", "k3") for p in params):
@@ -120,6 +138,7 @@ def cost_plot(cases, params, study, path, written):
         pts = sorted((x[c] if x[c] is not None else float("inf"), x["cost_J"]) for x in cases)
         finite = [p for p in pts if p[0] != float("inf")]
         ax.plot([p[0] for p in finite], [p[1] for p in finite], "o-", label="optimum J")
+        tangent_marks(ax, cases, c, finite)
         if len(finite) < len(pts):
             ax.axhline(pts[-1][1], ls="--", color="gray", label=f"{name} = none")
         ax.set_xlabel(f"{name}{' [' + unit.strip() + ']' if unit else ''}")
@@ -163,6 +182,12 @@ def study_figures(cavopt, db, conn, study, out, dt, written):
     if not cases:
         return
     params = swept(cases)
+    if len(params) == 1 and conn.execute(
+            "SELECT count(*) FROM sqlite_schema WHERE name = 'solution_sensitivity'").fetchone()[0]:
+        for x in cases:  # the slope along the swept parameter, per its unit
+            row = conn.execute("SELECT dj_dp FROM solution_sensitivity WHERE job_id = ? AND"
+                               " parameter = ?", (x["job_id"], params[0][0])).fetchone()
+            x["dj_dp"] = row[0] if row else None
     labels = {c["job_id"]: legend_label(c, params) for c in cases}
     csv_dir = os.path.join(out, "csv")
     os.makedirs(csv_dir, exist_ok=True)

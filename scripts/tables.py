@@ -88,6 +88,40 @@ def study_table(db, study):
     return "\n".join(out) + "\n"
 
 
+def sensitivity_table(db, study):
+    """dJ/dp of each case of a one-parameter sweep (the envelope theorem's,
+    stored with the solution, per unit of the swept key) against the secant
+    through its neighbours, with the certificate's verdict (issue 15)."""
+    if not db.execute("SELECT count(*) FROM sqlite_schema WHERE name = 'solution_sensitivity'").fetchone()[0]:
+        return ""
+    rows = db.execute(
+        "SELECT * FROM study_summary WHERE study = ? AND converged ORDER BY position", (study,)).fetchall()
+    swept = [(c, h) for c, h in swept_columns(rows) if c != "nodes"] if rows else []
+    if len(swept) != 1:
+        return ""
+    (col, head), = swept
+    line = sorted((r[col], r) for r in rows if r[col] is not None)
+    if len(line) < 2:
+        return ""
+    header = [head, "J", "dJ/dp", "neighbours' secant", "ratio", "active", "H spread", "certificate"]
+    out = ["| " + " | ".join(header) + " |", "|" + "|".join(["---:"] * len(header)) + "|"]
+    for i, (value, r) in enumerate(line):
+        lo, hi = line[max(i - 1, 0)], line[min(i + 1, len(line) - 1)]
+        secant = (hi[1]["cost_J"] - lo[1]["cost_J"]) / (hi[0] - lo[0])
+        s = db.execute("SELECT dj_dp, active FROM solution_sensitivity WHERE job_id = ? AND parameter = ?",
+                       (r["job_id"], col)).fetchone()
+        c = db.execute("SELECT certified, hamiltonian_spread FROM solution WHERE job_id = ?",
+                       (r["job_id"],)).fetchone()
+        dj = s[0] if s else None
+        ratio = dj / secant if dj is not None and secant != 0 else None
+        verdict = "—" if c[0] is None else ("pass" if c[0] else "fail")
+        out.append("| " + " | ".join([f"{value:g}", fmt(r["cost_J"], "{:.6g}"), fmt(dj, "{:.4g}"),
+                                       fmt(secant, "{:.4g}"), fmt(ratio, "{:.3f}"),
+                                       fmt(s[1] if s else None, "{:d}"), fmt(c[1], "{:.1e}"),
+                                       verdict]) + " |")
+    return "\n".join(out) + "\n"
+
+
 GUIDANCE = [("e_pos_m", "e_pos [m]", "{:.1f}"), ("e_speed_mps", "e_speed [m/s]", "{:.2f}"),
             ("t_closed_loop_s", "T_CL [s]", "{:.0f}"), ("t_open_loop_s", "T_OL [s]", "{:.1f}"),
             ("dtf_s", "ΔTf [s]", "{:.2f}"), ("cycles", "cycles", "{:d}"),
@@ -179,6 +213,10 @@ def main():
             continue
         print(f"### Study `{name}`" + (f": {desc[0]}" if desc and desc[0] else "") + "\n")
         print(table)
+        sens = sensitivity_table(db, name)
+        if sens:
+            print(f"#### Sensitivities of `{name}`: dJ/dp against the neighbours' secant\n")
+            print(sens)
         wrote = True
     if not wrote:
         sys.exit(f"no solved study in {args.db}")
