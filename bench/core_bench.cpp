@@ -11,7 +11,9 @@
 #include "core/rk4_propagator.hpp"
 #include "core/case_solver.hpp"
 #include "core/cav_transcription.hpp"
+#include "core/cost_sensitivity.hpp"
 #include "core/deadline_runner.hpp"
+#include "core/solution_certificate.hpp"
 #include "bench/guidance_leg.hpp"
 
 namespace cavopt {
@@ -118,6 +120,25 @@ void BM_GuidanceCycleN50(benchmark::State& state) {
   }
   state.counters["ipopt_iterations"] = iterations;
 }
+
+// The certificate and the sensitivities of a solved case (issue 15), what
+// every SolveCase adds to its solve: Arg = nodes.
+void BM_CertificateAndSensitivities(benchmark::State& state) {
+  const CavParameters p;
+  const int nodes = static_cast<int>(state.range(0));
+  const CaseResult r = SolveCase(CaseSolver::Options{}, p, nodes);
+  if (!r.Converged()) {
+    state.SkipWithError("solve did not converge");
+    return;
+  }
+  const CavTranscription nlp(p, r.mesh);
+  const StartPoint point{r.summary.x, r.summary.lambda, r.summary.z_lo, r.summary.z_up};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(CertifySolution({}, nlp, point));
+    benchmark::DoNotOptimize(CostSensitivities(nlp, point));
+  }
+}
+BENCHMARK(BM_CertificateAndSensitivities)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
 
 BENCHMARK(BM_ColdSolveN100)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_WarmQminN100)->Unit(benchmark::kSecond)->Iterations(1);
