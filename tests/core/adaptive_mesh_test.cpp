@@ -157,6 +157,12 @@ TEST_P(NominalAdaptive, ReachesTheGlobalOptimumAndVerifies) {
   EXPECT_TRUE(r.verification->impacted);
   EXPECT_LE(r.verification->e_pos_m, e_pos_max) << r.Report();
   EXPECT_LE(r.verification->e_speed_mps, 1.0);
+  // The optimality conditions of the continuous problem hold too (issue 15):
+  // H constant (zero, tf free) and the transversality conditions, within
+  // the certificate's 0.01.
+  ASSERT_TRUE(r.certificate);
+  EXPECT_TRUE(r.certificate->passed) << r.certificate->Report();
+  EXPECT_NEAR(r.certificate->hamiltonian_target, 0.0, 1e-9);  // the tf bound does not hold
 }
 
 INSTANTIATE_TEST_SUITE_P(Tolerances, NominalAdaptive,
