@@ -66,7 +66,9 @@ SolutionCertificate CertifySolution(const SolutionCertificate::Options& options,
   c.hamiltonian.resize(m);
   for (int k = 0; k < m; ++k) {
     const NodeValues<double> n = EvaluateNode(nlp.NodeVars(z, k), nlp.context());
-    double h = n.integrand, size = std::abs(n.integrand);
+    // The heat-load row adjoins its integrand with a constant multiplier.
+    const double heat = point.lambda(nlp.HeatRow()) * n.heat_rate;
+    double h = n.integrand + heat, size = std::abs(n.integrand) + std::abs(heat);
     for (int i = 0; i < kStateDim; ++i) {
       h += lam(k, i) * n.f[i];
       size += std::abs(lam(k, i) * n.f[i]);

@@ -37,9 +37,12 @@ struct SolutionCertificate {
   /// per second: per m, per m/s, per Pa, per g0). Ipopt's sign: > 0 where the
   /// upper bound holds, < 0 where the lower one does, 0 when inactive.
   Eigen::MatrixXd path_multiplier;
-  Eigen::VectorXd hamiltonian;      // [node] H = g + lambda' f [J/s]
+  /// [node] H = g + nu_Q Qdot + lambda' f [J/s], nu_Q the heat-load row's
+  /// multiplier (0 unless the limit holds).
+  Eigen::VectorXd hamiltonian;
   /// The size of the terms that must cancel in H, max over the nodes of
-  /// |g| + sum_i |lambda_i f_i| [J/s]: what the spread is measured against.
+  /// |g| + |nu_Q Qdot| + sum_i |lambda_i f_i| [J/s]: what the spread is
+  /// measured against.
   double hamiltonian_scale = 0.0;
   /// What H must equal along the optimum: 0 with tf free, minus the tf
   /// bound's multiplier when that bound holds [J/s].

@@ -169,5 +169,21 @@ INSTANTIATE_TEST_SUITE_P(Tolerances, NominalAdaptive,
                          ::testing::Values(Accuracy{1e-5, 10.0, 12}, Accuracy{1e-6, 1.0, 24}),
                          [](const auto& info) { return info.index == 0 ? "Default" : "Tight"; });
 
+// With the heat limit holding, H = g + nu_Q Qdot + lambda' f is constant only
+// with the limit's multiplier adjoined: the certificate passes, and the
+// limit's sensitivity is its multiplier (a tighter limit costs).
+TEST(AdaptiveMesh, AHeatLimitedOptimumIsCertified) {
+  CavParameters p = CavParameters::Nominal();
+  p.heat_load_max = 2000e6;
+  const CaseResult r = SolveCase(Adaptive(5, 1e-5), p, 60);
+  ExpectFeasible(p, r);
+  EXPECT_NEAR(r.metrics.heat_load_mj_m2, 2000.0, 1e-3);  // the limit holds
+  ASSERT_TRUE(r.certificate);
+  EXPECT_TRUE(r.certificate->passed) << r.certificate->Report();
+  const CostSensitivity& q = r.sensitivities[int(CaseParameter::kHeatLoadMax)];
+  EXPECT_EQ(q.active, 1);
+  EXPECT_LT(q.dj_dp, 0.0);
+}
+
 }  // namespace
 }  // namespace cavopt
