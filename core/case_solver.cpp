@@ -73,7 +73,9 @@ namespace {
 void Certify(const SolutionCertificate::Options& options, const CavTranscription& to,
              CaseResult* r) {
   const IpoptSolver::Summary& s = r->summary;
-  if (!s.IsSolutionUsable() || s.lambda.size() != to.NumConstraints()) return;
+  // Only a KKT point has them: at an unconverged iterate the multipliers
+  // certify nothing and the envelope theorem does not hold.
+  if (!s.Converged() || s.lambda.size() != to.NumConstraints()) return;
   const StartPoint point{s.x, s.lambda, s.z_lo, s.z_up};
   r->certificate = CertifySolution(options, to, point);
   r->sensitivities = CostSensitivities(to, point);

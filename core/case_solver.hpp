@@ -67,8 +67,8 @@ struct CaseResult {
   std::optional<LglTrajectory> trajectory;
   SolutionMetrics metrics;
   std::optional<Verification> verification;
-  /// The optimality evidence and dJ/dp (issue 15), for a usable solution
-  /// with multipliers.
+  /// The optimality evidence and dJ/dp (issue 15), for a converged
+  /// solution (none otherwise).
   std::optional<SolutionCertificate> certificate;
   std::vector<CostSensitivity> sensitivities;
   double total_seconds = 0.0;  // guess + all stages + verification

@@ -66,6 +66,33 @@ class ReportScripts(unittest.TestCase):
             self.assertGreater(os.path.getsize(path), 10000)
         self.assertTrue(os.path.exists(os.path.join(out, "csv", "small_samples.csv")))
 
+    def test_a_one_parameter_sweep_gets_its_sensitivity_table(self):
+        """dJ/dp of each case against the neighbours' secant (issue 15), on
+        three q_min cases at N = 25; the secant is recomputed here from J."""
+        study = os.path.join(self.tmp.name, "line.toml")
+        with open(study, "w") as f:
+            f.write('[study]\nname = "line"\n[base]\nnodes = 25\n'
+                    '[[sweep]]\nkind = "grid"\nq_min_kpa = [11.97, 15.0, 18.0]\n')
+        db = os.path.join(self.tmp.name, "line.db")
+        subprocess.run([CAVOPT, "run", study, "--db", db, "--quiet"], check=True)
+        md = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "tables.py"),
+                             "--db", db], check=True, capture_output=True, text=True).stdout
+        self.assertIn("#### Sensitivities of `line`", md)
+        table = md.split("#### Sensitivities of `line`")[1]
+        lines = [l for l in table.splitlines() if l.startswith("|")]
+        header = [c.strip() for c in lines[0].strip("|").split("|")]
+        self.assertEqual(header[:5], ["q_min [kPa]", "J", "dJ/dp", "neighbours' secant", "ratio"])
+        rows = [[c.strip() for c in l.strip("|").split("|")] for l in lines[2:]]
+        self.assertEqual(len(rows), 3)
+        q = [float(r[0]) for r in rows]
+        j = [float(r[1]) for r in rows]
+        # From the printed J (6 digits) and secant (4 digits): 0.5 % is their precision.
+        self.assertAlmostEqual(float(rows[1][3]), (j[2] - j[0]) / (q[2] - q[0]),
+                               delta=5e-3 * abs(j[2] - j[0]) / (q[2] - q[0]))
+        for r in rows:
+            self.assertNotEqual(r[2], "—")  # every case has its dJ/dp
+            self.assertIn(r[7], ("pass", "fail"))
+
 
 if __name__ == "__main__":
     unittest.main(argv=[sys.argv[0]])
