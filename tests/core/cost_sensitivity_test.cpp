@@ -172,5 +172,17 @@ TEST(CostSensitivity, WithoutMultipliersEveryValueIsNan) {
   for (const CostSensitivity& s : CostSensitivities(nlp, pt)) EXPECT_TRUE(std::isnan(s.dj_dp));
 }
 
+// An iterate that is not a KKT point gets neither (they would certify nothing).
+TEST(CostSensitivity, AnUnconvergedSolveHasNoCertificateAndNoSensitivities) {
+  CaseSolver::Options o;
+  o.ipopt.max_iterations = 3;
+  o.ladder = {};
+  const CaseResult r = SolveCase(o, CavParameters::Nominal(), 20);
+  ASSERT_FALSE(r.Converged());
+  ASSERT_TRUE(r.IsSolutionUsable());
+  EXPECT_FALSE(r.certificate);
+  EXPECT_TRUE(r.sensitivities.empty());
+}
+
 }  // namespace
 }  // namespace cavopt
