@@ -113,7 +113,7 @@ def tangent_marks(ax, cases, column, finite):
     for x in cases:
         if x[column] is None or x.get("dj_dp") is None:
             continue
-        dx = 0.12 * span
+        dx = 0.05 * span
         xs = [x[column] - dx, x[column] + dx]
         ax.plot(xs, [x["cost_J"] - x["dj_dp"] * dx, x["cost_J"] + x["dj_dp"] * dx], "-",
                 color="tab:red", lw=1.2, alpha=0.8, label="dJ/dp (envelope theorem)" if first else None)
