@@ -46,8 +46,11 @@ NodeContextInputs<JP> SeededInputs(const CavParameters& p) {
           Seeded(p.k3, C::kK3)};
 }
 
+// "Holds": within 1e-4 of the bound, relative. An interior-point solution
+// keeps an active constraint a little inside (slack x multiplier ~ the final
+// barrier parameter): a heat limit of 2000 MJ/m^2 was seen met at 1999.9958.
 bool Near(double value, double bound) {
-  return std::isfinite(bound) && std::abs(value - bound) <= 1e-6 * std::max(1.0, std::abs(bound));
+  return std::isfinite(bound) && std::abs(value - bound) <= 1e-4 * std::max(1.0, std::abs(bound));
 }
 
 }  // namespace

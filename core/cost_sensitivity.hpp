@@ -41,7 +41,7 @@ struct CostSensitivity {
   /// dJ*/dp per SI unit of the parameter (rad for angles, g0 for a_max).
   double dj_dp = 0.0;
   /// For a bound: how many of its constraints hold (rows or variables within
-  /// 1e-6 of the bound, relative), and the sum of their multipliers in SI
+  /// 1e-4 of the bound, relative), and the sum of their multipliers in SI
   /// (dJ per unit of the constraint). 0 for a model parameter.
   int active = 0;
   double multiplier_sum = 0.0;

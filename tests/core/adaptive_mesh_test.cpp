@@ -177,7 +177,9 @@ TEST(AdaptiveMesh, AHeatLimitedOptimumIsCertified) {
   p.heat_load_max = 2000e6;
   const CaseResult r = SolveCase(Adaptive(5, 1e-5), p, 60);
   ExpectFeasible(p, r);
-  EXPECT_NEAR(r.metrics.heat_load_mj_m2, 2000.0, 1e-3);  // the limit holds
+  // The limit holds: to 5e-6 relative, as an interior point meets it (seen
+  // 2000.0000 and 1999.9958 in two runs of this test).
+  EXPECT_NEAR(r.metrics.heat_load_mj_m2, 2000.0, 0.01);
   ASSERT_TRUE(r.certificate);
   EXPECT_TRUE(r.certificate->passed) << r.certificate->Report();
   const CostSensitivity& q = r.sensitivities[int(CaseParameter::kHeatLoadMax)];
