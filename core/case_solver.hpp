@@ -108,11 +108,18 @@ struct CaseSolver {
     std::vector<int> ladder = {25, 50};
     /// Tolerance of the intermediate rungs (they only make a seed).
     double ladder_tolerance = 1e-6;
-    /// MUMPS ordering on meshes of more than one segment: their KKT is
-    /// block-banded, where METIS (5) measured 19 ms per iteration against
-    /// PORD's 35 ms (M = 201, K = 20); the global segment keeps
+    /// MUMPS ordering on meshes of more than one segment: QAMD (6). Not
+    /// METIS (5): Debian's MUMPS has no METIS, and asked for it, it falls
+    /// back to its automatic choice, which took QAMD on small meshes and
+    /// SCOTCH on large ones; SCOTCH orders with a random seed, so a solve on
+    /// a mesh of ~400 nodes was not a function of its inputs (three identical
+    /// warm solves at M = 401, K = 40: 73, 34 and 79 iterations, J apart at
+    /// 1e-12; the adaptive heat-load cases differed from run to run). QAMD
+    /// gave 66, 66, 66 and the same J to the bit, at 126-146 ms per
+    /// iteration against the fallback's 143-155 ms; on small meshes its
+    /// answers are the fallback's, bit for bit. The global segment keeps
     /// ipopt.mumps_pivot_order.
-    int segmented_mumps_pivot_order = 5;
+    int segmented_mumps_pivot_order = 6;
     /// Adaptive meshes: refine from the seed's own mesh instead of the
     /// starting mesh. Measured (issue 12's warm neighbour, q_min 11.97 ->
     /// 23.94 kPa): 0.55 s and 2 passes against 3.0 s and 13, same optimum;

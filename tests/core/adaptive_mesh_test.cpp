@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 
 #include "core/case_solver.hpp"
 #include "core/mesh_error.hpp"
@@ -185,6 +186,30 @@ TEST(AdaptiveMesh, AHeatLimitedOptimumIsCertified) {
   const CostSensitivity& q = r.sensitivities[int(CaseParameter::kHeatLoadMax)];
   EXPECT_EQ(q.active, 1);
   EXPECT_LT(q.dj_dp, 0.0);
+}
+
+// A solve is a function of its inputs: the same warm solve on a large
+// segmented mesh twice gives the same iterate to the bit. (MUMPS's SCOTCH
+// ordering, which its automatic choice took at this size, is randomly seeded:
+// three such solves once took 73, 34 and 79 iterations.)
+TEST(SegmentedSolve, TheSameSolveTwiceGivesTheSameBits) {
+  const CavParameters p = CavParameters::Nominal();
+  CaseSolver::Options coarse;
+  coarse.mesh.segments = 10;
+  const CaseResult seed_result = SolveCase(coarse, p, 101);
+  ASSERT_TRUE(seed_result.Converged()) << seed_result.summary.message;
+  const CaseSeed seed = seed_result.AsSeed(p);
+  CavParameters q = p;
+  q.q_min = 23940.0;
+  CaseSolver::Options fine;
+  fine.mesh.segments = 40;
+  const CaseResult a = SolveCase(fine, q, 401, &seed);
+  const CaseResult b = SolveCase(fine, q, 401, &seed);
+  ASSERT_TRUE(a.Converged() && b.Converged()) << a.summary.message << " / " << b.summary.message;
+  ExpectFeasible(q, a);
+  EXPECT_EQ(a.summary.iterations, b.summary.iterations);
+  ASSERT_EQ(a.summary.x.size(), b.summary.x.size());
+  EXPECT_EQ(std::memcmp(a.summary.x.data(), b.summary.x.data(), sizeof(double) * a.summary.x.size()), 0);
 }
 
 }  // namespace
