@@ -128,8 +128,7 @@ TrendReport CheckTrends(const ResultsReader& reader, double tolerance) {
         if (const auto v = Numeric(c->spec, param)) line.emplace_back(*v, c);
       std::sort(line.begin(), line.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
       if (line.size() < 2) continue;
-      const bool has_sensitivities = reader.db().UserVersion() >= 8;
-      for (size_t i = 0; has_sensitivities && i < line.size(); ++i) {
+      for (size_t i = 0; i < line.size(); ++i) {  // a reader opens only the latest schema
         const size_t lo = i == 0 ? 0 : i - 1, hi = i + 1 == line.size() ? i : i + 1;
         const double plo = line[lo].first, phi = line[hi].first;
         if (!std::isfinite(plo) || !std::isfinite(phi) || !std::isfinite(line[i].first)) continue;
