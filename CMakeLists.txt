@@ -30,6 +30,7 @@ add_subdirectory(core)
 add_subdirectory(case)
 add_subdirectory(results_schema)
 add_subdirectory(sweep)
+add_subdirectory(report)
 add_subdirectory(cli)
 
 if(CAVOPT_BUILD_TESTS)

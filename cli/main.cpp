@@ -7,6 +7,7 @@
 #include "cli/cluster_commands.hpp"
 #include "cli/export_command.hpp"
 #include "cli/guide_command.hpp"
+#include "cli/report_command.hpp"
 #include "cli/solve_command.hpp"
 #include "cli/study_commands.hpp"
 
@@ -20,6 +21,7 @@ int main(int argc, char** argv) {
   cavopt::AddStudyCommands(app, &exit_code);
   cavopt::AddGuideCommand(app, &exit_code);
   cavopt::AddClusterCommands(app, &exit_code);
+  cavopt::AddReportCommand(app, &exit_code);
   // A first word that is no command is named as such (CLI11 would say only
   // that a subcommand is required).
   if (argc > 1 && argv[1][0] != '-') {

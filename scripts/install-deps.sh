@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
-# Installs cavopt's build and test dependencies from Debian 12's packages.
-# Idempotent; needs root (or sudo). Nothing is downloaded at build time.
+# Installs cavopt's build and test dependencies from Debian 12's packages,
+# and the HTML report's browser-side packages (plotly.js, and playwright-core
+# for the report's browser test) from the npm registry at the versions
+# report/package-lock.json pins. Idempotent; needs root (or sudo). Nothing is
+# downloaded at build time.
 set -euo pipefail
 packages=(
   build-essential cmake pkg-config
@@ -10,7 +13,11 @@ packages=(
   libgtest-dev libbenchmark-dev
   python3 python3-matplotlib gnuplot-nox
   slurmctld slurmd slurm-client munge procps
+  chromium
 )
+# Node.js and npm: Debian's, unless the machine has its own already.
+command -v node > /dev/null || packages+=(nodejs)
+command -v npm > /dev/null || packages+=(npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -20,4 +27,12 @@ if ((${#missing[@]})); then
   [ "$(id -u)" -eq 0 ] || SUDO="sudo"
   $SUDO apt-get update -qq
   DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi
+
+# The report's npm packages, exactly as locked; again only when the lock
+# changed since the last install (a copy of the lock marks what is installed).
+report="$(cd "$(dirname "${BASH_SOURCE[0]}")/../report" && pwd)"
+if ! cmp -s "$report/package-lock.json" "$report/node_modules/.cavopt-installed-lock.json"; then
+  (cd "$report" && npm ci --no-audit --no-fund --loglevel=error)
+  cp "$report/package-lock.json" "$report/node_modules/.cavopt-installed-lock.json"
 fi

@@ -3,7 +3,8 @@
 # (studies/thesis.toml: 31 cases at up to 100 nodes, ~5 minutes on 2 cores
 # with neighbour polishing) and the same studies on adaptive meshes
 # (studies/thesis_adaptive.toml), each into its own database, and write
-# their CSVs, figures, tables and status (with the trend checks); then check
+# their CSVs, figures, tables, status (with the trend checks) and HTML
+# report (cavopt report); then check
 # that docs/results.md's tables agree with this run (exit 4 if not).
 #   scripts/run.sh                      # the thesis, global and adaptive
 #   scripts/run.sh studies/quick.toml   # any other study
@@ -30,12 +31,14 @@ for study in "${studies[@]}"; do
   figures="$out/figures"
   [ "$name" = "thesis" ] || figures="$out/figures_$name"
   /usr/bin/python3 "$root/scripts/figures.py" --db "$db" --out "$figures" --cavopt "$cavopt" > /dev/null
+  "$cavopt" report --db "$db" -o "$out/${name}_report.html"
   echo
   echo "Database:  $db   (sqlite3 $db 'select * from solution_summary')"
   echo "CSV:       $out/${name}_summary.csv and $figures/csv/ (per study: samples, summary, nodes)"
   echo "Tables:    $out/${name}_tables.md"
   echo "Status:    $out/${name}_status.txt (optima found, trend checks)"
   echo "Figures:   $figures/*.png"
+  echo "Report:    $out/${name}_report.html (open in any browser; no network needed)"
   echo "Ipopt logs: $db.logs/"
 done
 dbs=()

@@ -74,6 +74,16 @@ add_test(NAME scripts.report_scripts
                  $<TARGET_FILE:cavopt> ${CMAKE_CURRENT_SOURCE_DIR}/sweep/fixtures/small_n30.toml)
 set_tests_properties(scripts.report_scripts PROPERTIES TIMEOUT 300 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
 
+# The HTML report: its data and page (C++), then the page of a real run in
+# headless Chromium (Debian's), driven by playwright-core from report/'s npm lock.
+cavopt_test(report_tests report/report_data_test.cpp)
+target_link_libraries(report_tests PRIVATE cavopt_report)
+add_test(NAME report.page
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/report/report_page_test.py
+                 $<TARGET_FILE:cavopt> ${CMAKE_CURRENT_SOURCE_DIR}/report/fixtures/report_small.toml
+                 ${PROJECT_SOURCE_DIR}/report ${CMAKE_CURRENT_BINARY_DIR}/report-page)
+set_tests_properties(report.page PROPERTIES TIMEOUT 600 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+
 # The layering of docs/architecture.md, checked on the sources.
 add_test(NAME architecture.layering
          COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/layering_test.sh ${PROJECT_SOURCE_DIR})

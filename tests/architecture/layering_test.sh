@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The layers (docs/architecture.md): core <- case <- results_schema <- sweep
-# <- cli. A lower layer includes nothing of a higher one; the numerical core
+# <- cli, and results_schema <- report <- cli. A lower layer includes nothing of a higher one; the numerical core
 # includes no JSON, SQL, hashing, TOML or study-file code; only the job kinds
 # (and the case table's generic only_mode rule) look at a case's mode.
 # Usage: layering_test.sh SOURCE_DIR
@@ -27,6 +27,8 @@ forbid "case includes no store, sweep or CLI" case -- '#include "(results_schema
 forbid "case uses no SQL" case -- 'sqlite'
 forbid "the store includes no sweep or CLI" results_schema -- '#include "(sweep|cli)/'
 forbid "the sweep includes no CLI" sweep -- '#include "cli/'
+forbid "only the CLI includes the report" core case results_schema sweep -- '#include "report/'
+forbid "the report includes no sweep or CLI" report -- '#include "(sweep|cli)/'
 forbid "no IsGuidance anywhere" core case results_schema sweep cli bench -- 'IsGuidance'
 # The mode is read by the job-kind registry and the guidance kind (its seed
 # check) only, and by the case table's generic per-kind parameter rule.

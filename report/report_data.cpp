@@ -1,0 +1,117 @@
+#include "report/report_data.hpp"
+
+#include <set>
+#include <stdexcept>
+
+#include "report/query_table.hpp"
+#include "report/study_section.hpp"
+#include "report/trajectory_series.hpp"
+
+namespace cavopt {
+
+namespace {
+struct StudyRow {
+  int64_t id;
+  std::string name;
+};
+
+// A study's latest registration under each name (a study file edited and
+// run again is registered anew; its cases are its latest file's).
+std::vector<StudyRow> Studies(const Database& db, const std::string& only) {
+  Statement s = db.Prepare(
+      "SELECT max(study_id), name FROM study WHERE ?1 = '' OR name = ?1"
+      " GROUP BY name ORDER BY min(study_id)");
+  s.Bind(1, only);
+  std::vector<StudyRow> out;
+  while (s.Step()) out.push_back({s.Int(0), s.Text(1)});
+  return out;
+}
+
+std::string IdList(const std::vector<StudyRow>& studies) {
+  std::string ids;
+  for (const StudyRow& s : studies) {
+    if (!ids.empty()) ids += ',';
+    ids += std::to_string(s.id);
+  }
+  return ids;
+}
+}  // namespace
+
+nlohmann::json ReportData(const ResultsReader& reader, const ReportDataOptions& options,
+                          ReportDataCounts* counts) {
+  const Database& db = reader.db();
+  const std::vector<StudyRow> studies = Studies(db, options.study);
+  if (studies.empty()) {
+    throw std::runtime_error(options.study.empty()
+                                 ? db.path() + " holds no study"
+                                 : db.path() + " has no study named '" + options.study + "'");
+  }
+  const std::string ids = IdList(studies);
+  nlohmann::json doc;
+  doc["database"] = db.path();
+  doc["schema_version"] = db.UserVersion();
+  // The runs that solved any of these studies' cases (a run names its top
+  // study; an included study has none of its own).
+  doc["runs"] = QueryTable(db,
+      "SELECT r.run_id, st.name AS study, r.started_at, r.finished_at,"
+      " (julianday(r.finished_at) - julianday(r.started_at)) * 86400.0 AS duration_s,"
+      " r.workers, r.outcome, r.jobs_done, r.jobs_failed, r.shard, r.shard_count"
+      " FROM run r LEFT JOIN study st USING (study_id)"
+      " WHERE r.study_id IN (SELECT a.study_id FROM study_job a JOIN study_job b USING (job_id)"
+      "                      WHERE b.study_id IN (" + ids + "))"
+      " ORDER BY r.run_id");
+  doc["status_counts"] = QueryTable(db,
+      "SELECT j.status, count(*) AS cases, sum(s.converged = 1) AS converged FROM job j"
+      " LEFT JOIN solution s USING (job_id)"
+      " WHERE j.job_id IN (SELECT job_id FROM study_job WHERE study_id IN (" + ids + "))"
+      " GROUP BY j.status ORDER BY j.status");
+
+  ReportDataCounts c;
+  const StudySectionOptions section{options.log_folder, options.max_log_lines};
+  nlohmann::json out_studies = nlohmann::json::array();
+  std::set<int64_t> jobs;
+  for (const StudyRow& st : studies) {
+    Statement info = db.Prepare(
+        "SELECT description, file_path, created_at, last_run_at FROM study WHERE study_id = ?1");
+    info.Bind(1, st.id);
+    info.Step();
+    nlohmann::json s = {{"study_id", st.id}, {"name", st.name}, {"description", info.Text(0)},
+                        {"file_path", info.Text(1)}, {"created_at", info.Text(2)},
+                        {"last_run_at", info.IsNull(3) ? nlohmann::json() : nlohmann::json(info.Text(3))}};
+    s["parameters"] = SweptParameters(db, st.id);
+    s["cases"] = CaseTable(db, st.id, s["parameters"]);
+    s["failures"] = FailedCases(db, st.id, section);
+    s["attempts"] = AttemptTable(db, st.id);
+    c.cases += static_cast<int>(s["cases"]["rows"].size());
+    c.failures += static_cast<int>(s["failures"].size());
+    for (const nlohmann::json& row : s["cases"]["rows"]) jobs.insert(row[1].get<int64_t>());
+    out_studies.push_back(std::move(s));
+  }
+  c.studies = static_cast<int>(studies.size());
+
+  // Series once per job, however many studies share it.
+  nlohmann::json trajectories = nlohmann::json::object(), flights = nlohmann::json::object(),
+                 cycles = nlohmann::json::object();
+  for (int64_t job : jobs) {
+    const std::string key = std::to_string(job);
+    nlohmann::json t = SolutionSeries(db, job);
+    if (!t.empty()) {
+      trajectories[key] = std::move(t);
+      ++c.trajectories;
+    }
+    nlohmann::json f = FlownSeries(db, job, options.max_flight_points);
+    if (!f.empty()) {
+      flights[key] = std::move(f);
+      cycles[key] = CycleSeries(db, job);
+      ++c.flights;
+    }
+  }
+  doc["studies"] = std::move(out_studies);
+  doc["trajectories"] = std::move(trajectories);
+  doc["flights"] = std::move(flights);
+  doc["cycles"] = std::move(cycles);
+  if (counts) *counts = c;
+  return doc;
+}
+
+}  // namespace cavopt
