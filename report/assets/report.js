@@ -95,7 +95,7 @@
     const base = {
       title: { text: div.getAttribute('data-title'), font: { size: 13 } },
       margin: { l: 64, r: 16, t: 36, b: 48 }, hovermode: 'closest',
-      legend: { font: { size: 10 }, orientation: 'h', x: 0, y: -0.2, yanchor: 'top' }, font: { size: 11 },
+      legend: { font: { size: 10 }, orientation: 'h', x: 0, y: -0.27, yanchor: 'top' }, font: { size: 11 },
     };
     const first = !div.classList.contains('drawn');
     return Plotly.react(div, traces, Object.assign(base, layout), PLOT_CONFIG).then(() => {
