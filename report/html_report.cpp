@@ -116,6 +116,7 @@ void WriteReport(const ReportOptions& options, const std::string& db_path, std::
   nlohmann::json data = ReportData(reader, o, &counts);
   const std::string file = std::filesystem::path(db_path).filename().string();
   const std::string title = options.title.empty() ? "cavopt report: " + file : options.title;
+  data["database"] = std::filesystem::absolute(db_path).lexically_normal().string();
   data["title"] = title;
   data["study_filter"] = options.study;
   data["generated_at"] = UtcNow();
