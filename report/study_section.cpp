@@ -15,8 +15,9 @@ const char* KindName(ParamKind k) {
   switch (k) {
     case ParamKind::kReal:
     case ParamKind::kOptionalReal:
-    case ParamKind::kInteger:
       return "number";
+    case ParamKind::kInteger:
+      return "integer";
     case ParamKind::kBoolean:
       return "boolean";
     case ParamKind::kText:

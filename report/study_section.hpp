@@ -19,7 +19,8 @@ struct StudySectionOptions {
 };
 
 /// The study's parameters that take more than one value over its cases, in
-/// the case table's order: [{"key": "q_min_kpa", "kind": "real"}, ...].
+/// the case table's order: [{"key": "q_min_kpa", "kind": "number"}, ...]
+/// (kind: number, integer, boolean or text).
 nlohmann::json SweptParameters(const Database& db, int64_t study_id);
 
 /// The case table: one row per case of the study, in the study's order.

@@ -286,37 +286,55 @@
 
   // ---- trade curves -------------------------------------------------------
   const TERMS = [['cost_J', 'J', 'solid'], ['term1', 'Term1', 'dot'], ['term2', 'Term2', 'dash'], ['term3', 'Term3', 'dashdot']];
+  // A parameter's axis title: its unit, or what it is when it has none.
+  function parameterAxis(p, kind) {
+    const l = label(p);
+    if (l.includes('[')) return l;
+    return l + (kind === 'integer' ? ' [count]' : ' [dimensionless]');
+  }
   function tradeCurves(study, cases) {
-    const params = study.parameters.filter(p => p.kind === 'number').map(p => p.key);
+    const numeric = study.parameters.filter(p => p.kind === 'number' || p.kind === 'integer');
     const all = study.parameters.map(p => p.key);
     const usable = cases.filter(c => typeof c.cost_J === 'number' && c.converged === 1);
     const plots = [];
-    for (const p of params) {
-      // Lines: the cases that agree in every other swept parameter.
-      const groups = new Map();
+    for (const { key: p, kind } of numeric) {
+      // Lines: the cases that agree in every other swept parameter. A case
+      // with the parameter unset (Q_max none) is drawn across its line.
+      const groups = new Map(), unset = new Map();
       for (const c of usable) {
-        if (typeof c[p] !== 'number') continue;
         const key = JSON.stringify(all.filter(q => q !== p).map(q => c[q]));
+        if (c[p] === null || c[p] === undefined) { unset.set(key, c); continue; }
         if (!groups.has(key)) groups.set(key, []);
         groups.get(key).push(c);
       }
-      const lines = [...groups.values()].filter(g => new Set(g.map(c => c[p])).size > 1);
+      const lines = [...groups.entries()].filter(([, g]) => new Set(g.map(c => c[p])).size > 1);
       if (!lines.length) continue;
       const traces = [];
-      lines.forEach((line, li) => {
+      const others = all.filter(q => q !== p && new Set(usable.map(c => c[q])).size > 1);
+      lines.forEach(([key, line], li) => {
         line.sort((a, b) => a[p] - b[p]);
-        const others = all.filter(q => q !== p && new Set(usable.map(c => c[q])).size > 1);
         const suffix = lines.length > 1 ? ' (' + others.map(q => `${q}=${fmt(line[0][q])}`).join(', ') + ')' : '';
+        const group = lines.length > 1 ? String(li) : undefined;
         for (const [col, name, dash] of TERMS) {
           traces.push({ x: line.map(c => c[p]), y: line.map(c => c[col]), name: name + suffix,
-            mode: 'lines+markers', line: { dash },
-            legendgroup: String(li), text: line.map(c => c.label),
+            mode: 'lines+markers', line: { dash }, legendgroup: group, text: line.map(c => c.label),
             hovertemplate: `%{text}<br>${label(p)} = %{x}<br>${name} = %{y:.5g}<extra></extra>` });
         }
+        const free = unset.get(key);
+        if (free) {
+          const x = [line[0][p], line[line.length - 1][p]];
+          traces.push({ x, y: [free.cost_J, free.cost_J], name: `J with ${p} none${suffix}`, mode: 'lines',
+            line: { dash: 'dot', color: '#555', width: 1 }, legendgroup: group,
+            hovertemplate: `${free.label}<br>J = ${fmt(free.cost_J)}<extra></extra>` });
+        }
       });
+      // Weights swept over decades read better on a log axis.
+      const xs = lines.flatMap(([, l]) => l.map(c => c[p]));
+      const logX = Math.min(...xs) > 0 && Math.max(...xs) / Math.min(...xs) >= 50;
       const div = plotBox(`J against ${label(p)}`);
       plots.push({ div, draw: () => draw(div, traces, {
-        xaxis: axis(label(p)), yaxis: axis('J, terms (dimensionless, log)', { type: 'log' }) }) });
+        xaxis: axis(parameterAxis(p, kind) + (logX ? ' (log)' : ''), logX ? { type: 'log' } : {}),
+        yaxis: axis('J, terms [dimensionless] (log)', { type: 'log' }) }) });
     }
     return plots;
   }
