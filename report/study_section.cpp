@@ -74,6 +74,14 @@ nlohmann::json CaseTable(const Database& db, int64_t study_id, const nlohmann::j
   std::string sql = "SELECT sj.position, j.job_id, j.label, j.status AS job_status, j.mode,"
                     " j.attempts, j.failure_reason";
   for (const nlohmann::json& p : swept) sql += ", j." + p["key"].get<std::string>();
+  // dJ/dp of the solution along each swept parameter (per unit of its key;
+  // issue 15's envelope sensitivities), where the store has it.
+  for (const nlohmann::json& p : swept) {
+    const std::string key = p["key"].get<std::string>();
+    if (key.find('\'') != std::string::npos) continue;
+    sql += ", (SELECT x.dj_dp FROM solution_sensitivity x WHERE x.job_id = j.job_id AND"
+           " x.parameter = '" + key + "') AS \"dJ/d " + key + "\"";
+  }
   sql += std::string(", ") + kCaseColumns +
          " FROM study_job sj JOIN job j USING (job_id)"
          " LEFT JOIN solution s USING (job_id) LEFT JOIN guidance_run g USING (job_id)"

@@ -77,6 +77,10 @@
   };
   function label(name) {
     if (NAMES[name]) return NAMES[name];
+    if (name.startsWith('dJ/d ')) {  // per unit of the parameter's key
+      const p = label(name.slice(5)), at = p.indexOf(' [');
+      return at < 0 ? 'dJ/d ' + p : `dJ/d ${p.slice(0, at)} [1/${p.slice(at + 2, -1)}]`;
+    }
     for (const [suffix, unit] of UNITS) {
       if (name.endsWith(suffix) && name.length > suffix.length) {
         return name.slice(0, -suffix.length).replace(/_/g, ' ') + ' [' + unit + ']';
@@ -235,8 +239,9 @@
 
   // ---- the case table -----------------------------------------------------
   function caseTable(cases, params, selection, onPick) {
+    const has = c => cases.some(r => r[c] !== null && r[c] !== undefined);
     const cols = ['position', 'job_id', 'label', 'job_status', ...params,
-      ...FIGURE_COLUMNS.filter(c => cases.some(r => r[c] !== null && r[c] !== undefined))];
+      ...FIGURE_COLUMNS.filter(has), ...params.map(p => 'dJ/d ' + p).filter(has)];
     const numeric = c => cases.some(r => typeof r[c] === 'number');
     const thead = el('thead', {}, el('tr', {}, [el('th', { className: 'text', text: 'plot' }),
       ...cols.map(c => el('th', { className: numeric(c) ? '' : 'text', text: label(c), 'data-col': c }))]));

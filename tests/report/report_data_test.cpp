@@ -124,6 +124,15 @@ TEST(ReportData, OneRowPerCaseAndTheFailuresWithTheirLogs) {
   EXPECT_NEAR(rows[1][col("cost_J")].get<double>(), J, 1e-6 * J);
   EXPECT_EQ(rows[1][col("start")], "cold");
   EXPECT_TRUE(rows[0][col("cost_J")].is_null());
+  // dJ/dq_min of the solution, per kPa, read from solution_sensitivity.
+  ASSERT_LT(col("dJ/d q_min_kpa"), cols.size());
+  const std::vector<SensitivityRecord> dj = reader.Sensitivities(1);
+  const auto q = std::find_if(dj.begin(), dj.end(), [](const SensitivityRecord& r) {
+    return r.parameter == "q_min_kpa";
+  });
+  ASSERT_NE(q, dj.end());
+  EXPECT_NEAR(rows[1][col("dJ/d q_min_kpa")].get<double>(), q->dj_dp, 1e-6 * std::abs(q->dj_dp));
+  EXPECT_TRUE(rows[0][col("dJ/d q_min_kpa")].is_null());
   // Margins: positive inside the limit (q_min 11.97 kPa is met).
   EXPECT_GT(rows[1][col("q_margin_kpa")].get<double>(), -1e-6);
   const nlohmann::json& f = s["failures"][0];
