@@ -91,13 +91,15 @@ nlohmann::json ReportData(const ResultsReader& reader, const ReportDataOptions& 
 
   // Series once per job, however many studies share it.
   nlohmann::json trajectories = nlohmann::json::object(), flights = nlohmann::json::object(),
-                 cycles = nlohmann::json::object();
+                 cycles = nlohmann::json::object(), passes = nlohmann::json::object();
   for (int64_t job : jobs) {
     const std::string key = std::to_string(job);
     nlohmann::json t = SolutionSeries(db, job);
     if (!t.empty()) {
       trajectories[key] = std::move(t);
       ++c.trajectories;
+      nlohmann::json p = MeshPassSeries(db, job);
+      if (!p.empty()) passes[key] = std::move(p);
     }
     nlohmann::json f = FlownSeries(db, job, options.max_flight_points);
     if (!f.empty()) {
@@ -110,6 +112,7 @@ nlohmann::json ReportData(const ResultsReader& reader, const ReportDataOptions& 
   doc["trajectories"] = std::move(trajectories);
   doc["flights"] = std::move(flights);
   doc["cycles"] = std::move(cycles);
+  doc["mesh_passes"] = std::move(passes);
   if (counts) *counts = c;
   return doc;
 }

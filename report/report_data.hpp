@@ -1,6 +1,7 @@
 // Everything the report's page shows, read from a results database into
 // one JSON document: the runs, each study's cases, failures and attempts,
-// and the series of every case's trajectory and every guided flight. The
+// and the series of every case's trajectory, adaptive mesh refinement and
+// guided flight. The
 // page (assets/report.js) decides how to show it.
 #pragma once
 

@@ -44,6 +44,7 @@ constexpr const char* kCaseColumns =
     " CASE WHEN s.job_id IS NULL THEN NULL WHEN s.seed = 'guess' THEN 'cold' ELSE 'warm' END"
     "   AS start, s.seed, s.iterations, s.total_iterations, s.solve_seconds, s.total_seconds,"
     " j.wall_seconds, s.segments, s.mesh_nodes, s.mesh_passes, s.mesh_max_error,"
+    " CASE WHEN s.mesh_passes > 1 THEN j.mesh_tolerance END AS mesh_tolerance_used,"
     " g.e_pos_m AS miss_m, g.downtrack_miss_km, g.crosstrack_miss_km, g.impacted,"
     " g.t_closed_loop_s, g.dtf_s, g.cycles, g.converged_cycles, g.median_solve_s,"
     " g.max_solve_s, g.real_time_margin,"

@@ -28,6 +28,14 @@ nlohmann::json FlownSeries(const Database& db, int64_t job_id, int max_points) {
       {job_id, stride, last});
 }
 
+nlohmann::json MeshPassSeries(const Database& db, int64_t job_id) {
+  nlohmann::json s = QuerySeries(db,
+      "SELECT pass, segments, nodes, iterations, seconds, cost_J, max_error FROM mesh_pass"
+      " WHERE job_id = ?1 ORDER BY pass", {job_id});
+  if (s["pass"].size() < 2) return nlohmann::json::object();
+  return s;
+}
+
 nlohmann::json CycleSeries(const Database& db, int64_t job_id) {
   return QuerySeries(db,
       "SELECT cycle, t_s, solve_seconds, iterations, status, predicted_tf_s"

@@ -18,6 +18,10 @@ nlohmann::json SolutionSeries(const Database& db, int64_t job_id);
 /// `max_points` samples (the first and last always kept).
 nlohmann::json FlownSeries(const Database& db, int64_t job_id, int max_points);
 
+/// The refinement passes of an adaptive solution (pass, segments, nodes,
+/// iterations, seconds, J, max error); {} for a solution of one pass.
+nlohmann::json MeshPassSeries(const Database& db, int64_t job_id);
+
 /// A guided flight's re-solves: cycle, time, solve time, iterations, status.
 nlohmann::json CycleSeries(const Database& db, int64_t job_id);
 

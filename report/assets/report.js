@@ -193,6 +193,14 @@
       body.appendChild(el('div', { className: 'plots' }, trajectoryPlots.map(p => p.div)));
       pending.push(redrawTrajectories);
     }
+    const refined = cases.filter(c => data.mesh_passes[c.job_id]);
+    if (refined.length) {
+      body.appendChild(el('h3', { text: 'Mesh refinement' }));
+      body.appendChild(el('p', { className: 'note', text: `${refined.length} case(s) on adaptive meshes: each pass's largest relative error estimate and mesh size (pass 0 is the starting mesh).` }));
+      const m = meshPlots(refined);
+      body.appendChild(el('div', { className: 'plots' }, m.map(p => p.div)));
+      pending.push(...m.map(p => p.draw));
+    }
     const flights = cases.filter(c => data.flights[c.job_id]);
     if (flights.length) {
       body.appendChild(el('h3', { text: 'Guided flights' }));
@@ -367,6 +375,32 @@
       });
       draw(div, traces, { xaxis: axis(spec.xl), yaxis: axis(spec.yl), showlegend: true });
     }
+  }
+
+  // ---- mesh refinement ----------------------------------------------------
+  function meshPlots(refined) {
+    const legend = refined.length <= 12;
+    const series = (y, hover) => refined.map(c => {
+      const m = data.mesh_passes[c.job_id];
+      return { x: m.pass, y: m[y], name: c.short, mode: 'lines+markers', marker: { size: 4 },
+        text: m.nodes.map((n, i) => `${m.segments[i]} segments, ${n} nodes, ${m.iterations[i]} it`),
+        hovertemplate: `${c.label}<br>pass %{x}<br>${hover} %{y:.3g}<br>%{text}<extra></extra>` };
+    });
+    const ediv = plotBox('Mesh error against pass');
+    const etraces = series('max_error', 'max error');
+    const tol = refined.map(c => c.mesh_tolerance_used).find(v => typeof v === 'number');
+    const last = Math.max(...refined.map(c => data.mesh_passes[c.job_id].pass.slice(-1)[0]));
+    if (typeof tol === 'number') {
+      etraces.push({ x: [0, last], y: [tol, tol], name: `tolerance ${fmt(tol)}`, mode: 'lines',
+        line: { dash: 'dash', color: '#b3261e' }, hoverinfo: 'name' });
+    }
+    const ndiv = plotBox('Mesh size against pass');
+    return [
+      { div: ediv, draw: () => draw(ediv, etraces, { xaxis: axis('refinement pass [count]'),
+        yaxis: axis('largest relative error [dimensionless] (log)', { type: 'log' }), showlegend: legend }) },
+      { div: ndiv, draw: () => draw(ndiv, series('nodes', 'nodes'), { xaxis: axis('refinement pass [count]'),
+        yaxis: axis('mesh nodes [count]'), showlegend: legend }) },
+    ];
   }
 
   // ---- guided flights -----------------------------------------------------

@@ -3,8 +3,8 @@
 
     report_page_test.py CAVOPT STUDY.toml REPORT_DIR WORK_DIR
 
-Runs the study (three optimizations along q_min, one that fails, two guided
-flights), writes its report, and has probe_report.mjs open it in Debian's
+Runs the study (three optimizations along q_min, one that fails, one on an
+adaptive mesh, two guided flights), writes its report, and has probe_report.mjs open it in Debian's
 Chromium. Checks: no console or page errors; no network request; every plot
 box drawn, and as many as the study calls for; the case table has a row
 per case; sorting and ticking a case work; axis titles carry units;
@@ -44,8 +44,10 @@ with sqlite3.connect(db) as c:
     flights = c.execute("SELECT count(*) FROM guidance_run").fetchone()[0]
     converged_opt = c.execute("SELECT count(*) FROM job JOIN solution USING (job_id)"
                               " WHERE mode = 'optimize' AND converged = 1").fetchone()[0]
-check(failed == 1 and flights == 2 and converged_opt == 3,
-      f"the run has 1 failed case, 2 flights, 3 converged optimizations ({failed}, {flights}, {converged_opt})")
+    refined = c.execute("SELECT count(DISTINCT job_id) FROM mesh_pass WHERE pass > 0").fetchone()[0]
+check(failed == 1 and flights == 2 and converged_opt == 4 and refined == 1,
+      f"the run has 1 failed case, 2 flights, 4 converged optimizations, 1 refined mesh"
+      f" ({failed}, {flights}, {converged_opt}, {refined})")
 
 rep = subprocess.run([cavopt, "report", "--db", db, "-o", page], capture_output=True, text=True)
 check(rep.returncode == 0 and os.path.exists(page), f"cavopt report wrote the page: {rep.stderr.strip()}")
@@ -66,8 +68,9 @@ if probe.returncode == 0:
           f"no console errors ({p['console_errors']}, {p['page_errors']}, {p['report_errors']})")
     check(not p["requests"], f"no network request ({p['requests']})")
     # One trade curve (q_min; the other swept keys have no line of two
-    # optimizations), 8 trajectory plots, 3 of the flights, 2 of the solver.
-    expected_plots = 1 + 8 + 3 + 2
+    # optimizations), 8 trajectory plots, 2 of the mesh refinement, 3 of the
+    # flights, 2 of the solver.
+    expected_plots = 1 + 8 + 2 + 3 + 2
     check(p["plot_boxes"] == expected_plots and p["plots_drawn"] == expected_plots
           and p["plots_with_svg"] == expected_plots,
           f"{expected_plots} plots drawn (boxes {p['plot_boxes']}, drawn {p['plots_drawn']},"
@@ -103,7 +106,7 @@ bad = subprocess.run([cavopt, "report", "--db", db, "--study", "nosuch", "-o", p
 check(bad.returncode == 2 and "nosuch" in bad.stderr, f"an unknown study is named: {bad.stderr.strip()}")
 one = subprocess.run([cavopt, "report", "--db", db, "--study", "report_small", "-o",
                       os.path.join(work, "one.html")], capture_output=True, text=True)
-check(one.returncode == 0 and "1 studies, 6 cases" in one.stderr, f"--study: {one.stderr.strip()}")
+check(one.returncode == 0 and "1 studies, 7 cases" in one.stderr, f"--study: {one.stderr.strip()}")
 
 print(f"{len(failures)} failure(s)")
 sys.exit(1 if failures else 0)
