@@ -26,9 +26,19 @@ const cavopt::CaseResult& NominalM50() {
   return r;
 }
 
-// One database per size, made once and kept for the process.
+// One database per size, made once and kept for the process; removed at exit.
+struct Databases {
+  std::map<int, std::string> paths;
+  ~Databases() {
+    for (const auto& [cases, path] : paths) {
+      for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(path + suffix);
+    }
+  }
+};
+
 std::string DatabaseOf(int cases) {
-  static std::map<int, std::string> made;
+  static Databases made_once;
+  std::map<int, std::string>& made = made_once.paths;
   auto it = made.find(cases);
   if (it != made.end()) return it->second;
   const std::string path = (std::filesystem::temp_directory_path() /

@@ -107,7 +107,11 @@
       state.plotsPending -= 1;
     }, e => { state.plotsPending -= 1; state.errors.push(String(e)); throw e; });
   }
-  function axis(title, extra) { return Object.assign({ title: { text: title }, zeroline: false }, extra || {}); }
+  function axis(title, extra) {
+    const a = Object.assign({ title: { text: title }, zeroline: false }, extra || {});
+    if (a.type === 'log') a.exponentformat = 'power';  // 1e-5 as 10^-5, not "10µ"
+    return a;
+  }
 
   // ---- the run ------------------------------------------------------------
   function runSection() {
