@@ -73,6 +73,7 @@
     miss_m: 'miss [m]', max_violation: 'max violation', hamiltonian_spread: 'H spread',
     mesh_nodes: 'mesh nodes', mesh_passes: 'mesh passes', mesh_max_error: 'mesh error',
     real_time_margin: 'cycle / max solve', converged_cycles: 'converged cycles',
+    optima_found: 'optima found', optima_J_spread: 'J spread of optima', optimum_check: 'polishing',
     max_heat_rate_w_m2: 'max heat rate [W/m²]', heat_load_mj_m2: 'heat load [MJ/m²]',
   };
   function label(name) {
@@ -147,7 +148,8 @@
   const FIGURE_COLUMNS = ['converged', 'solve_status', 'cost_J', 'term1', 'term2', 'term3', 'tf_s',
     'alpha_max_deg', 'heat_load_mj_m2', 'max_q_kpa', 'min_q_kpa', 'max_accel_g', 'max_heat_rate_w_m2',
     'max_crosstrack_km', 'e_pos_m', 'e_speed_mps', 'q_margin_kpa', 'load_margin_g', 'alpha_margin_deg',
-    'heat_load_margin_mj_m2', 'max_violation', 'certificate', 'hamiltonian_spread', 'start',
+    'heat_load_margin_mj_m2', 'max_violation', 'certificate', 'hamiltonian_spread',
+    'optima_found', 'optima_J_spread', 'optimum_check', 'start',
     'total_iterations', 'total_seconds', 'segments', 'mesh_nodes', 'mesh_passes', 'mesh_max_error',
     'miss_m', 'downtrack_miss_km', 'crosstrack_miss_km', 'impacted', 't_closed_loop_s', 'dtf_s',
     'cycles', 'converged_cycles', 'median_solve_s', 'max_solve_s', 'real_time_margin'];

@@ -91,7 +91,8 @@ TEST(ReportData, OneRowPerCaseAndTheFailuresWithTheirLogs) {
     w.LinkJob(study, b, 0);
     w.LinkJob(study, a, 1);
     w.LinkJob(study, c, 2);
-    w.RecordResult(a, solved.spec, solved.result);
+    const int first = w.BeginAttempt(a, std::nullopt, "");
+    w.RecordResult(a, solved.spec, solved.result, std::nullopt, first);
     const int attempt = w.BeginAttempt(b, std::nullopt, "b.log");
     w.EndAttempt(b, attempt, AttemptOutcome::kNotConverged, "not converged: max_iterations", 3, 0.1);
     w.RecordFailure(b, "not converged: max_iterations");
@@ -123,6 +124,7 @@ TEST(ReportData, OneRowPerCaseAndTheFailuresWithTheirLogs) {
   EXPECT_EQ(rows[0][col("q_min_kpa")].get<double>(), 20.0);
   EXPECT_NEAR(rows[1][col("cost_J")].get<double>(), J, 1e-6 * J);
   EXPECT_EQ(rows[1][col("start")], "cold");
+  EXPECT_EQ(rows[1][col("optima_found")], 1);  // one converged attempt: one optimum
   EXPECT_TRUE(rows[0][col("cost_J")].is_null());
   // dJ/dq_min of the solution, per kPa, read from solution_sensitivity.
   ASSERT_LT(col("dJ/d q_min_kpa"), cols.size());
