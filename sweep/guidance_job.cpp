@@ -87,6 +87,15 @@ class GuidanceJobKind final : public JobKind {
       InsertRecord(db, "guidance_run", w.job_id, FlightFields(), FlightRecordOf(spec, g));
       InsertRecords(db, "guidance_cycle", nullptr, w.job_id, CycleFields(), CycleRecordsOf(params, g));
       if (g.flown) writer.WriteTable("guidance_sample", "i", w.job_id, MakePropagatedTable(params, *g.flown));
+      // A flight's attempt always keeps what it flew; its J is the plan's.
+      // (Left unset, the run's log called a stored flight "not kept".)
+      if (w.attempt && g.initial && g.initial->trajectory) {
+        db.Prepare("UPDATE attempt SET kept = 1, converged = ?, cost_J = ?, tf_s = ?"
+                   " WHERE job_id = ? AND attempt = ?")
+            .Bind(1, int64_t{g.initial_converged && g.impacted})
+            .Bind(2, g.initial->metrics.cost_J).Bind(3, g.initial->metrics.tf_s)
+            .Bind(4, w.job_id).Bind(5, int64_t{*w.attempt}).Run();
+      }
     }, end);
     std::cout << g.Report(go.cycle_s);
     return g.initial_converged && g.impacted ? kWorkerConverged : kWorkerNotConverged;

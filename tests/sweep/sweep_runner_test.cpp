@@ -3,6 +3,8 @@
 #include "sweep/sweep_runner.hpp"
 
 #include <gtest/gtest.h>
+
+#include <sstream>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -348,10 +350,15 @@ mass_offset = [0.0, 0.01, -0.01, 0.005]
 )");
   SweepRunner::Options o;
   o.worker_binary = CAVOPT_BINARY;
+  std::ostringstream log;
+  o.log = &log;
   const std::string db = TempDb("flights");
   const SweepRunner::Summary s = RunSweep(o, study, db);
   EXPECT_EQ(s.outcome, SweepRunner::Outcome::kFinished);
   ASSERT_EQ(s.solved, 4);
+  // Each flight's line says what it flew; a stored flight is never "not kept".
+  EXPECT_EQ(log.str().find("not kept"), std::string::npos) << log.str();
+  EXPECT_NE(log.str().find("flown: e_pos"), std::string::npos) << log.str();
   const ResultsReader r(db);
   int adopted = 0;
   for (int64_t id = 1; id <= 4; ++id) {
