@@ -12,12 +12,12 @@ const [reportDir, pageFile, shotsDir] = process.argv.slice(2);
 const require = createRequire(path.join(path.resolve(reportDir), 'package.json'));
 const { chromium } = require('playwright-core');
 
-const userDataDir = fs.mkdtempSync('/tmp/cavopt-report-chromium-');
+// Playwright gives the browser a fresh profile of its own. Without the
+// background-networking flags Chromium tries to reach Google's hosts at start.
 const browser = await chromium.launch({
   executablePath: '/usr/bin/chromium',
   args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-         '--disable-background-networking', '--disable-component-update', '--disable-sync',
-         `--user-data-dir=${userDataDir}`].filter(a => !a.startsWith('--user-data-dir')),
+         '--disable-background-networking', '--disable-component-update', '--disable-sync'],
 });
 const out = { console_errors: [], page_errors: [], requests: [], studies: {} };
 try {
@@ -92,6 +92,5 @@ try {
   }
 } finally {
   await browser.close();
-  fs.rmSync(userDataDir, { recursive: true, force: true });
 }
 console.log(JSON.stringify(out, null, 1));
