@@ -1,11 +1,10 @@
 #include "cli/export_command.hpp"
 
-#include <filesystem>
-#include <fstream>
 #include <iostream>
 #include <memory>
 
 #include "results_schema/csv_export.hpp"
+#include "results_schema/replace_file.hpp"
 
 namespace cavopt {
 
@@ -40,21 +39,8 @@ int Run(const ExportArgs& a) {
     if (a.output == "-") {
       rows = ExportCsv(reader, o, std::cout);
     } else {
-      // Written beside the target and renamed: a failed export leaves an
-      // earlier file of that name as it was.
-      const std::string tmp = a.output + ".partial";
-      try {
-        std::ofstream f(tmp);
-        if (!f) throw std::runtime_error("cannot write " + tmp);
-        rows = ExportCsv(reader, o, f);
-        f.close();
-        if (!f) throw std::runtime_error("cannot write " + tmp);
-        std::filesystem::rename(tmp, a.output);
-      } catch (...) {
-        std::error_code ec;
-        std::filesystem::remove(tmp, ec);
-        throw;
-      }
+      // A failed export leaves an earlier file of that name as it was.
+      ReplaceFile(a.output, [&](std::ostream& f) { rows = ExportCsv(reader, o, f); });
       std::cerr << "wrote " << rows << " rows to " << a.output << "\n";
     }
   } catch (const std::exception& e) {

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "report/report_assets.hpp"
+#include "results_schema/replace_file.hpp"
 
 namespace cavopt {
 
@@ -136,19 +137,8 @@ void WriteReport(const ReportOptions& options, const std::string& db_path, std::
 
 void WriteReport(const ReportOptions& options, const std::string& db_path,
                  const std::string& output_path, ReportSummary* summary) {
-  const std::string tmp = output_path + ".partial";
-  try {
-    std::ofstream f(tmp, std::ios::binary);
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-    WriteReport(options, db_path, f, summary);
-    f.close();
-    if (!f) throw std::runtime_error("cannot write " + tmp);
-    std::filesystem::rename(tmp, output_path);
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    throw;
-  }
+  ReplaceFile(output_path,
+              [&](std::ostream& f) { WriteReport(options, db_path, f, summary); });
 }
 
 }  // namespace cavopt

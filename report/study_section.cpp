@@ -110,16 +110,16 @@ nlohmann::json FailedCases(const Database& db, int64_t study_id, const StudySect
         "SELECT attempt, start, outcome, reason, iterations, wall_seconds, cost_J, ipopt_log"
         " FROM attempt WHERE job_id = ?1 ORDER BY attempt", {job_id});
     // The last attempt that left a log: the one that decided the outcome.
-    Statement log = db.Prepare("SELECT attempt, ipopt_log FROM attempt WHERE job_id = ?1"
-                               " AND ipopt_log IS NOT NULL ORDER BY attempt DESC LIMIT 1");
-    log.Bind(1, job_id);
-    if (log.Step()) {
-      const std::string relative = log.Text(1);
+    const nlohmann::json& attempts = f["attempts"]["rows"];
+    for (auto a = attempts.rbegin(); a != attempts.rend(); ++a) {
+      if (!(*a)[7].is_string()) continue;  // columns as selected: 0 attempt, 7 ipopt_log
+      const std::string relative = (*a)[7].get<std::string>();
       const std::string path = (std::filesystem::path(options.log_folder) / relative).string();
       bool found = false;
       const std::string text = LogExcerpt(path, options.max_log_lines, &found);
-      f["log"] = {{"attempt", log.Int(0)}, {"file", relative}, {"found", found}, {"tail", text},
+      f["log"] = {{"attempt", (*a)[0]}, {"file", relative}, {"found", found}, {"tail", text},
                   {"lines", options.max_log_lines}};
+      break;
     }
     out.push_back(std::move(f));
   }
