@@ -3,6 +3,7 @@
 #include <iostream>
 #include <string>
 
+#include "cli/blas_kernel.hpp"
 #include "cli/blas_threads.hpp"
 #include "cli/cluster_commands.hpp"
 #include "cli/export_command.hpp"
@@ -12,6 +13,7 @@
 #include "cli/study_commands.hpp"
 
 int main(int argc, char** argv) {
+  cavopt::PinBlasKernel(argv);  // may re-execute this program once
   cavopt::UseOneBlasThread();
   CLI::App app{"cavopt - CAV trajectory optimization by the Legendre pseudospectral method"};
   app.require_subcommand(1);

@@ -9,6 +9,7 @@
 #include <memory>
 #include <set>
 
+#include "cli/blas_kernel.hpp"
 #include "results_schema/results_reader.hpp"
 #include "results_schema/results_writer.hpp"
 #include "results_schema/schema_migrations.hpp"
@@ -161,7 +162,11 @@ int Run(RunArgs& a) {
   a.options.live_progress = !a.quiet && isatty(2);
   try {
     const SweepRunner::Summary sum = RunSweep(a.options, s, a.db);
-    if (!a.quiet) std::cout << sum.Report() << "  database         " << a.db << "\n";
+    if (!a.quiet) {
+      std::cout << sum.Report() << "  database         " << a.db << "\n";
+      // Which BLAS kernels this machine's answers came from (blas_kernel.hpp).
+      if (*BlasKernelName()) std::cout << "  BLAS kernels     OpenBLAS " << BlasKernelName() << "\n";
+    }
     if (sum.outcome == SweepRunner::Outcome::kStoreUnavailable) return 3;
     if (sum.outcome != SweepRunner::Outcome::kFinished) return 130;
     return sum.failed > 0 ? 1 : 0;

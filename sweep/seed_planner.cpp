@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
 
 namespace cavopt {
@@ -180,23 +181,44 @@ std::vector<std::vector<int64_t>> PolishNeighbours(const std::vector<PlanInput>&
   const CaseDistance dist(specs);
   std::vector<CaseDistance::Point> points;
   for (const CaseSpec& c : specs) points.push_back(dist.At(c));
+  // The axis along which j differs from i alone (same branch), or -1.
+  const auto along = [&](size_t i, size_t j) -> int {
+    if (!(points[i].branch == points[j].branch)) return -1;
+    int axis = -1;
+    for (size_t a = 0; a < points[i].coords.size(); ++a)
+      if (std::abs(points[i].coords[a] - points[j].coords[a]) > 1e-9) {
+        if (axis >= 0) return -1;
+        axis = static_cast<int>(a);
+      }
+    return axis;
+  };
   std::vector<std::vector<int64_t>> out(cases.size());
   for (size_t i = 0; i < cases.size(); ++i) {
     std::vector<std::pair<double, size_t>> by;
+    // The nearest case on each side of i along each axis: always a
+    // neighbour, however unevenly the sweep is spaced (Q_max 1700, 1600,
+    // 1400: by distance alone 1600 and 1400 were never each other's).
+    std::map<std::pair<int, bool>, std::pair<double, size_t>> side;
     for (size_t j = 0; j < cases.size(); ++j) {
       if (j == i) continue;
       const double d = dist.Between(points[i], points[j]);
       if (d < 1e3 && d > 0) by.emplace_back(d, j);
+      const int a = d < 1e3 && d > 0 ? along(i, j) : -1;
+      if (a < 0) continue;
+      const auto key = std::make_pair(a, points[j].coords[a] > points[i].coords[a]);
+      const auto it = side.find(key);
+      if (it == side.end() || d < it->second.first) side[key] = {d, j};
     }
+    std::set<size_t> adjacent;
+    for (const auto& [key, dj] : side) adjacent.insert(dj.second);
     // Distances equal but for rounding (both sides of an even sweep) tie.
     std::stable_sort(by.begin(), by.end(), [](const auto& a, const auto& b) {
       return std::llround(a.first * 1e9) < std::llround(b.first * 1e9);
     });
     for (const auto& [d, j] : by) {
-      if (d > reach * by.front().first * (1 + 1e-12) ||
-          static_cast<int>(out[i].size()) >= max_neighbours)
-        break;
-      out[i].push_back(cases[j].job_id);
+      if (static_cast<int>(out[i].size()) >= max_neighbours) break;
+      if (d <= reach * by.front().first * (1 + 1e-12) || adjacent.count(j))
+        out[i].push_back(cases[j].job_id);
     }
   }
   return out;

@@ -86,10 +86,11 @@ std::vector<PlannedJob> PlanSeeds(const SeedPlanner::Options& options, const Cas
                                   const std::vector<PlanInput>& solved);
 
 /// The polishing neighbours of each case (issue 13), in the order of
-/// `cases`: the cases at its least distance and those within `reach` times
-/// it (both sides of a one-parameter sweep, the nearest of a list), at most
-/// `max_neighbours`, nearest first (ties in the order of `cases`); never a
-/// case of the other branch.
+/// `cases`: the nearest case on each side along each swept axis (differing
+/// in that parameter alone), however uneven the spacing, and the cases at
+/// its least distance and those within `reach` times it (the nearest of a
+/// list); at most `max_neighbours`, nearest first (ties in the order of
+/// `cases`); never a case of the other branch.
 std::vector<std::vector<int64_t>> PolishNeighbours(const std::vector<PlanInput>& cases, double reach,
                                                    int max_neighbours);
 

@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -60,6 +61,10 @@ struct Chosen {
   int round = 0;
   bool operator==(const Chosen&) const = default;
 };
+void PrintTo(const Chosen& c, std::ostream* os) {
+  *os << "J=" << c.J << " from " << c.seed_case.substr(0, 8) << " (" << c.start << ", round "
+      << c.round << ", " << c.check << ")";
+}
 // Per case hash: the stored optimum and how it was found.
 std::map<std::string, Chosen> Outcomes(const std::string& db) {
   const ResultsReader r(db);
@@ -100,20 +105,73 @@ TEST_F(SearchPolicyRun, SameOptimaWithOneOrFourWorkersAndInAnyCaseOrder) {
 // fixed point. (With the default policy, polishing alone, it does not on
 // this study: measured, 2 of its 6 cases land on other optima; issue 13's
 // note.) Both runs must end at the fixed point.
-TEST(SearchPolicy, PerturbedSeedsPickTheSameOptimaWhenTheSearchIsThorough) {
-  const std::string thorough =
-      "extra_starts = [\"guess\", \"bank_low\", \"bank_high\", \"reversal_early\", \"reversal_late\","
-      " \"low_late\"]\npolish_passes = 10\n";
-  const auto base = Outcomes(RunInto(Load(Study(thorough)), 2, "thorough"));
-  const auto perturbed =
-      Outcomes(RunInto(Load(Study(thorough + "seed_perturbation = 1e-10\n")), 2, "perturbed"));
+const std::string kThorough =
+    "extra_starts = [\"guess\", \"bank_low\", \"bank_high\", \"reversal_early\", \"reversal_late\","
+    " \"low_late\"]\npolish_passes = 10\n";
+
+// Both runs found the same optima (J within 1e-6) and ended at the fixed point.
+void ExpectTheSameOptima(const std::map<std::string, Chosen>& base,
+                         const std::map<std::string, Chosen>& other) {
   ASSERT_EQ(base.size(), 6u);
-  ASSERT_EQ(perturbed.size(), base.size());
+  ASSERT_EQ(other.size(), base.size());
   for (const auto& [c, x] : base) {
-    EXPECT_NEAR(perturbed.at(c).J, x.J, 1e-6 * x.J) << c.substr(0, 8);
+    ASSERT_TRUE(other.count(c)) << c;
+    EXPECT_NEAR(other.at(c).J, x.J, 1e-6 * x.J) << c.substr(0, 8);
     EXPECT_EQ(x.check, "fixed_point") << c.substr(0, 8);
-    EXPECT_EQ(perturbed.at(c).check, "fixed_point") << c.substr(0, 8);
+    EXPECT_EQ(other.at(c).check, "fixed_point") << c.substr(0, 8);
   }
+}
+
+TEST(SearchPolicy, PerturbedSeedsPickTheSameOptimaWhenTheSearchIsThorough) {
+  const auto base = Outcomes(RunInto(Load(Study(kThorough)), 2, "thorough"));
+  const auto perturbed =
+      Outcomes(RunInto(Load(Study(kThorough + "seed_perturbation = 1e-10\n")), 2, "perturbed"));
+  ExpectTheSameOptima(base, perturbed);
+}
+
+// Total Ipopt iterations over every attempt of a run: equal only if the
+// runs rounded alike.
+long TotalIterations(const std::string& db) {
+  const ResultsReader r(db);
+  Statement q = r.db().Prepare("SELECT coalesce(sum(iterations), 0) FROM attempt");
+  return q.Step() ? q.Int(0) : -1;
+}
+
+// Sets an environment variable for the scope (the workers inherit it).
+class ScopedEnv {
+ public:
+  ScopedEnv(const char* name, const char* value) : name_(name) { setenv(name, value, 1); }
+  ~ScopedEnv() { unsetenv(name_); }
+  ScopedEnv(const ScopedEnv&) = delete;
+  ScopedEnv& operator=(const ScopedEnv&) = delete;
+
+ private:
+  const char* name_;
+};
+
+// Another machine, as far as one machine can be another: OpenBLAS made to
+// load another CPU's kernels (OPENBLAS_CORETYPE=Prescott, SSE3), as it picks
+// SkylakeX's on an Intel Xeon and Haswell's here. Left to that choice
+// (CAVOPT_BLAS_KERNEL=auto) MUMPS rounds differently: the runs' iteration
+// counts differ (the check that this test can fail). By default cavopt pins
+// Haswell's kernels (cli/blas_kernel.hpp), so the run is the same to the
+// bit, its optima and its iteration counts, whatever OpenBLAS would pick.
+TEST(SearchPolicy, TheBlasKernelIsPinnedWhateverTheMachinePicks) {
+  if (!__builtin_cpu_supports("avx2") || !__builtin_cpu_supports("fma"))
+    GTEST_SKIP() << "no AVX2/FMA: cavopt does not pin the kernel on this CPU";
+  const std::string own = RunInto(Load(Study("")), 2, "kernel-own");
+  std::string other, unpinned;
+  {
+    const ScopedEnv machine("OPENBLAS_CORETYPE", "Prescott");
+    other = RunInto(Load(Study("")), 2, "kernel-other");
+    const ScopedEnv autopick("CAVOPT_BLAS_KERNEL", "auto");
+    unpinned = RunInto(Load(Study("")), 2, "kernel-unpinned");
+  }
+  EXPECT_NE(TotalIterations(unpinned), TotalIterations(own));
+  EXPECT_EQ(TotalIterations(other), TotalIterations(own));
+  const auto a = Outcomes(own), b = Outcomes(other);
+  ASSERT_EQ(a.size(), 6u);
+  EXPECT_EQ(a, b);  // J to the bit, the same seeds, starts and verdicts
 }
 
 // At the fixed point no neighbour's final solution improves any case: each

@@ -135,6 +135,24 @@ TEST(PolishNeighbours, BothSidesOfASweepAndTheNearestOfTheRest) {
   EXPECT_TRUE(PolishNeighbours(Inputs(specs), 1.5, 4)[5].empty());
 }
 
+// An unevenly spaced sweep (the thesis's Q_max): every case polishes from
+// the cases next to it on both sides, however far the farther one is. By
+// distance alone (reach 1.5) 1600 and 1400 were never each other's
+// neighbours, and a run whose 1600 case landed on a worse optimum kept it
+// although 1400's solution is feasible there.
+TEST(PolishNeighbours, TheAdjacentCasesOfAnUnevenSweep) {
+  std::vector<CaseSpec> specs;
+  for (double q : {2300.0, 2000.0, 1900.0, 1700.0, 1600.0, 1400.0, 1300.0})
+    specs.push_back(With({{"heat_load_max_mj_m2", q}}));
+  const auto n = PolishNeighbours(Inputs(specs), 1.5, 4);
+  EXPECT_EQ(n[0], (std::vector<int64_t>{2, 3}));  // 2300: 2000, and 1900 within reach
+  EXPECT_EQ(n[1], (std::vector<int64_t>{3, 1}));  // 2000: 1900 near, 2300 adjacent
+  EXPECT_EQ(n[4], (std::vector<int64_t>{4, 6}));  // 1600: 1700 and 1400
+  EXPECT_EQ(n[5], (std::vector<int64_t>{7, 5}));  // 1400: 1300 and 1600
+  // No more: 1700 is not 1400's neighbour, nor 2000 1700's.
+  for (const auto& list : n) EXPECT_LE(list.size(), 2u);
+}
+
 // The plan depends on the study's cases only: not on their order in the
 // file, on what is stored, or on the run's worker count.
 TEST(PlanStudy, TheSameSeedsInAnyCaseOrderAndWhateverIsStored) {

@@ -1,0 +1,38 @@
+#include "cli/blas_kernel.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+// Weak: with another BLAS behind libblas.so.3 these are null.
+extern "C" char* openblas_get_corename(void) __attribute__((weak));
+
+namespace cavopt {
+
+const char* BlasKernelName() { return openblas_get_corename ? openblas_get_corename() : ""; }
+
+void PinBlasKernel(char** argv) {
+#if defined(__x86_64__)
+  if (!openblas_get_corename) return;
+  const char* wanted = std::getenv("CAVOPT_BLAS_KERNEL");
+  std::string kernel = wanted && *wanted ? wanted : "Haswell";
+  if (kernel == "auto") return;
+  // Haswell's kernels need AVX2 and FMA; without them, OpenBLAS's own choice.
+  if (kernel == "Haswell" && !(__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")))
+    return;
+  const char* now = std::getenv("OPENBLAS_CORETYPE");
+  if (now && kernel == now) return;  // loaded with it already
+  if (setenv("OPENBLAS_CORETYPE", kernel.c_str(), 1) != 0) return;
+  execv("/proc/self/exe", argv);
+  std::fprintf(stderr, "cavopt: could not re-execute to pin the BLAS kernel (%s): %s\n",
+               kernel.c_str(), std::strerror(errno));
+#else
+  (void)argv;
+#endif
+}
+
+}  // namespace cavopt
