@@ -93,6 +93,29 @@ class ReportScripts(unittest.TestCase):
             self.assertNotEqual(r[2], "—")  # every case has its dJ/dp
             self.assertIn(r[7], ("pass", "fail"))
 
+    def test_compare_runs_names_the_cases_that_moved(self):
+        import shutil
+        import sqlite3
+        script = os.path.join(ROOT, "scripts", "compare_runs.py")
+        same = subprocess.run([sys.executable, script, "--db", self.db, "--db", self.db],
+                              capture_output=True, text=True)
+        self.assertEqual(same.returncode, 0, same.stdout + same.stderr)
+        self.assertIn("0 of 6 cases differ", same.stdout)
+        # A copy with one case's J 1e-5 higher: that case, and only it, moved.
+        other = os.path.join(self.tmp.name, "other.db")
+        shutil.copy(self.db, other)
+        with sqlite3.connect(other) as db:
+            (job,) = db.execute("SELECT min(job_id) FROM solution").fetchone()
+            db.execute("UPDATE solution SET cost_J = cost_J * (1 + 1e-5) WHERE job_id = ?", (job,))
+        moved = subprocess.run([sys.executable, script, "--db", self.db, "--db", other],
+                               capture_output=True, text=True)
+        self.assertEqual(moved.returncode, 1, moved.stdout + moved.stderr)
+        self.assertIn("1 of 6 cases differ", moved.stdout)
+        self.assertEqual(moved.stdout.count("  moved"), 1)
+        loose = subprocess.run([sys.executable, script, "--db", self.db, "--db", other,
+                                "--rel", "1e-4"], capture_output=True, text=True)
+        self.assertEqual(loose.returncode, 0, loose.stdout)
+
 
 if __name__ == "__main__":
     unittest.main(argv=[sys.argv[0]])
