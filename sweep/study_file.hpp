@@ -98,8 +98,9 @@ struct SearchPolicy {
   /// warm-start chains and more cold starts: what a cluster needs
   /// (`cavopt plan --shards` shows the waves it takes).
   int plan_width = 2;
-  /// Neighbours of a case for polishing: the cases at its least distance
-  /// and those within `neighbour_reach` times it (both sides of a sweep).
+  /// Neighbours of a case for polishing: the nearest case on each side
+  /// along each swept axis, and the cases at its least distance and those
+  /// within `neighbour_reach` times it (PolishNeighbours).
   double neighbour_reach = 1.5;
   int max_neighbours = 4;
   /// Every seed's primal point multiplied by (1 + e u), u in [-1, 1] fixed
