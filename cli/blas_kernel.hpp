@@ -7,8 +7,8 @@
 // CAV problem's rugged heat-limited cases that alone picks other optima:
 // forced to SkylakeX's kernels on this machine (OPENBLAS_CORETYPE), the
 // thesis study chose other optima in 8 of its 31 cases (Q_max = 1600
-// MJ/m^2: J = 0.0175 against 0.00543), which is how docs/results.md once
-// differed between an Intel and an AMD machine.
+// MJ/m^2: J = 0.0175 against 0.00543), the numbers issue 13 reports from
+// an Intel machine against docs/results.md's from an AMD one.
 //
 // So a cavopt process runs Haswell's kernels wherever the CPU has AVX2 and
 // FMA (every x86-64 server and desktop since 2013-2015): OpenBLAS reads
