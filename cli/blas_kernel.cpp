@@ -19,7 +19,7 @@ void PinBlasKernel(char** argv) {
 #if defined(__x86_64__)
   if (!openblas_get_corename) return;
   const char* wanted = std::getenv("CAVOPT_BLAS_KERNEL");
-  std::string kernel = wanted && *wanted ? wanted : "Haswell";
+  const std::string kernel = wanted && *wanted ? wanted : "Haswell";
   if (kernel == "auto") return;
   // Haswell's kernels need AVX2 and FMA; without them, OpenBLAS's own choice.
   if (kernel == "Haswell" && !(__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")))

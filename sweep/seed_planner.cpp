@@ -202,8 +202,9 @@ std::vector<std::vector<int64_t>> PolishNeighbours(const std::vector<PlanInput>&
     for (size_t j = 0; j < cases.size(); ++j) {
       if (j == i) continue;
       const double d = dist.Between(points[i], points[j]);
-      if (d < 1e3 && d > 0) by.emplace_back(d, j);
-      const int a = d < 1e3 && d > 0 ? along(i, j) : -1;
+      if (!(d < 1e3 && d > 0)) continue;  // another branch, or the same case
+      by.emplace_back(d, j);
+      const int a = along(i, j);
       if (a < 0) continue;
       const auto key = std::make_pair(a, points[j].coords[a] > points[i].coords[a]);
       const auto it = side.find(key);
