@@ -59,4 +59,29 @@ double BarycentricInterpolant::Component(double t, int column) const {
   return values_.col(column).dot(w);
 }
 
+// The second barycentric formula as sum_j w_j v_j / sum_j w_j, with the
+// factors in a stack buffer and every loop vectorized: an RK4 verification
+// at h = 1 ms evaluates the controls ~2.7 million times, and operator()'s
+// allocation and second division per node were most of its time.
+void BarycentricInterpolant::Evaluate(double t, double* out) const {
+  const Eigen::Index m = nodes_.size(), d = values_.cols();
+  constexpr Eigen::Index kMaxNodes = 512;
+  if (m > kMaxNodes) {
+    const Eigen::VectorXd v = (*this)(t);
+    for (Eigen::Index c = 0; c < d; ++c) out[c] = v(c);
+    return;
+  }
+  alignas(32) double buffer[kMaxNodes];
+  Eigen::Map<Eigen::ArrayXd, Eigen::Aligned32> dx(buffer, m);
+  dx = t - nodes_.array();
+  Eigen::Index hit;
+  if (dx.abs().minCoeff(&hit) == 0.0) {
+    for (Eigen::Index c = 0; c < d; ++c) out[c] = values_(hit, c);
+    return;
+  }
+  dx = bary_.array() / dx;  // now the factors w_j
+  const double sum = dx.sum();
+  for (Eigen::Index c = 0; c < d; ++c) out[c] = values_.col(c).dot(dx.matrix()) / sum;
+}
+
 }  // namespace cavopt

@@ -16,6 +16,9 @@ class BarycentricInterpolant {
   Eigen::VectorXd operator()(double t) const;
   /// Its value for one column only.
   double Component(double t, int column) const;
+  /// The value at t into out[0..d): one pass, no allocation, one division per
+  /// node (the RK4 verification's hot loop). Agrees with operator() to rounding.
+  void Evaluate(double t, double* out) const;
 
   const Eigen::VectorXd& nodes() const { return nodes_; }
   const Eigen::MatrixXd& values() const { return values_; }

@@ -1,6 +1,7 @@
 #include "core/rk4_propagator.hpp"
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace cavopt {
@@ -108,10 +109,17 @@ ControlLaw InterpolatedControl(const LglTrajectory& solution, double alpha_min,
   SegmentedInterpolant u(solution.mesh(), solution.values().rightCols(kControlDim));
   const double tf = solution.FinalTime();
   const Eigen::VectorXd u_final = solution.values().row(solution.NumNodes() - 1).tail(kControlDim);
-  return [u = std::move(u), u_final, tf, alpha_min, alpha_max](double t, const State<double>& x) {
+  // Up to tf the control depends on t alone, and RK4 asks twice at t + h/2
+  // (k2, k3): the last value is kept for the second (bit for bit the same).
+  return [u = std::move(u), u_final, tf, alpha_min, alpha_max,
+          last_t = std::numeric_limits<double>::quiet_NaN(),
+          last = Control<double>{}](double t, const State<double>& x) mutable {
     if (t <= tf) {
-      const Eigen::VectorXd v = u(2.0 * std::max(t, 0.0) / tf - 1.0);
-      return Control<double>{v(0), v(1)};
+      if (t != last_t) {
+        u.Evaluate(2.0 * std::max(t, 0.0) / tf - 1.0, last.data());
+        last_t = t;
+      }
+      return last;
     }
     // Past tf the rates are held at their final values (spec §8, §10), but
     // alpha stops at its bounds: a held u_alpha of ~10 deg/s would otherwise

@@ -30,6 +30,12 @@ double SegmentedInterpolant::Component(double global_tau, int column) const {
   return pieces_[s].Component(mesh_.LocalTau(s, g), column);
 }
 
+void SegmentedInterpolant::Evaluate(double global_tau, double* out) const {
+  const double g = std::clamp(global_tau, -1.0, 1.0);
+  const int s = mesh_.SegmentAt(g);
+  pieces_[s].Evaluate(mesh_.LocalTau(s, g), out);
+}
+
 Eigen::VectorXd NodeTaus(const Mesh& mesh) {
   Eigen::VectorXd tau(mesh.NumNodes());
   for (int s = 0; s < mesh.NumSegments(); ++s) {

@@ -20,6 +20,8 @@ class SegmentedInterpolant {
   /// The value at global tau in [-1, 1] (clamped): the segment holding it.
   Eigen::VectorXd operator()(double global_tau) const;
   double Component(double global_tau, int column) const;
+  /// The value into out[0..columns): BarycentricInterpolant::Evaluate.
+  void Evaluate(double global_tau, double* out) const;
 
   const Mesh& mesh() const { return mesh_; }
 

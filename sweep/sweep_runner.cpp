@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <deque>
@@ -135,7 +136,7 @@ class Sweep {
   void Progress(bool force = false);
   void StopForStore(const std::string& why);
   void Log(const std::string& line);
-  std::set<std::pair<int64_t, int>> Tried(int64_t job_id) const;
+  bool TriedFrom(int64_t job_id, int64_t neighbour, int version) const;
 
   const SweepRunner::Options& o_;
   const StudyDefinition& study_;
@@ -357,11 +358,25 @@ void Sweep::AfterFirstSolve(JobState& j) {
   (j.primary_result == j.planned_ok && j.planned_seeded ? s_.warm_converged : s_.cold_converged) += 1;
 }
 
-std::set<std::pair<int64_t, int>> Sweep::Tried(int64_t job_id) const {
-  std::set<std::pair<int64_t, int>> out;
-  for (const AttemptRecord& a : reader_.Attempts(job_id))
-    if (a.seed_job_id && a.seed_attempt && IsFinal(a.outcome)) out.insert({*a.seed_job_id, *a.seed_attempt});
-  return out;
+// Whether a case has started from a neighbour's solution `version`: from it,
+// or from another of the neighbour's solutions with the same J to
+// kSameOptimum. A solution replaced by one within Ipopt's tolerance of it
+// (a later start that reconverged to the same optimum, a few ulps lower) is
+// the same optimum, as case_optima counts them, and a start from it finds
+// nothing new: on studies/thesis.toml 34 of 93 polishing starts (146
+// worker-s) were such, and none of them lowered a J.
+bool Sweep::TriedFrom(int64_t job_id, int64_t neighbour, int version) const {
+  constexpr double kSameOptimum = 1e-6;  // relative; 006_multistart.sql's distinct_optima
+  const std::optional<AttemptRecord> seed = reader_.Attempt(neighbour, version);
+  for (const AttemptRecord& a : reader_.Attempts(job_id)) {
+    if (!IsFinal(a.outcome) || a.seed_job_id != neighbour || !a.seed_attempt) continue;
+    if (*a.seed_attempt == version) return true;
+    const std::optional<AttemptRecord> other = reader_.Attempt(neighbour, *a.seed_attempt);
+    if (seed && seed->cost_J && other && other->cost_J &&
+        std::abs(*other->cost_J - *seed->cost_J) <= kSameOptimum * std::abs(*seed->cost_J))
+      return true;
+  }
+  return false;
 }
 
 // Polishing: the next round's starts, from each neighbour's solution as it
@@ -376,10 +391,9 @@ bool Sweep::NextRound() {
   std::vector<Task> tasks;
   for (int64_t id : order_) {
     if (!jobs_.at(id).polishable) continue;
-    const auto tried = Tried(id);
     for (int64_t n : neighbours_[id]) {
       const std::optional<int> v = version[n];
-      if (!v || tried.count({n, *v})) continue;
+      if (!v || TriedFrom(id, n, *v)) continue;
       tasks.push_back({id, as_of + 1, "polish", n, *v, true});
     }
   }
@@ -586,9 +600,8 @@ void Sweep::Conclude() {
       continue;
     }
     bool at_fixed_point = true;
-    const auto tried = Tried(id);
     for (int64_t n : neighbours_[id])
-      if (const auto v = version.at(n); v && !tried.count({n, *v})) at_fixed_point = false;
+      if (const auto v = version.at(n); v && !TriedFrom(id, n, *v)) at_fixed_point = false;
     writer_.SetOptimumCheck(id, at_fixed_point ? "fixed_point" : "pass_limit");
     fixed += at_fixed_point;
     // What polishing bought: the best J of the first solves against the final one.

@@ -28,6 +28,28 @@ TEST(BarycentricInterpolant, ReproducesPolynomialsOfNodeDegree) {
   }
 }
 
+// Evaluate (the RK4 hot loop's one-pass form) is the same polynomial as
+// operator(), to rounding, on every size it handles in place and on one it
+// hands to operator() (more than 512 nodes), and exact at a node.
+TEST(BarycentricInterpolant, EvaluateAgreesWithTheVectorForm) {
+  for (int n : {1, 7, 100, 600}) {
+    const LglGrid g = MakeLglGrid(n);
+    Eigen::MatrixXd v(n + 1, 3);
+    for (int k = 0; k <= n; ++k)
+      v.row(k) << std::cos(4 * g.tau(k)), 1e3 * g.tau(k) * g.tau(k), -2.0 + std::exp(g.tau(k));
+    const BarycentricInterpolant p(g.tau, v);
+    double out[3];
+    for (double t : {-1.0, -0.61, -1e-9, 0.25, 0.9999, 1.0}) {
+      p.Evaluate(t, out);
+      const Eigen::VectorXd ref = p(t);
+      for (int c = 0; c < 3; ++c)
+        EXPECT_NEAR(out[c], ref(c), 1e-13 * (1 + std::abs(ref(c)))) << "n=" << n << " t=" << t;
+    }
+    p.Evaluate(g.tau(n / 2), out);
+    EXPECT_EQ(out[2], v(n / 2, 2));
+  }
+}
+
 TEST(BarycentricInterpolant, RejectsRepeatedNodes) {
   Eigen::VectorXd x(3);
   x << 0, 1, 1;

@@ -60,6 +60,11 @@ TEST(SegmentedInterpolant, IsThePolynomialOfEachSegment) {
   const SegmentedInterpolant f(m, v);
   for (double g : {-0.9, -0.6, -0.45}) EXPECT_NEAR(f.Component(g, 0), a(g), 1e-13);
   for (double g : {-0.39, 0.1, 0.99}) EXPECT_NEAR(f.Component(g, 0), b(g), 1e-13);
+  for (double g : {-1.5, -0.45, -0.39, 0.99}) {  // Evaluate picks the same segment (and clamps)
+    double out = 0.0;
+    f.Evaluate(g, &out);
+    EXPECT_NEAR(out, f.Component(g, 0), 1e-13) << g;
+  }
 
   double last = 0.0;
   for (int k : {4, 8, 16, 32}) {  // from 2 to 4 segments it is not yet asymptotic (order 3)

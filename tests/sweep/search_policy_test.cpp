@@ -207,6 +207,24 @@ TEST_F(SearchPolicyRun, PolishingEndsWhereNoNeighbourImprovesAnyCase) {
   EXPECT_GE(checked, fixed);
 }
 
+// A neighbour's solution replaced by one with the same J to 1e-6 (a start
+// that reconverged to its optimum, a few ulps lower) is not a new seed: no
+// case polishes twice from one optimum of a neighbour. (Before this rule 14
+// of this study's 24 polishing starts did, and found nothing.)
+TEST_F(SearchPolicyRun, NoCaseStartsTwiceFromOneOptimumOfANeighbour) {
+  const ResultsReader r(*db_);
+  Statement q = r.db().Prepare(
+      "SELECT count(*), sum(EXISTS (SELECT 1 FROM attempt b JOIN attempt sw"
+      "   ON sw.job_id = b.seed_job_id AND sw.attempt = b.seed_attempt"
+      "   WHERE b.job_id = a.job_id AND b.attempt < a.attempt AND b.seed_job_id = a.seed_job_id"
+      "   AND b.seed_attempt <> a.seed_attempt AND abs(sw.cost_J - sv.cost_J) <= 1e-6 * sv.cost_J))"
+      " FROM attempt a JOIN attempt sv ON sv.job_id = a.seed_job_id AND sv.attempt = a.seed_attempt"
+      " WHERE a.start = 'polish'");
+  ASSERT_TRUE(q.Step());
+  EXPECT_GE(q.Int(0), 6);  // polishing ran: a start per case at least
+  EXPECT_EQ(q.Int(1), 0);
+}
+
 TEST_F(SearchPolicyRun, EveryAttemptIsKeptAndTheSolutionIsTheBest) {
   const ResultsReader r(*db_);
   Statement q = r.db().Prepare(
