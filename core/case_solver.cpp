@@ -259,9 +259,8 @@ CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameter
   StartPoint start = from ? TransferSolution(*from, point, first)
                           : StartPoint{first.Sample(r.guess->trajectory), {}, {}, {}};
   SolveOnMesh(options, params, target, std::move(start), &r);
-  if (options.verify && r.trajectory)
-    r.verification = VerifyByPropagation(params, *r.trajectory, options.verification);
   r.total_seconds = Since(t0);
+  if (options.verify) VerifyCase(params, options.verification, &r);
   return r;
 }
 
@@ -275,6 +274,13 @@ CaseResult Failed(int nodes, SolveStatus status, const std::string& what) {
   return r;
 }
 }  // namespace
+
+void VerifyCase(const CavParameters& params, const PropagationOptions& options, CaseResult* r) {
+  if (!r->trajectory) return;
+  const auto t0 = std::chrono::steady_clock::now();
+  r->verification = VerifyByPropagation(params, *r->trajectory, options);
+  r->total_seconds += Since(t0);
+}
 
 CaseResult AdoptSolution(const CavParameters& params, const Mesh& mesh, const StartPoint& solution,
                          const std::string& source, const std::optional<ReportedFigures>& reported) {

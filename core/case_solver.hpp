@@ -142,6 +142,11 @@ struct CaseSolver {
 CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& params,
                      int nodes, const CaseSeed* seed = nullptr);
 
+/// The RK4 check of a solved case (spec §8), as SolveCase does with
+/// options.verify: r->verification set, its time added to r->total_seconds.
+/// For a caller that first decides whether the solution is worth checking.
+void VerifyCase(const CavParameters& params, const PropagationOptions& options, CaseResult* r);
+
 /// The starting mesh of options.mesh for `nodes` nodes.
 Mesh StartingMesh(const MeshOptions& options, int nodes);
 

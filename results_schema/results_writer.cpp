@@ -156,6 +156,24 @@ void ResultsWriter::RecordJob(int64_t job_id, const std::function<void()>& rows,
   t.Commit();
 }
 
+namespace {
+// The replacement rule: the first result, or a converged one of lower J.
+bool Replaces(std::optional<double> stored_j, const CaseResult& r) {
+  return !stored_j || (r.Converged() && r.metrics.cost_J < *stored_j);
+}
+}  // namespace
+
+std::optional<double> ResultsWriter::StoredCost(int64_t job_id) {
+  Statement q = db_.Prepare("SELECT cost_J FROM solution WHERE job_id = ? AND converged = 1");
+  q.Bind(1, job_id);
+  if (q.Step() && !q.IsNull(0)) return q.Double(0);
+  return std::nullopt;
+}
+
+bool ResultsWriter::WouldStore(int64_t job_id, const CaseResult& r) {
+  return Replaces(StoredCost(job_id), r);
+}
+
 bool ResultsWriter::RecordResult(int64_t job_id, const CaseSpec& spec, const CaseResult& r,
                                  std::optional<int64_t> seed, std::optional<int> attempt) {
   // A stored converged solution is replaced only by a better one (lower J);
@@ -163,13 +181,8 @@ bool ResultsWriter::RecordResult(int64_t job_id, const CaseSpec& spec, const Cas
   // comparison and the write are one write transaction: two workers on one
   // job (starts of one round) cannot both find themselves better.
   Transaction t(db_);
-  std::optional<double> stored_j;
-  {
-    Statement q = db_.Prepare("SELECT cost_J FROM solution WHERE job_id = ? AND converged = 1");
-    q.Bind(1, job_id);
-    if (q.Step() && !q.IsNull(0)) stored_j = q.Double(0);
-  }
-  const bool keep = !stored_j || (r.Converged() && r.metrics.cost_J < *stored_j);
+  const std::optional<double> stored_j = StoredCost(job_id);
+  const bool keep = Replaces(stored_j, r);
   // What the attempt found, kept or not (case_optima).
   auto note_attempt = [&](bool kept) {
     if (!attempt) return;

@@ -76,6 +76,10 @@ class ResultsWriter {
   bool RecordResult(int64_t job_id, const CaseSpec& spec, const CaseResult& result,
                     std::optional<int64_t> seed_job_id = std::nullopt,
                     std::optional<int> attempt = std::nullopt);
+  /// Whether RecordResult would store `result` as the database stands: it
+  /// replaces no converged solution of lower or equal J. The stored J only
+  /// falls, so false stays false.
+  bool WouldStore(int64_t job_id, const CaseResult& result);
   /// In one transaction: `rows` writes the job's result rows (with the
   /// Write* members or db()), then the job and its attempt are closed as `end` says.
   void RecordJob(int64_t job_id, const std::function<void()>& rows, const JobEnd& end);
@@ -126,6 +130,7 @@ class ResultsWriter {
 
  private:
   void FinishJob(int64_t job_id, const JobEnd& end);
+  std::optional<double> StoredCost(int64_t job_id);  // the converged solution's J
   void WriteAttemptPoint(int64_t job_id, int attempt, const CaseResult& r);
   Database db_;
 };

@@ -78,8 +78,14 @@ class OptimizeJobKind final : public JobKind {
       throw std::runtime_error("unknown start \"" + w.start + "\"");
     options.ipopt.output_file = w.ipopt_log;
     if (!w.ipopt_log.empty()) std::ofstream(w.ipopt_log, std::ios::trunc);  // each Ipopt call appends
-    const CaseResult r = SolveCase(options, spec.Parameters(), spec.Nodes(), seed ? &*seed : nullptr);
+    // The RK4 check (0.4 s a flight at M = 100) only for a result that will
+    // be stored: most polishing starts find the stored optimum again or a
+    // worse one, and those are recorded without it.
+    const bool verify = options.verify;
+    options.verify = false;
+    CaseResult r = SolveCase(options, spec.Parameters(), spec.Nodes(), seed ? &*seed : nullptr);
     ResultsWriter writer(w.db_path, w.busy_timeout_s);
+    if (verify && writer.WouldStore(w.job_id, r)) VerifyCase(spec.Parameters(), options.verification, &r);
     writer.RecordResult(w.job_id, spec, r, w.seed_job_id, w.attempt);
     std::cout << r.Report();
     return r.Converged() ? kWorkerConverged : kWorkerNotConverged;

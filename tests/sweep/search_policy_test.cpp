@@ -36,11 +36,11 @@ StudyDefinition Load(const std::string& text) {
   return s;
 }
 
-// Six cases; `policy` goes into [study], `qmin` and `k3` are the sweep's
-// lists in the order given.
+// Six cases, checked by RK4 as the thesis's studies are; `policy` goes into
+// [study], `qmin` and `k3` are the sweep's lists in the order given.
 std::string Study(const std::string& policy, const std::string& qmin = "[11.97, 17.0, 23.94]",
                   const std::string& k3 = "[0.1, 0.5]") {
-  return "[study]\nname = \"search\"\n" + policy + "\n[base]\nnodes = 30\n[[sweep]]\nkind = \"grid\"\n" +
+  return "[study]\nname = \"search\"\n" + policy + "\n[base]\nnodes = 30\nverify = true\n[[sweep]]\nkind = \"grid\"\n" +
          "q_min_kpa = " + qmin + "\nk3 = " + k3 + "\n";
 }
 
@@ -242,6 +242,12 @@ TEST_F(SearchPolicyRun, EveryAttemptIsKeptAndTheSolutionIsTheBest) {
       " AND seed_attempt IS NULL))");
   ASSERT_TRUE(a.Step());
   EXPECT_EQ(a.Int(0), 0);
+  // A worker checks by RK4 only a result it will store; every stored
+  // solution, polished ones included, has its check.
+  Statement v = r.db().Prepare("SELECT count(*), count(e_pos_m) FROM solution");
+  ASSERT_TRUE(v.Step());
+  EXPECT_EQ(v.Int(0), 6);
+  EXPECT_EQ(v.Int(1), 6);
 }
 
 // q_min = 23.94 kPa at N = 30: warm from the nominal case a single start
