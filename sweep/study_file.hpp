@@ -8,7 +8,7 @@
 //   seeding = "nearest"             # or "cold": every case from the program's own guess
 //   extra_starts = ["guess"]        # round 1 starts besides the planned neighbour (default none):
 //                                   # guess, bank_low, bank_high, reversal_early, reversal_late
-//   polish_passes = 3               # rounds of re-solving from neighbours' solutions (0 = off)
+//   polish_passes = 8               # rounds of re-solving from neighbours' solutions (0 = off)
 //   plan_width = 2                  # the pool the seeds are planned for (wider: shorter
 //                                   # warm-start chains, for a cluster; sweep/study_shards.hpp)
 //   seed_perturbation = 0.0         # relative perturbation of every seed (a robustness check)
@@ -87,12 +87,14 @@ enum class SeedingMode { kNearest, kCold };
 /// neighbour's solution it has not started from yet, and keeps what is better.
 struct SearchPolicy {
   /// Defaults by measurement on studies/thesis.toml (2 workers; issue 13's
-  /// note): the guess start cost 258 worker-s there and improved one case
-  /// (1.8 %); polishing cost 277 and improved five (up to 12 %). Both
-  /// together take the study from 111 s to 399 s, over the 3x budget;
-  /// polishing alone stays inside it.
+  /// notes): the guess start cost 258 worker-s there and improved one case
+  /// (1.8 %), so it is not a default. Polishing to the fixed point takes
+  /// 7 rounds there: after 3 passes four heat-limited cases still had
+  /// untried neighbour solutions, and passes 4-7 lowered them by 4-22 %
+  /// (Q_max = 1400: 0.00918 -> 0.00721) for ~70 s; the 8th finds nothing
+  /// and confirms the fixed point of all 27 polished cases.
   std::vector<std::string> extra_starts = {};
-  int polish_passes = 3;
+  int polish_passes = 8;
   /// The seeds are planned for a pool this wide, whatever runs them (so
   /// they depend on the study file alone). A wider plan has shorter
   /// warm-start chains and more cold starts: what a cluster needs

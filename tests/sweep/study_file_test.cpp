@@ -147,7 +147,7 @@ TEST(StudyFile, StructuralMistakesAreErrors) {
 TEST(StudyFile, SearchPolicyKeysAreReadAndChecked) {
   StudyDefinition s = Parse("[study]\nname = \"p\"\n");
   EXPECT_TRUE(s.search.extra_starts.empty());  // the defaults
-  EXPECT_EQ(s.search.polish_passes, 3);
+  EXPECT_EQ(s.search.polish_passes, 8);
   EXPECT_EQ(s.search.seed_perturbation, 0.0);
   EXPECT_EQ(s.search.plan_width, 2);
   std::string why;
