@@ -88,11 +88,11 @@ enum class SeedingMode { kNearest, kCold };
 struct SearchPolicy {
   /// Defaults by measurement on studies/thesis.toml (2 workers; issue 13's
   /// notes): the guess start cost 258 worker-s there and improved one case
-  /// (1.8 %), so it is not a default. Polishing to the fixed point takes
-  /// 7 rounds there: after 3 passes four heat-limited cases still had
-  /// untried neighbour solutions, and passes 4-7 lowered them by 4-22 %
-  /// (Q_max = 1400: 0.00918 -> 0.00721) for ~70 s; the 8th finds nothing
-  /// and confirms the fixed point of all 27 polished cases.
+  /// (1.8 %), so it is not a default. Polishing reaches its fixed point
+  /// there in 7 passes (all 27 polished cases): after 3, four heat-limited
+  /// cases still had untried neighbour solutions; passes 4-6 lowered them
+  /// by 4-22 % (Q_max = 1400: 0.00918 -> 0.00721) for ~60 s of wall time,
+  /// and the 7th found nothing. 8 leaves a pass to spare.
   std::vector<std::string> extra_starts = {};
   int polish_passes = 8;
   /// The seeds are planned for a pool this wide, whatever runs them (so
