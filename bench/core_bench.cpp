@@ -140,6 +140,21 @@ void BM_CertificateAndSensitivities(benchmark::State& state) {
 }
 BENCHMARK(BM_CertificateAndSensitivities)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond);
 
+// The RK4 check of spec §8 (h = 1 ms, to impact) of a solved case, what a
+// worker adds to a start whose solution it stores: Arg = nodes.
+void BM_VerifyByPropagation(benchmark::State& state) {
+  const CavParameters p;
+  const int nodes = static_cast<int>(state.range(0));
+  const CaseResult r = SolveCase(CaseSolver::Options{}, p, nodes);
+  if (!r.Converged()) {
+    state.SkipWithError("solve did not converge");
+    return;
+  }
+  for (auto _ : state)
+    benchmark::DoNotOptimize(VerifyByPropagation(p, *r.trajectory, PropagationOptions{}));
+}
+BENCHMARK(BM_VerifyByPropagation)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(3);
+
 BENCHMARK(BM_ColdSolveN100)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_WarmQminN100)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_WarmQminN50)->Unit(benchmark::kMillisecond)->Iterations(3);
