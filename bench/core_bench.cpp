@@ -4,6 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include <chrono>
+#include <optional>
 #include <stop_token>
 
 #include "cli/blas_threads.hpp"
@@ -123,14 +124,20 @@ void BM_GuidanceCycleN50(benchmark::State& state) {
 
 // The certificate and the sensitivities of a solved case (issue 15), what
 // every SolveCase adds to its solve: Arg = nodes.
+// The nominal case solved cold at Arg nodes; none (and the benchmark
+// skipped) if it does not converge.
+std::optional<CaseResult> SolvedNominal(benchmark::State& state, const CavParameters& p) {
+  CaseResult r = SolveCase(CaseSolver::Options{}, p, static_cast<int>(state.range(0)));
+  if (r.Converged()) return r;
+  state.SkipWithError("solve did not converge");
+  return std::nullopt;
+}
+
 void BM_CertificateAndSensitivities(benchmark::State& state) {
   const CavParameters p;
-  const int nodes = static_cast<int>(state.range(0));
-  const CaseResult r = SolveCase(CaseSolver::Options{}, p, nodes);
-  if (!r.Converged()) {
-    state.SkipWithError("solve did not converge");
-    return;
-  }
+  const std::optional<CaseResult> solved = SolvedNominal(state, p);
+  if (!solved) return;
+  const CaseResult& r = *solved;
   const CavTranscription nlp(p, r.mesh);
   const StartPoint point{r.summary.x, r.summary.lambda, r.summary.z_lo, r.summary.z_up};
   for (auto _ : state) {
@@ -144,14 +151,10 @@ BENCHMARK(BM_CertificateAndSensitivities)->Arg(50)->Arg(100)->Unit(benchmark::kM
 // worker adds to a start whose solution it stores: Arg = nodes.
 void BM_VerifyByPropagation(benchmark::State& state) {
   const CavParameters p;
-  const int nodes = static_cast<int>(state.range(0));
-  const CaseResult r = SolveCase(CaseSolver::Options{}, p, nodes);
-  if (!r.Converged()) {
-    state.SkipWithError("solve did not converge");
-    return;
-  }
+  const std::optional<CaseResult> solved = SolvedNominal(state, p);
+  if (!solved) return;
   for (auto _ : state)
-    benchmark::DoNotOptimize(VerifyByPropagation(p, *r.trajectory, PropagationOptions{}));
+    benchmark::DoNotOptimize(VerifyByPropagation(p, *solved->trajectory, PropagationOptions{}));
 }
 BENCHMARK(BM_VerifyByPropagation)->Arg(50)->Arg(100)->Unit(benchmark::kMillisecond)->Iterations(3);
 
