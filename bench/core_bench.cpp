@@ -122,8 +122,6 @@ void BM_GuidanceCycleN50(benchmark::State& state) {
   state.counters["ipopt_iterations"] = iterations;
 }
 
-// The certificate and the sensitivities of a solved case (issue 15), what
-// every SolveCase adds to its solve: Arg = nodes.
 // The nominal case solved cold at Arg nodes; none (and the benchmark
 // skipped) if it does not converge.
 std::optional<CaseResult> SolvedNominal(benchmark::State& state, const CavParameters& p) {
@@ -133,6 +131,8 @@ std::optional<CaseResult> SolvedNominal(benchmark::State& state, const CavParame
   return std::nullopt;
 }
 
+// The certificate and the sensitivities of a solved case (issue 15), what
+// every SolveCase adds to its solve: Arg = nodes.
 void BM_CertificateAndSensitivities(benchmark::State& state) {
   const CavParameters p;
   const std::optional<CaseResult> solved = SolvedNominal(state, p);

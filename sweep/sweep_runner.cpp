@@ -114,6 +114,40 @@ bool IsFinal(AttemptOutcome o) {
   return o != AttemptOutcome::kRunning && o != AttemptOutcome::kInterrupted;
 }
 
+// Every attempt of the run's database by (job, attempt), read once where
+// polishing decides what is tried.
+using AttemptIndex = std::map<std::pair<int64_t, int>, AttemptRecord>;
+AttemptIndex IndexAttempts(const ResultsReader& reader) {
+  AttemptIndex out;
+  for (AttemptRecord& a : reader.Attempts()) out.emplace(std::make_pair(a.job_id, a.attempt), std::move(a));
+  return out;
+}
+
+// Whether a case has started from a neighbour's solution `version`: from it,
+// or from another of the neighbour's solutions with the same J to
+// kSameOptimum. A solution replaced by one within Ipopt's tolerance of it
+// (a later start that reconverged to the same optimum, a few ulps lower) is
+// the same optimum, as case_optima counts them, and a start from it finds
+// nothing new: on studies/thesis.toml 34 of 93 polishing starts (146
+// worker-s) were such, and none of them lowered a J.
+bool TriedFrom(const AttemptIndex& attempts, int64_t job_id, int64_t neighbour, int version) {
+  constexpr double kSameOptimum = 1e-6;  // relative; 006_multistart.sql's distinct_optima
+  auto cost = [&](int attempt) -> std::optional<double> {
+    const auto it = attempts.find({neighbour, attempt});
+    return it == attempts.end() ? std::nullopt : it->second.cost_J;
+  };
+  const std::optional<double> seed_j = cost(version);
+  for (auto it = attempts.lower_bound({job_id, 0}); it != attempts.end() && it->first.first == job_id; ++it) {
+    const AttemptRecord& a = it->second;
+    if (!IsFinal(a.outcome) || a.seed_job_id != neighbour || !a.seed_attempt) continue;
+    if (*a.seed_attempt == version) return true;
+    const std::optional<double> other_j = cost(*a.seed_attempt);
+    if (seed_j && other_j && std::abs(*other_j - *seed_j) <= kSameOptimum * std::abs(*seed_j))
+      return true;
+  }
+  return false;
+}
+
 class Sweep {
  public:
   Sweep(const SweepRunner::Options& o, const StudyDefinition& study, const std::string& db_path)
@@ -136,7 +170,6 @@ class Sweep {
   void Progress(bool force = false);
   void StopForStore(const std::string& why);
   void Log(const std::string& line);
-  bool TriedFrom(int64_t job_id, int64_t neighbour, int version) const;
 
   const SweepRunner::Options& o_;
   const StudyDefinition& study_;
@@ -358,27 +391,6 @@ void Sweep::AfterFirstSolve(JobState& j) {
   (j.primary_result == j.planned_ok && j.planned_seeded ? s_.warm_converged : s_.cold_converged) += 1;
 }
 
-// Whether a case has started from a neighbour's solution `version`: from it,
-// or from another of the neighbour's solutions with the same J to
-// kSameOptimum. A solution replaced by one within Ipopt's tolerance of it
-// (a later start that reconverged to the same optimum, a few ulps lower) is
-// the same optimum, as case_optima counts them, and a start from it finds
-// nothing new: on studies/thesis.toml 34 of 93 polishing starts (146
-// worker-s) were such, and none of them lowered a J.
-bool Sweep::TriedFrom(int64_t job_id, int64_t neighbour, int version) const {
-  constexpr double kSameOptimum = 1e-6;  // relative; 006_multistart.sql's distinct_optima
-  const std::optional<AttemptRecord> seed = reader_.Attempt(neighbour, version);
-  for (const AttemptRecord& a : reader_.Attempts(job_id)) {
-    if (!IsFinal(a.outcome) || a.seed_job_id != neighbour || !a.seed_attempt) continue;
-    if (*a.seed_attempt == version) return true;
-    const std::optional<AttemptRecord> other = reader_.Attempt(neighbour, *a.seed_attempt);
-    if (seed && seed->cost_J && other && other->cost_J &&
-        std::abs(*other->cost_J - *seed->cost_J) <= kSameOptimum * std::abs(*seed->cost_J))
-      return true;
-  }
-  return false;
-}
-
 // Polishing: the next round's starts, from each neighbour's solution as it
 // was at the end of this round, where the case has not started from that
 // solution before. False when there is none (a fixed point) or the passes
@@ -388,12 +400,13 @@ bool Sweep::NextRound() {
   const int as_of = round_;
   std::map<int64_t, std::optional<int>> version;
   for (int64_t id : order_) version[id] = writer_.SolutionVersion(id, as_of);
+  const AttemptIndex attempts = IndexAttempts(reader_);
   std::vector<Task> tasks;
   for (int64_t id : order_) {
     if (!jobs_.at(id).polishable) continue;
     for (int64_t n : neighbours_[id]) {
       const std::optional<int> v = version[n];
-      if (!v || TriedFrom(id, n, *v)) continue;
+      if (!v || TriedFrom(attempts, id, n, *v)) continue;
       tasks.push_back({id, as_of + 1, "polish", n, *v, true});
     }
   }
@@ -593,6 +606,7 @@ void Sweep::Conclude() {
   double largest = 0.0;
   std::map<int64_t, std::optional<int>> version;  // each job's final solution
   for (int64_t id : order_) version[id] = writer_.SolutionVersion(id);
+  const AttemptIndex attempts = IndexAttempts(reader_);
   for (int64_t id : order_) {
     const JobState& j = jobs_.at(id);
     if (!j.polishable) {
@@ -601,7 +615,7 @@ void Sweep::Conclude() {
     }
     bool at_fixed_point = true;
     for (int64_t n : neighbours_[id])
-      if (const auto v = version.at(n); v && !TriedFrom(id, n, *v)) at_fixed_point = false;
+      if (const auto v = version.at(n); v && !TriedFrom(attempts, id, n, *v)) at_fixed_point = false;
     writer_.SetOptimumCheck(id, at_fixed_point ? "fixed_point" : "pass_limit");
     fixed += at_fixed_point;
     // What polishing bought: the best J of the first solves against the final one.
