@@ -5,7 +5,9 @@
 # (studies/thesis_adaptive.toml), each into its own database, and write
 # their CSVs, figures, tables, status (with the trend checks) and HTML
 # report (cavopt report); then check
-# that docs/results.md's tables agree with this run (exit 4 if not).
+# that docs/results.md's tables agree with this run (exit 4 if not) and
+# that no thesis case is above the lowest J any committed version of
+# docs/results.md printed for it (exit 5 if one is; it wins over 4).
 #   scripts/run.sh                      # the thesis, global and adaptive
 #   scripts/run.sh studies/quick.toml   # any other study
 # Re-running resumes: solved cases are kept, only missing ones are solved.
@@ -44,7 +46,17 @@ done
 dbs=()
 for study in "${studies[@]}"; do dbs+=(--db "$out/$(basename "$study" .toml).db"); done
 echo
+status=0
 if ! /usr/bin/python3 "$root/scripts/check_results_doc.py" --doc "$root/docs/results.md" "${dbs[@]}"; then
   echo "docs/results.md disagrees with this run (above): regenerate it from $out/*_tables.md" >&2
-  exit 4
+  status=4
 fi
+# The thesis's cases (fixed meshes, the same NLP in every version) against
+# the best J the document's history printed for them (issue 13).
+if [ -f "$out/thesis.db" ] && [[ " ${studies[*]} " == *"/studies/thesis.toml "* ]]; then
+  if ! /usr/bin/python3 "$root/scripts/check_best_known.py" --doc "$root/docs/results.md" --db "$out/thesis.db"; then
+    echo "this run is above optima docs/results.md once printed (above)" >&2
+    status=5
+  fi
+fi
+exit "$status"

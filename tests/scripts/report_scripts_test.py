@@ -116,6 +116,60 @@ class ReportScripts(unittest.TestCase):
                                 "--rel", "1e-4"], capture_output=True, text=True)
         self.assertEqual(loose.returncode, 0, loose.stdout)
 
+    def _doc_repo(self, factor):
+        """A git checkout holding studies/small.toml and two versions of a
+        docs/results.md with its table: first with the first case's J times
+        `factor`, then as this run printed it."""
+        import shutil
+        repo = tempfile.mkdtemp(dir=self.tmp.name)
+        os.makedirs(os.path.join(repo, "studies"))
+        os.makedirs(os.path.join(repo, "docs"))
+        shutil.copy(STUDY, os.path.join(repo, "studies", "small.toml"))
+        md = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "tables.py"),
+                             "--db", self.db], check=True, capture_output=True, text=True).stdout
+        table = [l for l in md.split("### Study `small`")[1].splitlines() if l.startswith("|")]
+        header = [c.strip() for c in table[0].strip("|").split("|")]
+        first = [c.strip() for c in table[2].strip("|").split("|")]
+        first[header.index("J")] = f"{float(first[header.index('J')]) * factor:.6g}"
+        edited = table[:2] + ["| " + " | ".join(first) + " |"] + table[3:]
+        git = ["git", "-C", repo, "-c", "user.name=t", "-c", "user.email=t@example.org"]
+        subprocess.run(git + ["init", "-q"], check=True)
+        shas = []
+        for lines in (edited, table):
+            with open(os.path.join(repo, "docs", "results.md"), "w") as f:
+                f.write("## Small (`studies/small.toml`)\n\n" + "\n".join(lines) + "\n")
+            subprocess.run(git + ["add", "-A"], check=True)
+            subprocess.run(git + ["commit", "-q", "-m", "v"], check=True)
+            shas.append(subprocess.run(git + ["rev-parse", "--short", "HEAD"], check=True,
+                                       capture_output=True, text=True).stdout.strip())
+        return repo, shas, " ".join(first[:header.index("J")])
+
+    def _best_known(self, repo):
+        return subprocess.run(
+            [sys.executable, os.path.join(ROOT, "scripts", "check_best_known.py"), "--root", repo,
+             "--doc", os.path.join(repo, "docs", "results.md"), "--db", self.db],
+            capture_output=True, text=True)
+
+    def test_best_known_flags_a_case_above_what_an_earlier_version_printed(self):
+        """Issue 13: a case whose J is above the lowest J any committed
+        version of the document printed fails the check, naming the case and
+        the commit; higher J in the history, or no history, pass."""
+        repo, shas, case = self._doc_repo(0.99)
+        lower = self._best_known(repo)
+        self.assertEqual(lower.returncode, 1, lower.stdout + lower.stderr)
+        self.assertIn(f"small: {case}: J ", lower.stdout)
+        self.assertIn(f"printed at {shas[0]}", lower.stdout)
+        self.assertIn("2 versions, 6 cases checked, 1 above", lower.stdout)
+        repo, _, _ = self._doc_repo(1.01)
+        higher = self._best_known(repo)
+        self.assertEqual(higher.returncode, 0, higher.stdout + higher.stderr)
+        self.assertIn("2 versions, 6 cases checked, 0 above", higher.stdout)
+        import shutil
+        shutil.rmtree(os.path.join(repo, ".git"))
+        none = self._best_known(repo)
+        self.assertEqual(none.returncode, 0, none.stdout + none.stderr)
+        self.assertIn("no git history", none.stdout)
+
 
 if __name__ == "__main__":
     unittest.main(argv=[sys.argv[0]])
