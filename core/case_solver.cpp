@@ -46,11 +46,13 @@ bool CaseSolver::Options::IsValid(std::string* why) const {
     if (why) *why = "certificate." + *why;
     return false;
   }
-  for (int m : ladder)
-    if (m < 3) {
-      if (why) *why = "ladder: node counts must be >= 3";
-      return false;
-    }
+  for (const auto* l : {&ladder, &adaptive_ladder})
+    for (int m : *l)
+      if (m < 3) {
+        if (why) *why = std::string(l == &ladder ? "ladder" : "adaptive_ladder") +
+                        ": node counts must be >= 3";
+        return false;
+      }
   if (!(ladder_tolerance > 0)) {
     if (why) *why = "ladder_tolerance: must be > 0";
     return false;
@@ -231,7 +233,8 @@ CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameter
   } else {
     r.guess = GenerateInitialGuess(params, options.guess);
     r.seed_source = "guess";
-    for (int m : options.ladder)
+    const bool adaptive = options.mesh.kind == MeshOptions::Kind::kAdaptive;
+    for (int m : adaptive ? options.adaptive_ladder : options.ladder)
       if (m < nodes) rungs.push_back(m);
   }
 

@@ -106,6 +106,11 @@ struct CaseSolver {
     /// program's own guess; rungs >= the target are skipped. The guess leads
     /// Ipopt to the optimum reliably at M = 25, continuation carries it up.
     std::vector<int> ladder = {25, 50};
+    /// The ladder when options.mesh is adaptive. The M = 50 global rung is
+    /// dense (~24 ms per iteration, 48 iterations on the nominal case: 1.1 s
+    /// of a 3.6 s cold solve), and the first segmented pass from M = 25
+    /// reaches the same optimum (nominal: J within 3e-12).
+    std::vector<int> adaptive_ladder = {25};
     /// Tolerance of the intermediate rungs (they only make a seed).
     double ladder_tolerance = 1e-6;
     /// MUMPS ordering on meshes of more than one segment: QAMD (6). Not

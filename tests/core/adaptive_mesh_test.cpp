@@ -18,7 +18,6 @@ CaseSolver::Options Adaptive(int segments, double tolerance) {
   o.mesh.kind = MeshOptions::Kind::kAdaptive;
   o.mesh.segments = segments;
   o.mesh.refinement.tolerance = tolerance;
-  o.ladder = {25};
   return o;
 }
 
@@ -154,6 +153,13 @@ TEST_P(NominalAdaptive, ReachesTheGlobalOptimumAndVerifies) {
   ExpectFeasible(p, r);
   EXPECT_TRUE(r.mesh_tolerance_met) << r.Report();
   EXPECT_NEAR(r.metrics.cost_J, 0.00449762, 0.005 * 0.00449762) << r.Report();
+  // From the guess: one global rung (adaptive_ladder, M = 25), then the
+  // segmented starting mesh; no dense M = 50 rung.
+  ASSERT_GE(r.stages.size(), 2u);
+  EXPECT_EQ(r.stages[0].nodes, 25);
+  EXPECT_EQ(r.stages[0].segments, 1);
+  EXPECT_EQ(r.stages[1].nodes, 81);
+  EXPECT_EQ(r.stages[1].segments, 10);
   ASSERT_TRUE(r.verification);
   EXPECT_TRUE(r.verification->impacted);
   EXPECT_LE(r.verification->e_pos_m, e_pos_max) << r.Report();

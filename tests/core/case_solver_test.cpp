@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <string>
 #include <unistd.h>
 #include <ostream>
 
@@ -27,6 +28,29 @@ struct Case {
 };
 
 class ColdSolve : public ::testing::TestWithParam<Case> {};
+
+TEST(CaseSolverOptions, CheckThemselvesNamingTheField) {
+  std::string why;
+  EXPECT_TRUE(CaseSolver::Options{}.IsValid(&why)) << why;
+  CaseSolver::Options o;
+  o.ladder = {25, 2};
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "ladder: node counts must be >= 3");
+  o = {};
+  o.adaptive_ladder = {2};
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "adaptive_ladder: node counts must be >= 3");
+  o = {};
+  o.ladder_tolerance = 0.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "ladder_tolerance: must be > 0");
+  // A solve with invalid options is an outcome, not an exception.
+  o.adaptive_ladder = {2};
+  o.ladder_tolerance = 1e-6;
+  const CaseResult r = SolveCase(o, CavParameters::Nominal(), 25);
+  EXPECT_EQ(r.summary.status, SolveStatus::kInvalidInput);
+  EXPECT_NE(r.summary.message.find("adaptive_ladder"), std::string::npos) << r.summary.message;
+}
 
 TEST_P(ColdSolve, ConvergesFromOwnGuessAndMeetsEveryConstraint) {
   CavParameters p;
