@@ -80,6 +80,17 @@ std::optional<double> StoredSensitivity(const ResultsReader& reader, int64_t job
 }
 }  // namespace
 
+namespace {
+// How closely a case's J is resolved, relative: an adaptive mesh is refined
+// only until its error estimate meets mesh_tolerance, and two such meshes of
+// one optimum gave J 1.3e-5 apart at 1e-5 (the adaptive thesis study, with
+// and without the M = 50 rung); a fixed mesh solves its own NLP exactly.
+double Resolution(const CaseSpec& spec) {
+  const MeshOptions mesh = spec.SolverOptions().mesh;
+  return mesh.kind == MeshOptions::Kind::kAdaptive ? mesh.refinement.tolerance : 0.0;
+}
+}  // namespace
+
 TrendReport CheckTrends(const ResultsReader& reader, double tolerance) {
   TrendReport report;
   std::set<std::tuple<std::string, int64_t, int64_t>> seen;
@@ -146,7 +157,8 @@ TrendReport CheckTrends(const ResultsReader& reader, double tolerance) {
         const Case& b = *line[i].second;
         ++report.pairs;
         const double change = (b.J - a.J) / std::max(std::abs(a.J), 1e-300);
-        if (*sign * change >= -tolerance) continue;
+        const double within = std::max({tolerance, Resolution(a.spec), Resolution(b.spec)});
+        if (*sign * change >= -within) continue;
         if (!seen.insert({param, a.job, b.job}).second) continue;  // an including study's repeat
         report.flags.push_back({name, param, line[i - 1].first, line[i].first, a.J, b.J, a.job, b.job});
       }

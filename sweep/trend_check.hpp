@@ -56,8 +56,10 @@ struct TrendReport {
 /// Per registered study: its cases that differ from the study's most common
 /// value of every parameter in one parameter alone, ordered by it; each
 /// adjacent pair of converged cases whose J moves against ExpectedTrend by
-/// more than `tolerance` (relative) is flagged, and each case's dJ/dp is set
-/// against its neighbours' secant.
+/// more than `tolerance` (relative), or by more than the larger
+/// mesh_tolerance of the two where a case is on an adaptive mesh (which
+/// resolves J no closer), is flagged, and each case's dJ/dp is set against
+/// its neighbours' secant.
 TrendReport CheckTrends(const ResultsReader& reader, double tolerance = 1e-6);
 
 }  // namespace cavopt

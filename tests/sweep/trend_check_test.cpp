@@ -5,6 +5,10 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <limits>
+#include <string>
+#include <utility>
+#include <vector>
 #include <map>
 #include <tuple>
 
@@ -119,6 +123,51 @@ TEST(TrendCheck, SetsEachSensitivityAgainstTheNeighboursSecant) {
       EXPECT_TRUE(c.agrees) << c.ToString();
     }
   }
+  std::filesystem::remove_all(dir);
+}
+
+// On adaptive meshes J is resolved to about mesh_tolerance: a move against the
+// trend within it is mesh noise (the adaptive thesis study's 2300 MJ/m^2 sat
+// 2e-6 below the unlimited case), one beyond it is flagged. The same 2e-6 on
+// the fixed mesh, whose NLP is solved exactly, is flagged.
+TEST(TrendCheck, OnAdaptiveMeshesToleratesWhatTheMeshDoesNotResolve) {
+  const auto dir = std::filesystem::temp_directory_path() / ("cavopt-trend-mesh-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string db = (dir / "r.db").string();
+  {
+    ResultsWriter w(db);
+    for (const char* mesh : {"fixed", "adaptive"}) {
+      const int64_t study = w.AddStudy({mesh, "", std::string(mesh) + ".toml", "text"});
+      int position = 0;
+      for (auto [q_max, J] : {std::pair{0.0, 0.0045}, {2300.0, 0.0045 * (1 - 2e-6)},
+                              {2000.0, 0.0045 * (1 - 2e-6) * (1 - 1e-4)}}) {
+        CaseSpec spec;
+        std::string why;
+        EXPECT_TRUE(spec.Set("mesh", std::string(mesh), &why)) << why;
+        EXPECT_TRUE(spec.Set("mesh_tolerance", 1e-5, &why)) << why;
+        if (q_max > 0) {
+          EXPECT_TRUE(spec.Set("heat_load_max_mj_m2", q_max, &why)) << why;
+        }
+        const int64_t job = w.AddJob(spec);
+        w.LinkJob(study, job, position++);
+        CaseResult r;
+        r.nodes = 100;
+        r.mesh = Mesh::Single(99);
+        r.summary.status = SolveStatus::kConverged;
+        w.RecordResult(job, spec, r);
+        w.db().Prepare("UPDATE solution SET cost_J = ? WHERE job_id = ?").Bind(1, J).Bind(2, job).Run();
+      }
+    }
+  }
+  const ResultsReader r(db);
+  const TrendReport t = CheckTrends(r);
+  EXPECT_EQ(t.pairs, 4);
+  std::vector<std::tuple<std::string, double, double>> flagged;
+  for (const TrendFlag& f : t.flags) flagged.emplace_back(f.study, f.from_value, f.to_value);
+  const double none = std::numeric_limits<double>::infinity();
+  EXPECT_EQ(flagged, (std::vector<std::tuple<std::string, double, double>>{
+                         {"fixed", 2000.0, 2300.0}, {"fixed", 2300.0, none}, {"adaptive", 2000.0, 2300.0}}));
   std::filesystem::remove_all(dir);
 }
 
