@@ -17,6 +17,29 @@
 namespace cavopt {
 namespace {
 
+// An empty folder for one test's database, named for the test and process.
+std::filesystem::path FreshDir(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / (name + "-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// Stores `spec` as a converged case of `study` at `position` with cost J, as
+// a solve would have stored it (without a trajectory the writer leaves the
+// figures empty, so J is set afterwards); `r` may carry sensitivities.
+int64_t StoreSolved(ResultsWriter& w, int64_t study, int position, const CaseSpec& spec, double J,
+                    CaseResult r = {}) {
+  const int64_t job = w.AddJob(spec);
+  w.LinkJob(study, job, position);
+  r.nodes = spec.Nodes();
+  r.mesh = Mesh::Single(spec.Nodes() - 1);
+  r.summary.status = SolveStatus::kConverged;
+  w.RecordResult(job, spec, r);
+  w.db().Prepare("UPDATE solution SET cost_J = ? WHERE job_id = ?").Bind(1, J).Bind(2, job).Run();
+  return job;
+}
+
 TEST(TrendCheck, ExpectedDirections) {
   EXPECT_EQ(ExpectedTrend("q_min_kpa"), +1);           // a floor: tighter costs
   EXPECT_EQ(ExpectedTrend("heat_load_max_mj_m2"), -1); // a ceiling: looser helps
@@ -29,9 +52,7 @@ TEST(TrendCheck, ExpectedDirections) {
 // A q_min sweep whose middle case is too cheap and a Q_max sweep (with the
 // unlimited case as its loosest end) that is monotone but for one pair.
 TEST(TrendCheck, FlagsThePairsThatMoveAgainstTheExpectedDirection) {
-  const auto dir = std::filesystem::temp_directory_path() / ("cavopt-trend-" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const auto dir = FreshDir("cavopt-trend");
   const std::string db = (dir / "r.db").string();
   {
     ResultsWriter w(db);
@@ -44,17 +65,7 @@ TEST(TrendCheck, FlagsThePairsThatMoveAgainstTheExpectedDirection) {
         EXPECT_TRUE(spec.Set(key, v, &why)) << why;
       }
       EXPECT_TRUE(spec.Set("nodes", int64_t{20}, &why));
-      const int64_t job = w.AddJob(spec);
-      w.LinkJob(study, job, position++);
-      CaseResult r;
-      r.nodes = 20;
-      r.mesh = Mesh::Single(19);
-      r.summary.status = SolveStatus::kConverged;
-      w.RecordResult(job, spec, r);
-      // The cost as a solve would have stored it (without a trajectory the
-      // writer leaves the figures empty).
-      w.db().Prepare("UPDATE solution SET cost_J = ? WHERE job_id = ?").Bind(1, J).Bind(2, job).Run();
-      return job;
+      return StoreSolved(w, study, position++, spec, J);
     };
     add(nullptr, {}, 0.0045);                 // the base: q_min 11.97, no Q_max
     add("q_min_kpa", 23.94, 0.0040);          // cheaper than the base: flagged
@@ -81,9 +92,7 @@ TEST(TrendCheck, FlagsThePairsThatMoveAgainstTheExpectedDirection) {
 // Each case's stored dJ/dp against its neighbours' secant: the middle one has
 // the wrong sign (as a case on another local optimum would), the ends agree.
 TEST(TrendCheck, SetsEachSensitivityAgainstTheNeighboursSecant) {
-  const auto dir = std::filesystem::temp_directory_path() / ("cavopt-sens-" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const auto dir = FreshDir("cavopt-sens");
   const std::string db = (dir / "r.db").string();
   std::map<double, int64_t> job_of;
   {
@@ -96,16 +105,9 @@ TEST(TrendCheck, SetsEachSensitivityAgainstTheNeighboursSecant) {
       CaseSpec spec;
       std::string why;
       EXPECT_TRUE(spec.Set("q_min_kpa", q_kpa, &why)) << why;
-      const int64_t job = w.AddJob(spec);
-      job_of[q_kpa] = job;
-      w.LinkJob(study, job, position++);
       CaseResult r;
-      r.nodes = 100;
-      r.mesh = Mesh::Single(99);
-      r.summary.status = SolveStatus::kConverged;
       r.sensitivities.push_back({CaseParameter::kQMin, dj_per_kpa / 1e3, 0, 0.0});  // per Pa
-      w.RecordResult(job, spec, r);
-      w.db().Prepare("UPDATE solution SET cost_J = ? WHERE job_id = ?").Bind(1, J).Bind(2, job).Run();
+      job_of[q_kpa] = StoreSolved(w, study, position++, spec, J, r);
     }
   }
   const ResultsReader r(db);
@@ -131,9 +133,7 @@ TEST(TrendCheck, SetsEachSensitivityAgainstTheNeighboursSecant) {
 // 2e-6 below the unlimited case), one beyond it is flagged. The same 2e-6 on
 // the fixed mesh, whose NLP is solved exactly, is flagged.
 TEST(TrendCheck, OnAdaptiveMeshesToleratesWhatTheMeshDoesNotResolve) {
-  const auto dir = std::filesystem::temp_directory_path() / ("cavopt-trend-mesh-" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const auto dir = FreshDir("cavopt-trend-mesh");
   const std::string db = (dir / "r.db").string();
   {
     ResultsWriter w(db);
@@ -149,14 +149,7 @@ TEST(TrendCheck, OnAdaptiveMeshesToleratesWhatTheMeshDoesNotResolve) {
         if (q_max > 0) {
           EXPECT_TRUE(spec.Set("heat_load_max_mj_m2", q_max, &why)) << why;
         }
-        const int64_t job = w.AddJob(spec);
-        w.LinkJob(study, job, position++);
-        CaseResult r;
-        r.nodes = 100;
-        r.mesh = Mesh::Single(99);
-        r.summary.status = SolveStatus::kConverged;
-        w.RecordResult(job, spec, r);
-        w.db().Prepare("UPDATE solution SET cost_J = ? WHERE job_id = ?").Bind(1, J).Bind(2, job).Run();
+        StoreSolved(w, study, position++, spec, J);
       }
     }
   }
