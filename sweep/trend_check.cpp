@@ -78,9 +78,7 @@ std::optional<double> StoredSensitivity(const ResultsReader& reader, int64_t job
     if (s.parameter == parameter && std::isfinite(s.dj_dp)) return s.dj_dp;
   return std::nullopt;
 }
-}  // namespace
 
-namespace {
 // How closely a case's J is resolved, relative: an adaptive mesh is refined
 // only until its error estimate meets mesh_tolerance, and two such meshes of
 // one optimum gave J 1.3e-5 apart at 1e-5 (the adaptive thesis study, with
