@@ -1,6 +1,9 @@
 find_package(benchmark REQUIRED)
 add_executable(cavopt_bench core_bench.cpp study_bench.cpp mesh_bench.cpp
-  report_bench.cpp)
+  mumps_counter.cpp report_bench.cpp)
 target_compile_options(cavopt_bench PRIVATE ${CAVOPT_WARNINGS})
 target_include_directories(cavopt_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(cavopt_bench PRIVATE cavopt_core cavopt_sweep cavopt_report benchmark::benchmark)
+# mumps_counter.cpp wraps MUMPS's C entry point; the real one is found with
+# dlsym(RTLD_NEXT) (in glibc's libc since 2.34; -ldl for older ones).
+target_link_libraries(cavopt_bench PRIVATE ${CMAKE_DL_LIBS})

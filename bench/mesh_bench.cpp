@@ -5,7 +5,9 @@
 #include <chrono>
 
 #include "bench/guidance_leg.hpp"
+#include "bench/mumps_counter.hpp"
 #include "core/case_solver.hpp"
+#include "core/continuation.hpp"
 #include "core/rk4_propagator.hpp"
 
 namespace cavopt {
@@ -17,6 +19,19 @@ CaseSolver::Options AdaptiveOptions() {
   o.mesh.kind = MeshOptions::Kind::kAdaptive;
   o.mesh.segments = 10;
   return o;
+}
+
+// What MUMPS did in the last timed solve (mumps_counter.hpp), per Ipopt
+// iteration, and the share of `seconds` it spent factorizing.
+void MumpsCounters(benchmark::State& state, int iterations, double seconds) {
+  MumpsCounts c;
+  if (!ReadMumpsCounts(&c) || iterations < 1 || c.factorizations < 1) return;
+  state.counters["factorizations_per_it"] = double(c.factorizations) / iterations;
+  state.counters["ms_per_factorization"] = 1e3 * c.factorization_seconds / c.factorizations;
+  state.counters["factorizing_share"] = c.factorization_seconds / seconds;
+  state.counters["solves_per_it"] = double(c.solves) / iterations;
+  state.counters["ms_analysing"] = 1e3 * c.analysis_seconds;
+  state.counters["largest_front"] = c.largest_front;
 }
 
 void Counters(benchmark::State& state, const CaseResult& r) {
@@ -33,12 +48,54 @@ void BM_MeshColdNominalAdaptive(benchmark::State& state) {
   const CavParameters p;
   CaseResult r;
   for (auto _ : state) {
+    ResetMumpsCounts();
     r = SolveCase(AdaptiveOptions(), p, 81);
     if (!r.Converged()) state.SkipWithError("cold adaptive solve did not converge");
   }
   Counters(state, r);
+  MumpsCounters(state, r.TotalIterations(), r.total_seconds);
   if (r.trajectory)
     state.counters["e_pos_m"] = VerifyByPropagation(p, *r.trajectory, PropagationOptions{}).e_pos_m;
+}
+
+// What no refinement strategy can beat on this solver stack: the cold
+// nominal case solved on its final adaptive mesh known in advance (the
+// guess, the M = 25 rung, then one solve on that mesh, no refinement), the
+// floor under BM_MeshColdNominalAdaptive. (From the guess straight onto the
+// final mesh is slower and lands on another optimum: measured 2.7 s,
+// 80 iterations, J 0.004697.)
+void BM_MeshColdNominalOnItsFinalMesh(benchmark::State& state) {
+  const CavParameters p;
+  const CaseResult adaptive = SolveCase(AdaptiveOptions(), p, 81);
+  if (!adaptive.Converged()) {
+    state.SkipWithError("adaptive solve did not converge");
+    return;
+  }
+  CaseSolver::Options rung;
+  rung.ladder = {};
+  rung.ipopt.tolerance = rung.ladder_tolerance;
+  CaseSolver::Options on_mesh = AdaptiveOptions();
+  on_mesh.mesh.refinement.max_passes = 0;
+  on_mesh.start_on_seed_mesh = true;
+  const CavTranscription final_mesh(p, adaptive.mesh);
+  CaseResult r;
+  int iterations = 0;
+  double seconds = 0.0;
+  for (auto _ : state) {
+    ResetMumpsCounts();
+    const auto t0 = std::chrono::steady_clock::now();
+    const CaseResult first = SolveCase(rung, p, 25);
+    const CavTranscription from(p, first.mesh);
+    const CaseSeed seed{p, adaptive.mesh, TransferSolution(from, first.AsSeed(p).point, final_mesh)};
+    r = SolveCase(on_mesh, p, adaptive.nodes, &seed);
+    if (!first.Converged() || !r.Converged()) state.SkipWithError("a solve did not converge");
+    iterations = first.TotalIterations() + r.TotalIterations();
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  Counters(state, r);
+  state.counters["ipopt_iterations"] = iterations;
+  MumpsCounters(state, iterations, seconds);
+  state.counters["J_adaptive"] = adaptive.metrics.cost_J;
 }
 
 // Warm: the neighbouring case of the q_min study (11.97 -> 23.94 kPa) from
@@ -59,10 +116,41 @@ void BM_MeshWarmNeighbourAdaptive(benchmark::State& state) {
   o.start_on_seed_mesh = state.range(0) != 0;
   CaseResult r;
   for (auto _ : state) {
+    ResetMumpsCounts();
     r = SolveCase(o, q, 81, &seed);
     if (!r.Converged()) state.SkipWithError("warm solve did not converge");
   }
   Counters(state, r);
+  MumpsCounters(state, r.TotalIterations(), r.total_seconds);
+}
+
+// The floor under BM_MeshWarmNeighbourAdaptive: the same warm solve on the
+// neighbour's final adaptive mesh known in advance (one solve, no
+// refinement).
+void BM_MeshWarmNeighbourOnItsFinalMesh(benchmark::State& state) {
+  const CavParameters p;
+  const CaseResult base = SolveCase(AdaptiveOptions(), p, 81);
+  CavParameters q = p;
+  q.q_min = 23940.0;
+  CaseSolver::Options o = AdaptiveOptions();
+  o.start_on_seed_mesh = true;
+  const CaseSeed seed = base.AsSeed(p);
+  const CaseResult refined = SolveCase(o, q, 81, &seed);
+  if (!base.Converged() || !refined.Converged()) {
+    state.SkipWithError("seed or neighbour solve did not converge");
+    return;
+  }
+  const CavTranscription from(p, base.mesh), to(q, refined.mesh);
+  const CaseSeed on_final{q, refined.mesh, TransferSolution(from, seed.point, to)};
+  o.mesh.refinement.max_passes = 0;
+  CaseResult r;
+  for (auto _ : state) {
+    ResetMumpsCounts();
+    r = SolveCase(o, q, 81, &on_final);
+    if (!r.Converged()) state.SkipWithError("warm solve did not converge");
+  }
+  Counters(state, r);
+  MumpsCounters(state, r.TotalIterations(), r.total_seconds);
 }
 
 // One closed-loop re-solve as the guidance loop makes it, on K segments of
@@ -81,13 +169,17 @@ void BM_MeshGuidanceResolve(benchmark::State& state) {
     return;
   }
   int iterations = 0;
+  double seconds = 0.0;
   for (auto _ : state) {
     const CaseSeed seed = cycle->Seed();
+    ResetMumpsCounts();
     const CaseResult r = SolveCase(o, cycle->next, nodes, &seed);
     if (!r.Converged()) state.SkipWithError("re-solve did not converge");
     iterations = r.summary.iterations;
+    seconds = r.total_seconds;
   }
   state.counters["ipopt_iterations"] = iterations;
+  MumpsCounters(state, iterations, seconds);
 }
 
 // Cost of one Ipopt iteration against the total node count, averaged over
@@ -122,6 +214,8 @@ void BM_MeshIterationCost(benchmark::State& state) {
 }
 
 BENCHMARK(BM_MeshColdNominalAdaptive)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_MeshColdNominalOnItsFinalMesh)->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_MeshWarmNeighbourOnItsFinalMesh)->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_MeshWarmNeighbourAdaptive)->ArgName("on_seed_mesh")->Arg(0)->Arg(1)
     ->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_MeshGuidanceResolve)->ArgName("segments")->Arg(1)->Arg(5)->Arg(10)
