@@ -30,7 +30,9 @@ void MumpsCounters(benchmark::State& state, int iterations, double seconds) {
   state.counters["ms_per_factorization"] = 1e3 * c.factorization_seconds / c.factorizations;
   state.counters["factorizing_share"] = c.factorization_seconds / seconds;
   state.counters["solves_per_it"] = double(c.solves) / iterations;
+  state.counters["analyses"] = c.analyses;
   state.counters["ms_analysing"] = 1e3 * c.analysis_seconds;
+  state.counters["failed_factorizations"] = c.failed_factorizations;  // INFO(1) = -9: more memory
   state.counters["largest_front"] = c.largest_front;
 }
 
