@@ -124,7 +124,9 @@ int Run(const SolveArgs& a) {
       return 2;
     }
   }
-  return r.Converged() ? 0 : 1;
+  // An adaptive mesh that ends above its tolerance is not the answer asked
+  // for, however converged its last solve (issue 33, item 11).
+  return r.Converged() && r.mesh_tolerance_met ? 0 : 1;
 }
 
 }  // namespace

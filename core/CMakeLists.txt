@@ -7,6 +7,8 @@ add_library(cavopt_core
   mesh_refinement.cpp
   barycentric_interpolant.cpp
   trajectory.cpp
+  nlp_structure.cpp
+  transcription.cpp
   cav_transcription.cpp
   costate_estimate.cpp
   solution_certificate.cpp
@@ -16,6 +18,7 @@ add_library(cavopt_core
   initial_guess.cpp
   continuation.cpp
   derived_outputs.cpp
+  case_solve_stages.cpp
   case_solver.cpp
   guidance_simulation.cpp
 )

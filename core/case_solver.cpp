@@ -4,19 +4,9 @@
 #include <cstdio>
 #include <sstream>
 
-#include "core/continuation.hpp"
-#include "core/mesh_error.hpp"
+#include "core/case_solve_stages.hpp"
 
 namespace cavopt {
-
-namespace {
-double Since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
-StartPoint PointOf(const IpoptSolver::Summary& s) {
-  return StartPoint{s.x, s.lambda, s.z_lo, s.z_up};
-}
-}  // namespace
 
 bool MeshOptions::IsValid(std::string* why) const {
   if (segments < 1 || segments > 1000) {
@@ -53,6 +43,10 @@ bool CaseSolver::Options::IsValid(std::string* why) const {
                         ": node counts must be >= 3";
         return false;
       }
+  if (!refinement_rule) {
+    if (why) *why = "refinement_rule: must be set";
+    return false;
+  }
   if (!(ladder_tolerance > 0)) {
     if (why) *why = "ladder_tolerance: must be > 0";
     return false;
@@ -71,18 +65,6 @@ CaseSeed CaseResult::AsSeed(const CavParameters& params) const {
 }
 
 namespace {
-// The certificate and sensitivities of the solution in r->summary (issue 15).
-void Certify(const SolutionCertificate::Options& options, const CavTranscription& to,
-             CaseResult* r) {
-  const IpoptSolver::Summary& s = r->summary;
-  // Only a KKT point has them: at an unconverged iterate the multipliers
-  // certify nothing and the envelope theorem does not hold.
-  if (!s.Converged() || s.lambda.size() != to.NumConstraints()) return;
-  const StartPoint point{s.x, s.lambda, s.z_lo, s.z_up};
-  r->certificate = CertifySolution(options, to, point);
-  r->sensitivities = CostSensitivities(to, point);
-}
-
 CaseResult AdoptUnguarded(const CavParameters& params, const Mesh& mesh,
                           const StartPoint& solution, const std::string& source,
                           const std::optional<ReportedFigures>& reported) {
@@ -111,95 +93,10 @@ CaseResult AdoptUnguarded(const CavParameters& params, const Mesh& mesh,
     s.scaled_violation = reported->scaled_violation;
     s.dual_infeasibility = reported->dual_infeasibility;
   }
-  r.trajectory = to.Decode(s.x);
-  r.metrics = ComputeMetrics(to, s.x);
-  Certify({}, to, &r);
-  r.mesh_errors = EstimateMeshError(to, s.x);
-  r.stages.push_back({r.nodes, mesh.NumSegments(), s.status, 0, 0.0, s.objective});
-  r.total_seconds = Since(t0);
+  FinishStage({}, to, std::nullopt, &r);
+  r.stages.push_back({r.nodes, mesh.NumSegments(), s.status, 0, 0.0, s.objective, "adopted", {}});
+  r.total_seconds = SecondsSince(t0);
   return r;
-}
-
-std::string SeedName(const Mesh& mesh) {
-  std::string name = "seed(M=" + std::to_string(mesh.NumNodes());
-  if (mesh.NumSegments() > 1) name += ",K=" + std::to_string(mesh.NumSegments());
-  return name + ")";
-}
-
-// The final rung: one solve on a fixed mesh, or the refinement loop.
-void SolveOnMesh(const CaseSolver::Options& options, const CavParameters& params,
-                 const Mesh& start_mesh, StartPoint start, CaseResult* r) {
-  const MeshOptions& mo = options.mesh;
-  const bool adaptive = mo.kind == MeshOptions::Kind::kAdaptive;
-  Mesh mesh = start_mesh;
-  std::optional<CavTranscription> kept;  // the last converged pass
-  IpoptSolver::Summary kept_summary;
-  std::vector<double> kept_errors;
-  std::string note;
-  for (int pass = 0;; ++pass) {
-    const auto t_pass = std::chrono::steady_clock::now();
-    CavTranscription to(params, mesh);
-    IpoptSolver::Options io = options.ipopt;
-    io.append_output = true;  // every rung and pass in the log
-    if (mesh.NumSegments() > 1) io.mumps_pivot_order = options.segmented_mumps_pivot_order;
-    if (pass > 0)
-      io.max_iterations = std::min(io.max_iterations, mo.refinement.pass_max_iterations);
-    IpoptSolver::Summary s;
-    IpoptSolver::Solve(io, to, start, &s);
-    r->stages.push_back(
-        {mesh.NumNodes(), mesh.NumSegments(), s.status, s.iterations, s.solve_seconds, s.objective});
-    MeshPass mp{pass, mesh, s.status, s.iterations, 0.0, s.objective, 0.0, {}, {}};
-    if (s.x.size() == to.NumVariables() && s.x.allFinite()) {
-      mp.errors = EstimateMeshError(to, s.x, &mp.peaks);
-      for (double e : mp.errors) mp.max_error = std::max(mp.max_error, e);
-    }
-    mp.seconds = Since(t_pass);
-    r->passes.push_back(mp);
-    const double tol = mo.refinement.tolerance;
-    if (!s.Converged() && kept) {  // a refined mesh failed: keep the last good one
-      note = "refinement pass " + std::to_string(pass) + " ended " + ToString(s.status) +
-             "; the solution of pass " + std::to_string(pass - 1) + " is kept";
-      break;
-    }
-    kept.emplace(std::move(to));
-    kept_summary = std::move(s);
-    kept_errors = mp.errors;
-    if (!adaptive || !kept_summary.Converged()) break;
-    // Stop here: met, out of passes, or the next mesh too large.
-    std::string why_stop;
-    std::optional<Mesh> next;
-    if (mp.max_error > tol) {
-      if (pass >= mo.refinement.max_passes) {
-        why_stop = "mesh tolerance not met after " + std::to_string(pass) + " refinement passes";
-      } else {
-        next = RefineMesh(mesh, mp.errors, mo.refinement, &mp.peaks);
-        if (next->NumNodes() > mo.refinement.max_nodes)
-          why_stop = "mesh tolerance not met: the next mesh would have " +
-                     std::to_string(next->NumNodes()) + " nodes (mesh_max_nodes " +
-                     std::to_string(mo.refinement.max_nodes) + ")";
-      }
-    }
-    if (mp.max_error <= tol || !why_stop.empty()) {
-      note = why_stop;
-      break;
-    }
-    const CavTranscription next_to(params, *next);
-    start = TransferSolution(*kept, PointOf(kept_summary), next_to);
-    mesh = *next;
-  }
-  const CavTranscription& to = *kept;
-  r->summary = std::move(kept_summary);
-  r->mesh = to.mesh();
-  r->nodes = r->mesh.NumNodes();
-  if (!note.empty()) r->summary.message += " (" + note + ")";
-  if (r->summary.x.size() == to.NumVariables()) {
-    r->trajectory = to.Decode(r->summary.x);
-    r->metrics = ComputeMetrics(to, r->summary.x);
-    Certify(options.certificate, to, r);
-    r->mesh_errors = std::move(kept_errors);  // the kept pass's estimate
-  }
-  r->mesh_tolerance_met =
-      !adaptive || (r->summary.Converged() && r->MaxMeshError() <= mo.refinement.tolerance);
 }
 
 CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameters& params,
@@ -207,6 +104,7 @@ CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameter
   const auto t0 = std::chrono::steady_clock::now();
   CaseResult r;
   r.nodes = nodes;
+  r.given = StageSettings::Of(options.ipopt);
   std::string why;
   if (!options.IsValid(&why) || !params.IsValid(&why) || nodes < 3) {
     if (nodes < 3) why = "nodes: must be >= 3";
@@ -214,55 +112,13 @@ CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameter
     r.summary.message = why;
     return r;
   }
-  // A case starts on its own starting mesh unless asked to start on its
-  // seed's (start_on_seed_mesh): that was measured no faster over the
-  // adaptive thesis study's first solves and moved six of its cases to worse
-  // optima (1100 MJ/m^2 failed).
-  const bool on_seed = seed && options.start_on_seed_mesh &&
-                       options.mesh.kind == MeshOptions::Kind::kAdaptive;
-  const Mesh target = on_seed ? seed->mesh : StartingMesh(options.mesh, nodes);
-
-  // The starting rung: a seed's mesh, or the guess sampled on the first rung.
-  std::optional<CavTranscription> from;
-  StartPoint point;
-  std::vector<int> rungs;
-  if (seed) {
-    from.emplace(seed->params, seed->mesh);
-    point = seed->point;
-    r.seed_source = SeedName(seed->mesh);
-  } else {
-    r.guess = GenerateInitialGuess(params, options.guess);
-    r.seed_source = "guess";
-    const bool adaptive = options.mesh.kind == MeshOptions::Kind::kAdaptive;
-    for (int m : adaptive ? options.adaptive_ladder : options.ladder)
-      if (m < nodes) rungs.push_back(m);
+  CaseStart start = SeedStage(options, params, nodes, seed, &r);
+  if (!LadderStage(options, params, &start, &r)) {
+    r.total_seconds = SecondsSince(t0);
+    return r;
   }
-
-  // Continuation rungs: single segments that only make a seed.
-  for (int m : rungs) {
-    CavTranscription to(params, m - 1);
-    StartPoint start = from ? TransferSolution(*from, point, to)
-                            : StartPoint{to.Sample(r.guess->trajectory), {}, {}, {}};
-    IpoptSolver::Options io = options.ipopt;
-    io.append_output = true;  // every rung and pass in the log
-    io.tolerance = std::max(io.tolerance, options.ladder_tolerance);
-    IpoptSolver::Summary s;
-    IpoptSolver::Solve(io, to, start, &s);
-    r.stages.push_back({m, 1, s.status, s.iterations, s.solve_seconds, s.objective});
-    if (!s.Converged()) {  // a failed rung: the case fails with that reason
-      r.summary = std::move(s);
-      r.summary.message += " (at continuation rung M=" + std::to_string(m) + ")";
-      r.total_seconds = Since(t0);
-      return r;
-    }
-    point = PointOf(s);
-    from.emplace(to);
-  }
-  const CavTranscription first(params, target);
-  StartPoint start = from ? TransferSolution(*from, point, first)
-                          : StartPoint{first.Sample(r.guess->trajectory), {}, {}, {}};
-  SolveOnMesh(options, params, target, std::move(start), &r);
-  r.total_seconds = Since(t0);
+  RefineStage(options, params, start, &r);
+  r.total_seconds = SecondsSince(t0);
   if (options.verify) VerifyCase(params, options.verification, &r);
   return r;
 }
@@ -282,7 +138,7 @@ void VerifyCase(const CavParameters& params, const PropagationOptions& options, 
   if (!r->trajectory) return;
   const auto t0 = std::chrono::steady_clock::now();
   r->verification = VerifyByPropagation(params, *r->trajectory, options);
-  r->total_seconds += Since(t0);
+  r->total_seconds += SecondsSince(t0);
 }
 
 CaseResult AdoptSolution(const CavParameters& params, const Mesh& mesh, const StartPoint& solution,
@@ -307,6 +163,15 @@ CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& pa
   }
 }
 
+namespace {
+std::string Describe(const StageSettings& st) {
+  char b[160];
+  std::snprintf(b, sizeof b, "%s (ordering %d), max %d it, tol %.0e", st.linear_solver.c_str(),
+                st.mumps_pivot_order, st.max_iterations, st.tolerance);
+  return b;
+}
+}  // namespace
+
 bool CaseResult::IsSolutionUsable() const { return trajectory.has_value(); }
 
 std::string CaseResult::Report() const {
@@ -321,10 +186,18 @@ std::string CaseResult::Report() const {
                   mesh_tolerance_met ? "" : " (tolerance not met)");
     s << line;
   }
+  if (!given.linear_solver.empty()) {
+    std::snprintf(line, sizeof line, "%-22s %s\n", "Ipopt settings given", Describe(given).c_str());
+    s << line;
+  }
   for (const StageRecord& st : stages) {
-    std::snprintf(line, sizeof line, "  stage M=%-4d K=%-3d %-18s %4d it %8.3f s  J=%.6e\n",
+    std::snprintf(line, sizeof line, "  stage M=%-4d K=%-3d %-18s %4d it %8.3f s  J=%.6e",
                   st.nodes, st.segments, ToString(st.status), st.iterations, st.seconds, st.cost);
     s << line;
+    // What the stage changed of the settings asked for (its own rule).
+    if (!given.linear_solver.empty() && !st.used.linear_solver.empty() && !(st.used == given))
+      s << "  used: " << Describe(st.used);
+    s << "\n";
   }
   if (passes.size() > 1)
     for (const MeshPass& p : passes) {

@@ -1,11 +1,13 @@
-// One CAV case solved end to end: initial guess (or a seed), continuation up
-// the node ladder, the final solve, metrics and optional RK4 verification.
+// One CAV case solved end to end, in stages (case_solve_stages.hpp): initial
+// guess (or a seed), continuation up the node ladder, the solve on the case's
+// mesh and its refinement, metrics and certificate, optional RK4 verification.
 //
 //   CaseSolver::Options options;
 //   CaseResult result = SolveCase(options, CavParameters::Nominal(), 100);
 //   std::cout << result.Report();
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +21,7 @@
 #include "core/mesh_refinement.hpp"
 #include "core/rk4_propagator.hpp"
 #include "core/solution_certificate.hpp"
+#include "core/transcription.hpp"
 
 namespace cavopt {
 
@@ -29,6 +32,19 @@ struct CaseSeed {
   StartPoint point;    // its primal and dual solution (canonical NLP units)
 };
 
+/// The Ipopt settings a case solve was asked for (CaseResult::given) or one
+/// of its Ipopt calls ran with (StageRecord::used), in the manner of Ceres'
+/// *_given / *_used: a rung's looser tolerance, a segmented mesh's MUMPS
+/// ordering and a refinement pass's iteration cap show as differences.
+struct StageSettings {
+  std::string linear_solver;
+  int mumps_pivot_order = 0;
+  int max_iterations = 0;
+  double tolerance = 0.0;
+  static StageSettings Of(const IpoptSolver::Options& options);
+  bool operator==(const StageSettings&) const = default;
+};
+
 /// One Ipopt run of a case (a rung of the continuation ladder or the last).
 struct StageRecord {
   int nodes = 0;
@@ -37,6 +53,10 @@ struct StageRecord {
   int iterations = 0;
   double seconds = 0.0;
   double cost = 0.0;
+  /// "rung" (continuation), "pass" (the case's mesh or a refinement of it),
+  /// or "adopted" (a stored solution taken as it is).
+  std::string stage;
+  StageSettings used;
 };
 
 /// One solve of the mesh-refinement loop and the error estimate of its answer.
@@ -55,8 +75,14 @@ struct MeshPass {
 struct CaseResult {
   int nodes = 0;                 // the final mesh's node count
   Mesh mesh;                     // the final mesh
+  /// The transcription summary.x is a point of (stored beside the point).
+  CollocationScheme scheme = CollocationScheme::kLgl;
+  int layout = 1;
   IpoptSolver::Summary summary;  // of the final solve on `mesh`
   std::vector<StageRecord> stages;
+  /// The Ipopt settings asked for (CaseSolver::Options::ipopt); each stage
+  /// records those it used.
+  StageSettings given;
   /// The refinement loop's passes (one for a fixed mesh), and whether the
   /// final mesh meets the tolerance (always true for a fixed mesh).
   std::vector<MeshPass> passes;
@@ -97,6 +123,12 @@ struct MeshOptions {
   bool IsValid(std::string* why) const;
 };
 
+/// A refinement rule: the next mesh from a mesh, its segments' error
+/// estimates and where in each segment the error peaks (RefineMesh is one).
+using RefinementRule = std::function<Mesh(const Mesh&, const std::vector<double>& errors,
+                                          const MeshRefinement::Options&,
+                                          const std::vector<double>* peaks)>;
+
 struct CaseSolver {
   struct Options {
     MeshOptions mesh;
@@ -132,6 +164,8 @@ struct CaseSolver {
     /// to worse optima, so it is for polishing starts (issue 13), where a
     /// worse answer is simply not kept and the seed's mesh keeps its skips.
     bool start_on_seed_mesh = false;
+    /// How an adaptive mesh is refined (the refine stage's strategy).
+    RefinementRule refinement_rule = RefineMesh;
     bool verify = false;
     PropagationOptions verification;
     SolutionCertificate::Options certificate;  // h = 0.001 s by default (spec §8)

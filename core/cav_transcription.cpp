@@ -1,5 +1,6 @@
 #include "core/cav_transcription.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -338,6 +339,38 @@ LglTrajectory CavTranscription::Decode(const Eigen::VectorXd& z) const {
   for (int k = 0; k < num_nodes_; ++k)
     for (int j = 0; j < kNodeDim; ++j) values(k, j) = z(Var(k, j)) / to_canonical_[j];
   return LglTrajectory(mesh_, z(TfIndex()) * units_.time, std::move(values));
+}
+
+}  // namespace cavopt
+
+namespace cavopt {
+
+NlpBlockStructure CavTranscription::BlockStructure() const {
+  NlpBlockStructure b;
+  const int segments = mesh_.NumSegments();
+  b.segments.resize(segments);
+  b.separators.resize(segments - 1);
+  auto add_node = [&](NlpBlockStructure::Block* block, int node) {
+    for (int j = 0; j < kNodeDim; ++j) block->variables.push_back(Var(node, j));
+    for (int p = 0; p < kNumPath; ++p) block->rows.push_back(PathRow(node, p));
+  };
+  for (int s = 0; s < segments; ++s) {
+    NlpBlockStructure::Block& seg = b.segments[s];
+    const int first = s == 0 ? 0 : 1, last = mesh_.Degree(s) - (s + 1 < segments ? 1 : 0);
+    for (int j = first; j <= last; ++j) add_node(&seg, mesh_.Offset(s) + j);
+    if (num_zero_modes_)
+      for (int i = 0; i < kStateDim; ++i) seg.variables.push_back(ZeroModeIndex(s, i));
+    for (int j = 0; j <= mesh_.Degree(s); ++j)
+      for (int i = 0; i < kStateDim; ++i) seg.rows.push_back(DefectRow(s, j, i));
+    if (s + 1 < segments) add_node(&b.separators[s], mesh_.Offset(s + 1));
+  }
+  b.border.variables = {TfIndex()};
+  b.border.rows = {HeatRow(), GammaRow()};
+  for (NlpBlockStructure::Block& seg : b.segments) {
+    std::sort(seg.variables.begin(), seg.variables.end());
+    std::sort(seg.rows.begin(), seg.rows.end());
+  }
+  return b;
 }
 
 }  // namespace cavopt

@@ -21,10 +21,11 @@
 #include "core/nlp.hpp"
 #include "core/node_functions.hpp"
 #include "core/trajectory.hpp"
+#include "core/transcription.hpp"
 
 namespace cavopt {
 
-class CavTranscription final : public Nlp {
+class CavTranscription final : public Transcription {
  public:
   /// One global segment of degree N >= 2: M = N + 1 LGL nodes.
   CavTranscription(const CavParameters& params, int degree);
@@ -50,7 +51,17 @@ class CavTranscription final : public Nlp {
   /// The SI trajectory a decision vector stands for.
   LglTrajectory Decode(const Eigen::VectorXd& z) const;
 
-  const Mesh& mesh() const { return mesh_; }
+  CollocationScheme Scheme() const override { return CollocationScheme::kLgl; }
+  /// Node-major (x_k, u_k), tf, then the zero modes: the layout above.
+  static constexpr int kLayoutVersion = 1;
+  int LayoutVersion() const override { return kLayoutVersion; }
+  /// Segment s: its nodes that no earlier segment holds (the shared node
+  /// with the next segment excepted), its zero modes, its defect rows and
+  /// its nodes' path rows; separators: the shared nodes and their path rows;
+  /// the border: tf, the heat-load row and the flight-path-angle row.
+  NlpBlockStructure BlockStructure() const override;
+
+  const Mesh& mesh() const override { return mesh_; }
   /// Segment s's LGL grid on [-1, 1].
   const LglGrid& Grid(int s) const { return grids_[s]; }
   /// Node k's weight W_k in integral f dt ~ (tf / 2) sum_k W_k f_k: the sum
@@ -59,9 +70,9 @@ class CavTranscription final : public Nlp {
   const CanonicalUnits& units() const { return units_; }
   const CavParameters& params() const { return params_; }
   const NodeContext& context() const { return ctx_; }
-  int NumNodes() const { return num_nodes_; }
+  int NumNodes() const override { return num_nodes_; }
   int Var(int node, int j) const { return kNodeDim * node + j; }
-  int TfIndex() const { return kNodeDim * num_nodes_; }
+  int TfIndex() const override { return kNodeDim * num_nodes_; }
   /// The zero-mode variable of state i in segment s (mesh().zero_mode() only).
   int ZeroModeIndex(int s, int i) const { return TfIndex() + 1 + kStateDim * s + i; }
   /// Defect i of local node j in segment s (global node mesh().Offset(s) + j).

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 
+#include "core/cav_transcription.hpp"
 #include "core/lgl.hpp"
 #include "results_schema/record_io.hpp"
 #include "results_schema/schema_migrations.hpp"
@@ -191,22 +192,41 @@ StartPoint PointOfRow(Statement& s) {
   p.z_up = ToEigen(s.Blob(3));
   return p;
 }
+
+// A stored point is read only as a point of the transcription it was written
+// by (schema v9): the LGL transcription of the CAV, layout 1, is the one this
+// program builds for a stored case.
+void CheckPointLayout(const Database& db, Statement& s, int scheme_col, int64_t job_id,
+                      const std::string& which) {
+  const std::string scheme = s.Text(scheme_col);
+  const int64_t layout = s.Int(scheme_col + 1);
+  if (scheme == ToString(CollocationScheme::kLgl) && layout == CavTranscription::kLayoutVersion)
+    return;
+  throw std::runtime_error(db.path() + ": job " + std::to_string(job_id) + which +
+                           ": the stored point is a " + scheme + " point of layout " +
+                           std::to_string(layout) + "; this cavopt reads " +
+                           ToString(CollocationScheme::kLgl) + " points of layout " +
+                           std::to_string(CavTranscription::kLayoutVersion));
+}
 }  // namespace
 
 std::optional<StartPoint> ResultsReader::NlpPoint(int64_t job_id) const {
-  Statement s = db_.Prepare("SELECT x, lambda, z_lower, z_upper FROM nlp_point WHERE job_id = ?");
+  Statement s = db_.Prepare(
+      "SELECT x, lambda, z_lower, z_upper, scheme, layout FROM nlp_point WHERE job_id = ?");
   s.Bind(1, job_id);
   if (!s.Step()) return std::nullopt;
+  CheckPointLayout(db_, s, 4, job_id, "");
   return PointOfRow(s);
 }
 
 std::optional<ResultsReader::StoredPoint> ResultsReader::AttemptPoint(int64_t job_id,
                                                                      int attempt) const {
   Statement s = db_.Prepare(
-      "SELECT x, lambda, z_lower, z_upper, breaks_json, degrees_json, zero_mode FROM attempt_point"
-      " WHERE job_id = ? AND attempt = ?");
+      "SELECT x, lambda, z_lower, z_upper, breaks_json, degrees_json, zero_mode, scheme, layout"
+      " FROM attempt_point WHERE job_id = ? AND attempt = ?");
   s.Bind(1, job_id).Bind(2, int64_t{attempt});
   if (!s.Step()) return std::nullopt;
+  CheckPointLayout(db_, s, 7, job_id, " attempt " + std::to_string(attempt));
   StartPoint p = PointOfRow(s);
   try {
     return StoredPoint{std::move(p), Mesh(nlohmann::json::parse(s.Text(4)).get<std::vector<double>>(),

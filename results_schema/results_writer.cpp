@@ -111,9 +111,11 @@ void ResultsWriter::WriteSolution(int64_t job_id, const CavParameters& params,
     WriteTable("sample", "i", job_id, MakePropagatedTable(params, *r.verification->samples));
   const IpoptSolver::Summary& su = r.summary;
   if (su.x.size() > 0)
-    db_.Prepare("INSERT INTO nlp_point (job_id, x, lambda, z_lower, z_upper) VALUES (?,?,?,?,?)")
+    db_.Prepare("INSERT INTO nlp_point (job_id, x, lambda, z_lower, z_upper, scheme, layout)"
+                " VALUES (?,?,?,?,?,?,?)")
         .Bind(1, job_id).BindBlob(2, ToVector(su.x)).BindBlob(3, ToVector(su.lambda))
-        .BindBlob(4, ToVector(su.z_lo)).BindBlob(5, ToVector(su.z_up)).Run();
+        .BindBlob(4, ToVector(su.z_lo)).BindBlob(5, ToVector(su.z_up))
+        .Bind(6, std::string(ToString(r.scheme))).Bind(7, int64_t{r.layout}).Run();
 }
 
 void ResultsWriter::WriteTable(const std::string& table, const char* index_column,
@@ -229,11 +231,12 @@ void ResultsWriter::WriteAttemptPoint(int64_t job_id, int attempt, const CaseRes
   const IpoptSolver::Summary& su = r.summary;
   db_.Prepare(
          "INSERT OR REPLACE INTO attempt_point (job_id, attempt, x, lambda, z_lower, z_upper,"
-         " breaks_json, degrees_json, zero_mode) VALUES (?,?,?,?,?,?,?,?,?)")
+         " breaks_json, degrees_json, zero_mode, scheme, layout) VALUES (?,?,?,?,?,?,?,?,?,?,?)")
       .Bind(1, job_id).Bind(2, int64_t{attempt}).BindBlob(3, ToVector(su.x))
       .BindBlob(4, ToVector(su.lambda)).BindBlob(5, ToVector(su.z_lo)).BindBlob(6, ToVector(su.z_up))
       .Bind(7, nlohmann::json(r.mesh.breaks()).dump()).Bind(8, nlohmann::json(r.mesh.degrees()).dump())
-      .Bind(9, int64_t{r.mesh.zero_mode()}).Run();
+      .Bind(9, int64_t{r.mesh.zero_mode()}).Bind(10, std::string(ToString(r.scheme)))
+      .Bind(11, int64_t{r.layout}).Run();
 }
 
 void ResultsWriter::RecordFailure(int64_t job_id, const std::string& reason, double wall) {
@@ -377,8 +380,9 @@ std::optional<int> ResultsWriter::SolutionVersion(int64_t job_id, std::optional<
   Transaction t(db_);
   db_.Prepare(
          "INSERT OR REPLACE INTO attempt_point (job_id, attempt, x, lambda, z_lower, z_upper,"
-         " breaks_json, degrees_json, zero_mode)"
-         " SELECT n.job_id, ?, n.x, n.lambda, n.z_lower, n.z_upper, ?, ?, ? FROM nlp_point n WHERE n.job_id = ?")
+         " breaks_json, degrees_json, zero_mode, scheme, layout)"
+         " SELECT n.job_id, ?, n.x, n.lambda, n.z_lower, n.z_upper, ?, ?, ?, n.scheme, n.layout"
+         " FROM nlp_point n WHERE n.job_id = ?")
       .Bind(1, int64_t{version}).Bind(2, nlohmann::json(breaks).dump())
       .Bind(3, nlohmann::json(degrees).dump()).Bind(4, int64_t{zero_mode}).Bind(5, job_id).Run();
   if (version > 0)

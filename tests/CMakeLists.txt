@@ -16,6 +16,8 @@ cavopt_test(core_unit_tests
   core/jet_test.cpp
   core/cav_model_test.cpp
   core/cav_transcription_test.cpp
+  core/nlp_structure_test.cpp
+  core/trapezoidal_transcription_test.cpp
   core/derived_outputs_test.cpp
   core/rk4_propagator_test.cpp
   core/ipopt_solver_test.cpp

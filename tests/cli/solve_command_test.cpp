@@ -106,4 +106,21 @@ TEST(SolveCommand, NonConvergenceExitsOne) {
   EXPECT_EQ(RunCli("solve --nodes 25 --max-iter 3"), 1);
 }
 
+// A converged solve on an adaptive mesh whose estimate stays above the
+// tolerance (no refinement pass allowed) is not an answer: exit 1, and the
+// JSON says why.
+TEST(SolveCommand, AdaptiveMeshAboveItsToleranceExitsOne) {
+  const auto dir = TempDir();
+  const auto json_path = dir / "unmet.json";
+  EXPECT_EQ(RunCli("solve --mesh adaptive --nodes 30 --segments 3 --mesh-tolerance 1e-12"
+                   " --mesh-max-passes 0 --json " + json_path.string()),
+            1);
+  std::ifstream jf(json_path);
+  const nlohmann::json j = nlohmann::json::parse(jf);
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_FALSE(j["mesh_tolerance_met"].get<bool>());
+  EXPECT_GT(j["mesh_max_error"].get<double>(), 1e-12);
+  std::filesystem::remove_all(dir);
+}
+
 }  // namespace

@@ -3,6 +3,7 @@
 // and the refinement loop for where it stops.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -160,6 +161,20 @@ TEST_P(NominalAdaptive, ReachesTheGlobalOptimumAndVerifies) {
   EXPECT_EQ(r.stages[0].segments, 1);
   EXPECT_EQ(r.stages[1].nodes, 81);
   EXPECT_EQ(r.stages[1].segments, 10);
+  // Each stage records the settings it ran with beside those asked for
+  // (issue 31): the rung its looser tolerance, the segmented passes QAMD,
+  // later passes the pass iteration cap.
+  EXPECT_EQ(r.given, StageSettings::Of(o.ipopt));
+  EXPECT_EQ(r.stages[0].stage, "rung");
+  EXPECT_EQ(r.stages[0].used.tolerance, std::max(o.ipopt.tolerance, o.ladder_tolerance));
+  EXPECT_EQ(r.stages[0].used.mumps_pivot_order, o.ipopt.mumps_pivot_order);
+  EXPECT_EQ(r.stages[1].stage, "pass");
+  EXPECT_EQ(r.stages[1].used.mumps_pivot_order, o.segmented_mumps_pivot_order);
+  EXPECT_EQ(r.stages[1].used.max_iterations, o.ipopt.max_iterations);
+  for (size_t i = 2; i < r.stages.size(); ++i)
+    EXPECT_EQ(r.stages[i].used.max_iterations,
+              std::min(o.ipopt.max_iterations, o.mesh.refinement.pass_max_iterations));
+  EXPECT_NE(r.Report().find("used: mumps (ordering 6)"), std::string::npos) << r.Report();
   ASSERT_TRUE(r.verification);
   EXPECT_TRUE(r.verification->impacted);
   EXPECT_LE(r.verification->e_pos_m, e_pos_max) << r.Report();
@@ -216,6 +231,42 @@ TEST(SegmentedSolve, TheSameSolveTwiceGivesTheSameBits) {
   EXPECT_EQ(a.summary.iterations, b.summary.iterations);
   ASSERT_EQ(a.summary.x.size(), b.summary.x.size());
   EXPECT_EQ(std::memcmp(a.summary.x.data(), b.summary.x.data(), sizeof(double) * a.summary.x.size()), 0);
+}
+
+}  // namespace
+}  // namespace cavopt
+
+namespace cavopt {
+namespace {
+
+// The refine stage's rule is the caller's strategy (issue 31): whatever mesh
+// it returns is the next pass's, and it is asked once per pass that goes on.
+TEST(RefineStage, TheRefinementRuleIsTheCallersStrategy) {
+  CaseSolver::Options o = Adaptive(3, 1e-12);  // a tolerance no mesh meets
+  o.mesh.refinement.max_passes = 1;
+  int calls = 0;
+  const Mesh six = Mesh::Uniform(6, 37, true);
+  o.refinement_rule = [&](const Mesh& mesh, const std::vector<double>& errors,
+                          const MeshRefinement::Options&, const std::vector<double>* peaks) {
+    ++calls;
+    EXPECT_EQ(static_cast<int>(errors.size()), mesh.NumSegments());
+    EXPECT_TRUE(peaks != nullptr);
+    return six;
+  };
+  const CaseResult r = SolveCase(o, CavParameters::Nominal(), 30);
+  EXPECT_EQ(calls, 1);
+  ASSERT_EQ(r.passes.size(), 2u) << r.Report();
+  EXPECT_EQ(r.passes[0].mesh, Mesh::Uniform(3, 30, true));
+  EXPECT_EQ(r.passes[1].mesh, six);
+  EXPECT_FALSE(r.mesh_tolerance_met);
+  EXPECT_NE(r.summary.message.find("mesh tolerance not met after 1 refinement passes"),
+            std::string::npos)
+      << r.summary.message;
+
+  o.refinement_rule = nullptr;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why, "refinement_rule: must be set");
 }
 
 }  // namespace

@@ -268,6 +268,12 @@ TEST(IpoptSolver, ExtraOptionsAreParsedByTypeAndUnknownOnesNamed) {
   IpoptSolver::Summary sum;
   IpoptSolver::Solve(o, Hs71(), Hs71Start(), &sum);
   EXPECT_LE(sum.iterations, 3);  // the integer arrived as max_iter
+  EXPECT_NE(sum.status, SolveStatus::kInvalidInput) << sum.message;  // and 1e-3 as tol
+  // A number that is not an integer reaches Ipopt as a number: a CPU budget
+  // of 1 ns stops it after its first iteration.
+  o.extra = {{"max_cpu_time", "1e-9"}};
+  IpoptSolver::Solve(o, Hs71(), Hs71Start(), &sum);
+  EXPECT_EQ(sum.status, SolveStatus::kMaxTime) << sum.message;
   o.extra = {{"no_such_ipopt_option", "1"}};
   IpoptSolver::Solve(o, Hs71(), Hs71Start(), &sum);
   EXPECT_EQ(sum.status, SolveStatus::kInvalidInput);

@@ -257,6 +257,45 @@ TEST(SchemaMigrations, NewDatabaseHasTheLatestVersionAndForeignKeys) {
   EXPECT_EQ(node_cols, expected);
 }
 
+// Schema v9: a point written before it is an LGL point of layout 1 and
+// seeds as one; a point of another transcription is refused by name, not
+// read as this one's.
+TEST(SchemaMigrations, StoredPointsNameTheirTranscription) {
+  TempDir dir;
+  const std::string path = dir.File("old.db");
+  std::filesystem::copy_file(std::string(CAVOPT_FIXTURES) + "/schema_v8.db", path);
+  { const ResultsWriter migrate(path); }
+  int64_t job = 0;
+  {
+    const ResultsReader r(path);
+    job = r.SelectJobs({})[0];
+    Statement s = r.db().Prepare("SELECT scheme, layout FROM nlp_point WHERE job_id = ?");
+    s.Bind(1, job);
+    ASSERT_TRUE(s.Step());
+    EXPECT_EQ(s.Text(0), "lgl");
+    EXPECT_EQ(s.Int(1), 1);
+    ASSERT_TRUE(r.NlpPoint(job).has_value());
+    const auto attempts = r.Attempts(job);
+    ASSERT_FALSE(attempts.empty());
+    ASSERT_TRUE(r.AttemptPoint(job, attempts[0].attempt).has_value());
+  }
+  {
+    ResultsWriter w(path);
+    w.db().Exec("UPDATE nlp_point SET scheme = 'trapezoidal'");
+    w.db().Exec("UPDATE attempt_point SET layout = 2");
+  }
+  const ResultsReader r(path);
+  try {
+    r.NlpPoint(job);
+    ADD_FAILURE() << "a trapezoidal point was read as an LGL one";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("a trapezoidal point of layout 1; this cavopt reads lgl"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW(r.AttemptPoint(job, r.Attempts(job)[0].attempt), std::runtime_error);
+}
+
 TEST(SchemaMigrations, ForeignKeysRejectAnOrphanSolution) {
   TempDir dir;
   ResultsWriter w(dir.File("new.db"));
