@@ -26,6 +26,7 @@ find_package(toml11 REQUIRED)
 # Our own code is warning-free; third-party headers are included as SYSTEM.
 set(CAVOPT_WARNINGS -Wall -Wextra -Werror)
 
+add_subdirectory(kkt)
 add_subdirectory(core)
 add_subdirectory(case)
 add_subdirectory(results_schema)

@@ -22,4 +22,4 @@ add_library(cavopt_core
 target_include_directories(cavopt_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(cavopt_core PRIVATE ${CAVOPT_WARNINGS})
 find_package(Threads REQUIRED)  # the re-solve deadline's worker thread
-target_link_libraries(cavopt_core PUBLIC Threads::Threads PkgConfig::EIGEN PkgConfig::IPOPT NLopt::nlopt)
+target_link_libraries(cavopt_core PUBLIC Threads::Threads PkgConfig::EIGEN PkgConfig::IPOPT NLopt::nlopt cavopt_kkt)

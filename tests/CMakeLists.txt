@@ -25,6 +25,7 @@ cavopt_test(core_unit_tests
   core/segmented_mesh_test.cpp
   core/costate_estimate_test.cpp
 )
+cavopt_test(kkt_tests kkt/ldlt_factorization_test.cpp kkt/hsl_ma57_interface_test.cpp)
 cavopt_test(case_tests case/case_spec_test.cpp case/sha256_test.cpp)
 target_link_libraries(case_tests PRIVATE cavopt_case)
 cavopt_test(core_solve_tests core/case_solver_test.cpp core/guidance_simulation_test.cpp

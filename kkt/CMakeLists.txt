@@ -1,0 +1,12 @@
+# The sparse symmetric indefinite LDL^T of KKT systems (issue 32): below the
+# core, knows nothing of the vehicle or of Ipopt's types.
+add_library(cavopt_kkt
+  sparse_symmetric.cpp
+  symbolic_analysis.cpp
+  dense_ldlt.cpp
+  ldlt_factorization.cpp
+  hsl_ma57_interface.cpp
+)
+target_include_directories(cavopt_kkt PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_options(cavopt_kkt PRIVATE ${CAVOPT_WARNINGS})
+target_link_libraries(cavopt_kkt PUBLIC PkgConfig::EIGEN)

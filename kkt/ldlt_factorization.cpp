@@ -1,0 +1,276 @@
+#include "kkt/ldlt_factorization.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+
+namespace cavopt::kkt {
+
+namespace {
+double Seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+}  // namespace
+
+bool LdltOptions::IsValid(std::string* why) const {
+  auto fail = [why](const char* m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (!(pivot_threshold > 0 && pivot_threshold <= 0.5))
+    return fail("pivot_threshold: must be in (0, 0.5]");
+  if (!(zero_pivot_tolerance >= 0 && zero_pivot_tolerance < 1))
+    return fail("zero_pivot_tolerance: must be in [0, 1)");
+  return symbolic.IsValid(why);
+}
+
+std::string FactorizationSummary::Report() const {
+  char s[512];
+  std::snprintf(s, sizeof s,
+                "%-22s %.4g (predicted %.4g)\n%-22s %lld\n%-22s %d (largest %d)\n"
+                "%-22s %d\n%-22s %d\n%-22s +%d -%d 0:%d\n%-22s %.3f ms (analysis %.3f ms)\n",
+                "Flops", flops, predicted_flops, "Factor nonzeros", factor_nonzeros, "Fronts", fronts,
+                largest_front, "Delayed pivots", delayed_pivots, "2x2 pivots", two_by_two,
+                "Inertia", inertia.positive, inertia.negative, inertia.zero, "Factorization",
+                factor_seconds * 1e3, analysis_seconds * 1e3);
+  return s;
+}
+
+bool LdltFactorization::Analyze(const SparseSymmetric& pattern, const LdltOptions& options,
+                                std::string* why) {
+  analyzed_ = factored_ = false;
+  if (!options.IsValid(why)) return false;
+  const auto t0 = std::chrono::steady_clock::now();
+  options_ = options;
+  if (!SymbolicAnalysis::Analyze(pattern, options.symbolic, &symbolic_, why)) return false;
+  const int nf = symbolic_.NumFronts();
+  rows_ptr_.assign(nf + 1, 0);
+  l_ptr_.assign(nf + 1, 0);
+  pivots_.assign(nf, 0);
+  cb_offset_.assign(nf, 0);
+  map_.assign(symbolic_.n, -1);
+  summary_ = FactorizationSummary{};
+  summary_.predicted_flops = symbolic_.flops;
+  summary_.fronts = nf;
+  summary_.analysis_seconds = Seconds(t0);
+  analyzed_ = true;
+  return true;
+}
+
+bool LdltFactorization::Factorize(const std::vector<double>& values) {
+  factored_ = false;
+  const SymbolicAnalysis& s = symbolic_;
+  if (!analyzed_ || values.size() != s.entry_pos.size()) return false;
+  const auto t0 = std::chrono::steady_clock::now();
+  double max_abs = 0;
+  for (double v : values) {
+    if (!std::isfinite(v)) return false;
+    max_abs = std::max(max_abs, std::abs(v));
+  }
+  const double zero_tol = options_.zero_pivot_tolerance * max_abs;
+  const int nf = s.NumFronts();
+  FactorizationSummary sum;
+  sum.predicted_flops = s.flops;
+  sum.analysis_seconds = summary_.analysis_seconds;
+  sum.fronts = nf;
+  rows_.clear();
+  kinds_.clear();
+  l_.clear();
+  size_t cb_top = 0;
+  std::vector<int> delayed_count(0);
+  for (int f = 0; f < nf; ++f) {
+    const int k = s.Columns(f), t = s.StructSize(f);
+    int nd = 0;
+    for (int c = s.child_ptr[f]; c < s.child_ptr[f + 1]; ++c) {
+      const int ch = s.children[c];
+      nd += (rows_ptr_[ch + 1] - rows_ptr_[ch]) - pivots_[ch] - s.StructSize(ch);
+    }
+    const int m = k + nd + t, nfs = k + nd;
+    sum.largest_front = std::max(sum.largest_front, m);
+    // The front's rows: own columns, the children's delayed ones, the rest.
+    front_rows_.resize(m);
+    for (int i = 0; i < k; ++i) front_rows_[i] = s.first[f] + i;
+    int pos = k;
+    for (int c = s.child_ptr[f]; c < s.child_ptr[f + 1]; ++c) {
+      const int ch = s.children[c];
+      const int d = (rows_ptr_[ch + 1] - rows_ptr_[ch]) - pivots_[ch] - s.StructSize(ch);
+      for (int i = 0; i < d; ++i) front_rows_[pos++] = rows_[rows_ptr_[ch] + pivots_[ch] + i];
+    }
+    for (int i = 0; i < t; ++i) front_rows_[pos++] = s.struct_rows[s.struct_ptr[f] + i];
+    for (int i = 0; i < m; ++i) map_[front_rows_[i]] = i;
+
+    const size_t mm = static_cast<size_t>(m) * m;
+    if (front_.size() < mm) front_.resize(mm);
+    std::fill(front_.begin(), front_.begin() + mm, 0.0);
+    double* a = front_.data();
+    for (int q = s.entry_ptr[f]; q < s.entry_ptr[f + 1]; ++q) {
+      const int r = s.entry_row[q] < k ? s.entry_row[q] : s.entry_row[q] + nd;
+      a[r + static_cast<size_t>(s.entry_col[q]) * m] += values[s.entry_pos[q]];
+    }
+    // Extend-add the children's contribution blocks (the top of the stack).
+    for (int c = s.child_ptr[f]; c < s.child_ptr[f + 1]; ++c) {
+      const int ch = s.children[c];
+      const int cm = rows_ptr_[ch + 1] - rows_ptr_[ch] - pivots_[ch];
+      const int* crow = &rows_[rows_ptr_[ch] + pivots_[ch]];
+      const double* cb = cb_stack_.data() + cb_offset_[ch];
+      for (int j = 0; j < cm; ++j) {
+        const int lj = map_[crow[j]];
+        for (int i = j; i < cm; ++i) {
+          const int li = map_[crow[i]];
+          const double v = cb[i + static_cast<size_t>(j) * cm];
+          if (li >= lj) a[li + static_cast<size_t>(lj) * m] += v;
+          else a[lj + static_cast<size_t>(li) * m] += v;
+        }
+      }
+    }
+    if (s.child_ptr[f] < s.child_ptr[f + 1]) cb_top = cb_offset_[s.children[s.child_ptr[f]]];
+
+    const bool root = s.parent[f] == -1;
+    order_.resize(m);
+    const size_t base = rows_.size();
+    rows_.resize(base + m);
+    kinds_.resize(base + m, PivotKind::kOne);
+    const FrontResult res = FactorFront(a, m, m, nfs, root, options_.pivot_threshold, zero_tol,
+                                        order_.data(), kinds_.data() + base, &work_);
+    for (int i = 0; i < m; ++i) rows_[base + i] = front_rows_[order_[i]];
+    rows_ptr_[f + 1] = static_cast<int>(rows_.size());
+    const int p = res.eliminated;
+    pivots_[f] = p;
+    const size_t lbase = l_.size();
+    l_.resize(lbase + static_cast<size_t>(m) * p);
+    std::copy(a, a + static_cast<size_t>(m) * p, l_.begin() + lbase);
+    l_ptr_[f + 1] = static_cast<long long>(l_.size());
+    // Push this front's contribution block.
+    const int cm = m - p;
+    if (!root) {
+      cb_offset_[f] = static_cast<long long>(cb_top);
+      const size_t need = cb_top + static_cast<size_t>(cm) * cm;
+      if (cb_stack_.size() < need) cb_stack_.resize(need);
+      for (int j = 0; j < cm; ++j)
+        std::copy(a + (p + j) + static_cast<size_t>(p + j) * m, a + m + static_cast<size_t>(p + j) * m,
+                  cb_stack_.begin() + cb_top + j + static_cast<size_t>(j) * cm);
+      cb_top = need;
+      sum.delayed_pivots += nfs - p;
+    }
+    sum.flops += res.flops;
+    sum.two_by_two += res.two_by_two;
+    sum.inertia.positive += res.positive;
+    sum.inertia.negative += res.negative;
+    sum.inertia.zero += res.zero;
+    sum.factor_nonzeros += static_cast<long long>(p) * (p - 1) / 2 + static_cast<long long>(p) * (m - p) + p;
+  }
+  sum.factor_seconds = Seconds(t0);
+  summary_ = sum;
+  factored_ = true;
+  return true;
+}
+
+void LdltFactorization::Solve(Eigen::VectorXd* x) const { Solve(x->data()); }
+
+void LdltFactorization::Solve(double* x) const {
+  const SymbolicAnalysis& s = symbolic_;
+  const int n = s.n, nf = s.NumFronts();
+  solve_work_.resize(n);
+  double* w = solve_work_.data();
+  for (int k = 0; k < n; ++k) w[k] = x[s.perm[k]];
+  // L: forward, fronts in order.
+  for (int f = 0; f < nf; ++f) {
+    const int m = rows_ptr_[f + 1] - rows_ptr_[f], p = pivots_[f];
+    const int* r = &rows_[rows_ptr_[f]];
+    const PivotKind* kind = &kinds_[rows_ptr_[f]];
+    const double* l = &l_[l_ptr_[f]];
+    for (int t = 0; t < p; ++t) {
+      const double* c1 = l + static_cast<size_t>(t) * m;
+      if (kind[t] == PivotKind::kTwoFirst) {
+        const double* c2 = c1 + m;
+        const double x1 = w[r[t]], x2 = w[r[t + 1]];
+        for (int i = t + 2; i < m; ++i) w[r[i]] -= c1[i] * x1 + c2[i] * x2;
+        ++t;
+      } else {
+        const double x1 = w[r[t]];
+        if (x1 != 0.0)
+          for (int i = t + 1; i < m; ++i) w[r[i]] -= c1[i] * x1;
+      }
+    }
+  }
+  // D.
+  for (int f = 0; f < nf; ++f) {
+    const int m = rows_ptr_[f + 1] - rows_ptr_[f], p = pivots_[f];
+    const int* r = &rows_[rows_ptr_[f]];
+    const PivotKind* kind = &kinds_[rows_ptr_[f]];
+    const double* l = &l_[l_ptr_[f]];
+    for (int t = 0; t < p; ++t) {
+      const size_t d = static_cast<size_t>(t) * m + t;
+      if (kind[t] == PivotKind::kOne) {
+        w[r[t]] /= l[d];
+      } else if (kind[t] == PivotKind::kZero) {
+        w[r[t]] = 0.0;
+      } else if (kind[t] == PivotKind::kTwoFirst) {
+        const double a11 = l[d], a21 = l[d + 1], a22 = l[d + m + 1];
+        const double det = a11 * a22 - a21 * a21;
+        const double x1 = w[r[t]], x2 = w[r[t + 1]];
+        w[r[t]] = (a22 * x1 - a21 * x2) / det;
+        w[r[t + 1]] = (a11 * x2 - a21 * x1) / det;
+        ++t;
+      }
+    }
+  }
+  // L^T: backward, fronts in reverse.
+  for (int f = nf - 1; f >= 0; --f) {
+    const int m = rows_ptr_[f + 1] - rows_ptr_[f], p = pivots_[f];
+    const int* r = &rows_[rows_ptr_[f]];
+    const PivotKind* kind = &kinds_[rows_ptr_[f]];
+    const double* l = &l_[l_ptr_[f]];
+    for (int t = p - 1; t >= 0; --t) {
+      const double* c = l + static_cast<size_t>(t) * m;
+      if (kind[t] == PivotKind::kTwoSecond) {
+        const double* c0 = c - m;
+        double s0 = 0, s1 = 0;
+        for (int i = t + 1; i < m; ++i) {
+          const double v = w[r[i]];
+          s0 += c0[i] * v;
+          s1 += c[i] * v;
+        }
+        w[r[t - 1]] -= s0;
+        w[r[t]] -= s1;
+        --t;
+      } else {
+        double s1 = 0;
+        for (int i = t + 1; i < m; ++i) s1 += c[i] * w[r[i]];
+        w[r[t]] -= s1;
+      }
+    }
+  }
+  for (int k = 0; k < n; ++k) x[s.perm[k]] = w[k];
+}
+
+double SolveRefined(const SparseSymmetric& a, const LdltFactorization& f, const Eigen::VectorXd& b,
+                    Eigen::VectorXd* x, double tolerance, int max_steps) {
+  double norm_a = 0;
+  {
+    Eigen::VectorXd row_sums = Eigen::VectorXd::Zero(a.n);
+    for (int j = 0; j < a.n; ++j)
+      for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
+        row_sums(a.row_idx[p]) += std::abs(a.values[p]);
+        if (a.row_idx[p] != j) row_sums(j) += std::abs(a.values[p]);
+      }
+    norm_a = row_sums.size() ? row_sums.maxCoeff() : 0.0;
+  }
+  *x = b;
+  f.Solve(x);
+  Eigen::VectorXd ax, r;
+  double rel = 0;
+  for (int step = 0;; ++step) {
+    a.Multiply(*x, &ax);
+    r = b - ax;
+    const double denom = norm_a * x->lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>();
+    rel = denom > 0 ? r.lpNorm<Eigen::Infinity>() / denom : 0.0;
+    if (rel <= tolerance || step >= max_steps) break;
+    f.Solve(&r);
+    *x += r;
+  }
+  return rel;
+}
+
+}  // namespace cavopt::kkt

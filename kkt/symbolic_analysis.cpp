@@ -1,0 +1,276 @@
+#include "kkt/symbolic_analysis.hpp"
+
+#include <Eigen/OrderingMethods>
+#include <Eigen/SparseCore>
+#include <algorithm>
+#include <numeric>
+
+namespace cavopt::kkt {
+
+bool SymbolicOptions::IsValid(std::string* why) const {
+  if (amalgamation < 1) {
+    if (why) *why = "amalgamation: must be >= 1";
+    return false;
+  }
+  return true;
+}
+
+double FrontFlops(int rows, int pivots) {
+  double f = 0;
+  for (int k = 0; k < pivots; ++k) {
+    const double r = rows - k - 1;  // rows below the pivot
+    f += r * (r + 1) + r;           // rank-1 update of the lower triangle, and the scaling
+  }
+  return f;
+}
+
+namespace {
+
+// Pattern (strictly lower part) of P A P^T by rows: for each new row i, the
+// new columns j < i with a nonzero (i, j). Also the diagonal-inclusive lower
+// pattern by columns.
+void PermutedPattern(const SparseSymmetric& a, const std::vector<int>& inverse,
+                     std::vector<std::vector<int>>* by_row, std::vector<std::vector<int>>* by_col) {
+  by_row->assign(a.n, {});
+  by_col->assign(a.n, {});
+  for (int j = 0; j < a.n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
+      int r = inverse[a.row_idx[p]], c = inverse[j];
+      if (r < c) std::swap(r, c);
+      if (r != c) (*by_row)[r].push_back(c);
+      (*by_col)[c].push_back(r);
+    }
+  for (auto& v : *by_col) std::sort(v.begin(), v.end());
+}
+
+// Liu's elimination tree with path compression.
+std::vector<int> EliminationTree(const std::vector<std::vector<int>>& by_row) {
+  const int n = static_cast<int>(by_row.size());
+  std::vector<int> parent(n, -1), ancestor(n, -1);
+  for (int i = 0; i < n; ++i)
+    for (int j : by_row[i]) {
+      int k = j;
+      while (k != -1 && k != i) {
+        const int next = ancestor[k];
+        ancestor[k] = i;
+        if (next == -1) parent[k] = i;
+        k = next;
+      }
+    }
+  return parent;
+}
+
+// Postorder of a forest, children visited in increasing order (deterministic).
+std::vector<int> Postorder(const std::vector<int>& parent) {
+  const int n = static_cast<int>(parent.size());
+  std::vector<int> head(n, -1), next(n, -1), post;
+  post.reserve(n);
+  for (int j = n - 1; j >= 0; --j)
+    if (parent[j] != -1) {
+      next[j] = head[parent[j]];
+      head[parent[j]] = j;
+    }
+  std::vector<int> stack;
+  for (int root = 0; root < n; ++root) {
+    if (parent[root] != -1) continue;
+    stack.push_back(root);
+    while (!stack.empty()) {
+      const int top = stack.back();
+      const int child = head[top];
+      if (child == -1) {
+        post.push_back(top);
+        stack.pop_back();
+      } else {
+        head[top] = next[child];
+        stack.push_back(child);
+      }
+    }
+  }
+  return post;
+}
+
+}  // namespace
+
+bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& options,
+                               SymbolicAnalysis* out, std::string* why) {
+  if (!options.IsValid(why)) return false;
+  const int n = a.n;
+  SymbolicAnalysis s;
+  s.n = n;
+
+  // 1. Fill-reducing order.
+  std::vector<int> order(n);
+  std::iota(order.begin(), order.end(), 0);
+  if (options.ordering == SymbolicOptions::Ordering::kAmd && n > 0) {
+    Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(n, n);
+    std::vector<Eigen::Triplet<double, int>> t;
+    t.reserve(a.NumNonZeros() * 2);
+    for (int j = 0; j < n; ++j)
+      for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
+        t.emplace_back(a.row_idx[p], j, 1.0);
+        if (a.row_idx[p] != j) t.emplace_back(j, a.row_idx[p], 1.0);
+      }
+    pattern.setFromTriplets(t.begin(), t.end());
+    Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> p;
+    Eigen::AMDOrdering<int>()(pattern, p);
+    for (int k = 0; k < n; ++k) order[k] = p.indices()[k];  // order[new] = old
+  }
+  std::vector<int> inverse(n);
+  for (int k = 0; k < n; ++k) inverse[order[k]] = k;
+
+  // 2. Elimination tree and its postorder; the final order composes both.
+  std::vector<std::vector<int>> by_row, by_col;
+  PermutedPattern(a, inverse, &by_row, &by_col);
+  const std::vector<int> post = Postorder(EliminationTree(by_row));
+  s.perm.resize(n);
+  for (int k = 0; k < n; ++k) s.perm[k] = order[post[k]];
+  s.inverse.resize(n);
+  for (int k = 0; k < n; ++k) s.inverse[s.perm[k]] = k;
+  PermutedPattern(a, s.inverse, &by_row, &by_col);
+  const std::vector<int> parent = EliminationTree(by_row);
+
+  // 3. Column structures of L (rows below the diagonal), children first.
+  std::vector<std::vector<int>> col_struct(n);
+  std::vector<int> mark(n, -1), nchild(n, 0);
+  std::vector<std::vector<int>> kids(n);
+  for (int j = 0; j < n; ++j)
+    if (parent[j] != -1) {
+      kids[parent[j]].push_back(j);
+      ++nchild[parent[j]];
+    }
+  for (int j = 0; j < n; ++j) {
+    std::vector<int>& st = col_struct[j];
+    mark[j] = j;
+    for (int r : by_col[j])
+      if (mark[r] != j) {
+        mark[r] = j;
+        st.push_back(r);
+      }
+    for (int c : kids[j]) {
+      for (int r : col_struct[c])
+        if (mark[r] != j) {
+          mark[r] = j;
+          st.push_back(r);
+        }
+    }
+    std::sort(st.begin(), st.end());  // j itself was marked first, so never pushed
+  }
+
+  // 4. Fundamental supernodes: j joins j-1's when it is j-1's parent, its
+  // only child, and the structures nest exactly.
+  std::vector<int> sn_first;
+  std::vector<int> sn_of(n);
+  for (int j = 0; j < n; ++j) {
+    const bool join = j > 0 && parent[j - 1] == j && nchild[j] == 1 &&
+                      col_struct[j - 1].size() == col_struct[j].size() + 1;
+    if (!join) sn_first.push_back(j);
+    sn_of[j] = static_cast<int>(sn_first.size()) - 1;
+  }
+  const int ns = static_cast<int>(sn_first.size());
+  sn_first.push_back(n);
+  std::vector<int> sn_last(ns), sn_parent(ns, -1), first_col(ns);
+  for (int t = 0; t < ns; ++t) {
+    sn_last[t] = sn_first[t + 1] - 1;
+    first_col[t] = sn_first[t];
+    if (parent[sn_last[t]] != -1) sn_parent[t] = sn_of[parent[sn_last[t]]];
+  }
+
+  // 5. Amalgamation (children before parents, so a merged child's own
+  // children already point at it; `into` redirects them).
+  std::vector<int> into(ns, -1);
+  auto find = [&](int t) {
+    while (t != -1 && into[t] != -1) t = into[t];
+    return t;
+  };
+  for (int t = 0; t < ns; ++t) {
+    const int p = find(sn_parent[t]);
+    if (p == -1) continue;
+    const int cols_t = sn_last[t] - first_col[t] + 1, cols_p = sn_last[p] - first_col[p] + 1;
+    if (first_col[p] == sn_last[t] + 1 && cols_t < options.amalgamation &&
+        cols_p < options.amalgamation) {
+      first_col[p] = first_col[t];
+      into[t] = p;
+    }
+  }
+  std::vector<int> new_id(ns, -1);
+  int count = 0;
+  for (int t = 0; t < ns; ++t)
+    if (into[t] == -1) new_id[t] = count++;
+  s.first.assign(count + 1, n);
+  s.parent.assign(count, -1);
+  s.struct_ptr.assign(count + 1, 0);
+  std::vector<int> last_col(count);
+  for (int t = 0; t < ns; ++t) {
+    if (into[t] != -1) continue;
+    const int id = new_id[t];
+    s.first[id] = first_col[t];
+    last_col[id] = sn_last[t];
+    const int p = find(sn_parent[t]);
+    s.parent[id] = p == -1 ? -1 : new_id[p];
+  }
+  for (int id = 0; id < count; ++id) {
+    const std::vector<int>& st = col_struct[last_col[id]];
+    s.struct_rows.insert(s.struct_rows.end(), st.begin(), st.end());
+    s.struct_ptr[id + 1] = static_cast<int>(s.struct_rows.size());
+  }
+  s.child_ptr.assign(count + 1, 0);
+  for (int id = 0; id < count; ++id)
+    if (s.parent[id] != -1) ++s.child_ptr[s.parent[id] + 1];
+  for (int id = 0; id < count; ++id) s.child_ptr[id + 1] += s.child_ptr[id];
+  s.children.resize(s.child_ptr[count]);
+  {
+    std::vector<int> fill(s.child_ptr.begin(), s.child_ptr.end() - 1);
+    for (int id = 0; id < count; ++id)
+      if (s.parent[id] != -1) s.children[fill[s.parent[id]]++] = id;
+  }
+
+  // 6. Where each matrix entry goes.
+  std::vector<int> front_of(n);
+  for (int id = 0; id < count; ++id)
+    for (int c = s.first[id]; c < s.first[id + 1]; ++c) front_of[c] = id;
+  s.entry_ptr.assign(count + 1, 0);
+  const int nnz = a.NumNonZeros();
+  std::vector<int> e_front(nnz), e_col(nnz), e_row(nnz);
+  for (int j = 0; j < n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
+      int r = s.inverse[a.row_idx[p]], c = s.inverse[j];
+      if (r < c) std::swap(r, c);
+      const int f = front_of[c];
+      const int k = s.first[f + 1] - s.first[f];
+      e_front[p] = f;
+      e_col[p] = c - s.first[f];
+      if (r < s.first[f + 1]) {
+        e_row[p] = r - s.first[f];
+      } else {
+        const auto b = s.struct_rows.begin() + s.struct_ptr[f];
+        const auto e = s.struct_rows.begin() + s.struct_ptr[f + 1];
+        e_row[p] = k + static_cast<int>(std::lower_bound(b, e, r) - b);
+      }
+      ++s.entry_ptr[f + 1];
+    }
+  for (int id = 0; id < count; ++id) s.entry_ptr[id + 1] += s.entry_ptr[id];
+  s.entry_pos.resize(nnz);
+  s.entry_col.resize(nnz);
+  s.entry_row.resize(nnz);
+  {
+    std::vector<int> fill(s.entry_ptr.begin(), s.entry_ptr.end() - 1);
+    for (int p = 0; p < nnz; ++p) {
+      const int q = fill[e_front[p]]++;
+      s.entry_pos[q] = p;
+      s.entry_col[q] = e_col[p];
+      s.entry_row[q] = e_row[p];
+    }
+  }
+
+  // 7. Predicted cost.
+  for (int id = 0; id < count; ++id) {
+    const int k = s.Columns(id), m = k + s.StructSize(id);
+    s.flops += FrontFlops(m, k);
+    s.factor_nonzeros += static_cast<long long>(k) * (k - 1) / 2 + static_cast<long long>(k) * (m - k) + k;
+    s.max_front = std::max(s.max_front, m);
+  }
+  *out = std::move(s);
+  return true;
+}
+
+}  // namespace cavopt::kkt

@@ -1,0 +1,71 @@
+// The symbolic phase of the multifrontal LDL^T: ordering, elimination tree,
+// postorder, supernodes (fronts) with amalgamation, and the map from each
+// matrix entry to its place in a front. Done once per sparsity pattern and
+// reused by every numeric factorization of that pattern.
+//
+// Ordering: AMD (Eigen's, from CSparse's algorithm), which puts dense rows
+// such as the final-time column and the heat-load-integral row last, where
+// they belong in the border; then a postorder of the elimination tree so
+// that every front's columns are contiguous and children precede parents.
+// Amalgamation: a front is merged into its parent when the parent's first
+// column follows its last and both eliminate fewer than `amalgamation`
+// columns (MA57's ICNTL(12) rule): fewer, larger fronts for dense kernels, at
+// the price of some explicit zeros.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "kkt/sparse_symmetric.hpp"
+
+namespace cavopt::kkt {
+
+struct SymbolicOptions {
+  enum class Ordering { kAmd, kNatural };
+  Ordering ordering = Ordering::kAmd;
+  /// Merge a front into its parent while both eliminate fewer columns.
+  int amalgamation = 16;
+
+  bool IsValid(std::string* why) const;
+};
+
+/// The fronts of a pattern, in postorder (children before parents).
+/// Columns are numbered in the pivot order: new index k is old `perm[k]`.
+struct SymbolicAnalysis {
+  int n = 0;
+  std::vector<int> perm;     // perm[new] = old
+  std::vector<int> inverse;  // inverse[old] = new
+
+  // Front s eliminates columns first[s] .. first[s+1]-1 (new numbering); its
+  // other rows are struct_rows[struct_ptr[s] .. struct_ptr[s+1]), ascending.
+  std::vector<int> first;      // number of fronts + 1
+  std::vector<int> parent;     // -1 at a root
+  std::vector<int> child_ptr;  // children of s: children[child_ptr[s] .. child_ptr[s+1])
+  std::vector<int> children;
+  std::vector<int> struct_ptr, struct_rows;
+
+  // The matrix entries of front s (CSC positions of the input pattern):
+  // entry_pos[entry_ptr[s] .. entry_ptr[s+1]), at local column entry_col and
+  // local row entry_row, counted over [own columns, struct rows] (a delayed
+  // pivot from a child shifts the struct rows; the numeric phase adds it).
+  std::vector<int> entry_ptr, entry_pos, entry_col, entry_row;
+
+  // Predicted without delayed pivots.
+  double flops = 0;            // multiply-adds counted as 2
+  long long factor_nonzeros = 0;  // strictly lower L plus the diagonal
+  int max_front = 0;
+
+  int NumFronts() const { return static_cast<int>(first.size()) - 1; }
+  int Columns(int s) const { return first[s + 1] - first[s]; }
+  int StructSize(int s) const { return struct_ptr[s + 1] - struct_ptr[s]; }
+
+  /// Analyzes the pattern of `a` (its values are not read).
+  static bool Analyze(const SparseSymmetric& a, const SymbolicOptions& options,
+                      SymbolicAnalysis* out, std::string* why);
+};
+
+/// The flops of eliminating `pivots` columns of a dense front of `rows`
+/// rows (LDL^T of the lower triangle), the count both phases report.
+double FrontFlops(int rows, int pivots);
+
+}  // namespace cavopt::kkt

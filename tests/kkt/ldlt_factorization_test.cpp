@@ -1,0 +1,250 @@
+// The sparse LDL^T against dense references (Eigen's eigenvalues) on
+// KKT-shaped matrices: the inertia exact, solves to 1e-12 after refinement.
+#include "kkt/ldlt_factorization.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "tests/kkt/kkt_matrices.hpp"
+
+namespace cavopt::kkt {
+namespace {
+
+using testing::DenseInertia;
+using testing::KktShape;
+using testing::MakeKkt;
+
+// Factorizes `a`, checks the inertia against the eigenvalues (which must be
+// clearly away from zero: the reference is unambiguous) and the refined
+// solve of a random right-hand side.
+void ExpectExact(const SparseSymmetric& a, const LdltOptions& options = {},
+                 FactorizationSummary* out = nullptr) {
+  LdltFactorization f;
+  std::string why;
+  ASSERT_TRUE(f.Analyze(a, options, &why)) << why;
+  ASSERT_TRUE(f.Factorize(a.values));
+  const Eigen::MatrixXd dense = a.ToDense();
+  int pos, neg, zero;
+  double smallest;
+  const double norm = dense.cwiseAbs().rowwise().sum().maxCoeff();
+  DenseInertia(dense, 1e-12 * norm, &pos, &neg, &zero, &smallest);
+  ASSERT_EQ(zero, 0) << "test matrix too close to singular for a reference";
+  EXPECT_EQ(f.GetInertia().positive, pos);
+  EXPECT_EQ(f.GetInertia().negative, neg);
+  EXPECT_EQ(f.GetInertia().zero, 0);
+  Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(a.n, -1.0, 2.0).array().sin();
+  Eigen::VectorXd x;
+  EXPECT_LE(SolveRefined(a, f, b, &x, 1e-14, 10), 1e-12);
+  if (out) *out = f.Summary();
+}
+
+TEST(LdltFactorization, RandomKktMatricesInertiaAndSolve) {
+  for (unsigned seed = 1; seed <= 12; ++seed) {
+    KktShape s;
+    s.seed = seed;
+    s.segments = 2 + seed % 4;
+    s.nodes = 3 + seed % 5;
+    s.vars_per_node = 2 + seed % 3;
+    s.constraint_diagonal = (seed % 2) ? 0.0 : -1e-8;
+    SCOPED_TRACE(seed);
+    ExpectExact(MakeKkt(s).a);
+  }
+}
+
+TEST(LdltFactorization, ZeroConstraintDiagonalNeedsTwoByTwoPivots) {
+  KktShape s;
+  s.constraint_diagonal = 0.0;
+  s.hessian_shift = 1e-3;  // small Hessian diagonal: 1x1 pivots on the rows fail
+  FactorizationSummary sum;
+  ExpectExact(MakeKkt(s).a, {}, &sum);
+  EXPECT_GT(sum.two_by_two, 0);
+}
+
+TEST(LdltFactorization, IndefiniteHessianGivesWrongInertiaExactly) {
+  // A Hessian with negative curvature: more negative eigenvalues than
+  // constraints, the case Ipopt's inertia correction must see.
+  for (double shift : {-0.5, -2.0, -5.0}) {
+    KktShape s;
+    s.hessian_shift = shift;
+    s.seed = 7;
+    const testing::KktMatrix k = MakeKkt(s);
+    LdltFactorization f;
+    ASSERT_TRUE(f.Analyze(k.a, {}, nullptr));
+    ASSERT_TRUE(f.Factorize(k.a.values));
+    EXPECT_GT(f.GetInertia().negative, k.constraints) << shift;
+    ExpectExact(k.a);
+  }
+}
+
+TEST(LdltFactorization, DelayedPivotsKeepTheInertia) {
+  // Natural order with the constraint rows first: their zero diagonals come
+  // first in their fronts and must be delayed.
+  KktShape s;
+  s.segments = 3;
+  const testing::KktMatrix k = MakeKkt(s);
+  const int n = k.a.n;
+  std::vector<int> rows, cols, newidx(n);
+  for (int i = 0; i < n; ++i)
+    newidx[i] = i < k.primal ? i + k.constraints : i - k.primal;  // constraints first
+  std::vector<double> vals;
+  for (int j = 0; j < n; ++j)
+    for (int p = k.a.col_ptr[j]; p < k.a.col_ptr[j + 1]; ++p) {
+      rows.push_back(newidx[k.a.row_idx[p]]);
+      cols.push_back(newidx[j]);
+      vals.push_back(k.a.values[p]);
+    }
+  SparseSymmetric a;
+  ASSERT_TRUE(SparseSymmetric::FromTriplets(n, rows, cols, vals, &a, nullptr, nullptr));
+  LdltOptions o;
+  o.symbolic.ordering = SymbolicOptions::Ordering::kNatural;
+  o.symbolic.amalgamation = 1;
+  FactorizationSummary sum;
+  ExpectExact(a, o, &sum);
+  EXPECT_GT(sum.delayed_pivots, 0);
+  EXPECT_GT(sum.flops, sum.predicted_flops);  // delays cost
+}
+
+TEST(LdltFactorization, NearlySingularIsStillExact) {
+  // Two constraint rows that differ by 1e-4 relative: an eigenvalue of
+  // order 1e-8 (squared difference) against entries of order 1, condition
+  // ~1e9; still clearly signed.
+  KktShape s;
+  s.border = false;
+  s.constraint_diagonal = 0.0;
+  testing::KktMatrix k = MakeKkt(s);
+  Eigen::MatrixXd d = k.a.ToDense();
+  const int r1 = k.primal, r2 = k.primal + 1;
+  for (int j = 0; j < k.primal; ++j) {
+    d(r2, j) = d(r1, j) * (1 + 1e-4 * std::sin(j + 1.0));
+    d(j, r2) = d(r2, j);
+  }
+  std::vector<int> rows, cols;
+  std::vector<double> vals;
+  for (int j = 0; j < d.cols(); ++j)
+    for (int i = j; i < d.rows(); ++i)
+      if (d(i, j) != 0.0 || i == j) {
+        rows.push_back(i);
+        cols.push_back(j);
+        vals.push_back(d(i, j));
+      }
+  SparseSymmetric a;
+  ASSERT_TRUE(SparseSymmetric::FromTriplets(d.rows(), rows, cols, vals, &a, nullptr, nullptr));
+  ExpectExact(a);
+}
+
+TEST(LdltFactorization, SingularMatricesReportZeroPivots) {
+  // A constraint row of zeros (and a zero diagonal): exactly one zero
+  // eigenvalue; the rest of the inertia as the dense reference says.
+  KktShape s;
+  s.constraint_diagonal = 0.0;
+  testing::KktMatrix k = MakeKkt(s);
+  SparseSymmetric a = k.a;
+  const int dead = k.primal + 2;
+  for (int j = 0; j < a.n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p)
+      if (a.row_idx[p] == dead || j == dead) a.values[p] = 0.0;
+  LdltFactorization f;
+  ASSERT_TRUE(f.Analyze(a, {}, nullptr));
+  ASSERT_TRUE(f.Factorize(a.values));
+  int pos, neg, zero;
+  DenseInertia(a.ToDense(), 1e-10, &pos, &neg, &zero);
+  EXPECT_EQ(zero, 1);
+  EXPECT_EQ(f.GetInertia(), (Inertia{pos, neg, zero}));
+
+  // A duplicated constraint row: rank deficient in exact arithmetic, found
+  // with a zero-pivot tolerance above the rounding of the elimination.
+  testing::KktMatrix k2 = MakeKkt(s);
+  Eigen::MatrixXd d = k2.a.ToDense();
+  const int r1 = k2.primal, r2 = k2.primal + 3;
+  for (int j = 0; j < k2.primal; ++j) d(r2, j) = d(j, r2) = d(r1, j);
+  std::vector<int> rows, cols;
+  std::vector<double> vals;
+  for (int j = 0; j < d.cols(); ++j)
+    for (int i = j; i < d.rows(); ++i)
+      if (d(i, j) != 0.0 || i == j) {
+        rows.push_back(i);
+        cols.push_back(j);
+        vals.push_back(d(i, j));
+      }
+  SparseSymmetric a2;
+  ASSERT_TRUE(SparseSymmetric::FromTriplets(d.rows(), rows, cols, vals, &a2, nullptr, nullptr));
+  LdltOptions o;
+  o.zero_pivot_tolerance = 1e-12;
+  LdltFactorization f2;
+  ASSERT_TRUE(f2.Analyze(a2, o, nullptr));
+  ASSERT_TRUE(f2.Factorize(a2.values));
+  DenseInertia(d, 1e-10, &pos, &neg, &zero);
+  EXPECT_EQ(zero, 1);
+  EXPECT_EQ(f2.GetInertia(), (Inertia{pos, neg, zero}));
+  // A consistent right-hand side (in the range) is still solved.
+  Eigen::VectorXd xs = Eigen::VectorXd::LinSpaced(a2.n, 1.0, 2.0), b;
+  a2.Multiply(xs, &b);
+  Eigen::VectorXd x;
+  EXPECT_LE(SolveRefined(a2, f2, b, &x, 1e-14, 10), 1e-12);
+}
+
+TEST(LdltFactorization, SymbolicReusedAcrossValues) {
+  KktShape s;
+  s.seed = 3;
+  testing::KktMatrix k = MakeKkt(s);
+  LdltFactorization f;
+  ASSERT_TRUE(f.Analyze(k.a, {}, nullptr));
+  for (double shift : {1.0, -1.0, 1e-6, 10.0}) {
+    SparseSymmetric a = k.a;
+    for (int j = 0; j < k.primal; ++j) a.values[a.col_ptr[j]] += shift;  // diagonal first in a column
+    ASSERT_TRUE(f.Factorize(a.values));
+    int pos, neg, zero;
+    DenseInertia(a.ToDense(), 1e-12, &pos, &neg, &zero);
+    EXPECT_EQ(f.GetInertia(), (Inertia{pos, neg, zero})) << shift;
+    Eigen::VectorXd b = Eigen::VectorXd::Ones(a.n), x;
+    EXPECT_LE(SolveRefined(a, f, b, &x, 1e-14, 10), 1e-12) << shift;
+  }
+}
+
+TEST(LdltFactorization, Deterministic) {
+  KktShape s;
+  s.segments = 6;
+  s.seed = 11;
+  const testing::KktMatrix k = MakeKkt(s);
+  Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(k.a.n, 0.5, 3.0);
+  Eigen::VectorXd first;
+  for (int rep = 0; rep < 3; ++rep) {
+    LdltFactorization f;
+    ASSERT_TRUE(f.Analyze(k.a, {}, nullptr));
+    ASSERT_TRUE(f.Factorize(k.a.values));
+    ASSERT_TRUE(f.Factorize(k.a.values));  // a second factorization in the same object
+    Eigen::VectorXd x = b;
+    f.Solve(&x);
+    if (rep == 0) first = x;
+    else EXPECT_EQ(std::memcmp(x.data(), first.data(), sizeof(double) * x.size()), 0);
+  }
+}
+
+TEST(LdltFactorization, OptionsNameTheField) {
+  LdltOptions o;
+  std::string why;
+  EXPECT_TRUE(o.IsValid(&why));
+  o.pivot_threshold = 0.7;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("pivot_threshold"), std::string::npos);
+  o = {};
+  o.symbolic.amalgamation = 0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("amalgamation"), std::string::npos);
+}
+
+TEST(LdltFactorization, AmdFillBelowNatural) {
+  KktShape s;
+  s.segments = 8;
+  const testing::KktMatrix k = MakeKkt(s);
+  LdltOptions natural;
+  natural.symbolic.ordering = SymbolicOptions::Ordering::kNatural;
+  LdltFactorization fa, fn;
+  ASSERT_TRUE(fa.Analyze(k.a, {}, nullptr));
+  ASSERT_TRUE(fn.Analyze(k.a, natural, nullptr));
+  EXPECT_LT(fa.Symbolic().flops, fn.Symbolic().flops);
+}
+
+}  // namespace
+}  // namespace cavopt::kkt
