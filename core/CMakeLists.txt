@@ -12,6 +12,7 @@ add_library(cavopt_core
   solution_certificate.cpp
   cost_sensitivity.cpp
   ipopt_solver.cpp
+  kkt_linear_solver.cpp
   rk4_propagator.cpp
   initial_guess.cpp
   continuation.cpp

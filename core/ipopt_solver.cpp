@@ -13,6 +13,9 @@
 #include <sstream>
 #include <utility>
 
+#include "core/kkt_linear_solver.hpp"
+#include "kkt/hsl_ma57_interface.hpp"
+
 namespace cavopt {
 
 namespace {
@@ -248,10 +251,12 @@ bool IpoptSolver::Options::IsValid(std::string* why) const {
     return fail("file_print_level: must be in 0..12");
   if (mu_strategy != "adaptive" && mu_strategy != "monotone")
     return fail("mu_strategy: must be \"adaptive\" or \"monotone\"");
-  static const char* kSolvers[] = {"mumps", "ma27", "ma57", "ma77", "ma86", "ma97",
-                                   "pardiso", "wsmp"};
-  if (std::find(std::begin(kSolvers), std::end(kSolvers), linear_solver) == std::end(kSolvers))
-    return fail("linear_solver: unknown \"" + linear_solver + "\"");
+  // Only what Debian's Ipopt can run: its MUMPS, and ours (HSL's and
+  // Pardiso's libraries are not installed, so Ipopt would fail on them).
+  if (linear_solver != "mumps" && linear_solver != kKktLinearSolver)
+    return fail("linear_solver: unknown \"" + linear_solver + "\" (\"mumps\" or \"" +
+                kKktLinearSolver + "\")");
+  if (std::string kkt_why; !kkt.IsValid(&kkt_why)) return fail("kkt." + kkt_why);
   if (!(warm_start_bound_push > 0)) return fail("warm_start_bound_push: must be > 0");
   if (!(warm_start_mu_init > 0)) return fail("warm_start_mu_init: must be > 0");
   if (!(max_hessian_perturbation > 0)) return fail("max_hessian_perturbation: must be > 0");
@@ -314,7 +319,14 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
   o.SetIntegerValue("max_iter", options.max_iterations);
   o.SetNumericValue("max_cpu_time", options.max_cpu_seconds);
   o.SetIntegerValue("print_level", options.print_level);
-  o.SetStringValue("linear_solver", options.linear_solver);
+  const bool ours = options.linear_solver == kKktLinearSolver;
+  if (ours) {
+    RegisterKktWithIpopt();
+    o.SetStringValue("linear_solver", "ma57");
+    o.SetStringValue("linear_system_scaling", "none");  // no MC19 behind the loader
+  } else {
+    o.SetStringValue("linear_solver", options.linear_solver);
+  }
   o.SetStringValue("mu_strategy", options.mu_strategy);
   if (options.linear_solver == "mumps") {
     o.SetIntegerValue("mumps_pivot_order", options.mumps_pivot_order);
@@ -358,11 +370,30 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
   Ipopt::SmartPtr<TnlpAdapter> adapter =
       new TnlpAdapter(nlp, start, with_duals, options.max_wall_seconds, options.stop, summary);
   Ipopt::SmartPtr<Ipopt::TNLP> tnlp = Ipopt::GetRawPtr(adapter);
+  summary->linear_solver = options.linear_solver;
   const auto t0 = std::chrono::steady_clock::now();
   Ipopt::ApplicationReturnStatus rc = Ipopt::Internal_Error;
+  // Our factorization's state for this call, on this thread (see
+  // kkt/hsl_ma57_interface.hpp); none with MUMPS. A context the caller
+  // installed itself (a benchmark keeping the matrices) serves instead, with
+  // its own options; this call's counts are its increments.
+  std::optional<kkt::Ma57Context> kkt_context;
+  kkt::Ma57Context* context = ours ? kkt::Ma57Context::Current() : nullptr;
+  if (ours && context == nullptr) context = &kkt_context.emplace(options.kkt);
+  const kkt::Ma57Counts before = context ? context->Counts() : kkt::Ma57Counts{};
+  auto record_kkt = [&] {
+    if (context == nullptr) return;
+    const kkt::Ma57Counts& c = context->Counts();
+    summary->analyses = c.analyses - before.analyses;
+    summary->factorizations = c.factorizations - before.factorizations;
+    summary->singular_factorizations = c.singular - before.singular;
+    summary->linear_solves = c.solves - before.solves;
+    summary->factorization_seconds = c.factor_seconds - before.factor_seconds;
+  };
   try {
     rc = app->OptimizeTNLP(tnlp);
   } catch (const std::exception& e) {  // outcomes are data: nothing escapes a solve
+    record_kkt();
     summary->solve_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     summary->status = SolveStatus::kInternalError;
@@ -371,6 +402,7 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
   }
   summary->solve_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  record_kkt();
   summary->status = FromIpopt(rc);
   summary->ipopt_status = IpoptName(rc);
   summary->message = summary->ipopt_status;
@@ -415,6 +447,16 @@ std::string IpoptSolver::Summary::Report() const {
   s << line;
   std::snprintf(line, sizeof line, "%-22s %.3f s\n", "Solve time", solve_seconds);
   s << line;
+  if (!linear_solver.empty()) {
+    std::snprintf(line, sizeof line, "%-22s %s", "Linear solver", linear_solver.c_str());
+    s << line;
+    if (factorizations > 0) {
+      std::snprintf(line, sizeof line, " (%d factorizations, %.3f s; %d singular; %d analyses)",
+                    factorizations, factorization_seconds, singular_factorizations, analyses);
+      s << line;
+    }
+    s << "\n";
+  }
   return s.str();
 }
 

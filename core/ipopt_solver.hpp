@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/nlp.hpp"
+#include "kkt/ldlt_factorization.hpp"
 
 namespace cavopt {
 
@@ -56,7 +57,12 @@ class IpoptSolver {
     /// (DeadlineRunner) reclaims its thread. Empty = never.
     std::stop_token stop;
     int print_level = 0;                 // 0..12, Ipopt's console output
+    /// "mumps" (Ipopt's MUMPS, the default and the reference) or "cavopt"
+    /// (our kkt/ LDL^T, registered with Ipopt's loader as MA57 and run with
+    /// `linear_system_scaling none`). Debian's Ipopt has no other solver.
     std::string linear_solver = "mumps";
+    /// Settings of our factorization (linear_solver "cavopt").
+    kkt::LdltOptions kkt;
     std::string mu_strategy = "adaptive";  // or "monotone"
     bool exact_hessian = true;           // false: limited-memory (L-BFGS)
     /// Use the StartPoint's multipliers and Ipopt's warm-start settings.
@@ -103,6 +109,11 @@ class IpoptSolver {
     double solve_seconds = 0.0;     // wall clock of the Ipopt call
     int function_evals = 0;
     Eigen::VectorXd x, lambda, z_lo, z_up;  // the final iterate and multipliers
+    /// The linear solver used, and (linear_solver "cavopt" only; MUMPS is
+    /// not counted) what it did in this solve.
+    std::string linear_solver;
+    int analyses = 0, factorizations = 0, singular_factorizations = 0, linear_solves = 0;
+    double factorization_seconds = 0.0;
 
     bool Converged() const { return status == SolveStatus::kConverged; }
     /// An iterate exists and is finite (converged or not): it can be

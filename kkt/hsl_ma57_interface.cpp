@@ -82,8 +82,7 @@ void Ma57ad(int* n, int* ne, const int* irn, const int* jcn, int* lkeep, int* ke
   const int index = c->Counts().analyses;  // instances are created one per analysis
   Ma57Context::Instance* in = c->Create();
   std::string why;
-  if (!SparseSymmetric::FromTriplets(*n, rows, cols, {}, &in->matrix, &in->position, &why) ||
-      !in->factorization.Analyze(in->matrix, c->Options(), &why)) {
+  if (!SparseSymmetric::FromTriplets(*n, rows, cols, {}, &in->matrix, &in->position, &why)) {
     info[0] = -1;
     ++c->MutableCounts()->failures;
     ++c->MutableCounts()->analyses;
@@ -108,9 +107,21 @@ void Ma57bd(int* n, int* ne, double* a, double*, int*, int* ifact, int* lifact, 
   Ma57Context* c = Ma57Context::Current();
   std::fill(in->matrix.values.begin(), in->matrix.values.end(), 0.0);
   for (int k = 0; k < *ne; ++k) in->matrix.values[in->position[k]] += a[k];
+  Ma57Counts* counts = c->MutableCounts();
+  if (!in->analyzed) {
+    // The symbolic phase needs the first values (to pair the zero
+    // diagonals: symbolic_analysis.hpp); it is kept for every later matrix.
+    const auto ta = std::chrono::steady_clock::now();
+    if (!in->factorization.Analyze(in->matrix, c->Options(), nullptr)) {
+      info[0] = -1;
+      ++counts->failures;
+      return;
+    }
+    in->analyzed = true;
+    counts->analysis_seconds += Seconds(ta);
+  }
   in->factorization.SetPivotThreshold(
       std::clamp(cntl[0], c->Options().pivot_threshold, 0.5));
-  Ma57Counts* counts = c->MutableCounts();
   if (!in->factorization.Factorize(in->matrix.values)) {
     info[0] = -1;  // non-finite values
     ++counts->failures;

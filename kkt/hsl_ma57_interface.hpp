@@ -11,6 +11,8 @@
 //   ma57_pivtol (default 1e-8; IncreaseQuality raises it to pivtol^0.75,
 //   up to ma57_pivtolmax 1e-4, and factorizes again).
 // * ma57ad(n, ne, irn, jcn, lkeep, keep, iwork, icntl, info[40], rinfo[20])
+//   (ours keeps the pattern; the symbolic phase runs at the first ma57bd,
+//   whose values choose the zero-diagonal pairs)
 //   once per structure (InitializeStructure: every OptimizeTNLP, and the
 //   restoration phase's own solver object): 1-based triplets of one
 //   triangle, duplicates to be summed; LKEEP = 5n + ne + max(n, ne) + 42,
@@ -84,6 +86,7 @@ class Ma57Context {
     LdltFactorization factorization;
     SparseSymmetric matrix;     // its pattern, values of the last ma57bd
     std::vector<int> position;  // triplet -> matrix.values index
+    bool analyzed = false;      // at the first ma57bd, with its values
   };
   Instance* Create();
   Instance* Find(int index);

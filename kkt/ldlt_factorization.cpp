@@ -20,8 +20,8 @@ bool LdltOptions::IsValid(std::string* why) const {
   };
   if (!(pivot_threshold > 0 && pivot_threshold <= 0.5))
     return fail("pivot_threshold: must be in (0, 0.5]");
-  if (!(zero_pivot_tolerance >= 0 && zero_pivot_tolerance < 1))
-    return fail("zero_pivot_tolerance: must be in [0, 1)");
+  if (!(zero_pivot_tolerance >= 0 && std::isfinite(zero_pivot_tolerance)))
+    return fail("zero_pivot_tolerance: must be finite and >= 0");
   return symbolic.IsValid(why);
 }
 
@@ -63,12 +63,9 @@ bool LdltFactorization::Factorize(const std::vector<double>& values) {
   const SymbolicAnalysis& s = symbolic_;
   if (!analyzed_ || values.size() != s.entry_pos.size()) return false;
   const auto t0 = std::chrono::steady_clock::now();
-  double max_abs = 0;
-  for (double v : values) {
+  for (double v : values)
     if (!std::isfinite(v)) return false;
-    max_abs = std::max(max_abs, std::abs(v));
-  }
-  const double zero_tol = options_.zero_pivot_tolerance * max_abs;
+  const double zero_tol = options_.zero_pivot_tolerance;
   const int nf = s.NumFronts();
   FactorizationSummary sum;
   sum.predicted_flops = s.flops;

@@ -37,9 +37,12 @@ struct LdltOptions {
   /// Threshold u of the pivot test (MA57's CNTL(1)); in (0, 0.5]. Larger is
   /// more stable, smaller delays fewer pivots.
   double pivot_threshold = 0.01;
-  /// At a root front, an entry at most this times the largest |entry| of
-  /// the matrix counts as zero (a zero pivot: singular). MUMPS's null-pivot
-  /// rule in Ipopt is of the same order (eps * 1e-5 * ||A||).
+  /// A pivot candidate of magnitude at most this is not taken; at a root
+  /// front, a column with every entry at most this is a zero pivot (the
+  /// matrix is singular). Absolute, as MA57's CNTL(2) (1e-20): Ipopt's KKT
+  /// matrices mix entries of 1e-10 and 1e+10 legitimately (barrier terms),
+  /// so a threshold relative to the largest entry would call regular
+  /// matrices singular.
   double zero_pivot_tolerance = 1e-20;
   SymbolicOptions symbolic;
 

@@ -12,6 +12,10 @@ bool SymbolicOptions::IsValid(std::string* why) const {
     if (why) *why = "amalgamation: must be >= 1";
     return false;
   }
+  if (!(zero_diagonal_ratio >= 0 && zero_diagonal_ratio < 1)) {
+    if (why) *why = "zero_diagonal_ratio: must be in [0, 1)";
+    return false;
+  }
   return true;
 }
 
@@ -89,6 +93,46 @@ std::vector<int> Postorder(const std::vector<int>& parent) {
   return post;
 }
 
+// partner[j] for a column j whose diagonal is (near) zero: its largest
+// unpaired neighbour, in column order (deterministic); -1 elsewhere.
+std::vector<int> ZeroDiagonalPairs(const SparseSymmetric& a, double ratio,
+                                   std::vector<char>* zero_side, int* pairs) {
+  const int n = a.n;
+  std::vector<double> diag(n, 0.0), col_max(n, 0.0);
+  std::vector<std::vector<std::pair<int, double>>> adj(n);
+  for (int j = 0; j < n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
+      const int i = a.row_idx[p];
+      const double v = a.values.empty() ? 0.0 : std::abs(a.values[p]);
+      if (i == j) {
+        diag[j] = v;
+        continue;
+      }
+      adj[i].emplace_back(j, v);
+      adj[j].emplace_back(i, v);
+      col_max[i] = std::max(col_max[i], v);
+      col_max[j] = std::max(col_max[j], v);
+    }
+  std::vector<int> partner(n, -1);
+  *pairs = 0;
+  for (int j = 0; j < n; ++j) {
+    if (partner[j] != -1 || col_max[j] == 0.0 || diag[j] > ratio * col_max[j]) continue;
+    int best = -1;
+    double best_v = 0.0;
+    for (const auto& [i, v] : adj[j])
+      if (partner[i] == -1 && (v > best_v || (v == best_v && best != -1 && i < best))) {
+        best = i;
+        best_v = v;
+      }
+    if (best == -1 || best_v == 0.0) continue;
+    partner[j] = best;
+    partner[best] = j;
+    (*zero_side)[j] = 1;
+    ++*pairs;
+  }
+  return partner;
+}
+
 }  // namespace
 
 bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& options,
@@ -98,23 +142,52 @@ bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& 
   SymbolicAnalysis s;
   s.n = n;
 
-  // 1. Fill-reducing order.
-  std::vector<int> order(n);
-  std::iota(order.begin(), order.end(), 0);
-  if (options.ordering == SymbolicOptions::Ordering::kAmd && n > 0) {
-    Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(n, n);
+  // 1. Fill-reducing order, of the graph with each pair as one node; a
+  // pair is expanded as (neighbour, zero-diagonal column), consecutive.
+  std::vector<int> partner(n, -1);
+  std::vector<char> zero_side(n, 0);
+  if (options.pair_zero_diagonals)
+    partner = ZeroDiagonalPairs(a, options.zero_diagonal_ratio, &zero_side, &s.pairs);
+  std::vector<int> node_of(n), members;  // compressed node of each column
+  std::vector<int> node_ptr = {0};
+  for (int j = 0; j < n; ++j) {
+    if (partner[j] != -1 && partner[j] < j) continue;  // placed with its partner
+    const int id = static_cast<int>(node_ptr.size()) - 1;
+    if (partner[j] == -1) {
+      members.push_back(j);
+    } else {  // the zero-diagonal one first: the front tries the 2x2 on it first
+      const int z = zero_side[j] ? j : partner[j];
+      members.push_back(z);
+      members.push_back(partner[z]);
+    }
+    for (size_t k = node_ptr.back(); k < members.size(); ++k) node_of[members[k]] = id;
+    node_ptr.push_back(static_cast<int>(members.size()));
+  }
+  const int nn = static_cast<int>(node_ptr.size()) - 1;
+  std::vector<int> node_order(nn);
+  std::iota(node_order.begin(), node_order.end(), 0);
+  if (options.ordering == SymbolicOptions::Ordering::kAmd && nn > 0) {
+    Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(nn, nn);
     std::vector<Eigen::Triplet<double, int>> t;
-    t.reserve(a.NumNonZeros() * 2);
+    t.reserve(a.NumNonZeros() * 2 + nn);
+    for (int k = 0; k < nn; ++k) t.emplace_back(k, k, 1.0);
     for (int j = 0; j < n; ++j)
       for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
-        t.emplace_back(a.row_idx[p], j, 1.0);
-        if (a.row_idx[p] != j) t.emplace_back(j, a.row_idx[p], 1.0);
+        const int r = node_of[a.row_idx[p]], c = node_of[j];
+        if (r == c) continue;
+        t.emplace_back(r, c, 1.0);
+        t.emplace_back(c, r, 1.0);
       }
     pattern.setFromTriplets(t.begin(), t.end());
     Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> p;
     Eigen::AMDOrdering<int>()(pattern, p);
-    for (int k = 0; k < n; ++k) order[k] = p.indices()[k];  // order[new] = old
+    for (int k = 0; k < nn; ++k) node_order[k] = p.indices()[k];  // node_order[new] = old
   }
+  std::vector<int> order;
+  order.reserve(n);
+  for (int k = 0; k < nn; ++k)
+    for (int q = node_ptr[node_order[k]]; q < node_ptr[node_order[k] + 1]; ++q)
+      order.push_back(members[q]);
   std::vector<int> inverse(n);
   for (int k = 0; k < n; ++k) inverse[order[k]] = k;
 
@@ -176,7 +249,11 @@ bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& 
   }
 
   // 5. Amalgamation (children before parents, so a merged child's own
-  // children already point at it; `into` redirects them).
+  // children already point at it; `into` redirects them). A pair split
+  // between a front's last column and its parent's first is always merged.
+  // (The postorder visits children in increasing order, so the pair's
+  // first column, the zero one's child with the largest index, comes right
+  // before it.)
   std::vector<int> into(ns, -1);
   auto find = [&](int t) {
     while (t != -1 && into[t] != -1) t = into[t];
@@ -186,8 +263,10 @@ bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& 
     const int p = find(sn_parent[t]);
     if (p == -1) continue;
     const int cols_t = sn_last[t] - first_col[t] + 1, cols_p = sn_last[p] - first_col[p] + 1;
-    if (first_col[p] == sn_last[t] + 1 && cols_t < options.amalgamation &&
-        cols_p < options.amalgamation) {
+    const int last_old = s.perm[sn_last[t]];
+    const bool split_pair = partner[last_old] != -1 && s.inverse[partner[last_old]] == sn_last[t] + 1;
+    if (first_col[p] == sn_last[t] + 1 &&
+        (split_pair || (cols_t < options.amalgamation && cols_p < options.amalgamation))) {
       first_col[p] = first_col[t];
       into[t] = p;
     }

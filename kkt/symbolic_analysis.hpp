@@ -25,6 +25,16 @@ struct SymbolicOptions {
   Ordering ordering = Ordering::kAmd;
   /// Merge a front into its parent while both eliminate fewer columns.
   int amalgamation = 16;
+  /// Pair each column with a (near) zero diagonal in the analyzed matrix's
+  /// values (a constraint row of a KKT matrix) with its largest unpaired
+  /// neighbour, order the pair as one node (AMD on the compressed graph) and
+  /// keep it in one front, so that the 2x2 pivot it needs is fully summed
+  /// together. Without it AMD eliminates such rows before any of their
+  /// variables, they cannot be pivoted and are delayed, front after front
+  /// (Ipopt's KKT at M = 25: 1472 delays, 6x the predicted flops).
+  bool pair_zero_diagonals = true;
+  /// A diagonal at most this times its column's largest entry is "zero".
+  double zero_diagonal_ratio = 1e-10;
 
   bool IsValid(std::string* why) const;
 };
@@ -35,6 +45,7 @@ struct SymbolicAnalysis {
   int n = 0;
   std::vector<int> perm;     // perm[new] = old
   std::vector<int> inverse;  // inverse[old] = new
+  int pairs = 0;             // zero-diagonal pairs kept together
 
   // Front s eliminates columns first[s] .. first[s+1]-1 (new numbering); its
   // other rows are struct_rows[struct_ptr[s] .. struct_ptr[s+1]), ascending.
@@ -59,7 +70,8 @@ struct SymbolicAnalysis {
   int Columns(int s) const { return first[s + 1] - first[s]; }
   int StructSize(int s) const { return struct_ptr[s + 1] - struct_ptr[s]; }
 
-  /// Analyzes the pattern of `a` (its values are not read).
+  /// Analyzes the pattern of `a`; its values are read only to choose the
+  /// zero-diagonal pairs (options.pair_zero_diagonals).
   static bool Analyze(const SparseSymmetric& a, const SymbolicOptions& options,
                       SymbolicAnalysis* out, std::string* why);
 };

@@ -99,10 +99,24 @@ TEST(LdltFactorization, DelayedPivotsKeepTheInertia) {
   LdltOptions o;
   o.symbolic.ordering = SymbolicOptions::Ordering::kNatural;
   o.symbolic.amalgamation = 1;
+  o.symbolic.pair_zero_diagonals = false;  // pairs would keep them together
   FactorizationSummary sum;
   ExpectExact(a, o, &sum);
   EXPECT_GT(sum.delayed_pivots, 0);
   EXPECT_GT(sum.flops, sum.predicted_flops);  // delays cost
+}
+
+TEST(LdltFactorization, ZeroDiagonalPairsAvoidDelays) {
+  KktShape s;
+  s.segments = 6;
+  s.hessian_shift = 1e-3;
+  const testing::KktMatrix k = MakeKkt(s);
+  LdltOptions unpaired;
+  unpaired.symbolic.pair_zero_diagonals = false;
+  FactorizationSummary with, without;
+  ExpectExact(k.a, {}, &with);
+  ExpectExact(k.a, unpaired, &without);
+  EXPECT_LT(with.delayed_pivots, without.delayed_pivots);
 }
 
 TEST(LdltFactorization, NearlySingularIsStillExact) {
