@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 add_executable(cavopt_bench core_bench.cpp study_bench.cpp mesh_bench.cpp
-  mumps_counter.cpp report_bench.cpp)
+  mumps_counter.cpp report_bench.cpp kkt_bench.cpp)
 target_compile_options(cavopt_bench PRIVATE ${CAVOPT_WARNINGS})
 target_include_directories(cavopt_bench PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(cavopt_bench PRIVATE cavopt_core cavopt_sweep cavopt_report benchmark::benchmark)

@@ -61,8 +61,13 @@ class IpoptSolver {
     /// (our kkt/ LDL^T, registered with Ipopt's loader as MA57 and run with
     /// `linear_system_scaling none`). Debian's Ipopt has no other solver.
     std::string linear_solver = "mumps";
-    /// Settings of our factorization (linear_solver "cavopt").
-    kkt::LdltOptions kkt;
+    /// Settings of our factorization (linear_solver "cavopt"). The pivot
+    /// threshold is a floor under Ipopt's own (its ma57_pivtol, 1e-8, which
+    /// it raises up to 1e-4 when its iterative refinement falls short), set
+    /// to that default: on the nominal's last KKT matrix at 155 nodes in 22
+    /// segments, 0.01 delays 5341 pivots (88 Mflop, 74 ms) against 57 at
+    /// 1e-8 (12 Mflop); Ipopt's MUMPS runs at 1e-6.
+    kkt::LdltOptions kkt = {.pivot_threshold = 1e-8, .zero_pivot_tolerance = 1e-20, .symbolic = {}};
     std::string mu_strategy = "adaptive";  // or "monotone"
     bool exact_hessian = true;           // false: limited-memory (L-BFGS)
     /// Use the StartPoint's multipliers and Ipopt's warm-start settings.

@@ -43,10 +43,13 @@
 // stops with an error in the step computation: nothing is shared between
 // solves.
 //
-// Pivot threshold: max(CNTL(1), LdltOptions::pivot_threshold); Ipopt's 1e-8
-// default is meant for MA57's own (scaled, static) strategy; our inertia
-// relies on bounded growth, so the floor (0.01) holds and Ipopt's raises
-// above it take effect.
+// Pivot threshold: max(CNTL(1), LdltOptions::pivot_threshold), the latter
+// a floor (IpoptSolver sets it to Ipopt's 1e-8 default: larger ones delay
+// thousands of pivots on these badly scaled matrices); Ipopt's raises above
+// it take effect. The inertia is that of D whatever the threshold
+// (congruence); a small threshold risks growth, hence rounding in the pivot
+// signs, which Ipopt's refinement and quality increase catch as they do
+// for MA57.
 #pragma once
 
 #include <memory>

@@ -1,0 +1,166 @@
+// Benchmarks of issue 32: our KKT factorization (kkt/) beside MUMPS.
+// One factorization of a real KKT matrix, the last one Ipopt passed in a
+// cold solve of the nominal on 155 nodes in 22 segments, factorized by ours
+// and by MUMPS called directly with Ipopt's settings; and a cold solve of
+// the nominal on 81 nodes in 10 segments with each. Medians over the
+// repetitions: cavopt_bench --benchmark_filter=Kkt
+#include <benchmark/benchmark.h>
+#include <dmumps_c.h>
+
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "bench/mumps_counter.hpp"
+#include "core/case_solver.hpp"
+#include "core/kkt_linear_solver.hpp"
+#include "kkt/hsl_ma57_interface.hpp"
+
+namespace cavopt {
+namespace {
+
+// The matrix Ipopt factorized last in a cold nominal solve with our solver
+// on `nodes` nodes in `segments` segments (captured by an outer
+// Ma57Context). Cached: the solve takes seconds, every benchmark reads it.
+const kkt::SparseSymmetric& CapturedKkt(int nodes, int segments) {
+  static std::map<std::pair<int, int>, kkt::SparseSymmetric> cache;  // bench-local memo
+  auto it = cache.find({nodes, segments});
+  if (it != cache.end()) return it->second;
+  kkt::Ma57Context context(IpoptSolver::Options{}.kkt);
+  context.keep_last_matrix = true;
+  CaseSolver::Options o;
+  o.mesh.segments = segments;
+  o.ipopt.linear_solver = kKktLinearSolver;
+  SolveCase(o, CavParameters::Nominal(), nodes);
+  return cache[{nodes, segments}] = context.LastMatrix();
+}
+
+// MUMPS on one matrix, as Ipopt 3.11 drives it (symmetric indefinite,
+// ICNTL(6) = 7, ICNTL(8) = 77, pivot threshold 1e-6, a workspace margin of 100 %,
+// QAMD ordering as CaseSolver uses on segmented meshes).
+class DirectMumps {
+ public:
+  explicit DirectMumps(const kkt::SparseSymmetric& a) {
+    for (int j = 0; j < a.n; ++j)
+      for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
+        irn_.push_back(a.row_idx[p] + 1);
+        jcn_.push_back(j + 1);
+      }
+    values_ = a.values;
+    id_.job = -1;
+    id_.par = 1;
+    id_.sym = 2;
+    id_.comm_fortran = -987654;  // MPI_COMM_WORLD of the sequential library
+    dmumps_c(&id_);
+    id_.icntl[0] = id_.icntl[1] = id_.icntl[2] = -1;
+    id_.icntl[3] = 0;
+    id_.icntl[5] = 7;
+    id_.icntl[6] = 6;
+    id_.icntl[7] = 77;
+    id_.icntl[9] = 0;
+    id_.icntl[12] = 1;
+    id_.icntl[13] = 100;  // Ipopt starts at 10 % and doubles after INFO(1) = -9
+    id_.cntl[0] = 1e-6;
+    id_.n = a.n;
+    id_.nnz = static_cast<MUMPS_INT8>(irn_.size());
+    id_.irn = irn_.data();
+    id_.jcn = jcn_.data();
+    id_.a = values_.data();
+    id_.job = 1;
+    dmumps_c(&id_);
+  }
+  ~DirectMumps() {
+    id_.job = -2;
+    dmumps_c(&id_);
+  }
+  DirectMumps(const DirectMumps&) = delete;
+  DirectMumps& operator=(const DirectMumps&) = delete;
+  bool Factorize() {
+    id_.job = 2;
+    dmumps_c(&id_);
+    return id_.infog[0] >= 0;
+  }
+  const DMUMPS_STRUC_C& Id() const { return id_; }
+
+ private:
+  DMUMPS_STRUC_C id_{};
+  std::vector<int> irn_, jcn_;
+  std::vector<double> values_;
+};
+
+// Arg: 0 = ours, 1 = MUMPS.
+void BM_KktFactorization155Nodes22Segments(benchmark::State& state) {
+  const kkt::SparseSymmetric& a = CapturedKkt(155, 22);
+  state.counters["n"] = a.n;
+  state.counters["nonzeros"] = a.NumNonZeros();
+  if (state.range(0) == 0) {
+    kkt::LdltFactorization f;
+    kkt::LdltOptions o = IpoptSolver::Options{}.kkt;
+    std::string why;
+    if (!f.Analyze(a, o, &why)) {
+      state.SkipWithError(why.c_str());
+      return;
+    }
+    for (auto _ : state)
+      if (!f.Factorize(a.values)) {
+        state.SkipWithError("factorization failed");
+        break;
+      }
+    const kkt::FactorizationSummary& s = f.Summary();
+    state.counters["flops"] = s.flops;
+    state.counters["factor_nonzeros"] = static_cast<double>(s.factor_nonzeros);
+    state.counters["negative"] = s.inertia.negative;
+    state.counters["delayed"] = s.delayed_pivots;
+    state.counters["two_by_two"] = s.two_by_two;
+    state.counters["largest_front"] = s.largest_front;
+    state.counters["ms_analysis"] = 1e3 * s.analysis_seconds;
+  } else {
+    DirectMumps m(a);
+    for (auto _ : state)
+      if (!m.Factorize()) {
+        state.SkipWithError(("MUMPS INFOG(1) = " + std::to_string(m.Id().infog[0])).c_str());
+        break;
+      }
+    state.counters["flops"] = m.Id().rinfog[2];                  // RINFOG(3)
+    state.counters["factor_nonzeros"] = m.Id().infog[28];        // INFOG(29)
+    state.counters["negative"] = m.Id().infog[11];               // INFOG(12)
+    state.counters["delayed"] = m.Id().infog[12];                // INFOG(13)
+    state.counters["largest_front"] = m.Id().infog[4];           // INFOG(5)
+  }
+}
+
+// A cold nominal solve on 81 nodes in 10 segments (its ladder included).
+// Arg: 0 = ours, 1 = MUMPS.
+void BM_KktColdNominal81Nodes10Segments(benchmark::State& state) {
+  CaseSolver::Options o;
+  o.mesh.segments = 10;
+  o.ipopt.linear_solver = state.range(0) == 0 ? kKktLinearSolver : "mumps";
+  CaseResult r;
+  for (auto _ : state) {
+    ResetMumpsCounts();
+    r = SolveCase(o, CavParameters::Nominal(), 81);
+    if (!r.Converged()) state.SkipWithError("cold solve did not converge");
+  }
+  state.counters["ipopt_iterations"] = r.TotalIterations();
+  state.counters["final_iterations"] = r.summary.iterations;
+  state.counters["J"] = r.metrics.cost_J;
+  if (state.range(0) == 0 && r.summary.factorizations > 0) {
+    state.counters["final_factorizations"] = r.summary.factorizations;
+    state.counters["final_ms_per_factorization"] =
+        1e3 * r.summary.factorization_seconds / r.summary.factorizations;
+  }
+  MumpsCounts c;
+  if (ReadMumpsCounts(&c) && c.factorizations > 0) {
+    state.counters["mumps_factorizations"] = c.factorizations;
+    state.counters["mumps_ms_per_factorization"] = 1e3 * c.factorization_seconds / c.factorizations;
+  }
+}
+
+BENCHMARK(BM_KktFactorization155Nodes22Segments)->ArgName("mumps")->Arg(0)->Arg(1)
+    ->Unit(benchmark::kMillisecond)->Repetitions(5);
+BENCHMARK(BM_KktColdNominal81Nodes10Segments)->ArgName("mumps")->Arg(0)->Arg(1)
+    ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3);
+
+}  // namespace
+}  // namespace cavopt
