@@ -35,7 +35,7 @@ struct ColumnMax {
   double all = 0, fs = 0;
   int fs_row = -1;
 };
-ColumnMax Scan(const Front& f, int k, int nfs, int j, int skip) {
+ColumnMax Scan(const Front& f, int k, int nfs, int j, int skip) {  // nfs: partners below it
   ColumnMax c;
   for (int i = k; i < j; ++i) {  // row j of earlier columns: entries (j, i)
     if (i == skip) continue;
@@ -60,7 +60,7 @@ ColumnMax Scan(const Front& f, int k, int nfs, int j, int skip) {
 
 // Eliminates the 1x1 pivot at k: updates the fully summed columns to its
 // right (all rows) and scales its column to L's.
-void Eliminate1(const Front& f, int k, int nfs) {
+void Eliminate1(const Front& f, int k, int nfs) {  // nfs: the block's end
   const double d = f(k, k);
   for (int c = k + 1; c < nfs; ++c) {
     const double l = f(c, k) / d;
@@ -72,7 +72,7 @@ void Eliminate1(const Front& f, int k, int nfs) {
   for (int i = k + 1; i < f.m; ++i) f(i, k) /= d;
 }
 
-void Eliminate2(const Front& f, int k, int nfs) {
+void Eliminate2(const Front& f, int k, int nfs) {  // nfs: the block's end
   const double a11 = f(k, k), a21 = f(k + 1, k), a22 = f(k + 1, k + 1);
   const double det = a11 * a22 - a21 * a21;
   const double i11 = a22 / det, i21 = -a21 / det, i22 = a11 / det;
@@ -90,6 +90,43 @@ void Eliminate2(const Front& f, int k, int nfs) {
     f(i, k) = x * i11 + y * i21;
     f(i, k + 1) = x * i21 + y * i22;
   }
+}
+
+// W = L D for pivots [t0, t1) over rows [r0, m): the update of a later
+// column c is -L(:, t) W(c, t)^T.
+void LTimesD(const Front& f, const PivotKind* kinds, int t0, int t1, int r0,
+             Eigen::Map<Eigen::MatrixXd>* w) {
+  using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+  const int rows = f.m - r0;
+  Block l(&f(r0, t0), rows, t1 - t0, Eigen::OuterStride<>(f.ld));
+  for (int t = t0; t < t1; ++t) {
+    const int c = t - t0;
+    if (kinds[t] == PivotKind::kOne) {
+      w->col(c) = l.col(c) * f(t, t);
+    } else if (kinds[t] == PivotKind::kTwoFirst) {
+      const double a11 = f(t, t), a21 = f(t + 1, t), a22 = f(t + 1, t + 1);
+      w->col(c) = l.col(c) * a11 + l.col(c + 1) * a21;
+      w->col(c + 1) = l.col(c) * a21 + l.col(c + 1) * a22;
+    } else if (kinds[t] == PivotKind::kZero) {
+      w->col(c).setZero();
+    }
+  }
+}
+
+// Applies the pivots [t0, t1) to the fully summed columns [c0, c1), all
+// their rows from c0 (one BLAS-3 product; the upper part of the square is
+// unused storage).
+void UpdateColumns(const Front& f, const PivotKind* kinds, int t0, int t1, int c0, int c1,
+                   std::vector<double>* work) {
+  if (t1 <= t0 || c1 <= c0) return;
+  const int rows = f.m - c0;
+  work->resize(static_cast<size_t>(rows) * (t1 - t0));
+  Eigen::Map<Eigen::MatrixXd> w(work->data(), rows, t1 - t0);
+  LTimesD(f, kinds, t0, t1, c0, &w);
+  using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
+  Block l(&f(c0, t0), rows, t1 - t0, Eigen::OuterStride<>(f.ld));
+  Block a(&f(c0, c0), rows, c1 - c0, Eigen::OuterStride<>(f.ld));
+  a.noalias() -= l * w.topRows(c1 - c0).transpose();
 }
 
 void Count1(double d, FrontResult* r) { (d > 0 ? r->positive : r->negative)++; }
@@ -116,12 +153,21 @@ FrontResult FactorFront(double* a, int ld, int m, int nfs, bool root, double thr
   for (int i = 0; i < m; ++i) order[i] = i;
   const double u = threshold;
   constexpr double kAlpha = 0.6403882032022076;  // (1 + sqrt(17)) / 8, Bunch-Kaufman
-  int k = 0;
+  // Blocked: pivots are sought within a block of fully summed columns kept
+  // up to date; the rest of the panel receives the block's pivots at once
+  // (BLAS-3) when the block is done or has no acceptable pivot left.
+  constexpr int kBlock = 48;
+  int k = 0, b0 = 0, b1 = std::min(nfs, kBlock);
   while (k < nfs) {
-    // Threshold search over the remaining fully summed columns, in order.
+    if (k == b1) {  // block done: update the rest, open the next
+      UpdateColumns(f, kinds, b0, k, b1, nfs, work);
+      b0 = k;
+      b1 = std::min(nfs, k + kBlock);
+    }
+    // Threshold search over the block's remaining columns, in order.
     int kind = 0, j1 = -1, j2 = -1;
-    for (int j = k; j < nfs && kind == 0; ++j) {
-      const ColumnMax cj = Scan(f, k, nfs, j, -1);
+    for (int j = k; j < b1 && kind == 0; ++j) {
+      const ColumnMax cj = Scan(f, k, b1, j, -1);
       const double ajj = std::abs(f(j, j));
       if (ajj > zero_tolerance && ajj >= u * cj.all) {
         kind = 1;
@@ -141,6 +187,12 @@ FrontResult FactorFront(double* a, int ld, int m, int nfs, bool root, double thr
         j1 = std::min(j, r);
         j2 = std::max(j, r);
       }
+    }
+    if (kind == 0 && b1 < nfs) {  // widen the block over fresh columns and retry
+      UpdateColumns(f, kinds, b0, k, b1, nfs, work);
+      b0 = k;
+      b1 = std::min(nfs, std::max(b1, k) + kBlock);
+      continue;
     }
     if (kind == 0 && root) {
       // Nothing passes and nothing is above: Bunch-Kaufman on column k.
@@ -181,7 +233,7 @@ FrontResult FactorFront(double* a, int ld, int m, int nfs, bool root, double thr
       Swap(f, k, j1, order);
       Count1(f(k, k), &res);
       kinds[k] = PivotKind::kOne;
-      Eliminate1(f, k, nfs);
+      Eliminate1(f, k, b1);
       k += 1;
     } else {
       // j1 < j2: move j1 to k first (j2 > j1 >= k does not move), then j2.
@@ -190,10 +242,12 @@ FrontResult FactorFront(double* a, int ld, int m, int nfs, bool root, double thr
       Count2(f(k, k), f(k + 1, k), f(k + 1, k + 1), &res);
       kinds[k] = PivotKind::kTwoFirst;
       kinds[k + 1] = PivotKind::kTwoSecond;
-      Eliminate2(f, k, nfs);
+      Eliminate2(f, k, b1);
       k += 2;
     }
   }
+  // Here b1 == nfs (a block only stops early at its end): every
+  // uneliminated fully summed column is up to date.
   res.eliminated = k;
   res.flops = FrontFlops(m, k);
 

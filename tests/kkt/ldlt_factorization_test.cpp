@@ -52,6 +52,25 @@ TEST(LdltFactorization, RandomKktMatricesInertiaAndSolve) {
   }
 }
 
+TEST(LdltFactorization, LargeFrontsFactorInBlocks) {
+  // One global segment of 30 nodes: fronts of more than 100 fully summed
+  // columns, several pivot blocks each; with and without pairs (delays
+  // across block boundaries).
+  for (bool pairs : {true, false}) {
+    KktShape s;
+    s.segments = 1;
+    s.nodes = 30;
+    s.vars_per_node = 4;
+    s.hessian_shift = pairs ? 1.0 : 1e-2;
+    LdltOptions o;
+    o.symbolic.pair_zero_diagonals = pairs;
+    FactorizationSummary sum;
+    SCOPED_TRACE(pairs);
+    ExpectExact(MakeKkt(s).a, o, &sum);
+    EXPECT_GT(sum.largest_front, 100);
+  }
+}
+
 TEST(LdltFactorization, ZeroConstraintDiagonalNeedsTwoByTwoPivots) {
   KktShape s;
   s.constraint_diagonal = 0.0;
