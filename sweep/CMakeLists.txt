@@ -8,7 +8,13 @@ add_library(cavopt_sweep
   guidance_job.cpp
   worker_process.cpp
   worker_job.cpp
+  start_kind.cpp
+  first_solve.cpp
+  case_source.cpp
+  polish_history.cpp
   sweep_runner.cpp
+  sweep_cases.cpp
+  sweep_rounds.cpp
   trend_check.cpp
   slurm_submit.cpp
 )

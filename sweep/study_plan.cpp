@@ -5,12 +5,23 @@
 
 namespace cavopt {
 
+bool FirstSolveToRun(std::optional<JobStatus> status, const StudyPlanOptions& o) {
+  return status != JobStatus::kDone && !(status == JobStatus::kFailed && !o.retry_failed);
+}
+
 StudyPlan PlanStudy(const StudyDefinition& study, const JobKinds& kinds,
                     const std::function<int64_t(size_t, const StudyCase&)>& id_of,
                     const std::function<std::optional<JobStatus>(int64_t, const StudyCase&)>& status_of,
                     const StudyPlanOptions& o) {
+  return PlanCases(study, study.DistinctCases(), kinds, id_of, status_of, o);
+}
+
+StudyPlan PlanCases(const StudyDefinition& study, const std::vector<StudyCase>& cases,
+                    const JobKinds& kinds,
+                    const std::function<int64_t(size_t, const StudyCase&)>& id_of,
+                    const std::function<std::optional<JobStatus>(int64_t, const StudyCase&)>& status_of,
+                    const StudyPlanOptions& o) {
   StudyPlan plan;
-  const std::vector<StudyCase> cases = study.DistinctCases();
   plan.cases = static_cast<int>(cases.size());
   struct Entry {
     std::string hash;
@@ -22,14 +33,9 @@ StudyPlan PlanStudy(const StudyDefinition& study, const JobKinds& kinds,
     const StudyCase& c = cases[i];
     const int64_t id = id_of(i, c);
     const std::optional<JobStatus> status = status_of(id, c);
-    bool todo = true;
-    if (status == JobStatus::kDone) {
-      ++plan.already_done;
-      todo = false;
-    } else if (status == JobStatus::kFailed && !o.retry_failed) {
-      ++plan.already_failed;
-      todo = false;
-    }
+    const bool todo = FirstSolveToRun(status, o);
+    plan.already_done += status == JobStatus::kDone;
+    plan.already_failed += !todo && status == JobStatus::kFailed;
     entries.push_back({c.spec.Hash(), {id, c.spec, c.cold || !kinds.For(c.spec).SeedsFromNeighbours()}, todo});
   }
   // The case hash orders the cases: neither the file's order nor what is

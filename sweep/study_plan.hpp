@@ -34,9 +34,19 @@ struct StudyPlanOptions {
   bool retry_failed = false;
 };
 
+/// Whether a case of `status` (none: not stored) still needs its first solve.
+bool FirstSolveToRun(std::optional<JobStatus> status, const StudyPlanOptions& options);
+
 /// `id_of(i, c)` names the study's i-th distinct case (a job id, or a plan-
 /// local number); `status_of(id, c)` is its stored status, if it is stored.
 StudyPlan PlanStudy(const StudyDefinition& study, const JobKinds& kinds,
+                    const std::function<int64_t(size_t, const StudyCase&)>& id_of,
+                    const std::function<std::optional<JobStatus>(int64_t, const StudyCase&)>& status_of,
+                    const StudyPlanOptions& options);
+/// The same for `cases` (the distinct cases of a case source's initial
+/// list, sweep/case_source.hpp) in place of the study's own.
+StudyPlan PlanCases(const StudyDefinition& study, const std::vector<StudyCase>& cases,
+                    const JobKinds& kinds,
                     const std::function<int64_t(size_t, const StudyCase&)>& id_of,
                     const std::function<std::optional<JobStatus>(int64_t, const StudyCase&)>& status_of,
                     const StudyPlanOptions& options);

@@ -5,12 +5,16 @@
 //   SweepRunner::Options options;            // 2 workers, 900 s job timeout
 //   SweepRunner::Summary summary = RunSweep(options, study, "results.db");
 //   std::cout << summary.Report();
+//
+// The cases come from a source (sweep/case_source.hpp): the study file's
+// list, or one that adds cases while the run goes on.
 #pragma once
 
 #include <ostream>
 #include <string>
 #include <vector>
 
+#include "sweep/case_source.hpp"
 #include "sweep/study_file.hpp"
 
 namespace cavopt {
@@ -49,7 +53,7 @@ struct SweepRunner {
 
   struct Summary {
     Outcome outcome = Outcome::kFinished;
-    int cases = 0;        // distinct cases of the study
+    int cases = 0;        // distinct cases of the study (and those its source added)
     int already_done = 0; // skipped: solved before this run (by any study)
     int solved = 0, failed = 0, pending = 0;  // by this run / left over
     int attempts = 0;
@@ -72,6 +76,10 @@ struct SweepRunner {
 /// Runs the study into the database (created if missing). Throws only for
 /// problems with the database or the log folder; solver outcomes are data.
 SweepRunner::Summary RunSweep(const SweepRunner::Options& options, const StudyDefinition& study,
+                              const std::string& db_path);
+/// The same with the cases of `source` (RunSweep above: StudyCaseSource).
+/// A sharded run (and a wave's dry run) takes its initial cases only.
+SweepRunner::Summary RunSweep(const SweepRunner::Options& options, CaseSource& source,
                               const std::string& db_path);
 
 }  // namespace cavopt

@@ -61,6 +61,8 @@ cavopt_test(sweep_tests
   sweep/study_limits_test.cpp
   sweep/search_policy_test.cpp
   sweep/trend_check_test.cpp
+  sweep/case_source_test.cpp
+  sweep/first_solve_test.cpp
 )
 target_link_libraries(sweep_tests PRIVATE cavopt_sweep)
 target_compile_definitions(sweep_tests PRIVATE

@@ -1,0 +1,40 @@
+#include "sweep/polish_history.hpp"
+
+#include <cmath>
+
+namespace cavopt {
+
+bool IsFinal(AttemptOutcome o) {
+  return o != AttemptOutcome::kRunning && o != AttemptOutcome::kInterrupted;
+}
+
+AttemptIndex IndexAttempts(const ResultsReader& reader) {
+  AttemptIndex out;
+  for (AttemptRecord& a : reader.Attempts()) out.emplace(std::make_pair(a.job_id, a.attempt), std::move(a));
+  return out;
+}
+
+// A solution replaced by one within Ipopt's tolerance of it
+// (a later start that reconverged to the same optimum, a few ulps lower) is
+// the same optimum, as case_optima counts them, and a start from it finds
+// nothing new: on studies/thesis.toml 34 of 93 polishing starts (146
+// worker-s) were such, and none of them lowered a J.
+bool TriedFrom(const AttemptIndex& attempts, int64_t job_id, int64_t neighbour, int version) {
+  constexpr double kSameOptimum = 1e-6;  // relative; 006_multistart.sql's distinct_optima
+  auto cost = [&](int attempt) -> std::optional<double> {
+    const auto it = attempts.find({neighbour, attempt});
+    return it == attempts.end() ? std::nullopt : it->second.cost_J;
+  };
+  const std::optional<double> seed_j = cost(version);
+  for (auto it = attempts.lower_bound({job_id, 0}); it != attempts.end() && it->first.first == job_id; ++it) {
+    const AttemptRecord& a = it->second;
+    if (!IsFinal(a.outcome) || a.seed_job_id != neighbour || !a.seed_attempt) continue;
+    if (*a.seed_attempt == version) return true;
+    const std::optional<double> other_j = cost(*a.seed_attempt);
+    if (seed_j && other_j && std::abs(*other_j - *seed_j) <= kSameOptimum * std::abs(*seed_j))
+      return true;
+  }
+  return false;
+}
+
+}  // namespace cavopt
