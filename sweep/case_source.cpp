@@ -1,16 +1,13 @@
 #include "sweep/case_source.hpp"
 
-#include <algorithm>
-
 namespace cavopt {
 
 CaseSourceView::CaseSourceView(const ResultsReader& results, std::vector<Case> cases)
-    : results_(results), cases_(std::move(cases)) {}
-
-bool CaseSourceView::Has(const CaseSpec& spec) const {
-  const std::string hash = spec.Hash();
-  return std::any_of(cases_.begin(), cases_.end(), [&](const Case& c) { return c.spec.Hash() == hash; });
+    : results_(results), cases_(std::move(cases)) {
+  for (const Case& c : cases_) hashes_.insert(c.spec.Hash());
 }
+
+bool CaseSourceView::Has(const CaseSpec& spec) const { return hashes_.count(spec.Hash()) > 0; }
 
 std::vector<AddedCase> StoredAddedCases(const ResultsReader& reader, int64_t study_id,
                                         int first_position) {

@@ -12,6 +12,8 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -41,6 +43,7 @@ class CaseSourceView {
  private:
   const ResultsReader& results_;
   std::vector<Case> cases_;
+  std::set<std::string> hashes_;  // of cases_
 };
 
 class CaseSource {

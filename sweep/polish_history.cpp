@@ -37,4 +37,13 @@ bool TriedFrom(const AttemptIndex& attempts, int64_t job_id, int64_t neighbour, 
   return false;
 }
 
+std::string_view ToString(OptimumCheck check) {
+  switch (check) {
+    case OptimumCheck::kFixedPoint: return "fixed_point";
+    case OptimumCheck::kPassLimit: return "pass_limit";
+    case OptimumCheck::kNotPolished: return "not_polished";
+  }
+  return {};
+}
+
 }  // namespace cavopt

@@ -1,9 +1,11 @@
 // What polishing (issue 13) has tried: every attempt of a run's database by
-// (job, attempt), and whether a case has started from a neighbour's solution.
+// (job, attempt), whether a case has started from a neighbour's solution,
+// and the verdict written for each case at the run's end.
 #pragma once
 
 #include <cstdint>
 #include <map>
+#include <string_view>
 #include <utility>
 
 #include "results_schema/results_reader.hpp"
@@ -22,5 +24,12 @@ bool IsFinal(AttemptOutcome outcome);
 /// it, or from another of the neighbour's solutions with the same J (to
 /// 1e-6, relative: the same optimum, as case_optima counts them).
 bool TriedFrom(const AttemptIndex& attempts, int64_t job_id, int64_t neighbour, int version);
+
+/// A case's job.optimum_check (006_multistart.sql): every neighbour's final
+/// solution was tried and none is better; polishing stopped at its pass
+/// limit first; or it was not polished (a cold case, or polishing off).
+enum class OptimumCheck { kFixedPoint, kPassLimit, kNotPolished };
+/// The stored text: "fixed_point", "pass_limit", "not_polished".
+std::string_view ToString(OptimumCheck check);
 
 }  // namespace cavopt

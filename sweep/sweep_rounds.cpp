@@ -106,13 +106,14 @@ void Sweep::Conclude() {
   for (int64_t id : order_) {
     const JobState& j = jobs_.at(id);
     if (!j.polishable) {
-      writer_.SetOptimumCheck(id, "not_polished");
+      writer_.SetOptimumCheck(id, std::string(ToString(OptimumCheck::kNotPolished)));
       continue;
     }
     bool at_fixed_point = true;
     for (int64_t n : neighbours_[id])
       if (const auto v = version.at(n); v && !TriedFrom(attempts, id, n, *v)) at_fixed_point = false;
-    writer_.SetOptimumCheck(id, at_fixed_point ? "fixed_point" : "pass_limit");
+    writer_.SetOptimumCheck(
+        id, std::string(ToString(at_fixed_point ? OptimumCheck::kFixedPoint : OptimumCheck::kPassLimit)));
     fixed += at_fixed_point;
     // What polishing bought: the best J of the first solves against the final one.
     Statement q = reader_.db().Prepare(
