@@ -174,7 +174,6 @@ bool Sweep::AddFromSource() {
   std::vector<PlanInput> todo;
   for (auto& [hash, in] : fresh) {
     in.job_id = writer_.AddJob(in.spec);
-    writer_.LinkJob(study_id_, in.job_id, initial_cases_ + added_++);
     todo.push_back(in);
   }
   SeedPlanner::Options po;
@@ -183,7 +182,13 @@ bool Sweep::AddFromSource() {
   const std::vector<PlannedJob> plan = PlanSeeds(po, study_.base, todo, solved);
   std::map<int64_t, const PlanInput*> by_id;
   for (const PlanInput& in : todo) by_id[in.job_id] = &in;
-  for (const PlannedJob& p : plan) AddJobState(*by_id.at(p.job_id), p.seed, {});
+  for (const PlannedJob& p : plan) {
+    // Linked in plan order, once its planned seed is stored: a resumed run
+    // reads them back so (RestoreAdded); one killed before the link is
+    // asked for again.
+    AddJobState(*by_id.at(p.job_id), p.seed, {});
+    writer_.LinkJob(study_id_, p.job_id, initial_cases_ + added_++);
+  }
   PlanNeighbours();
   StudyPlanOptions spo;
   spo.retry_failed = o_.retry_failed;

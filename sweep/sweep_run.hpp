@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <deque>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -49,7 +50,8 @@ struct Task {
   bool dropped = false;  // a planned start that need not run (Ready says why)
 };
 
-inline const Start kPlanned{StartKind::kPlanned, {}}, kGuess{StartKind::kGuess, {}}, kPolish{StartKind::kPolish, {}};
+inline const Start kPlanned{StartKind::kPlanned, {}}, kGuess{StartKind::kGuess, {}},
+    kPolish{StartKind::kPolish, {}};
 
 // A job's place in the plan and its first solve (sweep/first_solve.hpp).
 struct JobState {

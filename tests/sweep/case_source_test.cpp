@@ -159,10 +159,11 @@ TEST(CaseSource, ACaseAddedAfterTheFirstRoundIsSeededFromItsNearestSolvedNeighbo
   EXPECT_EQ(Count(r.db(), "SELECT outcome = 'converged'" + planned), 1);
   // Polished like the others: round 2 starts it from a neighbour, and starts
   // a neighbour from it; its verdict is written.
-  EXPECT_GE(Count(r.db(), "SELECT count(*) FROM attempt WHERE round = 2 AND job_id = " + std::to_string(x)), 1);
-  EXPECT_GE(Count(r.db(), "SELECT count(*) FROM attempt WHERE round = 2 AND seed_job_id = " + std::to_string(x)), 1);
-  EXPECT_EQ(Count(r.db(), "SELECT optimum_check IN ('fixed_point', 'pass_limit') FROM job WHERE job_id = " +
-                              std::to_string(x)), 1);
+  const std::string xs = std::to_string(x);
+  EXPECT_GE(Count(r.db(), "SELECT count(*) FROM attempt WHERE round = 2 AND job_id = " + xs), 1);
+  EXPECT_GE(Count(r.db(), "SELECT count(*) FROM attempt WHERE round = 2 AND seed_job_id = " + xs), 1);
+  EXPECT_EQ(Count(r.db(), "SELECT optimum_check IN ('fixed_point', 'pass_limit') FROM job"
+                          " WHERE job_id = " + xs), 1);
 }
 
 // Polls the database until `sql` gives 1; false after 60 s.
