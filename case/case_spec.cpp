@@ -1,5 +1,6 @@
 #include "case/case_spec.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -18,87 +19,141 @@ constexpr const char* kFlightKeys[] = {"speed_window_mps", "mass_offset",     "l
                                        "guidance_cycle_s", "guidance_step_s"};
 constexpr double kRad = M_PI / 180.0;
 
+// Every unit a key is given in (ParamUnit): the one place a factor is written.
+constexpr ParamUnit kCount{}, kKpa{"_kpa", "kPa", 1e3}, kMjM2{"_mj_m2", "MJ/m²", 1e6},
+    kKg{"_kg", "kg"}, kM2{"_m2", "m²"}, kPerRad{"", "1/rad"}, kKgM3{"_kg_m3", "kg/m³"},
+    kMetre{"_m", "m"}, kG0{"_g", "g"}, kDeg{"_deg", "deg", kRad}, kDegS{"_deg_s", "deg/s", kRad},
+    kMps{"_mps", "m/s"}, kSecond{"_s", "s"};
+
 std::vector<ParamInfo> MakeTable() {
   using K = ParamKind;
+  using R = ParamRole;
+  using C = CaseParameter;
   const ModelConstants m;
   const CavParameters p;
   const IpoptSolver::Options o;
   const MeshRefinement::Options mr;
   return {
-      {"nodes", K::kInteger, int64_t{100}, 4, 400, false, {}, "LGL nodes M = N + 1"},
-      {"k1", K::kReal, p.k1, 0, 1e6, false, {}, "weight of the alpha-deviation term (spec §5)"},
-      {"k2", K::kReal, p.k2, 0, 1e6, false, {}, "weight of the u_alpha term"},
-      {"k3", K::kReal, p.k3, 0, 1e6, false, {}, "weight of the u_sigma term"},
-      {"q_min_kpa", K::kReal, p.q_min / 1e3, 0, 1e3, false, {}, "minimum dynamic pressure [kPa]"},
-      {"heat_load_max_mj_m2", K::kOptionalReal, std::monostate{}, 0, 1e5, true, {},
-       "heat-load limit Q_max [MJ/m^2]; none = unbounded"},
-      {"ld_max", K::kOptionalReal, std::monostate{}, 0.1, 10, false, {},
-       "(L/D)max by the spec §10 rule (sets cd0 and k_polar); none = the vehicle's"},
-      {"mass_kg", K::kReal, m.mass, 1, 1e5, false, {}, "vehicle mass [kg]"},
-      {"area_m2", K::kReal, m.area, 1e-3, 100, false, {}, "reference area S [m^2]"},
-      {"cd0", K::kReal, m.cd0, 1e-3, 2, false, {}, "zero-lift drag coefficient"},
-      {"k_polar", K::kReal, m.k_polar, 1e-3, 10, false, {}, "induced-drag factor K"},
-      {"cl_alpha", K::kReal, m.cl_alpha, 1e-2, 20, false, {}, "lift-curve slope [1/rad]"},
-      {"rho0_kg_m3", K::kReal, m.rho0, 1e-3, 10, false, {}, "sea-level density [kg/m^3]"},
-      {"scale_height_m", K::kReal, m.scale_height, 1e3, 5e4, false, {}, "density scale height [m]"},
-      {"accel_max_g", K::kReal, p.accel_max_g, 0, 1e3, true, {}, "load limit [g0]"},
-      {"alpha_max_deg", K::kReal, p.alpha_max / kRad, 0, 90, true, {}, "alpha upper bound [deg]"},
-      {"u_alpha_max_deg_s", K::kReal, p.u_alpha_max / kRad, 0, 1e3, true, {},
-       "|u_alpha| bound [deg/s]"},
-      {"u_sigma_max_deg_s", K::kReal, p.u_sigma_max / kRad, 0, 1e3, true, {},
-       "|u_sigma| bound [deg/s]"},
-      {"speed_f_mps", K::kReal, p.speed_f, 10, 10706.85, false, {}, "terminal speed [m/s]"},
-      {"gamma_f_deg", K::kReal, p.gamma_f / kRad, -90, 90, false, {},
-       "terminal flight-path angle [deg]"},
-      {"tf_max_s", K::kReal, p.tf_max, 0, 1e5, true, {}, "upper bound of tf [s]"},
-      {"branch", K::kText, std::string("negative"), 0, 0, false, {"negative", "positive"},
-       "mirror optimum branch (spec §11); the thesis flies negative"},
-      {"tolerance", K::kReal, o.tolerance, 0, 1, true, {}, "Ipopt tol"},
-      {"constraint_tolerance", K::kReal, o.constraint_tolerance, 0, 1, true, {},
-       "Ipopt constr_viol_tol (scaled NLP)"},
-      {"max_iterations", K::kInteger, int64_t{o.max_iterations}, 0, 1e6, false, {},
-       "Ipopt max_iter"},
-      {"hessian", K::kText, std::string("exact"), 0, 0, false, {"exact", "limited-memory"},
-       "exact Hessian or Ipopt's L-BFGS"},
-      {"mu_strategy", K::kText, o.mu_strategy, 0, 0, false, {"adaptive", "monotone"},
-       "Ipopt mu_strategy"},
-      {"linear_solver", K::kText, o.linear_solver, 0, 0, false, {}, "Ipopt linear_solver"},
-      {"verify", K::kBoolean, false, 0, 0, false, {}, "RK4 verification to impact (spec §8)"},
-      {"verify_step_s", K::kReal, 0.001, 0, 1, true, {}, "RK4 step h [s] (at most the 1 s sample interval)"},
+      {.name = "nodes", .kind = K::kInteger, .default_value = int64_t{100}, .min = 4, .max = 400,
+       .role = R::kMesh, .distance_weight = 0.25, .in_csv = true, .help = "LGL nodes M = N + 1"},
+      {.name = "k1", .kind = K::kReal, .default_value = p.k1, .max = 1e6, .role = R::kWeight,
+       .model = C::kK1, .trend = +1, .in_csv = true, .help = "weight of the alpha-deviation term (spec §5)"},
+      {.name = "k2", .kind = K::kReal, .default_value = p.k2, .max = 1e6, .role = R::kWeight,
+       .model = C::kK2, .trend = +1, .in_csv = true, .help = "weight of the u_alpha term"},
+      {.name = "k3", .kind = K::kReal, .default_value = p.k3, .max = 1e6, .role = R::kWeight,
+       .model = C::kK3, .trend = +1, .in_csv = true, .help = "weight of the u_sigma term"},
+      {.name = "q_min_kpa", .kind = K::kReal, .default_value = p.q_min / kKpa.si_per_unit, .max = 1e3,
+       .unit = kKpa, .role = R::kBound, .model = C::kQMin, .trend = +1, .in_csv = true,
+       .help = "minimum dynamic pressure [kPa]"},
+      {.name = "heat_load_max_mj_m2", .kind = K::kOptionalReal, .default_value = std::monostate{},
+       .max = 1e5, .min_exclusive = true, .unit = kMjM2, .role = R::kBound, .model = C::kHeatLoadMax,
+       .trend = -1, .in_csv = true, .help = "heat-load limit Q_max [MJ/m^2]; none = unbounded"},
+      {.name = "ld_max", .kind = K::kOptionalReal, .default_value = std::monostate{}, .min = 0.1, .max = 10,
+       .role = R::kVehicle, .model = C::kLdMax, .trend = -1, .in_csv = true,
+       .help = "(L/D)max by the spec §10 rule (sets cd0 and k_polar); none = the vehicle's"},
+      {.name = "mass_kg", .kind = K::kReal, .default_value = m.mass, .min = 1, .max = 1e5, .unit = kKg,
+       .role = R::kVehicle, .model = C::kMass, .help = "vehicle mass [kg]"},
+      {.name = "area_m2", .kind = K::kReal, .default_value = m.area, .min = 1e-3, .max = 100, .unit = kM2,
+       .role = R::kVehicle, .model = C::kArea, .help = "reference area S [m^2]"},
+      {.name = "cd0", .kind = K::kReal, .default_value = m.cd0, .min = 1e-3, .max = 2, .role = R::kVehicle,
+       .model = C::kCd0, .help = "zero-lift drag coefficient"},
+      {.name = "k_polar", .kind = K::kReal, .default_value = m.k_polar, .min = 1e-3, .max = 10,
+       .role = R::kVehicle, .model = C::kKPolar, .help = "induced-drag factor K"},
+      {.name = "cl_alpha", .kind = K::kReal, .default_value = m.cl_alpha, .min = 1e-2, .max = 20,
+       .unit = kPerRad, .role = R::kVehicle, .model = C::kClAlpha, .help = "lift-curve slope [1/rad]"},
+      {.name = "rho0_kg_m3", .kind = K::kReal, .default_value = m.rho0, .min = 1e-3, .max = 10,
+       .unit = kKgM3, .role = R::kVehicle, .model = C::kRho0, .help = "sea-level density [kg/m^3]"},
+      {.name = "scale_height_m", .kind = K::kReal, .default_value = m.scale_height, .min = 1e3, .max = 5e4,
+       .unit = kMetre, .role = R::kVehicle, .model = C::kScaleHeight, .help = "density scale height [m]"},
+      {.name = "accel_max_g", .kind = K::kReal, .default_value = p.accel_max_g, .max = 1e3,
+       .min_exclusive = true, .unit = kG0, .role = R::kBound, .model = C::kAccelMax, .trend = -1,
+       .help = "load limit [g0]"},
+      {.name = "alpha_max_deg", .kind = K::kReal, .default_value = p.alpha_max / kDeg.si_per_unit,
+       .max = 90, .min_exclusive = true, .unit = kDeg, .role = R::kBound, .model = C::kAlphaMax,
+       .trend = -1, .help = "alpha upper bound [deg]"},
+      {.name = "u_alpha_max_deg_s", .kind = K::kReal, .default_value = p.u_alpha_max / kDegS.si_per_unit,
+       .max = 1e3, .min_exclusive = true, .unit = kDegS, .role = R::kBound, .model = C::kUAlphaMax,
+       .trend = -1, .help = "|u_alpha| bound [deg/s]"},
+      {.name = "u_sigma_max_deg_s", .kind = K::kReal, .default_value = p.u_sigma_max / kDegS.si_per_unit,
+       .max = 1e3, .min_exclusive = true, .unit = kDegS, .role = R::kBound, .model = C::kUSigmaMax,
+       .trend = -1, .help = "|u_sigma| bound [deg/s]"},
+      {.name = "speed_f_mps", .kind = K::kReal, .default_value = p.speed_f, .min = 10, .max = 10706.85,
+       .unit = kMps, .role = R::kTerminal, .model = C::kSpeedF, .help = "terminal speed [m/s]"},
+      {.name = "gamma_f_deg", .kind = K::kReal, .default_value = p.gamma_f / kDeg.si_per_unit, .min = -90,
+       .max = 90, .unit = kDeg, .role = R::kTerminal, .model = C::kGammaF,
+       .help = "terminal flight-path angle [deg]"},
+      {.name = "tf_max_s", .kind = K::kReal, .default_value = p.tf_max, .max = 1e5, .min_exclusive = true,
+       .unit = kSecond, .role = R::kBound, .model = C::kTfMax, .trend = -1, .help = "upper bound of tf [s]"},
+      {.name = "branch", .kind = K::kText, .default_value = std::string("negative"),
+       .choices = {"negative", "positive"}, .role = R::kBranch, .in_csv = true,
+       .help = "mirror optimum branch (spec §11); the thesis flies negative"},
+      {.name = "tolerance", .kind = K::kReal, .default_value = o.tolerance, .max = 1, .min_exclusive = true,
+       .help = "Ipopt tol"},
+      {.name = "constraint_tolerance", .kind = K::kReal, .default_value = o.constraint_tolerance, .max = 1,
+       .min_exclusive = true, .help = "Ipopt constr_viol_tol (scaled NLP)"},
+      {.name = "max_iterations", .kind = K::kInteger, .default_value = int64_t{o.max_iterations},
+       .max = 1e6, .help = "Ipopt max_iter"},
+      {.name = "hessian", .kind = K::kText, .default_value = std::string("exact"),
+       .choices = {"exact", "limited-memory"}, .help = "exact Hessian or Ipopt's L-BFGS"},
+      {.name = "mu_strategy", .kind = K::kText, .default_value = o.mu_strategy,
+       .choices = {"adaptive", "monotone"}, .help = "Ipopt mu_strategy"},
+      {.name = "linear_solver", .kind = K::kText, .default_value = o.linear_solver,
+       .help = "Ipopt linear_solver"},
+      {.name = "verify", .kind = K::kBoolean, .default_value = false,
+       .help = "RK4 verification to impact (spec §8)"},
+      {.name = "verify_step_s", .kind = K::kReal, .default_value = 0.001, .max = 1, .min_exclusive = true,
+       .unit = kSecond, .help = "RK4 step h [s] (at most the 1 s sample interval)"},
       // Schema v3: closed-loop guidance (spec §10, Chapter 6).
-      {"mode", K::kText, std::string("optimize"), 0, 0, false, {"optimize", "guidance"},
-       "optimize: one solve; guidance: fly closed loop, re-solving every cycle", true},
-      {"guidance_cycle_s", K::kReal, 10.0, 0, 1000, true, {}, "guidance cycle [s]", true},
-      {"guidance_step_s", K::kReal, 1.0, 0, 100, true, {}, "environment RK4 step [s]", true},
-      {"speed_window_mps", K::kReal, 0.0, 0, 1000, false, {},
-       "re-solves accept V(tf) in V_f -/+ this [m/s] (thesis: 500)", true, "guidance"},
-      {"mass_offset", K::kReal, 0.0, -0.5, 0.5, false, {},
-       "true mass = (1 + this) x nominal (environment only)", true, "guidance"},
-      {"ld_offset", K::kReal, 0.0, -0.5, 0.5, false, {},
-       "true lift = (1 + this) x nominal, i.e. L/D (environment only)", true, "guidance"},
-      {"density_offset", K::kReal, 0.0, -0.5, 0.5, false, {},
-       "true sea-level density = (1 + this) x nominal (environment only)", true, "guidance"},
-      {"resolve_retries", K::kInteger, int64_t{0}, 0, 1000, false, {},
-       "0: a failed re-solve ends the closed loop (thesis); N: retry next cycle, N times in a row",
-       true, "guidance"},
+      {.name = "mode", .kind = K::kText, .default_value = std::string("optimize"),
+       .choices = {"optimize", "guidance"}, .role = R::kJobKind,
+       .help = "optimize: one solve; guidance: fly closed loop, re-solving every cycle", .added_later = true},
+      {.name = "guidance_cycle_s", .kind = K::kReal, .default_value = 10.0, .max = 1000,
+       .min_exclusive = true, .unit = kSecond, .role = R::kGuidance, .help = "guidance cycle [s]",
+       .added_later = true},
+      {.name = "guidance_step_s", .kind = K::kReal, .default_value = 1.0, .max = 100, .min_exclusive = true,
+       .unit = kSecond, .role = R::kGuidance, .help = "environment RK4 step [s]", .added_later = true},
+      {.name = "speed_window_mps", .kind = K::kReal, .default_value = 0.0, .max = 1000, .unit = kMps,
+       .role = R::kGuidance, .help = "re-solves accept V(tf) in V_f -/+ this [m/s] (thesis: 500)",
+       .added_later = true, .only_mode = "guidance"},
+      {.name = "mass_offset", .kind = K::kReal, .default_value = 0.0, .min = -0.5, .max = 0.5,
+       .role = R::kGuidance, .help = "true mass = (1 + this) x nominal (environment only)",
+       .added_later = true, .only_mode = "guidance"},
+      {.name = "ld_offset", .kind = K::kReal, .default_value = 0.0, .min = -0.5, .max = 0.5,
+       .role = R::kGuidance, .help = "true lift = (1 + this) x nominal, i.e. L/D (environment only)",
+       .added_later = true, .only_mode = "guidance"},
+      {.name = "density_offset", .kind = K::kReal, .default_value = 0.0, .min = -0.5, .max = 0.5,
+       .role = R::kGuidance, .help = "true sea-level density = (1 + this) x nominal (environment only)",
+       .added_later = true, .only_mode = "guidance"},
+      {.name = "resolve_retries", .kind = K::kInteger, .default_value = int64_t{0}, .max = 1000,
+       .role = R::kGuidance,
+       .help = "0: a failed re-solve ends the closed loop (thesis); N: retry next cycle, N times in a row",
+       .added_later = true, .only_mode = "guidance"},
       // Schema v4.
-      {"guidance_solve_budget_s", K::kReal, 0.0, 0, 1000, false, {},
-       "wall-clock deadline of one re-solve [s] (abandoned past it); 0: one guidance cycle", true,
-       "guidance"},
+      {.name = "guidance_solve_budget_s", .kind = K::kReal, .default_value = 0.0, .max = 1000,
+       .unit = kSecond, .role = R::kGuidance,
+       .help = "wall-clock deadline of one re-solve [s] (abandoned past it); 0: one guidance cycle",
+       .added_later = true, .only_mode = "guidance"},
       // Schema v5: the segmented mesh (issue 12).
-      {"mesh", K::kText, std::string("fixed"), 0, 0, false, {"fixed", "adaptive"},
-       "fixed: `segments` equal LGL segments; adaptive: refined from there to mesh_tolerance",
-       true},
-      {"segments", K::kInteger, int64_t{1}, 1, 200, false, {},
-       "LGL segments sharing the `nodes` (the starting mesh when adaptive); 1 = the thesis's", true},
-      {"mesh_tolerance", K::kReal, mr.tolerance, 1e-12, 0.1, false, {},
-       "largest estimated relative error per segment (adaptive mesh)", true},
-      {"mesh_max_passes", K::kInteger, int64_t{mr.max_passes}, 0, 100, false, {},
-       "refinement passes after the first solve (adaptive mesh)", true},
-      {"mesh_min_degree", K::kInteger, int64_t{mr.min_degree}, 2, 60, false, {},
-       "degree of the segments a split makes (adaptive mesh)", true},
-      {"mesh_max_degree", K::kInteger, int64_t{mr.max_degree}, 2, 60, false, {},
-       "highest degree before a segment is split (adaptive mesh)", true},
+      {.name = "mesh", .kind = K::kText, .default_value = std::string("fixed"),
+       .choices = {"fixed", "adaptive"}, .role = R::kMesh,
+       .help = "fixed: `segments` equal LGL segments; adaptive: refined from there to mesh_tolerance",
+       .added_later = true},
+      {.name = "segments", .kind = K::kInteger, .default_value = int64_t{1}, .min = 1,
+       .max = MeshOptions::kMaxSegments, .unit = kCount, .role = R::kMesh,
+       .help = "LGL segments sharing the `nodes` (the starting mesh when adaptive); 1 = the thesis's",
+       .added_later = true},
+      {.name = "mesh_tolerance", .kind = K::kReal, .default_value = mr.tolerance, .min = 1e-12, .max = 0.1,
+       .role = R::kMesh, .help = "largest estimated relative error per segment (adaptive mesh)",
+       .added_later = true},
+      {.name = "mesh_max_passes", .kind = K::kInteger, .default_value = int64_t{mr.max_passes}, .max = 100,
+       .role = R::kMesh, .help = "refinement passes after the first solve (adaptive mesh)",
+       .added_later = true},
+      {.name = "mesh_min_degree", .kind = K::kInteger, .default_value = int64_t{mr.min_degree}, .min = 2,
+       .max = 60, .role = R::kMesh, .help = "degree of the segments a split makes (adaptive mesh)",
+       .added_later = true},
+      {.name = "mesh_max_degree", .kind = K::kInteger, .default_value = int64_t{mr.max_degree}, .min = 2,
+       .max = 60, .role = R::kMesh, .help = "highest degree before a segment is split (adaptive mesh)",
+       .added_later = true},
   };
 }
 
@@ -111,6 +166,36 @@ std::string KindName(ParamKind k) {
     case ParamKind::kText: return "a string";
   }
   return "?";
+}
+
+// The model parameter `p` of `params`, in SI.
+void SetModelParameter(CaseParameter p, double si, CavParameters* params) {
+  using C = CaseParameter;
+  ModelConstants& m = params->model;
+  switch (p) {
+    case C::kK1: params->k1 = si; return;
+    case C::kK2: params->k2 = si; return;
+    case C::kK3: params->k3 = si; return;
+    case C::kQMin: params->q_min = si; return;
+    case C::kHeatLoadMax: params->heat_load_max = si; return;
+    case C::kLdMax: params->SetLdMax(si); return;
+    case C::kMass: m.mass = si; return;
+    case C::kArea: m.area = si; return;
+    case C::kCd0: m.cd0 = si; return;
+    case C::kKPolar: m.k_polar = si; return;
+    case C::kClAlpha: m.cl_alpha = si; return;
+    case C::kRho0: m.rho0 = si; return;
+    case C::kScaleHeight: m.scale_height = si; return;
+    case C::kAccelMax: params->accel_max_g = si; return;
+    case C::kAlphaMax: params->alpha_max = si; return;
+    case C::kUAlphaMax: params->u_alpha_max = si; return;
+    case C::kUSigmaMax: params->u_sigma_max = si; return;
+    case C::kSpeedF: params->speed_f = si; return;
+    case C::kGammaF: params->gamma_f = si; return;
+    case C::kTfMax: params->tf_max = si; return;
+    case C::kCount: break;
+  }
+  throw std::invalid_argument("no model parameter " + std::to_string(int(p)));
 }
 
 size_t IndexOf(std::string_view name) {
@@ -223,32 +308,33 @@ bool ParseParamValue(const ParamInfo& info, const std::string& text, ParamValue*
   return CheckParamValue(info, value, why);
 }
 
+const ParamInfo& CaseParameterOf(CaseParameter p) {
+  for (const ParamInfo& info : CaseParameterTable())
+    if (info.model == p) return info;
+  throw std::invalid_argument(std::string("no case parameter sets ") + ToString(p));
+}
+
+std::string ParamLabel(const ParamInfo& info) {
+  std::string_view base = info.name;
+  if (!info.unit.suffix.empty() && base.size() > info.unit.suffix.size() && base.ends_with(info.unit.suffix))
+    base.remove_suffix(info.unit.suffix.size());
+  std::string label(base);
+  std::replace(label.begin(), label.end(), '_', ' ');
+  if (!info.unit.text.empty()) label.append(" [").append(info.unit.text).append("]");
+  return label;
+}
+
+std::string KeyOfModelField(std::string_view field) {
+  // alpha_f (the terminal alpha) is checked against alpha_max: the user's key.
+  if (field == "alpha_f") return "alpha_max_deg";
+  for (const ParamInfo& info : CaseParameterTable())
+    if (info.model && field == ToString(*info.model)) return std::string(info.name);
+  return std::string(field);
+}
+
 StudyKeyUnit StudyKeyOf(CaseParameter p) {
-  using C = CaseParameter;
-  switch (p) {
-    case C::kK1: return {"k1", 1.0};
-    case C::kK2: return {"k2", 1.0};
-    case C::kK3: return {"k3", 1.0};
-    case C::kQMin: return {"q_min_kpa", 1e3};
-    case C::kHeatLoadMax: return {"heat_load_max_mj_m2", 1e6};
-    case C::kLdMax: return {"ld_max", 1.0};
-    case C::kMass: return {"mass_kg", 1.0};
-    case C::kArea: return {"area_m2", 1.0};
-    case C::kCd0: return {"cd0", 1.0};
-    case C::kKPolar: return {"k_polar", 1.0};
-    case C::kClAlpha: return {"cl_alpha", 1.0};
-    case C::kRho0: return {"rho0_kg_m3", 1.0};
-    case C::kScaleHeight: return {"scale_height_m", 1.0};
-    case C::kAccelMax: return {"accel_max_g", 1.0};
-    case C::kAlphaMax: return {"alpha_max_deg", kRad};
-    case C::kUAlphaMax: return {"u_alpha_max_deg_s", kRad};
-    case C::kUSigmaMax: return {"u_sigma_max_deg_s", kRad};
-    case C::kSpeedF: return {"speed_f_mps", 1.0};
-    case C::kGammaF: return {"gamma_f_deg", kRad};
-    case C::kTfMax: return {"tf_max_s", 1.0};
-    case C::kCount: break;
-  }
-  return {"?", 1.0};
+  const ParamInfo& info = CaseParameterOf(p);
+  return {info.name.data(), info.unit.si_per_unit};
 }
 
 CaseSpec::CaseSpec() {
@@ -282,26 +368,12 @@ int CaseSpec::Nodes() const { return static_cast<int>(std::get<int64_t>(Get("nod
 
 CavParameters CaseSpec::Parameters() const {
   CavParameters p = CavParameters::Nominal();
-  p.k1 = Real("k1");
-  p.k2 = Real("k2");
-  p.k3 = Real("k3");
-  p.q_min = Real("q_min_kpa") * 1e3;
-  if (IsSet("heat_load_max_mj_m2")) p.heat_load_max = Real("heat_load_max_mj_m2") * 1e6;
-  p.model.mass = Real("mass_kg");
-  p.model.area = Real("area_m2");
-  p.model.cd0 = Real("cd0");
-  p.model.k_polar = Real("k_polar");
-  p.model.cl_alpha = Real("cl_alpha");
-  p.model.rho0 = Real("rho0_kg_m3");
-  p.model.scale_height = Real("scale_height_m");
-  if (IsSet("ld_max")) p.SetLdMax(Real("ld_max"));  // after cd0, k_polar: it overrides them
-  p.accel_max_g = Real("accel_max_g");
-  p.alpha_max = Real("alpha_max_deg") * kRad;
-  p.u_alpha_max = Real("u_alpha_max_deg_s") * kRad;
-  p.u_sigma_max = Real("u_sigma_max_deg_s") * kRad;
-  p.speed_f = Real("speed_f_mps");
-  p.gamma_f = Real("gamma_f_deg") * kRad;
-  p.tf_max = Real("tf_max_s");
+  const auto& t = CaseParameterTable();
+  // (L/D)max last: it sets cd0 and k_polar (spec §10).
+  for (const bool ld_max : {false, true})
+    for (size_t i = 0; i < t.size(); ++i)
+      if (t[i].model && (*t[i].model == CaseParameter::kLdMax) == ld_max && IsSet(t[i].name))
+        SetModelParameter(*t[i].model, Real(t[i].name) * t[i].unit.si_per_unit, &p);
   p.branch = std::get<std::string>(Get("branch")) == "positive" ? BankBranch::kPositive
                                                                  : BankBranch::kNegative;
   return p;
@@ -354,22 +426,19 @@ bool CaseSpec::IsValid(std::string* why) const {
   }
   const CavParameters params = Parameters();
   if (params.q_min >= params.EntryDynamicPressure()) {
+    const ParamInfo& q = CaseParameterOf(CaseParameter::kQMin);
     std::ostringstream s;
-    s << "q_min_kpa: must be below the entry dynamic pressure "
-      << params.EntryDynamicPressure() / 1e3 << " kPa (is " << Real("q_min_kpa") << ")";
+    s << q.name << ": must be below the entry dynamic pressure "
+      << params.EntryDynamicPressure() / q.unit.si_per_unit << " " << q.unit.text << " (is "
+      << Real(q.name) << ")";
     if (why) *why = s.str();
     return false;
   }
   std::string inner;
   if (!params.IsValid(&inner)) {
     // Name the user-facing key, not the internal field.
-    static const std::vector<std::pair<std::string, std::string>> names = {
-        {"heat_load_max", "heat_load_max_mj_m2"},
-        {"mass", "mass_kg"},    {"area", "area_m2"},
-        {"alpha_f", "alpha_max_deg"}, {"gamma_f", "gamma_f_deg"},
-        {"speed_f", "speed_f_mps"}, {"tf_max", "tf_max_s"}};
-    for (const auto& [field, key] : names)
-      if (inner.rfind(field + ":", 0) == 0) inner = key + inner.substr(field.size());
+    if (const size_t colon = inner.find(':'); colon != std::string::npos)
+      inner = KeyOfModelField(inner.substr(0, colon)) + inner.substr(colon);
     if (why) *why = inner;
     return false;
   }

@@ -15,12 +15,14 @@
 
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
 #include <vector>
 
 #include "core/case_solver.hpp"
+#include "core/cost_sensitivity.hpp"
 #include "core/guidance_simulation.hpp"
 
 namespace cavopt {
@@ -30,15 +32,39 @@ enum class ParamKind { kReal, kOptionalReal, kInteger, kBoolean, kText };
 /// A parameter value; monostate means "not set" (only for kOptionalReal).
 using ParamValue = std::variant<std::monostate, bool, int64_t, double, std::string>;
 
-/// One user-facing parameter.
+/// A key's unit: how the name spells it, how a label shows it, and how many
+/// SI units one unit of the key is (value in SI = key value x si_per_unit).
+/// The one place a unit factor is written (tests/architecture/layering_test.sh).
+struct ParamUnit {
+  std::string_view suffix;    // "_kpa" of q_min_kpa; empty when the name has none
+  std::string_view text;      // "kPa"; empty: dimensionless or a count
+  double si_per_unit = 1.0;   // 1e3 for kPa
+};
+
+/// What a parameter is to the problem. The seed planner measures distances
+/// between cases along every numeric parameter but the solver's.
+enum class ParamRole { kMesh, kWeight, kBound, kVehicle, kTerminal, kBranch, kSolver, kJobKind, kGuidance };
+
+/// One user-facing parameter: one row of the case table.
 struct ParamInfo {
-  std::string_view name;   // study-file key and job column, unit in the name
+  std::string_view name;   // study-file key, CLI flag, job and CSV column, unit in the name
   ParamKind kind;
   ParamValue default_value;
   double min = 0, max = 0;            // inclusive range of numbers
   bool min_exclusive = false;         // (min, max] instead of [min, max]
-  std::vector<std::string_view> choices;  // allowed texts (kText)
-  std::string_view help;
+  std::vector<std::string_view> choices = {};  // allowed texts (kText)
+  ParamUnit unit = {};
+  ParamRole role = ParamRole::kSolver;
+  /// The model parameter the key sets (in SI, by `unit`), whose cost
+  /// sensitivity is stored under the key's name; none for the solver's,
+  /// the mesh's and the flight's keys.
+  std::optional<CaseParameter> model = std::nullopt;
+  /// The expected sign of dJ/d(value) (trend checks): +1 weights and floors
+  /// cost, -1 ceilings and a better vehicle help, 0 no expectation.
+  int trend = 0;
+  double distance_weight = 1.0;       // of its axis in the seed planner's distance
+  bool in_csv = false;                // a case column of every long-format CSV row
+  std::string_view help = {};
   /// Parameters added after the first schema leave the identity text when
   /// at their default, so the cases stored before keep their hashes.
   bool added_later = false;
@@ -52,6 +78,14 @@ struct ParamInfo {
 const std::vector<ParamInfo>& CaseParameterTable();
 /// nullptr if no parameter has this name.
 const ParamInfo* FindCaseParameter(std::string_view name);
+
+/// The row whose model parameter is `p` (every CaseParameter has one).
+const ParamInfo& CaseParameterOf(CaseParameter p);
+/// "q min [kPa]": the name without its unit suffix, and the unit's text.
+std::string ParamLabel(const ParamInfo& info);
+/// The user's key for a field CavParameters::IsValid names ("mass" ->
+/// "mass_kg"); the field itself if no key sets it.
+std::string KeyOfModelField(std::string_view field);
 
 /// The study-file key of a parameter a sensitivity is given for
 /// (core/cost_sensitivity.hpp), and how many SI units one unit of that key is

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "case/case_spec.hpp"
 #include "case/csv_format.hpp"
 #include "case/result_records.hpp"
 
@@ -53,16 +54,20 @@ nlohmann::json SummaryJson(const CavParameters& p, const CaseResult& r) {
   j["passes"] = passes;
   if (r.verification) j["impacted"] = r.verification->impacted;
   j["nodes"] = r.nodes;
-  j["parameters"] = {
-      {"k1", p.k1},
-      {"k2", p.k2},
-      {"k3", p.k3},
-      {"q_min_kpa", p.q_min / 1e3},
-      {"heat_load_max_mj_m2", p.heat_load_max ? json(*p.heat_load_max / 1e6) : json(nullptr)},
-      {"ld_max", p.model.LdMax()},
-      {"cd0", p.model.cd0},
-      {"k_polar", p.model.k_polar},
-      {"branch", p.branch == BankBranch::kNegative ? "negative" : "positive"}};
+  // The headline parameters under their keys, in the keys' units.
+  json params = json::object();
+  auto put = [&params](CaseParameter c, std::optional<double> si) {
+    const ParamInfo& info = CaseParameterOf(c);
+    params[std::string(info.name)] = si ? json(*si / info.unit.si_per_unit) : json(nullptr);
+  };
+  using C = CaseParameter;
+  for (const auto& [c, si] : {std::pair<C, std::optional<double>>{C::kK1, p.k1}, {C::kK2, p.k2},
+                              {C::kK3, p.k3}, {C::kQMin, p.q_min}, {C::kHeatLoadMax, p.heat_load_max},
+                              {C::kLdMax, p.model.LdMax()}, {C::kCd0, p.model.cd0},
+                              {C::kKPolar, p.model.k_polar}})
+    put(c, si);
+  params["branch"] = p.branch == BankBranch::kNegative ? "negative" : "positive";
+  j["parameters"] = params;
   j["stages"] = StagesJson(r);
   // dJ/dp per unit of each study-file key (issue 15); with its bound's
   // active constraints where the key is a bound.

@@ -222,8 +222,10 @@ int Status(const std::string& db) {
       std::printf("optima: %.0f case(s) with more than one local optimum found; %.0f at a neighbour"
                   " fixed point, %.0f stopped by the pass limit\n",
                   scalar("SELECT count(*) FROM case_optima WHERE distinct_optima > 1"),
-                  scalar("SELECT count(*) FROM job WHERE optimum_check = 'fixed_point'"),
-                  scalar("SELECT count(*) FROM job WHERE optimum_check = 'pass_limit'"));
+                  scalar(std::string("SELECT count(*) FROM job WHERE optimum_check = '") +
+                         ToString(OptimumCheck::kFixedPoint) + "'"),
+                  scalar(std::string("SELECT count(*) FROM job WHERE optimum_check = '") +
+                         ToString(OptimumCheck::kPassLimit) + "'"));
     const TrendReport trends = CheckTrends(r);
     std::printf("trend checks: %d one-parameter sweep(s), %d adjacent pair(s), %zu against the"
                 " expected direction%s\n",

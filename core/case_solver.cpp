@@ -19,8 +19,8 @@ StartPoint PointOf(const IpoptSolver::Summary& s) {
 }  // namespace
 
 bool MeshOptions::IsValid(std::string* why) const {
-  if (segments < 1 || segments > 1000) {
-    if (why) *why = "segments: must lie in [1, 1000]";
+  if (segments < 1 || segments > kMaxSegments) {
+    if (why) *why = "segments: must lie in [1, " + std::to_string(kMaxSegments) + "]";
     return false;
   }
   return refinement.IsValid(why);

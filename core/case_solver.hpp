@@ -91,6 +91,8 @@ struct CaseResult {
 /// estimate meets refinement.tolerance or refinement.max_passes is spent.
 struct MeshOptions {
   enum class Kind { kFixed, kAdaptive };
+  /// The most starting segments a case may ask for (the case table's range).
+  static constexpr int kMaxSegments = 200;
   Kind kind = Kind::kFixed;
   int segments = 1;
   MeshRefinement::Options refinement;

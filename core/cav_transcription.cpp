@@ -148,7 +148,7 @@ void CavTranscription::Bounds(Eigen::VectorXd* x_lo, Eigen::VectorXd* x_up,
   (*g_lo)(PathRow(last, kPathSpeed)) = (p.speed_f - p.speed_f_window) / units_.velocity;
   (*g_up)(PathRow(last, kPathSpeed)) = (p.speed_f + p.speed_f_window) / units_.velocity;
   (*g_lo)(HeatRow()) = -kInf;
-  (*g_up)(HeatRow()) = p.heat_load_max ? *p.heat_load_max / 1e9 : kInf;
+  (*g_up)(HeatRow()) = p.heat_load_max ? *p.heat_load_max / kHeatRowJM2 : kInf;
   (*g_lo)(GammaRow()) = (*g_up)(GammaRow()) = std::sin(p.gamma_f);
 }
 

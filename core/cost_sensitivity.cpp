@@ -151,7 +151,7 @@ std::vector<CostSensitivity> CostSensitivities(const CavTranscription& nlp, cons
     }
   };
   for (int k = 0; k < m; ++k) {
-    row(C::kQMin, nlp.PathRow(k, kPathQ), 1e-4, 0.0);  // the row is q / (10 kPa)
+    row(C::kQMin, nlp.PathRow(k, kPathQ), 1.0 / kQRowPa, 0.0);
     row(C::kAccelMax, nlp.PathRow(k, kPathAccel), 0.0, 1.0);
     const bool alpha_fixed = k == last || (k == 0 && p.alpha0);
     if (!alpha_fixed) variable(C::kAlphaMax, nlp.Var(k, kAlpha), 1.0, 0.0);
@@ -159,7 +159,7 @@ std::vector<CostSensitivity> CostSensitivities(const CavTranscription& nlp, cons
     variable(C::kUSigmaMax, nlp.Var(k, kStateDim + kUSigma), u.time, -u.time);
   }
   row(C::kSpeedF, nlp.PathRow(last, kPathSpeed), 1.0 / u.velocity, 1.0 / u.velocity);
-  row(C::kHeatLoadMax, nlp.HeatRow(), 0.0, 1e-9);  // the row is in GJ/m^2
+  row(C::kHeatLoadMax, nlp.HeatRow(), 0.0, 1.0 / kHeatRowJM2);
   row(C::kGammaF, nlp.GammaRow(), std::cos(p.gamma_f), std::cos(p.gamma_f));
   variable(C::kTfMax, nlp.TfIndex(), 1.0 / u.time, 0.0);
   return out;

@@ -36,6 +36,11 @@ inline NodeContextInputs<double> NodeContextInputsOf(const CavParameters& p) {
   return {p.model, p.alpha_max, p.u_alpha_max, p.u_sigma_max, p.k1, p.k2, p.k3};
 }
 
+/// The NLP's q path rows are q / kQRowPa (10 kPa) and its heat-load row
+/// Q / kHeatRowJM2 (GJ/m^2), so both are O(1) at the thesis's limits.
+inline constexpr double kQRowPa = 1e4;
+inline constexpr double kHeatRowJM2 = 1e9;
+
 /// The canonical context of a case (spec §7 scaling; spec §5 normalizations).
 template <class S>
 BasicNodeContext<S> MakeNodeContext(const NodeContextInputs<S>& in) {
@@ -49,9 +54,9 @@ BasicNodeContext<S> MakeNodeContext(const NodeContextInputs<S>& in) {
   ctx.k1 = in.k1;
   ctx.k2 = in.k2;
   ctx.k3 = in.k3;
-  ctx.q_scale = units.pressure / 1e4;
+  ctx.q_scale = units.pressure / kQRowPa;
   ctx.accel_scale = units.accel / in.model.g0;
-  ctx.heat_load_scale = units.heat_load / 1e9;
+  ctx.heat_load_scale = units.heat_load / kHeatRowJM2;
   return ctx;
 }
 

@@ -59,7 +59,7 @@ SolutionCertificate CertifySolution(const SolutionCertificate::Options& options,
   for (int i = 0; i < 3; ++i) state_unit[i] = u.length;
   for (int i = 3; i < 6; ++i) state_unit[i] = u.velocity;
   state_unit[kAlpha] = state_unit[kSigma] = 1.0;
-  const std::array<double, kNumPath> row_unit = {u.length, u.velocity, 1e4, 1.0};
+  const std::array<double, kNumPath> row_unit = {u.length, u.velocity, kQRowPa, 1.0};
 
   c.costate.resize(m, kStateDim);
   c.path_multiplier.resize(m, kNumPath);

@@ -109,6 +109,8 @@ nlohmann::json ReportData(const ResultsReader& reader, const ReportDataOptions& 
     }
   }
   doc["studies"] = std::move(out_studies);
+  doc["labels"] = ColumnLabels();
+  doc["figure_columns"] = FigureColumns();
   doc["trajectories"] = std::move(trajectories);
   doc["flights"] = std::move(flights);
   doc["cycles"] = std::move(cycles);

@@ -26,33 +26,107 @@ const char* KindName(ParamKind k) {
   return "text";
 }
 
-// Of one job row: the solution's figures, constraint margins (positive =
-// inside the limit; spec §5), the certificate and the solver's statistics;
-// then a guided flight's figures. `s`, `g` may be NULL rows (LEFT JOINs).
-constexpr const char* kCaseColumns =
-    "s.converged, s.status AS solve_status, s.cost_J, s.term1, s.term2, s.term3, s.tf_s,"
-    " s.alpha_max_deg, s.heat_load_mj_m2, s.max_q_kpa, s.min_q_kpa, s.max_accel_g,"
-    " s.max_heat_rate_w_m2, s.max_crosstrack_km, s.e_pos_m, s.e_speed_mps,"
-    " s.min_q_kpa - j.q_min_kpa AS q_margin_kpa,"
-    " j.accel_max_g - s.max_accel_g AS load_margin_g,"
-    " j.alpha_max_deg - s.alpha_max_deg AS alpha_margin_deg,"
-    " j.heat_load_max_mj_m2 - s.heat_load_mj_m2 AS heat_load_margin_mj_m2,"
-    " s.max_violation,"
-    " CASE WHEN s.certified IS NULL THEN NULL WHEN s.certified THEN 'pass' ELSE 'fail' END"
-    "   AS certificate,"
-    " s.hamiltonian_spread, s.certificate AS certificate_detail,"
-    " CASE WHEN s.job_id IS NULL THEN NULL WHEN s.seed = 'guess' THEN 'cold' ELSE 'warm' END"
-    "   AS start, s.seed, s.iterations, s.total_iterations, s.solve_seconds, s.total_seconds,"
-    " (SELECT o.distinct_optima FROM case_optima o WHERE o.job_id = j.job_id) AS optima_found,"
-    " (SELECT o.J_spread FROM case_optima o WHERE o.job_id = j.job_id) AS optima_J_spread,"
-    " j.optimum_check,"
-    " j.wall_seconds, s.segments, s.mesh_nodes, s.mesh_passes, s.mesh_max_error,"
-    " CASE WHEN s.mesh_passes > 1 THEN j.mesh_tolerance END AS mesh_tolerance_used,"
-    " g.e_pos_m AS miss_m, g.downtrack_miss_km, g.crosstrack_miss_km, g.impacted,"
-    " g.t_closed_loop_s, g.dtf_s, g.cycles, g.converged_cycles, g.median_solve_s,"
-    " g.max_solve_s, g.real_time_margin,"
-    " CASE WHEN g.job_id IS NOT NULL THEN j.guidance_cycle_s END AS cycle_length_s";
+// One column of the case table: its name, its SQL over one job row `j`, its
+// solution `s` and guided flight `g` (NULL rows: LEFT JOINs; empty: s.<name>),
+// its label with the unit, and whether the page's figures table shows it.
+struct CaseColumn {
+  const char* name;
+  const char* select;
+  const char* label;
+  bool figure;
+};
+
+// The solution's figures, constraint margins (positive = inside the limit;
+// spec §5), the certificate and the solver's statistics; then a guided
+// flight's figures. The figures table shows them in this order.
+const std::vector<CaseColumn>& CaseColumns() {
+  static const std::vector<CaseColumn> columns = {  // constant data
+      {"converged", "", "converged", true},
+      {"solve_status", "s.status", "solve status", true},
+      {"cost_J", "", "J", true},
+      {"term1", "", "Term1", true},
+      {"term2", "", "Term2", true},
+      {"term3", "", "Term3", true},
+      {"tf_s", "", "tf [s]", true},
+      {"alpha_max_deg", "", "alpha max [deg]", true},
+      {"heat_load_mj_m2", "", "heat load [MJ/m²]", true},
+      {"max_q_kpa", "", "max q [kPa]", true},
+      {"min_q_kpa", "", "min q [kPa]", true},
+      {"max_accel_g", "", "max accel [g]", true},
+      {"max_heat_rate_w_m2", "", "max heat rate [W/m²]", true},
+      {"max_crosstrack_km", "", "max crosstrack [km]", true},
+      {"e_pos_m", "", "RK4 e_pos [m]", true},
+      {"e_speed_mps", "", "RK4 e_speed [m/s]", true},
+      {"q_margin_kpa", "s.min_q_kpa - j.q_min_kpa", "q margin [kPa]", true},
+      {"load_margin_g", "j.accel_max_g - s.max_accel_g", "load margin [g]", true},
+      {"alpha_margin_deg", "j.alpha_max_deg - s.alpha_max_deg", "alpha margin [deg]", true},
+      {"heat_load_margin_mj_m2", "j.heat_load_max_mj_m2 - s.heat_load_mj_m2", "heat load margin [MJ/m²]",
+       true},
+      {"max_violation", "", "max violation", true},
+      {"certificate",
+       "CASE WHEN s.certified IS NULL THEN NULL WHEN s.certified THEN 'pass' ELSE 'fail' END",
+       "certificate", true},
+      {"hamiltonian_spread", "", "H spread", true},
+      {"certificate_detail", "s.certificate", "certificate detail", false},
+      {"optima_found", "(SELECT o.distinct_optima FROM case_optima o WHERE o.job_id = j.job_id)",
+       "optima found", true},
+      {"optima_J_spread", "(SELECT o.J_spread FROM case_optima o WHERE o.job_id = j.job_id)",
+       "J spread of optima", true},
+      {"optimum_check", "j.optimum_check", "polishing", true},
+      {"start", "CASE WHEN s.job_id IS NULL THEN NULL WHEN s.seed = 'guess' THEN 'cold' ELSE 'warm' END",
+       "start", true},
+      {"seed", "", "seed", false},
+      {"iterations", "", "iterations (final)", false},
+      {"total_iterations", "", "iterations (all rungs)", true},
+      {"solve_seconds", "", "final solve [s]", false},
+      {"total_seconds", "", "time [s]", true},
+      {"wall_seconds", "j.wall_seconds", "wall [s]", false},
+      {"segments", "", "segments", true},
+      {"mesh_nodes", "", "mesh nodes", true},
+      {"mesh_passes", "", "mesh passes", true},
+      {"mesh_max_error", "", "mesh error", true},
+      {"mesh_tolerance_used", "CASE WHEN s.mesh_passes > 1 THEN j.mesh_tolerance END",
+       "mesh tolerance used", false},
+      {"miss_m", "g.e_pos_m", "miss [m]", true},
+      {"downtrack_miss_km", "g.downtrack_miss_km", "downtrack miss [km]", true},
+      {"crosstrack_miss_km", "g.crosstrack_miss_km", "crosstrack miss [km]", true},
+      {"impacted", "g.impacted", "impacted", true},
+      {"t_closed_loop_s", "g.t_closed_loop_s", "t closed loop [s]", true},
+      {"dtf_s", "g.dtf_s", "dtf [s]", true},
+      {"cycles", "g.cycles", "cycles", true},
+      {"converged_cycles", "g.converged_cycles", "converged cycles", true},
+      {"median_solve_s", "g.median_solve_s", "median solve [s]", true},
+      {"max_solve_s", "g.max_solve_s", "max solve [s]", true},
+      {"real_time_margin", "g.real_time_margin", "cycle / max solve", true},
+      {"cycle_length_s", "CASE WHEN g.job_id IS NOT NULL THEN j.guidance_cycle_s END", "cycle length [s]",
+       false},
+  };
+  return columns;
+}
+
+std::string CaseColumnsSql() {
+  std::string sql;
+  for (const CaseColumn& c : CaseColumns()) {
+    sql += sql.empty() ? "" : ", ";
+    sql += *c.select ? std::string(c.select) + " AS " + c.name : std::string("s.") + c.name;
+  }
+  return sql;
+}
 }  // namespace
+
+nlohmann::json ColumnLabels() {
+  nlohmann::json labels = nlohmann::json::object();
+  for (const ParamInfo& p : CaseParameterTable()) labels[std::string(p.name)] = ParamLabel(p);
+  for (const CaseColumn& c : CaseColumns()) labels[c.name] = c.label;
+  return labels;
+}
+
+nlohmann::json FigureColumns() {
+  nlohmann::json names = nlohmann::json::array();
+  for (const CaseColumn& c : CaseColumns())
+    if (c.figure) names.push_back(c.name);
+  return names;
+}
 
 nlohmann::json SweptParameters(const Database& db, int64_t study_id) {
   const std::vector<ParamInfo>& table = CaseParameterTable();
@@ -86,7 +160,7 @@ nlohmann::json CaseTable(const Database& db, int64_t study_id, const nlohmann::j
     sql += ", (SELECT x.dj_dp FROM solution_sensitivity x WHERE x.job_id = j.job_id AND"
            " x.parameter = '" + key + "') AS \"dJ/d " + key + "\"";
   }
-  sql += std::string(", ") + kCaseColumns +
+  sql += ", " + CaseColumnsSql() +
          " FROM study_job sj JOIN job j USING (job_id)"
          " LEFT JOIN solution s USING (job_id) LEFT JOIN guidance_run g USING (job_id)"
          " WHERE sj.study_id = ?1 ORDER BY sj.position, j.job_id";

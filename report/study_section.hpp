@@ -18,6 +18,12 @@ struct StudySectionOptions {
   int max_log_lines = 40;
 };
 
+/// The page's label of every case parameter (from the case table: "q min
+/// [kPa]") and every column of the case table ("J", "tf [s]"), by name.
+nlohmann::json ColumnLabels();
+/// The case table's columns the page's figures table shows, in order.
+nlohmann::json FigureColumns();
+
 /// The study's parameters that take more than one value over its cases, in
 /// the case table's order: [{"key": "q_min_kpa", "kind": "number"}, ...]
 /// (kind: number, integer, boolean or text).

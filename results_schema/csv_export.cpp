@@ -4,19 +4,32 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "case/case_spec.hpp"
 #include "case/csv_format.hpp"
 
 namespace cavopt {
 
 namespace {
 
-// The case parameters every long-format row carries, in this order.
-const char* const kCaseColumns =
-    "j.job_id, j.label, j.nodes, j.k1, j.k2, j.k3, j.q_min_kpa, j.heat_load_max_mj_m2,"
-    " j.ld_max, j.branch";
-const std::vector<std::string> kCaseColumnNames = {
-    "job_id", "label", "nodes", "k1", "k2", "k3", "q_min_kpa", "heat_load_max_mj_m2",
-    "ld_max", "branch"};
+// The columns every long-format row starts with: the job, then the case
+// parameters the case table marks `in_csv`, in its order.
+const std::vector<std::string>& CaseColumnNames() {
+  static const std::vector<std::string> names = [] {  // constant data
+    std::vector<std::string> n = {"job_id", "label"};
+    for (const ParamInfo& p : CaseParameterTable())
+      if (p.in_csv) n.emplace_back(p.name);
+    return n;
+  }();
+  return names;
+}
+const std::string& CaseColumns() {  // "j.job_id, j.label, j.nodes, ..."
+  static const std::string sql = [] {
+    std::string s;
+    for (const std::string& n : CaseColumnNames()) s.append(s.empty() ? "j." : ", j.").append(n);
+    return s;
+  }();
+  return sql;
+}
 
 std::string Field(const Statement& s, int c) {
   switch (s.ColumnType(c)) {
@@ -55,7 +68,7 @@ long WriteQuery(Database& db, const std::string& sql, std::ostream& out) {
 
 // The case columns of one job, formatted once per job.
 std::string CasePrefix(Database& db, int64_t job_id) {
-  Statement s = db.Prepare(std::string("SELECT ") + kCaseColumns + " FROM job j WHERE job_id = ?");
+  Statement s = db.Prepare("SELECT " + CaseColumns() + " FROM job j WHERE job_id = ?");
   s.Bind(1, job_id);
   s.Step();
   std::string p;
@@ -86,7 +99,7 @@ long WriteSamples(const ResultsReader& reader, const std::vector<int64_t>& ids, 
     const CavParameters params = reader.Job(id).spec.Parameters();
     const NodeTable t = MakeSampleTable(params, *tr, UniformTimes(tr->FinalTime(), dt));
     if (!header) {
-      std::vector<std::string> names = kCaseColumnNames;
+      std::vector<std::string> names = CaseColumnNames();
       names.push_back("i");
       names.insert(names.end(), t.columns.begin(), t.columns.end());
       WriteHeader(out, names);
@@ -101,7 +114,7 @@ long WriteSamples(const ResultsReader& reader, const std::vector<int64_t>& ids, 
     }
   }
   if (!header) {  // no job matched: still a well-formed file with its header
-    std::vector<std::string> names = kCaseColumnNames;
+    std::vector<std::string> names = CaseColumnNames();
     names.push_back("i");
     for (const std::string& c : NodeTableColumns()) names.push_back(c);
     WriteHeader(out, names);
@@ -122,7 +135,7 @@ std::string ColumnsOf(Database& db, const std::string& table, const std::string&
 // columns, for guided flights their dispersion, then the table's own columns.
 std::string LongTableSql(Database& db, const std::string& table, const std::string& order,
                          bool guided, const std::string& in) {
-  std::string sql = std::string("SELECT ") + kCaseColumns;
+  std::string sql = "SELECT " + CaseColumns();
   if (guided) sql += ", g.mass_offset, g.ld_offset, g.density_offset, g.speed_window_mps";
   sql += ColumnsOf(db, table, "t") + " FROM " + table + " t";
   if (guided) sql += " JOIN guidance_run g USING (job_id)";

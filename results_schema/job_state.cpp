@@ -20,6 +20,11 @@ constexpr std::array<std::pair<AttemptOutcome, const char*>, 6> kOutcome = {{
     {AttemptOutcome::kTimeout, "timeout"},
     {AttemptOutcome::kInterrupted, "interrupted"},
 }};
+constexpr std::array<std::pair<OptimumCheck, const char*>, 3> kOptimumCheck = {{
+    {OptimumCheck::kNotPolished, "not_polished"},
+    {OptimumCheck::kFixedPoint, "fixed_point"},
+    {OptimumCheck::kPassLimit, "pass_limit"},
+}};
 
 template <class E, size_t N>
 const char* Name(const std::array<std::pair<E, const char*>, N>& table, E e) {
@@ -40,9 +45,11 @@ bool Parse(const std::array<std::pair<E, const char*>, N>& table, std::string_vi
 
 const char* ToString(JobStatus s) { return Name(kJobStatus, s); }
 const char* ToString(AttemptOutcome o) { return Name(kOutcome, o); }
+const char* ToString(OptimumCheck c) { return Name(kOptimumCheck, c); }
 bool ParseJobStatus(std::string_view text, JobStatus* s) { return Parse(kJobStatus, text, s); }
 bool ParseAttemptOutcome(std::string_view text, AttemptOutcome* o) {
   return Parse(kOutcome, text, o);
 }
+bool ParseOptimumCheck(std::string_view text, OptimumCheck* c) { return Parse(kOptimumCheck, text, c); }
 
 }  // namespace cavopt

@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "case/result_records.hpp"
 #include "case/sha256.hpp"
@@ -390,8 +391,17 @@ std::optional<int> ResultsWriter::SolutionVersion(int64_t job_id, std::optional<
   return version;
 }
 
+void ResultsWriter::SetOptimumCheck(int64_t job_id, OptimumCheck check) {
+  db_.Prepare("UPDATE job SET optimum_check = ? WHERE job_id = ?")
+      .Bind(1, ToString(check))
+      .Bind(2, job_id)
+      .Run();
+}
+
 void ResultsWriter::SetOptimumCheck(int64_t job_id, const std::string& check) {
-  db_.Prepare("UPDATE job SET optimum_check = ? WHERE job_id = ?").Bind(1, check).Bind(2, job_id).Run();
+  OptimumCheck c;
+  if (!ParseOptimumCheck(check, &c)) throw std::invalid_argument("no optimum check \"" + check + "\"");
+  SetOptimumCheck(job_id, c);
 }
 
 int64_t ResultsWriter::BeginRun(std::optional<int64_t> study_id, int workers,

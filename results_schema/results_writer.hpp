@@ -115,6 +115,9 @@ class ResultsWriter {
   /// solution stored before schema v6 is entered there under its last
   /// converged attempt, or 0). None: no converged solution (by then).
   std::optional<int> SolutionVersion(int64_t job_id, std::optional<int> as_of_round = std::nullopt);
+  void SetOptimumCheck(int64_t job_id, OptimumCheck check);
+  /// The same by its stored name; throws std::invalid_argument for a text
+  /// that is no OptimumCheck. For callers not yet on the enum.
   void SetOptimumCheck(int64_t job_id, const std::string& check);
 
   /// `run` rows: one per `cavopt run`; `shard` = (index, count), 1-based,

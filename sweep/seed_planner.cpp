@@ -9,14 +9,6 @@
 namespace cavopt {
 
 namespace {
-// Parameters that change the answer but not the problem's neighbourhood.
-bool IsSolverOption(std::string_view name) {
-  static const std::set<std::string_view> s = {"tolerance", "constraint_tolerance",
-                                               "max_iterations", "hessian", "mu_strategy",
-                                               "linear_solver", "verify", "verify_step_s"};
-  return s.count(name) > 0;
-}
-
 // The value the physics sees: ld_max unset is the vehicle's own (L/D)max.
 std::optional<double> Effective(const CaseSpec& c, const std::string& name) {
   if (name == "ld_max") return c.Parameters().model.LdMax();
@@ -29,7 +21,8 @@ double CostScale(const CaseSpec& c) { return std::pow(c.Nodes() / 100.0, 1.5); }
 
 CaseDistance::CaseDistance(const std::vector<CaseSpec>& cases) {
   for (const ParamInfo& p : CaseParameterTable()) {
-    if (IsSolverOption(p.name) || p.kind == ParamKind::kText || p.kind == ParamKind::kBoolean)
+    // The solver's options change the answer but not the problem's neighbourhood.
+    if (p.role == ParamRole::kSolver || p.kind == ParamKind::kText || p.kind == ParamKind::kBoolean)
       continue;
     Axis a;
     a.name = std::string(p.name);
@@ -45,7 +38,7 @@ CaseDistance::CaseDistance(const std::vector<CaseSpec>& cases) {
       a.lo = a.hi = std::isfinite(a.lo) ? a.lo : 0.0;
     }
     a.log = a.lo > 0 && a.hi >= 10 * a.lo;
-    a.weight = a.name == "nodes" ? 0.25 : 1.0;
+    a.weight = p.distance_weight;
     if (a.name == "nodes") nodes_axis_ = axes_.size();
     axes_.push_back(a);
   }

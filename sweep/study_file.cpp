@@ -18,6 +18,19 @@ namespace cavopt {
 
 namespace {
 
+// The ranges of the [study] keys (inclusive), written once: the parser's
+// messages and SearchPolicy::IsValid read them.
+struct KeyRange {
+  double lo, hi;
+  bool Holds(double v) const { return v >= lo && v <= hi; }
+  std::string Text() const {
+    std::ostringstream s;
+    s << "[" << lo << ", " << hi << "]";
+    return s.str();
+  }
+};
+constexpr KeyRange kPolishPasses{0, 20}, kPlanWidth{1, 1024}, kSeedPerturbation{0, 1e-3};
+
 // Where a value starts in its file, in O(1): toml11's location() counts the
 // lines from the start of the file and copies the value's whole line, so
 // calling it for every value of a long list is quadratic in the file size.
@@ -513,22 +526,22 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
               s.search.extra_starts.push_back(f.as_string());
           }
         } else if (k == "polish_passes") {
-          if (!x->is_integer() || x->as_integer() < 0 || x->as_integer() > 20) {
-            cx.Error(*x, "study.polish_passes", "must be an integer in [0, 20]");
+          if (!x->is_integer() || !kPolishPasses.Holds(double(x->as_integer()))) {
+            cx.Error(*x, "study.polish_passes", "must be an integer in " + kPolishPasses.Text());
             continue;
           }
           s.search.polish_passes = static_cast<int>(x->as_integer());
         } else if (k == "plan_width") {
-          if (!x->is_integer() || x->as_integer() < 1 || x->as_integer() > 1024) {
-            cx.Error(*x, "study.plan_width", "must be an integer in [1, 1024]");
+          if (!x->is_integer() || !kPlanWidth.Holds(double(x->as_integer()))) {
+            cx.Error(*x, "study.plan_width", "must be an integer in " + kPlanWidth.Text());
             continue;
           }
           s.search.plan_width = static_cast<int>(x->as_integer());
         } else if (k == "seed_perturbation") {
           const double e = x->is_floating() ? x->as_floating()
                            : x->is_integer() ? double(x->as_integer()) : -1.0;
-          if (!(e >= 0 && e <= 1e-3)) {
-            cx.Error(*x, "study.seed_perturbation", "must be a number in [0, 1e-3]");
+          if (!kSeedPerturbation.Holds(e)) {
+            cx.Error(*x, "study.seed_perturbation", "must be a number in " + kSeedPerturbation.Text());
             continue;
           }
           s.search.seed_perturbation = e;
@@ -732,12 +745,12 @@ bool SearchPolicy::IsValid(std::string* why) const {
     GuessOptions g;
     if (!ApplyGuessVariant(n, &g)) return fail("extra_starts: no start named \"" + n + "\"");
   }
-  if (polish_passes < 0 || polish_passes > 20) return fail("polish_passes: must lie in [0, 20]");
-  if (plan_width < 1 || plan_width > 1024) return fail("plan_width: must lie in [1, 1024]");
+  if (!kPolishPasses.Holds(polish_passes)) return fail("polish_passes: must lie in " + kPolishPasses.Text());
+  if (!kPlanWidth.Holds(plan_width)) return fail("plan_width: must lie in " + kPlanWidth.Text());
   if (!(neighbour_reach >= 1)) return fail("neighbour_reach: must be >= 1");
   if (max_neighbours < 1) return fail("max_neighbours: must be >= 1");
-  if (!(seed_perturbation >= 0 && seed_perturbation <= 1e-3))
-    return fail("seed_perturbation: must lie in [0, 1e-3]");
+  if (!kSeedPerturbation.Holds(seed_perturbation))
+    return fail("seed_perturbation: must lie in " + kSeedPerturbation.Text());
   return true;
 }
 

@@ -10,15 +10,9 @@
 namespace cavopt {
 
 std::optional<int> ExpectedTrend(const std::string& p) {
-  // Weights and floors cost; ceilings and a better vehicle help (spec §5, §7).
-  static const std::map<std::string, int> k = {
-      {"k1", +1},           {"k2", +1},           {"k3", +1},
-      {"q_min_kpa", +1},    {"heat_load_max_mj_m2", -1}, {"ld_max", -1},
-      {"accel_max_g", -1},  {"alpha_max_deg", -1}, {"u_alpha_max_deg_s", -1},
-      {"u_sigma_max_deg_s", -1}, {"tf_max_s", -1}};
-  const auto it = k.find(p);
-  if (it == k.end()) return std::nullopt;
-  return it->second;
+  const ParamInfo* info = FindCaseParameter(p);
+  if (!info || info->trend == 0) return std::nullopt;
+  return info->trend;
 }
 
 namespace {

@@ -60,23 +60,15 @@
     return (seconds / 3600).toFixed(2) + ' h';
   }
 
-  // Column and parameter names carry their unit (spec: SI at interfaces,
-  // the unit in the name); a label shows it in brackets.
+  // Labels with units: the case parameters' and the case table's come with
+  // the data (from the C++ tables); the other tables' names carry their unit
+  // (spec: SI at interfaces, the unit in the name), shown in brackets.
   const UNITS = [['_mj_m2', 'MJ/m²'], ['_w_m2', 'W/m²'], ['_kg_m3', 'kg/m³'], ['_deg_s', 'deg/s'],
     ['_kpa', 'kPa'], ['_km', 'km'], ['_mps', 'm/s'], ['_deg', 'deg'], ['_kg', 'kg'], ['_m2', 'm²'],
     ['_gj', 'GJ'], ['_seconds', 's'], ['_s', 's'], ['_m', 'm'], ['_g', 'g']];
-  const NAMES = {
-    cost_J: 'J', term1: 'Term1', term2: 'Term2', term3: 'Term3', position: '#', job_id: 'job',
-    job_status: 'status', solve_status: 'solve status', total_iterations: 'iterations (all rungs)',
-    iterations: 'iterations (final)', solve_seconds: 'final solve [s]', total_seconds: 'time [s]',
-    wall_seconds: 'wall [s]', e_pos_m: 'RK4 e_pos [m]', e_speed_mps: 'RK4 e_speed [m/s]',
-    miss_m: 'miss [m]', max_violation: 'max violation', hamiltonian_spread: 'H spread',
-    mesh_nodes: 'mesh nodes', mesh_passes: 'mesh passes', mesh_max_error: 'mesh error',
-    real_time_margin: 'cycle / max solve', converged_cycles: 'converged cycles',
-    optima_found: 'optima found', optima_J_spread: 'J spread of optima', optimum_check: 'polishing',
-    max_heat_rate_w_m2: 'max heat rate [W/m²]', heat_load_mj_m2: 'heat load [MJ/m²]',
-  };
+  const NAMES = { position: '#', job_id: 'job', job_status: 'status' };
   function label(name) {
+    if (data.labels[name]) return data.labels[name];
     if (NAMES[name]) return NAMES[name];
     if (name.startsWith('dJ/d ')) {  // per unit of the parameter's key
       const p = label(name.slice(5)), at = p.indexOf(' [');
@@ -145,15 +137,6 @@
   }
 
   // ---- one study ----------------------------------------------------------
-  const FIGURE_COLUMNS = ['converged', 'solve_status', 'cost_J', 'term1', 'term2', 'term3', 'tf_s',
-    'alpha_max_deg', 'heat_load_mj_m2', 'max_q_kpa', 'min_q_kpa', 'max_accel_g', 'max_heat_rate_w_m2',
-    'max_crosstrack_km', 'e_pos_m', 'e_speed_mps', 'q_margin_kpa', 'load_margin_g', 'alpha_margin_deg',
-    'heat_load_margin_mj_m2', 'max_violation', 'certificate', 'hamiltonian_spread',
-    'optima_found', 'optima_J_spread', 'optimum_check', 'start',
-    'total_iterations', 'total_seconds', 'segments', 'mesh_nodes', 'mesh_passes', 'mesh_max_error',
-    'miss_m', 'downtrack_miss_km', 'crosstrack_miss_km', 'impacted', 't_closed_loop_s', 'dtf_s',
-    'cycles', 'converged_cycles', 'median_solve_s', 'max_solve_s', 'real_time_margin'];
-
   function studySection(study, index) {
     const cases = rowsOf(study.cases);
     shortLabels(cases);
@@ -255,7 +238,7 @@
   function caseTable(cases, params, selection, onPick) {
     const has = c => cases.some(r => r[c] !== null && r[c] !== undefined);
     const cols = ['position', 'job_id', 'label', 'job_status', ...params,
-      ...FIGURE_COLUMNS.filter(has), ...params.map(p => 'dJ/d ' + p).filter(has)];
+      ...data.figure_columns.filter(has), ...params.map(p => 'dJ/d ' + p).filter(has)];
     const numeric = c => cases.some(r => typeof r[c] === 'number');
     const thead = el('thead', {}, el('tr', {}, [el('th', { className: 'text', text: 'plot' }),
       ...cols.map(c => el('th', { className: numeric(c) ? '' : 'text', text: label(c), 'data-col': c }))]));
