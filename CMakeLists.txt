@@ -23,6 +23,12 @@ find_package(nlohmann_json REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(toml11 REQUIRED)
 
+# `cmake --install build --prefix P`: the program in P/bin (its workers are
+# `cavopt worker`, the same program), the report's plotting library in
+# P/share/cavopt, found from the program's own path.
+include(GNUInstallDirs)
+file(RELATIVE_PATH CAVOPT_ASSETS_FROM_BIN "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_INSTALL_DATADIR}/cavopt")
+
 # Our own code is warning-free; third-party headers are included as SYSTEM.
 set(CAVOPT_WARNINGS -Wall -Wextra -Werror)
 

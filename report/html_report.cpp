@@ -12,7 +12,12 @@
 
 namespace cavopt {
 
-const char* const ReportOptions::kDefaultPlottingLibrary = CAVOPT_PLOTTING_LIBRARY;
+std::string ReportOptions::DefaultPlottingLibrary() {
+  std::error_code error;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", error);
+  if (error) return CAVOPT_PLOTLY_BUNDLE;  // no /proc: the bare name, reported missing
+  return (self.parent_path() / CAVOPT_ASSETS_FROM_BIN / CAVOPT_PLOTLY_BUNDLE).lexically_normal().string();
+}
 
 bool ReportOptions::IsValid(std::string* why) const {
   auto fail = [why](const std::string& m) {
@@ -103,8 +108,10 @@ void WriteReport(const ReportOptions& options, const std::string& db_path, std::
   if (!options.IsValid(&why)) throw std::invalid_argument("report options: " + why);
   if (!std::filesystem::exists(options.plotting_library)) {
     throw std::runtime_error("the plotting library " + options.plotting_library +
-                             " is missing: install it with scripts/install-deps.sh"
-                             " (npm ci in report/), or name it with --plotting-library");
+                             " is missing: cavopt reads it from " CAVOPT_ASSETS_FROM_BIN
+                             " beside its program, where cmake --install puts it (a build copies it"
+                             " from report/node_modules: scripts/install-deps.sh), or name it with"
+                             " --plotting-library");
   }
   const std::string plotting = ReadFile(options.plotting_library, "the plotting library");
   const ResultsReader reader(db_path);

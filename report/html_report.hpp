@@ -21,14 +21,18 @@ namespace cavopt {
 struct ReportOptions {
   std::string study;             // only this study (by name); empty = every study
   std::string title;             // empty: "cavopt report: <database file name>"
-  /// plotly.js (the basic bundle), installed by npm from report/package-lock.json;
-  /// the default is where scripts/install-deps.sh puts it.
-  std::string plotting_library = kDefaultPlottingLibrary;
+  /// plotly.js (the basic bundle, npm's from report/package-lock.json); the
+  /// default is DefaultPlottingLibrary().
+  std::string plotting_library = DefaultPlottingLibrary();
   int max_log_lines = 40;        // of each failed case's Ipopt log
   int max_flight_points = 400;   // per flown trajectory
   /// True if usable; otherwise *why names the field.
   bool IsValid(std::string* why) const;
-  static const char* const kDefaultPlottingLibrary;
+  /// The bundle beside this program: CAVOPT_ASSETS_FROM_BIN
+  /// ("../share/cavopt") from the folder of /proc/self/exe, where `cmake
+  /// --install` puts it (and a build copies it, beside build/cli), so an
+  /// installed cavopt needs no source tree.
+  static std::string DefaultPlottingLibrary();
 };
 
 struct ReportSummary {

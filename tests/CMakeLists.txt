@@ -84,6 +84,12 @@ add_test(NAME report.page
                  ${PROJECT_SOURCE_DIR}/report ${CMAKE_CURRENT_BINARY_DIR}/report-page)
 set_tests_properties(report.page PROPERTIES TIMEOUT 600 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
 
+# Installed to a temporary prefix, the program runs a study, exports it and
+# writes its report from another folder (issue 31).
+add_test(NAME cli.install
+         COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/install_test.sh ${PROJECT_BINARY_DIR} ${CMAKE_COMMAND})
+set_tests_properties(cli.install PROPERTIES TIMEOUT 300)
+
 # The layering of docs/architecture.md, checked on the sources.
 add_test(NAME architecture.layering
          COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/layering_test.sh ${PROJECT_SOURCE_DIR})
