@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <stdexcept>
 
 #include "case/result_records.hpp"
 #include "case/sha256.hpp"
@@ -394,8 +395,11 @@ std::optional<int> ResultsWriter::SolutionVersion(int64_t job_id, std::optional<
   return version;
 }
 
-void ResultsWriter::SetOptimumCheck(int64_t job_id, const std::string& check) {
-  db_.Prepare("UPDATE job SET optimum_check = ? WHERE job_id = ?").Bind(1, check).Bind(2, job_id).Run();
+void ResultsWriter::SetOptimumCheck(int64_t job_id, OptimumCheck check) {
+  db_.Prepare("UPDATE job SET optimum_check = ? WHERE job_id = ?")
+      .Bind(1, ToString(check))
+      .Bind(2, job_id)
+      .Run();
 }
 
 int64_t ResultsWriter::BeginRun(std::optional<int64_t> study_id, int workers,

@@ -115,7 +115,7 @@ class ResultsWriter {
   /// solution stored before schema v6 is entered there under its last
   /// converged attempt, or 0). None: no converged solution (by then).
   std::optional<int> SolutionVersion(int64_t job_id, std::optional<int> as_of_round = std::nullopt);
-  void SetOptimumCheck(int64_t job_id, const std::string& check);
+  void SetOptimumCheck(int64_t job_id, OptimumCheck check);
 
   /// `run` rows: one per `cavopt run`; `shard` = (index, count), 1-based,
   /// for a run of one shard of a study.
