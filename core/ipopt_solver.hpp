@@ -71,7 +71,8 @@ class IpoptSolver {
     /// rung's optimum is MUMPS's (final J within 1.2e-9), 23 final
     /// iterations against MUMPS's 35. At 0.01 the final mesh's matrix at 155
     /// nodes / 22 segments delays 5341 pivots (88 Mflop).
-    kkt::LdltOptions kkt = {.pivot_threshold = 1e-4, .zero_pivot_tolerance = 1e-20, .symbolic = {}};
+    kkt::LdltOptions kkt = {
+        .pivot_threshold = 1e-4, .zero_pivot_tolerance = 1e-20, .scaling = true, .symbolic = {}};
     std::string mu_strategy = "adaptive";  // or "monotone"
     bool exact_hessian = true;           // false: limited-memory (L-BFGS)
     /// Use the StartPoint's multipliers and Ipopt's warm-start settings.

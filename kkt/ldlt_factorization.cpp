@@ -44,6 +44,8 @@ bool LdltFactorization::Analyze(const SparseSymmetric& pattern, const LdltOption
   const auto t0 = std::chrono::steady_clock::now();
   options_ = options;
   if (!SymbolicAnalysis::Analyze(pattern, options.symbolic, &symbolic_, why)) return false;
+  pattern_col_ptr_ = pattern.col_ptr;
+  pattern_row_ = pattern.row_idx;
   const int nf = symbolic_.NumFronts();
   rows_ptr_.assign(nf + 1, 0);
   l_ptr_.assign(nf + 1, 0);
@@ -66,6 +68,7 @@ bool LdltFactorization::Factorize(const std::vector<double>& values) {
   for (double v : values)
     if (!std::isfinite(v)) return false;
   const double zero_tol = options_.zero_pivot_tolerance;
+  Equilibrate(values);
   const int nf = s.NumFronts();
   FactorizationSummary sum;
   sum.predicted_flops = s.flops;
@@ -103,7 +106,7 @@ bool LdltFactorization::Factorize(const std::vector<double>& values) {
     double* a = front_.data();
     for (int q = s.entry_ptr[f]; q < s.entry_ptr[f + 1]; ++q) {
       const int r = s.entry_row[q] < k ? s.entry_row[q] : s.entry_row[q] + nd;
-      a[r + static_cast<size_t>(s.entry_col[q]) * m] += values[s.entry_pos[q]];
+      a[r + static_cast<size_t>(s.entry_col[q]) * m] += scaled_[s.entry_pos[q]];
     }
     // Extend-add the children's contribution blocks (the top of the stack).
     for (int c = s.child_ptr[f]; c < s.child_ptr[f + 1]; ++c) {
@@ -163,6 +166,41 @@ bool LdltFactorization::Factorize(const std::vector<double>& values) {
   return true;
 }
 
+void LdltFactorization::Equilibrate(const std::vector<double>& values) {
+  const SymbolicAnalysis& s = symbolic_;
+  const int n = s.n;
+  scale_.assign(n, 1.0);
+  scaled_.assign(values.begin(), values.end());
+  if (!options_.scaling) return;
+  std::vector<double>& row_max = solve_work_;
+  // Symmetric Ruiz: S <- S / sqrt(max |(S A S)_ij| of row i), a few sweeps.
+  for (int sweep = 0; sweep < 5; ++sweep) {
+    row_max.assign(n, 0.0);
+    for (int j = 0; j < n; ++j)
+      for (int p = pattern_col_ptr_[j]; p < pattern_col_ptr_[j + 1]; ++p) {
+        const int i = pattern_row_[p];
+        const double v = std::abs(scaled_[p]);
+        row_max[i] = std::max(row_max[i], v);
+        row_max[j] = std::max(row_max[j], v);
+      }
+    bool done = true;
+    for (int i = 0; i < n; ++i) {
+      if (row_max[i] > 0) {
+        const double f = 1.0 / std::sqrt(row_max[i]);
+        if (std::abs(row_max[i] - 1.0) > 0.1) done = false;
+        row_max[i] = f;
+        scale_[i] *= f;
+      } else {
+        row_max[i] = 1.0;
+      }
+    }
+    for (int j = 0; j < n; ++j)
+      for (int p = pattern_col_ptr_[j]; p < pattern_col_ptr_[j + 1]; ++p)
+        scaled_[p] *= row_max[pattern_row_[p]] * row_max[j];
+    if (done) break;
+  }
+}
+
 void LdltFactorization::Solve(Eigen::VectorXd* x) const { Solve(x->data()); }
 
 void LdltFactorization::Solve(double* x) const {
@@ -170,7 +208,7 @@ void LdltFactorization::Solve(double* x) const {
   const int n = s.n, nf = s.NumFronts();
   solve_work_.resize(n);
   double* w = solve_work_.data();
-  for (int k = 0; k < n; ++k) w[k] = x[s.perm[k]];
+  for (int k = 0; k < n; ++k) w[k] = x[s.perm[k]] * scale_[s.perm[k]];
   // L: forward, fronts in order.
   for (int f = 0; f < nf; ++f) {
     const int m = rows_ptr_[f + 1] - rows_ptr_[f], p = pivots_[f];
@@ -239,7 +277,7 @@ void LdltFactorization::Solve(double* x) const {
       }
     }
   }
-  for (int k = 0; k < n; ++k) x[s.perm[k]] = w[k];
+  for (int k = 0; k < n; ++k) x[s.perm[k]] = w[k] * scale_[s.perm[k]];
 }
 
 double SolveRefined(const SparseSymmetric& a, const LdltFactorization& f, const Eigen::VectorXd& b,

@@ -44,6 +44,13 @@ struct LdltOptions {
   /// so a threshold relative to the largest entry would call regular
   /// matrices singular.
   double zero_pivot_tolerance = 1e-20;
+  /// Factorize S A S with S a positive diagonal equilibration (symmetric
+  /// Ruiz iterations: every row's largest entry near 1), solve through it.
+  /// The inertia is A's (congruence); the threshold test becomes scale
+  /// free: Ipopt's matrices mix entries of 1e-8 and 1e+8, and unscaled, a
+  /// threshold of 1e-4 delays 2786 pivots of the nominal's last matrix at
+  /// 155 nodes (36 Mflop).
+  bool scaling = true;
   SymbolicOptions symbolic;
 
   bool IsValid(std::string* why) const;
@@ -101,6 +108,9 @@ class LdltFactorization {
   std::vector<double> l_;
   std::vector<int> pivots_;          // per front
   std::vector<PivotKind> kinds_;     // per front row, rows_ptr_ indexed
+  std::vector<double> scale_, scaled_;  // S (original numbering) and S A S's values
+  std::vector<int> pattern_col_ptr_, pattern_row_;  // the analyzed pattern (CSC)
+  void Equilibrate(const std::vector<double>& values);
   // Workspace.
   std::vector<double> front_, cb_stack_, work_;
   std::vector<long long> cb_offset_;  // per front: its contribution block in cb_stack_
