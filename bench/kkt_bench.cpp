@@ -7,6 +7,7 @@
 #include <benchmark/benchmark.h>
 #include <dmumps_c.h>
 
+#include <cmath>
 #include <map>
 #include <string>
 #include <utility>
@@ -89,7 +90,7 @@ class DirectMumps {
   std::vector<double> values_;
 };
 
-// Arg: 0 = ours, 1 = MUMPS.
+// Args: 0 = ours, 1 = MUMPS; ours' pivot threshold 10^-arg (0: IpoptSolver's).
 void BM_KktFactorization155Nodes22Segments(benchmark::State& state) {
   const kkt::SparseSymmetric& a = CapturedKkt(155, 22);
   state.counters["n"] = a.n;
@@ -97,6 +98,8 @@ void BM_KktFactorization155Nodes22Segments(benchmark::State& state) {
   if (state.range(0) == 0) {
     kkt::LdltFactorization f;
     kkt::LdltOptions o = IpoptSolver::Options{}.kkt;
+    if (state.range(1) > 0) o.pivot_threshold = std::pow(10.0, -static_cast<double>(state.range(1)));
+    state.counters["pivot_threshold"] = o.pivot_threshold;
     std::string why;
     if (!f.Analyze(a, o, &why)) {
       state.SkipWithError(why.c_str());
@@ -157,7 +160,8 @@ void BM_KktColdNominal81Nodes10Segments(benchmark::State& state) {
   }
 }
 
-BENCHMARK(BM_KktFactorization155Nodes22Segments)->ArgName("mumps")->Arg(0)->Arg(1)
+BENCHMARK(BM_KktFactorization155Nodes22Segments)->ArgNames({"mumps", "threshold_exp"})
+    ->Args({0, 0})->Args({0, 6})->Args({0, 8})->Args({1, 0})
     ->Unit(benchmark::kMillisecond)->Repetitions(5);
 BENCHMARK(BM_KktColdNominal81Nodes10Segments)->ArgName("mumps")->Arg(0)->Arg(1)
     ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3);
