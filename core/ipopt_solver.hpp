@@ -65,12 +65,12 @@ class IpoptSolver {
     /// threshold is a floor under Ipopt's own (its ma57_pivtol, 1e-8, which
     /// it raises up to ma57_pivtolmax 1e-4 when its iterative refinement
     /// falls short). Measured on the cold nominal, 81 nodes in 10 segments
-    /// (ladder 25, 50): at 1e-8 and 1e-6 the M = 25 rung ends at another
-    /// local optimum than MUMPS's (J 8.85e-3 / 8.71e-3 against 1.2354e-2,
-    /// 92-93 iterations against 39) and so does the final mesh; at 1e-4 every
-    /// rung's optimum is MUMPS's (final J within 1.2e-9), 23 final
-    /// iterations against MUMPS's 35. At 0.01 the final mesh's matrix at 155
-    /// nodes / 22 segments delays 5341 pivots (88 Mflop).
+    /// (ladder 25, 50), before `scaling` existed: at 1e-8 and 1e-6 the M = 25
+    /// rung ended at another local optimum than MUMPS's (J 8.85e-3 / 8.71e-3
+    /// against 1.2354e-2) and so did the final mesh; at 1e-4 every rung's
+    /// optimum was MUMPS's. With scaling, at 1e-4: the same final J as MUMPS
+    /// (kkt_case_solve_test), 41 final iterations against 35. Unscaled, 0.01
+    /// delayed 5341 pivots of the final matrix at 155 nodes (88 Mflop).
     kkt::LdltOptions kkt = {
         .pivot_threshold = 1e-4, .zero_pivot_tolerance = 1e-20, .scaling = true, .symbolic = {}};
     std::string mu_strategy = "adaptive";  // or "monotone"
