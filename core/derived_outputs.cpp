@@ -214,7 +214,7 @@ SolutionMetrics ComputeMetrics(const CavTranscription& tr, const Eigen::VectorXd
     s.term3 += h * w * terms[2];
     const NodeValues<double> n = EvaluateNode(v, ctx);
     heat += w * n.heat_rate;
-    const double q_kpa = n.path[kPathQ] * (kQRowPa / 1e3);  // exactly 10: the row in kPa
+    const double q_kpa = n.path[kPathQ] * kQRowKpa;
     s.max_q_kpa = std::max(s.max_q_kpa, q_kpa);
     s.min_q_kpa = std::min(s.min_q_kpa, q_kpa);
     s.max_accel_g = std::max(s.max_accel_g, n.path[kPathAccel]);
@@ -225,7 +225,7 @@ SolutionMetrics ComputeMetrics(const CavTranscription& tr, const Eigen::VectorXd
         std::max(s.max_crosstrack_km, frame.CrosstrackM(traj.Node(k).head<3>()) / 1e3);
   }
   s.cost_J = ctx.k1 * s.term1 + ctx.k2 * s.term2 + ctx.k3 * s.term3;
-  s.heat_load_mj_m2 = h * heat * (kHeatRowJM2 / 1e6);  // exactly 1e3: the row in MJ/m^2
+  s.heat_load_mj_m2 = h * heat * kHeatRowMjM2;
   s.tf_s = traj.FinalTime();
   s.total = s.term1 + s.term2 + s.term3 + s.alpha_max_deg;
   return s;

@@ -37,9 +37,12 @@ inline NodeContextInputs<double> NodeContextInputsOf(const CavParameters& p) {
 }
 
 /// The NLP's q path rows are q / kQRowPa (10 kPa) and its heat-load row
-/// Q / kHeatRowJM2 (GJ/m^2), so both are O(1) at the thesis's limits.
+/// Q / kHeatRowJM2 (GJ/m^2), so both are O(1) at the thesis's limits; a row
+/// times kQRowKpa is q in kPa, times kHeatRowMjM2 Q in MJ/m^2 (both exact).
 inline constexpr double kQRowPa = 1e4;
 inline constexpr double kHeatRowJM2 = 1e9;
+inline constexpr double kQRowKpa = kQRowPa / 1e3;
+inline constexpr double kHeatRowMjM2 = kHeatRowJM2 / 1e6;
 
 /// The canonical context of a case (spec §7 scaling; spec §5 normalizations).
 template <class S>

@@ -93,6 +93,9 @@ set_tests_properties(cli.install PROPERTIES TIMEOUT 300)
 # The layering of docs/architecture.md, checked on the sources.
 add_test(NAME architecture.layering
          COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/layering_test.sh ${PROJECT_SOURCE_DIR})
+# Its parameter-table checks fail on a literal planted in a copy of the sources.
+add_test(NAME architecture.layering_plant
+         COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/layering_plant_test.sh ${PROJECT_SOURCE_DIR})
 
 # A few hundred mutants of a valid study file through `cavopt validate`.
 add_test(NAME sweep.validate_fuzz

@@ -36,4 +36,36 @@ hits=$(grep -rn 'Text("mode")\|Get("mode")' core case results_schema sweep cli b
        | grep -v '^sweep/job_kinds.cpp:\|^sweep/guidance_job.cpp:\|^case/case_spec.cpp:.*only_mode' || true)
 if [ -n "$hits" ]; then echo "FAIL: a mode test outside the job kinds"; echo "$hits"; fail=1
 else echo "ok: no mode test outside the job kinds"; fi
+
+# One parameter table (issue 31): a unit factor, a row scale or a range is
+# written where it is defined and read everywhere else.
+only_in() {  # only_in LABEL ALLOWED_FILES_REGEX DIRS... -- NAMES_REGEX LITERAL_REGEX
+  local label="$1" allowed="$2"; shift 2
+  local dirs=()
+  while [ "$1" != "--" ]; do dirs+=("$1"); shift; done
+  shift
+  local hits
+  hits=$(grep -rniE "$1" "${dirs[@]}" --include='*.hpp' --include='*.cpp' --include='*.js' \
+           --exclude-dir=node_modules | grep -E "$2" | grep -vE "^($allowed):" || true)
+  if [ -n "$hits" ]; then
+    echo "FAIL: $label"; echo "$hits"; fail=1
+  else
+    echo "ok: $label"
+  fi
+}
+upper=(case results_schema sweep report cli bench)
+only_in "the kPa and MJ/m^2 factors of the case keys only in the case table" \
+  'case/case_spec\.(cpp|hpp)' "${upper[@]}" -- \
+  'kpa|mj_m2|q_min|heat_load' '[*/] *\(?(1e\+?0*[36]|1e-0*[36]|1000(\.0*)?|1000000(\.0*)?)\b'
+only_in "the NLP's q and heat-load row scales only in core/node_functions.hpp" \
+  'core/node_functions\.hpp' core -- \
+  'HeatRow|PathRow|kPathQ|heat_load|q_scale|row_unit|q_kpa' \
+  '\b(1e\+?0*[349]|1e-0*[349]|10(\.0*)?|1000(\.0*)?|10000(\.0*)?)\b'
+only_in "the segments maximum only in MeshOptions::kMaxSegments" \
+  'core/case_solver\.hpp' core "${upper[@]}" -- \
+  'segments' 'segments *[<>]=? *[0-9]{2,}|\[1, *[0-9]{2,}\]'
+only_in "the [study] key ranges only in study_file.cpp's KeyRange constants" \
+  'sweep/study_file\.cpp:[0-9]+:constexpr KeyRange' sweep cli -- \
+  'polish_passes|plan_width|seed_perturbation' \
+  '(polish_passes|plan_width|seed_perturbation) *[<>]=? *([1-9]|0\.|1e)|\[[0-9]+, *[0-9]'
 exit $fail

@@ -1,5 +1,6 @@
 #include "case/case_spec.hpp"
 
+#include <cmath>
 #include <utility>
 #include <vector>
 
@@ -36,6 +37,47 @@ TEST(CaseSpec, SetConvertsUnitsAndAppliesTheLdRule) {
   EXPECT_NEAR(p.model.LdMax(), 2.2, 1e-12);
   EXPECT_NEAR(p.model.ClStar(), std::sqrt(0.043), 1e-12);  // spec §10 keeps C_L*
   EXPECT_TRUE(s.IsValid(&why)) << why;
+}
+
+// Every model parameter has one key, whose unit turns the key's value into
+// the SI value Parameters() sets and the sensitivity's per-key factor.
+TEST(CaseSpec, EachModelParameterHasOneKeyWithItsUnit) {
+  for (int i = 0; i < int(CaseParameter::kCount); ++i) {
+    const auto c = static_cast<CaseParameter>(i);
+    int rows = 0;
+    for (const ParamInfo& info : CaseParameterTable()) rows += info.model == c;
+    EXPECT_EQ(rows, 1) << ToString(c);
+    const ParamInfo& info = CaseParameterOf(c);
+    EXPECT_EQ(StudyKeyOf(c).name, info.name);
+    EXPECT_EQ(StudyKeyOf(c).si_per_unit, info.unit.si_per_unit) << info.name;
+    EXPECT_TRUE(info.unit.suffix.empty() || info.name.ends_with(info.unit.suffix)) << info.name;
+  }
+  EXPECT_EQ(CaseParameterOf(CaseParameter::kQMin).unit.si_per_unit, 1e3);
+  EXPECT_EQ(CaseParameterOf(CaseParameter::kHeatLoadMax).unit.si_per_unit, 1e6);
+  CaseSpec s;
+  std::string why;
+  ASSERT_TRUE(s.Set("alpha_max_deg", 30.0, &why)) << why;
+  ASSERT_TRUE(s.Set("mass_kg", 1000.0, &why)) << why;
+  const CavParameters p = s.Parameters();
+  EXPECT_EQ(p.alpha_max, 30.0 * M_PI / 180.0);
+  EXPECT_EQ(p.model.mass, 1000.0);
+}
+
+TEST(CaseSpec, LabelsAndErrorNamesComeFromTheTable) {
+  EXPECT_EQ(ParamLabel(*FindCaseParameter("q_min_kpa")), "q min [kPa]");
+  EXPECT_EQ(ParamLabel(*FindCaseParameter("u_alpha_max_deg_s")), "u alpha max [deg/s]");
+  EXPECT_EQ(ParamLabel(*FindCaseParameter("cl_alpha")), "cl alpha [1/rad]");
+  EXPECT_EQ(ParamLabel(*FindCaseParameter("nodes")), "nodes");
+  EXPECT_EQ(KeyOfModelField("heat_load_max"), "heat_load_max_mj_m2");
+  EXPECT_EQ(KeyOfModelField("speed_f"), "speed_f_mps");
+  EXPECT_EQ(KeyOfModelField("alpha_f"), "alpha_max_deg");
+  EXPECT_EQ(KeyOfModelField("sigma_bound"), "sigma_bound");  // no key sets it
+  // The segments range is the core's.
+  EXPECT_EQ(FindCaseParameter("segments")->max, MeshOptions::kMaxSegments);
+  CaseSpec s;
+  std::string why;
+  EXPECT_TRUE(s.Set("segments", int64_t{MeshOptions::kMaxSegments}, &why)) << why;
+  EXPECT_FALSE(s.Set("segments", int64_t{MeshOptions::kMaxSegments + 1}, &why));
 }
 
 TEST(CaseSpec, RejectsBadValuesNamingTheParameter) {

@@ -302,6 +302,27 @@ TEST(ResultsWriter, EveryConvergedAttemptKeepsItsPointAndTheSolutionNamesItsAtte
   EXPECT_EQ(p0->mesh, c.result.mesh);
 }
 
+// job.optimum_check holds OptimumCheck's names, and nothing else.
+TEST(ResultsWriter, OptimumCheckIsStoredUnderItsOneName) {
+  TempDir dir;
+  ResultsWriter w(dir.File("r.db"));
+  const int64_t job = w.AddJob(CaseSpec());
+  for (const OptimumCheck c : {OptimumCheck::kNotPolished, OptimumCheck::kFixedPoint, OptimumCheck::kPassLimit}) {
+    w.SetOptimumCheck(job, c);
+    Statement q = w.db().Prepare("SELECT optimum_check FROM job WHERE job_id = ?");
+    q.Bind(1, job);
+    ASSERT_TRUE(q.Step());
+    OptimumCheck back;
+    ASSERT_TRUE(ParseOptimumCheck(q.Text(0), &back)) << q.Text(0);
+    EXPECT_EQ(back, c) << q.Text(0);
+  }
+  EXPECT_STREQ(ToString(OptimumCheck::kFixedPoint), "fixed_point");
+  w.SetOptimumCheck(job, std::string("pass_limit"));
+  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM job WHERE optimum_check = 'pass_limit'"), 1);
+  EXPECT_THROW(w.SetOptimumCheck(job, std::string("fixed point")), std::invalid_argument);
+  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM job WHERE optimum_check = 'pass_limit'"), 1);
+}
+
 TEST(ResultsWriter, SameCaseIsOneJobAndOverlappingStudiesShareIt) {
   TempDir dir;
   ResultsWriter w(dir.File("r.db"));
