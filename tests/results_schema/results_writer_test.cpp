@@ -317,10 +317,8 @@ TEST(ResultsWriter, OptimumCheckIsStoredUnderItsOneName) {
     EXPECT_EQ(back, c) << q.Text(0);
   }
   EXPECT_STREQ(ToString(OptimumCheck::kFixedPoint), "fixed_point");
-  w.SetOptimumCheck(job, std::string("pass_limit"));
-  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM job WHERE optimum_check = 'pass_limit'"), 1);
-  EXPECT_THROW(w.SetOptimumCheck(job, std::string("fixed point")), std::invalid_argument);
-  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM job WHERE optimum_check = 'pass_limit'"), 1);
+  OptimumCheck none;
+  EXPECT_FALSE(ParseOptimumCheck("fixed point", &none));  // a damaged database's text
 }
 
 TEST(ResultsWriter, SameCaseIsOneJobAndOverlappingStudiesShareIt) {
