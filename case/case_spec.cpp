@@ -8,6 +8,7 @@
 
 #include "case/csv_format.hpp"
 #include "case/sha256.hpp"
+#include "core/kkt_linear_solver.hpp"
 
 namespace cavopt {
 
@@ -98,7 +99,8 @@ std::vector<ParamInfo> MakeTable() {
       {.name = "mu_strategy", .kind = K::kText, .default_value = o.mu_strategy,
        .choices = {"adaptive", "monotone"}, .help = "Ipopt mu_strategy"},
       {.name = "linear_solver", .kind = K::kText, .default_value = o.linear_solver,
-       .help = "Ipopt linear_solver"},
+       .choices = {"mumps", kKktLinearSolver},
+       .help = "Ipopt's linear solver: mumps, or cavopt (our kkt/ LDL^T as Ipopt's MA57)"},
       {.name = "verify", .kind = K::kBoolean, .default_value = false,
        .help = "RK4 verification to impact (spec §8)"},
       {.name = "verify_step_s", .kind = K::kReal, .default_value = 0.001, .max = 1, .min_exclusive = true,

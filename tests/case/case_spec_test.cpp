@@ -92,6 +92,12 @@ TEST(CaseSpec, RejectsBadValuesNamingTheParameter) {
   EXPECT_FALSE(s.Set("q_min", 1.0, &why));
   EXPECT_NE(why.find("unknown"), std::string::npos) << why;
   EXPECT_FALSE(s.Set("branch", std::string("left"), &why));
+  // A linear solver Ipopt cannot run here is refused when set, not by Ipopt
+  // at solve time (issue 33, item 12).
+  EXPECT_FALSE(s.Set("linear_solver", std::string("ma27"), &why));
+  EXPECT_EQ(why.rfind("linear_solver:", 0), 0u) << why;
+  EXPECT_TRUE(s.Set("linear_solver", std::string("cavopt"), &why)) << why;
+  EXPECT_TRUE(s.Set("linear_solver", std::string("mumps"), &why)) << why;
   ASSERT_TRUE(s.Set("q_min_kpa", 500.0, &why));  // in range alone ...
   EXPECT_FALSE(s.IsValid(&why));                 // ... but above the entry q
   EXPECT_EQ(why.rfind("q_min_kpa:", 0), 0u) << why;
