@@ -15,6 +15,23 @@ using testing::DenseInertia;
 using testing::KktShape;
 using testing::MakeKkt;
 
+// The lower triangle of a dense symmetric matrix, its diagonal always kept.
+SparseSymmetric FromDense(const Eigen::MatrixXd& d) {
+  std::vector<int> rows, cols;
+  std::vector<double> vals;
+  for (int j = 0; j < d.cols(); ++j)
+    for (int i = j; i < d.rows(); ++i)
+      if (d(i, j) != 0.0 || i == j) {
+        rows.push_back(i);
+        cols.push_back(j);
+        vals.push_back(d(i, j));
+      }
+  SparseSymmetric a;
+  EXPECT_TRUE(SparseSymmetric::FromTriplets(static_cast<int>(d.rows()), rows, cols, vals, &a,
+                                            nullptr, nullptr));
+  return a;
+}
+
 // Factorizes `a`, checks the inertia against the eigenvalues (which must be
 // clearly away from zero: the reference is unambiguous) and the refined
 // solve of a random right-hand side.
@@ -152,17 +169,7 @@ TEST(LdltFactorization, NearlySingularIsStillExact) {
     d(r2, j) = d(r1, j) * (1 + 1e-4 * std::sin(j + 1.0));
     d(j, r2) = d(r2, j);
   }
-  std::vector<int> rows, cols;
-  std::vector<double> vals;
-  for (int j = 0; j < d.cols(); ++j)
-    for (int i = j; i < d.rows(); ++i)
-      if (d(i, j) != 0.0 || i == j) {
-        rows.push_back(i);
-        cols.push_back(j);
-        vals.push_back(d(i, j));
-      }
-  SparseSymmetric a;
-  ASSERT_TRUE(SparseSymmetric::FromTriplets(d.rows(), rows, cols, vals, &a, nullptr, nullptr));
+  const SparseSymmetric a = FromDense(d);
   ExpectExact(a);
 }
 
@@ -191,17 +198,7 @@ TEST(LdltFactorization, SingularMatricesReportZeroPivots) {
   Eigen::MatrixXd d = k2.a.ToDense();
   const int r1 = k2.primal, r2 = k2.primal + 3;
   for (int j = 0; j < k2.primal; ++j) d(r2, j) = d(j, r2) = d(r1, j);
-  std::vector<int> rows, cols;
-  std::vector<double> vals;
-  for (int j = 0; j < d.cols(); ++j)
-    for (int i = j; i < d.rows(); ++i)
-      if (d(i, j) != 0.0 || i == j) {
-        rows.push_back(i);
-        cols.push_back(j);
-        vals.push_back(d(i, j));
-      }
-  SparseSymmetric a2;
-  ASSERT_TRUE(SparseSymmetric::FromTriplets(d.rows(), rows, cols, vals, &a2, nullptr, nullptr));
+  const SparseSymmetric a2 = FromDense(d);
   LdltOptions o;
   o.zero_pivot_tolerance = 1e-12;
   LdltFactorization f2;
