@@ -276,6 +276,76 @@ double MaxViolation(const Nlp& nlp, const Eigen::VectorXd& x) {
   return v;
 }
 
+namespace {
+// Every Ipopt option of a call: ours, then the caller's extra ones by name
+// (an integer, a number or a text, as the value parses). False with the
+// offending extra option in `why`.
+bool SetIpoptOptions(const IpoptSolver::Options& options, bool with_duals, Ipopt::OptionsList& o,
+                     std::string* why) {
+  o.SetStringValue("sb", "yes");
+  o.SetNumericValue("tol", options.tolerance);
+  o.SetNumericValue("constr_viol_tol", options.constraint_tolerance);
+  o.SetIntegerValue("max_iter", options.max_iterations);
+  o.SetNumericValue("max_cpu_time", options.max_cpu_seconds);
+  o.SetIntegerValue("print_level", options.print_level);
+  if (options.linear_solver == kKktLinearSolver) {
+    RegisterKktWithIpopt();
+    o.SetStringValue("linear_solver", "ma57");
+    o.SetStringValue("linear_system_scaling", "none");  // no MC19 behind the loader
+  } else {
+    o.SetStringValue("linear_solver", options.linear_solver);
+  }
+  o.SetStringValue("mu_strategy", options.mu_strategy);
+  if (options.linear_solver == "mumps") {
+    o.SetIntegerValue("mumps_pivot_order", options.mumps_pivot_order);
+    o.SetIntegerValue("mumps_mem_percent", options.mumps_mem_percent);
+  }
+  o.SetNumericValue("max_hessian_perturbation", options.max_hessian_perturbation);
+  o.SetStringValue("hessian_approximation",
+                   options.exact_hessian ? "exact" : "limited-memory");
+  if (with_duals) {
+    o.SetStringValue("warm_start_init_point", "yes");
+    o.SetNumericValue("warm_start_bound_push", options.warm_start_bound_push);
+    o.SetNumericValue("warm_start_bound_frac", options.warm_start_bound_push);
+    o.SetNumericValue("warm_start_slack_bound_push", options.warm_start_bound_push);
+    o.SetNumericValue("warm_start_slack_bound_frac", options.warm_start_bound_push);
+    o.SetNumericValue("warm_start_mult_bound_push", options.warm_start_bound_push);
+    o.SetNumericValue("mu_init", options.warm_start_mu_init);
+  }
+  if (!options.output_file.empty()) {
+    o.SetStringValue("output_file", options.output_file);
+    o.SetIntegerValue("file_print_level", options.file_print_level);
+  }
+  for (const auto& [name, value] : options.extra) {
+    char* end = nullptr;
+    const long iv = std::strtol(value.c_str(), &end, 10);
+    if (!value.empty() && *end == '\0' && o.SetIntegerValue(name, static_cast<Index>(iv), true, false))
+      continue;
+    const double dv = std::strtod(value.c_str(), &end);
+    if (!value.empty() && *end == '\0' && o.SetNumericValue(name, dv, true, false)) continue;
+    if (!o.SetStringValue(name, value, true, false)) {
+      *why = "invalid Ipopt option " + name + "=" + value;
+      return false;
+    }
+  }
+  return true;
+}
+
+// Iterations, infeasibilities and evaluations from Ipopt's statistics.
+void ReadStatistics(Ipopt::IpoptApplication& app, IpoptSolver::Summary* summary) {
+  Ipopt::SmartPtr<Ipopt::SolveStatistics> st = app.Statistics();
+  if (!IsValid(st)) return;
+  summary->iterations = st->IterationCount();
+  Number dual_inf, constr_viol, compl_, kkt;
+  st->Infeasibilities(dual_inf, constr_viol, compl_, kkt);
+  summary->scaled_violation = constr_viol;
+  summary->dual_infeasibility = dual_inf;
+  Index obj_evals, con_evals, grad_evals, jac_evals, hess_evals;
+  st->NumberOfEvaluations(obj_evals, con_evals, grad_evals, jac_evals, hess_evals);
+  summary->function_evals = con_evals;
+}
+}  // namespace
+
 void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint& start,
                         Summary* summary) {
   if (options.append_output && !options.output_file.empty()) {
@@ -312,55 +382,12 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
                           start.z_up.size() == nlp.NumVariables();
 
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-  Ipopt::OptionsList& o = *app->Options();
-  o.SetStringValue("sb", "yes");
-  o.SetNumericValue("tol", options.tolerance);
-  o.SetNumericValue("constr_viol_tol", options.constraint_tolerance);
-  o.SetIntegerValue("max_iter", options.max_iterations);
-  o.SetNumericValue("max_cpu_time", options.max_cpu_seconds);
-  o.SetIntegerValue("print_level", options.print_level);
+  if (std::string bad; !SetIpoptOptions(options, with_duals, *app->Options(), &bad)) {
+    summary->status = SolveStatus::kInvalidInput;
+    summary->message = bad;
+    return;
+  }
   const bool ours = options.linear_solver == kKktLinearSolver;
-  if (ours) {
-    RegisterKktWithIpopt();
-    o.SetStringValue("linear_solver", "ma57");
-    o.SetStringValue("linear_system_scaling", "none");  // no MC19 behind the loader
-  } else {
-    o.SetStringValue("linear_solver", options.linear_solver);
-  }
-  o.SetStringValue("mu_strategy", options.mu_strategy);
-  if (options.linear_solver == "mumps") {
-    o.SetIntegerValue("mumps_pivot_order", options.mumps_pivot_order);
-    o.SetIntegerValue("mumps_mem_percent", options.mumps_mem_percent);
-  }
-  o.SetNumericValue("max_hessian_perturbation", options.max_hessian_perturbation);
-  o.SetStringValue("hessian_approximation",
-                   options.exact_hessian ? "exact" : "limited-memory");
-  if (with_duals) {
-    o.SetStringValue("warm_start_init_point", "yes");
-    o.SetNumericValue("warm_start_bound_push", options.warm_start_bound_push);
-    o.SetNumericValue("warm_start_bound_frac", options.warm_start_bound_push);
-    o.SetNumericValue("warm_start_slack_bound_push", options.warm_start_bound_push);
-    o.SetNumericValue("warm_start_slack_bound_frac", options.warm_start_bound_push);
-    o.SetNumericValue("warm_start_mult_bound_push", options.warm_start_bound_push);
-    o.SetNumericValue("mu_init", options.warm_start_mu_init);
-  }
-  if (!options.output_file.empty()) {
-    o.SetStringValue("output_file", options.output_file);
-    o.SetIntegerValue("file_print_level", options.file_print_level);
-  }
-  for (const auto& [name, value] : options.extra) {
-    char* end = nullptr;
-    const long iv = std::strtol(value.c_str(), &end, 10);
-    if (!value.empty() && *end == '\0' && o.SetIntegerValue(name, static_cast<Index>(iv), true, false))
-      continue;
-    const double dv = std::strtod(value.c_str(), &end);
-    if (!value.empty() && *end == '\0' && o.SetNumericValue(name, dv, true, false)) continue;
-    if (!o.SetStringValue(name, value, true, false)) {
-      summary->status = SolveStatus::kInvalidInput;
-      summary->message = "invalid Ipopt option " + name + "=" + value;
-      return;
-    }
-  }
   if (app->Initialize() != Ipopt::Solve_Succeeded) {
     summary->status = SolveStatus::kInvalidInput;
     summary->message = "Ipopt initialization failed";
@@ -413,16 +440,7 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
     summary->status = SolveStatus::kMaxTime;
     summary->message = "User_Requested_Stop (max_wall_seconds)";
   }
-  if (Ipopt::SmartPtr<Ipopt::SolveStatistics> st = app->Statistics(); IsValid(st)) {
-    summary->iterations = st->IterationCount();
-    Number dual_inf, constr_viol, compl_, kkt;
-    st->Infeasibilities(dual_inf, constr_viol, compl_, kkt);
-    summary->scaled_violation = constr_viol;
-    summary->dual_infeasibility = dual_inf;
-    Index obj_evals, con_evals, grad_evals, jac_evals, hess_evals;
-    st->NumberOfEvaluations(obj_evals, con_evals, grad_evals, jac_evals, hess_evals);
-    summary->function_evals = con_evals;
-  }
+  ReadStatistics(*app, summary);
   if (summary->x.size() == nlp.NumVariables()) summary->max_violation = MaxViolation(nlp, summary->x);
 }
 
