@@ -133,21 +133,13 @@ std::vector<int> ZeroDiagonalPairs(const SparseSymmetric& a, double ratio,
   return partner;
 }
 
-}  // namespace
-
-bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& options,
-                               SymbolicAnalysis* out, std::string* why) {
-  if (!options.IsValid(why)) return false;
+// Step 1 of Analyze: the fill-reducing order (order[new] = old column) of the
+// graph with each zero-diagonal pair as one node, a pair expanded as
+// (zero-diagonal column, neighbour), consecutive.
+std::vector<int> FillReducingOrder(const SparseSymmetric& a, const SymbolicOptions& options,
+                                   const std::vector<int>& partner,
+                                   const std::vector<char>& zero_side) {
   const int n = a.n;
-  SymbolicAnalysis s;
-  s.n = n;
-
-  // 1. Fill-reducing order, of the graph with each pair as one node; a
-  // pair is expanded as (neighbour, zero-diagonal column), consecutive.
-  std::vector<int> partner(n, -1);
-  std::vector<char> zero_side(n, 0);
-  if (options.pair_zero_diagonals)
-    partner = ZeroDiagonalPairs(a, options.zero_diagonal_ratio, &zero_side, &s.pairs);
   std::vector<int> node_of(n), members;  // compressed node of each column
   std::vector<int> node_ptr = {0};
   for (int j = 0; j < n; ++j) {
@@ -188,23 +180,18 @@ bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& 
   for (int k = 0; k < nn; ++k)
     for (int q = node_ptr[node_order[k]]; q < node_ptr[node_order[k] + 1]; ++q)
       order.push_back(members[q]);
-  std::vector<int> inverse(n);
-  for (int k = 0; k < n; ++k) inverse[order[k]] = k;
+  return order;
+}
 
-  // 2. Elimination tree and its postorder; the final order composes both.
-  std::vector<std::vector<int>> by_row, by_col;
-  PermutedPattern(a, inverse, &by_row, &by_col);
-  const std::vector<int> post = Postorder(EliminationTree(by_row));
-  s.perm.resize(n);
-  for (int k = 0; k < n; ++k) s.perm[k] = order[post[k]];
-  s.inverse.resize(n);
-  for (int k = 0; k < n; ++k) s.inverse[s.perm[k]] = k;
-  PermutedPattern(a, s.inverse, &by_row, &by_col);
-  const std::vector<int> parent = EliminationTree(by_row);
-
-  // 3. Column structures of L (rows below the diagonal), children first.
+// Step 3 of Analyze: the row structure of each column of L below its
+// diagonal (children before parents), and each column's number of children.
+std::vector<std::vector<int>> ColumnStructures(const std::vector<std::vector<int>>& by_col,
+                                               const std::vector<int>& parent,
+                                               std::vector<int>* child_count) {
+  const int n = static_cast<int>(parent.size());
   std::vector<std::vector<int>> col_struct(n);
-  std::vector<int> mark(n, -1), nchild(n, 0);
+  std::vector<int> mark(n, -1), &nchild = *child_count;
+  nchild.assign(n, 0);
   std::vector<std::vector<int>> kids(n);
   for (int j = 0; j < n; ++j)
     if (parent[j] != -1) {
@@ -228,6 +215,85 @@ bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& 
     }
     std::sort(st.begin(), st.end());  // j itself was marked first, so never pushed
   }
+  return col_struct;
+}
+
+// Step 6 of Analyze: the front, column and row of every matrix entry, by
+// front, once the fronts and their structures are known.
+void MapEntries(const SparseSymmetric& a, SymbolicAnalysis* out) {
+  SymbolicAnalysis& s = *out;
+  const int n = a.n, count = s.NumFronts();
+  std::vector<int> front_of(n);
+  for (int id = 0; id < count; ++id)
+    for (int c = s.first[id]; c < s.first[id + 1]; ++c) front_of[c] = id;
+  s.entry_ptr.assign(count + 1, 0);
+  const int nnz = a.NumNonZeros();
+  std::vector<int> e_front(nnz), e_col(nnz), e_row(nnz);
+  for (int j = 0; j < n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
+      int r = s.inverse[a.row_idx[p]], c = s.inverse[j];
+      if (r < c) std::swap(r, c);
+      const int f = front_of[c];
+      const int k = s.first[f + 1] - s.first[f];
+      e_front[p] = f;
+      e_col[p] = c - s.first[f];
+      if (r < s.first[f + 1]) {
+        e_row[p] = r - s.first[f];
+      } else {
+        const auto b = s.struct_rows.begin() + s.struct_ptr[f];
+        const auto e = s.struct_rows.begin() + s.struct_ptr[f + 1];
+        e_row[p] = k + static_cast<int>(std::lower_bound(b, e, r) - b);
+      }
+      ++s.entry_ptr[f + 1];
+    }
+  for (int id = 0; id < count; ++id) s.entry_ptr[id + 1] += s.entry_ptr[id];
+  s.entry_pos.resize(nnz);
+  s.entry_col.resize(nnz);
+  s.entry_row.resize(nnz);
+  {
+    std::vector<int> fill(s.entry_ptr.begin(), s.entry_ptr.end() - 1);
+    for (int p = 0; p < nnz; ++p) {
+      const int q = fill[e_front[p]]++;
+      s.entry_pos[q] = p;
+      s.entry_col[q] = e_col[p];
+      s.entry_row[q] = e_row[p];
+    }
+  }
+}
+
+}  // namespace
+
+bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& options,
+                               SymbolicAnalysis* out, std::string* why) {
+  if (!options.IsValid(why)) return false;
+  const int n = a.n;
+  SymbolicAnalysis s;
+  s.n = n;
+
+  // 1. Fill-reducing order, of the graph with each pair as one node; a
+  // pair is expanded as (neighbour, zero-diagonal column), consecutive.
+  std::vector<int> partner(n, -1);
+  std::vector<char> zero_side(n, 0);
+  if (options.pair_zero_diagonals)
+    partner = ZeroDiagonalPairs(a, options.zero_diagonal_ratio, &zero_side, &s.pairs);
+  const std::vector<int> order = FillReducingOrder(a, options, partner, zero_side);
+  std::vector<int> inverse(n);
+  for (int k = 0; k < n; ++k) inverse[order[k]] = k;
+
+  // 2. Elimination tree and its postorder; the final order composes both.
+  std::vector<std::vector<int>> by_row, by_col;
+  PermutedPattern(a, inverse, &by_row, &by_col);
+  const std::vector<int> post = Postorder(EliminationTree(by_row));
+  s.perm.resize(n);
+  for (int k = 0; k < n; ++k) s.perm[k] = order[post[k]];
+  s.inverse.resize(n);
+  for (int k = 0; k < n; ++k) s.inverse[s.perm[k]] = k;
+  PermutedPattern(a, s.inverse, &by_row, &by_col);
+  const std::vector<int> parent = EliminationTree(by_row);
+
+  // 3. Column structures of L (rows below the diagonal), children first.
+  std::vector<int> nchild;
+  const std::vector<std::vector<int>> col_struct = ColumnStructures(by_col, parent, &nchild);
 
   // 4. Fundamental supernodes: j joins j-1's when it is j-1's parent, its
   // only child, and the structures nest exactly.
@@ -304,42 +370,7 @@ bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& 
   }
 
   // 6. Where each matrix entry goes.
-  std::vector<int> front_of(n);
-  for (int id = 0; id < count; ++id)
-    for (int c = s.first[id]; c < s.first[id + 1]; ++c) front_of[c] = id;
-  s.entry_ptr.assign(count + 1, 0);
-  const int nnz = a.NumNonZeros();
-  std::vector<int> e_front(nnz), e_col(nnz), e_row(nnz);
-  for (int j = 0; j < n; ++j)
-    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
-      int r = s.inverse[a.row_idx[p]], c = s.inverse[j];
-      if (r < c) std::swap(r, c);
-      const int f = front_of[c];
-      const int k = s.first[f + 1] - s.first[f];
-      e_front[p] = f;
-      e_col[p] = c - s.first[f];
-      if (r < s.first[f + 1]) {
-        e_row[p] = r - s.first[f];
-      } else {
-        const auto b = s.struct_rows.begin() + s.struct_ptr[f];
-        const auto e = s.struct_rows.begin() + s.struct_ptr[f + 1];
-        e_row[p] = k + static_cast<int>(std::lower_bound(b, e, r) - b);
-      }
-      ++s.entry_ptr[f + 1];
-    }
-  for (int id = 0; id < count; ++id) s.entry_ptr[id + 1] += s.entry_ptr[id];
-  s.entry_pos.resize(nnz);
-  s.entry_col.resize(nnz);
-  s.entry_row.resize(nnz);
-  {
-    std::vector<int> fill(s.entry_ptr.begin(), s.entry_ptr.end() - 1);
-    for (int p = 0; p < nnz; ++p) {
-      const int q = fill[e_front[p]]++;
-      s.entry_pos[q] = p;
-      s.entry_col[q] = e_col[p];
-      s.entry_row[q] = e_row[p];
-    }
-  }
+  MapEntries(a, &s);
 
   // 7. Predicted cost.
   for (int id = 0; id < count; ++id) {
