@@ -179,8 +179,9 @@ TEST(SweepRunner, KilledRunResumesWithTheResultsOfAnUninterruptedRun) {
   ASSERT_GT(pid, 0);
   // Kill it once two jobs are stored and a start is in flight, so that its
   // path (left running, made again) is taken.
-  ASSERT_TRUE(WaitUntil(db, "SELECT sum(status = 'done') >= 2 AND sum(status = 'running') >= 1"
-                            " FROM job"));
+  // (In flight means an open attempt; the job's status is only a proxy.)
+  ASSERT_TRUE(WaitUntil(db, "SELECT (SELECT sum(status = 'done') FROM job) >= 2 AND"
+                            " (SELECT count(*) FROM attempt WHERE outcome = 'running') >= 1"));
   ASSERT_EQ(kill(pid, SIGKILL), 0);
   int status = 0;
   waitpid(pid, &status, 0);
