@@ -96,10 +96,7 @@ SolutionRecord SolutionRecordOf(const CaseResult& r) {
   s.metrics = r.metrics;
   if (!r.IsSolutionUsable()) {
     // No trajectory, no figures: NULL in the store, not zeros that read as values.
-    static_assert(sizeof(SolutionMetrics) == 13 * sizeof(double), "every metric listed below");
-    const double none = std::numeric_limits<double>::quiet_NaN();
-    s.metrics = SolutionMetrics{none, none, none, none, none, none, none,
-                                none, none, none, none, none, none};
+    s.metrics = SolutionMetrics::Unknown();
   }
   s.iterations = su.iterations;
   s.total_iterations = r.TotalIterations();
@@ -149,9 +146,9 @@ const FieldTable<SegmentRecord>& SegmentFields() {
 
 std::vector<SegmentRecord> SegmentRecordsOf(const CaseResult& r) {
   std::vector<SegmentRecord> rows;
-  if (!r.trajectory) return rows;
+  if (!r.decoded) return rows;
   const Mesh& m = r.mesh;
-  const double tf = r.trajectory->FinalTime();
+  const double tf = r.decoded->FinalTime();
   for (int s = 0; s < m.NumSegments(); ++s) {
     SegmentRecord x;
     x.break_start = m.Break(s);

@@ -19,6 +19,7 @@ add_library(cavopt_core
   initial_guess.cpp
   continuation.cpp
   derived_outputs.cpp
+  cav_problem.cpp
   case_solve_stages.cpp
   case_solver.cpp
   guidance_simulation.cpp

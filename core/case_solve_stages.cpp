@@ -3,8 +3,6 @@
 #include <algorithm>
 #include <chrono>
 
-#include "core/continuation.hpp"
-#include "core/mesh_error.hpp"
 
 namespace cavopt {
 
@@ -22,18 +20,6 @@ std::string SeedName(const Mesh& mesh) {
   std::string name = "seed(M=" + std::to_string(mesh.NumNodes());
   if (mesh.NumSegments() > 1) name += ",K=" + std::to_string(mesh.NumSegments());
   return name + ")";
-}
-
-// The certificate and sensitivities of the solution in r->summary (issue 15).
-void Certify(const SolutionCertificate::Options& options, const CavTranscription& to,
-             CaseResult* r) {
-  const IpoptSolver::Summary& s = r->summary;
-  // Only a KKT point has them: at an unconverged iterate the multipliers
-  // certify nothing and the envelope theorem does not hold.
-  if (!s.Converged() || s.lambda.size() != to.NumConstraints()) return;
-  const StartPoint point{s.x, s.lambda, s.z_lo, s.z_up};
-  r->certificate = CertifySolution(options, to, point);
-  r->sensitivities = CostSensitivities(to, point);
 }
 
 StageRecord RecordOf(const Mesh& mesh, const IpoptSolver::Summary& s, const char* stage,
@@ -59,15 +45,16 @@ std::string WhyStop(const CaseSolver::Options& options, const Mesh& mesh, const 
 }
 
 // One pass: the solve on `to` and its error estimate.
-MeshPass SolvePass(const CaseSolver::Options& options, const CavTranscription& to, int pass,
-                   const StartPoint& start, IpoptSolver::Summary* s, CaseResult* r) {
+MeshPass SolvePass(const CaseSolver::Options& options, const TranscribedProblem& problem,
+                   const Transcription& to, int pass, const StartPoint& start,
+                   IpoptSolver::Summary* s, std::vector<StageRecord>* stages) {
   const auto t_pass = std::chrono::steady_clock::now();
   const IpoptSolver::Options io = PassSettings(options, to.mesh(), pass);
   IpoptSolver::Solve(io, to, start, s);
-  r->stages.push_back(RecordOf(to.mesh(), *s, "pass", io));
+  stages->push_back(RecordOf(to.mesh(), *s, "pass", io));
   MeshPass mp{pass, to.mesh(), s->status, s->iterations, 0.0, s->objective, 0.0, {}, {}};
   if (s->x.size() == to.NumVariables() && s->x.allFinite()) {
-    mp.errors = EstimateMeshError(to, s->x, &mp.peaks);
+    mp.errors = problem.EstimateMeshError(to, s->x, &mp.peaks);
     for (double e : mp.errors) mp.max_error = std::max(mp.max_error, e);
   }
   mp.seconds = SecondsSince(t_pass);
@@ -96,6 +83,43 @@ IpoptSolver::Options PassSettings(const CaseSolver::Options& options, const Mesh
   return io;
 }
 
+std::optional<SolutionCertificate> CertifyConverged(const SolutionCertificate::Options& options,
+                                                    const TranscribedProblem& problem,
+                                                    const Transcription& on,
+                                                    const IpoptSolver::Summary& s) {
+  // At an unconverged iterate the multipliers certify nothing (and the
+  // envelope theorem behind the sensitivities does not hold).
+  if (!s.Converged() || s.lambda.size() != on.NumConstraints()) return std::nullopt;
+  return problem.Certify(options, on, PointOf(s));
+}
+
+RefinedSolve RefineLoop(const CaseSolver::Options& options, const TranscribedProblem& problem,
+                        std::unique_ptr<Transcription> to, StartPoint point,
+                        std::vector<StageRecord>* stages, std::vector<MeshPass>* passes) {
+  const bool adaptive = options.mesh.kind == MeshOptions::Kind::kAdaptive;
+  RefinedSolve out;  // out.kept: the last converged pass
+  for (int pass = 0;; ++pass) {
+    IpoptSolver::Summary s;
+    const MeshPass mp = SolvePass(options, problem, *to, pass, point, &s, stages);
+    passes->push_back(mp);
+    if (!s.Converged() && out.kept) {  // a refined mesh failed: keep the last good one
+      out.note = "refinement pass " + std::to_string(pass) + " ended " + ToString(s.status) +
+                 "; the solution of pass " + std::to_string(pass - 1) + " is kept";
+      break;
+    }
+    out.kept = std::move(to);
+    out.summary = std::move(s);
+    out.errors = mp.errors;
+    if (!adaptive || !out.summary.Converged()) break;
+    std::optional<Mesh> next;
+    out.note = WhyStop(options, out.kept->mesh(), mp, &next);
+    if (!next || !out.note.empty()) break;
+    to = problem.Transcribe(*next);
+    point = problem.Transfer(*out.kept, PointOf(out.summary), *to);
+  }
+  return out;
+}
+
 CaseStart SeedStage(const CaseSolver::Options& options, const CavParameters& params, int nodes,
                     const CaseSeed* seed, CaseResult* r) {
   CaseStart start;
@@ -107,7 +131,7 @@ CaseStart SeedStage(const CaseSolver::Options& options, const CavParameters& par
   const bool on_seed = seed && options.start_on_seed_mesh && adaptive;
   start.target = on_seed ? seed->mesh : StartingMesh(options.mesh, nodes);
   if (seed) {
-    start.from.emplace(seed->params, seed->mesh);
+    start.from = CavProblem(seed->params).Transcribe(seed->mesh);
     start.point = seed->point;
     r->seed_source = SeedName(seed->mesh);
   } else {
@@ -119,76 +143,79 @@ CaseStart SeedStage(const CaseSolver::Options& options, const CavParameters& par
   return start;
 }
 
-bool LadderStage(const CaseSolver::Options& options, const CavParameters& params,
+namespace {
+// The start on `to`: the solution in `start` moved there, or the guess
+// sampled at its nodes.
+StartPoint StartOn(const CavProblem& problem, const CaseStart& start, const Transcription& to,
+                   const CaseResult& r) {
+  if (start.from) return problem.Transfer(*start.from, start.point, to);
+  return StartPoint{CavProblem::Of(to).Sample(r.guess->trajectory), {}, {}, {}};
+}
+}  // namespace
+
+bool LadderStage(const CaseSolver::Options& options, const CavProblem& problem,
                  CaseStart* start, CaseResult* r) {
   const IpoptSolver::Options io = RungSettings(options);
   for (int m : start->rungs) {
-    CavTranscription to(params, m - 1);
-    const StartPoint from = start->from ? TransferSolution(*start->from, start->point, to)
-                                        : StartPoint{to.Sample(r->guess->trajectory), {}, {}, {}};
+    std::unique_ptr<Transcription> to = problem.Transcribe(Mesh::Single(m - 1));
+    const StartPoint from = StartOn(problem, *start, *to, *r);
     IpoptSolver::Summary s;
-    IpoptSolver::Solve(io, to, from, &s);
-    r->stages.push_back(RecordOf(to.mesh(), s, "rung", io));
+    IpoptSolver::Solve(io, *to, from, &s);
+    r->stages.push_back(RecordOf(to->mesh(), s, "rung", io));
     if (!s.Converged()) {  // a failed rung: the case fails with that reason
       r->summary = std::move(s);
       r->summary.message += " (at continuation rung M=" + std::to_string(m) + ")";
       return false;
     }
     start->point = PointOf(s);
-    start->from.emplace(std::move(to));
+    start->from = std::move(to);
   }
   return true;
 }
 
-void RefineStage(const CaseSolver::Options& options, const CavParameters& params,
+void RefineStage(const CaseSolver::Options& options, const CavProblem& problem,
                  const CaseStart& start, CaseResult* r) {
   const bool adaptive = options.mesh.kind == MeshOptions::Kind::kAdaptive;
-  std::optional<CavTranscription> to(std::in_place, params, start.target);
-  StartPoint point = start.from ? TransferSolution(*start.from, start.point, *to)
-                                : StartPoint{to->Sample(r->guess->trajectory), {}, {}, {}};
-  std::optional<CavTranscription> kept;  // the last converged pass
-  IpoptSolver::Summary kept_summary;
-  std::vector<double> kept_errors;
-  std::string note;
-  for (int pass = 0;; ++pass) {
-    IpoptSolver::Summary s;
-    const MeshPass mp = SolvePass(options, *to, pass, point, &s, r);
-    r->passes.push_back(mp);
-    if (!s.Converged() && kept) {  // a refined mesh failed: keep the last good one
-      note = "refinement pass " + std::to_string(pass) + " ended " + ToString(s.status) +
-             "; the solution of pass " + std::to_string(pass - 1) + " is kept";
-      break;
-    }
-    kept = std::move(to);
-    kept_summary = std::move(s);
-    kept_errors = mp.errors;
-    if (!adaptive || !kept_summary.Converged()) break;
-    std::optional<Mesh> next;
-    note = WhyStop(options, kept->mesh(), mp, &next);
-    if (!next || !note.empty()) break;
-    to.emplace(params, *next);
-    point = TransferSolution(*kept, PointOf(kept_summary), *to);
-  }
-  r->summary = std::move(kept_summary);
-  if (!note.empty()) r->summary.message += " (" + note + ")";
-  FinishStage(options.certificate, *kept, std::move(kept_errors), r);
+  std::unique_ptr<Transcription> first = problem.Transcribe(start.target);
+  StartPoint point = StartOn(problem, start, *first, *r);
+  RefinedSolve done =
+      RefineLoop(options, problem, std::move(first), std::move(point), &r->stages, &r->passes);
+  r->summary = std::move(done.summary);
+  if (!done.note.empty()) r->summary.message += " (" + done.note + ")";
+  FinishStage(options.certificate, problem, *done.kept, std::move(done.errors), r);
   r->mesh_tolerance_met =
       !adaptive || (r->summary.Converged() && r->MaxMeshError() <= options.mesh.refinement.tolerance);
 }
 
-void FinishStage(const SolutionCertificate::Options& certificate,
-                 const CavTranscription& to, std::optional<std::vector<double>> errors,
+void FinishSolve(const SolutionCertificate::Options& certificate, const TranscribedProblem& problem,
+                 const Transcription& on, std::optional<std::vector<double>> errors,
                  CaseResult* r) {
-  r->mesh = to.mesh();
+  r->mesh = on.mesh();
   r->nodes = r->mesh.NumNodes();
-  r->scheme = to.Scheme();
-  r->layout = to.LayoutVersion();
+  r->scheme = on.Scheme();
+  r->layout = on.LayoutVersion();
   const Eigen::VectorXd& x = r->summary.x;
-  if (x.size() != to.NumVariables()) return;
+  if (x.size() != on.NumVariables()) return;
+  r->decoded.emplace(on, x);
+  // The figures every problem has; a problem's own (ComputeMetrics for the
+  // CAV) replace them all, and those it does not have stay unknown (NaN).
+  r->metrics = SolutionMetrics::Unknown();
+  r->metrics.cost_J = on.Cost(x);
+  r->metrics.tf_s = r->decoded->FinalTime();
+  r->certificate = CertifyConverged(certificate, problem, on, r->summary);
+  r->mesh_errors = errors ? std::move(*errors) : problem.EstimateMeshError(on, x, nullptr);
+}
+
+void FinishStage(const SolutionCertificate::Options& certificate, const CavProblem& problem,
+                 const Transcription& on, std::optional<std::vector<double>> errors,
+                 CaseResult* r) {
+  FinishSolve(certificate, problem, on, std::move(errors), r);
+  const Eigen::VectorXd& x = r->summary.x;
+  if (x.size() != on.NumVariables()) return;
+  const CavTranscription& to = CavProblem::Of(on);
   r->trajectory = to.Decode(x);
   r->metrics = ComputeMetrics(to, x);
-  Certify(certificate, to, r);
-  r->mesh_errors = errors ? std::move(*errors) : EstimateMeshError(to, x);
+  if (r->certificate) r->sensitivities = CostSensitivities(to, PointOf(r->summary));
 }
 
 }  // namespace cavopt

@@ -10,14 +10,20 @@
 //
 // Every Ipopt call's settings are decided by RungSettings / PassSettings from
 // the options the caller gave, and recorded beside them (StageSettings).
+//
+// The refine loop and the certificate take any TranscribedProblem (RefineLoop,
+// CertifyConverged): the CAV's stages below wrap them with its guess, its
+// metrics and its sensitivities.
 #pragma once
 
 #include <chrono>
+#include <memory>
 #include <optional>
 #include <vector>
 
 #include "core/case_solver.hpp"
-#include "core/cav_transcription.hpp"
+#include "core/cav_problem.hpp"
+#include "core/transcribed_problem.hpp"
 
 namespace cavopt {
 
@@ -25,11 +31,37 @@ namespace cavopt {
 /// rung's) or, without one, the guess in result->guess; the rungs to solve
 /// first, and the case's first mesh.
 struct CaseStart {
-  std::optional<CavTranscription> from;
+  std::unique_ptr<Transcription> from;
   StartPoint point;
   std::vector<int> rungs;
   Mesh target;
 };
+
+/// What the refine loop leaves: the kept pass (the last converged one, or
+/// the first pass when none converged), its summary and error estimate, and
+/// why refinement stopped short ("" when it did not, or the mesh is fixed).
+struct RefinedSolve {
+  std::unique_ptr<Transcription> kept;
+  IpoptSolver::Summary summary;
+  std::vector<double> errors;
+  std::string note;
+};
+
+/// The refine loop of any problem: solves `first` from `point`, then, if
+/// options.mesh is adaptive, the meshes options.refinement_rule makes until
+/// the tolerance is met, the passes or nodes are spent, or a pass fails.
+/// Every Ipopt call is appended to *stages and every pass to *passes.
+RefinedSolve RefineLoop(const CaseSolver::Options& options, const TranscribedProblem& problem,
+                        std::unique_ptr<Transcription> first, StartPoint point,
+                        std::vector<StageRecord>* stages, std::vector<MeshPass>* passes);
+
+/// The certificate of a solve of `on`: only a KKT point with its
+/// multipliers has one (none for an unconverged iterate, where the
+/// multipliers certify nothing).
+std::optional<SolutionCertificate> CertifyConverged(const SolutionCertificate::Options& options,
+                                                    const TranscribedProblem& problem,
+                                                    const Transcription& on,
+                                                    const IpoptSolver::Summary& summary);
 
 /// The primal-dual point a solve ended at (a seed for the next).
 StartPoint PointOf(const IpoptSolver::Summary& summary);
@@ -50,18 +82,22 @@ CaseStart SeedStage(const CaseSolver::Options& options, const CavParameters& par
                     const CaseSeed* seed, CaseResult* result);
 /// Ladder stage: solves start->rungs in turn, each seeding the next. False
 /// (result->summary the failed rung's, with the rung named) if one fails.
-bool LadderStage(const CaseSolver::Options& options, const CavParameters& params,
+bool LadderStage(const CaseSolver::Options& options, const CavProblem& problem,
                  CaseStart* start, CaseResult* result);
-/// Refine stage: solves on start.target from start's point, then on refined
-/// meshes until the tolerance is met, the passes or nodes are spent, or a
-/// pass fails (the last converged pass is kept); then the finish stage.
-void RefineStage(const CaseSolver::Options& options, const CavParameters& params,
+/// Refine stage: RefineLoop on start.target from start's point (the last
+/// converged pass is kept), then the finish stage.
+void RefineStage(const CaseSolver::Options& options, const CavProblem& problem,
                  const CaseStart& start, CaseResult* result);
-/// Finish stage: from result->summary's iterate on `transcription`, the
-/// trajectory, metrics, certificate and sensitivities (converged only) and
-/// the mesh error estimate (`errors` if given, else estimated here).
-void FinishStage(const SolutionCertificate::Options& certificate,
-                 const CavTranscription& transcription, std::optional<std::vector<double>> errors,
+/// The finish of any problem: from result->summary's iterate on `on`, the
+/// mesh, the scheme and layout, the certificate (converged only) and the
+/// mesh error estimate (`errors` if given, else estimated here).
+void FinishSolve(const SolutionCertificate::Options& certificate, const TranscribedProblem& problem,
+                 const Transcription& on, std::optional<std::vector<double>> errors,
+                 CaseResult* result);
+/// Finish stage of the CAV: FinishSolve, then the trajectory, the metrics
+/// and (with a certificate) the sensitivities.
+void FinishStage(const SolutionCertificate::Options& certificate, const CavProblem& problem,
+                 const Transcription& transcription, std::optional<std::vector<double>> errors,
                  CaseResult* result);
 
 }  // namespace cavopt

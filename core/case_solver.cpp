@@ -93,7 +93,7 @@ CaseResult AdoptUnguarded(const CavParameters& params, const Mesh& mesh,
     s.scaled_violation = reported->scaled_violation;
     s.dual_infeasibility = reported->dual_infeasibility;
   }
-  FinishStage({}, to, std::nullopt, &r);
+  FinishStage({}, CavProblem(params), to, std::nullopt, &r);
   r.stages.push_back({r.nodes, mesh.NumSegments(), s.status, 0, 0.0, s.objective, "adopted", {}});
   r.total_seconds = SecondsSince(t0);
   return r;
@@ -112,12 +112,13 @@ CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameter
     r.summary.message = why;
     return r;
   }
+  const CavProblem problem(params);
   CaseStart start = SeedStage(options, params, nodes, seed, &r);
-  if (!LadderStage(options, params, &start, &r)) {
+  if (!LadderStage(options, problem, &start, &r)) {
     r.total_seconds = SecondsSince(t0);
     return r;
   }
-  RefineStage(options, params, start, &r);
+  RefineStage(options, problem, start, &r);
   r.total_seconds = SecondsSince(t0);
   if (options.verify) VerifyCase(params, options.verification, &r);
   return r;
@@ -172,7 +173,7 @@ std::string Describe(const StageSettings& st) {
 }
 }  // namespace
 
-bool CaseResult::IsSolutionUsable() const { return trajectory.has_value(); }
+bool CaseResult::IsSolutionUsable() const { return decoded.has_value(); }
 
 std::string CaseResult::Report() const {
   std::ostringstream s;

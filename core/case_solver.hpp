@@ -90,6 +90,9 @@ struct CaseResult {
   /// The final solution's estimated error per segment (mesh_error.hpp).
   std::vector<double> mesh_errors;
   std::optional<GuessResult> guess;  // when the program made its own guess
+  /// The final iterate as an interpolant of its node values, of any problem
+  /// (FinishSolve); the CAV's also as its trajectory.
+  std::optional<DecodedSolution> decoded;
   std::optional<LglTrajectory> trajectory;
   SolutionMetrics metrics;
   std::optional<Verification> verification;
@@ -103,7 +106,8 @@ struct CaseResult {
   double MaxMeshError() const;
 
   bool Converged() const { return summary.Converged(); }
-  /// A trajectory exists (converged or not): it can be stored, plotted, verified.
+  /// A decoded solution exists (converged or not): it can be stored, plotted,
+  /// verified (the CAV's trajectory exists with it).
   bool IsSolutionUsable() const;
   int TotalIterations() const;
   /// The solution as a seed for a neighbouring case.

@@ -334,11 +334,15 @@ Eigen::VectorXd CavTranscription::Sample(const Trajectory& trajectory) const {
   return z;
 }
 
-LglTrajectory CavTranscription::Decode(const Eigen::VectorXd& z) const {
+Eigen::MatrixXd CavTranscription::ValuesAtNodes(const Eigen::VectorXd& z) const {
   Eigen::MatrixXd values(num_nodes_, kNodeDim);
   for (int k = 0; k < num_nodes_; ++k)
     for (int j = 0; j < kNodeDim; ++j) values(k, j) = z(Var(k, j)) / to_canonical_[j];
-  return LglTrajectory(mesh_, z(TfIndex()) * units_.time, std::move(values));
+  return values;
+}
+
+LglTrajectory CavTranscription::Decode(const Eigen::VectorXd& z) const {
+  return LglTrajectory(mesh_, FinalTime(z), ValuesAtNodes(z));
 }
 
 }  // namespace cavopt

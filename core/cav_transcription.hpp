@@ -50,6 +50,9 @@ class CavTranscription final : public Transcription {
   Eigen::VectorXd Sample(const Trajectory& trajectory) const;
   /// The SI trajectory a decision vector stands for.
   LglTrajectory Decode(const Eigen::VectorXd& z) const;
+  /// (r, v, alpha, sigma, u_alpha, u_sigma) per node, SI: Decode's values.
+  Eigen::MatrixXd ValuesAtNodes(const Eigen::VectorXd& z) const override;
+  double FinalTime(const Eigen::VectorXd& z) const override { return z(TfIndex()) * units_.time; }
 
   CollocationScheme Scheme() const override { return CollocationScheme::kLgl; }
   /// Node-major (x_k, u_k), tf, then the zero modes: the layout above.

@@ -196,6 +196,13 @@ Eigen::VectorXd UniformTimes(double tf, double dt) {
   return t;
 }
 
+SolutionMetrics SolutionMetrics::Unknown() {
+  static_assert(sizeof(SolutionMetrics) == 13 * sizeof(double), "every metric listed below");
+  const double none = std::numeric_limits<double>::quiet_NaN();
+  return SolutionMetrics{none, none, none, none, none, none, none,
+                         none, none, none, none, none, none};
+}
+
 SolutionMetrics ComputeMetrics(const CavTranscription& tr, const Eigen::VectorXd& z) {
   SolutionMetrics s;
   const NodeContext& ctx = tr.context();

@@ -67,6 +67,8 @@ struct SolutionMetrics {
   double max_q_kpa = 0, min_q_kpa = 0;
   double max_accel_g = 0;
   double max_heat_rate_w_m2 = 0;
+  /// Every figure NaN (unknown; NULL in the store).
+  static SolutionMetrics Unknown();
 };
 SolutionMetrics ComputeMetrics(const CavTranscription& transcription, const Eigen::VectorXd& z);
 

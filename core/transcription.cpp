@@ -10,4 +10,12 @@ const char* ToString(CollocationScheme s) {
   return "?";
 }
 
+DecodedSolution::DecodedSolution(const Transcription& t, const Eigen::VectorXd& z)
+    : tf_(t.FinalTime(z)), interp_(t.mesh(), t.ValuesAtNodes(z)) {}
+
+Eigen::VectorXd DecodedSolution::At(double t) const {
+  const double tau = tf_ > 0 ? 2.0 * t / tf_ - 1.0 : -1.0;
+  return interp_(tau);
+}
+
 }  // namespace cavopt

@@ -12,7 +12,7 @@
 #include "core/mesh.hpp"
 #include "core/nlp.hpp"
 #include "core/nlp_structure.hpp"
-#include "core/trajectory.hpp"
+#include "core/segmented_interpolant.hpp"
 
 namespace cavopt {
 
@@ -35,6 +35,28 @@ class Transcription : public Nlp {
   virtual int TfIndex() const = 0;
   /// Which variables and rows belong to which segment, and the border.
   virtual NlpBlockStructure BlockStructure() const = 0;
+  /// The SI values z stands for at the mesh's nodes: one row per node, in
+  /// the problem's own columns (the CAV's: kNodeDim, as LglTrajectory).
+  virtual Eigen::MatrixXd ValuesAtNodes(const Eigen::VectorXd& z) const = 0;
+  /// The SI final time z stands for.
+  virtual double FinalTime(const Eigen::VectorXd& z) const = 0;
+};
+
+/// A decision vector of any transcription as functions of time: its node
+/// values' interpolant over the mesh (per segment, the polynomial through
+/// the segment's nodes) and tf. A problem's own trajectory type (the CAV's
+/// LglTrajectory) gives the columns their meaning.
+class DecodedSolution {
+ public:
+  DecodedSolution(const Transcription& transcription, const Eigen::VectorXd& z);
+  double FinalTime() const { return tf_; }
+  /// The values at t in [0, FinalTime()] (clamped).
+  Eigen::VectorXd At(double t) const;
+  const Mesh& mesh() const { return interp_.mesh(); }
+
+ private:
+  double tf_;
+  SegmentedInterpolant interp_;
 };
 
 }  // namespace cavopt

@@ -194,29 +194,48 @@ StartPoint PointOfRow(Statement& s) {
 }
 
 // A stored point is read only as a point of the transcription it was written
-// by (schema v9): the LGL transcription of the CAV, layout 1, is the one this
-// program builds for a stored case.
+// by (schema v9): by default the LGL transcription of the CAV, layout 1, the
+// one this program builds for a stored case.
+struct PointLayout {
+  CollocationScheme scheme = CollocationScheme::kLgl;
+  int layout = CavTranscription::kLayoutVersion;
+};
 void CheckPointLayout(const Database& db, Statement& s, int scheme_col, int64_t job_id,
-                      const std::string& which) {
+                      const std::string& which, const PointLayout& want = {}) {
   const std::string scheme = s.Text(scheme_col);
   const int64_t layout = s.Int(scheme_col + 1);
-  if (scheme == ToString(CollocationScheme::kLgl) && layout == CavTranscription::kLayoutVersion)
-    return;
+  if (scheme == ToString(want.scheme) && layout == want.layout) return;
   throw std::runtime_error(db.path() + ": job " + std::to_string(job_id) + which +
                            ": the stored point is a " + scheme + " point of layout " +
                            std::to_string(layout) + "; this cavopt reads " +
-                           ToString(CollocationScheme::kLgl) + " points of layout " +
-                           std::to_string(CavTranscription::kLayoutVersion));
+                           ToString(want.scheme) + " points of layout " +
+                           std::to_string(want.layout));
+}
+
+std::optional<StartPoint> ReadNlpPoint(const Database& db, int64_t job_id, const PointLayout& want) {
+  Statement s = db.Prepare(
+      "SELECT x, lambda, z_lower, z_upper, scheme, layout FROM nlp_point WHERE job_id = ?");
+  s.Bind(1, job_id);
+  if (!s.Step()) return std::nullopt;
+  CheckPointLayout(db, s, 4, job_id, "", want);
+  return PointOfRow(s);
 }
 }  // namespace
 
 std::optional<StartPoint> ResultsReader::NlpPoint(int64_t job_id) const {
-  Statement s = db_.Prepare(
-      "SELECT x, lambda, z_lower, z_upper, scheme, layout FROM nlp_point WHERE job_id = ?");
-  s.Bind(1, job_id);
-  if (!s.Step()) return std::nullopt;
-  CheckPointLayout(db_, s, 4, job_id, "");
-  return PointOfRow(s);
+  return ReadNlpPoint(db_, job_id, {});
+}
+
+std::optional<StartPoint> ResultsReader::NlpPoint(int64_t job_id, const Transcription& as) const {
+  std::optional<StartPoint> p = ReadNlpPoint(db_, job_id, {as.Scheme(), as.LayoutVersion()});
+  if (p && (p->x.size() != as.NumVariables() ||
+            (p->lambda.size() > 0 && p->lambda.size() != as.NumConstraints())))
+    throw std::runtime_error(db_.path() + ": job " + std::to_string(job_id) + ": the stored point has " +
+                             std::to_string(p->x.size()) + " variables and " +
+                             std::to_string(p->lambda.size()) + " multipliers; the transcription " +
+                             std::to_string(as.NumVariables()) + " and " +
+                             std::to_string(as.NumConstraints()));
+  return p;
 }
 
 std::optional<ResultsReader::StoredPoint> ResultsReader::AttemptPoint(int64_t job_id,

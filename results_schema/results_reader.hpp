@@ -80,8 +80,12 @@ class ResultsReader {
   /// dJ/dp of the job's stored solution per study-file key (schema v8; empty
   /// for a solution stored before it or without multipliers).
   std::vector<SensitivityRecord> Sensitivities(int64_t job_id) const;
-  /// The stored NLP solution, for warm starts.
+  /// The stored NLP solution, for warm starts: a point of the CAV's LGL
+  /// transcription (std::runtime_error, naming both, if it is another's).
   std::optional<StartPoint> NlpPoint(int64_t job_id) const;
+  /// The stored NLP point read as a point of `as` (any transcription): its
+  /// scheme, layout and sizes must be as's.
+  std::optional<StartPoint> NlpPoint(int64_t job_id, const Transcription& as) const;
   /// One of the job's solutions as it was when attempt `attempt` found it
   /// (attempt_point, schema v6): the NLP point and its mesh.
   struct StoredPoint {

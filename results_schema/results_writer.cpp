@@ -112,11 +112,21 @@ void ResultsWriter::WriteSolution(int64_t job_id, const CavParameters& params,
     WriteTable("sample", "i", job_id, MakePropagatedTable(params, *r.verification->samples));
   const IpoptSolver::Summary& su = r.summary;
   if (su.x.size() > 0)
-    db_.Prepare("INSERT INTO nlp_point (job_id, x, lambda, z_lower, z_upper, scheme, layout)"
-                " VALUES (?,?,?,?,?,?,?)")
-        .Bind(1, job_id).BindBlob(2, ToVector(su.x)).BindBlob(3, ToVector(su.lambda))
-        .BindBlob(4, ToVector(su.z_lo)).BindBlob(5, ToVector(su.z_up))
-        .Bind(6, std::string(ToString(r.scheme))).Bind(7, int64_t{r.layout}).Run();
+    InsertNlpPoint(job_id, r.scheme, r.layout, StartPoint{su.x, su.lambda, su.z_lo, su.z_up});
+}
+
+void ResultsWriter::WriteNlpPoint(int64_t job_id, const Transcription& of, const StartPoint& p) {
+  db_.Prepare("DELETE FROM nlp_point WHERE job_id = ?").Bind(1, job_id).Run();
+  InsertNlpPoint(job_id, of.Scheme(), of.LayoutVersion(), p);
+}
+
+void ResultsWriter::InsertNlpPoint(int64_t job_id, CollocationScheme scheme, int layout,
+                                   const StartPoint& p) {
+  db_.Prepare("INSERT INTO nlp_point (job_id, x, lambda, z_lower, z_upper, scheme, layout)"
+              " VALUES (?,?,?,?,?,?,?)")
+      .Bind(1, job_id).BindBlob(2, ToVector(p.x)).BindBlob(3, ToVector(p.lambda))
+      .BindBlob(4, ToVector(p.z_lo)).BindBlob(5, ToVector(p.z_up))
+      .Bind(6, std::string(ToString(scheme))).Bind(7, int64_t{layout}).Run();
 }
 
 void ResultsWriter::WriteTable(const std::string& table, const char* index_column,
@@ -191,7 +201,7 @@ bool ResultsWriter::RecordResult(int64_t job_id, const CaseSpec& spec, const Cas
     if (!attempt) return;
     Statement a = db_.Prepare(
         "UPDATE attempt SET cost_J = ?, tf_s = ?, converged = ?, kept = ? WHERE job_id = ? AND attempt = ?");
-    if (r.trajectory) a.Bind(1, r.metrics.cost_J).Bind(2, r.metrics.tf_s);
+    if (r.IsSolutionUsable()) a.Bind(1, r.metrics.cost_J).Bind(2, r.metrics.tf_s);
     else a.BindNull(1).BindNull(2);
     a.Bind(3, int64_t{r.Converged()}).Bind(4, int64_t{kept}).Bind(5, job_id).Bind(6, *attempt).Run();
     if (r.Converged() && r.summary.x.size() > 0) WriteAttemptPoint(job_id, *attempt, r);

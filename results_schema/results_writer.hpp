@@ -86,6 +86,10 @@ class ResultsWriter {
   /// The solution of a solve: its `solution`, `node`, `sample` and
   /// `nlp_point` rows (replacing earlier ones). Inside RecordJob.
   void WriteSolution(int64_t job_id, const CavParameters& params, const CaseResult& result);
+  /// The job's `nlp_point` row: `point` and the scheme and layout of the
+  /// transcription it is a point of (replacing an earlier row). Inside
+  /// RecordJob; WriteSolution writes it for a case.
+  void WriteNlpPoint(int64_t job_id, const Transcription& of, const StartPoint& point);
   /// A per-job table's rows, numbered by `index_column` from 0.
   void WriteTable(const std::string& table, const char* index_column, int64_t job_id,
                   const NodeTable& rows);
@@ -132,6 +136,7 @@ class ResultsWriter {
   void FinishJob(int64_t job_id, const JobEnd& end);
   std::optional<double> StoredCost(int64_t job_id);  // the converged solution's J
   void WriteAttemptPoint(int64_t job_id, int attempt, const CaseResult& r);
+  void InsertNlpPoint(int64_t job_id, CollocationScheme scheme, int layout, const StartPoint& p);
   Database db_;
 };
 

@@ -18,6 +18,7 @@ cavopt_test(core_unit_tests
   core/cav_transcription_test.cpp
   core/nlp_structure_test.cpp
   core/trapezoidal_transcription_test.cpp
+  core/trapezoidal_staged_solve_test.cpp
   core/derived_outputs_test.cpp
   core/rk4_propagator_test.cpp
   core/ipopt_solver_test.cpp
@@ -49,6 +50,7 @@ cavopt_test(store_tests
   results_schema/record_io_test.cpp
   results_schema/read_only_mount_test.cpp
   results_schema/database_merge_test.cpp
+  results_schema/transcription_seam_test.cpp
 )
 target_link_libraries(store_tests PRIVATE cavopt_store)
 target_compile_definitions(store_tests PRIVATE

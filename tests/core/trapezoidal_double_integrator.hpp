@@ -95,6 +95,15 @@ class TrapezoidalDoubleIntegrator final : public Transcription {
       }
     }
   }
+  Eigen::MatrixXd ValuesAtNodes(const Eigen::VectorXd& z) const override {
+    Eigen::MatrixXd v(NumNodes(), 3);
+    for (int k = 0; k < NumNodes(); ++k)
+      for (int j = 0; j < 3; ++j) v(k, j) = z(Var(k, j));
+    return v;
+  }
+  double FinalTime(const Eigen::VectorXd& z) const override { return z(TfIndex()); }
+  /// Row of interval s's defect of x (i = 0) or v (i = 1).
+  int DefectRow(int s, int i) const { return 2 * s + i; }
   NlpBlockStructure BlockStructure() const override {
     NlpBlockStructure b;
     const int k = mesh_.NumSegments();
