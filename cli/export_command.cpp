@@ -40,7 +40,7 @@ int Run(const ExportArgs& a) {
       rows = ExportCsv(reader, o, std::cout);
     } else {
       // A failed export leaves an earlier file of that name as it was.
-      ReplaceFile(a.output, [&](std::ostream& f) { rows = ExportCsv(reader, o, f); });
+      ReplaceFile(a.output, [&](std::ostream& f) { rows = ExportCsv(reader, o, f); }, {a.db});
       std::cerr << "wrote " << rows << " rows to " << a.output << "\n";
     }
   } catch (const std::exception& e) {

@@ -79,8 +79,18 @@ std::string HtmlEscape(const std::string& s) {
 }
 }  // namespace
 
+// The data element's text: every '<' (only ever inside a JSON string) as
+// \u003c, so that neither "</script>" nor "<!--" (which with a later
+// "<script" keeps the element open: issue 33, item 5) can appear in it.
 std::string DataJson(const nlohmann::json& data) {
-  return ScriptSafe(data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
+  const std::string json = data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+  std::string out;
+  out.reserve(json.size() + json.size() / 100);
+  for (char ch : json) {
+    if (ch == '<') out += "\\u003c";
+    else out += ch;
+  }
+  return out;
 }
 
 std::string HtmlPage(const std::string& title, const std::string& data_json,
@@ -144,8 +154,8 @@ void WriteReport(const ReportOptions& options, const std::string& db_path, std::
 
 void WriteReport(const ReportOptions& options, const std::string& db_path,
                  const std::string& output_path, ReportSummary* summary) {
-  ReplaceFile(output_path,
-              [&](std::ostream& f) { WriteReport(options, db_path, f, summary); });
+  ReplaceFile(
+      output_path, [&](std::ostream& f) { WriteReport(options, db_path, f, summary); }, {db_path});
 }
 
 }  // namespace cavopt

@@ -51,6 +51,7 @@ cavopt_test(store_tests
   results_schema/read_only_mount_test.cpp
   results_schema/database_merge_test.cpp
   results_schema/transcription_seam_test.cpp
+  results_schema/replace_file_test.cpp
 )
 target_link_libraries(store_tests PRIVATE cavopt_store)
 target_compile_definitions(store_tests PRIVATE

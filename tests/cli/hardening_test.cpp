@@ -157,5 +157,24 @@ TEST(Hardening, ExportRefusesWhatItCannotDoBeforeWritingAnything) {
   EXPECT_EQ(Count(Database(db, Database::Mode::kReadOnly), "SELECT count(*) FROM job"), 1);
 }
 
+// issue 33, item 1: `-o` naming the results database (or a file of it) is
+// refused, and the database is left as it was, byte for byte.
+TEST(Hardening, ReportAndExportNeverWriteOverTheirDatabase) {
+  TempDir dir;
+  const std::string db = dir.File("t.db");
+  ASSERT_EQ(RunCavopt("solve --nodes 25 --tol 1e-6 --quiet --db " + db).rc, 0);
+  const std::string before = Bytes(db);
+  for (const std::string& out : {db, db + "-wal", db + "-shm", db + ".lock"}) {
+    for (const std::string& cmd : {"report --db " + db + " -o " + out,
+                                   "export --db " + db + " --what summary -o " + out}) {
+      const auto r = RunCavopt(cmd);
+      EXPECT_EQ(r.rc, 2) << cmd << "\n" << r.out;
+      EXPECT_NE(r.out.find("input database"), std::string::npos) << cmd << "\n" << r.out;
+    }
+  }
+  EXPECT_EQ(Bytes(db), before);
+  EXPECT_EQ(Count(Database(db, Database::Mode::kReadOnly), "SELECT count(*) FROM solution"), 1);
+}
+
 }  // namespace
 }  // namespace cavopt

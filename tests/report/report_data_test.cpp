@@ -73,6 +73,24 @@ TEST(HtmlPage, NothingInTheDataEndsAScriptEarly) {
   EXPECT_NE(page.find("default-src 'none'"), std::string::npos);
 }
 
+// "<!--" then "<script" inside a script element puts the HTML parser in
+// its double-escaped state, where the element's own "</script>" no longer
+// ends it: the page stayed at "Loading the report..." (issue 33, item 5).
+TEST(HtmlPage, NoCommentOpenerOrScriptTagInTheData) {
+  const nlohmann::json data = {{"description", "a <!--<script> b"}, {"x", "<!-- c"}};
+  const std::string json = DataJson(data);
+  EXPECT_EQ(json.find('<'), std::string::npos) << json;
+  EXPECT_EQ(nlohmann::json::parse(json), data);
+  const std::string page = HtmlPage("t", json, "");
+  const size_t open = page.find("<script id=\"cavopt-data\"");
+  ASSERT_NE(open, std::string::npos);
+  const size_t body = page.find('>', open) + 1, close = page.find("</script>", body);
+  const std::string element = page.substr(body, close - body);
+  EXPECT_EQ(element.find("<!--"), std::string::npos);
+  EXPECT_EQ(element.find("<script"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(element), data);
+}
+
 TEST(ReportData, OneRowPerCaseAndTheFailuresWithTheirLogs) {
   TempDir dir;
   const std::string db = dir.File("r.db");
