@@ -1,6 +1,8 @@
 #include "report/study_section.hpp"
 
 #include <filesystem>
+#include <optional>
+#include <regex>
 #include <set>
 #include <vector>
 
@@ -167,6 +169,27 @@ nlohmann::json CaseTable(const Database& db, int64_t study_id, const nlohmann::j
   return QueryTable(db, sql, {study_id});
 }
 
+namespace {
+// The file an attempt's stored log path names, if it is one of this
+// database's logs (issue 33, item 6: a crafted or merged row named
+// /etc/passwd): relative, inside the database's folder once every link is
+// resolved, and named as the sweep names its logs.
+std::optional<std::string> OwnLog(const std::string& folder, const std::string& relative) {
+  namespace fs = std::filesystem;
+  static const std::regex kLogName(R"(job-[0-9]+-attempt-[0-9]+\.ipopt\.log)");
+  const fs::path rel(relative);
+  if (rel.empty() || rel.is_absolute() || !std::regex_match(rel.filename().string(), kLogName))
+    return std::nullopt;
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(fs::absolute(folder), ec);
+  const fs::path file = fs::weakly_canonical(fs::absolute(folder) / rel, ec);
+  if (ec) return std::nullopt;
+  const fs::path inside = file.lexically_relative(root);
+  if (inside.empty() || *inside.begin() == "..") return std::nullopt;
+  return file.string();
+}
+}  // namespace
+
 nlohmann::json FailedCases(const Database& db, int64_t study_id, const StudySectionOptions& options) {
   nlohmann::json failed = QueryTable(db,
       "SELECT j.job_id, j.label, j.status, j.failure_reason, s.status AS solve_status,"
@@ -188,9 +211,9 @@ nlohmann::json FailedCases(const Database& db, int64_t study_id, const StudySect
     for (auto a = attempts.rbegin(); a != attempts.rend(); ++a) {
       if (!(*a)[7].is_string()) continue;  // columns as selected: 0 attempt, 7 ipopt_log
       const std::string relative = (*a)[7].get<std::string>();
-      const std::string path = (std::filesystem::path(options.log_folder) / relative).string();
+      const std::optional<std::string> path = OwnLog(options.log_folder, relative);
       bool found = false;
-      const std::string text = LogExcerpt(path, options.max_log_lines, &found);
+      const std::string text = path ? LogExcerpt(*path, options.max_log_lines, &found) : "";
       f["log"] = {{"attempt", (*a)[0]}, {"file", relative}, {"found", found}, {"tail", text},
                   {"lines", options.max_log_lines}};
       break;

@@ -101,7 +101,9 @@ TEST(ReportData, OneRowPerCaseAndTheFailuresWithTheirLogs) {
   std::string why;
   ASSERT_TRUE(failed.Set("q_min_kpa", 20.0, &why)) << why;
   ASSERT_TRUE(pending.Set("q_min_kpa", 25.0, &why)) << why;
-  WriteLines(dir.File("b.log"), 100);
+  std::filesystem::create_directories(dir.File("r.db.logs"));
+  WriteLines(dir.File("r.db.logs/job-2-attempt-1.ipopt.log"), 100);
+  WriteLines(dir.File("job-2-attempt-2.ipopt.log.secret"), 100);
   {
     ResultsWriter w(db);
     const int64_t study = w.AddStudy({"s", "a study", "s.toml", "[study]\nname = \"s\"\n"});
@@ -111,7 +113,7 @@ TEST(ReportData, OneRowPerCaseAndTheFailuresWithTheirLogs) {
     w.LinkJob(study, c, 2);
     const int first = w.BeginAttempt(a, std::nullopt, "");
     w.RecordResult(a, solved.spec, solved.result, std::nullopt, first);
-    const int attempt = w.BeginAttempt(b, std::nullopt, "b.log");
+    const int attempt = w.BeginAttempt(b, std::nullopt, "r.db.logs/job-2-attempt-1.ipopt.log");
     w.EndAttempt(b, attempt, AttemptOutcome::kNotConverged, "not converged: max_iterations", 3, 0.1);
     w.RecordFailure(b, "not converged: max_iterations");
   }
@@ -165,6 +167,25 @@ TEST(ReportData, OneRowPerCaseAndTheFailuresWithTheirLogs) {
   EXPECT_EQ(t["t_s"].size(), 25u);
   EXPECT_NEAR(t["altitude_km"][0].get<double>(), 37.0, 1e-3);
   EXPECT_FALSE(d["trajectories"].contains("2"));
+
+  std::filesystem::create_symlink("/etc/passwd", dir.File("r.db.logs/job-2-attempt-3.ipopt.log"));
+  std::ofstream(dir.File("../job-2-attempt-1.ipopt.log")) << "outside\n";
+  // A log path that leaves the database's folder, or names a file that is
+  // not a log, is not read (issue 33, item 6).
+  for (const std::string& crafted :
+       {std::string("/etc/passwd"), std::string("../../../../etc/passwd"),
+        std::string("job-2-attempt-2.ipopt.log.secret"), std::string("/etc/job-1-attempt-1.ipopt.log"),
+        std::string("../job-2-attempt-1.ipopt.log"), std::string("r.db.logs/job-2-attempt-3.ipopt.log")}) {
+    {
+      Database wdb(db);
+      wdb.Prepare("UPDATE attempt SET ipopt_log = ? WHERE job_id = 2").Bind(1, crafted).Run();
+    }
+    const nlohmann::json again = ReportData(ResultsReader(db), o, &counts);
+    const nlohmann::json& log = again["studies"][0]["failures"][0]["log"];
+    EXPECT_FALSE(log["found"].get<bool>()) << crafted;
+    EXPECT_EQ(log["tail"], "") << crafted;
+  }
+  std::filesystem::remove(dir.File("../job-2-attempt-1.ipopt.log"));
 
   o.study = "nosuch";
   EXPECT_THROW(ReportData(reader, o, &counts), std::runtime_error);
