@@ -427,12 +427,11 @@ bool ParseSweep(const Context& cx, const toml::value& block, Block* out) {
 }
 
 
-bool LoadStudy(const std::string& path, std::vector<std::string>* chain, StudyDefinition* study,
-               std::vector<StudyError>* errors);
-
-bool ParseStudy(const std::string& text, const std::string& path, std::vector<std::string>* chain,
-                StudyDefinition* study, std::vector<StudyError>* errors) {
-  const Context cx(path, errors, text);
+// The text's bounds, checked before the TOML parser sees it: the length of
+// each line and the depth of nesting. False after reporting.
+bool WithinTextLimits(const Context& cx, const std::string& text) {
+  const std::string& path = cx.file;
+  std::vector<StudyError>* errors = cx.errors;
   for (size_t i = 1; i < cx.line_starts.size() + 1; ++i) {
     const size_t begin = cx.line_starts[i - 1];
     const size_t end = i < cx.line_starts.size() ? cx.line_starts[i] : text.size();
@@ -449,154 +448,176 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
                                            std::to_string(StudyLimits::kMaxNesting)});
     return false;
   }
-  toml::value root;
+  return true;
+}
+
+// The text as TOML into *root; false after reporting a syntax error.
+bool ParseToml(const std::string& text, const std::string& path, toml::value* root,
+               std::vector<StudyError>* errors) {
   try {
     std::istringstream in(text);
-    root = toml::parse(in, path);
+    *root = toml::parse(in, path);
   } catch (const toml::syntax_error& e) {
     // toml11's message already names the file and line.
     errors->push_back({path, static_cast<int>(e.location().line()), "", e.what()});
     return false;
   }
-  StudyDefinition s;
-  s.file_path = path;
-  s.file_text = text;
-  bool have_study = false;
-  std::vector<Block> blocks;
-  std::vector<std::pair<std::string, int>> includes;
-  int base_line = 0;
-  for (const auto& [key, v] : Ordered(root)) {
-    if (key == "study") {
-      have_study = true;
-      if (!v->is_table()) {
-        cx.Error(*v, "study", "must be a table");
+  return true;
+}
+
+// The files a [study] table includes, with the line each is named on.
+using Includes = std::vector<std::pair<std::string, int>>;
+
+// [study] include = [ "file", ... ].
+void ParseIncludes(const Context& cx, const toml::value& x, Includes* includes) {
+  if (!x.is_array()) {
+    cx.Error(x, "study.include", "must be a list of study files");
+    return;
+  }
+  for (const toml::value& f : x.as_array()) {
+    if (!f.is_string()) {
+      cx.Error(f, "study.include", "must be a list of file names");
+      continue;
+    }
+    includes->push_back({f.as_string(), cx.Line(f)});
+  }
+}
+
+// [study] name, description or seeding (key k), the keys that take a string.
+void ParseStudyString(const Context& cx, const std::string& k, const toml::value& x,
+                      StudyDefinition* s) {
+  if (!x.is_string()) {
+    cx.Error(x, "study." + k, "must be a string");
+    return;
+  }
+  const std::string str = x.as_string();
+  if (k == "name") {
+    if (!IsStudyName(str))
+      cx.Error(x, "study.name",
+               "must be 1 to " + std::to_string(StudyLimits::kMaxNameLength) +
+                   " letters, digits, _ or - (is \"" +
+                   (str.size() > 80 ? str.substr(0, 80) + "...\", " +
+                                          std::to_string(str.size()) + " characters"
+                                    : str + "\"") + ")");
+    s->name = str;
+  } else if (k == "description") {
+    s->description = str;
+  } else if (str == "nearest" || str == "cold") {
+    s->seeding = str == "cold" ? SeedingMode::kCold : SeedingMode::kNearest;
+  } else {
+    cx.Error(x, "study.seeding", "must be \"nearest\" or \"cold\" (is \"" + str + "\")");
+  }
+}
+
+// [study] extra_starts = [ "start", ... ]: guess variants, each kept once.
+void ParseExtraStarts(const Context& cx, const toml::value& x, SearchPolicy* search) {
+  search->extra_starts.clear();
+  if (!x.is_array()) {
+    cx.Error(x, "study.extra_starts", "must be a list of start names");
+    return;
+  }
+  for (const toml::value& f : x.as_array()) {
+    GuessOptions g;
+    if (!f.is_string() || !ApplyGuessVariant(f.as_string(), &g)) {
+      std::string names;
+      for (const std::string& n : GuessVariantNames()) names += (names.empty() ? "" : ", ") + n;
+      cx.Error(f, "study.extra_starts", "each start must be one of " + names);
+      continue;
+    }
+    if (std::find(search->extra_starts.begin(), search->extra_starts.end(), f.as_string()) ==
+        search->extra_starts.end())
+      search->extra_starts.push_back(f.as_string());
+  }
+}
+
+// The [study] table into *s, its includes into *includes; each bad key is
+// reported and left at its default.
+void ParseStudyTable(const Context& cx, const toml::value& v, StudyDefinition* s,
+                     Includes* includes) {
+  if (!v.is_table()) {
+    cx.Error(v, "study", "must be a table");
+    return;
+  }
+  for (const auto& [k, x] : Ordered(v)) {
+    if (k == "include") {
+      ParseIncludes(cx, *x, includes);
+    } else if (k == "name" || k == "description" || k == "seeding") {
+      ParseStudyString(cx, k, *x, s);
+    } else if (k == "extra_starts") {
+      ParseExtraStarts(cx, *x, &s->search);
+    } else if (k == "polish_passes") {
+      if (!x->is_integer() || !kPolishPasses.Holds(double(x->as_integer()))) {
+        cx.Error(*x, "study.polish_passes", "must be an integer in " + kPolishPasses.Text());
         continue;
       }
-      for (const auto& [k, x] : Ordered(*v)) {
-        if (k == "include") {
-          if (!x->is_array()) {
-            cx.Error(*x, "study.include", "must be a list of study files");
-            continue;
-          }
-          for (const toml::value& f : x->as_array()) {
-            if (!f.is_string()) {
-              cx.Error(f, "study.include", "must be a list of file names");
-              continue;
-            }
-            includes.push_back({f.as_string(), cx.Line(f)});
-          }
-        } else if (k == "name" || k == "description" || k == "seeding") {
-          if (!x->is_string()) {
-            cx.Error(*x, "study." + k, "must be a string");
-            continue;
-          }
-          const std::string str = x->as_string();
-          if (k == "name") {
-            if (!IsStudyName(str))
-              cx.Error(*x, "study.name",
-                       "must be 1 to " + std::to_string(StudyLimits::kMaxNameLength) +
-                           " letters, digits, _ or - (is \"" +
-                           (str.size() > 80 ? str.substr(0, 80) + "...\", " +
-                                                  std::to_string(str.size()) + " characters"
-                                            : str + "\"") + ")");
-            s.name = str;
-          } else if (k == "description") {
-            s.description = str;
-          } else if (str == "nearest" || str == "cold") {
-            s.seeding = str == "cold" ? SeedingMode::kCold : SeedingMode::kNearest;
-          } else {
-            cx.Error(*x, "study.seeding", "must be \"nearest\" or \"cold\" (is \"" + str + "\")");
-          }
-        } else if (k == "extra_starts") {
-          s.search.extra_starts.clear();
-          if (!x->is_array()) {
-            cx.Error(*x, "study.extra_starts", "must be a list of start names");
-            continue;
-          }
-          for (const toml::value& f : x->as_array()) {
-            GuessOptions g;
-            if (!f.is_string() || !ApplyGuessVariant(f.as_string(), &g)) {
-              std::string names;
-              for (const std::string& n : GuessVariantNames()) names += (names.empty() ? "" : ", ") + n;
-              cx.Error(f, "study.extra_starts", "each start must be one of " + names);
-              continue;
-            }
-            if (std::find(s.search.extra_starts.begin(), s.search.extra_starts.end(), f.as_string()) ==
-                s.search.extra_starts.end())
-              s.search.extra_starts.push_back(f.as_string());
-          }
-        } else if (k == "polish_passes") {
-          if (!x->is_integer() || !kPolishPasses.Holds(double(x->as_integer()))) {
-            cx.Error(*x, "study.polish_passes", "must be an integer in " + kPolishPasses.Text());
-            continue;
-          }
-          s.search.polish_passes = static_cast<int>(x->as_integer());
-        } else if (k == "plan_width") {
-          if (!x->is_integer() || !kPlanWidth.Holds(double(x->as_integer()))) {
-            cx.Error(*x, "study.plan_width", "must be an integer in " + kPlanWidth.Text());
-            continue;
-          }
-          s.search.plan_width = static_cast<int>(x->as_integer());
-        } else if (k == "seed_perturbation") {
-          const double e = x->is_floating() ? x->as_floating()
-                           : x->is_integer() ? double(x->as_integer()) : -1.0;
-          if (!kSeedPerturbation.Holds(e)) {
-            cx.Error(*x, "study.seed_perturbation", "must be a number in " + kSeedPerturbation.Text());
-            continue;
-          }
-          s.search.seed_perturbation = e;
-        } else {
-          cx.Error(*x, "study." + k,
-                   "unknown key (name, description, seeding, extra_starts, polish_passes,"
-                   " plan_width, seed_perturbation, include)");
-        }
-      }
-    } else if (key == "base") {
-      if (!v->is_table()) {
-        cx.Error(*v, "base", "must be a table of case parameters");
+      s->search.polish_passes = static_cast<int>(x->as_integer());
+    } else if (k == "plan_width") {
+      if (!x->is_integer() || !kPlanWidth.Holds(double(x->as_integer()))) {
+        cx.Error(*x, "study.plan_width", "must be an integer in " + kPlanWidth.Text());
         continue;
       }
-      base_line = cx.Line(*v);
-      for (const auto& [k, x] : Ordered(*v)) {
-        ParamValue p;
-        std::string why;
-        if (ToParamValue(cx, k, *x, &p)) s.base.Set(k, p, &why);
-      }
-    } else if (key == "sweep") {
-      if (!v->is_array()) {
-        cx.Error(*v, "sweep", "write sweep blocks as [[sweep]]");
+      s->search.plan_width = static_cast<int>(x->as_integer());
+    } else if (k == "seed_perturbation") {
+      const double e = x->is_floating() ? x->as_floating()
+                       : x->is_integer() ? double(x->as_integer()) : -1.0;
+      if (!kSeedPerturbation.Holds(e)) {
+        cx.Error(*x, "study.seed_perturbation", "must be a number in " + kSeedPerturbation.Text());
         continue;
       }
-      for (const toml::value& b : v->as_array()) {
-        Block block;
-        if (ParseSweep(cx, b, &block)) blocks.push_back(std::move(block));
-      }
+      s->search.seed_perturbation = e;
     } else {
-      cx.Error(*v, key, "unknown key or table (study, base, sweep)");
+      cx.Error(*x, "study." + k,
+               "unknown key (name, description, seeding, extra_starts, polish_passes,"
+               " plan_width, seed_perturbation, include)");
     }
   }
-  if (!have_study || s.name.empty())
-    errors->push_back({path, 1, "study.name", "a study needs [study] name = \"...\""});
+}
 
-  // Expand even after errors (bad values were left at their defaults), so
-  // that problems of the cases themselves are reported in the same pass.
-  std::string why, base_why;
-  if (!s.base.IsValid(&base_why)) {
-    const auto [key, message] = SplitWhy(base_why);
-    errors->push_back({path, base_line, key, "base case: " + message});
+// The [base] table into *base (each bad value reported and left out), and
+// its line into *line.
+void ParseBase(const Context& cx, const toml::value& v, CaseSpec* base, int* line) {
+  if (!v.is_table()) {
+    cx.Error(v, "base", "must be a table of case parameters");
+    return;
   }
-  const bool cold = s.seeding == SeedingMode::kCold;
-  if (blocks.empty() && includes.empty())
-    s.entries.push_back({s.base, base_line, cold, s.search.extra_starts});
+  *line = cx.Line(v);
+  for (const auto& [k, x] : Ordered(v)) {
+    ParamValue p;
+    std::string why;
+    if (ToParamValue(cx, k, *x, &p)) base->Set(k, p, &why);
+  }
+}
+
+// The [[sweep]] blocks, appended to *blocks; a bad block is reported and left out.
+void ParseSweeps(const Context& cx, const toml::value& v, std::vector<Block>* blocks) {
+  if (!v.is_array()) {
+    cx.Error(v, "sweep", "write sweep blocks as [[sweep]]");
+    return;
+  }
+  for (const toml::value& b : v.as_array()) {
+    Block block;
+    if (ParseSweep(cx, b, &block)) blocks->push_back(std::move(block));
+  }
+}
+
+// The blocks' cases, each the base with a block's overrides, appended to
+// s->entries in file order; a case made invalid by an override is reported at
+// that override's line, one made invalid by the base (`base_why`) not again.
+// False if there are too many cases to expand.
+bool ExpandBlocks(const std::string& path, const std::vector<Block>& blocks,
+                  const std::string& base_why, StudyDefinition* s,
+                  std::vector<StudyError>* errors) {
+  const bool cold = s->seeding == SeedingMode::kCold;
   size_t total = 0;
   for (const Block& b : blocks) total += b.cases.size();
   if (total > StudyLimits::kMaxCases) {
     errors->push_back({path, 1, "sweep", "the study " + TooManyCases(double(total))});
     return false;
   }
+  std::string why;
   for (const Block& b : blocks)
     for (const Overrides& o : b.cases) {
-      StudyCase c{s.base, b.line, cold, s.search.extra_starts};
+      StudyCase c{s->base, b.line, cold, s->search.extra_starts};
       for (const Override& x : o) c.spec.Set(x.key, x.value, &why);
       if (!c.spec.IsValid(&why)) {
         if (why == base_why) continue;  // reported once, for the base
@@ -608,8 +629,21 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
         if (errors->empty() || errors->back().ToString() != e.ToString()) errors->push_back(e);
         continue;
       }
-      s.entries.push_back(std::move(c));
+      s->entries.push_back(std::move(c));
     }
+  return true;
+}
+
+bool LoadStudy(const std::string& path, std::vector<std::string>* chain, StudyDefinition* study,
+               std::vector<StudyError>* errors);
+
+// Each included file loaded (relative to the including one, `path`) and its
+// cases appended to s->entries, it and its own included studies to
+// s->included; an include that loops, nests too deep, fails or brings too
+// many cases is reported and left out.
+void IncludeStudies(const std::string& path, const Includes& includes,
+                    std::vector<std::string>* chain, StudyDefinition* s,
+                    std::vector<StudyError>* errors) {
   for (const auto& [file, line] : includes) {
     const std::string inc =
         (std::filesystem::path(path).parent_path() / file).lexically_normal().string();
@@ -632,17 +666,58 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
       errors->insert(errors->end(), part_errors.begin(), part_errors.end());
       continue;
     }
-    if (s.entries.size() + part.entries.size() > StudyLimits::kMaxCases) {
+    if (s->entries.size() + part.entries.size() > StudyLimits::kMaxCases) {
       errors->push_back({path, line, "study.include",
                          "with \"" + file + "\" the study " +
-                             TooManyCases(double(s.entries.size() + part.entries.size()))});
+                             TooManyCases(double(s->entries.size() + part.entries.size()))});
       continue;
     }
-    s.entries.insert(s.entries.end(), part.entries.begin(), part.entries.end());
-    for (StudyDefinition& sub : part.included) s.included.push_back(std::move(sub));
+    s->entries.insert(s->entries.end(), part.entries.begin(), part.entries.end());
+    for (StudyDefinition& sub : part.included) s->included.push_back(std::move(sub));
     part.included.clear();
-    s.included.push_back(std::move(part));
+    s->included.push_back(std::move(part));
   }
+}
+
+bool ParseStudy(const std::string& text, const std::string& path, std::vector<std::string>* chain,
+                StudyDefinition* study, std::vector<StudyError>* errors) {
+  const Context cx(path, errors, text);
+  if (!WithinTextLimits(cx, text)) return false;
+  toml::value root;
+  if (!ParseToml(text, path, &root, errors)) return false;
+  StudyDefinition s;
+  s.file_path = path;
+  s.file_text = text;
+  bool have_study = false;
+  std::vector<Block> blocks;
+  Includes includes;
+  int base_line = 0;
+  for (const auto& [key, v] : Ordered(root)) {
+    if (key == "study") {
+      have_study = true;
+      ParseStudyTable(cx, *v, &s, &includes);
+    } else if (key == "base") {
+      ParseBase(cx, *v, &s.base, &base_line);
+    } else if (key == "sweep") {
+      ParseSweeps(cx, *v, &blocks);
+    } else {
+      cx.Error(*v, key, "unknown key or table (study, base, sweep)");
+    }
+  }
+  if (!have_study || s.name.empty())
+    errors->push_back({path, 1, "study.name", "a study needs [study] name = \"...\""});
+
+  // Expand even after errors (bad values were left at their defaults), so
+  // that problems of the cases themselves are reported in the same pass.
+  std::string base_why;
+  if (!s.base.IsValid(&base_why)) {
+    const auto [key, message] = SplitWhy(base_why);
+    errors->push_back({path, base_line, key, "base case: " + message});
+  }
+  if (blocks.empty() && includes.empty())
+    s.entries.push_back({s.base, base_line, s.seeding == SeedingMode::kCold, s.search.extra_starts});
+  if (!ExpandBlocks(path, blocks, base_why, &s, errors)) return false;
+  IncludeStudies(path, includes, chain, &s, errors);
   if (!errors->empty()) return false;
   *study = std::move(s);
   return true;
