@@ -159,9 +159,190 @@ std::string GuidanceResult::Report(double cycle_s) const {
 }
 
 namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// The plan being flown: its trajectory in its own time, when it started (true
+// time), and the last converged solve's multipliers. Those seed the next
+// re-solve as they are (with the shifted primal of ResolveStart): the grid and
+// rows are the same each cycle, and the plan moves by one cycle in ~700 s.
+struct FlownPlan {
+  LglTrajectory trajectory;
+  double t0 = 0.0;
+  StartPoint duals;
+};
+
+// What the flight flew: the true trajectory at every step, and its last leg
+// (the one that ended it).
+struct Flown {
+  std::vector<double> ts;
+  std::vector<NodeVector> vs;
+  PropagationResult leg;
+};
+
+// The plan before launch: the mission as specified, from the program's guess
+// unless the caller has it already (on the re-solves' mesh, or on any mesh
+// when the solver's is adaptive).
+CaseResult InitialPlan(const GuidanceSimulation::Options& o, const CavParameters& nominal,
+                       const CaseResult* given, const Mesh& resolve_mesh) {
+  CaseSolver::Options initial_options = o.solver;
+  initial_options.verify = false;
+  const bool adaptive = o.solver.mesh.kind == MeshOptions::Kind::kAdaptive;
+  if (given && (adaptive || given->mesh == resolve_mesh)) return *given;
+  return SolveCase(initial_options, nominal, o.nodes);
+}
+
+// The initial plan's multipliers, moved onto the re-solves' mesh when it was
+// solved on another.
+StartPoint InitialDuals(const CavParameters& nominal, const CaseResult& initial,
+                        const Mesh& resolve_mesh) {
+  StartPoint duals{Eigen::VectorXd(), initial.summary.lambda, initial.summary.z_lo,
+                   initial.summary.z_up};
+  if (!(initial.mesh == resolve_mesh) && initial.summary.IsSolutionUsable() && duals.HasMultipliers()) {
+    const StartPoint moved = TransferSolution(CavTranscription(nominal, initial.mesh),
+                                              StartPoint{initial.summary.x, duals.lambda,
+                                                         duals.z_lo, duals.z_up},
+                                              CavTranscription(nominal, resolve_mesh));
+    duals = StartPoint{Eigen::VectorXd(), moved.lambda, moved.z_lo, moved.z_up};
+  }
+  return duals;
+}
+
+// A re-solve's solver options: the fixed mesh, no verification, and its
+// budget. A plan that arrives after its budget is of no use in flight: Ipopt
+// gets what is left of it after the seed was built (wall clock), `*spent`.
+CaseSolver::Options ResolveOptions(const GuidanceSimulation::Options& o, double budget,
+                                   Clock::time_point t_solve, double* spent) {
+  CaseSolver::Options ro = o.solver;
+  ro.verify = false;
+  ro.mesh.kind = MeshOptions::Kind::kFixed;
+  const auto launch = Clock::now();
+  *spent = std::chrono::duration<double>(launch - t_solve).count();
+  ro.ipopt.max_wall_seconds = std::max(budget - *spent, 1e-3);
+  if (o.max_solve_seconds > 0)
+    ro.ipopt.max_hessian_perturbation =
+        std::min(ro.ipopt.max_hessian_perturbation, o.budget_max_hessian_perturbation);
+  return ro;
+}
+
+// The re-solve of cycle `cycle` from the true state x at time t, alpha and
+// sigma held (spec §10), warm-started from the plan being flown. One that
+// converged in time becomes the plan (*replaced is then set). Returns the
+// cycle's record.
+GuidanceCycle Resolve(const GuidanceSimulation::Options& o, const CavParameters& nominal,
+                      const Mesh& resolve_mesh, DeadlineRunner& runner, int cycle, double t,
+                      const State<double>& x, FlownPlan* plan, bool* replaced) {
+  const auto t_solve = Clock::now();
+  const CavParameters p = ResolveParameters(nominal, x, o.speed_window_mps);
+  GuidanceCycle c;
+  c.index = cycle;
+  c.t_s = t;
+  c.state = x;
+  std::string invalid;
+  if (!p.IsValid(&invalid)) {
+    c.status = SolveStatus::kInvalidInput;
+    c.solve_seconds = std::chrono::duration<double>(Clock::now() - t_solve).count();
+    return c;
+  }
+  StartPoint start = ResolveStart(p, resolve_mesh, plan->trajectory, t - plan->t0, plan->duals);
+  if (!o.warm_duals) start.lambda = start.z_lo = start.z_up = Eigen::VectorXd();
+  CaseSeed seed{p, resolve_mesh, std::move(start)};
+  const double budget = o.max_solve_seconds > 0 ? o.max_solve_seconds : o.cycle_s;
+  double spent = 0.0;
+  CaseSolver::Options ro = ResolveOptions(o, budget, t_solve, &spent);
+  // The budget is also a hard deadline: a re-solve still running then is
+  // abandoned (the vehicle keeps its plan) however far into an iteration.
+  const DeadlineRun<CaseResult> run = runner.Run(
+      t_solve + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(budget)),
+      [&](std::stop_token stop) {
+        ro.ipopt.stop = std::move(stop);
+        return SolveCase(ro, p, o.nodes, &seed);
+      });
+  const CaseResult& r = run.value;
+  c.status = run.in_time ? r.summary.status : SolveStatus::kAbandoned;
+  c.iterations = r.TotalIterations();
+  // What the vehicle waited: the seed, then the solve or the deadline (not
+  // the abandoned solve's run to its next iteration's end).
+  c.solve_seconds = spent + run.waited_seconds;
+  if (run.in_time && r.Converged() && r.trajectory) {
+    plan->trajectory = *r.trajectory;
+    plan->duals = StartPoint{Eigen::VectorXd(), r.summary.lambda, r.summary.z_lo, r.summary.z_up};
+    plan->t0 = t;
+    c.predicted_tf_s = t + plan->trajectory.FinalTime();
+    *replaced = true;
+  }
+  return c;
+}
+
+// Flies the plan from its first node, one cycle at a time, re-solving at the
+// end of each while the loop is closed; open loop to impact once it is not
+// (a re-solve failed more than o.resolve_retries times in a row, or less than
+// a cycle is left). Each cycle is recorded in g->cycles.
+Flown FlyCycles(const GuidanceSimulation::Options& o, const CavParameters& nominal,
+                const Mesh& resolve_mesh, bool closed, FlownPlan* plan, GuidanceResult* g) {
+  const double min_remaining = o.min_remaining_s < 0 ? o.cycle_s : o.min_remaining_s;
+  PropagationOptions env;
+  env.step = o.step_s;
+  env.sample_interval = o.step_s;
+  env.dispersion = o.dispersion;
+
+  State<double> x{};
+  const NodeVector n0 = plan->trajectory.Node(0);
+  for (int i = 0; i < kStateDim; ++i) x[i] = n0(i);
+  double t = 0.0;
+  int failures_in_a_row = 0;
+  Flown flown;
+  DeadlineRunner runner;  // the re-solves' thread
+  for (int cycle = 1;; ++cycle) {
+    if (!closed || plan->t0 + plan->trajectory.FinalTime() - t < min_remaining) {
+      env.max_time = o.max_time_s;  // open loop to impact
+      flown.leg =
+          PropagateToImpact(nominal, x, t, PlanControl(nominal, plan->trajectory, plan->t0), env);
+      Append(flown.leg, &flown.ts, &flown.vs);
+      break;
+    }
+    env.max_time = t + o.cycle_s;
+    flown.leg =
+        PropagateToImpact(nominal, x, t, PlanControl(nominal, plan->trajectory, plan->t0), env);
+    Append(flown.leg, &flown.ts, &flown.vs);
+    if (flown.leg.impacted) break;
+    t = flown.leg.impact_time;  // the end of the cycle
+    x = flown.leg.final_state;
+    // Less than a cycle left: no more re-solves, the plan is flown to impact.
+    if (plan->t0 + plan->trajectory.FinalTime() - t < min_remaining) {
+      closed = false;
+      continue;
+    }
+    bool replaced = false;
+    const GuidanceCycle c = Resolve(o, nominal, resolve_mesh, runner, cycle, t, x, plan, &replaced);
+    if (replaced) g->t_closed_loop_s = t;
+    else closed = ++failures_in_a_row <= o.resolve_retries;
+    if (c.status == SolveStatus::kConverged) failures_in_a_row = 0;
+    g->cycles.push_back(c);
+  }
+  return flown;
+}
+
+// Where and when the flight ended, against the target and the last plan.
+void RecordImpact(const CavParameters& nominal, const PropagationResult& leg,
+                  const FlownPlan& plan, GuidanceResult* g) {
+  g->impacted = leg.impacted;
+  g->impact_time_s = leg.impact_time;
+  g->impact_state = leg.final_state;
+  const Eigen::Vector3d r(leg.final_state[kX], leg.final_state[kY], leg.final_state[kZ]);
+  const Eigen::Vector3d v(leg.final_state[kVx], leg.final_state[kVy], leg.final_state[kVz]);
+  g->e_pos_m = (r - nominal.rf).norm();
+  g->e_speed_mps = std::abs(v.norm() - nominal.speed_f);
+  const TrackFrame frame(nominal.r0, nominal.v0, nominal.model.re);
+  g->downtrack_miss_km = (frame.DowntrackM(r) - frame.DowntrackM(nominal.rf)) / 1e3;
+  g->crosstrack_miss_km = (frame.SignedCrosstrackM(r) - frame.SignedCrosstrackM(nominal.rf)) / 1e3;
+  g->predicted_tf_s = plan.t0 + plan.trajectory.FinalTime();
+  g->dtf_s = g->impact_time_s - g->predicted_tf_s;
+  g->t_open_loop_s = g->impact_time_s - g->t_closed_loop_s;
+}
+
 GuidanceResult FlyUnguarded(const GuidanceSimulation::Options& o, const CavParameters& nominal,
                             const CaseResult* initial_plan) {
-  using Clock = std::chrono::steady_clock;
   GuidanceResult g;
   std::string why;
   if (!o.IsValid(&why) || !nominal.IsValid(&why)) {
@@ -169,17 +350,11 @@ GuidanceResult FlyUnguarded(const GuidanceSimulation::Options& o, const CavParam
     return g;
   }
 
-  // The plan before launch: the mission as specified, from the program's
-  // guess unless the caller has it already.
-  CaseSolver::Options initial_options = o.solver;
-  initial_options.verify = false;
   // Re-solves run on the fixed mesh of o.nodes and solver.mesh.segments: a
   // refinement loop per cycle would not fit the cycle, and the remaining
   // flight shrinks under any mesh refined for the whole of it.
   const Mesh resolve_mesh = StartingMesh(o.solver.mesh, o.nodes);
-  const bool adaptive = o.solver.mesh.kind == MeshOptions::Kind::kAdaptive;
-  if (initial_plan && (adaptive || initial_plan->mesh == resolve_mesh)) g.initial = *initial_plan;
-  else g.initial = SolveCase(initial_options, nominal, o.nodes);
+  g.initial = InitialPlan(o, nominal, initial_plan, resolve_mesh);
   const CaseResult& initial = *g.initial;
   g.initial_converged = initial.Converged();
   g.initial_solve_seconds = initial.total_seconds;
@@ -190,131 +365,18 @@ GuidanceResult FlyUnguarded(const GuidanceSimulation::Options& o, const CavParam
   }
   g.initial_tf_s = initial.trajectory->FinalTime();
 
-  LglTrajectory plan = *initial.trajectory;
-  // The last converged solve's multipliers: same grid and rows each cycle,
-  // and the plan moves by one cycle in ~700 s, so they seed the next solve
-  // as they are (with the shifted primal below).
-  StartPoint duals{Eigen::VectorXd(), initial.summary.lambda, initial.summary.z_lo,
-                   initial.summary.z_up};
-  if (!(initial.mesh == resolve_mesh) && initial.summary.IsSolutionUsable() && duals.HasMultipliers()) {
-    const StartPoint moved = TransferSolution(CavTranscription(nominal, initial.mesh),
-                                              StartPoint{initial.summary.x, duals.lambda,
-                                                         duals.z_lo, duals.z_up},
-                                              CavTranscription(nominal, resolve_mesh));
-    duals = StartPoint{Eigen::VectorXd(), moved.lambda, moved.z_lo, moved.z_up};
-  }
-  double plan_t0 = 0.0;
-  const double min_remaining = o.min_remaining_s < 0 ? o.cycle_s : o.min_remaining_s;
-  PropagationOptions env;
-  env.step = o.step_s;
-  env.sample_interval = o.step_s;
-  env.dispersion = o.dispersion;
+  FlownPlan plan{*initial.trajectory, 0.0, InitialDuals(nominal, initial, resolve_mesh)};
+  Flown flown = FlyCycles(o, nominal, resolve_mesh, initial.Converged(), &plan, &g);
 
-  State<double> x{};
-  const NodeVector n0 = plan.Node(0);
-  for (int i = 0; i < kStateDim; ++i) x[i] = n0(i);
-  double t = 0.0;
-  bool closed = initial.Converged();
-  int failures_in_a_row = 0;
-  std::vector<double> ts;
-  std::vector<NodeVector> vs;
-  PropagationResult leg;
-  DeadlineRunner runner;  // the re-solves' thread
-  for (int cycle = 1;; ++cycle) {
-    if (!closed || plan_t0 + plan.FinalTime() - t < min_remaining) {
-      env.max_time = o.max_time_s;  // open loop to impact
-      leg = PropagateToImpact(nominal, x, t, PlanControl(nominal, plan, plan_t0), env);
-      Append(leg, &ts, &vs);
-      break;
-    }
-    env.max_time = t + o.cycle_s;
-    leg = PropagateToImpact(nominal, x, t, PlanControl(nominal, plan, plan_t0), env);
-    Append(leg, &ts, &vs);
-    if (leg.impacted) break;
-    t = leg.impact_time;  // the end of the cycle
-    x = leg.final_state;
-    // Less than a cycle left: no more re-solves, the plan is flown to impact.
-    if (plan_t0 + plan.FinalTime() - t < min_remaining) {
-      closed = false;
-      continue;
-    }
-
-    // Re-solve from the true state, alpha and sigma held (spec §10).
-    const auto t_solve = Clock::now();
-    const CavParameters p = ResolveParameters(nominal, x, o.speed_window_mps);
-    GuidanceCycle c;
-    c.index = cycle;
-    c.t_s = t;
-    c.state = x;
-    std::string invalid;
-    if (p.IsValid(&invalid)) {
-      StartPoint start = ResolveStart(p, resolve_mesh, plan, t - plan_t0, duals);
-      if (!o.warm_duals) start.lambda = start.z_lo = start.z_up = Eigen::VectorXd();
-      CaseSeed seed{p, resolve_mesh, std::move(start)};
-      CaseSolver::Options ro = o.solver;
-      ro.verify = false;
-      ro.mesh.kind = MeshOptions::Kind::kFixed;
-      // A plan that arrives after its budget is of no use in flight: Ipopt
-      // gets what is left of it after the seed was built (wall clock).
-      const double budget = o.max_solve_seconds > 0 ? o.max_solve_seconds : o.cycle_s;
-      const auto launch = Clock::now();
-      const double spent = std::chrono::duration<double>(launch - t_solve).count();
-      ro.ipopt.max_wall_seconds = std::max(budget - spent, 1e-3);
-      if (o.max_solve_seconds > 0)
-        ro.ipopt.max_hessian_perturbation =
-            std::min(ro.ipopt.max_hessian_perturbation, o.budget_max_hessian_perturbation);
-      // The budget is also a hard deadline: a re-solve still running then is
-      // abandoned (the vehicle keeps its plan) however far into an iteration.
-      const DeadlineRun<CaseResult> run = runner.Run(
-          t_solve + std::chrono::duration_cast<Clock::duration>(
-                        std::chrono::duration<double>(budget)),
-          [&](std::stop_token stop) {
-            ro.ipopt.stop = std::move(stop);
-            return SolveCase(ro, p, o.nodes, &seed);
-          });
-      const CaseResult& r = run.value;
-      c.status = run.in_time ? r.summary.status : SolveStatus::kAbandoned;
-      c.iterations = r.TotalIterations();
-      // What the vehicle waited: the seed, then the solve or the deadline
-      // (not the abandoned solve's run to its next iteration's end).
-      c.solve_seconds = spent + run.waited_seconds;
-      if (run.in_time && r.Converged() && r.trajectory) {
-        plan = *r.trajectory;
-        duals = StartPoint{Eigen::VectorXd(), r.summary.lambda, r.summary.z_lo, r.summary.z_up};
-        plan_t0 = t;
-        g.t_closed_loop_s = t;
-        c.predicted_tf_s = t + plan.FinalTime();
-      } else {
-        closed = ++failures_in_a_row <= o.resolve_retries;
-      }
-    } else {
-      c.status = SolveStatus::kInvalidInput;
-      c.solve_seconds = std::chrono::duration<double>(Clock::now() - t_solve).count();
-      closed = ++failures_in_a_row <= o.resolve_retries;
-    }
-    if (c.status == SolveStatus::kConverged) failures_in_a_row = 0;
-    g.cycles.push_back(c);
-  }
-
-  g.impacted = leg.impacted;
-  g.impact_time_s = leg.impact_time;
-  g.impact_state = leg.final_state;
-  const Eigen::Vector3d r(leg.final_state[kX], leg.final_state[kY], leg.final_state[kZ]);
-  const Eigen::Vector3d v(leg.final_state[kVx], leg.final_state[kVy], leg.final_state[kVz]);
-  g.e_pos_m = (r - nominal.rf).norm();
-  g.e_speed_mps = std::abs(v.norm() - nominal.speed_f);
-  const TrackFrame frame(nominal.r0, nominal.v0, nominal.model.re);
-  g.downtrack_miss_km = (frame.DowntrackM(r) - frame.DowntrackM(nominal.rf)) / 1e3;
-  g.crosstrack_miss_km = (frame.SignedCrosstrackM(r) - frame.SignedCrosstrackM(nominal.rf)) / 1e3;
-  g.predicted_tf_s = plan_t0 + plan.FinalTime();
-  g.dtf_s = g.impact_time_s - g.predicted_tf_s;
-  g.t_open_loop_s = g.impact_time_s - g.t_closed_loop_s;
+  RecordImpact(nominal, flown.leg, plan, &g);
+  const std::vector<NodeVector>& vs = flown.vs;
   Eigen::MatrixXd m(static_cast<Eigen::Index>(vs.size()), kNodeDim);
   for (size_t i = 0; i < vs.size(); ++i) m.row(static_cast<Eigen::Index>(i)) = vs[i].transpose();
-  g.flown.emplace(Eigen::Map<Eigen::VectorXd>(ts.data(), static_cast<Eigen::Index>(ts.size())),
-                  std::move(m));
-  g.last_plan = plan;
-  g.last_plan_start_s = plan_t0;
+  g.flown.emplace(
+      Eigen::Map<Eigen::VectorXd>(flown.ts.data(), static_cast<Eigen::Index>(flown.ts.size())),
+      std::move(m));
+  g.last_plan = plan.trajectory;
+  g.last_plan_start_s = plan.t0;
   return g;
 }
 
