@@ -103,6 +103,13 @@ add_test(NAME architecture.layering
 # Its parameter-table checks fail on a literal planted in a copy of the sources.
 add_test(NAME architecture.layering_plant
          COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/layering_plant_test.sh ${PROJECT_SOURCE_DIR})
+# No function over 120 lines in core/ or sweep/ (issue 31).
+add_test(NAME architecture.function_length
+         COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/scripts/check_function_length.py --limit 120 core sweep
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+# The check fails on a planted 121-line function and passes a 120-line one.
+add_test(NAME architecture.function_length_plant
+         COMMAND /bin/bash ${CMAKE_CURRENT_SOURCE_DIR}/architecture/function_length_plant_test.sh ${PROJECT_SOURCE_DIR})
 
 # A few hundred mutants of a valid study file through `cavopt validate`.
 add_test(NAME sweep.validate_fuzz
