@@ -32,6 +32,29 @@ std::string Quote(const std::string& s) {
   return out + "'";
 }
 
+// For the generated bash scripts: like Quote, but a value with a control
+// character (a newline in a path) as bash's $'...' with escapes, so that no
+// line of a script comes from a value (a line "#SBATCH ..." would).
+std::string ScriptQuote(const std::string& s) {
+  bool control = false;
+  for (unsigned char c : s) control |= c < 0x20 || c == 0x7f;
+  if (!control) return Quote(s);
+  std::string out = "$'";
+  for (unsigned char c : s) {
+    if (c == '\\' || c == '\'') {
+      out += '\\';
+      out += static_cast<char>(c);
+    } else if (c < 0x20 || c == 0x7f) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "\\x%02x", c);
+      out += hex;
+    } else {
+      out += static_cast<char>(c);
+    }
+  }
+  return out + "'";
+}
+
 struct CommandResult {
   int rc = -1;
   std::string out;
@@ -141,8 +164,12 @@ std::vector<QueuedJob> Queue(const std::string& name, bool required) {
   return out;
 }
 
-std::string Header(const SlurmSubmit::Options& o, const std::string& name, const std::string& out) {
-  std::string h = "#!/bin/bash\n#SBATCH --job-name=" + name + "\n#SBATCH --output=" + out + "\n";
+// Only values of a checked format go into #SBATCH lines (Slurm reads them
+// with its own syntax, not the shell's): the job name (a hash), counts, and
+// partition and time (IsValid). Paths go on sbatch's command line, quoted
+// for the shell (SbatchCommand).
+std::string Header(const SlurmSubmit::Options& o, const std::string& name) {
+  std::string h = "#!/bin/bash\n#SBATCH --job-name=" + name + "\n";
   h += "#SBATCH --cpus-per-task=" + std::to_string(o.workers_per_task) + "\n";
   if (!o.partition.empty()) h += "#SBATCH --partition=" + o.partition + "\n";
   if (!o.time.empty()) h += "#SBATCH --time=" + o.time + "\n";
@@ -156,32 +183,60 @@ std::string Header(const SlurmSubmit::Options& o, const std::string& name, const
 std::string TaskScript(const SlurmSubmit::Options& o, const std::string& name, const std::string& wave_dir,
                        const std::string& bin, const std::string& study, const std::string& db) {
   std::ostringstream s;
-  s << Header(o, name, wave_dir + "/task-%a.out") << "set -euo pipefail\n"
+  s << Header(o, name) << "set -euo pipefail\n"
     << "I=$SLURM_ARRAY_TASK_ID\n"
     << "SCRATCH=$(mktemp -d \"${CAVOPT_SCRATCH:-${TMPDIR:-/tmp}}/cavopt-shard-XXXXXX\")\n"
     << "trap 'rm -rf \"$SCRATCH\"' EXIT\n"
-    << "cp " << Quote(db) << " \"$SCRATCH/shard.db\"\n"
+    << "cp " << ScriptQuote(db) << " \"$SCRATCH/shard.db\"\n"
     << "rc=0\n"
     << "# The shard's additions are published (atomically) only when its wave is done;\n"
     << "# exit 1 means some cases failed, each recorded with its reason: the shard is whole.\n"
-    << Quote(bin) << " run " << Quote(study) << " --db \"$SCRATCH/shard.db\" --shard \"$I/" << o.tasks
-    << "\" --workers " << o.workers_per_task << " --quiet --publish " << Quote(wave_dir)
+    << ScriptQuote(bin) << " run " << ScriptQuote(study) << " --db \"$SCRATCH/shard.db\" --shard \"$I/" << o.tasks
+    << "\" --workers " << o.workers_per_task << " --quiet --publish " << ScriptQuote(wave_dir)
     << "/shard-$I.db || rc=$?\n"
     << "if [ \"$rc\" -gt 1 ]; then exit \"$rc\"; fi\n";
   return s.str();
 }
 
-std::string MergeScript(const SlurmSubmit::Options& o, const std::string& name, const std::string& wave_dir,
+std::string MergeScript(const SlurmSubmit::Options& o, const std::string& name,
                         const std::string& bin, const std::string& study, const std::string& db) {
   std::ostringstream s;
-  s << Header(o, name, wave_dir + "/merge.out") << "set -euo pipefail\n"
+  s << Header(o, name) << "set -euo pipefail\n"
     << "# Merges this wave's shards and submits the next wave (or finishes the study).\n"
-    << Quote(bin) << " submit " << Quote(study) << " --db " << Quote(db) << " --tasks " << o.tasks
+    << ScriptQuote(bin) << " submit " << ScriptQuote(study) << " --db " << ScriptQuote(db) << " --tasks " << o.tasks
     << " --workers-per-task " << o.workers_per_task;
-  if (!o.partition.empty()) s << " --partition " << Quote(o.partition);
-  if (!o.time.empty()) s << " --time " << Quote(o.time);
+  if (!o.partition.empty()) s << " --partition " << ScriptQuote(o.partition);
+  if (!o.time.empty()) s << " --time " << ScriptQuote(o.time);
   s << "\n";
   return s.str();
+}
+
+// A literal path inside a Slurm filename pattern: '%' doubled, so that only
+// the pattern's own %a names the array task.
+std::string SlurmLiteral(const std::string& path) {
+  std::string out;
+  for (char c : path) out += c == '%' ? std::string("%%") : std::string(1, c);
+  return out;
+}
+
+// The sbatch command line of one of a wave's scripts: `extra` (the array or
+// the dependency) and the output file, each quoted for the shell.
+std::string SbatchCommand(const std::string& extra, const std::string& output,
+                          const std::string& script) {
+  return "sbatch --parsable " + extra + " --output=" + Quote(output) + " " + Quote(script);
+}
+
+// Slurm's formats (sbatch(1)): partition names, comma-separated; a time
+// limit as minutes, [days-]hours:minutes[:seconds], days-hours[:minutes]...
+bool IsPartition(const std::string& s) {
+  static const std::regex f(R"([A-Za-z0-9_.\-]+(,[A-Za-z0-9_.\-]+)*)");
+  return std::regex_match(s, f);
+}
+bool IsTimeLimit(const std::string& s) {
+  static const std::regex f(
+      R"([0-9]+(:[0-9]{1,2}){0,2}|[0-9]+-[0-9]{1,2}(:[0-9]{1,2}){0,2}|UNLIMITED|INFINITE)",
+      std::regex::icase);
+  return std::regex_match(s, f);
 }
 
 }  // namespace
@@ -195,9 +250,13 @@ bool SlurmSubmit::Options::IsValid(std::string* why) const {
   };
   if (tasks < 1 || tasks > 10000) return fail("tasks: must be in [1, 10000]");
   if (workers_per_task < 1 || workers_per_task > 256) return fail("workers_per_task: must be in [1, 256]");
-  for (const std::string* v : {&partition, &time})
-    if (v->find_first_of(" \n'\"\\$`") != std::string::npos)
-      return fail("partition, time: must not contain spaces, quotes or shell characters");
+  if (!partition.empty() && !IsPartition(partition))
+    return fail("partition: must be Slurm partition names (letters, digits, '_', '.', '-'),"
+                " separated by commas");
+  if (!time.empty() && !IsTimeLimit(time))
+    return fail("time: must be Slurm's time format: minutes, minutes:seconds,"
+                " hours:minutes:seconds, days-hours, days-hours:minutes or"
+                " days-hours:minutes:seconds (e.g. 2:00:00)");
   return true;
 }
 
@@ -285,13 +344,16 @@ SlurmSubmit::Summary SubmitStudy(const SlurmSubmit::Options& o, const std::strin
   sum.wave = LastWave(dir) + 1;
   const std::string wave_dir = dir + "/wave-" + std::to_string(sum.wave);
   const std::string task = TaskScript(o, name, wave_dir, bin, study_abs, db);
-  const std::string merge = MergeScript(o, name, wave_dir, bin, study_abs, db);
+  const std::string merge = MergeScript(o, name, bin, study_abs, db);
   std::string array;
   for (int s : sum.shards) array += (array.empty() ? "" : ",") + std::to_string(s);
+  const std::string task_out = SlurmLiteral(wave_dir) + "/task-%a.out";
+  const std::string merge_out = SlurmLiteral(wave_dir) + "/merge.out";
   if (o.dry_run) {
     sum.outcome = SlurmSubmit::Outcome::kDryRun;
-    log("# " + wave_dir + "/task.sbatch  (sbatch --array=" + array + ")\n" + task);
-    log("# " + wave_dir + "/merge.sbatch  (sbatch --dependency=afterok:<the array's job id>)\n" + merge);
+    log("# " + SbatchCommand("--array=" + array, task_out, wave_dir + "/task.sbatch") + "\n" + task);
+    log("# " + SbatchCommand("--dependency=afterok:<the array's job id>", merge_out,
+                             wave_dir + "/merge.sbatch") + "\n" + merge);
     return sum;
   }
   settle();
@@ -303,11 +365,11 @@ SlurmSubmit::Summary SubmitStudy(const SlurmSubmit::Options& o, const std::strin
   };
   write(wave_dir + "/task.sbatch", task);
   write(wave_dir + "/merge.sbatch", merge);
-  const CommandResult a = Shell("sbatch --parsable --array=" + array + " " + Quote(wave_dir + "/task.sbatch"));
+  const CommandResult a = Shell(SbatchCommand("--array=" + array, task_out, wave_dir + "/task.sbatch"));
   if (a.rc != 0) throw std::runtime_error("sbatch of " + wave_dir + "/task.sbatch failed: " + Trim(a.out));
   sum.array_job = Trim(a.out).substr(0, Trim(a.out).find(';'));
-  const CommandResult m = Shell("sbatch --parsable --dependency=afterok:" + sum.array_job + " " +
-                                Quote(wave_dir + "/merge.sbatch"));
+  const CommandResult m = Shell(SbatchCommand("--dependency=afterok:" + sum.array_job, merge_out,
+                                              wave_dir + "/merge.sbatch"));
   if (m.rc != 0) {
     Shell("scancel " + Quote(sum.array_job));
     throw std::runtime_error("sbatch of " + wave_dir + "/merge.sbatch failed (its array was cancelled): " +
