@@ -111,6 +111,18 @@ void Publish(const std::string& from, const std::string& to) {
   fs::rename(tmp, to);
 }
 
+// The merged database copied as a file to `work`, with the results still
+// in a WAL beside it (a local run killed on it, issue 33 item 8): folded in
+// first, or, for a dry run that must write nothing, copied with it (SQLite
+// reads a WAL without its -shm index).
+void CopyWithWal(const std::string& db, const std::string& work, bool dry_run) {
+  const bool wal = fs::exists(db + "-wal") && fs::file_size(db + "-wal") > 0;
+  if (wal && !dry_run) Database(db).Checkpoint();
+  if (!fs::exists(db)) return;
+  fs::copy_file(db, work);
+  if (wal && dry_run) fs::copy_file(db + "-wal", work + "-wal");
+}
+
 // The shards published in the waves' folders and not merged yet.
 std::vector<std::string> UnmergedShards(const std::string& dir) {
   std::vector<std::string> out;
@@ -297,10 +309,7 @@ SlurmSubmit::Summary SubmitStudy(const SlurmSubmit::Options& o, const std::strin
   if (!o.dry_run) lock = std::make_unique<WriterLock>(db);
   const Scratch scratch;
   const std::string work = scratch.File("merged.db");
-  // The merged database is copied as a file: results still in a WAL beside
-  // it (a local run killed on it) are folded in first.
-  if (fs::exists(db + "-wal") && fs::file_size(db + "-wal") > 0 && !o.dry_run) Database(db).Checkpoint();
-  if (fs::exists(db)) fs::copy_file(db, work);
+  CopyWithWal(db, work, o.dry_run);
   const std::vector<std::string> shards = UnmergedShards(dir);
   if (!shards.empty()) {
     const DatabaseMerge::Summary m = MergeShards(DatabaseMerge::Options{}, work, shards);
@@ -324,8 +333,8 @@ SlurmSubmit::Summary SubmitStudy(const SlurmSubmit::Options& o, const std::strin
     for (const std::string& s : shards) fs::rename(s, s.substr(0, s.size() - 3) + ".merged.db");
   };
   if (wave.starts_left == 0) {
-    if (o.dry_run) {
-      sum.outcome = SlurmSubmit::Outcome::kDryRun;
+    if (o.dry_run) {  // what a submit would say, having done nothing
+      sum.outcome = SlurmSubmit::Outcome::kComplete;
       return sum;
     }
     // The study is complete: its run's conclusion (each case's polishing

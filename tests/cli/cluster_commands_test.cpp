@@ -8,6 +8,11 @@
 #include <fstream>
 #include <string>
 
+#include <sys/wait.h>
+
+#include <sstream>
+
+#include "results_schema/sqlite_db.hpp"
 #include "tests/cli/cli_test_support.hpp"
 
 namespace {
@@ -63,6 +68,49 @@ TEST(ClusterCommands, SubmitDryRunPrintsTheFirstWaveAndWritesNothing) {
   EXPECT_NE(r.out.find("--dependency=afterok"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(d.File("r.db")));
   EXPECT_FALSE(fs::exists(d.File("r.db.slurm")));
+}
+
+std::string FileBytes(const std::string& path) {
+  std::ifstream f(path, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+// issue 33, item 8: a dry run reads the results a killed run left in the
+// WAL (it said "8 start(s) left" where `plan` said 5), writes nothing, and
+// on a finished study says it is complete (it said "Would submit wave 0").
+TEST(ClusterCommands, SubmitDryRunReadsAKilledRunsWalAndKnowsAFinishedStudy) {
+  const Dir d;
+  const std::string db = d.File("r.db");
+  const CliRun run = RunCavopt("run " + kStudy + " --db " + db + " --quiet");
+  ASSERT_EQ(run.rc, 0) << run.out;
+  CliRun dry = RunCavopt("submit " + kStudy + " --db " + db + " --tasks 2 --dry-run");
+  EXPECT_EQ(dry.rc, 0) << dry.out;
+  EXPECT_NE(dry.out.find("The study is complete"), std::string::npos) << dry.out;
+  EXPECT_EQ(dry.out.find("Would submit"), std::string::npos) << dry.out;
+
+  // The opposite of a killed run, to tell the two files apart: the file
+  // holds the finished study, the WAL (never checkpointed: the writer dies
+  // without closing) every job back to pending with its results gone.
+  const pid_t child = fork();
+  if (child == 0) {
+    cavopt::Database w(db);
+    w.Exec("PRAGMA wal_autocheckpoint = 0");
+    w.Exec("BEGIN; DELETE FROM attempt_point; DELETE FROM attempt; DELETE FROM solution;"
+           " UPDATE job SET status = 'pending', attempts = 0; COMMIT");
+    _exit(0);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(child, &status, 0), child);
+  ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  ASSERT_GT(fs::file_size(db + "-wal"), 0u);
+  const std::string file = FileBytes(db), wal = FileBytes(db + "-wal");
+  dry = RunCavopt("submit " + kStudy + " --db " + db + " --tasks 2 --dry-run");
+  EXPECT_EQ(dry.rc, 0) << dry.out;
+  EXPECT_NE(dry.out.find("Would submit wave 1"), std::string::npos) << dry.out;
+  EXPECT_EQ(FileBytes(db), file);  // a dry run writes nothing
+  EXPECT_EQ(FileBytes(db + "-wal"), wal);
 }
 
 TEST(ClusterCommands, MergeNamesARefusedShardAndExitsTwo) {
