@@ -43,6 +43,14 @@ std::string ReportSummary::ToString() const {
 
 namespace {
 std::string ReadFile(const std::string& path, const char* what) {
+  // Only a regular file of a plausible size: /dev/zero was read forever
+  // (issue 33, item 9). Plotly's full bundle is ~4.6 MB.
+  constexpr std::uintmax_t kMaxBytes = 64u << 20;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw std::runtime_error(std::string(what) + " " + path + " is not a regular file");
+  if (std::filesystem::file_size(path, ec) > kMaxBytes)
+    throw std::runtime_error(std::string(what) + " " + path + " is larger than 64 MB");
   std::ifstream f(path, std::ios::binary);
   if (!f) {
     throw std::runtime_error(std::string("cannot read ") + what + " " + path);

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <filesystem>
 #include <ctime>
 
 namespace cavopt {
@@ -116,6 +117,11 @@ std::vector<double> Statement::Blob(int i) const {
 }
 
 Database::Database(const std::string& path, Mode mode, double busy_timeout_s) : path_(path) {
+  // A FIFO or a device would block SQLite's first read forever (issue 33,
+  // item 9: merge with a FIFO shard, migrate --db FIFO hung).
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw SqliteError("not a regular file: " + path);
   sqlite3* d = nullptr;
   int flags = mode == Mode::kReadWrite ? SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE
                                        : SQLITE_OPEN_READONLY;

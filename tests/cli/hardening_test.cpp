@@ -1,6 +1,7 @@
 // Bad input and foreign files at the command line: a clear error (exit 2),
 // no signal, and nothing written (issue 18's campaign, one test per finding).
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <filesystem>
 #include <fstream>
@@ -155,6 +156,29 @@ TEST(Hardening, ExportRefusesWhatItCannotDoBeforeWritingAnything) {
   EXPECT_EQ(r.rc, 2) << r.out;
   EXPECT_NE(r.out.find("--where"), std::string::npos) << r.out;
   EXPECT_EQ(Count(Database(db, Database::Mode::kReadOnly), "SELECT count(*) FROM job"), 1);
+}
+
+// issue 33, item 9: a FIFO or a device where a database or the plotting
+// library belongs is refused at once (merge and migrate hung on a FIFO,
+// report read /dev/zero forever). `timeout` turns a hang into exit 124.
+TEST(Hardening, FifosAndDevicesAreRefusedNotReadForever) {
+  TempDir dir;
+  const std::string fifo = dir.File("shard.db"), db = dir.File("t.db");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  ASSERT_EQ(RunCavopt("solve --nodes 25 --tol 1e-6 --quiet --db " + db).rc, 0);
+  for (const std::string& args :
+       {"merge " + dir.File("out.db") + " " + fifo, "migrate --db " + fifo,
+        "report --db " + db + " -o " + dir.File("page.html") + " --plotting-library /dev/zero",
+        "report --db " + fifo + " -o " + dir.File("page.html"), "export --db " + fifo + " -o -"}) {
+    FILE* p = popen(("timeout 60 " + std::string(CAVOPT_BINARY) + " " + args + " 2>&1").c_str(), "r");
+    std::string out;
+    char buf[4096];
+    for (size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+    const int rc = pclose(p);
+    EXPECT_EQ(WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, 2) << args << "\n" << out;
+    EXPECT_NE(out.find("not a regular file"), std::string::npos) << args << "\n" << out;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir.File("page.html")));
 }
 
 // issue 33, item 1: `-o` naming the results database (or a file of it) is
