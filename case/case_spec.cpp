@@ -83,17 +83,23 @@ std::vector<ParamInfo> MakeTable() {
       {.name = "gamma_f_deg", .kind = K::kReal, .default_value = p.gamma_f / kDeg.si_per_unit, .min = -90,
        .max = 90, .unit = kDeg, .role = R::kTerminal, .model = C::kGammaF,
        .help = "terminal flight-path angle [deg]"},
-      {.name = "tf_max_s", .kind = K::kReal, .default_value = p.tf_max, .max = 1e5, .min_exclusive = true,
+      // At least 1 s: tf's canonical unit is ~800 s, and below that the bound
+      // sits inside Ipopt's bound tolerances (1e-6 s was accepted, then
+      // "infeasible": issue 33, item 12).
+      {.name = "tf_max_s", .kind = K::kReal, .default_value = p.tf_max, .min = 1, .max = 1e5,
        .unit = kSecond, .role = R::kBound, .model = C::kTfMax, .trend = -1, .help = "upper bound of tf [s]"},
       {.name = "branch", .kind = K::kText, .default_value = std::string("negative"),
        .choices = {"negative", "positive"}, .role = R::kBranch, .in_csv = true,
        .help = "mirror optimum branch (spec §11); the thesis flies negative"},
-      {.name = "tolerance", .kind = K::kReal, .default_value = o.tolerance, .max = 1, .min_exclusive = true,
+      // Tolerances of at least 1e-14 (a few ulps of the scaled NLP's O(1)
+      // values): 1e-300 was accepted and could only end "acceptable".
+      {.name = "tolerance", .kind = K::kReal, .default_value = o.tolerance, .min = 1e-14, .max = 1,
        .help = "Ipopt tol"},
-      {.name = "constraint_tolerance", .kind = K::kReal, .default_value = o.constraint_tolerance, .max = 1,
-       .min_exclusive = true, .help = "Ipopt constr_viol_tol (scaled NLP)"},
+      {.name = "constraint_tolerance", .kind = K::kReal, .default_value = o.constraint_tolerance,
+       .min = 1e-14, .max = 1, .help = "Ipopt constr_viol_tol (scaled NLP)"},
+      // max_iterations 0 was accepted and ends every solve unconverged.
       {.name = "max_iterations", .kind = K::kInteger, .default_value = int64_t{o.max_iterations},
-       .max = 1e6, .help = "Ipopt max_iter"},
+       .min = 1, .max = 1e6, .help = "Ipopt max_iter"},
       {.name = "hessian", .kind = K::kText, .default_value = std::string("exact"),
        .choices = {"exact", "limited-memory"}, .help = "exact Hessian or Ipopt's L-BFGS"},
       {.name = "mu_strategy", .kind = K::kText, .default_value = o.mu_strategy,

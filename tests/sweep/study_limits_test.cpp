@@ -128,7 +128,10 @@ TEST(StudyLimits, ParameterRangesArePhysical) {
   // Values that once passed validation and crashed the solver (spec §4 bounds).
   for (const char* bad : {"area_m2 = 1e308", "cd0 = 1e308", "rho0_kg_m3 = 1e308",
                           "speed_f_mps = 1e308", "mass_kg = 1e-300", "tf_max_s = 1e308",
-                          "speed_f_mps = 5.0"}) {
+                          "speed_f_mps = 5.0",
+                          // Accepted, then no solve could succeed (issue 33, item 12).
+                          "max_iterations = 0", "tolerance = 1e-300", "constraint_tolerance = 1e-300",
+                          "tf_max_s = 1e-6"}) {
     const auto e = ErrorsOf(std::string("[study]\nname = \"r\"\n[base]\n") + bad + "\n");
     const std::string key = std::string(bad).substr(0, std::string(bad).find(' '));
     EXPECT_EQ(e[0].key, key) << bad;
