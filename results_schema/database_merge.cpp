@@ -95,6 +95,19 @@ std::set<StudyKey> ShardStudies(const std::string& path, const std::string& out_
                                std::to_string(LatestSchemaVersion()) +
                                (v < LatestSchemaVersion() ? " (bring it forward with `cavopt migrate --db " + path + "`)"
                                                           : " (it was written by a newer cavopt)"));
+    // Every page, not only those the merge reads: a shard with bad pages
+    // elsewhere merged with exit 0 (issue 33, item 13).
+    std::string problems;
+    try {
+      Statement check = db.Prepare("PRAGMA integrity_check(5)");
+      while (check.Step()) {
+        const std::string row = check.Text(0);
+        if (row != "ok") problems += (problems.empty() ? "" : "; ") + row;
+      }
+    } catch (const SqliteError& e) {  // pages too broken for the check to walk
+      problems = e.what();
+    }
+    if (!problems.empty()) throw std::runtime_error("failed SQLite's integrity check: " + problems);
     return Studies(db);
   } catch (const std::exception& e) {
     throw std::runtime_error("shard " + path + " has " + e.what());

@@ -4,6 +4,8 @@
 // (another schema version, another study) that write nothing.
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <filesystem>
 
 #include "results_schema/database_merge.hpp"
@@ -175,6 +177,18 @@ TEST(DatabaseMerge, RefusesAnotherSchemaVersionAnotherStudyAndWritesNothing) {
   refused({dir.File("b.db"), dir.File("other.db")}, "Only shards of one study are merged");
   refused({out}, "is the output database itself");
   refused({dir.File("missing.db")}, "no such file");
+  // A shard with bad pages is refused, whichever pages the merge would read.
+  WriteShard(dir.File("bad.db"), {13.0, 14.0, 16.0}, 1.0);
+  {
+    const auto bytes = std::filesystem::file_size(dir.File("bad.db"));
+    const int64_t page = Count(Database(dir.File("bad.db"), Database::Mode::kReadOnly), "PRAGMA page_size");
+    ASSERT_GT(static_cast<int64_t>(bytes) / page, 6);
+    std::fstream f(dir.File("bad.db"), std::ios::in | std::ios::out | std::ios::binary);
+    const std::string junk(page, '\x5a');
+    f.seekp(static_cast<std::streamoff>(bytes - 2 * page));  // the page before the last
+    f.write(junk.data(), page);
+  }
+  refused({dir.File("bad.db")}, "integrity check");
   // Nothing of b.db (checked first, and fine) was merged either.
   Database d(out, Database::Mode::kReadOnly);
   EXPECT_EQ(Count(d, "SELECT count(*) FROM job"), 1);
