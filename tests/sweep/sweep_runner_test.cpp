@@ -324,6 +324,51 @@ q_min_kpa = [11.97, 15.0, 18.0, 21.0, 24.0]
   EXPECT_EQ(WorkersOf(db), 0);
 }
 
+// One Ctrl-C: the start in flight finishes and is stored, and no new start
+// begins after it, though the queue is not empty (issue 33: a mutant that
+// let new jobs start after the first Ctrl-C passed every test). Job 3 of the
+// fake worker waits 3 s before it solves, so it is in flight at the signal.
+TEST(SweepRunner, FirstInterruptStartsNothingNew) {
+  const StudyDefinition study = Load(R"(
+[study]
+name = "interrupt-once"
+extra_starts = []
+polish_passes = 0
+[base]
+nodes = 30
+[[sweep]]
+kind = "grid"
+q_min_kpa = [11.97, 15.0, 18.0, 21.0, 24.0]
+)");
+  setenv("CAVOPT_REAL", CAVOPT_BINARY, 1);
+  setenv("CAVOPT_FAKE_HANG_S", "3", 1);
+  SweepRunner::Options o;
+  o.worker_binary = kFixtures + "/fake_worker.sh";
+  o.workers = 1;
+  o.job_timeout_s = 120;
+  const std::string db = TempDb("interrupt-once");
+  std::thread signal([&] {
+    if (WaitUntil(db, "SELECT status = 'running' FROM job WHERE job_id = 3")) kill(getpid(), SIGINT);
+  });
+  const SweepRunner::Summary s = RunSweep(o, study, db);
+  signal.join();
+  unsetenv("CAVOPT_FAKE_HANG_S");
+  EXPECT_EQ(s.outcome, SweepRunner::Outcome::kInterrupted);
+  const ResultsReader r(db);
+  // Job 3 finished its solve and kept it.
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE job_id = 3 AND status = 'done'"), 1);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 3 AND outcome = 'converged'"), 1);
+  // Nothing started after it: every job without an attempt is still pending,
+  // and there are some (the plan had more to do).
+  const int64_t never = Count(r, "SELECT count(*) FROM job WHERE attempts = 0");
+  EXPECT_GT(never, 0);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE attempts = 0 AND status = 'pending'"), never);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE started_at >"
+                     " (SELECT max(started_at) FROM attempt WHERE job_id = 3)"), 0);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE outcome = 'running'"), 0);
+  EXPECT_EQ(Count(r, "SELECT outcome = 'interrupted' FROM run"), 1);
+}
+
 TEST(SweepRunner, BrokenStudyWritesNoDatabase) {
   const std::string db = TempDb("broken");
   const std::string cmd = std::string(CAVOPT_BINARY) + " run " + kFixtures +
