@@ -5,6 +5,7 @@
 
 #include <cmath>
 
+#include "core/barycentric_interpolant.hpp"
 #include "core/cav_transcription.hpp"
 #include "core/lgl.hpp"
 #include "core/mesh.hpp"
@@ -191,6 +192,57 @@ TEST(SegmentedTranscription, DefectsAndEstimateConvergeOnAKnownSolution) {
   EXPECT_GT(std::log2(defects.front() / defects.back()) / 4, 3.5);      // order N = 4
   EXPECT_GT(std::log2(estimates.front() / estimates.back()) / 4, 4.5);  // order N + 1 = 5
   EXPECT_LT(estimates.back(), 1e-10);
+}
+
+// The estimate's size, not only its order (issue 33: scaled by 0.1 it
+// passed every mesh test while a heat-limited case missed by 583 m): on the
+// known flight sampled at each segment's nodes, the estimate is the actual
+// difference between the segment's polynomial and the true flight at the
+// N + 2 points where it is measured, relative as the estimate is, within
+// 15 % (measured: 0.93 to 1.07 over 12 segments whose errors span 4e-4 to
+// 4e-11).
+TEST(SegmentedTranscription, EstimateIsTheActualErrorOfEachSegment) {
+  CavParameters p = CavParameters::Nominal();
+  State<double> x0{};
+  for (int i = 0; i < 3; ++i) {
+    x0[i] = p.r0(i);
+    x0[3 + i] = p.v0(i);
+  }
+  x0[kAlpha] = 0.25;
+  x0[kSigma] = -0.3;
+  PropagationOptions env;
+  env.step = 1e-3;
+  env.sample_interval = 1e-3;
+  env.max_time = 200.0;
+  const PropagationResult flight = PropagateToImpact(
+      p, x0, 0.0, [](double, const State<double>&) { return Control<double>{0.0, 0.0}; }, env);
+  ASSERT_TRUE(flight.samples);
+  for (int k : {4, 8}) {
+    const Mesh mesh = Mesh::Uniform(k, 4 * k + 1, true);
+    std::vector<int> finer(k, 5);  // the same segments at degree N + 1: the estimate's points
+    const Mesh fine_mesh(mesh.breaks(), finer, true);
+    const CavTranscription t(p, mesh), fine(p, fine_mesh);
+    const Eigen::VectorXd z = t.Sample(*flight.samples), truth = fine.Sample(*flight.samples);
+    const std::vector<double> estimate = EstimateMeshError(t, z);
+    for (int s = 0; s < k; ++s) {
+      Eigen::MatrixXd nodes(5, kStateDim);
+      for (int j = 0; j <= 4; ++j)
+        for (int i = 0; i < kStateDim; ++i) nodes(j, i) = z(t.Var(mesh.Offset(s) + j, i));
+      const BarycentricInterpolant poly(t.Grid(s).tau, nodes);
+      Eigen::MatrixXd x(6, kStateDim), xt(6, kStateDim);
+      for (int l = 0; l <= 5; ++l) {
+        x.row(l) = poly(fine.Grid(s).tau(l)).transpose();
+        for (int i = 0; i < kStateDim; ++i) xt(l, i) = truth(fine.Var(fine_mesh.Offset(s) + l, i));
+      }
+      double actual = 0.0;
+      for (int i = 0; i < kStateDim; ++i)
+        actual = std::max(actual, (xt.col(i) - x.col(i)).cwiseAbs().maxCoeff() /
+                                      (1.0 + x.col(i).cwiseAbs().maxCoeff()));
+      ASSERT_GT(actual, 1e-11) << "segment " << s << ": too small to compare";
+      EXPECT_NEAR(estimate[s] / actual, 1.0, 0.15)
+          << k << " segments, segment " << s << ": estimate " << estimate[s] << ", actual " << actual;
+    }
+  }
 }
 
 TEST(LglIntegrationMatrix, IntegratesPolynomialsOfItsDegreeExactly) {
