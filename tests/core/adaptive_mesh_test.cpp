@@ -197,8 +197,16 @@ INSTANTIATE_TEST_SUITE_P(Tolerances, NominalAdaptive,
 TEST(AdaptiveMesh, AHeatLimitedOptimumIsCertified) {
   CavParameters p = CavParameters::Nominal();
   p.heat_load_max = 2000e6;
-  const CaseResult r = SolveCase(Adaptive(5, 1e-5), p, 60);
+  CaseSolver::Options o = Adaptive(5, 1e-5);
+  o.verify = true;  // issue 33: no heat-limited adaptive solve was verified by RK4
+  const CaseResult r = SolveCase(o, p, 60);
   ExpectFeasible(p, r);
+  ASSERT_TRUE(r.verification);
+  EXPECT_TRUE(r.verification->impacted);
+  // Measured 0.28 m and 0.0065 m/s (the estimate scaled by 0.1 let the
+  // mesh stop coarse: 583 m on a heat-limited case).
+  EXPECT_LE(r.verification->e_pos_m, 2.0) << r.Report();
+  EXPECT_LE(r.verification->e_speed_mps, 0.05) << r.Report();
   // The limit holds: to 5e-6 relative, as an interior point meets it (seen
   // 2000.0000 and 1999.9958 in two runs of this test).
   EXPECT_NEAR(r.metrics.heat_load_mj_m2, 2000.0, 0.01);

@@ -153,6 +153,15 @@ TEST(NominalSolution, HasTheThesisFeatures) {
   EXPECT_NEAR(r.metrics.heat_load_mj_m2, 2304.5, 1.0);
   EXPECT_LE(r.summary.dual_infeasibility, 1e-8);  // converged to the tol asked for
   EXPECT_NEAR(r.metrics.cost_J, SpecCost(p, t), 1e-9 * r.metrics.cost_J);
+  // The thesis's global segment does not satisfy the continuous optimality
+  // conditions to the certificate's 0.01 (its end-point costates are off:
+  // Garg et al. 2010), and the certificate says so (issue 33: no test
+  // expected one to fail). Measured: H spread 0.03 at M = 100.
+  ASSERT_TRUE(r.certificate);
+  EXPECT_FALSE(r.certificate->passed) << r.certificate->Report();
+  EXPECT_EQ(r.certificate->verdict.rfind("fail: ", 0), 0u) << r.certificate->verdict;
+  EXPECT_GT(std::max(r.certificate->hamiltonian_spread, r.certificate->MaxTransversality()),
+            r.certificate->options.max_hamiltonian_spread);
 }
 
 // A heat-limited case at M = 100 (thesis §5.4): Q_max = 2000 MJ/m^2 binds
