@@ -159,6 +159,7 @@ int Run(RunArgs& a) {
     return 2;
   }
   a.options.log = a.quiet ? nullptr : &std::cerr;
+  a.options.warnings = &std::cerr;
   a.options.live_progress = !a.quiet && isatty(2);
   try {
     const SweepRunner::Summary sum = RunSweep(a.options, s, a.db);
@@ -170,6 +171,18 @@ int Run(RunArgs& a) {
     if (sum.outcome == SweepRunner::Outcome::kStoreUnavailable) return 3;
     if (sum.outcome != SweepRunner::Outcome::kFinished) return 130;
     return sum.failed > 0 ? 1 : 0;
+  } catch (const SqliteError& e) {
+    if (!e.IsUnavailable()) {
+      std::cerr << "cavopt run: " << e.what() << "\n";
+      return 2;
+    }
+    // Before any job ran (a full disk, a database or folder this user cannot
+    // write, another program's lock): nothing was lost, and the same command
+    // resumes once the cause is gone (issue 33, item 10).
+    std::cerr << "cavopt run: the database " << a.db << " cannot be written now ("
+              << e.Reason() << "); nothing was lost: " << e.Remedy()
+              << ", then run the same command\n";
+    return 3;
   } catch (const std::exception& e) {
     std::cerr << "cavopt run: " << e.what() << "\n";
     return 2;

@@ -7,6 +7,24 @@
 
 namespace cavopt {
 
+std::string SqliteError::Reason() const {
+  return code_ ? sqlite3_errstr(code_) : what();
+}
+
+std::string SqliteError::Remedy() const {
+  switch (code_ & 0xff) {
+    case SQLITE_FULL: return "free space on its disk";
+    case SQLITE_READONLY:
+    case SQLITE_CANTOPEN:
+      return "make it and its folder writable by this user (SQLite writes its -wal and -shm"
+             " files beside it)";
+    case SQLITE_BUSY:
+    case SQLITE_LOCKED: return "let the program that holds its write lock finish";
+    case SQLITE_IOERR: return "check the disk it is on";
+    default: return "remove the cause";
+  }
+}
+
 bool SqliteError::IsUnavailable() const {
   switch (code_ & 0xff) {
     case SQLITE_BUSY:

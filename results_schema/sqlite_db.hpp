@@ -23,6 +23,12 @@ class SqliteError : public std::runtime_error {
   /// I/O error, read-only): nothing is wrong with the data or the solve,
   /// and a later attempt may succeed.
   bool IsUnavailable() const;
+  /// SQLite's words for the code ("database or disk is full"), without the
+  /// statement; what() when there is no code.
+  std::string Reason() const;
+  /// What the user can do about an unavailable database ("free space on its
+  /// disk", ...).
+  std::string Remedy() const;
 
  private:
   int code_ = 0;

@@ -1,5 +1,7 @@
 #include "results_schema/writer_lock.hpp"
 
+#include "results_schema/sqlite_db.hpp"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <sys/stat.h>
@@ -32,8 +34,15 @@ WriterLock::WriterLock(const std::string& db_path) {
                              " since SQLite keeps its WAL beside the name");
   const std::string lock = real + ".lock";
   fd_ = open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd_ < 0)
-    throw std::runtime_error("cannot create the writer lock " + lock + ": " + std::strerror(errno));
+  if (fd_ < 0) {
+    // A folder this user cannot write, or a full disk: the store is
+    // unavailable (exit 3 and what to do), not the input wrong.
+    const int e = errno;
+    const std::string what = "cannot create the writer lock " + lock + ": " + std::strerror(e);
+    if (e == EROFS || e == EACCES || e == EPERM) throw SqliteError(what, SQLITE_READONLY);
+    if (e == ENOSPC || e == EDQUOT) throw SqliteError(what, SQLITE_FULL);
+    throw std::runtime_error(what);
+  }
   if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int e = errno;
     close(fd_);

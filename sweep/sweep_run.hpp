@@ -128,6 +128,8 @@ class Sweep {
   void Progress(bool force = false);
   void StopForStore(const std::string& why);
   void Log(const std::string& line);
+  /// Log, or with no log the warnings stream: what the user must act on.
+  void Warn(const std::string& line);
 
   const SweepRunner::Options& o_;
   CaseSource& source_;

@@ -53,8 +53,13 @@ void Sweep::Log(const std::string& line) {
   Progress(true);
 }
 
+void Sweep::Warn(const std::string& line) {
+  if (o_.log) return Log(line);
+  if (o_.warnings) *o_.warnings << line << "\n";
+}
+
 void Sweep::StopForStore(const std::string& why) {
-  if (!stop_) Log("the database could not be written (" + why + "): no new jobs; resume with the same command");
+  if (!stop_) Warn("the database could not be written (" + why + "): no new jobs; resume with the same command");
   stop_ = true;
   s_.outcome = SweepRunner::Outcome::kStoreUnavailable;
   s_.stopped_because = why;
@@ -330,13 +335,13 @@ void Sweep::Close(int64_t run_id, bool sharded) {
                    s_.solved, s_.failed);
     // A copy of the .db file alone is then the whole database.
     if (!writer_.Checkpoint())
-      Log("a reader holds part of the results in " + db_path_ +
+      Warn("a reader holds part of the results in " + db_path_ +
           "-wal (safe there; folded into the .db file by the next command that writes)");
   } catch (const SqliteError& e) {
     if (!e.IsUnavailable()) throw;
     s_.outcome = SweepRunner::Outcome::kStoreUnavailable;
     if (s_.stopped_because.empty()) s_.stopped_because = e.what();
-    Log(std::string("the run's end could not be recorded (") + e.what() +
+    Warn(std::string("the run's end could not be recorded (") + e.what() +
         "); every committed result is safe in " + db_path_ + "-wal: keep it beside " + db_path_ +
         " (a copy of the .db alone lacks them) until a command that writes folds it in");
   }

@@ -32,6 +32,9 @@ struct SweepRunner {
     std::string worker_binary;   // empty: this program (/proc/self/exe)
     std::string log_dir;         // empty: "<database>.logs" next to it
     std::ostream* log = nullptr; // one line per finished job; null = silent
+    /// Where a stop for the store and the WAL's warning go when `log` is
+    /// null (--quiet): they say what to keep and how to resume.
+    std::ostream* warnings = nullptr;
     bool live_progress = false;  // redraw a status line (for a terminal)
     /// Shard `shard_index` (1-based) of `shard_count`: run only this shard's
     /// share of the study's next wave, and stop (sweep/study_shards.hpp).

@@ -6,8 +6,11 @@ function(cavopt_test name)
   target_compile_options(${name} PRIVATE ${CAVOPT_WARNINGS})
   target_link_libraries(${name} PRIVATE cavopt_core GTest::gtest GTest::gtest_main)
   # One BLAS thread per test process: ctest runs two at once on two cores.
+  # A test that skips itself (GTEST_SKIP: no root to mount, no gnuplot) shows
+  # as skipped in ctest's summary, not as passed.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-                       PROPERTIES TIMEOUT 900 ENVIRONMENT OPENBLAS_NUM_THREADS=1)
+                       PROPERTIES TIMEOUT 900 ENVIRONMENT OPENBLAS_NUM_THREADS=1
+                                  SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
 endfunction()
 
 cavopt_test(core_unit_tests

@@ -82,6 +82,16 @@ TEST(StoreFaults, AFullDiskStopsTheRunAndTheResumeLosesNothing) {
     EXPECT_GT(Count(r.db(), "SELECT count(*) FROM attempt WHERE outcome = 'interrupted'"), 0);
     EXPECT_LT(Count(r.db(), "SELECT count(*) FROM job WHERE status = 'done'"), 6);
   }
+  // Still full, and --quiet: the stop still says why and how to resume, in
+  // words, not SQL, and exits 3 (issue 33, item 10: silent, or exit 2 with
+  // the statement's text).
+  const int again = Cavopt("run " + kStudy + " --db " + db + " --quiet", &out);
+  EXPECT_EQ(again, 3) << out;
+  EXPECT_TRUE(out.find("could not be written") != std::string::npos ||
+              out.find("cannot be written now (database or disk is full)") != std::string::npos)
+      << out;
+  EXPECT_EQ(out.find(" in: "), std::string::npos) << out;  // no SQL statement
+  EXPECT_NE(out.find("the same command"), std::string::npos) << out;
   // Space freed, the same command finishes the study.
   ASSERT_EQ(mount("tmpfs", mnt.c_str(), "tmpfs", MS_REMOUNT, "size=20m"), 0) << std::strerror(errno);
   EXPECT_EQ(Cavopt("run " + kStudy + " --db " + db + " --quiet", &out), 0) << out;
@@ -91,6 +101,26 @@ TEST(StoreFaults, AFullDiskStopsTheRunAndTheResumeLosesNothing) {
   const std::string copy = dir.File("copy.db");
   std::filesystem::copy_file(db, copy);
   EXPECT_EQ(Count(ResultsReader(copy).db(), "SELECT count(*) FROM solution WHERE converged"), 6);
+}
+
+// A database this user cannot write (here: on a read-only mount; root
+// writes any file): exit 3 and what to do, not exit 2 and "attempt to write
+// a readonly database in: UPDATE job..." (issue 33, item 10).
+TEST(StoreFaults, AnUnwritableDatabaseStopsWithWhatToDo) {
+  TempDir dir;
+  const std::string src = dir.File("src"), ro = dir.File("ro");
+  std::filesystem::create_directories(src);
+  std::filesystem::create_directories(ro);
+  ASSERT_EQ(Cavopt("run " + kStudy + " --db " + src + "/r.db --quiet"), 0);
+  if (mount(src.c_str(), ro.c_str(), nullptr, MS_BIND, nullptr) != 0)
+    GTEST_SKIP() << "cannot bind-mount here (needs root): " << std::strerror(errno);
+  const Unmount unmount{ro};
+  ASSERT_EQ(mount(nullptr, ro.c_str(), nullptr, MS_REMOUNT | MS_BIND | MS_RDONLY, nullptr), 0)
+      << std::strerror(errno);
+  std::string out;
+  EXPECT_EQ(Cavopt("run " + kStudy + " --db " + ro + "/r.db --retry-failed --quiet", &out), 3) << out;
+  EXPECT_NE(out.find("writable"), std::string::npos) << out;
+  EXPECT_EQ(out.find(" in: "), std::string::npos) << out;
 }
 
 TEST(StoreFaults, AWriteLockHeldByAnotherProgramStopsTheRunCleanly) {
