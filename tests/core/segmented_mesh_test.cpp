@@ -145,8 +145,10 @@ TEST(SegmentedTranscription, ManySegmentsShareNodesAndCarryZeroModes) {
 // dynamics (an accurate RK4 flight at fixed alpha and sigma): as segments of
 // degree 4 are halved, the defects per unit time fall like h^4 (the
 // derivative of a degree-4 interpolant) and the estimate like h^5.
-TEST(SegmentedTranscription, DefectsAndEstimateConvergeOnAKnownSolution) {
-  CavParameters p = CavParameters::Nominal();
+// 200 s of an accurate RK4 flight from the nominal start at fixed alpha
+// 0.25 rad and sigma -0.3 rad, sampled every 1e-3 s (the samples are joined
+// by lines: that error stays far below the meshes' here).
+PropagationResult KnownFlight(const CavParameters& p) {
   State<double> x0{};
   for (int i = 0; i < 3; ++i) {
     x0[i] = p.r0(i);
@@ -156,10 +158,15 @@ TEST(SegmentedTranscription, DefectsAndEstimateConvergeOnAKnownSolution) {
   x0[kSigma] = -0.3;
   PropagationOptions env;
   env.step = 1e-3;
-  env.sample_interval = 1e-3;  // the samples are joined by lines: keep that error far below
+  env.sample_interval = 1e-3;
   env.max_time = 200.0;
-  const PropagationResult flight =
-      PropagateToImpact(p, x0, 0.0, [](double, const State<double>&) { return Control<double>{0.0, 0.0}; }, env);
+  return PropagateToImpact(
+      p, x0, 0.0, [](double, const State<double>&) { return Control<double>{0.0, 0.0}; }, env);
+}
+
+TEST(SegmentedTranscription, DefectsAndEstimateConvergeOnAKnownSolution) {
+  CavParameters p = CavParameters::Nominal();
+  const PropagationResult flight = KnownFlight(p);
   ASSERT_TRUE(flight.samples);
   const SampledTrajectory& known = *flight.samples;
   ASSERT_NEAR(known.FinalTime(), 200.0, 1e-6);
@@ -202,20 +209,8 @@ TEST(SegmentedTranscription, DefectsAndEstimateConvergeOnAKnownSolution) {
 // 15 % (measured: 0.93 to 1.07 over 12 segments whose errors span 4e-4 to
 // 4e-11).
 TEST(SegmentedTranscription, EstimateIsTheActualErrorOfEachSegment) {
-  CavParameters p = CavParameters::Nominal();
-  State<double> x0{};
-  for (int i = 0; i < 3; ++i) {
-    x0[i] = p.r0(i);
-    x0[3 + i] = p.v0(i);
-  }
-  x0[kAlpha] = 0.25;
-  x0[kSigma] = -0.3;
-  PropagationOptions env;
-  env.step = 1e-3;
-  env.sample_interval = 1e-3;
-  env.max_time = 200.0;
-  const PropagationResult flight = PropagateToImpact(
-      p, x0, 0.0, [](double, const State<double>&) { return Control<double>{0.0, 0.0}; }, env);
+  const CavParameters p = CavParameters::Nominal();
+  const PropagationResult flight = KnownFlight(p);
   ASSERT_TRUE(flight.samples);
   for (int k : {4, 8}) {
     const Mesh mesh = Mesh::Uniform(k, 4 * k + 1, true);

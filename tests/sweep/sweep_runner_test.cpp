@@ -282,10 +282,11 @@ TEST(SweepRunner, InterruptLetsRunningSolvesFinishThenResumes) {
 // Job 3 of the fake worker sleeps a minute, so it is surely in flight when
 // the two Ctrl-Cs come (the signals are sent to this process, where the
 // runner's handler is installed for the run).
-TEST(SweepRunner, SecondInterruptAbortsRunningSolves) {
-  const StudyDefinition study = Load(R"(
-[study]
-name = "abort"
+// Five cases, one start each, run by the fake worker one at a time (job 3
+// is then the only one running when a test's signals come).
+StudyDefinition FiveCases(const std::string& name) {
+  return Load(R"([study]
+name = ")" + name + R"("
 extra_starts = []
 polish_passes = 0
 [base]
@@ -294,10 +295,18 @@ nodes = 30
 kind = "grid"
 q_min_kpa = [11.97, 15.0, 18.0, 21.0, 24.0]
 )");
+}
+SweepRunner::Options OneFakeWorker() {
   setenv("CAVOPT_REAL", CAVOPT_BINARY, 1);
   SweepRunner::Options o;
   o.worker_binary = kFixtures + "/fake_worker.sh";
-  o.workers = 1;  // job 3 is the only one running when the signals come
+  o.workers = 1;
+  return o;
+}
+
+TEST(SweepRunner, SecondInterruptAbortsRunningSolves) {
+  const StudyDefinition study = FiveCases("abort");
+  SweepRunner::Options o = OneFakeWorker();
   o.job_timeout_s = 120;  // bounds the test should the signals never come
   const std::string db = TempDb("abort");
   std::thread signals([&] {
@@ -329,22 +338,9 @@ q_min_kpa = [11.97, 15.0, 18.0, 21.0, 24.0]
 // let new jobs start after the first Ctrl-C passed every test). Job 3 of the
 // fake worker waits 3 s before it solves, so it is in flight at the signal.
 TEST(SweepRunner, FirstInterruptStartsNothingNew) {
-  const StudyDefinition study = Load(R"(
-[study]
-name = "interrupt-once"
-extra_starts = []
-polish_passes = 0
-[base]
-nodes = 30
-[[sweep]]
-kind = "grid"
-q_min_kpa = [11.97, 15.0, 18.0, 21.0, 24.0]
-)");
-  setenv("CAVOPT_REAL", CAVOPT_BINARY, 1);
+  const StudyDefinition study = FiveCases("interrupt-once");
   setenv("CAVOPT_FAKE_HANG_S", "3", 1);
-  SweepRunner::Options o;
-  o.worker_binary = kFixtures + "/fake_worker.sh";
-  o.workers = 1;
+  SweepRunner::Options o = OneFakeWorker();
   o.job_timeout_s = 120;
   const std::string db = TempDb("interrupt-once");
   std::thread signal([&] {
