@@ -129,6 +129,26 @@ TEST(SearchPolicy, PerturbedSeedsPickTheSameOptimaWhenTheSearchIsThorough) {
   ExpectTheSameOptima(base, perturbed);
 }
 
+// A pass limit that binds (issue 33: none did in a test): with the thorough
+// search, polishing this study improves cases in rounds 2 to 5 (measured:
+// 4, 3, 2 and 1 kept starts; fixed point after round 5). With one pass the
+// run stops after round 2 and says which cases were not at a fixed point.
+TEST(SearchPolicy, APolishingPassLimitThatBindsStopsThereAndSaysSo) {
+  const std::string one_pass =
+      "extra_starts = [\"guess\", \"bank_low\", \"bank_high\", \"reversal_early\","
+      " \"reversal_late\", \"low_late\"]\npolish_passes = 1\n";
+  const std::string db = RunInto(Load(Study(one_pass)), 2, "pass-limit");
+  const ResultsReader r(db);
+  auto count = [&](const std::string& sql) {
+    Statement q = r.db().Prepare(sql);
+    return q.Step() ? q.Int(0) : -1;
+  };
+  EXPECT_EQ(count("SELECT max(round) FROM attempt"), 2);
+  EXPECT_GT(count("SELECT count(*) FROM attempt WHERE round = 2 AND kept"), 0);  // it still improved
+  EXPECT_GT(count("SELECT count(*) FROM job WHERE optimum_check = 'pass_limit'"), 0);
+  EXPECT_EQ(count("SELECT count(*) FROM job WHERE optimum_check IS NULL"), 0);
+}
+
 // Total Ipopt iterations over every attempt of a run: equal only if the
 // runs rounded alike.
 long TotalIterations(const std::string& db) {
