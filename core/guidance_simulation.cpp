@@ -95,6 +95,7 @@ bool GuidanceSimulation::Options::IsValid(std::string* why) const {
   };
   if (nodes < 4) return fail("nodes: must be >= 4");
   if (resolve_retries < 0) return fail("resolve_retries: must be >= 0");
+  if (resolve_max_iterations < 0) return fail("resolve_max_iterations: must be >= 0");
   if (!(cycle_s > 0)) return fail("cycle_s: must be > 0");
   if (!(step_s > 0 && step_s <= cycle_s)) return fail("step_s: must lie in (0, cycle_s]");
   if (!(speed_window_mps >= 0)) return fail("speed_window_mps: must be >= 0");
@@ -219,6 +220,8 @@ CaseSolver::Options ResolveOptions(const GuidanceSimulation::Options& o, double 
   const auto launch = Clock::now();
   *spent = std::chrono::duration<double>(launch - t_solve).count();
   ro.ipopt.max_wall_seconds = std::max(budget - *spent, 1e-3);
+  if (o.resolve_max_iterations > 0)
+    ro.ipopt.max_iterations = std::min(ro.ipopt.max_iterations, o.resolve_max_iterations);
   if (o.max_solve_seconds > 0)
     ro.ipopt.max_hessian_perturbation =
         std::min(ro.ipopt.max_hessian_perturbation, o.budget_max_hessian_perturbation);

@@ -51,6 +51,10 @@ struct GuidanceSimulation {
     /// loop. N > 0: keep flying the last plan and re-solve again next cycle,
     /// up to N failures in a row before going open loop.
     int resolve_retries = 0;
+    /// > 0: each re-solve's Ipopt iterations are capped here (a budget that,
+    /// unlike the wall clock, gives the same flight on any machine; a re-solve
+    /// that reaches it counts as failed). 0: no cap beyond solver.ipopt's.
+    int resolve_max_iterations = 0;
     /// The true environment's perturbation (applied to the environment only).
     Dispersion dispersion;
     double max_time_s = 5000.0;     // of the whole flight

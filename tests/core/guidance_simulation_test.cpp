@@ -15,8 +15,9 @@ TEST(GuidanceSimulation, UnperturbedClosedLoopLandsOnTarget) {
   const GuidanceResult g = SimulateGuidance(o, CavParameters::Nominal());
   ASSERT_TRUE(g.initial_converged);
   ASSERT_TRUE(g.impacted);
-  EXPECT_LT(g.e_pos_m, 100.0);      // tens of metres
-  EXPECT_LT(g.e_speed_mps, 500.0);  // inside the thesis's window
+  // Measured 5.3 m and 0.28 m/s (the thesis's window is 500 m/s).
+  EXPECT_LT(g.e_pos_m, 20.0);
+  EXPECT_LT(g.e_speed_mps, 2.0);
   EXPECT_GT(g.cycles.size(), 50u);
   // Re-solving lasted until less than a cycle of the plan was left.
   EXPECT_EQ(g.ConvergedCycles(), static_cast<int>(g.cycles.size()));
@@ -47,7 +48,9 @@ TEST(GuidanceSimulation, DispersionActsOnTheEnvironmentOnly) {
   EXPECT_GT(std::abs(nominal.impact_time_s - dense.impact_time_s) +
                 (nominal.flown->At(300.0) - dense.flown->At(300.0)).head<3>().norm(),
             1.0);
-  EXPECT_LT(dense.e_pos_m, 5000.0);
+  // Measured 721 m (the undispersed flight at this 20 s cycle: 103 m).
+  EXPECT_LT(dense.e_pos_m, 2500.0);
+  EXPECT_LT(nominal.e_pos_m, 400.0);
 }
 
 // The re-solve's seed starts exactly at the true state (node 0 is fixed
@@ -88,32 +91,54 @@ TEST(GuidanceSimulation, ResolveSeedStartsAtTheTrueState) {
           << k << " " << i;
 }
 
-// A re-solve budget too short for any re-solve: each one stops at it (status
-// max_time when Ipopt stops itself, abandoned when the deadline passes first),
-// the loop stays closed through resolve_retries failures in a row, then the
-// vehicle flies the last plan open loop to a sane impact.
-TEST(GuidanceSimulation, SolveBudgetAndRetries) {
+// Re-solves that cannot succeed (one Ipopt iteration each: a budget free of
+// the wall clock, so the same flight on any machine): the loop stays closed
+// through resolve_retries failures in a row, then the vehicle flies the
+// last plan open loop to a sane impact.
+TEST(GuidanceSimulation, RetriesThenOpenLoop) {
+  GuidanceSimulation::Options o;
+  o.solver.ipopt.tolerance = 1e-6;
+  o.resolve_max_iterations = 1;
+  o.resolve_retries = 2;
+  const GuidanceResult g = SimulateGuidance(o, CavParameters::Nominal());
+  ASSERT_TRUE(g.initial_converged);
+  ASSERT_EQ(g.cycles.size(), 3u);  // the first failure and two retries
+  for (const GuidanceCycle& c : g.cycles) {
+    EXPECT_EQ(c.status, SolveStatus::kMaxIterations) << ToString(c.status);
+    EXPECT_EQ(c.iterations, 1);
+  }
+  EXPECT_EQ(g.t_closed_loop_s, 0.0);  // no re-solve converged: the initial plan was flown
+  ASSERT_TRUE(g.impacted);
+  EXPECT_LT(g.impact_time_s, 1000.0);
+  // The M = 50 plan flown open loop from launch: 22.6 km measured (the
+  // single segment's interpolated controls; a closed loop lands within 20 m).
+  EXPECT_LT(g.e_pos_m, 25e3);
+}
+
+// A wall-clock budget of 20 ms: whether a re-solve makes it depends on the
+// machine, so each cycle may go either way; one that does not stops at the
+// budget (max_time when Ipopt stops itself, abandoned when the deadline
+// passes first) and never holds the vehicle a whole cycle.
+TEST(GuidanceSimulation, AWallClockBudgetStopsTheReSolvesThatOverrunIt) {
   GuidanceSimulation::Options o;
   o.solver.ipopt.tolerance = 1e-6;
   o.max_solve_seconds = 0.02;
   o.resolve_retries = 2;
   const GuidanceResult g = SimulateGuidance(o, CavParameters::Nominal());
   ASSERT_TRUE(g.initial_converged);
-  ASSERT_EQ(g.cycles.size(), 3u);  // the first failure and two retries
+  ASSERT_FALSE(g.cycles.empty());
   for (const GuidanceCycle& c : g.cycles) {
-    EXPECT_TRUE(c.status == SolveStatus::kMaxTime || c.status == SolveStatus::kAbandoned)
+    EXPECT_TRUE(c.status == SolveStatus::kConverged || c.status == SolveStatus::kMaxTime ||
+                c.status == SolveStatus::kAbandoned)
         << ToString(c.status);
-    // Timing-free: an abandoned re-solve was waited for up to its deadline
-    // (the runner wakes at or after it), and no re-solve held the vehicle a
-    // whole cycle. How close to the deadline it wakes is the benchmark's.
+    // An abandoned re-solve was waited for up to its deadline (the runner
+    // wakes at or after it). How close to it is the benchmark's.
     if (c.status == SolveStatus::kAbandoned) {
       EXPECT_GE(c.solve_seconds, o.max_solve_seconds);
     }
     EXPECT_LT(c.solve_seconds, o.cycle_s);
   }
-  EXPECT_EQ(g.t_closed_loop_s, 0.0);  // no re-solve converged: the initial plan was flown
   ASSERT_TRUE(g.impacted);
-  EXPECT_LT(g.impact_time_s, 1000.0);
   EXPECT_LT(g.e_pos_m, 50e3);
 }
 
@@ -131,7 +156,7 @@ TEST(GuidanceSimulation, ReSolvePastItsDeadlineIsAbandoned) {
   EXPECT_EQ(g.ConvergedCycles(), 0);
   EXPECT_EQ(g.t_closed_loop_s, 0.0);
   ASSERT_TRUE(g.impacted);
-  EXPECT_LT(g.e_pos_m, 50e3);
+  EXPECT_LT(g.e_pos_m, 25e3);  // the plan flown open loop from launch: 22.6 km measured
 }
 
 // A flight given its initial plan (adopted from a stored solve of the same
