@@ -2,6 +2,7 @@
 # core, knows nothing of the vehicle or of Ipopt's types.
 add_library(cavopt_kkt
   sparse_symmetric.cpp
+  ruiz_scaling.cpp
   symbolic_analysis.cpp
   dense_ldlt.cpp
   ldlt_factorization.cpp

@@ -5,9 +5,13 @@
 #include <cmath>
 #include <cstdio>
 
+#include "kkt/ruiz_scaling.hpp"
+
 namespace cavopt::kkt {
 
 namespace {
+constexpr int kRuizSweeps = 5;
+
 double Seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
@@ -43,7 +47,17 @@ bool LdltFactorization::Analyze(const SparseSymmetric& pattern, const LdltOption
   if (!options.IsValid(why)) return false;
   const auto t0 = std::chrono::steady_clock::now();
   options_ = options;
-  if (!SymbolicAnalysis::Analyze(pattern, options.symbolic, &symbolic_, why)) return false;
+  // The zero-diagonal pairs are chosen on the matrix the threshold test
+  // will see: S A S when scaling.
+  bool ok;
+  if (options.scaling && !pattern.values.empty()) {
+    SparseSymmetric scaled;
+    RuizScale(pattern, kRuizSweeps, &scale_, &scaled);
+    ok = SymbolicAnalysis::Analyze(scaled, options.symbolic, &symbolic_, why);
+  } else {
+    ok = SymbolicAnalysis::Analyze(pattern, options.symbolic, &symbolic_, why);
+  }
+  if (!ok) return false;
   pattern_col_ptr_ = pattern.col_ptr;
   pattern_row_ = pattern.row_idx;
   const int nf = symbolic_.NumFronts();
@@ -167,38 +181,13 @@ bool LdltFactorization::Factorize(const std::vector<double>& values) {
 }
 
 void LdltFactorization::Equilibrate(const std::vector<double>& values) {
-  const SymbolicAnalysis& s = symbolic_;
-  const int n = s.n;
-  scale_.assign(n, 1.0);
-  scaled_.assign(values.begin(), values.end());
-  if (!options_.scaling) return;
-  std::vector<double>& row_max = solve_work_;
-  // Symmetric Ruiz: S <- S / sqrt(max |(S A S)_ij| of row i), a few sweeps.
-  for (int sweep = 0; sweep < 5; ++sweep) {
-    row_max.assign(n, 0.0);
-    for (int j = 0; j < n; ++j)
-      for (int p = pattern_col_ptr_[j]; p < pattern_col_ptr_[j + 1]; ++p) {
-        const int i = pattern_row_[p];
-        const double v = std::abs(scaled_[p]);
-        row_max[i] = std::max(row_max[i], v);
-        row_max[j] = std::max(row_max[j], v);
-      }
-    bool done = true;
-    for (int i = 0; i < n; ++i) {
-      if (row_max[i] > 0) {
-        const double f = 1.0 / std::sqrt(row_max[i]);
-        if (std::abs(row_max[i] - 1.0) > 0.1) done = false;
-        row_max[i] = f;
-        scale_[i] *= f;
-      } else {
-        row_max[i] = 1.0;
-      }
-    }
-    for (int j = 0; j < n; ++j)
-      for (int p = pattern_col_ptr_[j]; p < pattern_col_ptr_[j + 1]; ++p)
-        scaled_[p] *= row_max[pattern_row_[p]] * row_max[j];
-    if (done) break;
+  if (!options_.scaling) {
+    scale_.assign(symbolic_.n, 1.0);
+    scaled_.assign(values.begin(), values.end());
+    return;
   }
+  RuizScale(symbolic_.n, pattern_col_ptr_, pattern_row_, values, kRuizSweeps, &scale_, &scaled_,
+            &solve_work_);
 }
 
 void LdltFactorization::Solve(Eigen::VectorXd* x) const { Solve(x->data()); }

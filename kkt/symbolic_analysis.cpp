@@ -93,13 +93,69 @@ std::vector<int> Postorder(const std::vector<int>& parent) {
   return post;
 }
 
-// partner[j] for a column j whose diagonal is (near) zero: its largest
-// unpaired neighbour, in column order (deterministic); -1 elsewhere.
+// Grows the matching `partner` of zero-diagonal columns to their
+// neighbours by augmenting paths (an unmatched zero column takes a
+// neighbour whose zero partner can move to another free neighbour, and so
+// on): a zero column left without a partner cannot be pivoted until a
+// parent front sums its neighbours, and is delayed front after front.
+template <typename IsZero>
+void AugmentPairs(const SparseSymmetric& a, const IsZero& is_zero, std::vector<int>* partner) {
+  const int n = a.n;
+  std::vector<std::vector<int>> adj(n);
+  for (int j = 0; j < n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
+      const int i = a.row_idx[p];
+      if (i == j || (a.values.size() && a.values[p] == 0.0)) continue;
+      if (is_zero(j) && !is_zero(i)) adj[j].push_back(i);
+      if (is_zero(i) && !is_zero(j)) adj[i].push_back(j);
+    }
+  std::vector<int>& mate = *partner;
+  std::vector<int> seen(n, -1), stack, via(n, -1);
+  for (int root = 0; root < n; ++root) {
+    if (!is_zero(root) || mate[root] != -1 || adj[root].empty()) continue;
+    // Depth-first search over alternating paths from root (iterative).
+    stack.assign(1, root);
+    seen[root] = root;
+    int free_end = -1;
+    while (!stack.empty() && free_end == -1) {
+      const int z = stack.back();
+      stack.pop_back();
+      for (int v : adj[z]) {
+        if (seen[v] == root) continue;
+        seen[v] = root;
+        via[v] = z;
+        const int w = mate[v];
+        if (w == -1) {
+          free_end = v;
+          break;
+        }
+        if (is_zero(w) && seen[w] != root) {
+          seen[w] = root;
+          stack.push_back(w);
+        }
+      }
+    }
+    // Flip the path: each v on it takes the zero column it was reached from.
+    for (int v = free_end; v != -1;) {
+      const int z = via[v], next = mate[z];
+      mate[v] = z;
+      mate[z] = v;
+      v = z == root ? -1 : next;
+    }
+  }
+}
+
+// partner[j] for a column j whose diagonal is (near) zero: a neighbour
+// chosen by a greedy matching over the entries of such columns, largest
+// |a_ij| first (ties by index: deterministic); -1 elsewhere. Largest first,
+// not column by column, because on an equilibrated matrix an entry near 1
+// is the largest of both its row and its column, the 2x2 pivot the
+// threshold test accepts; taking a column's largest entry in column order
+// would hand a later row's only good partner to an earlier row.
 std::vector<int> ZeroDiagonalPairs(const SparseSymmetric& a, double ratio,
                                    std::vector<char>* zero_side, int* pairs) {
   const int n = a.n;
   std::vector<double> diag(n, 0.0), col_max(n, 0.0);
-  std::vector<std::vector<std::pair<int, double>>> adj(n);
   for (int j = 0; j < n; ++j)
     for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
       const int i = a.row_idx[p];
@@ -108,28 +164,50 @@ std::vector<int> ZeroDiagonalPairs(const SparseSymmetric& a, double ratio,
         diag[j] = v;
         continue;
       }
-      adj[i].emplace_back(j, v);
-      adj[j].emplace_back(i, v);
       col_max[i] = std::max(col_max[i], v);
       col_max[j] = std::max(col_max[j], v);
     }
+  auto is_zero = [&](int j) { return col_max[j] > 0.0 && diag[j] <= ratio * col_max[j]; };
+  constexpr double kNegligible = 1e-8;
+  struct Edge {
+    double v;
+    int zero, other;
+  };
+  std::vector<Edge> edges;
+  for (int j = 0; j < n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
+      const int i = a.row_idx[p];
+      const double v = a.values.empty() ? 0.0 : std::abs(a.values[p]);
+      // An entry negligible beside both columns' largest cannot carry a pivot.
+      if (i == j || v <= kNegligible * std::max(col_max[i], col_max[j])) continue;
+      if (is_zero(j)) edges.push_back({v, j, i});
+      else if (is_zero(i)) edges.push_back({v, i, j});
+    }
+  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) {
+    if (x.v != y.v) return x.v > y.v;
+    if (x.zero != y.zero) return x.zero < y.zero;
+    return x.other < y.other;
+  });
   std::vector<int> partner(n, -1);
+  // A column whose only zero-diagonal neighbour is this one (an
+  // inequality's slack, a control rate in its one defect row) can only be
+  // pivoted with it: those pairs first, then the rest largest first.
+  std::vector<int> zero_degree(n, 0);
+  for (const Edge& e : edges) ++zero_degree[e.other];
+  for (int pass = 0; pass < 2; ++pass)
+    for (const Edge& e : edges) {
+      if (partner[e.zero] != -1 || partner[e.other] != -1) continue;
+      if (pass == 0 && zero_degree[e.other] != 1) continue;
+      partner[e.zero] = e.other;
+      partner[e.other] = e.zero;
+    }
+  AugmentPairs(a, is_zero, &partner);
   *pairs = 0;
-  for (int j = 0; j < n; ++j) {
-    if (partner[j] != -1 || col_max[j] == 0.0 || diag[j] > ratio * col_max[j]) continue;
-    int best = -1;
-    double best_v = 0.0;
-    for (const auto& [i, v] : adj[j])
-      if (partner[i] == -1 && (v > best_v || (v == best_v && best != -1 && i < best))) {
-        best = i;
-        best_v = v;
-      }
-    if (best == -1 || best_v == 0.0) continue;
-    partner[j] = best;
-    partner[best] = j;
-    (*zero_side)[j] = 1;
-    ++*pairs;
-  }
+  for (int j = 0; j < n; ++j)
+    if (partner[j] != -1 && is_zero(j) && (!is_zero(partner[j]) || j < partner[j])) {
+      (*zero_side)[j] = 1;
+      ++*pairs;
+    }
   return partner;
 }
 

@@ -26,12 +26,18 @@ struct SymbolicOptions {
   /// Merge a front into its parent while both eliminate fewer columns.
   int amalgamation = 16;
   /// Pair each column with a (near) zero diagonal in the analyzed matrix's
-  /// values (a constraint row of a KKT matrix) with its largest unpaired
-  /// neighbour, order the pair as one node (AMD on the compressed graph) and
-  /// keep it in one front, so that the 2x2 pivot it needs is fully summed
-  /// together. Without it AMD eliminates such rows before any of their
-  /// variables, they cannot be pivoted and are delayed, front after front
-  /// (Ipopt's KKT at M = 25: 1472 delays, 6x the predicted flops).
+  /// values (a constraint row of a KKT matrix) with a neighbour, order the
+  /// pair as one node (AMD on the compressed graph) and keep it in one
+  /// front, so that the 2x2 pivot it needs is fully summed together.
+  /// Without it AMD eliminates such rows before any of their variables,
+  /// they cannot be pivoted and are delayed, front after front (Ipopt's KKT
+  /// at M = 25: 1472 delays, 6x the predicted flops). The pairs are a
+  /// matching: first every neighbour whose only zero-diagonal neighbour is
+  /// this column (a slack, a control rate in its one defect row), then the
+  /// largest entries first, then augmenting paths until every zero column
+  /// that can have a partner has one. Give the analysis the equilibrated
+  /// values (LdltFactorization does): "largest" then means what the
+  /// threshold test will see.
   bool pair_zero_diagonals = true;
   /// A diagonal at most this times its column's largest entry is "zero".
   double zero_diagonal_ratio = 1e-10;

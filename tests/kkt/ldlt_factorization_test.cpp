@@ -4,8 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
+#include "kkt/ruiz_scaling.hpp"
 #include "tests/kkt/kkt_matrices.hpp"
 
 namespace cavopt::kkt {
@@ -274,6 +276,74 @@ TEST(LdltFactorization, AmdFillBelowNatural) {
   ASSERT_TRUE(fa.Analyze(k.a, {}, nullptr));
   ASSERT_TRUE(fn.Analyze(k.a, natural, nullptr));
   EXPECT_LT(fa.Symbolic().flops, fn.Symbolic().flops);
+}
+
+// The equilibration and the zero-diagonal pairing of the analysis.
+
+// Column j's largest |entry| (both triangles).
+std::vector<double> RowMax(const SparseSymmetric& a) {
+  std::vector<double> m(a.n, 0.0);
+  for (int j = 0; j < a.n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
+      m[j] = std::max(m[j], std::abs(a.values[p]));
+      m[a.row_idx[p]] = std::max(m[a.row_idx[p]], std::abs(a.values[p]));
+    }
+  return m;
+}
+
+TEST(RuizScaling, RowMaximaNearOneAndScaledIsSas) {
+  KktShape s;
+  s.seed = 3;
+  SparseSymmetric a = MakeKkt(s).a;
+  // Badly scaled: row i times 10^(i mod 7 - 3), symmetrically.
+  std::vector<double> d(a.n);
+  for (int i = 0; i < a.n; ++i) d[i] = std::pow(10.0, i % 7 - 3);
+  for (int j = 0; j < a.n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) a.values[p] *= d[a.row_idx[p]] * d[j];
+  std::vector<double> scale;
+  SparseSymmetric sas;
+  RuizScale(a, 20, &scale, &sas);
+  for (double m : RowMax(sas)) EXPECT_NEAR(m, 1.0, 0.1);
+  for (int j = 0; j < a.n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p)
+      EXPECT_NEAR(sas.values[p], scale[a.row_idx[p]] * a.values[p] * scale[j],
+                  1e-14 * std::abs(sas.values[p]) + 1e-300);
+}
+
+// A KKT matrix with an inequality: its slack s (diagonal sigma, tiny) is
+// coupled only to its row d (zero diagonal) by -1; the row also touches a
+// variable with a much larger entry. The pairing must give d its slack
+// (else s is a lone tiny pivot, delayed), and leave no row unpaired.
+TEST(ZeroDiagonalPairs, SlackGoesWithItsRowAndEveryRowIsPaired) {
+  KktShape shape;
+  shape.seed = 5;
+  const testing::KktMatrix k = MakeKkt(shape);
+  const int n0 = k.a.n;
+  std::vector<int> rows, cols;
+  std::vector<double> vals;
+  for (int j = 0; j < n0; ++j)
+    for (int p = k.a.col_ptr[j]; p < k.a.col_ptr[j + 1]; ++p) {
+      rows.push_back(k.a.row_idx[p]);
+      cols.push_back(j);
+      vals.push_back(k.a.values[p]);
+    }
+  const int slack = n0, row = n0 + 1;
+  rows.insert(rows.end(), {slack, row, row, row});
+  cols.insert(cols.end(), {slack, slack, 0, row});
+  vals.insert(vals.end(), {1e-9, -1.0, 50.0, 0.0});
+  SparseSymmetric a;
+  ASSERT_TRUE(SparseSymmetric::FromTriplets(n0 + 2, rows, cols, vals, &a, nullptr, nullptr));
+  SymbolicAnalysis s;
+  std::string why;
+  ASSERT_TRUE(SymbolicAnalysis::Analyze(a, {}, &s, &why)) << why;
+  EXPECT_EQ(s.pairs, k.constraints + 1);  // every constraint row, and the new one
+  // A pair is consecutive in the order, zero-diagonal column first.
+  EXPECT_EQ(s.inverse[slack], s.inverse[row] + 1);
+
+  LdltFactorization f;
+  ASSERT_TRUE(f.Analyze(a, {}, &why)) << why;
+  ASSERT_TRUE(f.Factorize(a.values));
+  EXPECT_EQ(f.Summary().delayed_pivots, 0);
 }
 
 }  // namespace
