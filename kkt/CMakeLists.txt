@@ -4,10 +4,13 @@ add_library(cavopt_kkt
   sparse_symmetric.cpp
   ruiz_scaling.cpp
   symbolic_analysis.cpp
+  blas_update.cpp
   dense_ldlt.cpp
   ldlt_factorization.cpp
   hsl_ma57_interface.cpp
 )
 target_include_directories(cavopt_kkt PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(cavopt_kkt PRIVATE ${CAVOPT_WARNINGS})
-target_link_libraries(cavopt_kkt PUBLIC PkgConfig::EIGEN)
+# The system BLAS (Debian's OpenBLAS) for the large products of the fronts.
+find_package(BLAS REQUIRED)
+target_link_libraries(cavopt_kkt PUBLIC PkgConfig::EIGEN ${BLAS_LIBRARIES})

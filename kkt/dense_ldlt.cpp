@@ -5,6 +5,7 @@
 #include <cmath>
 #include <utility>
 
+#include "kkt/blas_update.hpp"
 #include "kkt/symbolic_analysis.hpp"
 
 namespace cavopt::kkt {
@@ -123,10 +124,8 @@ void UpdateColumns(const Front& f, const PivotKind* kinds, int t0, int t1, int c
   work->resize(static_cast<size_t>(rows) * (t1 - t0));
   Eigen::Map<Eigen::MatrixXd> w(work->data(), rows, t1 - t0);
   LTimesD(f, kinds, t0, t1, c0, &w);
-  using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
-  Block l(&f(c0, t0), rows, t1 - t0, Eigen::OuterStride<>(f.ld));
-  Block a(&f(c0, c0), rows, c1 - c0, Eigen::OuterStride<>(f.ld));
-  a.noalias() -= l * w.topRows(c1 - c0).transpose();
+  // Rows [c0, m) of columns [c0, c1): the square's upper part is unused storage.
+  GemmMinusAbt(rows, c1 - c0, t1 - t0, &f(c0, t0), f.ld, w.data(), rows, &f(c0, c0), f.ld);
 }
 
 void Count1(double d, FrontResult* r) { (d > 0 ? r->positive : r->negative)++; }
@@ -269,8 +268,7 @@ FrontResult FactorFront(double* a, int ld, int m, int nfs, bool root, double thr
         w.col(t).setZero();
       }
     }
-    Block c(&f(nfs, nfs), nc, nc, Eigen::OuterStride<>(ld));
-    c.triangularView<Eigen::Lower>() -= w * l21.transpose();
+    GemmMinusAbtLower(nc, nc, k, w.data(), nc, &f(nfs, 0), ld, &f(nfs, nfs), ld);
   }
   return res;
 }

@@ -10,7 +10,8 @@
 namespace cavopt::kkt {
 
 namespace {
-constexpr int kRuizSweeps = 5;
+constexpr int kRuizSweeps = 3;
+constexpr int kAnalysisSweeps = 5;
 
 double Seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -52,7 +53,7 @@ bool LdltFactorization::Analyze(const SparseSymmetric& pattern, const LdltOption
   bool ok;
   if (options.scaling && !pattern.values.empty()) {
     SparseSymmetric scaled;
-    RuizScale(pattern, kRuizSweeps, &scale_, &scaled);
+    RuizScale(pattern, kAnalysisSweeps, &scale_, &scaled);
     ok = SymbolicAnalysis::Analyze(scaled, options.symbolic, &symbolic_, why);
   } else {
     ok = SymbolicAnalysis::Analyze(pattern, options.symbolic, &symbolic_, why);
@@ -74,6 +75,58 @@ bool LdltFactorization::Analyze(const SparseSymmetric& pattern, const LdltOption
   return true;
 }
 
+// The rows of front f (own columns, the children's delayed ones, the
+// struct rows) into front_rows_ and map_; returns the delayed count.
+int LdltFactorization::FrontRows(int f) {
+  const SymbolicAnalysis& s = symbolic_;
+  const int k = s.Columns(f), t = s.StructSize(f);
+  front_rows_.resize(k);
+  for (int i = 0; i < k; ++i) front_rows_[i] = s.first[f] + i;
+  for (int c = s.child_ptr[f]; c < s.child_ptr[f + 1]; ++c) {
+    const int ch = s.children[c];
+    const int d = (rows_ptr_[ch + 1] - rows_ptr_[ch]) - pivots_[ch] - s.StructSize(ch);
+    const int* delayed = &rows_[rows_ptr_[ch] + pivots_[ch]];
+    front_rows_.insert(front_rows_.end(), delayed, delayed + d);
+  }
+  const int nd = static_cast<int>(front_rows_.size()) - k;
+  front_rows_.insert(front_rows_.end(), s.struct_rows.begin() + s.struct_ptr[f],
+                     s.struct_rows.begin() + s.struct_ptr[f] + t);
+  const int m = static_cast<int>(front_rows_.size());
+  for (int i = 0; i < m; ++i) map_[front_rows_[i]] = i;
+  return nd;
+}
+
+// Front f's lower triangle (m rows, leading dimension m, at `a`): zeroed,
+// its matrix entries, then the children's contribution blocks (the top of
+// the stack) added.
+void LdltFactorization::AssembleFront(int f, int nd, double* a) {
+  const SymbolicAnalysis& s = symbolic_;
+  const int k = s.Columns(f), m = static_cast<int>(front_rows_.size());
+  for (int j = 0; j < m; ++j) std::fill(a + j + static_cast<size_t>(j) * m, a + static_cast<size_t>(j + 1) * m, 0.0);
+  for (int q = s.entry_ptr[f]; q < s.entry_ptr[f + 1]; ++q) {
+    const int r = s.entry_row[q] < k ? s.entry_row[q] : s.entry_row[q] + nd;
+    a[r + static_cast<size_t>(s.entry_col[q]) * m] += scaled_[s.entry_pos[q]];
+  }
+  for (int c = s.child_ptr[f]; c < s.child_ptr[f + 1]; ++c) {
+    const int ch = s.children[c];
+    const int cm = rows_ptr_[ch + 1] - rows_ptr_[ch] - pivots_[ch];
+    const int* crow = &rows_[rows_ptr_[ch] + pivots_[ch]];
+    const double* cb = cb_stack_.data() + cb_offset_[ch];
+    local_.resize(cm);
+    for (int i = 0; i < cm; ++i) local_[i] = map_[crow[i]];
+    const int* li = local_.data();
+    for (int j = 0; j < cm; ++j) {
+      const int lj = li[j];
+      const double* col = cb + static_cast<size_t>(j) * cm;
+      for (int i = j; i < cm; ++i) {
+        const int r = li[i];
+        if (r >= lj) a[r + static_cast<size_t>(lj) * m] += col[i];
+        else a[lj + static_cast<size_t>(r) * m] += col[i];
+      }
+    }
+  }
+}
+
 bool LdltFactorization::Factorize(const std::vector<double>& values) {
   factored_ = false;
   const SymbolicAnalysis& s = symbolic_;
@@ -81,81 +134,42 @@ bool LdltFactorization::Factorize(const std::vector<double>& values) {
   const auto t0 = std::chrono::steady_clock::now();
   for (double v : values)
     if (!std::isfinite(v)) return false;
-  const double zero_tol = options_.zero_pivot_tolerance;
   Equilibrate(values);
   const int nf = s.NumFronts();
   FactorizationSummary sum;
   sum.predicted_flops = s.flops;
   sum.analysis_seconds = summary_.analysis_seconds;
   sum.fronts = nf;
-  rows_.clear();
-  kinds_.clear();
-  l_.clear();
-  size_t cb_top = 0;
-  std::vector<int> delayed_count(0);
+  // The factors are written in place: each front is assembled and factored
+  // where its L columns stay (l_ grows only when delays make fronts grow;
+  // no allocation, copy or clearing of L per factorization).
+  size_t cb_top = 0, l_used = 0, rows_used = 0;
   for (int f = 0; f < nf; ++f) {
-    const int k = s.Columns(f), t = s.StructSize(f);
-    int nd = 0;
-    for (int c = s.child_ptr[f]; c < s.child_ptr[f + 1]; ++c) {
-      const int ch = s.children[c];
-      nd += (rows_ptr_[ch + 1] - rows_ptr_[ch]) - pivots_[ch] - s.StructSize(ch);
-    }
-    const int m = k + nd + t, nfs = k + nd;
+    const int nd = FrontRows(f);
+    const int k = s.Columns(f), m = static_cast<int>(front_rows_.size()), nfs = k + nd;
     sum.largest_front = std::max(sum.largest_front, m);
-    // The front's rows: own columns, the children's delayed ones, the rest.
-    front_rows_.resize(m);
-    for (int i = 0; i < k; ++i) front_rows_[i] = s.first[f] + i;
-    int pos = k;
-    for (int c = s.child_ptr[f]; c < s.child_ptr[f + 1]; ++c) {
-      const int ch = s.children[c];
-      const int d = (rows_ptr_[ch + 1] - rows_ptr_[ch]) - pivots_[ch] - s.StructSize(ch);
-      for (int i = 0; i < d; ++i) front_rows_[pos++] = rows_[rows_ptr_[ch] + pivots_[ch] + i];
-    }
-    for (int i = 0; i < t; ++i) front_rows_[pos++] = s.struct_rows[s.struct_ptr[f] + i];
-    for (int i = 0; i < m; ++i) map_[front_rows_[i]] = i;
-
     const size_t mm = static_cast<size_t>(m) * m;
-    if (front_.size() < mm) front_.resize(mm);
-    std::fill(front_.begin(), front_.begin() + mm, 0.0);
-    double* a = front_.data();
-    for (int q = s.entry_ptr[f]; q < s.entry_ptr[f + 1]; ++q) {
-      const int r = s.entry_row[q] < k ? s.entry_row[q] : s.entry_row[q] + nd;
-      a[r + static_cast<size_t>(s.entry_col[q]) * m] += scaled_[s.entry_pos[q]];
+    if (l_.size() < l_used + mm) l_.resize(std::max(l_used + mm, l_.size() + l_.size() / 4));
+    if (rows_.size() < rows_used + m) {
+      rows_.resize(std::max(rows_used + m, rows_.size() + rows_.size() / 4));
+      kinds_.resize(rows_.size(), PivotKind::kOne);
     }
-    // Extend-add the children's contribution blocks (the top of the stack).
-    for (int c = s.child_ptr[f]; c < s.child_ptr[f + 1]; ++c) {
-      const int ch = s.children[c];
-      const int cm = rows_ptr_[ch + 1] - rows_ptr_[ch] - pivots_[ch];
-      const int* crow = &rows_[rows_ptr_[ch] + pivots_[ch]];
-      const double* cb = cb_stack_.data() + cb_offset_[ch];
-      for (int j = 0; j < cm; ++j) {
-        const int lj = map_[crow[j]];
-        for (int i = j; i < cm; ++i) {
-          const int li = map_[crow[i]];
-          const double v = cb[i + static_cast<size_t>(j) * cm];
-          if (li >= lj) a[li + static_cast<size_t>(lj) * m] += v;
-          else a[lj + static_cast<size_t>(li) * m] += v;
-        }
-      }
-    }
+    double* a = l_.data() + l_used;
+    AssembleFront(f, nd, a);
     if (s.child_ptr[f] < s.child_ptr[f + 1]) cb_top = cb_offset_[s.children[s.child_ptr[f]]];
 
     const bool root = s.parent[f] == -1;
     order_.resize(m);
-    const size_t base = rows_.size();
-    rows_.resize(base + m);
-    kinds_.resize(base + m, PivotKind::kOne);
-    const FrontResult res = FactorFront(a, m, m, nfs, root, options_.pivot_threshold, zero_tol,
-                                        order_.data(), kinds_.data() + base, &work_);
-    for (int i = 0; i < m; ++i) rows_[base + i] = front_rows_[order_[i]];
-    rows_ptr_[f + 1] = static_cast<int>(rows_.size());
+    const FrontResult res = FactorFront(a, m, m, nfs, root, options_.pivot_threshold,
+                                        options_.zero_pivot_tolerance, order_.data(),
+                                        kinds_.data() + rows_used, &work_);
+    for (int i = 0; i < m; ++i) rows_[rows_used + i] = front_rows_[order_[i]];
+    rows_used += m;
+    rows_ptr_[f + 1] = static_cast<int>(rows_used);
     const int p = res.eliminated;
     pivots_[f] = p;
-    const size_t lbase = l_.size();
-    l_.resize(lbase + static_cast<size_t>(m) * p);
-    std::copy(a, a + static_cast<size_t>(m) * p, l_.begin() + lbase);
-    l_ptr_[f + 1] = static_cast<long long>(l_.size());
-    // Push this front's contribution block.
+    // Push this front's contribution block (its lower triangle, packed
+    // square), then keep only the L columns.
     const int cm = m - p;
     if (!root) {
       cb_offset_[f] = static_cast<long long>(cb_top);
@@ -167,6 +181,8 @@ bool LdltFactorization::Factorize(const std::vector<double>& values) {
       cb_top = need;
       sum.delayed_pivots += nfs - p;
     }
+    l_used += static_cast<size_t>(m) * p;
+    l_ptr_[f + 1] = static_cast<long long>(l_used);
     sum.flops += res.flops;
     sum.two_by_two += res.two_by_two;
     sum.inertia.positive += res.positive;

@@ -18,7 +18,8 @@
 // its inertia is A's up to rounding of the pivots' signs.
 //
 // The numeric phase reuses its buffers: after the first factorization of a
-// pattern, later ones allocate only when delayed pivots make fronts grow.
+// pattern, later ones allocate only when delayed pivots make fronts grow,
+// and each front is assembled and factored where its L columns stay.
 // Deterministic: a fixed order of operations and pivot choices that depend
 // on the values alone (BLAS with one thread).
 #pragma once
@@ -111,10 +112,12 @@ class LdltFactorization {
   std::vector<double> scale_, scaled_;  // S (original numbering) and S A S's values
   std::vector<int> pattern_col_ptr_, pattern_row_;  // the analyzed pattern (CSC)
   void Equilibrate(const std::vector<double>& values);
+  int FrontRows(int f);
+  void AssembleFront(int f, int nd, double* a);
   // Workspace.
-  std::vector<double> front_, cb_stack_, work_;
+  std::vector<double> cb_stack_, work_;
   std::vector<long long> cb_offset_;  // per front: its contribution block in cb_stack_
-  std::vector<int> map_, order_, front_rows_;
+  std::vector<int> map_, order_, front_rows_, local_;
   mutable std::vector<double> solve_work_;
 };
 

@@ -10,30 +10,43 @@ void RuizScale(int n, const std::vector<int>& col_ptr, const std::vector<int>& r
                std::vector<double>* scaled, std::vector<double>* row_max) {
   scale->assign(n, 1.0);
   scaled->assign(values.begin(), values.end());
-  std::vector<double>& m = *row_max;
+  row_max->assign(2 * static_cast<size_t>(n), 0.0);
+  double* m = row_max->data();  // this sweep's row maxima
+  double* d = m + n;            // this sweep's factors
   double* v = scaled->data();
+  for (int j = 0; j < n; ++j)
+    for (int p = col_ptr[j]; p < col_ptr[j + 1]; ++p) {
+      const int i = row_idx[p];
+      const double x = std::abs(v[p]);
+      m[i] = std::max(m[i], x);
+      m[j] = std::max(m[j], x);
+    }
   for (int sweep = 0; sweep < sweeps; ++sweep) {
-    m.assign(n, 0.0);
-    for (int j = 0; j < n; ++j)
-      for (int p = col_ptr[j]; p < col_ptr[j + 1]; ++p) {
-        const int i = row_idx[p];
-        const double x = std::abs(v[p]);
-        m[i] = std::max(m[i], x);
-        m[j] = std::max(m[j], x);
-      }
     bool done = true;
     for (int i = 0; i < n; ++i) {
       if (m[i] > 0) {
         if (std::abs(m[i] - 1.0) > 0.1) done = false;
-        m[i] = 1.0 / std::sqrt(m[i]);
+        d[i] = 1.0 / std::sqrt(m[i]);
       } else {
-        m[i] = 1.0;
+        d[i] = 1.0;
       }
+      m[i] = 0.0;
     }
     if (done) break;  // S A S is already equilibrated: no update needed
-    for (int i = 0; i < n; ++i) (*scale)[i] *= m[i];
-    for (int j = 0; j < n; ++j)
-      for (int p = col_ptr[j]; p < col_ptr[j + 1]; ++p) v[p] *= m[row_idx[p]] * m[j];
+    for (int i = 0; i < n; ++i) (*scale)[i] *= d[i];
+    // One pass: scale the values and take the next sweep's row maxima.
+    const bool last = sweep + 1 == sweeps;
+    for (int j = 0; j < n; ++j) {
+      const double dj = d[j];
+      for (int p = col_ptr[j]; p < col_ptr[j + 1]; ++p) {
+        const int i = row_idx[p];
+        v[p] *= d[i] * dj;
+        if (last) continue;
+        const double x = std::abs(v[p]);
+        m[i] = std::max(m[i], x);
+        m[j] = std::max(m[j], x);
+      }
+    }
   }
 }
 
