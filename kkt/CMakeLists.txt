@@ -6,6 +6,7 @@ add_library(cavopt_kkt
   symbolic_analysis.cpp
   blas_update.cpp
   dense_ldlt.cpp
+  front_kernels.cpp
   ldlt_factorization.cpp
   hsl_ma57_interface.cpp
 )

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "kkt/blas_update.hpp"
+#include "kkt/front_kernels.hpp"
 #include "kkt/symbolic_analysis.hpp"
 
 namespace cavopt::kkt {
@@ -47,15 +48,19 @@ ColumnMax Scan(const Front& f, int k, int nfs, int j, int skip) {  // nfs: partn
       c.fs_row = i;
     }
   }
-  for (int i = j + 1; i < f.m; ++i) {
+  // Fully summed rows below j (where `skip` is), then the others at once.
+  const int fs_end = std::min(nfs, f.m);
+  for (int i = j + 1; i < fs_end; ++i) {
     if (i == skip) continue;
     const double v = std::abs(f(i, j));
     c.all = std::max(c.all, v);
-    if (i < nfs && v > c.fs) {
+    if (v > c.fs) {
       c.fs = v;
       c.fs_row = i;
     }
   }
+  const int from = std::max(j + 1, fs_end);
+  c.all = std::max(c.all, AbsMax(f.m - from, &f(from, j)));
   return c;
 }
 
@@ -66,11 +71,9 @@ void Eliminate1(const Front& f, int k, int nfs) {  // nfs: the block's end
   for (int c = k + 1; c < nfs; ++c) {
     const double l = f(c, k) / d;
     if (l == 0.0) continue;
-    double* col = &f(0, c);
-    const double* piv = &f(0, k);
-    for (int i = c; i < f.m; ++i) col[i] -= piv[i] * l;
+    AxpyMinus(f.m - c, l, &f(c, k), &f(c, c));
   }
-  for (int i = k + 1; i < f.m; ++i) f(i, k) /= d;
+  Scale(f.m - k - 1, 1.0 / d, &f(k + 1, k));
 }
 
 void Eliminate2(const Front& f, int k, int nfs) {  // nfs: the block's end
@@ -81,10 +84,7 @@ void Eliminate2(const Front& f, int k, int nfs) {  // nfs: the block's end
     const double x = f(c, k), y = f(c, k + 1);
     const double l1 = x * i11 + y * i21, l2 = x * i21 + y * i22;
     if (l1 == 0.0 && l2 == 0.0) continue;
-    double* col = &f(0, c);
-    const double* p1 = &f(0, k);
-    const double* p2 = &f(0, k + 1);
-    for (int i = c; i < f.m; ++i) col[i] -= p1[i] * l1 + p2[i] * l2;
+    Axpy2Minus(f.m - c, l1, &f(c, k), l2, &f(c, k + 1), &f(c, c));
   }
   for (int i = k + 2; i < f.m; ++i) {
     const double x = f(i, k), y = f(i, k + 1);
@@ -155,7 +155,7 @@ FrontResult FactorFront(double* a, int ld, int m, int nfs, bool root, double thr
   // Blocked: pivots are sought within a block of fully summed columns kept
   // up to date; the rest of the panel receives the block's pivots at once
   // (BLAS-3) when the block is done or has no acceptable pivot left.
-  constexpr int kBlock = 48;
+  constexpr int kBlock = 32;
   int k = 0, b0 = 0, b1 = std::min(nfs, kBlock);
   while (k < nfs) {
     if (k == b1) {  // block done: update the rest, open the next

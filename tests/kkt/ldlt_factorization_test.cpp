@@ -6,7 +6,10 @@
 
 #include <cmath>
 #include <cstring>
+#include <random>
 
+#include "kkt/blas_update.hpp"
+#include "kkt/front_kernels.hpp"
 #include "kkt/ruiz_scaling.hpp"
 #include "tests/kkt/kkt_matrices.hpp"
 
@@ -344,6 +347,46 @@ TEST(ZeroDiagonalPairs, SlackGoesWithItsRowAndEveryRowIsPaired) {
   ASSERT_TRUE(f.Analyze(a, {}, &why)) << why;
   ASSERT_TRUE(f.Factorize(a.values));
   EXPECT_EQ(f.Summary().delayed_pivots, 0);
+}
+
+// The front kernel's loops and products against plain references, on
+// sizes that are not multiples of the vector width, both sides of the
+// BLAS cut-off.
+TEST(FrontKernels, LoopsMatchReference) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int n : {0, 1, 3, 4, 7, 33, 130}) {
+    std::vector<double> x(n), x2(n), y(n);
+    for (int i = 0; i < n; ++i) x[i] = u(rng), x2[i] = u(rng), y[i] = u(rng);
+    double ref = 0;
+    for (double v : x) ref = std::max(ref, std::abs(v));
+    EXPECT_EQ(AbsMax(n, x.data()), ref) << n;
+    std::vector<double> z = y, w = y;
+    AxpyMinus(n, 0.7, x.data(), z.data());
+    Axpy2Minus(n, 0.7, x.data(), -1.3, x2.data(), w.data());
+    for (int i = 0; i < n; ++i) {
+      EXPECT_NEAR(z[i], y[i] - 0.7 * x[i], 1e-14);
+      EXPECT_NEAR(w[i], y[i] - 0.7 * x[i] + 1.3 * x2[i], 1e-14);
+    }
+  }
+}
+
+TEST(FrontKernels, ProductsMatchEigen) {
+  for (int size : {3, 20, 70}) {  // below and above the BLAS cut-off
+    const int m = size + 5, n = size, k = size / 2 + 1;
+    Eigen::MatrixXd a = Eigen::MatrixXd::Random(m, k), b = Eigen::MatrixXd::Random(n, k);
+    Eigen::MatrixXd c = Eigen::MatrixXd::Random(m, n), ref = c - a * b.transpose();
+    Eigen::MatrixXd full = c;
+    GemmMinusAbt(m, n, k, a.data(), m, b.data(), n, full.data(), m);
+    EXPECT_LE((full - ref).cwiseAbs().maxCoeff(), 1e-12) << size;
+    // The trapezoid: m x n with m >= n, B has m rows here (C's own rows).
+    Eigen::MatrixXd bt = Eigen::MatrixXd::Random(m, k);
+    Eigen::MatrixXd lower = Eigen::MatrixXd::Random(m, n);
+    const Eigen::MatrixXd lower_ref = lower - a * bt.topRows(n).transpose();
+    GemmMinusAbtLower(m, n, k, a.data(), m, bt.data(), m, lower.data(), m);
+    for (int j = 0; j < n; ++j)
+      for (int i = j; i < m; ++i) EXPECT_NEAR(lower(i, j), lower_ref(i, j), 1e-12);
+  }
 }
 
 }  // namespace
