@@ -1,9 +1,11 @@
 // Benchmarks of issue 32: our KKT factorization (kkt/) beside MUMPS.
 // One factorization of a real KKT matrix, the last one Ipopt passed in a
-// cold solve of the nominal on 155 nodes in 22 segments, factorized by ours
-// and by MUMPS called directly with Ipopt's settings; and a cold solve of
-// the nominal on 81 nodes in 10 segments with each. Medians over the
-// repetitions: cavopt_bench --benchmark_filter=Kkt
+// cold solve of the nominal on 155 nodes in 22 segments and on one global
+// segment of 100 nodes, factorized by ours and by MUMPS called directly
+// with Ipopt's settings and the ordering CaseSolver gives that mesh; and a
+// cold solve of the nominal on 81 nodes in 10 segments with each. Medians
+// over the repetitions: cavopt_bench --benchmark_filter=Kkt. Flops and
+// delayed pivots (deterministic) are counters beside the times.
 #include <benchmark/benchmark.h>
 #include <dmumps_c.h>
 
@@ -38,11 +40,12 @@ const kkt::SparseSymmetric& CapturedKkt(int nodes, int segments) {
 }
 
 // MUMPS on one matrix, as Ipopt 3.11 drives it (symmetric indefinite,
-// ICNTL(6) = 7, ICNTL(8) = 77, pivot threshold 1e-6, a workspace margin of 100 %,
-// QAMD ordering as CaseSolver uses on segmented meshes).
+// ICNTL(6) = 7, ICNTL(8) = 77, pivot threshold 1e-6, a workspace margin of
+// 100 %), with the ordering ICNTL(7) CaseSolver gives the mesh (QAMD on
+// segmented meshes, PORD on a global segment).
 class DirectMumps {
  public:
-  explicit DirectMumps(const kkt::SparseSymmetric& a) {
+  DirectMumps(const kkt::SparseSymmetric& a, int ordering) {
     for (int j = 0; j < a.n; ++j)
       for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
         irn_.push_back(a.row_idx[p] + 1);
@@ -57,7 +60,7 @@ class DirectMumps {
     id_.icntl[0] = id_.icntl[1] = id_.icntl[2] = -1;
     id_.icntl[3] = 0;
     id_.icntl[5] = 7;
-    id_.icntl[6] = 6;
+    id_.icntl[6] = ordering;
     id_.icntl[7] = 77;
     id_.icntl[9] = 0;
     id_.icntl[12] = 1;
@@ -90,9 +93,11 @@ class DirectMumps {
   std::vector<double> values_;
 };
 
-// Args: 0 = ours, 1 = MUMPS; ours' pivot threshold 10^-arg (0: IpoptSolver's).
-void BM_KktFactorization155Nodes22Segments(benchmark::State& state) {
-  const kkt::SparseSymmetric& a = CapturedKkt(155, 22);
+// One factorization of the captured matrix of `nodes` in `segments`.
+// state.range(0): 0 = ours, 1 = MUMPS; range(1): ours' pivot threshold
+// 10^-arg (0: IpoptSolver's).
+void FactorizationBenchmark(benchmark::State& state, int nodes, int segments) {
+  const kkt::SparseSymmetric& a = CapturedKkt(nodes, segments);
   state.counters["n"] = a.n;
   state.counters["nonzeros"] = a.NumNonZeros();
   if (state.range(0) == 0) {
@@ -119,7 +124,8 @@ void BM_KktFactorization155Nodes22Segments(benchmark::State& state) {
     state.counters["largest_front"] = s.largest_front;
     state.counters["ms_analysis"] = 1e3 * s.analysis_seconds;
   } else {
-    DirectMumps m(a);
+    const CaseSolver::Options co;
+    DirectMumps m(a, segments > 1 ? co.segmented_mumps_pivot_order : co.ipopt.mumps_pivot_order);
     for (auto _ : state)
       if (!m.Factorize()) {
         state.SkipWithError(("MUMPS INFOG(1) = " + std::to_string(m.Id().infog[0])).c_str());
@@ -131,6 +137,13 @@ void BM_KktFactorization155Nodes22Segments(benchmark::State& state) {
     state.counters["delayed"] = m.Id().infog[12];                // INFOG(13)
     state.counters["largest_front"] = m.Id().infog[4];           // INFOG(5)
   }
+}
+
+void BM_KktFactorization155Nodes22Segments(benchmark::State& state) {
+  FactorizationBenchmark(state, 155, 22);
+}
+void BM_KktFactorizationGlobal100Nodes(benchmark::State& state) {
+  FactorizationBenchmark(state, 100, 1);
 }
 
 // A cold nominal solve on 81 nodes in 10 segments (its ladder included).
@@ -160,9 +173,13 @@ void BM_KktColdNominal81Nodes10Segments(benchmark::State& state) {
   }
 }
 
+// Run with --benchmark_enable_random_interleaving=true so that ours and
+// MUMPS see the same machine load (this machine is shared).
 BENCHMARK(BM_KktFactorization155Nodes22Segments)->ArgNames({"mumps", "threshold_exp"})
-    ->Args({0, 0})->Args({0, 6})->Args({0, 8})->Args({1, 0})
+    ->Args({0, 0})->Args({1, 0})->Args({0, 6})->Args({0, 8})
     ->Unit(benchmark::kMillisecond)->Repetitions(5);
+BENCHMARK(BM_KktFactorizationGlobal100Nodes)->ArgNames({"mumps", "threshold_exp"})
+    ->Args({0, 0})->Args({1, 0})->Unit(benchmark::kMillisecond)->Repetitions(5);
 BENCHMARK(BM_KktColdNominal81Nodes10Segments)->ArgName("mumps")->Arg(0)->Arg(1)
     ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3);
 

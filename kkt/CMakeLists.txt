@@ -4,6 +4,7 @@ add_library(cavopt_kkt
   sparse_symmetric.cpp
   ruiz_scaling.cpp
   symbolic_analysis.cpp
+  analysis_cache.cpp
   blas_update.cpp
   dense_ldlt.cpp
   front_kernels.cpp

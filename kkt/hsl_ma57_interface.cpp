@@ -119,6 +119,7 @@ void Ma57bd(int* n, int* ne, double* a, double*, int*, int* ifact, int* lifact, 
     }
     in->analyzed = true;
     counts->analysis_seconds += Seconds(ta);
+    if (in->factorization.Summary().analysis_reused) ++counts->reused_analyses;
   }
   in->factorization.SetPivotThreshold(
       std::clamp(cntl[0], c->Options().pivot_threshold, 0.5));

@@ -62,6 +62,9 @@ namespace cavopt::kkt {
 /// What the entry points did within one context.
 struct Ma57Counts {
   int analyses = 0, factorizations = 0, singular = 0, solves = 0, failures = 0;
+  /// Analyses taken from the thread's cache (same pattern and pairs as an
+  /// earlier one: analysis_cache.hpp).
+  int reused_analyses = 0;
   double analysis_seconds = 0, factor_seconds = 0, solve_seconds = 0;
   double flops = 0;            // all factorizations
   int delayed_pivots = 0;      // all factorizations

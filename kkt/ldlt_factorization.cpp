@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "kkt/analysis_cache.hpp"
 #include "kkt/ruiz_scaling.hpp"
 
 namespace cavopt::kkt {
@@ -54,9 +55,13 @@ bool LdltFactorization::Analyze(const SparseSymmetric& pattern, const LdltOption
   if (options.scaling && !pattern.values.empty()) {
     SparseSymmetric scaled;
     RuizScale(pattern, kAnalysisSweeps, &scale_, &scaled);
-    ok = SymbolicAnalysis::Analyze(scaled, options.symbolic, &symbolic_, why);
+    ok = CachedAnalysis(pattern, options.symbolic,
+                        SymbolicAnalysis::ChoosePairs(scaled, options.symbolic), &symbolic_,
+                        &analysis_reused_, why);
   } else {
-    ok = SymbolicAnalysis::Analyze(pattern, options.symbolic, &symbolic_, why);
+    ok = CachedAnalysis(pattern, options.symbolic,
+                        SymbolicAnalysis::ChoosePairs(pattern, options.symbolic), &symbolic_,
+                        &analysis_reused_, why);
   }
   if (!ok) return false;
   pattern_col_ptr_ = pattern.col_ptr;
@@ -71,6 +76,7 @@ bool LdltFactorization::Analyze(const SparseSymmetric& pattern, const LdltOption
   summary_.predicted_flops = symbolic_.flops;
   summary_.fronts = nf;
   summary_.analysis_seconds = Seconds(t0);
+  summary_.analysis_reused = analysis_reused_;
   analyzed_ = true;
   return true;
 }
@@ -139,6 +145,7 @@ bool LdltFactorization::Factorize(const std::vector<double>& values) {
   FactorizationSummary sum;
   sum.predicted_flops = s.flops;
   sum.analysis_seconds = summary_.analysis_seconds;
+  sum.analysis_reused = summary_.analysis_reused;
   sum.fronts = nf;
   // The factors are written in place: each front is assembled and factored
   // where its L columns stay (l_ grows only when delays make fronts grow;

@@ -72,13 +72,18 @@ struct FactorizationSummary {
   int two_by_two = 0;             // 2x2 pivots
   Inertia inertia;
   double analysis_seconds = 0, factor_seconds = 0;
+  /// The analysis came from the thread's cache (analysis_cache.hpp).
+  bool analysis_reused = false;
 
   std::string Report() const;
 };
 
 class LdltFactorization {
  public:
-  /// Symbolic phase; false (with why) on invalid options or pattern.
+  /// Symbolic phase; false (with why) on invalid options or pattern. An
+  /// identical earlier analysis on this thread is reused
+  /// (analysis_cache.hpp); the zero-diagonal pairs are always chosen anew
+  /// from `pattern`'s values.
   bool Analyze(const SparseSymmetric& pattern, const LdltOptions& options, std::string* why);
   /// Numeric phase on values of the analyzed pattern (CSC order). False if
   /// not analyzed or the values are not finite; a singular matrix is a
@@ -98,7 +103,7 @@ class LdltFactorization {
  private:
   LdltOptions options_;
   SymbolicAnalysis symbolic_;
-  bool analyzed_ = false, factored_ = false;
+  bool analyzed_ = false, factored_ = false, analysis_reused_ = false;
   FactorizationSummary summary_;
 
   // The factors, front by front: its rows (new numbering) in pivot order,

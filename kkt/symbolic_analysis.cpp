@@ -341,19 +341,40 @@ void MapEntries(const SparseSymmetric& a, SymbolicAnalysis* out) {
 
 }  // namespace
 
+ZeroDiagonalPairing SymbolicAnalysis::ChoosePairs(const SparseSymmetric& a,
+                                                  const SymbolicOptions& options) {
+  ZeroDiagonalPairing p;
+  p.partner.assign(a.n, -1);
+  p.zero_side.assign(a.n, 0);
+  if (options.pair_zero_diagonals)
+    p.partner = ZeroDiagonalPairs(a, options.zero_diagonal_ratio, &p.zero_side, &p.pairs);
+  return p;
+}
+
 bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& options,
                                SymbolicAnalysis* out, std::string* why) {
   if (!options.IsValid(why)) return false;
+  return Analyze(a, options, ChoosePairs(a, options), out, why);
+}
+
+bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& options,
+                               const ZeroDiagonalPairing& pairing, SymbolicAnalysis* out,
+                               std::string* why) {
+  if (!options.IsValid(why)) return false;
   const int n = a.n;
+  if (static_cast<int>(pairing.partner.size()) != n ||
+      static_cast<int>(pairing.zero_side.size()) != n) {
+    if (why) *why = "pairing: not of the matrix's dimension";
+    return false;
+  }
   SymbolicAnalysis s;
   s.n = n;
+  s.pairs = pairing.pairs;
 
   // 1. Fill-reducing order, of the graph with each pair as one node; a
-  // pair is expanded as (neighbour, zero-diagonal column), consecutive.
-  std::vector<int> partner(n, -1);
-  std::vector<char> zero_side(n, 0);
-  if (options.pair_zero_diagonals)
-    partner = ZeroDiagonalPairs(a, options.zero_diagonal_ratio, &zero_side, &s.pairs);
+  // pair is expanded as (zero-diagonal column, neighbour), consecutive.
+  const std::vector<int>& partner = pairing.partner;
+  const std::vector<char>& zero_side = pairing.zero_side;
   const std::vector<int> order = FillReducingOrder(a, options, partner, zero_side);
   std::vector<int> inverse(n);
   for (int k = 0; k < n; ++k) inverse[order[k]] = k;

@@ -45,6 +45,16 @@ struct SymbolicOptions {
   bool IsValid(std::string* why) const;
 };
 
+/// The zero-diagonal pairs of a matrix (SymbolicOptions::pair_zero_diagonals):
+/// partner[j] the column paired with j (-1: none), zero_side[j] = 1 for a
+/// pair's zero-diagonal member.
+struct ZeroDiagonalPairing {
+  std::vector<int> partner;
+  std::vector<char> zero_side;
+  int pairs = 0;
+  bool operator==(const ZeroDiagonalPairing&) const = default;
+};
+
 /// The fronts of a pattern, in postorder (children before parents).
 /// Columns are numbered in the pivot order: new index k is old `perm[k]`.
 struct SymbolicAnalysis {
@@ -80,6 +90,13 @@ struct SymbolicAnalysis {
   /// zero-diagonal pairs (options.pair_zero_diagonals).
   static bool Analyze(const SparseSymmetric& a, const SymbolicOptions& options,
                       SymbolicAnalysis* out, std::string* why);
+  /// The pairs Analyze chooses for `a` (cheap beside the rest of the
+  /// analysis, which depends on the values only through them).
+  static ZeroDiagonalPairing ChoosePairs(const SparseSymmetric& a, const SymbolicOptions& options);
+  /// Analyze with the pairs given (ChoosePairs' for the same matrix: the
+  /// same result as Analyze).
+  static bool Analyze(const SparseSymmetric& a, const SymbolicOptions& options,
+                      const ZeroDiagonalPairing& pairing, SymbolicAnalysis* out, std::string* why);
 };
 
 /// The flops of eliminating `pivots` columns of a dense front of `rows`

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <random>
 
+#include "kkt/analysis_cache.hpp"
 #include "kkt/blas_update.hpp"
 #include "kkt/front_kernels.hpp"
 #include "kkt/ruiz_scaling.hpp"
@@ -387,6 +388,42 @@ TEST(FrontKernels, ProductsMatchEigen) {
     for (int j = 0; j < n; ++j)
       for (int i = j; i < m; ++i) EXPECT_NEAR(lower(i, j), lower_ref(i, j), 1e-12);
   }
+}
+
+// A second factorization object on the same pattern and pairs reuses the
+// thread's analysis and gets exactly the factors a fresh analysis gives; a
+// change of pattern or of pairs is analyzed anew.
+TEST(AnalysisCache, ReusedOnlyWhenIdenticalAndChangesNoResult) {
+  ClearAnalysisCache();
+  KktShape shape;
+  shape.seed = 11;
+  const SparseSymmetric a = MakeKkt(shape).a;
+  std::string why;
+  LdltFactorization first, second;
+  ASSERT_TRUE(first.Analyze(a, {}, &why)) << why;
+  EXPECT_FALSE(first.Summary().analysis_reused);
+  ASSERT_TRUE(second.Analyze(a, {}, &why)) << why;
+  EXPECT_TRUE(second.Summary().analysis_reused);
+  EXPECT_EQ(first.Symbolic().perm, second.Symbolic().perm);
+  EXPECT_EQ(first.Symbolic().first, second.Symbolic().first);
+  ASSERT_TRUE(first.Factorize(a.values));
+  ASSERT_TRUE(second.Factorize(a.values));
+  Eigen::VectorXd x1 = Eigen::VectorXd::Ones(a.n), x2 = x1;
+  first.Solve(&x1);
+  second.Solve(&x2);
+  EXPECT_EQ(x1, x2);  // bit for bit
+  // Another pattern: one more node per segment.
+  shape.nodes += 1;
+  LdltFactorization other;
+  ASSERT_TRUE(other.Analyze(MakeKkt(shape).a, {}, &why));
+  EXPECT_FALSE(other.Summary().analysis_reused);
+  // The same pattern, other options: analyzed anew.
+  LdltOptions o;
+  o.symbolic.amalgamation = 4;
+  LdltFactorization third;
+  ASSERT_TRUE(third.Analyze(a, o, &why));
+  EXPECT_FALSE(third.Summary().analysis_reused);
+  ClearAnalysisCache();
 }
 
 }  // namespace
