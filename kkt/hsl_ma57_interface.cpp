@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -35,6 +36,33 @@ Ma57Context::Instance* ReadHandle(const int* a, int length) {
       a[3] != static_cast<int>(static_cast<std::uint32_t>(p >> 32)))
     return nullptr;
   return c->Find(a[1]);
+}
+
+// Ipopt's pivot tolerance starts at its ma57_pivtol (1e-8) and each
+// IncreaseQuality raises it (pivtol^0.75, up to ma57_pivtolmax 1e-4) before
+// factorizing the same matrix again. Under our floor those raises would
+// change nothing (three identical refactorizations); so the floor is
+// scaled by the square root of Ipopt's raise: 1e-8, 1e-6, 3.2e-5, 1e-4 give
+// floor x 1, 10, 56, 100 (capped at 0.5).
+constexpr double kIpoptInitialPivtol = 1e-8;
+double EffectiveThreshold(double requested, double floor) {
+  const double raise = std::max(1.0, requested / kIpoptInitialPivtol);
+  return std::clamp(floor * std::sqrt(raise), floor, 0.5);
+}
+
+// A solve refined on the matrix of the last factorization: Ipopt refines
+// with its own residuals too, but stops at a ratio of 1e-10, and a
+// threshold-pivoted factorization's first solve can be far from that; so
+// the solve it sees is as accurate as the factors allow (a few steps of
+// A x = b, each a product and a solve, cheap beside the factorization).
+constexpr double kRefineTolerance = 1e-15;
+constexpr int kRefineSteps = 4;
+void RefinedSolve(const Ma57Context::Instance& in, double* rhs) {
+  const int n = in.matrix.n;
+  thread_local Eigen::VectorXd b, x;
+  b = Eigen::Map<const Eigen::VectorXd>(rhs, n);
+  SolveRefined(in.matrix, in.factorization, b, &x, kRefineTolerance, kRefineSteps);
+  Eigen::Map<Eigen::VectorXd>(rhs, n) = x;
 }
 
 }  // namespace
@@ -121,8 +149,7 @@ void Ma57bd(int* n, int* ne, double* a, double*, int*, int* ifact, int* lifact, 
     counts->analysis_seconds += Seconds(ta);
     if (in->factorization.Summary().analysis_reused) ++counts->reused_analyses;
   }
-  in->factorization.SetPivotThreshold(
-      std::clamp(cntl[0], c->Options().pivot_threshold, 0.5));
+  in->factorization.SetPivotThreshold(EffectiveThreshold(cntl[0], c->Options().pivot_threshold));
   if (!in->factorization.Factorize(in->matrix.values)) {
     info[0] = -1;  // non-finite values
     ++counts->failures;
@@ -156,7 +183,7 @@ void Ma57cd(int*, int* n, double*, int*, int* ifact, int* lifact, int* nrhs, dou
     info[0] = -1;
     return;
   }
-  for (int j = 0; j < *nrhs; ++j) in->factorization.Solve(rhs + static_cast<size_t>(j) * *lrhs);
+  for (int j = 0; j < *nrhs; ++j) RefinedSolve(*in, rhs + static_cast<size_t>(j) * *lrhs);
   Ma57Counts* counts = Ma57Context::Current()->MutableCounts();
   ++counts->solves;
   counts->solve_seconds += Seconds(t0);

@@ -43,13 +43,19 @@
 // stops with an error in the step computation: nothing is shared between
 // solves.
 //
-// Pivot threshold: max(CNTL(1), LdltOptions::pivot_threshold), the latter
-// a floor (IpoptSolver sets it to Ipopt's 1e-8 default: larger ones delay
-// thousands of pivots on these badly scaled matrices); Ipopt's raises above
-// it take effect. The inertia is that of D whatever the threshold
-// (congruence); a small threshold risks growth, hence rounding in the pivot
-// signs, which Ipopt's refinement and quality increase catch as they do
-// for MA57.
+// Pivot threshold: LdltOptions::pivot_threshold is a floor, scaled by the
+// square root of Ipopt's raises of CNTL(1) above its initial 1e-8 (its
+// IncreaseQuality: 1e-8, 1e-6, 3.2e-5, 1e-4 give the floor times 1, 10,
+// 56, 100, capped at 0.5), so that each raise Ipopt asks for changes the
+// factors (under a plain max with the floor the three raises would
+// refactorize to identical ones). The inertia is that of D whatever the
+// threshold (congruence); a small threshold risks growth, which the
+// refinement below removes.
+//
+// Solves (ma57cd) are refined on the factorized matrix to a relative
+// residual of 1e-15 (at most 4 steps): Ipopt's own refinement stops at a
+// ratio of 1e-10, and the first solve of a threshold-pivoted factorization
+// can be far from it.
 #pragma once
 
 #include <memory>

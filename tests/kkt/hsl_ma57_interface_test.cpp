@@ -136,5 +136,66 @@ TEST(HslMa57Interface, HandlesFromAnotherContextAreRejected) {
   EXPECT_LT(s.info[0], 0);
 }
 
+// ma57cd refines on the factorized matrix: the solution Ipopt sees has a
+// residual near rounding even where the threshold lets the factors grow
+// (a badly scaled KKT matrix, the default floor).
+TEST(HslMa57Interface, SolvesAreRefinedToRounding) {
+  testing::KktShape shape;
+  shape.segments = 3;
+  shape.nodes = 6;
+  shape.hessian_shift = 1e-6;  // tiny pivots beside O(1) Jacobian entries
+  shape.seed = 4;
+  const testing::KktMatrix k = testing::MakeKkt(shape);
+  Triplets t = ToTriplets(k.a);
+  Ma57Context context;
+  Ipopt57 s;
+  AnalyzeAndFactor(t, &s);
+  ASSERT_EQ(s.info[0], 0);
+  Eigen::VectorXd b = Eigen::VectorXd::LinSpaced(k.a.n, -2, 3).array().cos(), x = b, ax;
+  int job = 1, n = k.a.n, nrhs = 1, lrhs = n, lwork = n;
+  std::vector<double> work(lwork);
+  Ma57cd(&job, &n, s.fact.data(), &s.lfact, s.ifact.data(), &s.lifact, &nrhs, x.data(), &lrhs,
+         work.data(), &lwork, s.iwork.data(), s.icntl, s.info);
+  ASSERT_EQ(s.info[0], 0);
+  k.a.Multiply(x, &ax);
+  const double norm_a = k.a.ToDense().cwiseAbs().rowwise().sum().maxCoeff();
+  EXPECT_LE((b - ax).lpNorm<Eigen::Infinity>() /
+                (norm_a * x.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>()),
+            1e-14);
+}
+
+// Ipopt's IncreaseQuality raises CNTL(1) from 1e-8 towards 1e-4; each raise
+// must raise the threshold actually used above the floor (else Ipopt
+// refactorizes to the same factors): at Ipopt's last raise (100 x the
+// floor) more pivots wait than at the first, and the inertia stays exact.
+TEST(HslMa57Interface, QualityRaisesTightenTheThreshold) {
+  testing::KktShape shape;
+  shape.segments = 2;
+  shape.nodes = 8;
+  shape.hessian_shift = 1e-3;
+  shape.seed = 9;
+  const testing::KktMatrix k = testing::MakeKkt(shape);
+  LdltOptions o;
+  o.pivot_threshold = 1e-4;
+  Ma57Context context(o);
+  int pos, neg, zero;
+  testing::DenseInertia(k.a.ToDense(), 1e-12, &pos, &neg, &zero);
+  ASSERT_EQ(zero, 0);
+  std::vector<int> delayed;
+  for (double pivtol : {1e-8, 1e-6, 3.16e-5, 1e-4}) {
+    Triplets t = ToTriplets(k.a);
+    Ipopt57 s;
+    AnalyzeAndFactor(t, &s);
+    s.cntl[0] = pivtol;
+    int n = t.n, ne = static_cast<int>(t.a.size());
+    Ma57bd(&n, &ne, t.a.data(), s.fact.data(), &s.lfact, s.ifact.data(), &s.lifact, &s.lkeep,
+           s.keep.data(), s.iwork.data(), s.icntl, s.cntl, s.info, s.rinfo);
+    ASSERT_EQ(s.info[0], 0);
+    delayed.push_back(s.info[22]);
+    EXPECT_EQ(s.info[23], neg) << pivtol;
+  }
+  EXPECT_GT(delayed.back(), delayed.front());
+}
+
 }  // namespace
 }  // namespace cavopt::kkt
