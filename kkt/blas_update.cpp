@@ -12,9 +12,9 @@ namespace cavopt::kkt {
 
 namespace {
 // Below this many multiply-adds Eigen's inlined product is faster than a
-// BLAS call (measured on the KKT fronts of the CAV, 155 nodes in 22
-// segments: most fronts are a few dozen rows).
-constexpr double kBlasMinWork = 8192;
+// BLAS call (the KKT fronts of the CAV at 155 nodes in 22 segments: 512 to
+// 2048 best, within 5 %; 8192 5 % and 32768 10 % slower).
+constexpr double kBlasMinWork = 2048;
 // Column panel width of the trapezoidal update.
 constexpr int kPanel = 48;
 }  // namespace
