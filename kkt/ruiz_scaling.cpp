@@ -14,13 +14,18 @@ void RuizScale(int n, const std::vector<int>& col_ptr, const std::vector<int>& r
   double* m = row_max->data();  // this sweep's row maxima
   double* d = m + n;            // this sweep's factors
   double* v = scaled->data();
-  for (int j = 0; j < n; ++j)
+  // Column j's own maximum in a register; rows i > j scattered. (Row j
+  // gets its entries of earlier columns before column j is reached.)
+  for (int j = 0; j < n; ++j) {
+    double cmax = 0;
     for (int p = col_ptr[j]; p < col_ptr[j + 1]; ++p) {
       const int i = row_idx[p];
       const double x = std::abs(v[p]);
       m[i] = std::max(m[i], x);
-      m[j] = std::max(m[j], x);
+      cmax = std::max(cmax, x);
     }
+    m[j] = std::max(m[j], cmax);
+  }
   for (int sweep = 0; sweep < sweeps; ++sweep) {
     bool done = true;
     for (int i = 0; i < n; ++i) {
@@ -38,14 +43,16 @@ void RuizScale(int n, const std::vector<int>& col_ptr, const std::vector<int>& r
     const bool last = sweep + 1 == sweeps;
     for (int j = 0; j < n; ++j) {
       const double dj = d[j];
+      double cmax = 0;
       for (int p = col_ptr[j]; p < col_ptr[j + 1]; ++p) {
         const int i = row_idx[p];
         v[p] *= d[i] * dj;
         if (last) continue;
         const double x = std::abs(v[p]);
         m[i] = std::max(m[i], x);
-        m[j] = std::max(m[j], x);
+        cmax = std::max(cmax, x);
       }
+      m[j] = std::max(m[j], cmax);
     }
   }
 }
