@@ -13,8 +13,11 @@ namespace cavopt::kkt {
 namespace {
 // Below this many multiply-adds Eigen's inlined product is faster than a
 // BLAS call (the KKT fronts of the CAV at 155 nodes in 22 segments: 512 to
-// 2048 best, within 5 %; 8192 5 % and 32768 10 % slower).
-constexpr double kBlasMinWork = 2048;
+// 8192 within 5 % of each other, 32768 10 % slower). 2048 moved the cold
+// nominal (BM_KktColdNominal81Nodes10Segments) to another local optimum,
+// J 6.051e-3 instead of MUMPS's 5.875e-3, by rounding alone: Ipopt's path
+// on this problem is chaotic in the last bits of its steps.
+constexpr double kBlasMinWork = 8192;
 // Column panel width of the trapezoidal update.
 constexpr int kPanel = 48;
 }  // namespace
