@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 namespace cavopt::kkt {
 
@@ -57,11 +58,41 @@ double EffectiveThreshold(double requested, double floor) {
 // A x = b, each a product and a solve, cheap beside the factorization).
 constexpr double kRefineTolerance = 1e-15;
 constexpr int kRefineSteps = 4;
+// A step is kept only if it lowers the residual (a nearly singular matrix
+// can make a correction worse than none).
 void RefinedSolve(const Ma57Context::Instance& in, double* rhs) {
-  const int n = in.matrix.n;
-  thread_local Eigen::VectorXd b, x;
+  const SparseSymmetric& a = in.matrix;
+  const int n = a.n;
+  thread_local Eigen::VectorXd b, x, ax, r, previous;
   b = Eigen::Map<const Eigen::VectorXd>(rhs, n);
-  SolveRefined(in.matrix, in.factorization, b, &x, kRefineTolerance, kRefineSteps);
+  double norm_a = 0;  // max row sum of |A|, both triangles
+  {
+    ax.setZero(n);
+    for (int j = 0; j < n; ++j)
+      for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
+        ax(a.row_idx[p]) += std::abs(a.values[p]);
+        if (a.row_idx[p] != j) ax(j) += std::abs(a.values[p]);
+      }
+    norm_a = n > 0 ? ax.maxCoeff() : 0.0;
+  }
+  x = b;
+  in.factorization.Solve(&x);
+  double last = std::numeric_limits<double>::infinity();
+  for (int step = 0;; ++step) {
+    a.Multiply(x, &ax);
+    r = b - ax;
+    const double res = r.lpNorm<Eigen::Infinity>();
+    if (!(res < last)) {  // the last correction did not help: undo it
+      x = previous;
+      break;
+    }
+    last = res;
+    const double denom = norm_a * x.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>();
+    if ((denom > 0 ? res / denom : 0.0) <= kRefineTolerance || step >= kRefineSteps) break;
+    in.factorization.Solve(&r);
+    previous = x;
+    x += r;
+  }
   Eigen::Map<Eigen::VectorXd>(rhs, n) = x;
 }
 
