@@ -18,6 +18,7 @@
 #include "bench/mumps_counter.hpp"
 #include "core/case_solver.hpp"
 #include "core/kkt_linear_solver.hpp"
+#include "kkt/analysis_cache.hpp"
 #include "kkt/hsl_ma57_interface.hpp"
 
 namespace cavopt {
@@ -106,6 +107,7 @@ void FactorizationBenchmark(benchmark::State& state, int nodes, int segments) {
     if (state.range(1) > 0) o.pivot_threshold = std::pow(10.0, -static_cast<double>(state.range(1)));
     state.counters["pivot_threshold"] = o.pivot_threshold;
     std::string why;
+    kkt::ClearAnalysisCache();  // ms_analysis: a full analysis, not a cache hit
     if (!f.Analyze(a, o, &why)) {
       state.SkipWithError(why.c_str());
       return;
@@ -146,30 +148,48 @@ void BM_KktFactorizationGlobal100Nodes(benchmark::State& state) {
   FactorizationBenchmark(state, 100, 1);
 }
 
-// A cold nominal solve on 81 nodes in 10 segments (its ladder included).
-// Arg: 0 = ours, 1 = MUMPS.
+// What ours did over a whole solve (every rung and pass), from the context
+// the solve ran in, as the MUMPS counters report MUMPS's.
+void ReportOurCounts(const kkt::Ma57Counts& c, benchmark::State& state) {
+  if (c.factorizations == 0) return;
+  state.counters["factorizations"] = c.factorizations;
+  state.counters["ms_per_factorization"] = 1e3 * c.factor_seconds / c.factorizations;
+  state.counters["analyses"] = c.analyses;
+  state.counters["reused_analyses"] = c.reused_analyses;
+  state.counters["ms_analysis"] = 1e3 * c.analysis_seconds;
+  state.counters["mflop_per_factorization"] = 1e-6 * c.flops / c.factorizations;
+  state.counters["delayed_per_factorization"] =
+      static_cast<double>(c.delayed_pivots) / c.factorizations;
+}
+
+// A cold nominal solve on 81 nodes in 10 segments (its ladder included):
+// iterations, J, and for either factorization its factorizations, their
+// mean time and its analyses over the whole solve. Arg: 0 = ours, 1 = MUMPS.
 void BM_KktColdNominal81Nodes10Segments(benchmark::State& state) {
   CaseSolver::Options o;
   o.mesh.segments = 10;
-  o.ipopt.linear_solver = state.range(0) == 0 ? kKktLinearSolver : "mumps";
+  const bool ours = state.range(0) == 0;
+  o.ipopt.linear_solver = ours ? kKktLinearSolver : "mumps";
   CaseResult r;
+  kkt::Ma57Counts counts;
   for (auto _ : state) {
     ResetMumpsCounts();
+    kkt::ClearAnalysisCache();  // a cold solve: nothing analyzed before
+    kkt::Ma57Context context(o.ipopt.kkt);  // collects this solve's counts
     r = SolveCase(o, CavParameters::Nominal(), 81);
+    counts = context.Counts();
     if (!r.Converged()) state.SkipWithError("cold solve did not converge");
   }
   state.counters["ipopt_iterations"] = r.TotalIterations();
   state.counters["final_iterations"] = r.summary.iterations;
   state.counters["J"] = r.metrics.cost_J;
-  if (state.range(0) == 0 && r.summary.factorizations > 0) {
-    state.counters["final_factorizations"] = r.summary.factorizations;
-    state.counters["final_ms_per_factorization"] =
-        1e3 * r.summary.factorization_seconds / r.summary.factorizations;
-  }
+  if (ours) ReportOurCounts(counts, state);
   MumpsCounts c;
   if (ReadMumpsCounts(&c) && c.factorizations > 0) {
-    state.counters["mumps_factorizations"] = c.factorizations;
-    state.counters["mumps_ms_per_factorization"] = 1e3 * c.factorization_seconds / c.factorizations;
+    state.counters["factorizations"] = c.factorizations;
+    state.counters["ms_per_factorization"] = 1e3 * c.factorization_seconds / c.factorizations;
+    state.counters["analyses"] = c.analyses;
+    state.counters["ms_analysis"] = 1e3 * c.analysis_seconds;
   }
 }
 
