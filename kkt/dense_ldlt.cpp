@@ -128,6 +128,18 @@ void UpdateColumns(const Front& f, const PivotKind* kinds, int t0, int t1, int c
   GemmMinusAbt(rows, c1 - c0, t1 - t0, &f(c0, t0), f.ld, w.data(), rows, &f(c0, c0), f.ld);
 }
 
+// The contribution block (rows and columns nfs..m-1) receives the `k`
+// pivots: C -= W L21^T with W = L21 D.
+void UpdateContribution(const Front& f, const PivotKind* kinds, int k, int nfs,
+                        std::vector<double>* work) {
+  const int nc = f.m - nfs;
+  if (k <= 0 || nc <= 0) return;
+  work->resize(static_cast<size_t>(nc) * k);
+  Eigen::Map<Eigen::MatrixXd> w(work->data(), nc, k);
+  LTimesD(f, kinds, 0, k, nfs, &w);
+  GemmMinusAbtLower(nc, nc, k, w.data(), nc, &f(nfs, 0), f.ld, &f(nfs, nfs), f.ld);
+}
+
 void Count1(double d, FrontResult* r) { (d > 0 ? r->positive : r->negative)++; }
 void Count2(double a11, double a21, double a22, FrontResult* r) {
   const double det = a11 * a22 - a21 * a21;
@@ -251,25 +263,7 @@ FrontResult FactorFront(double* a, int ld, int m, int nfs, bool root, double thr
   res.flops = FrontFlops(m, k);
 
   // The contribution block: C -= L21 D L21^T, one BLAS-3 product.
-  const int nc = m - nfs;
-  if (k > 0 && nc > 0) {
-    work->resize(static_cast<size_t>(nc) * k);
-    Eigen::Map<Eigen::MatrixXd> w(work->data(), nc, k);
-    using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
-    Block l21(&f(nfs, 0), nc, k, Eigen::OuterStride<>(ld));
-    for (int t = 0; t < k; ++t) {
-      if (kinds[t] == PivotKind::kOne) {
-        w.col(t) = l21.col(t) * f(t, t);
-      } else if (kinds[t] == PivotKind::kTwoFirst) {
-        const double a11 = f(t, t), a21 = f(t + 1, t), a22 = f(t + 1, t + 1);
-        w.col(t) = l21.col(t) * a11 + l21.col(t + 1) * a21;
-        w.col(t + 1) = l21.col(t) * a21 + l21.col(t + 1) * a22;
-      } else if (kinds[t] == PivotKind::kZero) {
-        w.col(t).setZero();
-      }
-    }
-    GemmMinusAbtLower(nc, nc, k, w.data(), nc, &f(nfs, 0), ld, &f(nfs, nfs), ld);
-  }
+  UpdateContribution(f, kinds, k, nfs, work);
   return res;
 }
 

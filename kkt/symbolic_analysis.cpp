@@ -339,6 +339,18 @@ void MapEntries(const SparseSymmetric& a, SymbolicAnalysis* out) {
   }
 }
 
+// Step 7 of Analyze: the predicted flops, factor size and largest front
+// (no delays).
+void PredictCost(SymbolicAnalysis* out) {
+  SymbolicAnalysis& s = *out;
+  for (int id = 0; id < s.NumFronts(); ++id) {
+    const int k = s.Columns(id), m = k + s.StructSize(id);
+    s.flops += FrontFlops(m, k);
+    s.factor_nonzeros += static_cast<long long>(k) * (k - 1) / 2 + static_cast<long long>(k) * (m - k) + k;
+    s.max_front = std::max(s.max_front, m);
+  }
+}
+
 }  // namespace
 
 ZeroDiagonalPairing SymbolicAnalysis::ChoosePairs(const SparseSymmetric& a,
@@ -471,13 +483,7 @@ bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& 
   // 6. Where each matrix entry goes.
   MapEntries(a, &s);
 
-  // 7. Predicted cost.
-  for (int id = 0; id < count; ++id) {
-    const int k = s.Columns(id), m = k + s.StructSize(id);
-    s.flops += FrontFlops(m, k);
-    s.factor_nonzeros += static_cast<long long>(k) * (k - 1) / 2 + static_cast<long long>(k) * (m - k) + k;
-    s.max_front = std::max(s.max_front, m);
-  }
+  PredictCost(&s);  // 7.
   *out = std::move(s);
   return true;
 }
