@@ -1,9 +1,11 @@
 // Benchmarks of issue 32: our KKT factorization (kkt/) beside MUMPS.
 // One factorization of a real KKT matrix, the last one Ipopt passed in a
-// cold solve of the nominal on 155 nodes in 22 segments, factorized by ours
-// and by MUMPS called directly with Ipopt's settings; and a cold solve of
-// the nominal on 81 nodes in 10 segments with each. Medians over the
-// repetitions: cavopt_bench --benchmark_filter=Kkt
+// cold solve of the nominal on 155 nodes in 22 segments and on one global
+// segment of 100 nodes, factorized by ours and by MUMPS called directly
+// with Ipopt's settings and the ordering CaseSolver gives that mesh; and a
+// cold solve of the nominal on 81 nodes in 10 segments with each. Medians
+// over the repetitions: cavopt_bench --benchmark_filter=Kkt. Flops and
+// delayed pivots (deterministic) are counters beside the times.
 #include <benchmark/benchmark.h>
 #include <dmumps_c.h>
 
@@ -16,6 +18,7 @@
 #include "bench/mumps_counter.hpp"
 #include "core/case_solver.hpp"
 #include "core/kkt_linear_solver.hpp"
+#include "kkt/analysis_cache.hpp"
 #include "kkt/hsl_ma57_interface.hpp"
 
 namespace cavopt {
@@ -38,11 +41,12 @@ const kkt::SparseSymmetric& CapturedKkt(int nodes, int segments) {
 }
 
 // MUMPS on one matrix, as Ipopt 3.11 drives it (symmetric indefinite,
-// ICNTL(6) = 7, ICNTL(8) = 77, pivot threshold 1e-6, a workspace margin of 100 %,
-// QAMD ordering as CaseSolver uses on segmented meshes).
+// ICNTL(6) = 7, ICNTL(8) = 77, pivot threshold 1e-6, a workspace margin of
+// 100 %), with the ordering ICNTL(7) CaseSolver gives the mesh (QAMD on
+// segmented meshes, PORD on a global segment).
 class DirectMumps {
  public:
-  explicit DirectMumps(const kkt::SparseSymmetric& a) {
+  DirectMumps(const kkt::SparseSymmetric& a, int ordering) {
     for (int j = 0; j < a.n; ++j)
       for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
         irn_.push_back(a.row_idx[p] + 1);
@@ -57,7 +61,7 @@ class DirectMumps {
     id_.icntl[0] = id_.icntl[1] = id_.icntl[2] = -1;
     id_.icntl[3] = 0;
     id_.icntl[5] = 7;
-    id_.icntl[6] = 6;
+    id_.icntl[6] = ordering;
     id_.icntl[7] = 77;
     id_.icntl[9] = 0;
     id_.icntl[12] = 1;
@@ -90,9 +94,11 @@ class DirectMumps {
   std::vector<double> values_;
 };
 
-// Args: 0 = ours, 1 = MUMPS; ours' pivot threshold 10^-arg (0: IpoptSolver's).
-void BM_KktFactorization155Nodes22Segments(benchmark::State& state) {
-  const kkt::SparseSymmetric& a = CapturedKkt(155, 22);
+// One factorization of the captured matrix of `nodes` in `segments`.
+// state.range(0): 0 = ours, 1 = MUMPS; range(1): ours' pivot threshold
+// 10^-arg (0: IpoptSolver's).
+void FactorizationBenchmark(benchmark::State& state, int nodes, int segments) {
+  const kkt::SparseSymmetric& a = CapturedKkt(nodes, segments);
   state.counters["n"] = a.n;
   state.counters["nonzeros"] = a.NumNonZeros();
   if (state.range(0) == 0) {
@@ -101,6 +107,7 @@ void BM_KktFactorization155Nodes22Segments(benchmark::State& state) {
     if (state.range(1) > 0) o.pivot_threshold = std::pow(10.0, -static_cast<double>(state.range(1)));
     state.counters["pivot_threshold"] = o.pivot_threshold;
     std::string why;
+    kkt::ClearAnalysisCache();  // ms_analysis: a full analysis, not a cache hit
     if (!f.Analyze(a, o, &why)) {
       state.SkipWithError(why.c_str());
       return;
@@ -119,7 +126,8 @@ void BM_KktFactorization155Nodes22Segments(benchmark::State& state) {
     state.counters["largest_front"] = s.largest_front;
     state.counters["ms_analysis"] = 1e3 * s.analysis_seconds;
   } else {
-    DirectMumps m(a);
+    const CaseSolver::Options co;
+    DirectMumps m(a, segments > 1 ? co.segmented_mumps_pivot_order : co.ipopt.mumps_pivot_order);
     for (auto _ : state)
       if (!m.Factorize()) {
         state.SkipWithError(("MUMPS INFOG(1) = " + std::to_string(m.Id().infog[0])).c_str());
@@ -133,36 +141,65 @@ void BM_KktFactorization155Nodes22Segments(benchmark::State& state) {
   }
 }
 
-// A cold nominal solve on 81 nodes in 10 segments (its ladder included).
-// Arg: 0 = ours, 1 = MUMPS.
+void BM_KktFactorization155Nodes22Segments(benchmark::State& state) {
+  FactorizationBenchmark(state, 155, 22);
+}
+void BM_KktFactorizationGlobal100Nodes(benchmark::State& state) {
+  FactorizationBenchmark(state, 100, 1);
+}
+
+// What ours did over a whole solve (every rung and pass), from the context
+// the solve ran in, as the MUMPS counters report MUMPS's.
+void ReportOurCounts(const kkt::Ma57Counts& c, benchmark::State& state) {
+  if (c.factorizations == 0) return;
+  state.counters["factorizations"] = c.factorizations;
+  state.counters["ms_per_factorization"] = 1e3 * c.factor_seconds / c.factorizations;
+  state.counters["analyses"] = c.analyses;
+  state.counters["reused_analyses"] = c.reused_analyses;
+  state.counters["ms_analysis"] = 1e3 * c.analysis_seconds;
+  state.counters["mflop_per_factorization"] = 1e-6 * c.flops / c.factorizations;
+  state.counters["delayed_per_factorization"] =
+      static_cast<double>(c.delayed_pivots) / c.factorizations;
+}
+
+// A cold nominal solve on 81 nodes in 10 segments (its ladder included):
+// iterations, J, and for either factorization its factorizations, their
+// mean time and its analyses over the whole solve. Arg: 0 = ours, 1 = MUMPS.
 void BM_KktColdNominal81Nodes10Segments(benchmark::State& state) {
   CaseSolver::Options o;
   o.mesh.segments = 10;
-  o.ipopt.linear_solver = state.range(0) == 0 ? kKktLinearSolver : "mumps";
+  const bool ours = state.range(0) == 0;
+  o.ipopt.linear_solver = ours ? kKktLinearSolver : "mumps";
   CaseResult r;
+  kkt::Ma57Counts counts;
   for (auto _ : state) {
     ResetMumpsCounts();
+    kkt::ClearAnalysisCache();  // a cold solve: nothing analyzed before
+    kkt::Ma57Context context(o.ipopt.kkt);  // collects this solve's counts
     r = SolveCase(o, CavParameters::Nominal(), 81);
+    counts = context.Counts();
     if (!r.Converged()) state.SkipWithError("cold solve did not converge");
   }
   state.counters["ipopt_iterations"] = r.TotalIterations();
   state.counters["final_iterations"] = r.summary.iterations;
   state.counters["J"] = r.metrics.cost_J;
-  if (state.range(0) == 0 && r.summary.factorizations > 0) {
-    state.counters["final_factorizations"] = r.summary.factorizations;
-    state.counters["final_ms_per_factorization"] =
-        1e3 * r.summary.factorization_seconds / r.summary.factorizations;
-  }
+  if (ours) ReportOurCounts(counts, state);
   MumpsCounts c;
   if (ReadMumpsCounts(&c) && c.factorizations > 0) {
-    state.counters["mumps_factorizations"] = c.factorizations;
-    state.counters["mumps_ms_per_factorization"] = 1e3 * c.factorization_seconds / c.factorizations;
+    state.counters["factorizations"] = c.factorizations;
+    state.counters["ms_per_factorization"] = 1e3 * c.factorization_seconds / c.factorizations;
+    state.counters["analyses"] = c.analyses;
+    state.counters["ms_analysis"] = 1e3 * c.analysis_seconds;
   }
 }
 
+// Run with --benchmark_enable_random_interleaving=true so that ours and
+// MUMPS see the same machine load (this machine is shared).
 BENCHMARK(BM_KktFactorization155Nodes22Segments)->ArgNames({"mumps", "threshold_exp"})
-    ->Args({0, 0})->Args({0, 6})->Args({0, 8})->Args({1, 0})
+    ->Args({0, 0})->Args({1, 0})->Args({0, 6})->Args({0, 8})
     ->Unit(benchmark::kMillisecond)->Repetitions(5);
+BENCHMARK(BM_KktFactorizationGlobal100Nodes)->ArgNames({"mumps", "threshold_exp"})
+    ->Args({0, 0})->Args({1, 0})->Unit(benchmark::kMillisecond)->Repetitions(5);
 BENCHMARK(BM_KktColdNominal81Nodes10Segments)->ArgName("mumps")->Arg(0)->Arg(1)
     ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3);
 

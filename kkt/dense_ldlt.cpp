@@ -5,6 +5,8 @@
 #include <cmath>
 #include <utility>
 
+#include "kkt/blas_update.hpp"
+#include "kkt/front_kernels.hpp"
 #include "kkt/symbolic_analysis.hpp"
 
 namespace cavopt::kkt {
@@ -46,15 +48,19 @@ ColumnMax Scan(const Front& f, int k, int nfs, int j, int skip) {  // nfs: partn
       c.fs_row = i;
     }
   }
-  for (int i = j + 1; i < f.m; ++i) {
+  // Fully summed rows below j (where `skip` is), then the others at once.
+  const int fs_end = std::min(nfs, f.m);
+  for (int i = j + 1; i < fs_end; ++i) {
     if (i == skip) continue;
     const double v = std::abs(f(i, j));
     c.all = std::max(c.all, v);
-    if (i < nfs && v > c.fs) {
+    if (v > c.fs) {
       c.fs = v;
       c.fs_row = i;
     }
   }
+  const int from = std::max(j + 1, fs_end);
+  c.all = std::max(c.all, AbsMax(f.m - from, &f(from, j)));
   return c;
 }
 
@@ -65,11 +71,9 @@ void Eliminate1(const Front& f, int k, int nfs) {  // nfs: the block's end
   for (int c = k + 1; c < nfs; ++c) {
     const double l = f(c, k) / d;
     if (l == 0.0) continue;
-    double* col = &f(0, c);
-    const double* piv = &f(0, k);
-    for (int i = c; i < f.m; ++i) col[i] -= piv[i] * l;
+    AxpyMinus(f.m - c, l, &f(c, k), &f(c, c));
   }
-  for (int i = k + 1; i < f.m; ++i) f(i, k) /= d;
+  Scale(f.m - k - 1, 1.0 / d, &f(k + 1, k));
 }
 
 void Eliminate2(const Front& f, int k, int nfs) {  // nfs: the block's end
@@ -80,10 +84,7 @@ void Eliminate2(const Front& f, int k, int nfs) {  // nfs: the block's end
     const double x = f(c, k), y = f(c, k + 1);
     const double l1 = x * i11 + y * i21, l2 = x * i21 + y * i22;
     if (l1 == 0.0 && l2 == 0.0) continue;
-    double* col = &f(0, c);
-    const double* p1 = &f(0, k);
-    const double* p2 = &f(0, k + 1);
-    for (int i = c; i < f.m; ++i) col[i] -= p1[i] * l1 + p2[i] * l2;
+    Axpy2Minus(f.m - c, l1, &f(c, k), l2, &f(c, k + 1), &f(c, c));
   }
   for (int i = k + 2; i < f.m; ++i) {
     const double x = f(i, k), y = f(i, k + 1);
@@ -123,10 +124,20 @@ void UpdateColumns(const Front& f, const PivotKind* kinds, int t0, int t1, int c
   work->resize(static_cast<size_t>(rows) * (t1 - t0));
   Eigen::Map<Eigen::MatrixXd> w(work->data(), rows, t1 - t0);
   LTimesD(f, kinds, t0, t1, c0, &w);
-  using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
-  Block l(&f(c0, t0), rows, t1 - t0, Eigen::OuterStride<>(f.ld));
-  Block a(&f(c0, c0), rows, c1 - c0, Eigen::OuterStride<>(f.ld));
-  a.noalias() -= l * w.topRows(c1 - c0).transpose();
+  // Rows [c0, m) of columns [c0, c1): the square's upper part is unused storage.
+  GemmMinusAbt(rows, c1 - c0, t1 - t0, &f(c0, t0), f.ld, w.data(), rows, &f(c0, c0), f.ld);
+}
+
+// The contribution block (rows and columns nfs..m-1) receives the `k`
+// pivots: C -= W L21^T with W = L21 D.
+void UpdateContribution(const Front& f, const PivotKind* kinds, int k, int nfs,
+                        std::vector<double>* work) {
+  const int nc = f.m - nfs;
+  if (k <= 0 || nc <= 0) return;
+  work->resize(static_cast<size_t>(nc) * k);
+  Eigen::Map<Eigen::MatrixXd> w(work->data(), nc, k);
+  LTimesD(f, kinds, 0, k, nfs, &w);
+  GemmMinusAbtLower(nc, nc, k, w.data(), nc, &f(nfs, 0), f.ld, &f(nfs, nfs), f.ld);
 }
 
 void Count1(double d, FrontResult* r) { (d > 0 ? r->positive : r->negative)++; }
@@ -156,7 +167,7 @@ FrontResult FactorFront(double* a, int ld, int m, int nfs, bool root, double thr
   // Blocked: pivots are sought within a block of fully summed columns kept
   // up to date; the rest of the panel receives the block's pivots at once
   // (BLAS-3) when the block is done or has no acceptable pivot left.
-  constexpr int kBlock = 48;
+  constexpr int kBlock = 32;
   int k = 0, b0 = 0, b1 = std::min(nfs, kBlock);
   while (k < nfs) {
     if (k == b1) {  // block done: update the rest, open the next
@@ -252,26 +263,7 @@ FrontResult FactorFront(double* a, int ld, int m, int nfs, bool root, double thr
   res.flops = FrontFlops(m, k);
 
   // The contribution block: C -= L21 D L21^T, one BLAS-3 product.
-  const int nc = m - nfs;
-  if (k > 0 && nc > 0) {
-    work->resize(static_cast<size_t>(nc) * k);
-    Eigen::Map<Eigen::MatrixXd> w(work->data(), nc, k);
-    using Block = Eigen::Map<Eigen::MatrixXd, 0, Eigen::OuterStride<>>;
-    Block l21(&f(nfs, 0), nc, k, Eigen::OuterStride<>(ld));
-    for (int t = 0; t < k; ++t) {
-      if (kinds[t] == PivotKind::kOne) {
-        w.col(t) = l21.col(t) * f(t, t);
-      } else if (kinds[t] == PivotKind::kTwoFirst) {
-        const double a11 = f(t, t), a21 = f(t + 1, t), a22 = f(t + 1, t + 1);
-        w.col(t) = l21.col(t) * a11 + l21.col(t + 1) * a21;
-        w.col(t + 1) = l21.col(t) * a21 + l21.col(t + 1) * a22;
-      } else if (kinds[t] == PivotKind::kZero) {
-        w.col(t).setZero();
-      }
-    }
-    Block c(&f(nfs, nfs), nc, nc, Eigen::OuterStride<>(ld));
-    c.triangularView<Eigen::Lower>() -= w * l21.transpose();
-  }
+  UpdateContribution(f, kinds, k, nfs, work);
   return res;
 }
 

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 namespace cavopt::kkt {
 
@@ -35,6 +37,63 @@ Ma57Context::Instance* ReadHandle(const int* a, int length) {
       a[3] != static_cast<int>(static_cast<std::uint32_t>(p >> 32)))
     return nullptr;
   return c->Find(a[1]);
+}
+
+// Ipopt's pivot tolerance starts at its ma57_pivtol (1e-8) and each
+// IncreaseQuality raises it (pivtol^0.75, up to ma57_pivtolmax 1e-4) before
+// factorizing the same matrix again. Under our floor those raises would
+// change nothing (three identical refactorizations); so the floor is
+// scaled by the square root of Ipopt's raise: 1e-8, 1e-6, 3.2e-5, 1e-4 give
+// floor x 1, 10, 56, 100 (capped at 0.5).
+constexpr double kIpoptInitialPivtol = 1e-8;
+double EffectiveThreshold(double requested, double floor) {
+  const double raise = std::max(1.0, requested / kIpoptInitialPivtol);
+  return std::clamp(floor * std::sqrt(raise), floor, 0.5);
+}
+
+// A solve refined on the matrix of the last factorization: Ipopt refines
+// with its own residuals too, but stops at a ratio of 1e-10, and a
+// threshold-pivoted factorization's first solve can be far from that; so
+// the solve it sees is as accurate as the factors allow (a few steps of
+// A x = b, each a product and a solve, cheap beside the factorization).
+constexpr double kRefineTolerance = 1e-15;
+constexpr int kRefineSteps = 4;
+// A step is kept only if it lowers the residual (a nearly singular matrix
+// can make a correction worse than none).
+void RefinedSolve(const Ma57Context::Instance& in, double* rhs) {
+  const SparseSymmetric& a = in.matrix;
+  const int n = a.n;
+  thread_local Eigen::VectorXd b, x, ax, r, previous;
+  b = Eigen::Map<const Eigen::VectorXd>(rhs, n);
+  double norm_a = 0;  // max row sum of |A|, both triangles
+  {
+    ax.setZero(n);
+    for (int j = 0; j < n; ++j)
+      for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
+        ax(a.row_idx[p]) += std::abs(a.values[p]);
+        if (a.row_idx[p] != j) ax(j) += std::abs(a.values[p]);
+      }
+    norm_a = n > 0 ? ax.maxCoeff() : 0.0;
+  }
+  x = b;
+  in.factorization.Solve(&x);
+  double last = std::numeric_limits<double>::infinity();
+  for (int step = 0;; ++step) {
+    a.Multiply(x, &ax);
+    r = b - ax;
+    const double res = r.lpNorm<Eigen::Infinity>();
+    if (!(res < last)) {  // the last correction did not help: undo it
+      x = previous;
+      break;
+    }
+    last = res;
+    const double denom = norm_a * x.lpNorm<Eigen::Infinity>() + b.lpNorm<Eigen::Infinity>();
+    if ((denom > 0 ? res / denom : 0.0) <= kRefineTolerance || step >= kRefineSteps) break;
+    in.factorization.Solve(&r);
+    previous = x;
+    x += r;
+  }
+  Eigen::Map<Eigen::VectorXd>(rhs, n) = x;
 }
 
 }  // namespace
@@ -119,9 +178,9 @@ void Ma57bd(int* n, int* ne, double* a, double*, int*, int* ifact, int* lifact, 
     }
     in->analyzed = true;
     counts->analysis_seconds += Seconds(ta);
+    if (in->factorization.Summary().analysis_reused) ++counts->reused_analyses;
   }
-  in->factorization.SetPivotThreshold(
-      std::clamp(cntl[0], c->Options().pivot_threshold, 0.5));
+  in->factorization.SetPivotThreshold(EffectiveThreshold(cntl[0], c->Options().pivot_threshold));
   if (!in->factorization.Factorize(in->matrix.values)) {
     info[0] = -1;  // non-finite values
     ++counts->failures;
@@ -155,7 +214,7 @@ void Ma57cd(int*, int* n, double*, int*, int* ifact, int* lifact, int* nrhs, dou
     info[0] = -1;
     return;
   }
-  for (int j = 0; j < *nrhs; ++j) in->factorization.Solve(rhs + static_cast<size_t>(j) * *lrhs);
+  for (int j = 0; j < *nrhs; ++j) RefinedSolve(*in, rhs + static_cast<size_t>(j) * *lrhs);
   Ma57Counts* counts = Ma57Context::Current()->MutableCounts();
   ++counts->solves;
   counts->solve_seconds += Seconds(t0);

@@ -18,7 +18,8 @@
 // its inertia is A's up to rounding of the pivots' signs.
 //
 // The numeric phase reuses its buffers: after the first factorization of a
-// pattern, later ones allocate only when delayed pivots make fronts grow.
+// pattern, later ones allocate only when delayed pivots make fronts grow,
+// and each front is assembled and factored where its L columns stay.
 // Deterministic: a fixed order of operations and pivot choices that depend
 // on the values alone (BLAS with one thread).
 #pragma once
@@ -71,13 +72,18 @@ struct FactorizationSummary {
   int two_by_two = 0;             // 2x2 pivots
   Inertia inertia;
   double analysis_seconds = 0, factor_seconds = 0;
+  /// The analysis came from the thread's cache (analysis_cache.hpp).
+  bool analysis_reused = false;
 
   std::string Report() const;
 };
 
 class LdltFactorization {
  public:
-  /// Symbolic phase; false (with why) on invalid options or pattern.
+  /// Symbolic phase; false (with why) on invalid options or pattern. An
+  /// identical earlier analysis on this thread is reused
+  /// (analysis_cache.hpp); the zero-diagonal pairs are always chosen anew
+  /// from `pattern`'s values.
   bool Analyze(const SparseSymmetric& pattern, const LdltOptions& options, std::string* why);
   /// Numeric phase on values of the analyzed pattern (CSC order). False if
   /// not analyzed or the values are not finite; a singular matrix is a
@@ -97,7 +103,7 @@ class LdltFactorization {
  private:
   LdltOptions options_;
   SymbolicAnalysis symbolic_;
-  bool analyzed_ = false, factored_ = false;
+  bool analyzed_ = false, factored_ = false, analysis_reused_ = false;
   FactorizationSummary summary_;
 
   // The factors, front by front: its rows (new numbering) in pivot order,
@@ -111,10 +117,12 @@ class LdltFactorization {
   std::vector<double> scale_, scaled_;  // S (original numbering) and S A S's values
   std::vector<int> pattern_col_ptr_, pattern_row_;  // the analyzed pattern (CSC)
   void Equilibrate(const std::vector<double>& values);
+  int FrontRows(int f);
+  void AssembleFront(int f, int nd, double* a);
   // Workspace.
-  std::vector<double> front_, cb_stack_, work_;
+  std::vector<double> cb_stack_, work_;
   std::vector<long long> cb_offset_;  // per front: its contribution block in cb_stack_
-  std::vector<int> map_, order_, front_rows_;
+  std::vector<int> map_, order_, front_rows_, local_;
   mutable std::vector<double> solve_work_;
 };
 

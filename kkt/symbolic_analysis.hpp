@@ -26,17 +26,33 @@ struct SymbolicOptions {
   /// Merge a front into its parent while both eliminate fewer columns.
   int amalgamation = 16;
   /// Pair each column with a (near) zero diagonal in the analyzed matrix's
-  /// values (a constraint row of a KKT matrix) with its largest unpaired
-  /// neighbour, order the pair as one node (AMD on the compressed graph) and
-  /// keep it in one front, so that the 2x2 pivot it needs is fully summed
-  /// together. Without it AMD eliminates such rows before any of their
-  /// variables, they cannot be pivoted and are delayed, front after front
-  /// (Ipopt's KKT at M = 25: 1472 delays, 6x the predicted flops).
+  /// values (a constraint row of a KKT matrix) with a neighbour, order the
+  /// pair as one node (AMD on the compressed graph) and keep it in one
+  /// front, so that the 2x2 pivot it needs is fully summed together.
+  /// Without it AMD eliminates such rows before any of their variables,
+  /// they cannot be pivoted and are delayed, front after front (Ipopt's KKT
+  /// at M = 25: 1472 delays, 6x the predicted flops). The pairs are a
+  /// matching: first every neighbour whose only zero-diagonal neighbour is
+  /// this column (a slack, a control rate in its one defect row), then the
+  /// largest entries first, then augmenting paths until every zero column
+  /// that can have a partner has one. Give the analysis the equilibrated
+  /// values (LdltFactorization does): "largest" then means what the
+  /// threshold test will see.
   bool pair_zero_diagonals = true;
   /// A diagonal at most this times its column's largest entry is "zero".
   double zero_diagonal_ratio = 1e-10;
 
   bool IsValid(std::string* why) const;
+};
+
+/// The zero-diagonal pairs of a matrix (SymbolicOptions::pair_zero_diagonals):
+/// partner[j] the column paired with j (-1: none), zero_side[j] = 1 for a
+/// pair's zero-diagonal member.
+struct ZeroDiagonalPairing {
+  std::vector<int> partner;
+  std::vector<char> zero_side;
+  int pairs = 0;
+  bool operator==(const ZeroDiagonalPairing&) const = default;
 };
 
 /// The fronts of a pattern, in postorder (children before parents).
@@ -74,6 +90,13 @@ struct SymbolicAnalysis {
   /// zero-diagonal pairs (options.pair_zero_diagonals).
   static bool Analyze(const SparseSymmetric& a, const SymbolicOptions& options,
                       SymbolicAnalysis* out, std::string* why);
+  /// The pairs Analyze chooses for `a` (cheap beside the rest of the
+  /// analysis, which depends on the values only through them).
+  static ZeroDiagonalPairing ChoosePairs(const SparseSymmetric& a, const SymbolicOptions& options);
+  /// Analyze with the pairs given (ChoosePairs' for the same matrix: the
+  /// same result as Analyze).
+  static bool Analyze(const SparseSymmetric& a, const SymbolicOptions& options,
+                      const ZeroDiagonalPairing& pairing, SymbolicAnalysis* out, std::string* why);
 };
 
 /// The flops of eliminating `pivots` columns of a dense front of `rows`

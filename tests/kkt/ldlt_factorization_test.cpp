@@ -4,8 +4,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <random>
 
+#include "kkt/analysis_cache.hpp"
+#include "kkt/blas_update.hpp"
+#include "kkt/front_kernels.hpp"
+#include "kkt/ruiz_scaling.hpp"
 #include "tests/kkt/kkt_matrices.hpp"
 
 namespace cavopt::kkt {
@@ -274,6 +280,150 @@ TEST(LdltFactorization, AmdFillBelowNatural) {
   ASSERT_TRUE(fa.Analyze(k.a, {}, nullptr));
   ASSERT_TRUE(fn.Analyze(k.a, natural, nullptr));
   EXPECT_LT(fa.Symbolic().flops, fn.Symbolic().flops);
+}
+
+// The equilibration and the zero-diagonal pairing of the analysis.
+
+// Column j's largest |entry| (both triangles).
+std::vector<double> RowMax(const SparseSymmetric& a) {
+  std::vector<double> m(a.n, 0.0);
+  for (int j = 0; j < a.n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
+      m[j] = std::max(m[j], std::abs(a.values[p]));
+      m[a.row_idx[p]] = std::max(m[a.row_idx[p]], std::abs(a.values[p]));
+    }
+  return m;
+}
+
+TEST(RuizScaling, RowMaximaNearOneAndScaledIsSas) {
+  KktShape s;
+  s.seed = 3;
+  SparseSymmetric a = MakeKkt(s).a;
+  // Badly scaled: row i times 10^(i mod 7 - 3), symmetrically.
+  std::vector<double> d(a.n);
+  for (int i = 0; i < a.n; ++i) d[i] = std::pow(10.0, i % 7 - 3);
+  for (int j = 0; j < a.n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) a.values[p] *= d[a.row_idx[p]] * d[j];
+  std::vector<double> scale;
+  SparseSymmetric sas;
+  RuizScale(a, 20, &scale, &sas);
+  for (double m : RowMax(sas)) EXPECT_NEAR(m, 1.0, 0.1);
+  for (int j = 0; j < a.n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p)
+      EXPECT_NEAR(sas.values[p], scale[a.row_idx[p]] * a.values[p] * scale[j],
+                  1e-14 * std::abs(sas.values[p]) + 1e-300);
+}
+
+// A KKT matrix with an inequality: its slack s (diagonal sigma, tiny) is
+// coupled only to its row d (zero diagonal) by -1; the row also touches a
+// variable with a much larger entry. The pairing must give d its slack
+// (else s is a lone tiny pivot, delayed), and leave no row unpaired.
+TEST(ZeroDiagonalPairs, SlackGoesWithItsRowAndEveryRowIsPaired) {
+  KktShape shape;
+  shape.seed = 5;
+  const testing::KktMatrix k = MakeKkt(shape);
+  const int n0 = k.a.n;
+  std::vector<int> rows, cols;
+  std::vector<double> vals;
+  for (int j = 0; j < n0; ++j)
+    for (int p = k.a.col_ptr[j]; p < k.a.col_ptr[j + 1]; ++p) {
+      rows.push_back(k.a.row_idx[p]);
+      cols.push_back(j);
+      vals.push_back(k.a.values[p]);
+    }
+  const int slack = n0, row = n0 + 1;
+  rows.insert(rows.end(), {slack, row, row, row});
+  cols.insert(cols.end(), {slack, slack, 0, row});
+  vals.insert(vals.end(), {1e-9, -1.0, 50.0, 0.0});
+  SparseSymmetric a;
+  ASSERT_TRUE(SparseSymmetric::FromTriplets(n0 + 2, rows, cols, vals, &a, nullptr, nullptr));
+  SymbolicAnalysis s;
+  std::string why;
+  ASSERT_TRUE(SymbolicAnalysis::Analyze(a, {}, &s, &why)) << why;
+  EXPECT_EQ(s.pairs, k.constraints + 1);  // every constraint row, and the new one
+  // A pair is consecutive in the order, zero-diagonal column first.
+  EXPECT_EQ(s.inverse[slack], s.inverse[row] + 1);
+
+  LdltFactorization f;
+  ASSERT_TRUE(f.Analyze(a, {}, &why)) << why;
+  ASSERT_TRUE(f.Factorize(a.values));
+  EXPECT_EQ(f.Summary().delayed_pivots, 0);
+}
+
+// The front kernel's loops and products against plain references, on
+// sizes that are not multiples of the vector width, both sides of the
+// BLAS cut-off.
+TEST(FrontKernels, LoopsMatchReference) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int n : {0, 1, 3, 4, 7, 33, 130}) {
+    std::vector<double> x(n), x2(n), y(n);
+    for (int i = 0; i < n; ++i) x[i] = u(rng), x2[i] = u(rng), y[i] = u(rng);
+    double ref = 0;
+    for (double v : x) ref = std::max(ref, std::abs(v));
+    EXPECT_EQ(AbsMax(n, x.data()), ref) << n;
+    std::vector<double> z = y, w = y;
+    AxpyMinus(n, 0.7, x.data(), z.data());
+    Axpy2Minus(n, 0.7, x.data(), -1.3, x2.data(), w.data());
+    for (int i = 0; i < n; ++i) {
+      EXPECT_NEAR(z[i], y[i] - 0.7 * x[i], 1e-14);
+      EXPECT_NEAR(w[i], y[i] - 0.7 * x[i] + 1.3 * x2[i], 1e-14);
+    }
+  }
+}
+
+TEST(FrontKernels, ProductsMatchEigen) {
+  for (int size : {3, 20, 70}) {  // below and above the BLAS cut-off
+    const int m = size + 5, n = size, k = size / 2 + 1;
+    Eigen::MatrixXd a = Eigen::MatrixXd::Random(m, k), b = Eigen::MatrixXd::Random(n, k);
+    Eigen::MatrixXd c = Eigen::MatrixXd::Random(m, n), ref = c - a * b.transpose();
+    Eigen::MatrixXd full = c;
+    GemmMinusAbt(m, n, k, a.data(), m, b.data(), n, full.data(), m);
+    EXPECT_LE((full - ref).cwiseAbs().maxCoeff(), 1e-12) << size;
+    // The trapezoid: m x n with m >= n, B has m rows here (C's own rows).
+    Eigen::MatrixXd bt = Eigen::MatrixXd::Random(m, k);
+    Eigen::MatrixXd lower = Eigen::MatrixXd::Random(m, n);
+    const Eigen::MatrixXd lower_ref = lower - a * bt.topRows(n).transpose();
+    GemmMinusAbtLower(m, n, k, a.data(), m, bt.data(), m, lower.data(), m);
+    for (int j = 0; j < n; ++j)
+      for (int i = j; i < m; ++i) EXPECT_NEAR(lower(i, j), lower_ref(i, j), 1e-12);
+  }
+}
+
+// A second factorization object on the same pattern and pairs reuses the
+// thread's analysis and gets exactly the factors a fresh analysis gives; a
+// change of pattern or of pairs is analyzed anew.
+TEST(AnalysisCache, ReusedOnlyWhenIdenticalAndChangesNoResult) {
+  ClearAnalysisCache();
+  KktShape shape;
+  shape.seed = 11;
+  const SparseSymmetric a = MakeKkt(shape).a;
+  std::string why;
+  LdltFactorization first, second;
+  ASSERT_TRUE(first.Analyze(a, {}, &why)) << why;
+  EXPECT_FALSE(first.Summary().analysis_reused);
+  ASSERT_TRUE(second.Analyze(a, {}, &why)) << why;
+  EXPECT_TRUE(second.Summary().analysis_reused);
+  EXPECT_EQ(first.Symbolic().perm, second.Symbolic().perm);
+  EXPECT_EQ(first.Symbolic().first, second.Symbolic().first);
+  ASSERT_TRUE(first.Factorize(a.values));
+  ASSERT_TRUE(second.Factorize(a.values));
+  Eigen::VectorXd x1 = Eigen::VectorXd::Ones(a.n), x2 = x1;
+  first.Solve(&x1);
+  second.Solve(&x2);
+  EXPECT_EQ(x1, x2);  // bit for bit
+  // Another pattern: one more node per segment.
+  shape.nodes += 1;
+  LdltFactorization other;
+  ASSERT_TRUE(other.Analyze(MakeKkt(shape).a, {}, &why));
+  EXPECT_FALSE(other.Summary().analysis_reused);
+  // The same pattern, other options: analyzed anew.
+  LdltOptions o;
+  o.symbolic.amalgamation = 4;
+  LdltFactorization third;
+  ASSERT_TRUE(third.Analyze(a, o, &why));
+  EXPECT_FALSE(third.Summary().analysis_reused);
+  ClearAnalysisCache();
 }
 
 }  // namespace
