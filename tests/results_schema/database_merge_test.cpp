@@ -4,9 +4,8 @@
 // (another schema version, another study) that write nothing.
 #include <gtest/gtest.h>
 
-#include <fstream>
-
 #include <filesystem>
+#include <fstream>
 
 #include "results_schema/database_merge.hpp"
 #include "results_schema/results_reader.hpp"
@@ -30,10 +29,26 @@ CaseSpec Case(double q_min_kpa) {
   return s;
 }
 
+// The small case's result with J scaled by `scale` and, for `shift` != 0,
+// a solution of its own: node values, final time, NLP point and mesh
+// estimates all moved by `shift` (relative), so each shard's rows differ.
+CaseResult Variant(double scale, double shift) {
+  CaseResult r = SmallSolvedCase().result;
+  r.metrics.cost_J *= scale;
+  if (shift == 0) return r;
+  const LglTrajectory& t = *r.trajectory;
+  r.trajectory = LglTrajectory(t.mesh(), t.FinalTime() * (1 + shift), t.values() * (1 + shift));
+  r.summary.x *= 1 + shift;
+  r.summary.lambda *= 1 + shift;
+  for (double& e : r.mesh_errors) e *= 1 + shift;
+  if (r.mesh_errors.empty()) r.mesh_errors.assign(r.mesh.NumSegments(), shift);
+  return r;
+}
+
 // A shard that solved the cases `q_min` (one attempt each, J scaled by
-// `scale`), the second seeded by the first's attempt.
+// `scale`, the solution moved by `shift`), the second seeded by the first's attempt.
 void WriteShard(const std::string& path, const std::vector<double>& q_min, double scale,
-                const StudyRecord& study = kStudy) {
+                const StudyRecord& study = kStudy, double shift = 0) {
   ResultsWriter w(path);
   const int64_t sid = w.AddStudy(study);
   std::optional<std::pair<int64_t, int>> seed;
@@ -50,8 +65,7 @@ void WriteShard(const std::string& path, const std::vector<double>& q_min, doubl
       a.seed_attempt = seed->second;
     }
     const int n = w.BeginAttempt(job, a, "log");
-    CaseResult r = SmallSolvedCase().result;
-    r.metrics.cost_J *= scale;
+    const CaseResult r = Variant(scale, shift);
     ASSERT_TRUE(w.RecordResult(job, spec, r, a.seed_job_id, n));
     seed = {job, n};
   }
@@ -147,6 +161,66 @@ TEST(DatabaseMerge, ConflictingDuplicatesKeepTheBetterSolutionAndEveryAttempt) {
     ASSERT_TRUE(best.Step());
     EXPECT_DOUBLE_EQ(sol->metrics.cost_J, best.Double(0));
     EXPECT_EQ(r.Nodes(j.job_id).rows.rows(), SmallSolvedCase().spec.Nodes());
+  }
+}
+
+// Columns of `table` but job_id (a case's id differs between databases).
+std::string ColumnsButJob(const Database& d, const std::string& table) {
+  std::string cols;
+  Statement s = d.Prepare("SELECT name FROM pragma_table_info('" + table + "') WHERE name != 'job_id' ORDER BY cid");
+  while (s.Step()) cols += (cols.empty() ? "\"" : ", \"") + s.Text(0) + "\"";
+  return cols;
+}
+
+// Rows of main.<table> and <schema>.<table> without an equal row on the
+// other side (job_id aside): 0 when the two hold the same rows.
+int64_t Unmatched(const Database& d, const std::string& table, const std::string& schema) {
+  const std::string c = ColumnsButJob(d, table), a = "main." + table, b = schema + "." + table;
+  return Count(d, "SELECT (SELECT count(*) FROM (SELECT " + c + " FROM " + a + " EXCEPT SELECT " + c + " FROM " +
+                      b + ")) + (SELECT count(*) FROM (SELECT " + c + " FROM " + b + " EXCEPT SELECT " + c +
+                      " FROM " + a + "))");
+}
+
+// Two shards solved one case to different optima (J, node values, final
+// time, NLP point, mesh estimates): whichever is merged first, the merged
+// database holds the better one's solution rows, all of them and nothing
+// of the other's, and both attempts with their own points. The shards of
+// the other merge tests hold one trajectory, so a merge mixing the two
+// shards' rows passed them (issue 33's test gaps).
+TEST(DatabaseMerge, TheBetterShardsOwnSolutionRowsSurviveUnmixed) {
+  TempDir dir;
+  const std::string worse = dir.File("worse.db"), better = dir.File("better.db");
+  WriteShard(worse, {15.0}, 1.10, kStudy, +0.01);
+  WriteShard(better, {15.0}, 0.90, kStudy, -0.01);
+  const std::vector<std::string> differing = {"solution", "node", "nlp_point", "mesh_segment"};
+  const std::vector<std::string> same = {"mesh_pass", "sample", "solution_sensitivity"};
+  for (const auto& order : {std::vector{worse, better}, std::vector{better, worse}}) {
+    SCOPED_TRACE("merged first: " + order.front());
+    const std::string out = dir.File("out-" + std::filesystem::path(order.front()).stem().string() + ".db");
+    MergeShards({}, out, {order[0]});
+    MergeShards({}, out, {order[1]});
+    Database d(out, Database::Mode::kReadOnly);
+    d.Prepare("ATTACH DATABASE ? AS b").Bind(1, better).Run();
+    d.Prepare("ATTACH DATABASE ? AS w").Bind(1, worse).Run();
+    for (const std::string& t : differing) {
+      SCOPED_TRACE(t);
+      EXPECT_GT(Count(d, "SELECT count(*) FROM main." + t), 0);
+      EXPECT_EQ(Unmatched(d, t, "b"), 0);
+      EXPECT_GT(Unmatched(d, t, "w"), 0);  // the shards' rows do differ
+    }
+    for (const std::string& t : same) EXPECT_EQ(Unmatched(d, t, "b"), 0) << t;
+    EXPECT_EQ(Count(d, "SELECT count(*) FROM node"), SmallSolvedCase().spec.Nodes());
+    EXPECT_DOUBLE_EQ(CostOf(out, 15.0), 0.90 * SmallSolvedCase().result.metrics.cost_J);
+    // Each shard's attempt is here with its own J, verdict and point.
+    EXPECT_EQ(Count(d, "SELECT count(*) FROM attempt"), 2);
+    for (const std::string shard : {"b", "w"})
+      EXPECT_EQ(Count(d, "SELECT count(*) FROM attempt a JOIN " + shard + ".attempt x ON x.uid = a.uid"
+                         " AND x.cost_J = a.cost_J AND x.converged = a.converged"
+                         " JOIN attempt_point p ON p.job_id = a.job_id AND p.attempt = a.attempt"
+                         " JOIN " + shard + ".attempt_point xp ON xp.job_id = x.job_id AND xp.attempt = x.attempt"
+                         " WHERE p.x = xp.x AND p.lambda = xp.lambda"),
+                1)
+          << shard;
   }
 }
 
