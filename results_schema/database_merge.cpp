@@ -1,7 +1,11 @@
 #include "results_schema/database_merge.hpp"
 
+#include <unistd.h>
+
+#include <cstdlib>
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -80,15 +84,59 @@ Sol SolutionOf(const Database& db, const std::string& schema, int64_t job) {
   return out;
 }
 
+std::string FolderOf(const std::string& path) {
+  return std::filesystem::absolute(path).parent_path().string();
+}
+bool FolderWritable(const std::string& path) { return access(FolderOf(path).c_str(), W_OK) == 0; }
+
+// How a shard is read. A WAL-mode database needs its -shm file, which SQLite
+// cannot create in a folder this process cannot write (a read-only mount):
+// there a shard whose -wal is empty or gone is read immutable (its .db holds
+// everything); one with transactions in its -wal is refused, since immutable
+// would silently read it without them (issue 33, item 10: merge called such a
+// shard bad, naming neither the folder nor what to do).
+struct ShardAccess {
+  bool immutable = false;
+};
+Database OpenShard(const std::string& path, ShardAccess* how) {
+  try {
+    Database db(path, Database::Mode::kReadOnly);
+    db.UserVersion();  // the first read, where a missing -shm shows
+    return db;
+  } catch (const SqliteError& e) {
+    const int c = e.code() & 0xff;
+    if (FolderWritable(path) || (c != SQLITE_CANTOPEN && c != SQLITE_READONLY && c != SQLITE_IOERR)) throw;
+  }
+  std::error_code ec;
+  const std::string wal = path + "-wal";
+  if (std::filesystem::exists(wal, ec) && std::filesystem::file_size(wal, ec) > 0)
+    throw std::runtime_error(
+        "cannot read shard " + path + " here: its folder " + FolderOf(path) +
+        " is not writable by this process, and SQLite must create " + path +
+        "-shm there to read the transactions still in " + wal +
+        " (a run is still writing it, or did not finish). Nothing is wrong with the shard: copy it with its -wal to a"
+        " writable folder (cp " + path + " " + wal + " DIR/) and merge that copy, or make the folder writable");
+  how->immutable = true;
+  Database db(path, Database::Mode::kImmutable);
+  db.UserVersion();
+  return db;
+}
+
 // A shard's studies, once it is known to be a cavopt database of this
 // schema version (else an error naming it).
-std::set<StudyKey> ShardStudies(const std::string& path, const std::string& out_canonical) {
+std::set<StudyKey> ShardStudies(const std::string& path, const std::string& out_canonical, ShardAccess* how) {
   namespace fs = std::filesystem;
   if (!fs::exists(path)) throw std::runtime_error("shard " + path + ": no such file");
   if (fs::weakly_canonical(path) == out_canonical)
     throw std::runtime_error("shard " + path + " is the output database itself");
+  std::optional<Database> opened;
   try {
-    Database db(path, Database::Mode::kReadOnly);
+    opened.emplace(OpenShard(path, how));
+  } catch (const SqliteError& e) {
+    throw std::runtime_error("shard " + path + " has " + e.what());
+  }
+  Database& db = *opened;
+  try {
     const int v = db.UserVersion();
     if (v != LatestSchemaVersion())
       throw std::runtime_error("schema version " + std::to_string(v) + "; this cavopt merges version " +
@@ -125,10 +173,50 @@ void CheckStudies(const std::string& path, const std::set<StudyKey>& theirs, con
     }
 }
 
+// A shard read immutable is merged from a copy beside the output: ATTACH
+// opens it as the output's connection was opened (no URI, so no
+// immutable=1), which needs the -shm it cannot create. The copy has a name
+// of its own, made exclusively, and is removed after the merge.
+class ShardCopy {
+ public:
+  ShardCopy(const std::string& shard, const std::string& out_path) {
+    std::string name = out_path + ".shard-XXXXXX";
+    const int fd = mkstemp(name.data());
+    if (fd < 0) throw std::runtime_error("cannot make a copy of shard " + shard + " beside " + out_path);
+    close(fd);
+    path_ = name;
+    try {  // a constructor that throws runs no destructor: the copy goes here then
+      const Database src(shard, Database::Mode::kImmutable);
+      src.Prepare("VACUUM INTO ?").Bind(1, path_).Run();
+      // A writer that started since the check (through another, writable
+      // name of the folder) may have changed what was copied.
+      std::error_code ec;
+      if (std::filesystem::exists(shard + "-wal", ec) && std::filesystem::file_size(shard + "-wal", ec) > 0)
+        throw std::runtime_error("shard " + shard + " is being written (its -wal has filled since it was checked);"
+                                 " merge it when that run has ended");
+    } catch (...) {
+      Remove();
+      throw;
+    }
+  }
+  ~ShardCopy() { Remove(); }
+  ShardCopy(const ShardCopy&) = delete;
+  ShardCopy& operator=(const ShardCopy&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  void Remove() const {
+    std::error_code ec;
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"}) std::filesystem::remove(path_ + suffix, ec);
+  }
+  std::string path_;
+};
+
 class ShardMerge {
  public:
-  ShardMerge(Database& db, const std::string& path, DatabaseMerge::Summary* total)
-      : db_(db), path_(path), total_(total) {}
+  // `attach` is the file to read (the shard, or its copy); `path` names it.
+  ShardMerge(Database& db, const std::string& path, const std::string& attach, DatabaseMerge::Summary* total)
+      : db_(db), path_(path), attach_(attach), total_(total) {}
   void Run();
 
  private:
@@ -140,7 +228,7 @@ class ShardMerge {
   int64_t Job(int64_t shard_job) const { return jobs_.at(shard_job); }
 
   Database& db_;
-  std::string path_;
+  std::string path_, attach_;
   DatabaseMerge::Summary* total_;
   DatabaseMerge::Summary s_;
   std::map<int64_t, int64_t> studies_, jobs_;
@@ -308,7 +396,7 @@ void ShardMerge::MergeSolutions() {
 }
 
 void ShardMerge::Run() {
-  db_.Prepare("ATTACH DATABASE ? AS s").Bind(1, path_).Run();
+  db_.Prepare("ATTACH DATABASE ? AS s").Bind(1, attach_).Run();
   try {
     Transaction t(db_);
     MapStudies();
@@ -385,14 +473,24 @@ void WriteShardDelta(const std::string& db_path, const std::string& out_path, co
 DatabaseMerge::Summary MergeShards(const DatabaseMerge::Options& o, const std::string& out_path,
                                    const std::vector<std::string>& shard_paths) {
   // Every shard is checked before anything is written (the output included).
+  // The output's folder holds its -wal, -shm and lock: where it cannot be
+  // written, the output is the fault, whatever the shards hold.
+  const bool out_exists = std::filesystem::exists(out_path);
+  if (!FolderWritable(out_path) || (out_exists && access(out_path.c_str(), W_OK) != 0))
+    throw std::runtime_error("the output " + out_path + " cannot be written: " +
+                             (FolderWritable(out_path) ? "the file" : "its folder " + FolderOf(out_path)) +
+                             " is not writable by this process (a read-only mount?). Merge into a database in a"
+                             " writable folder");
   std::set<StudyKey> studies;
-  if (std::filesystem::exists(out_path)) {
+  if (out_exists) {
     const Database out(out_path, Database::Mode::kReadOnly);
     if (out.UserVersion() > 0) studies = Studies(out);
   }
   const std::string out_canonical = std::filesystem::weakly_canonical(out_path).string();
-  for (const std::string& p : shard_paths) {
-    const std::set<StudyKey> theirs = ShardStudies(p, out_canonical);
+  std::vector<ShardAccess> how(shard_paths.size());
+  for (size_t i = 0; i < shard_paths.size(); ++i) {
+    const std::string& p = shard_paths[i];
+    const std::set<StudyKey> theirs = ShardStudies(p, out_canonical, &how[i]);
     if (studies.empty()) studies = theirs;  // a new output takes the first shard's study
     CheckStudies(p, theirs, studies);
   }
@@ -400,7 +498,15 @@ DatabaseMerge::Summary MergeShards(const DatabaseMerge::Options& o, const std::s
   ResultsWriter writer(out_path, o.busy_timeout_s);
   Database& db = writer.db();
   DatabaseMerge::Summary total;
-  for (const std::string& p : shard_paths) ShardMerge(db, p, &total).Run();
+  for (size_t i = 0; i < shard_paths.size(); ++i) {
+    const std::string& p = shard_paths[i];
+    if (!how[i].immutable) {
+      ShardMerge(db, p, p, &total).Run();
+      continue;
+    }
+    const ShardCopy copy(p, out_path);
+    ShardMerge(db, p, copy.path(), &total).Run();
+  }
   writer.Checkpoint();
   return total;
 }

@@ -8,7 +8,10 @@
 // changes nothing. Where two databases hold a solution of the same case, the
 // better converged one is kept (lower J; a tie keeps the one already there).
 // Shards of another schema version, or holding a study the output does not
-// (by name and file hash), are refused before anything is written.
+// (by name and file hash), are refused before anything is written. A shard
+// in a folder this process cannot write (a read-only mount) is read
+// immutable, through a copy beside the output, if its -wal holds nothing,
+// else refused naming the folder; an output there is refused as the output.
 #pragma once
 
 #include <set>

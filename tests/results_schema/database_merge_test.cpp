@@ -3,7 +3,10 @@
 // every attempt is kept), a seed's attempt renumbered with it, and refusals
 // (another schema version, another study) that write nothing.
 #include <gtest/gtest.h>
+#include <sys/mount.h>
 
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
@@ -222,6 +225,85 @@ TEST(DatabaseMerge, TheBetterShardsOwnSolutionRowsSurviveUnmixed) {
                 1)
           << shard;
   }
+}
+
+// Unmounts on the way out, whatever the assertions did.
+struct Unmount {
+  std::string path;
+  ~Unmount() { umount2(path.c_str(), MNT_DETACH); }
+};
+
+// A WAL-mode shard in a folder this process cannot write (a read-only bind
+// mount: root writes any file), where SQLite cannot create the shard's -shm
+// (issue 33, item 10: merge said the shard was bad). A shard with nothing
+// in a -wal merges whole; one with transactions in its -wal, which cannot
+// be read without the -shm, is refused naming the folder, not the shard's
+// contents; an output there is refused as the output. Skipped where this
+// process may not mount.
+TEST(DatabaseMerge, AShardInAnUnwritableFolderMergesOrTheFolderIsNamed) {
+  TempDir dir;
+  const std::string src = dir.File("src"), ro = dir.File("ro"), out_dir = dir.File("out");
+  for (const std::string& d : {src, ro, out_dir}) std::filesystem::create_directories(d);
+  WriteShard(src + "/clean.db", {12.0, 15.0}, 1.0);  // closed: checkpointed, no -wal or -shm
+  ASSERT_FALSE(std::filesystem::exists(src + "/clean.db-wal"));
+  // A run killed before its checkpoint: the database and its -wal as they
+  // were (copied while a writer holds them), no -shm.
+  WriteShard(src + "/live.db", {18.0}, 1.0);
+  {
+    Database w(src + "/live.db");
+    w.Exec("PRAGMA wal_autocheckpoint = 0");
+    w.Exec("UPDATE job SET label = 'only in the wal'");
+    std::filesystem::copy_file(src + "/live.db", src + "/killed.db");
+    std::filesystem::copy_file(src + "/live.db-wal", src + "/killed.db-wal");
+  }
+  ASSERT_GT(std::filesystem::file_size(src + "/killed.db-wal"), 0u);
+  ASSERT_FALSE(std::filesystem::exists(src + "/killed.db-shm"));
+  MergeShards({}, src + "/merged.db", {src + "/clean.db"});  // an output to find there
+  if (mount(src.c_str(), ro.c_str(), nullptr, MS_BIND, nullptr) != 0)
+    GTEST_SKIP() << "cannot bind-mount here (needs root): " << std::strerror(errno);
+  const Unmount unmount{ro};
+  ASSERT_EQ(mount(nullptr, ro.c_str(), nullptr, MS_REMOUNT | MS_BIND | MS_RDONLY, nullptr), 0)
+      << std::strerror(errno);
+
+  const std::string out = out_dir + "/out.db";
+  try {
+    const DatabaseMerge::Summary s = MergeShards({}, out, {ro + "/clean.db"});
+    EXPECT_EQ(s.jobs_added, 2);
+    EXPECT_EQ(s.solutions_added, 2);
+    Database d(out, Database::Mode::kReadOnly);
+    EXPECT_EQ(Count(d, "SELECT count(*) FROM node"), 2 * SmallSolvedCase().spec.Nodes());
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "the shard with nothing in a -wal was not merged: " << e.what();
+    MergeShards({}, out, {src + "/clean.db"});  // the output the rest expects
+  }
+  // Nothing but the output is left beside it (no copy of the shard).
+  for (const auto& e : std::filesystem::directory_iterator(out_dir)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(name == "out.db" || name == "out.db-wal" || name == "out.db-shm" || name == "out.db.lock") << name;
+  }
+
+  auto refused = [&](const std::string& to, const std::string& shard, const std::vector<std::string>& words) {
+    const auto size = std::filesystem::exists(to) ? std::filesystem::file_size(to) : 0;
+    try {
+      MergeShards({}, to, {shard});
+      ADD_FAILURE() << "merged " << shard << " into " << to;
+    } catch (const std::exception& e) {
+      const std::string what = e.what();
+      for (const std::string& w : words) EXPECT_NE(what.find(w), std::string::npos) << w << " in: " << what;
+      EXPECT_EQ(what.find("has unable"), std::string::npos) << what;  // not "the shard has ..."
+      EXPECT_EQ(what.find("integrity"), std::string::npos) << what;
+    }
+    if (std::filesystem::exists(to)) {
+      EXPECT_EQ(std::filesystem::file_size(to), size);
+    }
+  };
+  // Its transactions are in the -wal: not read as if it had none (immutable
+  // would), but refused with the folder and what to do.
+  refused(out, ro + "/killed.db", {ro, "not writable", "-wal", "copy"});
+  EXPECT_EQ(Count(Database(out, Database::Mode::kReadOnly), "SELECT count(*) FROM job"), 2);
+  // The output in that folder: the output is named, not the shard.
+  refused(ro + "/merged.db", src + "/clean.db", {"output", ro + "/merged.db", "not writable"});
+  refused(ro + "/new.db", src + "/clean.db", {"output", ro + "/new.db", "not writable"});
 }
 
 TEST(DatabaseMerge, RefusesAnotherSchemaVersionAnotherStudyAndWritesNothing) {
