@@ -3,10 +3,12 @@
 // every attempt is kept), a seed's attempt renumbered with it, and refusals
 // (another schema version, another study) that write nothing.
 #include <gtest/gtest.h>
+#include <sys/mount.h>
 
-#include <fstream>
-
+#include <cerrno>
+#include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "results_schema/database_merge.hpp"
 #include "results_schema/results_reader.hpp"
@@ -30,10 +32,26 @@ CaseSpec Case(double q_min_kpa) {
   return s;
 }
 
+// The small case's result with J scaled by `scale` and, for `shift` != 0,
+// a solution of its own: node values, final time, NLP point and mesh
+// estimates all moved by `shift` (relative), so each shard's rows differ.
+CaseResult Variant(double scale, double shift) {
+  CaseResult r = SmallSolvedCase().result;
+  r.metrics.cost_J *= scale;
+  if (shift == 0) return r;
+  const LglTrajectory& t = *r.trajectory;
+  r.trajectory = LglTrajectory(t.mesh(), t.FinalTime() * (1 + shift), t.values() * (1 + shift));
+  r.summary.x *= 1 + shift;
+  r.summary.lambda *= 1 + shift;
+  for (double& e : r.mesh_errors) e *= 1 + shift;
+  if (r.mesh_errors.empty()) r.mesh_errors.assign(r.mesh.NumSegments(), shift);
+  return r;
+}
+
 // A shard that solved the cases `q_min` (one attempt each, J scaled by
-// `scale`), the second seeded by the first's attempt.
+// `scale`, the solution moved by `shift`), the second seeded by the first's attempt.
 void WriteShard(const std::string& path, const std::vector<double>& q_min, double scale,
-                const StudyRecord& study = kStudy) {
+                const StudyRecord& study = kStudy, double shift = 0) {
   ResultsWriter w(path);
   const int64_t sid = w.AddStudy(study);
   std::optional<std::pair<int64_t, int>> seed;
@@ -50,8 +68,7 @@ void WriteShard(const std::string& path, const std::vector<double>& q_min, doubl
       a.seed_attempt = seed->second;
     }
     const int n = w.BeginAttempt(job, a, "log");
-    CaseResult r = SmallSolvedCase().result;
-    r.metrics.cost_J *= scale;
+    const CaseResult r = Variant(scale, shift);
     ASSERT_TRUE(w.RecordResult(job, spec, r, a.seed_job_id, n));
     seed = {job, n};
   }
@@ -148,6 +165,145 @@ TEST(DatabaseMerge, ConflictingDuplicatesKeepTheBetterSolutionAndEveryAttempt) {
     EXPECT_DOUBLE_EQ(sol->metrics.cost_J, best.Double(0));
     EXPECT_EQ(r.Nodes(j.job_id).rows.rows(), SmallSolvedCase().spec.Nodes());
   }
+}
+
+// Columns of `table` but job_id (a case's id differs between databases).
+std::string ColumnsButJob(const Database& d, const std::string& table) {
+  std::string cols;
+  Statement s = d.Prepare("SELECT name FROM pragma_table_info('" + table + "') WHERE name != 'job_id' ORDER BY cid");
+  while (s.Step()) cols += (cols.empty() ? "\"" : ", \"") + s.Text(0) + "\"";
+  return cols;
+}
+
+// Rows of main.<table> and <schema>.<table> without an equal row on the
+// other side (job_id aside): 0 when the two hold the same rows.
+int64_t Unmatched(const Database& d, const std::string& table, const std::string& schema) {
+  const std::string c = ColumnsButJob(d, table), a = "main." + table, b = schema + "." + table;
+  return Count(d, "SELECT (SELECT count(*) FROM (SELECT " + c + " FROM " + a + " EXCEPT SELECT " + c + " FROM " +
+                      b + ")) + (SELECT count(*) FROM (SELECT " + c + " FROM " + b + " EXCEPT SELECT " + c +
+                      " FROM " + a + "))");
+}
+
+// Two shards solved one case to different optima (J, node values, final
+// time, NLP point, mesh estimates): whichever is merged first, the merged
+// database holds the better one's solution rows, all of them and nothing
+// of the other's, and both attempts with their own points. The shards of
+// the other merge tests hold one trajectory, so a merge mixing the two
+// shards' rows passed them (issue 33's test gaps).
+TEST(DatabaseMerge, TheBetterShardsOwnSolutionRowsSurviveUnmixed) {
+  TempDir dir;
+  const std::string worse = dir.File("worse.db"), better = dir.File("better.db");
+  WriteShard(worse, {15.0}, 1.10, kStudy, +0.01);
+  WriteShard(better, {15.0}, 0.90, kStudy, -0.01);
+  const std::vector<std::string> differing = {"solution", "node", "nlp_point", "mesh_segment"};
+  const std::vector<std::string> same = {"mesh_pass", "sample", "solution_sensitivity"};
+  for (const auto& order : {std::vector{worse, better}, std::vector{better, worse}}) {
+    SCOPED_TRACE("merged first: " + order.front());
+    const std::string out = dir.File("out-" + std::filesystem::path(order.front()).stem().string() + ".db");
+    MergeShards({}, out, {order[0]});
+    MergeShards({}, out, {order[1]});
+    Database d(out, Database::Mode::kReadOnly);
+    d.Prepare("ATTACH DATABASE ? AS b").Bind(1, better).Run();
+    d.Prepare("ATTACH DATABASE ? AS w").Bind(1, worse).Run();
+    for (const std::string& t : differing) {
+      SCOPED_TRACE(t);
+      EXPECT_GT(Count(d, "SELECT count(*) FROM main." + t), 0);
+      EXPECT_EQ(Unmatched(d, t, "b"), 0);
+      EXPECT_GT(Unmatched(d, t, "w"), 0);  // the shards' rows do differ
+    }
+    for (const std::string& t : same) EXPECT_EQ(Unmatched(d, t, "b"), 0) << t;
+    EXPECT_EQ(Count(d, "SELECT count(*) FROM node"), SmallSolvedCase().spec.Nodes());
+    EXPECT_DOUBLE_EQ(CostOf(out, 15.0), 0.90 * SmallSolvedCase().result.metrics.cost_J);
+    // Each shard's attempt is here with its own J, verdict and point.
+    EXPECT_EQ(Count(d, "SELECT count(*) FROM attempt"), 2);
+    for (const std::string shard : {"b", "w"})
+      EXPECT_EQ(Count(d, "SELECT count(*) FROM attempt a JOIN " + shard + ".attempt x ON x.uid = a.uid"
+                         " AND x.cost_J = a.cost_J AND x.converged = a.converged"
+                         " JOIN attempt_point p ON p.job_id = a.job_id AND p.attempt = a.attempt"
+                         " JOIN " + shard + ".attempt_point xp ON xp.job_id = x.job_id AND xp.attempt = x.attempt"
+                         " WHERE p.x = xp.x AND p.lambda = xp.lambda"),
+                1)
+          << shard;
+  }
+}
+
+// Unmounts on the way out, whatever the assertions did.
+struct Unmount {
+  std::string path;
+  ~Unmount() { umount2(path.c_str(), MNT_DETACH); }
+};
+
+// A WAL-mode shard in a folder this process cannot write (a read-only bind
+// mount: root writes any file), where SQLite cannot create the shard's -shm
+// (issue 33, item 10: merge said the shard was bad). A shard with nothing
+// in a -wal merges whole; one with transactions in its -wal, which cannot
+// be read without the -shm, is refused naming the folder, not the shard's
+// contents; an output there is refused as the output. Skipped where this
+// process may not mount.
+TEST(DatabaseMerge, AShardInAnUnwritableFolderMergesOrTheFolderIsNamed) {
+  TempDir dir;
+  const std::string src = dir.File("src"), ro = dir.File("ro"), out_dir = dir.File("out");
+  for (const std::string& d : {src, ro, out_dir}) std::filesystem::create_directories(d);
+  WriteShard(src + "/clean.db", {12.0, 15.0}, 1.0);  // closed: checkpointed, no -wal or -shm
+  ASSERT_FALSE(std::filesystem::exists(src + "/clean.db-wal"));
+  // A run killed before its checkpoint: the database and its -wal as they
+  // were (copied while a writer holds them), no -shm.
+  WriteShard(src + "/live.db", {18.0}, 1.0);
+  {
+    Database w(src + "/live.db");
+    w.Exec("PRAGMA wal_autocheckpoint = 0");
+    w.Exec("UPDATE job SET label = 'only in the wal'");
+    std::filesystem::copy_file(src + "/live.db", src + "/killed.db");
+    std::filesystem::copy_file(src + "/live.db-wal", src + "/killed.db-wal");
+  }
+  ASSERT_GT(std::filesystem::file_size(src + "/killed.db-wal"), 0u);
+  ASSERT_FALSE(std::filesystem::exists(src + "/killed.db-shm"));
+  MergeShards({}, src + "/merged.db", {src + "/clean.db"});  // an output to find there
+  if (mount(src.c_str(), ro.c_str(), nullptr, MS_BIND, nullptr) != 0)
+    GTEST_SKIP() << "cannot bind-mount here (needs root): " << std::strerror(errno);
+  const Unmount unmount{ro};
+  ASSERT_EQ(mount(nullptr, ro.c_str(), nullptr, MS_REMOUNT | MS_BIND | MS_RDONLY, nullptr), 0)
+      << std::strerror(errno);
+
+  const std::string out = out_dir + "/out.db";
+  try {
+    const DatabaseMerge::Summary s = MergeShards({}, out, {ro + "/clean.db"});
+    EXPECT_EQ(s.jobs_added, 2);
+    EXPECT_EQ(s.solutions_added, 2);
+    Database d(out, Database::Mode::kReadOnly);
+    EXPECT_EQ(Count(d, "SELECT count(*) FROM node"), 2 * SmallSolvedCase().spec.Nodes());
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "the shard with nothing in a -wal was not merged: " << e.what();
+    MergeShards({}, out, {src + "/clean.db"});  // the output the rest expects
+  }
+  // Nothing but the output is left beside it (no copy of the shard).
+  for (const auto& e : std::filesystem::directory_iterator(out_dir)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(name == "out.db" || name == "out.db-wal" || name == "out.db-shm" || name == "out.db.lock") << name;
+  }
+
+  auto refused = [&](const std::string& to, const std::string& shard, const std::vector<std::string>& words) {
+    const auto size = std::filesystem::exists(to) ? std::filesystem::file_size(to) : 0;
+    try {
+      MergeShards({}, to, {shard});
+      ADD_FAILURE() << "merged " << shard << " into " << to;
+    } catch (const std::exception& e) {
+      const std::string what = e.what();
+      for (const std::string& w : words) EXPECT_NE(what.find(w), std::string::npos) << w << " in: " << what;
+      EXPECT_EQ(what.find("has unable"), std::string::npos) << what;  // not "the shard has ..."
+      EXPECT_EQ(what.find("integrity"), std::string::npos) << what;
+    }
+    if (std::filesystem::exists(to)) {
+      EXPECT_EQ(std::filesystem::file_size(to), size);
+    }
+  };
+  // Its transactions are in the -wal: not read as if it had none (immutable
+  // would), but refused with the folder and what to do.
+  refused(out, ro + "/killed.db", {ro, "not writable", "-wal", "copy"});
+  EXPECT_EQ(Count(Database(out, Database::Mode::kReadOnly), "SELECT count(*) FROM job"), 2);
+  // The output in that folder: the output is named, not the shard.
+  refused(ro + "/merged.db", src + "/clean.db", {"output", ro + "/merged.db", "not writable"});
+  refused(ro + "/new.db", src + "/clean.db", {"output", ro + "/new.db", "not writable"});
 }
 
 TEST(DatabaseMerge, RefusesAnotherSchemaVersionAnotherStudyAndWritesNothing) {
