@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 
-
 namespace cavopt {
 
 StartPoint PointOf(const IpoptSolver::Summary& s) {
