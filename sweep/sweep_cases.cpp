@@ -145,6 +145,8 @@ void Sweep::PlanNeighbours() {
 // run, or an older cavopt), or its round-1 starts less those `made`.
 void Sweep::Begin(JobState& j, bool todo, const std::vector<AttemptRecord>& made) {
   const int64_t id = j.input.job_id;
+  const std::optional<SolutionRecord> at_start = reader_.Solution(id);
+  j.had_solution = at_start && at_start->converged;
   if (!todo && made.empty()) {
     j.first.EndedBefore(writer_.SolutionVersion(id));
     if (j.first.Solved()) kinds_.For(j.input.spec).OnDone(id, j.input.spec);

@@ -63,6 +63,7 @@ struct JobState {
   FirstSolve first;
   int outstanding = 0;         // its tasks queued or running
   bool touched = false;        // this run started a task of it
+  bool had_solution = false;   // a converged solution when the run began
   std::string last_reason;
 };
 

@@ -219,12 +219,18 @@ SweepRunner::Summary Sweep::Run() {
     s_.outcome = SweepRunner::Outcome::kInterrupted;
   s_.pending = static_cast<int>(queue_.size()) + aborted_ + pending_again_;
   // Failed: the cases whose first solve ended without a solution and that
-  // no later start solved either.
+  // no later start solved either. Solved now also counts the cases without
+  // a solution when the run began that one of its later starts solved (a
+  // crashed first start: "solved now 7" of 8, issue 33 item 12).
+  int newly_solved = 0;
   for (const auto& [id, j] : jobs_) {
-    if (!j.first.Ended()) continue;
     const std::optional<SolutionRecord> sol = reader_.Solution(id);
-    s_.failed += !(sol && sol->converged);
+    const bool solved = sol && sol->converged;
+    newly_solved += solved && !j.had_solution;
+    if (j.first.Ended()) s_.failed += !solved;
   }
+  s_.solved_later = std::max(0, newly_solved - s_.solved);
+  s_.solved += s_.solved_later;
   if (o_.log && o_.live_progress) *o_.log << "\r\033[K" << std::flush;
   Close(run_id, sharded);
   s_.wall_seconds = Since(t0_);
@@ -381,7 +387,8 @@ std::string SweepRunner::Summary::Report() const {
   s << "Sweep " << o << "\n"
     << "  cases            " << cases << " (" << already_done << " solved before this run)\n"
     << "  solved now       " << solved << " (" << warm_converged << " warm, " << cold_converged
-    << " cold) in " << attempts << " attempt(s)\n"
+    << " cold" << (solved_later ? ", " + std::to_string(solved_later) + " by a later start" : "")
+    << ") in " << attempts << " attempt(s)\n"
     << "  failed           " << failed << "\n"
     << "  rounds           " << rounds << " (" << polish_improved
     << " case(s) improved by polishing, the most by " << Fmt("%.3g", 100 * polish_largest_gain)

@@ -61,6 +61,9 @@ struct SweepRunner {
     int solved = 0, failed = 0, pending = 0;  // by this run / left over
     int attempts = 0;
     int warm_converged = 0, cold_converged = 0;  // how the first solves ended
+    /// Solved by this run although their first solve ended without a
+    /// solution (a crashed or failed first start; another start found one).
+    int solved_later = 0;
     int rounds = 0;             // 1 + polishing rounds run
     int polish_improved = 0;    // cases whose J polishing lowered
     double polish_largest_gain = 0.0;  // the largest relative fall of J

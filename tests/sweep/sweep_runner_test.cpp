@@ -365,6 +365,36 @@ TEST(SweepRunner, FirstInterruptStartsNothingNew) {
   EXPECT_EQ(Count(r, "SELECT outcome = 'interrupted' FROM run"), 1);
 }
 
+// The root's first start crashes; its neighbours start from the guess, and
+// polishing then solves the root from them. The summary counts it among the
+// cases solved now (issue 33, item 12: it said "solved now 2" of 3).
+TEST(SweepRunner, ACaseSolvedAfterItsFirstStartCrashedCountsAsSolved) {
+  const StudyDefinition study = Load(R"([study]
+name = "crash-once"
+polish_passes = 1
+[base]
+nodes = 30
+[[sweep]]
+kind = "grid"
+q_min_kpa = [11.97, 15.0, 18.0]
+)");
+  const std::string db = TempDb("crash-once");
+  setenv("CAVOPT_REAL", CAVOPT_BINARY, 1);
+  setenv("CAVOPT_FAKE_CRASH_ONCE", (db + ".crashed").c_str(), 1);
+  SweepRunner::Options o;
+  o.worker_binary = kFixtures + "/fake_worker.sh";
+  const SweepRunner::Summary s = RunSweep(o, study, db);
+  unsetenv("CAVOPT_FAKE_CRASH_ONCE");
+  const ResultsReader r(db);
+  ASSERT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 1 AND outcome = 'crashed'"), 1);
+  const int64_t solved = Count(r, "SELECT count(*) FROM solution WHERE converged");
+  EXPECT_EQ(solved, 3) << s.Report();
+  EXPECT_EQ(s.solved, solved) << s.Report();
+  EXPECT_EQ(s.failed, 0) << s.Report();
+  EXPECT_EQ(s.solved, s.warm_converged + s.cold_converged + s.solved_later) << s.Report();
+  EXPECT_GE(s.solved_later, 1) << s.Report();
+}
+
 TEST(SweepRunner, BrokenStudyWritesNoDatabase) {
   const std::string db = TempDb("broken");
   const std::string cmd = std::string(CAVOPT_BINARY) + " run " + kFixtures +
