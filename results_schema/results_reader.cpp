@@ -22,6 +22,17 @@ Database OpenExisting(const std::string& path, double busy_timeout_s) {
       access(std::filesystem::absolute(path).parent_path().c_str(), W_OK) == 0 &&
       access(path.c_str(), W_OK) == 0;
   for (const Database::Mode mode : {Database::Mode::kReadOnly, Database::Mode::kImmutable}) {
+    // Immutable reads ignore the WAL: with committed results still in it (a
+    // killed run's), they would show an older database without a word.
+    std::error_code ec;
+    const std::string wal = path + "-wal";
+    if (mode == Database::Mode::kImmutable && std::filesystem::exists(wal, ec) &&
+        std::filesystem::file_size(wal, ec) > 0)
+      throw SqliteError(path + ": its results are partly in " + wal +
+                            ", which cannot be read where the folder is not writable (SQLite needs"
+                            " its -shm file beside it); copy the database with its -wal to a"
+                            " writable folder and read it there",
+                        SQLITE_READONLY);
     try {
       Database db(path, mode, busy_timeout_s);
       db.Exec("PRAGMA query_only = ON");
