@@ -26,14 +26,13 @@ constexpr ParamUnit kCount{}, kKpa{"_kpa", "kPa", 1e3}, kMjM2{"_mj_m2", "MJ/m²"
     kMetre{"_m", "m"}, kG0{"_g", "g"}, kDeg{"_deg", "deg", kRad}, kDegS{"_deg_s", "deg/s", kRad},
     kMps{"_mps", "m/s"}, kSecond{"_s", "s"};
 
-std::vector<ParamInfo> MakeTable() {
+// The case's own parameters: weights, limits, the model, the end conditions.
+std::vector<ParamInfo> CaseRows() {
   using K = ParamKind;
   using R = ParamRole;
   using C = CaseParameter;
   const ModelConstants m;
   const CavParameters p;
-  const IpoptSolver::Options o;
-  const MeshRefinement::Options mr;
   return {
       {.name = "nodes", .kind = K::kInteger, .default_value = int64_t{100}, .min = 4, .max = 400,
        .role = R::kMesh, .distance_weight = 0.25, .in_csv = true, .help = "LGL nodes M = N + 1"},
@@ -91,6 +90,16 @@ std::vector<ParamInfo> MakeTable() {
       {.name = "branch", .kind = K::kText, .default_value = std::string("negative"),
        .choices = {"negative", "positive"}, .role = R::kBranch, .in_csv = true,
        .help = "mirror optimum branch (spec §11); the thesis flies negative"},
+  };
+}
+
+// How a case is solved: Ipopt's settings, the mesh, verification.
+std::vector<ParamInfo> SolverRows() {
+  using K = ParamKind;
+  using R = ParamRole;
+  const IpoptSolver::Options o;
+  const MeshRefinement::Options mr;
+  return {
       // Tolerances of at least 1e-14 (a few ulps of the scaled NLP's O(1)
       // values): 1e-300 was accepted and could only end "acceptable".
       {.name = "tolerance", .kind = K::kReal, .default_value = o.tolerance, .min = 1e-14, .max = 1,
@@ -163,6 +172,12 @@ std::vector<ParamInfo> MakeTable() {
        .max = 60, .role = R::kMesh, .help = "highest degree before a segment is split (adaptive mesh)",
        .added_later = true},
   };
+}
+
+std::vector<ParamInfo> MakeTable() {
+  std::vector<ParamInfo> table = CaseRows();
+  for (ParamInfo& row : SolverRows()) table.push_back(std::move(row));
+  return table;
 }
 
 std::string KindName(ParamKind k) {

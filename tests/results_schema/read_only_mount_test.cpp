@@ -20,6 +20,25 @@ namespace {
 using testing::Count;
 using testing::TempDir;
 
+// `src` seen read-only at `ro` (a bind mount, remounted read-only) for the
+// object's life; bound false (and why) where this process may not mount.
+struct ReadOnlyView {
+  ReadOnlyView(const std::string& src, const std::string& ro) : path(ro) {
+    if (mount(src.c_str(), ro.c_str(), nullptr, MS_BIND, nullptr) != 0) {
+      why = std::strerror(errno);
+      return;
+    }
+    bound = true;
+    read_only = mount(nullptr, ro.c_str(), nullptr, MS_REMOUNT | MS_BIND | MS_RDONLY, nullptr) == 0;
+    if (!read_only) why = std::strerror(errno);
+  }
+  ~ReadOnlyView() { umount2(path.c_str(), MNT_DETACH); }
+  ReadOnlyView(const ReadOnlyView&) = delete;
+  ReadOnlyView& operator=(const ReadOnlyView&) = delete;
+  std::string path, why;
+  bool bound = false, read_only = false;
+};
+
 TEST(ReadOnlyMount, AResultsDatabaseThereIsReadable) {
   TempDir dir;
   const std::string src = dir.File("src"), ro = dir.File("ro");
@@ -30,14 +49,9 @@ TEST(ReadOnlyMount, AResultsDatabaseThereIsReadable) {
     w.AddJob(CaseSpec());
   }  // closed: checkpointed, no -wal or -shm left
   ASSERT_FALSE(std::filesystem::exists(src + "/r.db-shm"));
-  if (mount(src.c_str(), ro.c_str(), nullptr, MS_BIND, nullptr) != 0)
-    GTEST_SKIP() << "cannot bind-mount here: " << std::strerror(errno);
-  struct Unmount {
-    std::string path;
-    ~Unmount() { umount2(path.c_str(), MNT_DETACH); }
-  } unmount{ro};
-  ASSERT_EQ(mount(nullptr, ro.c_str(), nullptr, MS_REMOUNT | MS_BIND | MS_RDONLY, nullptr), 0)
-      << std::strerror(errno);
+  const ReadOnlyView view(src, ro);
+  if (!view.bound) GTEST_SKIP() << "cannot bind-mount here: " << view.why;
+  ASSERT_TRUE(view.read_only) << view.why;
   const ResultsReader r(ro + "/r.db");
   EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM job"), 1);
   EXPECT_EQ(r.Job(1).status, JobStatus::kPending);
@@ -74,14 +88,9 @@ TEST(ReadOnlyMount, ResultsStillInTheWalAreNotSilentlyLeftOut) {
   // Without its -shm (copied to the read-only medium with the .db and the
   // -wal only); with the -shm there, SQLite reads the WAL even read-only.
   std::filesystem::remove(src + "/r.db-shm");
-  if (mount(src.c_str(), ro.c_str(), nullptr, MS_BIND, nullptr) != 0)
-    GTEST_SKIP() << "cannot bind-mount here: " << std::strerror(errno);
-  struct Unmount {
-    std::string path;
-    ~Unmount() { umount2(path.c_str(), MNT_DETACH); }
-  } unmount{ro};
-  ASSERT_EQ(mount(nullptr, ro.c_str(), nullptr, MS_REMOUNT | MS_BIND | MS_RDONLY, nullptr), 0)
-      << std::strerror(errno);
+  const ReadOnlyView view(src, ro);
+  if (!view.bound) GTEST_SKIP() << "cannot bind-mount here: " << view.why;
+  ASSERT_TRUE(view.read_only) << view.why;
   try {
     const ResultsReader r(ro + "/r.db");
     ADD_FAILURE() << "read " << Count(r.db(), "SELECT count(*) FROM job") << " job(s) of 2";
