@@ -2,8 +2,22 @@
 
 #include "case/solution_json.hpp"
 #include "core/derived_outputs.hpp"
+#include "core/kkt_linear_solver.hpp"
 
 namespace cavopt {
+
+namespace {
+// A text column that is NULL, not '', when the member is empty.
+template <class R>
+Field<R> TextOrNull(std::string name, std::string R::*member) {
+  return {std::move(name),
+          [member](const R& r) -> FieldValue {
+            if ((r.*member).empty()) return std::monostate{};
+            return r.*member;
+          },
+          [member](R* r, const FieldValue& f) { record_detail::FromField(f, &(r->*member)); }};
+}
+}  // namespace
 
 const FieldTable<SolutionRecord>& SolutionFields() {
   using R = SolutionRecord;
@@ -47,12 +61,7 @@ const FieldTable<SolutionRecord>& SolutionFields() {
       MemberField("mesh_passes", &R::mesh_passes),
       MemberField("mesh_nodes", &R::mesh_nodes),
       MemberField("certified", &R::certified),
-      {"certificate",  // NULL, not '', without one
-       [](const R& r) -> FieldValue {
-         if (r.certificate.empty()) return std::monostate{};
-         return r.certificate;
-       },
-       [](R* r, const FieldValue& f) { record_detail::FromField(f, &r->certificate); }},
+      TextOrNull("certificate", &R::certificate),
       MemberField("hamiltonian_spread", &R::hamiltonian_spread),
       MemberField("hamiltonian_deviation", &R::hamiltonian_deviation),
       MemberField("hamiltonian_scale_per_s", &R::hamiltonian_scale_per_s),
@@ -60,6 +69,12 @@ const FieldTable<SolutionRecord>& SolutionFields() {
       MemberField("transversality_v_f", &R::transversality_v_f),
       MemberField("transversality_initial", &R::transversality_initial),
       MemberField("breakpoint_jump", &R::breakpoint_jump),
+      TextOrNull("linear_solver", &R::linear_solver),
+      MemberField("factorizations", &R::factorizations),
+      MemberField("factorization_seconds", &R::factorization_seconds),
+      MemberField("fallbacks", &R::fallbacks),
+      TextOrNull("fallback_reason", &R::fallback_reason),
+      TextOrNull("watchdog_reason", &R::watchdog_reason),
   };
   return fields;
 }
@@ -113,6 +128,14 @@ SolutionRecord SolutionRecordOf(const CaseResult& r) {
     s.impacted = r.verification->impacted;
   }
   s.stages_json = StagesJson(r).dump();
+  s.linear_solver = r.given.linear_solver;
+  if (s.linear_solver == kKktLinearSolver) {  // MUMPS's are not counted
+    s.factorizations = r.TotalFactorizations();
+    s.factorization_seconds = r.TotalFactorizationSeconds();
+  }
+  s.fallbacks = r.Fallbacks();
+  s.fallback_reason = r.FirstFallbackReason();
+  s.watchdog_reason = r.WatchdogReason();
   s.segments = r.mesh.NumSegments();
   s.zero_mode = r.mesh.zero_mode();
   s.mesh_max_error = r.IsSolutionUsable() ? r.MaxMeshError() : std::numeric_limits<double>::quiet_NaN();

@@ -63,6 +63,12 @@ struct SolutionRecord {
   std::optional<double> hamiltonian_spread, hamiltonian_deviation, hamiltonian_scale_per_s;
   std::optional<double> transversality_sigma_f, transversality_v_f, transversality_initial;
   std::optional<double> breakpoint_jump;
+  // The factorization (schema v10, issue 32): "" / NULL before v10.
+  std::string linear_solver;
+  std::optional<int> factorizations;
+  std::optional<double> factorization_seconds;
+  int fallbacks = 0;
+  std::string fallback_reason, watchdog_reason;  // "" = none (NULL)
 };
 const FieldTable<SolutionRecord>& SolutionFields();
 SolutionRecord SolutionRecordOf(const CaseResult& result);
@@ -129,8 +135,8 @@ struct CycleRecord {
 const FieldTable<CycleRecord>& CycleFields();
 std::vector<CycleRecord> CycleRecordsOf(const CavParameters& params, const GuidanceResult& result);
 
-/// A field bound to a member (bool, int, double, string, optional double or
-/// bool); `path` reaches a nested member (SolutionRecord::metrics).
+/// A field bound to a member (bool, int, double, string, optional double,
+/// bool or int); `path` reaches a nested member (SolutionRecord::metrics).
 template <class Record, class T>
 Field<Record> MemberField(std::string name, T Record::*member, bool in_json = true);
 template <class Record, class Sub, class T>
@@ -146,7 +152,8 @@ FieldValue ToField(const T& v) {
   else if constexpr (std::is_same_v<T, double>) return v;
   else if constexpr (std::is_same_v<T, std::string>) return v;
   else if constexpr (std::is_same_v<T, std::optional<double>> ||
-                     std::is_same_v<T, std::optional<bool>>) {
+                     std::is_same_v<T, std::optional<bool>> ||
+                     std::is_same_v<T, std::optional<int>>) {
     if (!v) return std::monostate{};
     return ToField(*v);
   }
@@ -172,6 +179,9 @@ void FromField(const FieldValue& f, T* out) {
   } else if constexpr (std::is_same_v<T, std::optional<bool>>) {
     if (std::holds_alternative<std::monostate>(f)) *out = std::nullopt;
     else *out = number() != 0.0;
+  } else if constexpr (std::is_same_v<T, std::optional<int>>) {
+    if (std::holds_alternative<std::monostate>(f)) *out = std::nullopt;
+    else *out = static_cast<int>(number());
   }
 }
 }  // namespace record_detail

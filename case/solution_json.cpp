@@ -17,7 +17,9 @@ nlohmann::json StagesJson(const CaseResult& r) {
                       {"status", ToString(s.status)},
                       {"iterations", s.iterations},
                       {"seconds", s.seconds},
-                      {"cost_J", s.cost}});
+                      {"cost_J", s.cost},
+                      {"factorizations", s.factorizations},
+                      {"fallback_reason", s.fallback_reason}});
   return stages;
 }
 

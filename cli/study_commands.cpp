@@ -373,6 +373,8 @@ void AddStudyCommands(CLI::App& app, int* exit_code) {
   wk->add_option("--attempt", *attempt);
   wk->add_option("--busy-timeout", w->busy_timeout_s);
   wk->add_option("--seed-perturbation", w->seed_perturbation);
+  wk->add_option("--watchdog-factor", w->watchdog_factor);
+  wk->add_option("--watchdog-floor", w->watchdog_floor_iterations);
   wk->callback([w, seed, attempt, exit_code] {
     if (*seed > 0) w->seed_job_id = *seed;
     if (*attempt > 0) w->attempt = *attempt;

@@ -24,7 +24,18 @@ std::string SeedName(const Mesh& mesh) {
 StageRecord RecordOf(const Mesh& mesh, const IpoptSolver::Summary& s, const char* stage,
                      const IpoptSolver::Options& used) {
   return {mesh.NumNodes(), mesh.NumSegments(), s.status, s.iterations, s.solve_seconds,
-          s.objective, stage, StageSettings::Of(used)};
+          s.objective, stage, StageSettings::Of(used), s.fallback_reason, s.factorizations,
+          s.factorization_seconds};
+}
+
+// The watchdog's budget left for the next call: what the calls so far have
+// not used of options.watchdog_iterations (at least one, so that the call
+// that would pass it ends with kWatchdog), or 0 = none.
+int WatchdogLeft(const CaseSolver::Options& options, const std::vector<StageRecord>& stages) {
+  if (options.watchdog_iterations <= 0) return 0;
+  int used = 0;
+  for (const StageRecord& s : stages) used += s.iterations;
+  return std::max(1, options.watchdog_iterations - used);
 }
 
 // What ends refinement after a converged pass with this estimate: "" = go on
@@ -48,7 +59,8 @@ MeshPass SolvePass(const CaseSolver::Options& options, const TranscribedProblem&
                    const Transcription& to, int pass, const StartPoint& start,
                    IpoptSolver::Summary* s, std::vector<StageRecord>* stages) {
   const auto t_pass = std::chrono::steady_clock::now();
-  const IpoptSolver::Options io = PassSettings(options, to.mesh(), pass);
+  IpoptSolver::Options io = PassSettings(options, to.mesh(), pass);
+  io.watchdog_iterations = WatchdogLeft(options, *stages);
   IpoptSolver::Solve(io, to, start, s);
   stages->push_back(RecordOf(to.mesh(), *s, "pass", io));
   MeshPass mp{pass, to.mesh(), s->status, s->iterations, 0.0, s->objective, 0.0, {}, {}};
@@ -154,10 +166,11 @@ StartPoint StartOn(const CavProblem& problem, const CaseStart& start, const Tran
 
 bool LadderStage(const CaseSolver::Options& options, const CavProblem& problem,
                  CaseStart* start, CaseResult* r) {
-  const IpoptSolver::Options io = RungSettings(options);
+  IpoptSolver::Options io = RungSettings(options);
   for (int m : start->rungs) {
     std::unique_ptr<Transcription> to = problem.Transcribe(Mesh::Single(m - 1));
     const StartPoint from = StartOn(problem, *start, *to, *r);
+    io.watchdog_iterations = WatchdogLeft(options, r->stages);
     IpoptSolver::Summary s;
     IpoptSolver::Solve(io, *to, from, &s);
     r->stages.push_back(RecordOf(to->mesh(), s, "rung", io));

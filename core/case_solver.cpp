@@ -1,7 +1,9 @@
 #include "core/case_solver.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <iomanip>
 #include <sstream>
 
 #include "core/case_solve_stages.hpp"
@@ -51,6 +53,10 @@ bool CaseSolver::Options::IsValid(std::string* why) const {
     if (why) *why = "ladder_tolerance: must be > 0";
     return false;
   }
+  if (watchdog_iterations < 0) {
+    if (why) *why = "watchdog_iterations: must be >= 0 (0 = none)";
+    return false;
+  }
   return verification.IsValid(why);
 }
 
@@ -58,6 +64,38 @@ int CaseResult::TotalIterations() const {
   int n = 0;
   for (const StageRecord& s : stages) n += s.iterations;
   return n;
+}
+
+int CaseResult::Fallbacks() const {
+  return static_cast<int>(std::count_if(stages.begin(), stages.end(), [](const StageRecord& s) {
+    return !s.fallback_reason.empty();
+  }));
+}
+
+std::string CaseResult::FirstFallbackReason() const {
+  for (const StageRecord& s : stages)
+    if (!s.fallback_reason.empty()) return s.fallback_reason;
+  return "";
+}
+
+int CaseResult::TotalFactorizations() const {
+  int n = 0;
+  for (const StageRecord& s : stages) n += s.factorizations;
+  return n;
+}
+
+double CaseResult::TotalFactorizationSeconds() const {
+  double t = 0.0;
+  for (const StageRecord& s : stages) t += s.factorization_seconds;
+  return t;
+}
+
+std::string CaseResult::WatchdogReason() const {
+  for (const StageRecord& s : stages)
+    if (s.status == SolveStatus::kWatchdog)
+      return "watchdog: " + std::to_string(TotalIterations()) + " iterations in all, at " + s.stage +
+             " M=" + std::to_string(s.nodes) + " (" + std::to_string(s.iterations) + " there)";
+  return "";
 }
 
 CaseSeed CaseResult::AsSeed(const CavParameters& params) const {
@@ -94,7 +132,7 @@ CaseResult AdoptUnguarded(const CavParameters& params, const Mesh& mesh,
     s.dual_infeasibility = reported->dual_infeasibility;
   }
   FinishStage({}, CavProblem(params), to, std::nullopt, &r);
-  r.stages.push_back({r.nodes, mesh.NumSegments(), s.status, 0, 0.0, s.objective, "adopted", {}});
+  r.stages.push_back({r.nodes, mesh.NumSegments(), s.status, 0, 0.0, s.objective, "adopted", {}, "", 0, 0.0});
   r.total_seconds = SecondsSince(t0);
   return r;
 }
@@ -199,7 +237,10 @@ std::string CaseResult::Report() const {
     if (!given.linear_solver.empty() && !st.used.linear_solver.empty() && !(st.used == given))
       s << "  used: " << Describe(st.used);
     s << "\n";
+    if (!st.fallback_reason.empty()) s << "    fell back to MUMPS: " << st.fallback_reason << "\n";
   }
+  if (const std::string w = WatchdogReason(); !w.empty())
+    s << std::left << std::setw(23) << "Watchdog" << w << "\n";
   if (passes.size() > 1)
     for (const MeshPass& p : passes) {
       std::snprintf(line, sizeof line, "  mesh pass %d: M=%-4d K=%-3d %4d it %7.3f s  error %.2e\n",

@@ -57,6 +57,12 @@ struct StageRecord {
   /// or "adopted" (a stored solution taken as it is).
   std::string stage;
   StageSettings used;
+  /// Non-empty when this call's factorization of ours failed and it was
+  /// solved again with MUMPS (IpoptSolver::Summary::fallback_reason).
+  std::string fallback_reason;
+  /// Our factorization's work in this call (none with MUMPS).
+  int factorizations = 0;
+  double factorization_seconds = 0.0;
 };
 
 /// One solve of the mesh-refinement loop and the error estimate of its answer.
@@ -110,6 +116,14 @@ struct CaseResult {
   /// verified (the CAV's trajectory exists with it).
   bool IsSolutionUsable() const;
   int TotalIterations() const;
+  /// The calls that fell back to MUMPS, and the first one's reason ("" if none).
+  int Fallbacks() const;
+  std::string FirstFallbackReason() const;
+  /// Our factorization's work over every call of the solve.
+  int TotalFactorizations() const;
+  double TotalFactorizationSeconds() const;
+  /// Why the watchdog ended a call of this solve ("" if it did not).
+  std::string WatchdogReason() const;
   /// The solution as a seed for a neighbouring case.
   CaseSeed AsSeed(const CavParameters& params) const;
   std::string Report() const;
@@ -172,6 +186,11 @@ struct CaseSolver {
     bool start_on_seed_mesh = false;
     /// How an adaptive mesh is refined (the refine stage's strategy).
     RefinementRule refinement_rule = RefineMesh;
+    /// The watchdog of a seeded or polishing start: the case's Ipopt calls
+    /// together may take this many iterations; the call that passes the
+    /// budget ends with kWatchdog (a refinement pass so ended keeps the
+    /// last converged pass, as any failed pass does). 0 = no watchdog.
+    int watchdog_iterations = 0;
     bool verify = false;
     PropagationOptions verification;
     SolutionCertificate::Options certificate;  // h = 0.001 s by default (spec §8)

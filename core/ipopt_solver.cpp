@@ -228,6 +228,7 @@ const char* ToString(SolveStatus s) {
     case SolveStatus::kInfeasible: return "infeasible";
     case SolveStatus::kMaxIterations: return "max_iterations";
     case SolveStatus::kMaxTime: return "max_time";
+    case SolveStatus::kWatchdog: return "watchdog";
     case SolveStatus::kAbandoned: return "abandoned";
     case SolveStatus::kRestorationFailed: return "restoration_failed";
     case SolveStatus::kNumericalFailure: return "numerical_failure";
@@ -263,6 +264,8 @@ bool IpoptSolver::Options::IsValid(std::string* why) const {
   if (mumps_pivot_order < 0 || mumps_pivot_order > 7)
     return fail("mumps_pivot_order: must be in 0..7");
   if (mumps_mem_percent < 0) return fail("mumps_mem_percent: must be >= 0");
+  if (kkt_planted_failure < 0) return fail("kkt_planted_failure: must be >= 0");
+  if (watchdog_iterations < 0) return fail("watchdog_iterations: must be >= 0 (0 = none)");
   return true;
 }
 
@@ -285,7 +288,9 @@ bool SetIpoptOptions(const IpoptSolver::Options& options, bool with_duals, Ipopt
   o.SetStringValue("sb", "yes");
   o.SetNumericValue("tol", options.tolerance);
   o.SetNumericValue("constr_viol_tol", options.constraint_tolerance);
-  o.SetIntegerValue("max_iter", options.max_iterations);
+  o.SetIntegerValue("max_iter", options.watchdog_iterations > 0
+                                    ? std::min(options.max_iterations, options.watchdog_iterations)
+                                    : options.max_iterations);
   o.SetNumericValue("max_cpu_time", options.max_cpu_seconds);
   o.SetIntegerValue("print_level", options.print_level);
   if (options.linear_solver == kKktLinearSolver) {
@@ -346,25 +351,63 @@ void ReadStatistics(Ipopt::IpoptApplication& app, IpoptSolver::Summary* summary)
 }
 }  // namespace
 
-void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint& start,
-                        Summary* summary) {
-  if (options.append_output && !options.output_file.empty()) {
-    // Debian's Ipopt (3.11) always truncates its output file: this call
-    // writes a file of its own (closed when its application is released),
-    // then appended to the log.
-    Options once = options;
-    once.append_output = false;
-    once.output_file = options.output_file + ".call";
-    Solve(once, nlp, start, summary);
-    {
-      std::ifstream in(once.output_file, std::ios::binary);
-      std::ofstream out(options.output_file, std::ios::binary | std::ios::app);
-      if (in && in.peek() != std::ifstream::traits_type::eof()) out << in.rdbuf();
-    }
-    std::remove(once.output_file.c_str());
-    return;
+namespace {
+
+// Our factorization's counts in this call: the increments of its context.
+void RecordKkt(const kkt::Ma57Context* context, const kkt::Ma57Counts& before,
+               IpoptSolver::Summary* summary) {
+  if (context == nullptr) return;
+  const kkt::Ma57Counts& c = context->Counts();
+  summary->analyses = c.analyses - before.analyses;
+  summary->factorizations = c.factorizations - before.factorizations;
+  summary->singular_factorizations = c.singular - before.singular;
+  summary->linear_solves = c.solves - before.solves;
+  summary->factorization_seconds = c.factor_seconds - before.factor_seconds;
+}
+
+// Status and message from Ipopt's return code and why the adapter stopped it.
+void RecordOutcome(const IpoptSolver::Options& options, Ipopt::ApplicationReturnStatus rc,
+                   const TnlpAdapter& adapter, IpoptSolver::Summary* summary) {
+  summary->status = FromIpopt(rc);
+  summary->ipopt_status = IpoptName(rc);
+  summary->message = summary->ipopt_status;
+  if (rc == Ipopt::User_Requested_Stop && adapter.StopRequested()) {
+    summary->status = SolveStatus::kAbandoned;
+    summary->message = "User_Requested_Stop (stop requested)";
+  } else if (rc == Ipopt::User_Requested_Stop && adapter.DeadlinePassed()) {
+    summary->status = SolveStatus::kMaxTime;
+    summary->message = "User_Requested_Stop (max_wall_seconds)";
+  } else if (rc == Ipopt::Maximum_Iterations_Exceeded && options.watchdog_iterations > 0 &&
+             options.watchdog_iterations < options.max_iterations) {
+    summary->status = SolveStatus::kWatchdog;
+    summary->watchdog_reason =
+        "watchdog: " + std::to_string(options.watchdog_iterations) + " iterations passed";
+    summary->message = "Maximum_Iterations_Exceeded (" + summary->watchdog_reason + ")";
   }
-  *summary = Summary{};
+}
+
+// Why a call of ours should be solved again with MUMPS, or "" if not: it
+// did not converge and an entry point failed (a non-finite matrix, a lost
+// handle, a planted failure), or Ipopt found no Hessian shift that gave our
+// factorization the inertia it needs (Error_In_Step_Computation), or the
+// solve threw.
+std::string FallbackReason(const IpoptSolver::Summary& s, int failures) {
+  if (s.Converged()) return "";
+  std::string why;
+  if (failures > 0) why = std::to_string(failures) + " factorization failure(s)";
+  else if (s.ipopt_status == "Error_In_Step_Computation") why = "inertia not settled";
+  else if (s.status == SolveStatus::kInternalError && s.ipopt_status.empty()) why = s.message;
+  if (why.empty()) return why;
+  return "cavopt: " + why + " after " + std::to_string(s.iterations) + " iterations and " +
+         std::to_string(s.factorizations) + " factorizations (" + s.message + ")";
+}
+
+// One Ipopt call with the linear solver options.linear_solver names; the
+// number of our factorization's failures in it in *kkt_failures.
+void SolveOnce(const IpoptSolver::Options& options, const Nlp& nlp, const StartPoint& start,
+               IpoptSolver::Summary* summary, int* kkt_failures) {
+  *summary = IpoptSolver::Summary{};
+  *kkt_failures = 0;
   std::string why;
   if (!options.IsValid(&why)) {
     summary->status = SolveStatus::kInvalidInput;
@@ -407,41 +450,67 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
   std::optional<kkt::Ma57Context> kkt_context;
   kkt::Ma57Context* context = ours ? kkt::Ma57Context::Current() : nullptr;
   if (ours && context == nullptr) context = &kkt_context.emplace(options.kkt);
+  if (context) context->PlantFailure(options.kkt_planted_failure);
   const kkt::Ma57Counts before = context ? context->Counts() : kkt::Ma57Counts{};
-  auto record_kkt = [&] {
-    if (context == nullptr) return;
-    const kkt::Ma57Counts& c = context->Counts();
-    summary->analyses = c.analyses - before.analyses;
-    summary->factorizations = c.factorizations - before.factorizations;
-    summary->singular_factorizations = c.singular - before.singular;
-    summary->linear_solves = c.solves - before.solves;
-    summary->factorization_seconds = c.factor_seconds - before.factor_seconds;
+  auto finish = [&] {
+    summary->solve_seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    RecordKkt(context, before, summary);
+    if (context) *kkt_failures = context->Counts().failures - before.failures;
   };
   try {
     rc = app->OptimizeTNLP(tnlp);
   } catch (const std::exception& e) {  // outcomes are data: nothing escapes a solve
-    record_kkt();
-    summary->solve_seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    finish();
     summary->status = SolveStatus::kInternalError;
     summary->message = std::string("exception during the solve: ") + e.what();
     return;
   }
-  summary->solve_seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  record_kkt();
-  summary->status = FromIpopt(rc);
-  summary->ipopt_status = IpoptName(rc);
-  summary->message = summary->ipopt_status;
-  if (rc == Ipopt::User_Requested_Stop && adapter->StopRequested()) {
-    summary->status = SolveStatus::kAbandoned;
-    summary->message = "User_Requested_Stop (stop requested)";
-  } else if (rc == Ipopt::User_Requested_Stop && adapter->DeadlinePassed()) {
-    summary->status = SolveStatus::kMaxTime;
-    summary->message = "User_Requested_Stop (max_wall_seconds)";
-  }
+  finish();
+  RecordOutcome(options, rc, *adapter, summary);
   ReadStatistics(*app, summary);
   if (summary->x.size() == nlp.NumVariables()) summary->max_violation = MaxViolation(nlp, summary->x);
+}
+
+}  // namespace
+
+void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint& start,
+                        Summary* summary) {
+  if (options.append_output && !options.output_file.empty()) {
+    // Debian's Ipopt (3.11) always truncates its output file: this call
+    // writes a file of its own (closed when its application is released),
+    // then appended to the log.
+    Options once = options;
+    once.append_output = false;
+    once.output_file = options.output_file + ".call";
+    Solve(once, nlp, start, summary);
+    {
+      std::ifstream in(once.output_file, std::ios::binary);
+      std::ofstream out(options.output_file, std::ios::binary | std::ios::app);
+      if (in && in.peek() != std::ifstream::traits_type::eof()) out << in.rdbuf();
+    }
+    std::remove(once.output_file.c_str());
+    return;
+  }
+  int failures = 0;
+  SolveOnce(options, nlp, start, summary, &failures);
+  if (options.linear_solver != kKktLinearSolver || !options.fallback_to_mumps) return;
+  const std::string reason = FallbackReason(*summary, failures);
+  if (reason.empty()) return;
+  // The same call with MUMPS from the same start; ours's counts are kept.
+  Options mumps = options;
+  mumps.linear_solver = "mumps";
+  mumps.fallback_to_mumps = false;
+  mumps.append_output = !options.output_file.empty();  // ours's log stays before it
+  const Summary ours = std::move(*summary);
+  Solve(mumps, nlp, start, summary);
+  summary->analyses = ours.analyses;
+  summary->factorizations = ours.factorizations;
+  summary->singular_factorizations = ours.singular_factorizations;
+  summary->linear_solves = ours.linear_solves;
+  summary->factorization_seconds = ours.factorization_seconds;
+  summary->solve_seconds += ours.solve_seconds;
+  summary->fallback_reason = reason;
 }
 
 bool IpoptSolver::Summary::IsSolutionUsable() const {
@@ -474,6 +543,14 @@ std::string IpoptSolver::Summary::Report() const {
       s << line;
     }
     s << "\n";
+  }
+  if (!fallback_reason.empty()) {
+    std::snprintf(line, sizeof line, "%-22s ", "Fallback to MUMPS");
+    s << line << fallback_reason << "\n";
+  }
+  if (!watchdog_reason.empty()) {
+    std::snprintf(line, sizeof line, "%-22s ", "Watchdog");
+    s << line << watchdog_reason << "\n";
   }
   return s.str();
 }

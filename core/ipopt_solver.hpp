@@ -24,6 +24,7 @@ enum class SolveStatus {
   kInfeasible,         // Infeasible_Problem_Detected / converged to infeasible point
   kMaxIterations,
   kMaxTime,
+  kWatchdog,           // ended by Options::watchdog_iterations: a start that ran long
   kAbandoned,          // stopped on the caller's request (Options::stop): a deadline passed
   kRestorationFailed,
   kNumericalFailure,   // search direction too small, error in step computation, ...
@@ -73,6 +74,21 @@ class IpoptSolver {
     /// delayed 5341 pivots of the final matrix at 155 nodes (88 Mflop).
     kkt::LdltOptions kkt = {
         .pivot_threshold = 1e-4, .zero_pivot_tolerance = 1e-20, .scaling = true, .symbolic = {}};
+    /// A call of ours that does not converge after a factorization failure
+    /// (an entry point's error; Ipopt survives a single one by shifting the
+    /// Hessian, and a call that converges anyway keeps its answer), or ends
+    /// because no Hessian shift gave the inertia Ipopt needs
+    /// (Error_In_Step_Computation), or throws, is solved again from the same
+    /// start with MUMPS, recorded in Summary::fallback_reason. False: such a
+    /// call ends as it ended.
+    bool fallback_to_mumps = true;
+    /// Fault injection (tests): the n-th factorization of ours in this call
+    /// and every later one fail as a non-finite matrix would (0 = never).
+    int kkt_planted_failure = 0;
+    /// The watchdog of seeded and polishing starts: after this many
+    /// iterations the call ends with kWatchdog instead of running to
+    /// max_iterations (0 = none; a bound above max_iterations never fires).
+    int watchdog_iterations = 0;
     std::string mu_strategy = "adaptive";  // or "monotone"
     bool exact_hessian = true;           // false: limited-memory (L-BFGS)
     /// Use the StartPoint's multipliers and Ipopt's warm-start settings.
@@ -124,6 +140,13 @@ class IpoptSolver {
     std::string linear_solver;
     int analyses = 0, factorizations = 0, singular_factorizations = 0, linear_solves = 0;
     double factorization_seconds = 0.0;
+    /// Non-empty when ours failed and the call was solved again with MUMPS
+    /// (Options::fallback_to_mumps): why, and how far ours had come. The
+    /// counts above are ours; linear_solver says "mumps"; iterations and
+    /// times are the MUMPS solve's, solve_seconds both.
+    std::string fallback_reason;
+    /// Non-empty when the watchdog ended the call: its bound, in words.
+    std::string watchdog_reason;
 
     bool Converged() const { return status == SolveStatus::kConverged; }
     /// An iterate exists and is finite (converged or not): it can be

@@ -181,7 +181,7 @@ void Ma57bd(int* n, int* ne, double* a, double*, int*, int* ifact, int* lifact, 
     if (in->factorization.Summary().analysis_reused) ++counts->reused_analyses;
   }
   in->factorization.SetPivotThreshold(EffectiveThreshold(cntl[0], c->Options().pivot_threshold));
-  if (!in->factorization.Factorize(in->matrix.values)) {
+  if (c->PlantedFailureNow() || !in->factorization.Factorize(in->matrix.values)) {
     info[0] = -1;  // non-finite values
     ++counts->failures;
     return;

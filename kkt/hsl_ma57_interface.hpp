@@ -94,6 +94,18 @@ class Ma57Context {
 
   static Ma57Context* Current();
 
+  /// Fault injection (tests of the fallback): the n-th factorization from
+  /// now and every later one fail as one of non-finite values does
+  /// (INFO(1) = -1, counted in Counts().failures); 0 plants nothing.
+  void PlantFailure(int nth) { planted_failure_ = nth; }
+  /// Whether the factorization starting now is a planted failure.
+  bool PlantedFailureNow() {
+    if (planted_failure_ <= 0) return false;
+    if (planted_failure_ == 1) return true;  // stays 1: every later one fails too
+    --planted_failure_;
+    return false;
+  }
+
   struct Instance {
     LdltFactorization factorization;
     SparseSymmetric matrix;     // its pattern, values of the last ma57bd
@@ -113,6 +125,7 @@ class Ma57Context {
   std::vector<std::unique_ptr<Instance>> instances_;
   Ma57Counts counts_;
   SparseSymmetric last_matrix_;
+  int planted_failure_ = 0;
   Ma57Context* previous_;
 };
 

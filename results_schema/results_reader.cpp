@@ -282,11 +282,19 @@ AttemptRecord ReadAttempt(Statement& s) {
   if (!s.IsNull(8)) a.cost_J = s.Double(8);
   a.converged = !s.IsNull(9) && s.Int(9) != 0;
   a.kept = s.Int(10) != 0;
+  if (!s.IsNull(11)) a.iterations = static_cast<int>(s.Int(11));
+  a.reason = s.IsNull(12) ? "" : s.Text(12);
+  a.linear_solver = s.IsNull(13) ? "" : s.Text(13);
+  if (!s.IsNull(14)) a.factorizations = static_cast<int>(s.Int(14));
+  a.fallbacks = static_cast<int>(s.Int(15));
+  a.fallback_reason = s.IsNull(16) ? "" : s.Text(16);
+  a.watchdog_reason = s.IsNull(17) ? "" : s.Text(17);
   return a;
 }
 constexpr const char* kAttemptColumns =
     "SELECT job_id, attempt, study_id, round, start, seed_job_id, seed_attempt, outcome, cost_J,"
-    " coalesce(converged, outcome = 'converged'), kept FROM attempt";
+    " coalesce(converged, outcome = 'converged'), kept, iterations, reason, linear_solver,"
+    " factorizations, fallbacks, fallback_reason, watchdog_reason FROM attempt";
 }  // namespace
 
 std::vector<AttemptRecord> ResultsReader::Attempts(std::optional<int64_t> job_id) const {

@@ -43,6 +43,13 @@ struct AttemptRecord {
   AttemptOutcome outcome = AttemptOutcome::kRunning;
   std::optional<double> cost_J;
   bool converged = false, kept = false;
+  std::optional<int> iterations;  // all its Ipopt calls; none while running
+  std::string reason;             // how it ended, in words ("" = none given)
+  // Its factorization (schema v10; "" / none / 0 before).
+  std::string linear_solver;
+  std::optional<int> factorizations;
+  int fallbacks = 0;
+  std::string fallback_reason, watchdog_reason;  // "" = none
 };
 
 /// Which jobs an export or query covers; the criteria are ANDed.

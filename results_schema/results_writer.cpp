@@ -204,6 +204,7 @@ bool ResultsWriter::RecordResult(int64_t job_id, const CaseSpec& spec, const Cas
     if (r.IsSolutionUsable()) a.Bind(1, r.metrics.cost_J).Bind(2, r.metrics.tf_s);
     else a.BindNull(1).BindNull(2);
     a.Bind(3, int64_t{r.Converged()}).Bind(4, int64_t{kept}).Bind(5, job_id).Bind(6, *attempt).Run();
+    WriteAttemptFactorization(job_id, *attempt, r);
     if (r.Converged() && r.summary.x.size() > 0) WriteAttemptPoint(job_id, *attempt, r);
   };
   if (!keep) {
@@ -256,6 +257,25 @@ void ResultsWriter::RecordFailure(int64_t job_id, const std::string& reason, dou
          " WHERE job_id = ?")
       .Bind(1, ToString(JobStatus::kFailed)).Bind(2, reason).Bind(3, UtcNow()).Bind(4, wall)
       .Bind(5, job_id).Run();
+}
+
+void ResultsWriter::WriteAttemptFactorization(int64_t job_id, int attempt, const CaseResult& r) {
+  // The same figures as the solution's columns (SolutionRecordOf), for
+  // every attempt, kept or not.
+  const SolutionRecord s = SolutionRecordOf(r);
+  Statement a = db_.Prepare(
+      "UPDATE attempt SET linear_solver = ?, factorizations = ?, factorization_seconds = ?,"
+      " fallbacks = ?, fallback_reason = ?, watchdog_reason = ? WHERE job_id = ? AND attempt = ?");
+  auto text = [&a](int i, const std::string& v) {
+    if (v.empty()) a.BindNull(i); else a.Bind(i, v);
+  };
+  text(1, s.linear_solver);
+  if (s.factorizations) a.Bind(2, int64_t{*s.factorizations}); else a.BindNull(2);
+  if (s.factorization_seconds) a.Bind(3, *s.factorization_seconds); else a.BindNull(3);
+  a.Bind(4, int64_t{s.fallbacks});
+  text(5, s.fallback_reason);
+  text(6, s.watchdog_reason);
+  a.Bind(7, job_id).Bind(8, attempt).Run();
 }
 
 int ResultsWriter::ResetInterrupted() {

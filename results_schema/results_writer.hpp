@@ -136,6 +136,7 @@ class ResultsWriter {
   void FinishJob(int64_t job_id, const JobEnd& end);
   std::optional<double> StoredCost(int64_t job_id);  // the converged solution's J
   void WriteAttemptPoint(int64_t job_id, int attempt, const CaseResult& r);
+  void WriteAttemptFactorization(int64_t job_id, int attempt, const CaseResult& r);
   void InsertNlpPoint(int64_t job_id, CollocationScheme scheme, int layout, const StartPoint& p);
   Database db_;
 };

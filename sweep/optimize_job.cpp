@@ -1,6 +1,7 @@
 // mode = "optimize": one start of a case (spec §6): warm from a neighbour's
 // stored NLP solution (the one the plan names), or cold from a guess variant;
 // kept in `solution`, `node`, `sample` and `nlp_point` if it is the best yet.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -14,6 +15,17 @@
 namespace cavopt {
 
 namespace {
+
+// The watchdog's budget of a polishing start: watchdog_factor times the
+// iterations of the job's first attempt, at least the floor;
+// 0 (none) for other starts or without a finished first attempt.
+int WatchdogBudget(const WorkerJob& w, const ResultsReader& reader) {
+  if (w.start != "polish" || !(w.watchdog_factor > 0)) return 0;
+  const std::optional<AttemptRecord> first = reader.Attempt(w.job_id, 1);
+  if (!first || !first->iterations || *first->iterations <= 0) return 0;
+  return std::max(w.watchdog_floor_iterations,
+                  static_cast<int>(std::ceil(w.watchdog_factor * *first->iterations)));
+}
 
 // x_k (1 + e u_k), u_k in [-1, 1] a fixed function of k: the same
 // perturbation in every run, so that a check with it is reproducible too.
@@ -47,8 +59,10 @@ class OptimizeJobKind final : public JobKind {
 
   int Execute(const WorkerJob& w, const CaseSpec& spec) const override {
     std::optional<CaseSeed> seed;
+    int watchdog = 0;
     if (w.seed_job_id) {
       const ResultsReader reader(w.db_path, w.busy_timeout_s);
+      watchdog = WatchdogBudget(w, reader);
       const JobRecord s = reader.Job(*w.seed_job_id);
       std::optional<StartPoint> point;
       std::optional<Mesh> mesh;
@@ -74,6 +88,7 @@ class OptimizeJobKind final : public JobKind {
     // solution lives; interpolated onto the coarse starting mesh it would
     // first be re-solved there, and land elsewhere.
     options.start_on_seed_mesh = w.start == "polish";
+    options.watchdog_iterations = watchdog;
     if (!seed && !w.start.empty() && w.start != "planned" && !ApplyGuessVariant(w.start, &options.guess))
       throw std::runtime_error("unknown start \"" + w.start + "\"");
     options.ipopt.output_file = w.ipopt_log;

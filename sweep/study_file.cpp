@@ -29,7 +29,8 @@ struct KeyRange {
     return s.str();
   }
 };
-constexpr KeyRange kPolishPasses{0, 20}, kPlanWidth{1, 1024}, kSeedPerturbation{0, 1e-3};
+constexpr KeyRange kPolishPasses{0, 20}, kPlanWidth{1, 1024}, kSeedPerturbation{0, 1e-3},
+    kWatchdogFactor{0, 100};
 
 // Where a value starts in its file, in O(1): toml11's location() counts the
 // lines from the start of the file and copies the value's whole line, so
@@ -557,18 +558,19 @@ void ParseStudyTable(const Context& cx, const toml::value& v, StudyDefinition* s
         continue;
       }
       s->search.plan_width = static_cast<int>(x->as_integer());
-    } else if (k == "seed_perturbation") {
+    } else if (k == "seed_perturbation" || k == "watchdog_factor") {
+      const KeyRange& range = k == "seed_perturbation" ? kSeedPerturbation : kWatchdogFactor;
       const double e = x->is_floating() ? x->as_floating()
                        : x->is_integer() ? double(x->as_integer()) : -1.0;
-      if (!kSeedPerturbation.Holds(e)) {
-        cx.Error(*x, "study.seed_perturbation", "must be a number in " + kSeedPerturbation.Text());
+      if (!range.Holds(e)) {
+        cx.Error(*x, "study." + k, "must be a number in " + range.Text());
         continue;
       }
-      s->search.seed_perturbation = e;
+      (k == "seed_perturbation" ? s->search.seed_perturbation : s->search.watchdog_factor) = e;
     } else {
       cx.Error(*x, "study." + k,
                "unknown key (name, description, seeding, extra_starts, polish_passes,"
-               " plan_width, seed_perturbation, include)");
+               " plan_width, seed_perturbation, watchdog_factor, include)");
     }
   }
 }
@@ -826,6 +828,9 @@ bool SearchPolicy::IsValid(std::string* why) const {
   if (max_neighbours < 1) return fail("max_neighbours: must be >= 1");
   if (!kSeedPerturbation.Holds(seed_perturbation))
     return fail("seed_perturbation: must lie in " + kSeedPerturbation.Text());
+  if (!kWatchdogFactor.Holds(watchdog_factor))
+    return fail("watchdog_factor: must lie in " + kWatchdogFactor.Text());
+  if (watchdog_floor_iterations < 1) return fail("watchdog_floor_iterations: must be >= 1");
   return true;
 }
 

@@ -12,6 +12,8 @@
 //   plan_width = 2                  # the pool the seeds are planned for (wider: shorter
 //                                   # warm-start chains, for a cluster; sweep/study_shards.hpp)
 //   seed_perturbation = 0.0         # relative perturbation of every seed (a robustness check)
+//   watchdog_factor = 3             # a polishing start ends (watchdog) past this many times
+//                                   # the iterations of its case's first solve (0 = off)
 //   include = ["weights.toml"]      # other study files (relative to this one) whose
 //                                   # cases join this study's, each keeping its own
 //                                   # base and seeding and registered under its name
@@ -108,6 +110,14 @@ struct SearchPolicy {
   /// Every seed's primal point multiplied by (1 + e u), u in [-1, 1] fixed
   /// per variable: a check that the chosen optima do not hang on rounding.
   double seed_perturbation = 0.0;
+  /// The watchdog of polishing starts (issue 32): one ends, recorded as
+  /// ended by the watchdog, once its Ipopt calls pass this many times the
+  /// iterations of its case's first solve, and at least
+  /// `watchdog_floor_iterations` (a case whose first solve took 20
+  /// iterations may still need 100 from a neighbour's point); its case keeps
+  /// the solution it had. 0 = off. The floor is no study key (tests lower it).
+  double watchdog_factor = 3.0;
+  int watchdog_floor_iterations = 100;
   bool IsValid(std::string* why) const;
 };
 

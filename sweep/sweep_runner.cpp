@@ -120,6 +120,12 @@ void Sweep::Launch(Task t) {
       argv.push_back("--seed-perturbation");
       argv.push_back(Fmt("%.17g", study_.search.seed_perturbation));
     }
+    if (study_.search.watchdog_factor > 0) {
+      argv.push_back("--watchdog-factor");
+      argv.push_back(Fmt("%.17g", study_.search.watchdog_factor));
+      argv.push_back("--watchdog-floor");
+      argv.push_back(std::to_string(study_.search.watchdog_floor_iterations));
+    }
   }
   WorkerProcess proc(argv, out_file);
   ++s_.attempts;

@@ -22,6 +22,11 @@ struct WorkerJob {
   std::string start;
   /// Relative perturbation of the seed's primal point (study seed_perturbation).
   double seed_perturbation = 0.0;
+  /// A polishing start's watchdog (study watchdog_factor): its budget is this
+  /// many times the iterations of the job's first attempt (0 = none), and at
+  /// least the floor.
+  double watchdog_factor = 0.0;
+  int watchdog_floor_iterations = 100;
   /// How long to wait for another program's write lock before giving up.
   double busy_timeout_s = 30.0;
 };

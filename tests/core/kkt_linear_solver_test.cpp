@@ -66,6 +66,72 @@ TEST(KktLinearSolver, ThreadsHaveTheirOwnContext) {
   EXPECT_EQ(kkt::Ma57Context::Current(), nullptr);  // nothing left installed
 }
 
+// Issue 32 item 3: a factorization of ours that fails (planted: the third
+// one reports non-finite values) makes the call solve again with MUMPS from
+// the same start, and the summary says so; without the fallback the same
+// failure ends the call.
+TEST(KktLinearSolver, AFailedFactorizationFallsBackToMumpsAndSaysSo) {
+  testing::Hs71 nlp;
+  IpoptSolver::Options o;
+  o.linear_solver = kKktLinearSolver;
+  o.kkt_planted_failure = 3;
+  IpoptSolver::Summary s;
+  IpoptSolver::Solve(o, nlp, testing::Hs71Start(), &s);
+  ASSERT_TRUE(s.Converged()) << s.Report();
+  EXPECT_NEAR(s.objective, 17.0140173, 1e-6);
+  EXPECT_EQ(s.linear_solver, "mumps");
+  EXPECT_EQ(s.fallback_reason.rfind("cavopt: ", 0), 0u) << s.fallback_reason;
+  EXPECT_NE(s.fallback_reason.find("factorization failure"), std::string::npos) << s.fallback_reason;
+  EXPECT_EQ(s.factorizations, 2);  // ours, before the planted failure
+  EXPECT_NE(s.Report().find("Fallback to MUMPS"), std::string::npos);
+
+  o.fallback_to_mumps = false;
+  IpoptSolver::Summary none;
+  IpoptSolver::Solve(o, nlp, testing::Hs71Start(), &none);
+  EXPECT_FALSE(none.Converged()) << none.Report();
+  EXPECT_EQ(none.linear_solver, "cavopt");
+  EXPECT_TRUE(none.fallback_reason.empty());
+
+  // An unplanted solve of ours takes no fallback.
+  o.fallback_to_mumps = true;
+  o.kkt_planted_failure = 0;
+  IpoptSolver::Summary clean;
+  IpoptSolver::Solve(o, nlp, testing::Hs71Start(), &clean);
+  ASSERT_TRUE(clean.Converged());
+  EXPECT_EQ(clean.linear_solver, "cavopt");
+  EXPECT_TRUE(clean.fallback_reason.empty());
+}
+
+// Issue 32 item 4: the watchdog ends a call at its bound with its own
+// status and reason; a bound the solve does not reach changes nothing.
+TEST(KktLinearSolver, TheWatchdogEndsACallAtItsBound) {
+  testing::Hs71 nlp;
+  IpoptSolver::Options o;
+  IpoptSolver::Summary free_run;
+  IpoptSolver::Solve(o, nlp, testing::Hs71Start(), &free_run);
+  ASSERT_TRUE(free_run.Converged());
+  ASSERT_GT(free_run.iterations, 3);
+  o.watchdog_iterations = 3;
+  IpoptSolver::Summary cut;
+  IpoptSolver::Solve(o, nlp, testing::Hs71Start(), &cut);
+  EXPECT_EQ(cut.status, SolveStatus::kWatchdog) << cut.Report();
+  EXPECT_EQ(cut.iterations, 3);
+  EXPECT_EQ(cut.watchdog_reason, "watchdog: 3 iterations passed");
+  EXPECT_STREQ(ToString(cut.status), "watchdog");
+  o.watchdog_iterations = free_run.iterations + 1;
+  IpoptSolver::Summary loose;
+  IpoptSolver::Solve(o, nlp, testing::Hs71Start(), &loose);
+  ASSERT_TRUE(loose.Converged());
+  EXPECT_EQ(loose.iterations, free_run.iterations);
+  EXPECT_TRUE(loose.watchdog_reason.empty());
+  // A plain iteration limit below the watchdog is an iteration limit.
+  o.max_iterations = 2;
+  o.watchdog_iterations = 3;
+  IpoptSolver::Summary limit;
+  IpoptSolver::Solve(o, nlp, testing::Hs71Start(), &limit);
+  EXPECT_EQ(limit.status, SolveStatus::kMaxIterations);
+}
+
 TEST(KktLinearSolver, UnknownSolversAreRejectedBeforeIpopt) {
   IpoptSolver::Options o;
   std::string why;

@@ -115,14 +115,21 @@ TEST(ResultRecords, AnAddedFieldIsWrittenReadAndSerialized) {
   EXPECT_EQ(ReadRecord(w.db(), "solution", job, fields)->metrics.max_heat_rate_w_m2, 2.5e6);
 }
 
-// The JSON summary carries every declared scalar of the solution record.
+// The JSON summary carries every declared scalar of the solution record
+// that is not NULL (the small case is verified and certified; solved with
+// MUMPS, it has no factorization counts, fallback or watchdog).
 TEST(ResultRecords, JsonSummaryHasEveryDeclaredField) {
   const auto& c = testing::SmallSolvedCase();
   const nlohmann::json j = SummaryJson(c.spec.Parameters(), c.result);
+  const SolutionRecord record = SolutionRecordOf(c.result);
+  int nulls = 0;
   for (const auto& f : SolutionFields()) {
     if (!f.in_json) continue;
-    EXPECT_TRUE(j.contains(f.name)) << f.name;
+    const bool null = std::holds_alternative<std::monostate>(f.get(record));
+    nulls += null;
+    EXPECT_EQ(j.contains(f.name), !null) << f.name;
   }
+  EXPECT_EQ(nulls, 4);  // factorizations, factorization_seconds, fallback_reason, watchdog_reason
   EXPECT_EQ(j["cost_J"].get<double>(), c.result.metrics.cost_J);
   EXPECT_EQ(j["converged"].get<bool>(), c.result.Converged());
   EXPECT_EQ(j["stages"].size(), c.result.stages.size());

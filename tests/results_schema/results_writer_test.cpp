@@ -6,6 +6,7 @@
 #include <cstring>
 #include <sstream>
 
+#include "core/case_solver.hpp"
 #include "results_schema/csv_export.hpp"
 #include "results_schema/results_reader.hpp"
 #include "results_schema/results_writer.hpp"
@@ -366,6 +367,55 @@ TEST(ResultsWriter, FailedSolveIsRecordedWithItsReason) {
   EXPECT_EQ(s.Int(0), crashed);
   EXPECT_EQ(s.Text(2), "worker crashed: signal 11");
   EXPECT_FALSE(s.Step());
+}
+
+// Issue 32 item 3: a solve whose factorization of ours fails (planted: in
+// every Ipopt call of the case, its first factorization and all later ones)
+// is solved with MUMPS instead, and the solution and the attempt say so: the
+// calls that fell back, the first one's reason, the factorization asked for.
+TEST(ResultsWriter, AFallbackToMumpsIsRecordedInTheSolutionAndTheAttempt) {
+  TempDir dir;
+  ResultsWriter w(dir.File("r.db"));
+  CaseSpec spec;
+  std::string why;
+  ASSERT_TRUE(spec.Set("nodes", int64_t{30}, &why));
+  ASSERT_TRUE(spec.Set("linear_solver", std::string("cavopt"), &why)) << why;
+  CaseSolver::Options o = spec.SolverOptions();
+  o.ipopt.kkt_planted_failure = 1;
+  const CaseResult r = SolveCase(o, spec.Parameters(), spec.Nodes());
+  ASSERT_TRUE(r.Converged()) << r.Report();
+  ASSERT_EQ(r.stages.size(), 2u);  // the M = 25 rung and the M = 30 solve
+  EXPECT_EQ(r.Fallbacks(), 2);
+  EXPECT_NE(r.Report().find("fell back to MUMPS: cavopt: "), std::string::npos) << r.Report();
+  const int64_t job = w.AddJob(spec);
+  const int attempt = w.BeginAttempt(job, std::nullopt, "");
+  w.RecordResult(job, spec, r, std::nullopt, attempt);
+  const ResultsReader reader(dir.File("r.db"));
+  const std::optional<SolutionRecord> sol = reader.Solution(job);
+  ASSERT_TRUE(sol);
+  EXPECT_EQ(sol->linear_solver, "cavopt");
+  EXPECT_EQ(sol->fallbacks, 2);
+  EXPECT_NE(sol->fallback_reason.find("factorization failure"), std::string::npos) << sol->fallback_reason;
+  EXPECT_TRUE(sol->watchdog_reason.empty());
+  const std::optional<AttemptRecord> a = reader.Attempt(job, attempt);
+  ASSERT_TRUE(a);
+  EXPECT_EQ(a->outcome, AttemptOutcome::kConverged);
+  EXPECT_EQ(a->linear_solver, "cavopt");
+  EXPECT_EQ(a->fallbacks, 2);
+  EXPECT_EQ(a->fallback_reason, sol->fallback_reason);
+  ASSERT_TRUE(a->factorizations);
+  EXPECT_EQ(*a->factorizations, 0);  // every one of ours failed before it counted
+  // Without a failure nothing is said about a fallback, and the work is counted.
+  const CaseResult clean = SolveCase(spec.SolverOptions(), spec.Parameters(), spec.Nodes());
+  ASSERT_TRUE(clean.Converged());
+  CaseSpec other = spec;
+  ASSERT_TRUE(other.Set("k2", 2.0, &why));
+  const int64_t job2 = w.AddJob(other);
+  w.MarkRunning(job2);
+  w.RecordResult(job2, other, clean);
+  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM solution WHERE job_id = " + std::to_string(job2) +
+                              " AND fallbacks = 0 AND fallback_reason IS NULL AND factorizations > 0"),
+            1);
 }
 
 TEST(ResultsWriter, InterruptedJobsGoBackToPending) {

@@ -129,6 +129,47 @@ TEST(SearchPolicy, PerturbedSeedsPickTheSameOptimaWhenTheSearchIsThorough) {
   ExpectTheSameOptima(base, perturbed);
 }
 
+// Issue 32 item 4: the watchdog ends the polishing starts that run long and
+// records why, and every case still ends at the optimum the run without a
+// watchdog reaches. Measured on this study without it: first solves of 6 to
+// 109 iterations, polishing starts of 5 to 19; a budget of half the first
+// solve's (at least 8) cuts the long ones.
+TEST(SearchPolicy, TheWatchdogEndsLongPolishingStartsAndEveryCaseKeepsItsOptimum) {
+  const std::string off_db = RunInto(Load(Study("watchdog_factor = 0\n")), 2, "watchdog-off");
+  StudyDefinition on = Load(Study("watchdog_factor = 0.5\n"));
+  on.search.watchdog_floor_iterations = 8;
+  const std::string on_db = RunInto(on, 2, "watchdog-on");
+  const auto budget = [](const ResultsReader& r, int64_t job) {
+    return std::max(8, static_cast<int>(std::ceil(0.5 * *r.Attempt(job, 1)->iterations)));
+  };
+  const ResultsReader off(off_db), with(on_db);
+  int long_starts = 0, ended = 0;
+  for (const AttemptRecord& a : off.Attempts())
+    if (a.start == "polish" && *a.iterations > budget(off, a.job_id)) ++long_starts;
+  for (const AttemptRecord& a : with.Attempts()) {
+    if (a.start != "polish") {
+      EXPECT_TRUE(a.watchdog_reason.empty()) << a.job_id << "/" << a.attempt;
+      continue;
+    }
+    ASSERT_TRUE(a.iterations) << a.job_id << "/" << a.attempt;
+    EXPECT_LE(*a.iterations, budget(with, a.job_id)) << a.job_id << "/" << a.attempt;
+    if (a.watchdog_reason.empty()) continue;
+    ++ended;
+    EXPECT_EQ(*a.iterations, budget(with, a.job_id));
+    EXPECT_EQ(a.outcome, AttemptOutcome::kNotConverged);
+    EXPECT_FALSE(a.kept);
+    EXPECT_NE(a.watchdog_reason.find("watchdog: "), std::string::npos) << a.watchdog_reason;
+  }
+  EXPECT_GE(long_starts, 1);
+  EXPECT_GE(ended, 1);
+  const auto base = Outcomes(off_db), cut = Outcomes(on_db);
+  ASSERT_EQ(base.size(), 6u);
+  ASSERT_EQ(cut.size(), 6u);
+  for (const auto& [c, x] : base) EXPECT_NEAR(cut.at(c).J, x.J, 1e-8 * x.J) << c.substr(0, 8);
+  std::printf("%d polishing starts ran past the budget without the watchdog; it ended %d\n",
+              long_starts, ended);
+}
+
 // A pass limit that binds (issue 33: none did in a test): with the thorough
 // search, polishing this study improves cases in rounds 2 to 5 (measured:
 // 4, 3, 2 and 1 kept starts; fixed point after round 5). With one pass the
