@@ -577,4 +577,11 @@ bool CaseSpec::FromJson(const nlohmann::json& j, CaseSpec* spec, std::string* wh
   return true;
 }
 
+void ApplyAdaptiveStartDefaults(bool mesh_size_given, CaseSpec* spec) {
+  if (mesh_size_given || spec->Text("mesh") != "adaptive") return;
+  std::string why;
+  spec->Set("nodes", int64_t{kAdaptiveStartNodes}, &why);
+  spec->Set("segments", int64_t{kAdaptiveStartSegments}, &why);
+}
+
 }  // namespace cavopt

@@ -147,4 +147,18 @@ class CaseSpec {
   std::vector<ParamValue> values_;  // in CaseParameterTable() order
 };
 
+/// The starting mesh of an adaptive case that names neither its node count
+/// nor its segments (issue 32 item 6): 81 nodes in 10 segments, the start the
+/// benchmarks show fastest (BM_MeshColdNominalAdaptive, the README's
+/// command: 4.4 s against 15.3 s from one global segment of 100 nodes, the
+/// fixed mesh's defaults, whose dense front costs ~95 ms an iteration).
+inline constexpr int kAdaptiveStartNodes = 81;
+inline constexpr int kAdaptiveStartSegments = 10;
+
+/// Gives an adaptive case that did not choose its mesh size (neither
+/// `nodes` nor `segments` given: `mesh_size_given` false) the adaptive
+/// starting mesh; any other case is left as it is. The values are set in
+/// the spec, so they are part of the case's identity like any other.
+void ApplyAdaptiveStartDefaults(bool mesh_size_given, CaseSpec* spec);
+
 }  // namespace cavopt

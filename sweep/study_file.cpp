@@ -575,15 +575,19 @@ void ParseStudyTable(const Context& cx, const toml::value& v, StudyDefinition* s
   }
 }
 
-// The [base] table into *base (each bad value reported and left out), and
-// its line into *line.
-void ParseBase(const Context& cx, const toml::value& v, CaseSpec* base, int* line) {
+bool SizesTheMesh(const std::string& key) { return key == "nodes" || key == "segments"; }
+
+// The [base] table into *base (each bad value reported and left out), its
+// line into *line, and whether it gives nodes or segments into *sizes_mesh.
+void ParseBase(const Context& cx, const toml::value& v, CaseSpec* base, int* line,
+               bool* sizes_mesh) {
   if (!v.is_table()) {
     cx.Error(v, "base", "must be a table of case parameters");
     return;
   }
   *line = cx.Line(v);
   for (const auto& [k, x] : Ordered(v)) {
+    *sizes_mesh = *sizes_mesh || SizesTheMesh(k);
     ParamValue p;
     std::string why;
     if (ToParamValue(cx, k, *x, &p)) base->Set(k, p, &why);
@@ -607,7 +611,7 @@ void ParseSweeps(const Context& cx, const toml::value& v, std::vector<Block>* bl
 // that override's line, one made invalid by the base (`base_why`) not again.
 // False if there are too many cases to expand.
 bool ExpandBlocks(const std::string& path, const std::vector<Block>& blocks,
-                  const std::string& base_why, StudyDefinition* s,
+                  const std::string& base_why, bool base_sizes_mesh, StudyDefinition* s,
                   std::vector<StudyError>* errors) {
   const bool cold = s->seeding == SeedingMode::kCold;
   size_t total = 0;
@@ -620,7 +624,12 @@ bool ExpandBlocks(const std::string& path, const std::vector<Block>& blocks,
   for (const Block& b : blocks)
     for (const Overrides& o : b.cases) {
       StudyCase c{s->base, b.line, cold, s->search.extra_starts};
-      for (const Override& x : o) c.spec.Set(x.key, x.value, &why);
+      bool sizes_mesh = base_sizes_mesh;
+      for (const Override& x : o) {
+        c.spec.Set(x.key, x.value, &why);
+        sizes_mesh = sizes_mesh || SizesTheMesh(x.key);
+      }
+      ApplyAdaptiveStartDefaults(sizes_mesh, &c.spec);
       if (!c.spec.IsValid(&why)) {
         if (why == base_why) continue;  // reported once, for the base
         const auto [key, message] = SplitWhy(why);
@@ -694,12 +703,13 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
   std::vector<Block> blocks;
   Includes includes;
   int base_line = 0;
+  bool base_sizes_mesh = false;
   for (const auto& [key, v] : Ordered(root)) {
     if (key == "study") {
       have_study = true;
       ParseStudyTable(cx, *v, &s, &includes);
     } else if (key == "base") {
-      ParseBase(cx, *v, &s.base, &base_line);
+      ParseBase(cx, *v, &s.base, &base_line, &base_sizes_mesh);
     } else if (key == "sweep") {
       ParseSweeps(cx, *v, &blocks);
     } else {
@@ -712,13 +722,15 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
   // Expand even after errors (bad values were left at their defaults), so
   // that problems of the cases themselves are reported in the same pass.
   std::string base_why;
+  CaseSpec base_case = s.base;  // the base as a case of its own
+  ApplyAdaptiveStartDefaults(base_sizes_mesh, &base_case);
   if (!s.base.IsValid(&base_why)) {
     const auto [key, message] = SplitWhy(base_why);
     errors->push_back({path, base_line, key, "base case: " + message});
   }
   if (blocks.empty() && includes.empty())
-    s.entries.push_back({s.base, base_line, s.seeding == SeedingMode::kCold, s.search.extra_starts});
-  if (!ExpandBlocks(path, blocks, base_why, &s, errors)) return false;
+    s.entries.push_back({base_case, base_line, s.seeding == SeedingMode::kCold, s.search.extra_starts});
+  if (!ExpandBlocks(path, blocks, base_why, base_sizes_mesh, &s, errors)) return false;
   IncludeStudies(path, includes, chain, &s, errors);
   if (!errors->empty()) return false;
   *study = std::move(s);

@@ -106,6 +106,20 @@ TEST(SolveCommand, NonConvergenceExitsOne) {
   EXPECT_EQ(RunCli("solve --nodes 25 --max-iter 3"), 1);
 }
 
+// Issue 32 item 6: `--mesh adaptive` alone starts from 81 nodes in 10
+// segments (no refinement pass allowed here: the final mesh is the start).
+TEST(SolveCommand, AdaptiveMeshWithoutSizesStartsFromEightyOneNodesInTenSegments) {
+  const auto dir = TempDir();
+  const auto json_path = dir / "start.json";
+  RunCli("solve --mesh adaptive --mesh-max-passes 0 --json " + json_path.string());
+  std::ifstream jf(json_path);
+  const nlohmann::json j = nlohmann::json::parse(jf);
+  EXPECT_TRUE(j["converged"].get<bool>());
+  EXPECT_EQ(j["nodes"].get<int>(), 81);
+  EXPECT_EQ(j["mesh"]["segments"].size(), 10u);
+  std::filesystem::remove_all(dir);
+}
+
 // A converged solve on an adaptive mesh whose estimate stays above the
 // tolerance (no refinement pass allowed) is not an answer: exit 1, and the
 // JSON says why.

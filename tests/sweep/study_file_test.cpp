@@ -26,6 +26,29 @@ std::vector<StudyError> Errors(const std::string& text) {
   return errors;
 }
 
+// Issue 32 item 6: an adaptive case that sizes its mesh nowhere (neither
+// base nor sweep gives nodes or segments) starts from 81 nodes in 10
+// segments; one that gives either keeps what it gives and the other's
+// default; a fixed-mesh case keeps the thesis's defaults.
+TEST(StudyFile, AnAdaptiveCaseThatSizesNoMeshStartsFromTheFastStart) {
+  auto sizes = [](const StudyCase& c) {
+    return std::pair{c.spec.Nodes(), static_cast<int>(std::get<int64_t>(c.spec.Get("segments")))};
+  };
+  StudyDefinition s = Parse("[study]\nname = \"a\"\n[base]\nmesh = \"adaptive\"\n");
+  ASSERT_EQ(s.entries.size(), 1u);
+  EXPECT_EQ(sizes(s.entries[0]), std::pair(81, 10));
+  s = Parse("[study]\nname = \"a\"\n[base]\nmesh = \"adaptive\"\n[[sweep]]\nkind = \"list\"\n"
+            "cases = [ { k3 = 1.0 }, { nodes = 60 }, { segments = 5 }, { mesh = \"fixed\" } ]\n");
+  ASSERT_EQ(s.entries.size(), 4u);
+  EXPECT_EQ(sizes(s.entries[0]), std::pair(81, 10));
+  EXPECT_EQ(sizes(s.entries[1]), std::pair(60, 1));
+  EXPECT_EQ(sizes(s.entries[2]), std::pair(100, 5));
+  EXPECT_EQ(sizes(s.entries[3]), std::pair(100, 1));
+  s = Parse("[study]\nname = \"a\"\n[base]\nnodes = 61\n[[sweep]]\nkind = \"list\"\n"
+            "cases = [ { mesh = \"adaptive\" } ]\n");
+  EXPECT_EQ(sizes(s.entries[0]), std::pair(61, 1));  // the base sized it
+}
+
 TEST(StudyFile, WeightStudyHasTwelveEntriesAndTenCases) {
   const StudyDefinition s = Parse(R"(
 [study]
