@@ -1,5 +1,8 @@
 // Benchmarks of issue 12 (segmented and adaptive meshes). Medians over
-// repetitions: scripts/bench.sh --benchmark_filter=Mesh
+// repetitions: scripts/bench.sh --benchmark_filter=Mesh. Each solve benchmark
+// runs with MUMPS (linear_solver:0) and with our factorization
+// (linear_solver:1) side by side, with what each did: factorizations, their
+// time, analyses, and (ours) the calls that fell back to MUMPS (issue 32).
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -13,9 +16,15 @@
 namespace cavopt {
 namespace {
 
+// The benchmark's linear solver: arg `linear_solver` 0 = MUMPS, 1 = ours.
+std::string LinearSolver(const benchmark::State& state, int arg) {
+  return state.range(arg) != 0 ? "cavopt" : "mumps";
+}
+
 // The adaptive start of studies/thesis_adaptive.toml: 81 nodes in 10 segments.
-CaseSolver::Options AdaptiveOptions() {
+CaseSolver::Options AdaptiveOptions(const std::string& linear_solver = "mumps") {
   CaseSolver::Options o;
+  o.ipopt.linear_solver = linear_solver;
   o.mesh.kind = MeshOptions::Kind::kAdaptive;
   o.mesh.segments = 10;
   return o;
@@ -36,6 +45,32 @@ void MumpsCounters(benchmark::State& state, int iterations, double seconds) {
   state.counters["largest_front"] = c.largest_front;
 }
 
+// What the linear solver did in the last timed solves: MUMPS's counts
+// (mumps_counter.hpp) or ours's (the results' stage records), per Ipopt
+// iteration, with the calls of ours that fell back to MUMPS.
+void LinearSolverCounters(benchmark::State& state, const std::vector<const CaseResult*>& results,
+                          int iterations, double seconds) {
+  const bool ours = !results.empty() && results.back()->given.linear_solver == "cavopt";
+  if (!ours) {
+    MumpsCounters(state, iterations, seconds);
+    return;
+  }
+  int factorizations = 0, analyses = 0, fallbacks = 0;
+  double factor_seconds = 0;
+  for (const CaseResult* r : results) {
+    factorizations += r->TotalFactorizations();
+    analyses += r->TotalAnalyses();
+    fallbacks += r->Fallbacks();
+    factor_seconds += r->TotalFactorizationSeconds();
+  }
+  if (iterations < 1 || factorizations < 1) return;
+  state.counters["factorizations_per_it"] = double(factorizations) / iterations;
+  state.counters["ms_per_factorization"] = 1e3 * factor_seconds / factorizations;
+  state.counters["factorizing_share"] = factor_seconds / seconds;
+  state.counters["analyses"] = analyses;
+  state.counters["fallbacks"] = fallbacks;
+}
+
 void Counters(benchmark::State& state, const CaseResult& r) {
   state.counters["ipopt_iterations"] = r.TotalIterations();
   state.counters["passes"] = static_cast<double>(r.passes.size());
@@ -51,11 +86,11 @@ void BM_MeshColdNominalAdaptive(benchmark::State& state) {
   CaseResult r;
   for (auto _ : state) {
     ResetMumpsCounts();
-    r = SolveCase(AdaptiveOptions(), p, 81);
+    r = SolveCase(AdaptiveOptions(LinearSolver(state, 0)), p, 81);
     if (!r.Converged()) state.SkipWithError("cold adaptive solve did not converge");
   }
   Counters(state, r);
-  MumpsCounters(state, r.TotalIterations(), r.total_seconds);
+  LinearSolverCounters(state, {&r}, r.TotalIterations(), r.total_seconds);
   if (r.trajectory)
     state.counters["e_pos_m"] = VerifyByPropagation(p, *r.trajectory, PropagationOptions{}).e_pos_m;
 }
@@ -68,7 +103,8 @@ void BM_MeshColdNominalAdaptive(benchmark::State& state) {
 // 80 iterations, J 0.004697.)
 void BM_MeshColdNominalOnItsFinalMesh(benchmark::State& state) {
   const CavParameters p;
-  const CaseResult adaptive = SolveCase(AdaptiveOptions(), p, 81);
+  const std::string solver = LinearSolver(state, 0);
+  const CaseResult adaptive = SolveCase(AdaptiveOptions(solver), p, 81);
   if (!adaptive.Converged()) {
     state.SkipWithError("adaptive solve did not converge");
     return;
@@ -76,17 +112,18 @@ void BM_MeshColdNominalOnItsFinalMesh(benchmark::State& state) {
   CaseSolver::Options rung;
   rung.ladder = {};
   rung.ipopt.tolerance = rung.ladder_tolerance;
-  CaseSolver::Options on_mesh = AdaptiveOptions();
+  rung.ipopt.linear_solver = solver;
+  CaseSolver::Options on_mesh = AdaptiveOptions(solver);
   on_mesh.mesh.refinement.max_passes = 0;
   on_mesh.start_on_seed_mesh = true;
   const CavTranscription final_mesh(p, adaptive.mesh);
-  CaseResult r;
+  CaseResult r, first;
   int iterations = 0;
   double seconds = 0.0;
   for (auto _ : state) {
     ResetMumpsCounts();
     const auto t0 = std::chrono::steady_clock::now();
-    const CaseResult first = SolveCase(rung, p, 25);
+    first = SolveCase(rung, p, 25);
     const CavTranscription from(p, first.mesh);
     const CaseSeed seed{p, adaptive.mesh, TransferSolution(from, first.AsSeed(p).point, final_mesh)};
     r = SolveCase(on_mesh, p, adaptive.nodes, &seed);
@@ -96,7 +133,7 @@ void BM_MeshColdNominalOnItsFinalMesh(benchmark::State& state) {
   }
   Counters(state, r);
   state.counters["ipopt_iterations"] = iterations;
-  MumpsCounters(state, iterations, seconds);
+  LinearSolverCounters(state, {&first, &r}, iterations, seconds);
   state.counters["J_adaptive"] = adaptive.metrics.cost_J;
 }
 
@@ -106,7 +143,8 @@ void BM_MeshColdNominalOnItsFinalMesh(benchmark::State& state) {
 // a polishing start).
 void BM_MeshWarmNeighbourAdaptive(benchmark::State& state) {
   const CavParameters p;
-  const CaseResult base = SolveCase(AdaptiveOptions(), p, 81);
+  const std::string solver = LinearSolver(state, 1);
+  const CaseResult base = SolveCase(AdaptiveOptions(solver), p, 81);
   if (!base.Converged()) {
     state.SkipWithError("seed solve did not converge");
     return;
@@ -114,7 +152,7 @@ void BM_MeshWarmNeighbourAdaptive(benchmark::State& state) {
   const CaseSeed seed = base.AsSeed(p);
   CavParameters q = p;
   q.q_min = 23940.0;
-  CaseSolver::Options o = AdaptiveOptions();
+  CaseSolver::Options o = AdaptiveOptions(solver);
   o.start_on_seed_mesh = state.range(0) != 0;
   CaseResult r;
   for (auto _ : state) {
@@ -123,7 +161,7 @@ void BM_MeshWarmNeighbourAdaptive(benchmark::State& state) {
     if (!r.Converged()) state.SkipWithError("warm solve did not converge");
   }
   Counters(state, r);
-  MumpsCounters(state, r.TotalIterations(), r.total_seconds);
+  LinearSolverCounters(state, {&r}, r.TotalIterations(), r.total_seconds);
 }
 
 // The floor under BM_MeshWarmNeighbourAdaptive: the same warm solve on the
@@ -131,10 +169,11 @@ void BM_MeshWarmNeighbourAdaptive(benchmark::State& state) {
 // refinement).
 void BM_MeshWarmNeighbourOnItsFinalMesh(benchmark::State& state) {
   const CavParameters p;
-  const CaseResult base = SolveCase(AdaptiveOptions(), p, 81);
+  const std::string solver = LinearSolver(state, 0);
+  const CaseResult base = SolveCase(AdaptiveOptions(solver), p, 81);
   CavParameters q = p;
   q.q_min = 23940.0;
-  CaseSolver::Options o = AdaptiveOptions();
+  CaseSolver::Options o = AdaptiveOptions(solver);
   o.start_on_seed_mesh = true;
   const CaseSeed seed = base.AsSeed(p);
   const CaseResult refined = SolveCase(o, q, 81, &seed);
@@ -152,7 +191,7 @@ void BM_MeshWarmNeighbourOnItsFinalMesh(benchmark::State& state) {
     if (!r.Converged()) state.SkipWithError("warm solve did not converge");
   }
   Counters(state, r);
-  MumpsCounters(state, r.TotalIterations(), r.total_seconds);
+  LinearSolverCounters(state, {&r}, r.TotalIterations(), r.total_seconds);
 }
 
 // One closed-loop re-solve as the guidance loop makes it, on K segments of
@@ -162,6 +201,7 @@ void BM_MeshWarmNeighbourOnItsFinalMesh(benchmark::State& state) {
 void BM_MeshGuidanceResolve(benchmark::State& state) {
   const int segments = static_cast<int>(state.range(0));
   CaseSolver::Options o;
+  o.ipopt.linear_solver = LinearSolver(state, 1);
   o.ipopt.tolerance = 1e-6;
   o.mesh.segments = segments;
   const int nodes = 51;
@@ -172,16 +212,17 @@ void BM_MeshGuidanceResolve(benchmark::State& state) {
   }
   int iterations = 0;
   double seconds = 0.0;
+  CaseResult r;
   for (auto _ : state) {
     const CaseSeed seed = cycle->Seed();
     ResetMumpsCounts();
-    const CaseResult r = SolveCase(o, cycle->next, nodes, &seed);
+    r = SolveCase(o, cycle->next, nodes, &seed);
     if (!r.Converged()) state.SkipWithError("re-solve did not converge");
     iterations = r.summary.iterations;
     seconds = r.total_seconds;
   }
   state.counters["ipopt_iterations"] = iterations;
-  MumpsCounters(state, iterations, seconds);
+  LinearSolverCounters(state, {&r}, iterations, seconds);
 }
 
 // Cost of one Ipopt iteration against the total node count, averaged over
@@ -195,6 +236,7 @@ void BM_MeshIterationCost(benchmark::State& state) {
   const int nodes = static_cast<int>(state.range(0));
   const bool segmented = state.range(1) != 0;
   const CavParameters p;
+  const std::string solver = LinearSolver(state, 2);
   static const CaseResult kBase = SolveCase(CaseSolver::Options{}, CavParameters{}, 50);
   const Mesh mesh = segmented ? Mesh::Uniform((nodes - 1) / 10, nodes, true) : Mesh::Single(nodes - 1);
   const CaseSeed seed{p, kBase.mesh, kBase.AsSeed(p).point};
@@ -202,6 +244,7 @@ void BM_MeshIterationCost(benchmark::State& state) {
   q.q_min = 13000.0;
   CaseSolver::Options o;
   o.mesh.segments = mesh.NumSegments();
+  o.ipopt.linear_solver = solver;
   double per_iteration = 0.0;
   int iterations = 0;
   for (auto _ : state) {
@@ -215,20 +258,22 @@ void BM_MeshIterationCost(benchmark::State& state) {
   state.counters["ipopt_iterations"] = iterations;
 }
 
-BENCHMARK(BM_MeshColdNominalAdaptive)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_MeshColdNominalOnItsFinalMesh)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_MeshWarmNeighbourOnItsFinalMesh)->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_MeshWarmNeighbourAdaptive)->ArgName("on_seed_mesh")->Arg(0)->Arg(1)
+BENCHMARK(BM_MeshColdNominalAdaptive)->ArgName("linear_solver")->Arg(0)->Arg(1)
     ->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_MeshGuidanceResolve)->ArgName("segments")->Arg(1)->Arg(5)->Arg(10)
-    ->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_MeshColdNominalOnItsFinalMesh)->ArgName("linear_solver")->Arg(0)->Arg(1)
+    ->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_MeshWarmNeighbourOnItsFinalMesh)->ArgName("linear_solver")->Arg(0)->Arg(1)
+    ->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_MeshWarmNeighbourAdaptive)->ArgNames({"on_seed_mesh", "linear_solver"})
+    ->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_MeshGuidanceResolve)->ArgNames({"segments", "linear_solver"})
+    ->ArgsProduct({{1, 5, 10}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_MeshIterationCost)
-    ->ArgNames({"nodes", "segmented"})
-    ->ArgsProduct({{51, 101, 151, 201, 301, 401}, {1}})
-    ->ArgsProduct({{51, 101, 151, 201}, {0}})
+    ->ArgNames({"nodes", "segmented", "linear_solver"})
+    ->ArgsProduct({{51, 101, 151, 201, 301, 401}, {1}, {0, 1}})
+    ->ArgsProduct({{51, 101, 151, 201}, {0}, {0, 1}})
     ->UseManualTime()
-    ->Unit(benchmark::kMillisecond)
-    ->Iterations(1);
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace cavopt

@@ -84,6 +84,12 @@ int CaseResult::TotalFactorizations() const {
   return n;
 }
 
+int CaseResult::TotalAnalyses() const {
+  int n = 0;
+  for (const StageRecord& s : stages) n += s.analyses;
+  return n;
+}
+
 double CaseResult::TotalFactorizationSeconds() const {
   double t = 0.0;
   for (const StageRecord& s : stages) t += s.factorization_seconds;
@@ -132,7 +138,7 @@ CaseResult AdoptUnguarded(const CavParameters& params, const Mesh& mesh,
     s.dual_infeasibility = reported->dual_infeasibility;
   }
   FinishStage({}, CavProblem(params), to, std::nullopt, &r);
-  r.stages.push_back({r.nodes, mesh.NumSegments(), s.status, 0, 0.0, s.objective, "adopted", {}, "", 0, 0.0});
+  r.stages.push_back({r.nodes, mesh.NumSegments(), s.status, 0, 0.0, s.objective, "adopted", {}, "", 0, 0.0, 0});
   r.total_seconds = SecondsSince(t0);
   return r;
 }

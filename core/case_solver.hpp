@@ -63,6 +63,7 @@ struct StageRecord {
   /// Our factorization's work in this call (none with MUMPS).
   int factorizations = 0;
   double factorization_seconds = 0.0;
+  int analyses = 0;
 };
 
 /// One solve of the mesh-refinement loop and the error estimate of its answer.
@@ -121,6 +122,7 @@ struct CaseResult {
   std::string FirstFallbackReason() const;
   /// Our factorization's work over every call of the solve.
   int TotalFactorizations() const;
+  int TotalAnalyses() const;
   double TotalFactorizationSeconds() const;
   /// Why the watchdog ended a call of this solve ("" if it did not).
   std::string WatchdogReason() const;

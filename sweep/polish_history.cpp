@@ -8,6 +8,21 @@ bool IsFinal(AttemptOutcome o) {
   return o != AttemptOutcome::kRunning && o != AttemptOutcome::kInterrupted;
 }
 
+bool ByAccident(AttemptOutcome o) {
+  return o == AttemptOutcome::kCrashed || o == AttemptOutcome::kTimeout;
+}
+
+bool SameStart(const AttemptRecord& a, const AttemptRecord& b) {
+  return a.job_id == b.job_id && a.round == b.round && a.start == b.start &&
+         a.seed_job_id == b.seed_job_id && a.seed_attempt == b.seed_attempt;
+}
+
+int AccidentsOfStart(const std::vector<AttemptRecord>& attempts, const AttemptRecord& a) {
+  int n = 0;
+  for (const AttemptRecord& b : attempts) n += ByAccident(b.outcome) && SameStart(a, b);
+  return n;
+}
+
 AttemptIndex IndexAttempts(const ResultsReader& reader) {
   AttemptIndex out;
   for (AttemptRecord& a : reader.Attempts()) out.emplace(std::make_pair(a.job_id, a.attempt), std::move(a));
@@ -26,13 +41,16 @@ bool TriedFrom(const AttemptIndex& attempts, int64_t job_id, int64_t neighbour, 
     return it == attempts.end() ? std::nullopt : it->second.cost_J;
   };
   const std::optional<double> seed_j = cost(version);
+  std::map<int, int> accidents;  // by seed attempt: a start that crashed is made again
   for (auto it = attempts.lower_bound({job_id, 0}); it != attempts.end() && it->first.first == job_id; ++it) {
     const AttemptRecord& a = it->second;
     if (!IsFinal(a.outcome) || a.seed_job_id != neighbour || !a.seed_attempt) continue;
-    if (*a.seed_attempt == version) return true;
     const std::optional<double> other_j = cost(*a.seed_attempt);
-    if (seed_j && other_j && std::abs(*other_j - *seed_j) <= kSameOptimum * std::abs(*seed_j))
-      return true;
+    const bool same = *a.seed_attempt == version ||
+                      (seed_j && other_j && std::abs(*other_j - *seed_j) <= kSameOptimum * std::abs(*seed_j));
+    if (!same) continue;
+    if (ByAccident(a.outcome) && ++accidents[*a.seed_attempt] <= kAccidentRepeats) continue;
+    return true;
   }
   return false;
 }

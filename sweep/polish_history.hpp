@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <map>
 #include <utility>
+#include <vector>
 
 #include "results_schema/results_reader.hpp"
 
@@ -18,6 +19,18 @@ AttemptIndex IndexAttempts(const ResultsReader& reader);
 
 /// The attempt has ended (neither running nor interrupted).
 bool IsFinal(AttemptOutcome outcome);
+
+/// A start that ends by accident (its worker crashed or timed out) is made
+/// again, the same start from the same seed (issue 34: a cold retry from the
+/// program's guess made a study's answers depend on whether a worker
+/// crashed). Such an attempt settles its start only when the start has had
+/// more accidents than this; any other final outcome settles it at once.
+inline constexpr int kAccidentRepeats = 1;
+bool ByAccident(AttemptOutcome outcome);
+/// The same start of the same job: round, kind, seed job and seed attempt.
+bool SameStart(const AttemptRecord& a, const AttemptRecord& b);
+/// How many of `attempts` (any order) are accidents of `a`'s start, `a` included.
+int AccidentsOfStart(const std::vector<AttemptRecord>& attempts, const AttemptRecord& a);
 
 /// Whether a case has started from a neighbour's solution `version`: from
 /// it, or from another of the neighbour's solutions with the same J (to

@@ -212,12 +212,17 @@ bool Sweep::AddFromSource() {
 // less those this study's plan already made (their outcome is final).
 void Sweep::QueueRoundOne(JobState& j, const std::vector<AttemptRecord>& attempts, bool retry) {
   const int64_t id = j.input.job_id;
+  // The attempt that settled a start (none: it is to be made, or made
+  // again after an accident: kAccidentRepeats).
   auto made = [&](const Start& start) -> const AttemptRecord* {
     const AttemptRecord* last = nullptr;
+    int accidents = 0;
     for (const AttemptRecord& a : attempts)
       if (a.round == 1 && StartFromString(a.start) == start && IsFinal(a.outcome) &&
-          !(retry && !a.converged))
+          !(retry && !a.converged)) {
+        if (ByAccident(a.outcome) && ++accidents <= kAccidentRepeats) continue;
         last = &a;
+      }
     return last;
   };
   std::vector<Start> starts = {kPlanned};

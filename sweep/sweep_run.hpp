@@ -119,6 +119,7 @@ class Sweep {
   bool Ready(Task& t);
   void Launch(Task t);
   void Finish(Running& r);
+  bool RepeatAfterAccident(const Task& t, int attempt);
   void AfterFirstSolve(JobState& j);
   void Loop(bool sharded);
   bool Dispatch();

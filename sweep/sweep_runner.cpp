@@ -3,11 +3,13 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <filesystem>
 #include <sstream>
 #include <thread>
 
+#include "sweep/polish_history.hpp"
 #include "sweep/sweep_run.hpp"
 #include "sweep/worker_job.hpp"
 
@@ -175,6 +177,12 @@ void Sweep::Finish(Running& r) {
   attempt_seconds_.push_back(wall);
   const bool converged = stored && closed->converged;
   if (!converged) j.last_reason = reason;
+  if (!stored && RepeatAfterAccident(t, r.attempt)) {
+    Log("job " + std::to_string(t.job_id) + " [" + j.input.spec.Label() + "] round " +
+        std::to_string(t.round) + " " + ToString(t.start) + ": " + ToString(outcome) + " (" +
+        reason + "), attempt " + std::to_string(r.attempt) + "; the same start again");
+    return;
+  }
   --j.outstanding;
 
   if (t.round == 1 && t.start == kPlanned) {
@@ -202,6 +210,22 @@ void Sweep::Finish(Running& r) {
          << r.attempt << (t.seed ? " warm from job " + std::to_string(*t.seed) : std::string(" cold"));
   }
   Log(line.str());
+}
+
+// A start whose worker crashed or timed out is made again, from the same
+// seed, at once (kAccidentRepeats times): its outcome must not depend on the
+// accident. True if it was queued again.
+bool Sweep::RepeatAfterAccident(const Task& t, int attempt) {
+  const std::vector<AttemptRecord> attempts = reader_.Attempts(t.job_id);
+  const auto it = std::find_if(attempts.begin(), attempts.end(),
+                               [&](const AttemptRecord& a) { return a.attempt == attempt; });
+  if (it == attempts.end() || !ByAccident(it->outcome) ||
+      AccidentsOfStart(attempts, *it) > kAccidentRepeats)
+    return false;
+  Task again = t;
+  again.seed_chosen = true;  // the seed it had
+  queue_.push_front(std::move(again));
+  return true;
 }
 
 SweepRunner::Summary Sweep::Run() {

@@ -63,10 +63,11 @@ TEST(StoreFaults, AFullDiskStopsTheRunAndTheResumeLosesNothing) {
   TempDir dir;
   const std::string mnt = dir.File("small-fs");
   std::filesystem::create_directories(mnt);
-  // 800 KiB hold the schema and a few solutions, not the six with their logs
-  // (measured with schema v8: 700k lets 1 case finish, 800k 2, 1000k 4 and
-  // then no attempt is cut short; 600k no longer held the first one's WAL).
-  if (mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=800k") != 0)
+  // 700 KiB hold the schema and a few solutions, not the six with their logs.
+  // The size must leave an attempt cut short by the full disk (asserted
+  // below): at this version (schema v10, 3 runs each) 700k does, 800k
+  // fills the disk between attempts instead; with v8, 700k let 1 case finish, 800k 2.
+  if (mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=700k") != 0)
     GTEST_SKIP() << "cannot mount a tmpfs here (needs root): " << std::strerror(errno);
   const Unmount unmount{mnt};
   const std::string db = mnt + "/r.db";

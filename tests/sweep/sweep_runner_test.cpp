@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -20,6 +21,8 @@ namespace cavopt {
 namespace {
 
 const std::string kFixtures = CAVOPT_SWEEP_FIXTURES;
+
+bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 std::string TempDb(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() /
@@ -73,16 +76,17 @@ q_min_kpa = [11.97, 15.0, 18.0, 21.0]
   EXPECT_EQ(hung.status, JobStatus::kFailed);
   ASSERT_TRUE(hung.failure_reason);
   EXPECT_NE(hung.failure_reason->find("timeout"), std::string::npos) << *hung.failure_reason;
-  // Its planned start, warm from the planned seed, then the cold one after
-  // it; both recorded.
-  EXPECT_EQ(crashed.attempts, 2);
-  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2 AND outcome = 'crashed'"), 2);
+  // Its planned start, warm from the planned seed, made again after its
+  // crash (issue 34: the same start, not another), then the cold one after
+  // it, made twice too; all recorded. The hung job's the same, by timeouts.
+  EXPECT_EQ(crashed.attempts, 4);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2 AND outcome = 'crashed'"), 4);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt a JOIN job j USING (job_id) WHERE a.job_id = 2"
                      " AND a.start = 'planned' AND a.round = 1"
-                     " AND a.seed_job_id IS j.planned_seed_job_id"), 1);
+                     " AND a.seed_job_id IS j.planned_seed_job_id"), 2);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2 AND start = 'guess'"
-                     " AND seed_job_id IS NULL"), 1);
-  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 3 AND outcome = 'timeout'"), 2);
+                     " AND seed_job_id IS NULL"), 2);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 3 AND outcome = 'timeout'"), 4);
   // The others converged, with constraints satisfied.
   for (int64_t id : {1, 4}) {
     const auto sol = r.Solution(id);
@@ -106,8 +110,8 @@ q_min_kpa = [11.97, 15.0, 18.0, 21.0]
   EXPECT_EQ(retried.solved, 2);
   EXPECT_EQ(retried.failed, 0);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM job WHERE status = 'done'"), 4);
-  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2"), 3);  // 2 crashed, 1 solved
-  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2 AND outcome = 'crashed'"), 2);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2"), 5);  // 4 crashed, 1 solved
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2 AND outcome = 'crashed'"), 4);
   EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 2 AND outcome = 'converged'"), 1);
 }
 
@@ -365,10 +369,12 @@ TEST(SweepRunner, FirstInterruptStartsNothingNew) {
   EXPECT_EQ(Count(r, "SELECT outcome = 'interrupted' FROM run"), 1);
 }
 
-// The root's first start crashes; its neighbours start from the guess, and
-// polishing then solves the root from them. The summary counts it among the
-// cases solved now (issue 33, item 12: it said "solved now 2" of 3).
-TEST(SweepRunner, ACaseSolvedAfterItsFirstStartCrashedCountsAsSolved) {
+// The root's first start crashes once and is made again, the same start
+// (issue 34): the run ends with the answers of a run without the crash, bit
+// for bit, and its summary counts every case solved. (Before, the
+// neighbours started from the guess and polishing solved the root later:
+// other optima, and issue 33 item 12's "solved now 2" of 3.)
+TEST(SweepRunner, AStartWhoseWorkerCrashedIsMadeAgainAndTheAnswersAreTheSame) {
   const StudyDefinition study = Load(R"([study]
 name = "crash-once"
 polish_passes = 1
@@ -385,14 +391,24 @@ q_min_kpa = [11.97, 15.0, 18.0]
   o.worker_binary = kFixtures + "/fake_worker.sh";
   const SweepRunner::Summary s = RunSweep(o, study, db);
   unsetenv("CAVOPT_FAKE_CRASH_ONCE");
-  const ResultsReader r(db);
+  const std::string clean_db = TempDb("crash-once-clean");
+  SweepRunner::Options real;
+  real.worker_binary = CAVOPT_BINARY;
+  RunSweep(real, study, clean_db);
+  const ResultsReader r(db), clean(clean_db);
   ASSERT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 1 AND outcome = 'crashed'"), 1);
+  EXPECT_EQ(Count(r, "SELECT count(*) FROM attempt WHERE job_id = 1 AND round = 1 AND start = 'planned'"), 2);
   const int64_t solved = Count(r, "SELECT count(*) FROM solution WHERE converged");
   EXPECT_EQ(solved, 3) << s.Report();
   EXPECT_EQ(s.solved, solved) << s.Report();
   EXPECT_EQ(s.failed, 0) << s.Report();
   EXPECT_EQ(s.solved, s.warm_converged + s.cold_converged + s.solved_later) << s.Report();
-  EXPECT_GE(s.solved_later, 1) << s.Report();
+  for (int64_t job = 1; job <= 3; ++job) {
+    const auto a = r.Solution(job), b = clean.Solution(job);
+    ASSERT_TRUE(a && b) << job;
+    EXPECT_TRUE(SameBits(a->metrics.cost_J, b->metrics.cost_J))
+        << job << ": " << a->metrics.cost_J << " against " << b->metrics.cost_J;
+  }
 }
 
 TEST(SweepRunner, BrokenStudyWritesNoDatabase) {
