@@ -107,7 +107,7 @@ void FactorizationBenchmark(benchmark::State& state, int nodes, int segments) {
     if (state.range(1) > 0) o.pivot_threshold = std::pow(10.0, -static_cast<double>(state.range(1)));
     state.counters["pivot_threshold"] = o.pivot_threshold;
     std::string why;
-    kkt::ClearAnalysisCache();  // ms_analysis: a full analysis, not a cache hit
+    // No cache: ms_analysis is a full analysis, not a cache hit.
     if (!f.Analyze(a, o, &why)) {
       state.SkipWithError(why.c_str());
       return;
@@ -174,8 +174,8 @@ void BM_KktColdNominal81Nodes10Segments(benchmark::State& state) {
   kkt::Ma57Counts counts;
   for (auto _ : state) {
     ResetMumpsCounts();
-    kkt::ClearAnalysisCache();  // a cold solve: nothing analyzed before
-    kkt::Ma57Context context(o.ipopt.kkt);  // collects this solve's counts
+    kkt::AnalysisCache cache;  // a cold solve: nothing analyzed before
+    kkt::Ma57Context context(o.ipopt.kkt, &cache);  // collects this solve's counts
     r = SolveCase(o, CavParameters::Nominal(), 81);
     counts = context.Counts();
     if (!r.Converged()) state.SkipWithError("cold solve did not converge");

@@ -6,20 +6,24 @@
 #include "case/case_spec.hpp"
 #include "case/csv_format.hpp"
 #include "case/result_records.hpp"
+#include "core/kkt_linear_solver.hpp"
 
 namespace cavopt {
 
 nlohmann::json StagesJson(const CaseResult& r) {
   nlohmann::json stages = nlohmann::json::array();
-  for (const StageRecord& s : r.stages)
-    stages.push_back({{"nodes", s.nodes},
-                      {"segments", s.segments},
-                      {"status", ToString(s.status)},
-                      {"iterations", s.iterations},
-                      {"seconds", s.seconds},
-                      {"cost_J", s.cost},
-                      {"factorizations", s.factorizations},
-                      {"fallback_reason", s.fallback_reason}});
+  for (const StageRecord& s : r.stages) {
+    nlohmann::json stage = {{"nodes", s.nodes},
+                            {"segments", s.segments},
+                            {"status", ToString(s.status)},
+                            {"iterations", s.iterations},
+                            {"seconds", s.seconds},
+                            {"cost_J", s.cost}};
+    // Ours only (MUMPS's are not counted), and a fallback when there was one.
+    if (s.used.linear_solver == kKktLinearSolver) stage["factorizations"] = s.factorizations;
+    if (!s.fallback_reason.empty()) stage["fallback_reason"] = s.fallback_reason;
+    stages.push_back(std::move(stage));
+  }
   return stages;
 }
 

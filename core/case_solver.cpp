@@ -200,6 +200,13 @@ CaseResult AdoptSolution(const CavParameters& params, const Mesh& mesh, const St
 CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& params, int nodes,
                      const CaseSeed* seed) {
   try {
+    if (!options.ipopt.kkt_analysis_cache) {
+      // The case's calls share their analyses: rungs, passes and retries on
+      // one mesh are analyzed once.
+      CaseSolver::Options with_cache = options;
+      with_cache.ipopt.kkt_analysis_cache = std::make_shared<kkt::AnalysisCache>();
+      return SolveUnguarded(with_cache, params, nodes, seed);
+    }
     return SolveUnguarded(options, params, nodes, seed);
   } catch (const std::invalid_argument& e) {
     return Failed(nodes, SolveStatus::kInvalidInput, e.what());

@@ -388,6 +388,13 @@ GuidanceResult FlyUnguarded(const GuidanceSimulation::Options& o, const CavParam
 GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& options,
                                 const CavParameters& params, const CaseResult* initial_plan) {
   try {
+    if (!options.solver.ipopt.kkt_analysis_cache) {
+      // The flight's re-solves share their analyses (the remaining flight's
+      // mesh keeps its pattern from cycle to cycle).
+      GuidanceSimulation::Options with_cache = options;
+      with_cache.solver.ipopt.kkt_analysis_cache = std::make_shared<kkt::AnalysisCache>();
+      return FlyUnguarded(with_cache, params, initial_plan);
+    }
     return FlyUnguarded(options, params, initial_plan);
   } catch (const std::exception& e) {  // outcomes are data: the flight says why it ended
     GuidanceResult g;

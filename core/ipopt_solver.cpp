@@ -359,6 +359,7 @@ void RecordKkt(const kkt::Ma57Context* context, const kkt::Ma57Counts& before,
   if (context == nullptr) return;
   const kkt::Ma57Counts& c = context->Counts();
   summary->analyses = c.analyses - before.analyses;
+  summary->reused_analyses = c.reused_analyses - before.reused_analyses;
   summary->factorizations = c.factorizations - before.factorizations;
   summary->singular_factorizations = c.singular - before.singular;
   summary->linear_solves = c.solves - before.solves;
@@ -447,9 +448,14 @@ void SolveOnce(const IpoptSolver::Options& options, const Nlp& nlp, const StartP
   // kkt/hsl_ma57_interface.hpp); none with MUMPS. A context the caller
   // installed itself (a benchmark keeping the matrices) serves instead, with
   // its own options; this call's counts are its increments.
+  std::optional<kkt::AnalysisCache> own_cache;
   std::optional<kkt::Ma57Context> kkt_context;
   kkt::Ma57Context* context = ours ? kkt::Ma57Context::Current() : nullptr;
-  if (ours && context == nullptr) context = &kkt_context.emplace(options.kkt);
+  if (ours && context == nullptr) {
+    kkt::AnalysisCache* cache = options.kkt_analysis_cache.get();
+    if (cache == nullptr) cache = &own_cache.emplace();
+    context = &kkt_context.emplace(options.kkt, cache);
+  }
   if (context) context->PlantFailure(options.kkt_planted_failure);
   const kkt::Ma57Counts before = context ? context->Counts() : kkt::Ma57Counts{};
   auto finish = [&] {
@@ -505,6 +511,7 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
   const Summary ours = std::move(*summary);
   Solve(mumps, nlp, start, summary);
   summary->analyses = ours.analyses;
+  summary->reused_analyses = ours.reused_analyses;
   summary->factorizations = ours.factorizations;
   summary->singular_factorizations = ours.singular_factorizations;
   summary->linear_solves = ours.linear_solves;

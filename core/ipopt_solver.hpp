@@ -7,12 +7,14 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <stop_token>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "core/nlp.hpp"
+#include "kkt/analysis_cache.hpp"
 #include "kkt/ldlt_factorization.hpp"
 
 namespace cavopt {
@@ -74,6 +76,11 @@ class IpoptSolver {
     /// delayed 5341 pivots of the final matrix at 155 nodes (88 Mflop).
     kkt::LdltOptions kkt = {
         .pivot_threshold = 1e-4, .zero_pivot_tolerance = 1e-20, .scaling = true, .symbolic = {}};
+    /// Where our factorization keeps its symbolic analyses between calls
+    /// (kkt/analysis_cache.hpp): shared by the calls that hold the same
+    /// pointer (SolveCase gives each case solve one, the guidance loop each
+    /// flight); null = this call's own. Changes timing only, never a result.
+    std::shared_ptr<kkt::AnalysisCache> kkt_analysis_cache;
     /// A call of ours that does not converge after a factorization failure
     /// (an entry point's error; Ipopt survives a single one by shifting the
     /// Hessian, and a call that converges anyway keeps its answer), or ends
@@ -139,6 +146,8 @@ class IpoptSolver {
     /// not counted) what it did in this solve.
     std::string linear_solver;
     int analyses = 0, factorizations = 0, singular_factorizations = 0, linear_solves = 0;
+    /// Of the analyses, those taken from Options::kkt_analysis_cache.
+    int reused_analyses = 0;
     double factorization_seconds = 0.0;
     /// Non-empty when ours failed and the call was solved again with MUMPS
     /// (Options::fallback_to_mumps): why, and how far ours had come. The

@@ -1,36 +1,54 @@
-// Symbolic analyses kept across factorization objects on one thread, so
-// that the expensive part (AMD, elimination tree, fronts, entry map) is done
-// once per sparsity pattern: Ipopt creates a new linear-solver object, and
-// so a new analysis, for every OptimizeTNLP (each refinement pass,
-// polishing start or guidance re-solve on the same mesh).
+// Symbolic analyses kept across factorization objects, so that the expensive
+// part (AMD, elimination tree, fronts, entry map) is done once per sparsity
+// pattern: Ipopt creates a new linear-solver object, and so a new analysis,
+// for every OptimizeTNLP (each refinement pass, polishing start or guidance
+// re-solve on the same mesh).
 //
-// Why a thread's cache and no caller-held handle: a hit returns exactly what
-// a fresh analysis would (the key is the pattern, the options and the
-// zero-diagonal pairs, which the caller recomputes from the new values, and
-// the rest of the analysis depends on nothing else), so the cache changes
-// timing only, never a result: a solve does not depend on what the thread
-// solved before.
+// The cache is an object its owner passes down (IpoptSolver::Options
+// holds one per case solve or flight): no state outlives it. A hit returns
+// exactly what a fresh analysis would (the key is the pattern, the options
+// and the zero-diagonal pairs, which the caller recomputes from the new
+// values, and the rest of the analysis depends on nothing else), so a cache
+// changes timing only, never a result. Thread-safe: a mutex guards it.
 #pragma once
 
+#include <list>
+#include <mutex>
 #include <string>
+#include <vector>
 
 #include "kkt/sparse_symmetric.hpp"
 #include "kkt/symbolic_analysis.hpp"
 
 namespace cavopt::kkt {
 
-/// How many analyses a thread keeps (least recently used dropped).
+/// How many analyses a cache keeps by default (least recently used dropped).
 inline constexpr int kAnalysisCacheSize = 4;
 
-/// SymbolicAnalysis::Analyze(a, options, pairing, out, why), from this
-/// thread's cache when the same pattern (a.col_ptr, a.row_idx), options and
-/// pairing were analyzed before (then `*hit` is true). False (with why) as
-/// Analyze.
-bool CachedAnalysis(const SparseSymmetric& a, const SymbolicOptions& options,
-                    const ZeroDiagonalPairing& pairing, SymbolicAnalysis* out, bool* hit,
-                    std::string* why);
+class AnalysisCache {
+ public:
+  explicit AnalysisCache(int capacity = kAnalysisCacheSize) : capacity_(capacity) {}
+  AnalysisCache(const AnalysisCache&) = delete;
+  AnalysisCache& operator=(const AnalysisCache&) = delete;
 
-/// Empties this thread's cache (tests).
-void ClearAnalysisCache();
+  /// SymbolicAnalysis::Analyze(a, options, pairing, out, why), from the
+  /// cache when the same pattern (a.col_ptr, a.row_idx), options and pairing
+  /// were analyzed before (then `*hit` is true). False (with why) as Analyze.
+  bool Analyze(const SparseSymmetric& a, const SymbolicOptions& options,
+               const ZeroDiagonalPairing& pairing, SymbolicAnalysis* out, bool* hit,
+               std::string* why);
+  int Size() const;
+
+ private:
+  struct Entry {
+    std::vector<int> col_ptr, row_idx;
+    SymbolicOptions options;
+    ZeroDiagonalPairing pairing;
+    SymbolicAnalysis analysis;
+  };
+  const int capacity_;
+  mutable std::mutex mutex_;
+  std::list<Entry> entries_;  // most recently used first
+};
 
 }  // namespace cavopt::kkt

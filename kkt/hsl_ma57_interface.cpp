@@ -60,10 +60,10 @@ constexpr double kRefineTolerance = 1e-15;
 constexpr int kRefineSteps = 4;
 // A step is kept only if it lowers the residual (a nearly singular matrix
 // can make a correction worse than none).
-void RefinedSolve(const Ma57Context::Instance& in, double* rhs) {
+void RefinedSolve(Ma57Context::Instance& in, double* rhs) {
   const SparseSymmetric& a = in.matrix;
   const int n = a.n;
-  thread_local Eigen::VectorXd b, x, ax, r, previous;
+  Eigen::VectorXd &b = in.b, &x = in.x, &ax = in.ax, &r = in.r, &previous = in.previous;
   b = Eigen::Map<const Eigen::VectorXd>(rhs, n);
   double norm_a = 0;  // max row sum of |A|, both triangles
   {
@@ -98,8 +98,8 @@ void RefinedSolve(const Ma57Context::Instance& in, double* rhs) {
 
 }  // namespace
 
-Ma57Context::Ma57Context(const LdltOptions& options)
-    : options_(options), previous_(current_context) {
+Ma57Context::Ma57Context(const LdltOptions& options, AnalysisCache* cache)
+    : options_(options), cache_(cache), previous_(current_context) {
   current_context = this;
 }
 Ma57Context::~Ma57Context() { current_context = previous_; }
@@ -107,6 +107,7 @@ Ma57Context* Ma57Context::Current() { return current_context; }
 
 Ma57Context::Instance* Ma57Context::Create() {
   instances_.push_back(std::make_unique<Instance>());
+  instances_.back()->factorization.SetAnalysisCache(cache_);
   return instances_.back().get();
 }
 Ma57Context::Instance* Ma57Context::Find(int index) {

@@ -32,10 +32,12 @@
 //   its own iterative refinement around it.
 // * ma57ed(...) only after -3 / -4 from ma57bd, which we never return.
 //
-// Where the state lives: the factorization objects belong to the
-// Ma57Context that the caller installs for the duration of its Ipopt call
-// (a thread_local pointer, restored on destruction, so each thread and each
-// nested solve has its own; worker threads run Ipopt too). ma57ad creates
+// Where the state lives: the factorization objects, their workspace and a
+// pointer to the caller's analysis cache belong to the Ma57Context that the
+// caller installs for the duration of its Ipopt call (a thread_local
+// pointer, restored on destruction, so each thread and each nested solve
+// has its own; worker threads run Ipopt too). That pointer is the one piece
+// of per-thread state, forced by the callbacks, which carry no user data. ma57ad creates
 // one object per Ipopt linear-solver object and writes its index and the
 // context's identity into KEEP; ma57bd copies them into IFACT (Ipopt keeps
 // both arrays per object), where ma57cd, which gets no KEEP, finds them.
@@ -68,7 +70,7 @@ namespace cavopt::kkt {
 /// What the entry points did within one context.
 struct Ma57Counts {
   int analyses = 0, factorizations = 0, singular = 0, solves = 0, failures = 0;
-  /// Analyses taken from the thread's cache (same pattern and pairs as an
+  /// Analyses taken from the context's cache (same pattern and pairs as an
   /// earlier one: analysis_cache.hpp).
   int reused_analyses = 0;
   double analysis_seconds = 0, factor_seconds = 0, solve_seconds = 0;
@@ -81,7 +83,9 @@ struct Ma57Counts {
 /// nests: the previous context is restored on destruction).
 class Ma57Context {
  public:
-  explicit Ma57Context(const LdltOptions& options = {});
+  /// `cache` (may be null: every analysis done afresh) must outlive the
+  /// context; its owner shares it between calls on the same meshes.
+  explicit Ma57Context(const LdltOptions& options = {}, AnalysisCache* cache = nullptr);
   ~Ma57Context();
   Ma57Context(const Ma57Context&) = delete;
   Ma57Context& operator=(const Ma57Context&) = delete;
@@ -111,6 +115,7 @@ class Ma57Context {
     SparseSymmetric matrix;     // its pattern, values of the last ma57bd
     std::vector<int> position;  // triplet -> matrix.values index
     bool analyzed = false;      // at the first ma57bd, with its values
+    Eigen::VectorXd b, x, ax, r, previous;  // ma57cd's refinement workspace
   };
   Instance* Create();
   Instance* Find(int index);
@@ -122,6 +127,7 @@ class Ma57Context {
 
  private:
   LdltOptions options_;
+  AnalysisCache* cache_;
   std::vector<std::unique_ptr<Instance>> instances_;
   Ma57Counts counts_;
   SparseSymmetric last_matrix_;

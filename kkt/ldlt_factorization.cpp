@@ -43,6 +43,14 @@ std::string FactorizationSummary::Report() const {
   return s;
 }
 
+bool LdltFactorization::AnalyzeSymbolic(const SparseSymmetric& pattern,
+                                        const ZeroDiagonalPairing& pairing, std::string* why) {
+  analysis_reused_ = false;
+  if (cache_ != nullptr)
+    return cache_->Analyze(pattern, options_.symbolic, pairing, &symbolic_, &analysis_reused_, why);
+  return SymbolicAnalysis::Analyze(pattern, options_.symbolic, pairing, &symbolic_, why);
+}
+
 bool LdltFactorization::Analyze(const SparseSymmetric& pattern, const LdltOptions& options,
                                 std::string* why) {
   analyzed_ = factored_ = false;
@@ -55,13 +63,9 @@ bool LdltFactorization::Analyze(const SparseSymmetric& pattern, const LdltOption
   if (options.scaling && !pattern.values.empty()) {
     SparseSymmetric scaled;
     RuizScale(pattern, kAnalysisSweeps, &scale_, &scaled);
-    ok = CachedAnalysis(pattern, options.symbolic,
-                        SymbolicAnalysis::ChoosePairs(scaled, options.symbolic), &symbolic_,
-                        &analysis_reused_, why);
+    ok = AnalyzeSymbolic(pattern, SymbolicAnalysis::ChoosePairs(scaled, options.symbolic), why);
   } else {
-    ok = CachedAnalysis(pattern, options.symbolic,
-                        SymbolicAnalysis::ChoosePairs(pattern, options.symbolic), &symbolic_,
-                        &analysis_reused_, why);
+    ok = AnalyzeSymbolic(pattern, SymbolicAnalysis::ChoosePairs(pattern, options.symbolic), why);
   }
   if (!ok) return false;
   pattern_col_ptr_ = pattern.col_ptr;

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "kkt/analysis_cache.hpp"
 #include "kkt/dense_ldlt.hpp"
 #include "kkt/sparse_symmetric.hpp"
 #include "kkt/symbolic_analysis.hpp"
@@ -72,7 +73,7 @@ struct FactorizationSummary {
   int two_by_two = 0;             // 2x2 pivots
   Inertia inertia;
   double analysis_seconds = 0, factor_seconds = 0;
-  /// The analysis came from the thread's cache (analysis_cache.hpp).
+  /// The analysis came from the factorization's cache (analysis_cache.hpp).
   bool analysis_reused = false;
 
   std::string Report() const;
@@ -81,9 +82,8 @@ struct FactorizationSummary {
 class LdltFactorization {
  public:
   /// Symbolic phase; false (with why) on invalid options or pattern. An
-  /// identical earlier analysis on this thread is reused
-  /// (analysis_cache.hpp); the zero-diagonal pairs are always chosen anew
-  /// from `pattern`'s values.
+  /// identical earlier analysis in the cache (SetAnalysisCache) is reused;
+  /// the zero-diagonal pairs are always chosen anew from `pattern`'s values.
   bool Analyze(const SparseSymmetric& pattern, const LdltOptions& options, std::string* why);
   /// Numeric phase on values of the analyzed pattern (CSC order). False if
   /// not analyzed or the values are not finite; a singular matrix is a
@@ -92,6 +92,9 @@ class LdltFactorization {
   /// Solves A x = b in place (b on entry). Zero pivots give 0 components.
   void Solve(Eigen::VectorXd* x) const;
   void Solve(double* x) const;
+  /// Where later Analyze calls look for, and keep, their analyses (none:
+  /// each is done afresh). The cache must outlive those calls.
+  void SetAnalysisCache(AnalysisCache* cache) { cache_ = cache; }
   /// The pivot threshold of the next factorizations (Ipopt raises it).
   void SetPivotThreshold(double u) { options_.pivot_threshold = u; }
 
@@ -102,7 +105,10 @@ class LdltFactorization {
 
  private:
   LdltOptions options_;
+  AnalysisCache* cache_ = nullptr;
   SymbolicAnalysis symbolic_;
+  bool AnalyzeSymbolic(const SparseSymmetric& pattern, const ZeroDiagonalPairing& pairing,
+                       std::string* why);
   bool analyzed_ = false, factored_ = false, analysis_reused_ = false;
   FactorizationSummary summary_;
 

@@ -132,6 +132,26 @@ TEST(KktLinearSolver, TheWatchdogEndsACallAtItsBound) {
   EXPECT_EQ(limit.status, SolveStatus::kMaxIterations);
 }
 
+// Calls that share an analysis cache analyze a pattern once (a case's rungs
+// and passes, a flight's re-solves); the answer is the same to the bit.
+TEST(KktLinearSolver, CallsSharingACacheAnalyzeOnceAndAgreeToTheBit) {
+  testing::Hs71 nlp;
+  IpoptSolver::Options o;
+  o.linear_solver = kKktLinearSolver;
+  IpoptSolver::Summary alone, first, second;
+  IpoptSolver::Solve(o, nlp, testing::Hs71Start(), &alone);
+  o.kkt_analysis_cache = std::make_shared<kkt::AnalysisCache>();
+  IpoptSolver::Solve(o, nlp, testing::Hs71Start(), &first);
+  IpoptSolver::Solve(o, nlp, testing::Hs71Start(), &second);
+  ASSERT_TRUE(alone.Converged() && first.Converged() && second.Converged());
+  EXPECT_EQ(alone.reused_analyses, 0);
+  EXPECT_EQ(first.reused_analyses, 0);
+  EXPECT_GE(second.reused_analyses, 1);
+  EXPECT_EQ(o.kkt_analysis_cache->Size(), 1);
+  EXPECT_EQ(second.x, alone.x);
+  EXPECT_EQ(second.iterations, alone.iterations);
+}
+
 TEST(KktLinearSolver, UnknownSolversAreRejectedBeforeIpopt) {
   IpoptSolver::Options o;
   std::string why;

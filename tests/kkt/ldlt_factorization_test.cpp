@@ -391,15 +391,21 @@ TEST(FrontKernels, ProductsMatchEigen) {
 }
 
 // A second factorization object on the same pattern and pairs reuses the
-// thread's analysis and gets exactly the factors a fresh analysis gives; a
-// change of pattern or of pairs is analyzed anew.
+// cache's analysis and gets exactly the factors a fresh analysis gives; a
+// change of pattern or of pairs is analyzed anew; without a cache nothing is
+// reused.
 TEST(AnalysisCache, ReusedOnlyWhenIdenticalAndChangesNoResult) {
-  ClearAnalysisCache();
+  AnalysisCache cache;
   KktShape shape;
   shape.seed = 11;
   const SparseSymmetric a = MakeKkt(shape).a;
   std::string why;
-  LdltFactorization first, second;
+  LdltFactorization first, second, uncached;
+  first.SetAnalysisCache(&cache);
+  second.SetAnalysisCache(&cache);
+  ASSERT_TRUE(uncached.Analyze(a, {}, &why)) << why;
+  EXPECT_FALSE(uncached.Summary().analysis_reused);
+  EXPECT_EQ(cache.Size(), 0);
   ASSERT_TRUE(first.Analyze(a, {}, &why)) << why;
   EXPECT_FALSE(first.Summary().analysis_reused);
   ASSERT_TRUE(second.Analyze(a, {}, &why)) << why;
@@ -415,15 +421,22 @@ TEST(AnalysisCache, ReusedOnlyWhenIdenticalAndChangesNoResult) {
   // Another pattern: one more node per segment.
   shape.nodes += 1;
   LdltFactorization other;
+  other.SetAnalysisCache(&cache);
   ASSERT_TRUE(other.Analyze(MakeKkt(shape).a, {}, &why));
   EXPECT_FALSE(other.Summary().analysis_reused);
   // The same pattern, other options: analyzed anew.
   LdltOptions o;
   o.symbolic.amalgamation = 4;
   LdltFactorization third;
+  third.SetAnalysisCache(&cache);
   ASSERT_TRUE(third.Analyze(a, o, &why));
   EXPECT_FALSE(third.Summary().analysis_reused);
-  ClearAnalysisCache();
+  EXPECT_EQ(cache.Size(), 3);
+  // A second uncached object analyzes again and gets the same analysis.
+  LdltFactorization uncached2;
+  ASSERT_TRUE(uncached2.Analyze(a, {}, &why));
+  EXPECT_FALSE(uncached2.Summary().analysis_reused);
+  EXPECT_EQ(uncached2.Symbolic().perm, first.Symbolic().perm);
 }
 
 }  // namespace
