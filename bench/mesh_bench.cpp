@@ -203,6 +203,9 @@ void BM_MeshGuidanceResolve(benchmark::State& state) {
   CaseSolver::Options o;
   o.ipopt.linear_solver = LinearSolver(state, 1);
   o.ipopt.tolerance = 1e-6;
+  // One cache for the re-solves, as a flight has (SimulateGuidance): the
+  // structure is kept from re-solve to re-solve (ours; MUMPS analyzes anew).
+  o.ipopt.kkt_analysis_cache = std::make_shared<kkt::AnalysisCache>();
   o.mesh.segments = segments;
   const int nodes = 51;
   const std::optional<GuidanceLeg> cycle = MakeGuidanceLeg(o, nodes);
