@@ -360,6 +360,7 @@ void RecordKkt(const kkt::Ma57Context* context, const kkt::Ma57Counts& before,
   const kkt::Ma57Counts& c = context->Counts();
   summary->analyses = c.analyses - before.analyses;
   summary->reused_analyses = c.reused_analyses - before.reused_analyses;
+  summary->failed_factorizations = c.failures - before.failures;
   summary->factorizations = c.factorizations - before.factorizations;
   summary->singular_factorizations = c.singular - before.singular;
   summary->linear_solves = c.solves - before.solves;
@@ -392,10 +393,16 @@ void RecordOutcome(const IpoptSolver::Options& options, Ipopt::ApplicationReturn
 // handle, a planted failure), or Ipopt found no Hessian shift that gave our
 // factorization the inertia it needs (Error_In_Step_Computation), or the
 // solve threw.
-std::string FallbackReason(const IpoptSolver::Summary& s, int failures) {
-  if (s.Converged()) return "";
+std::string FallbackReason(const IpoptSolver::Summary& s) {
+  // A budget that ended the call (iterations, the watchdog, a deadline, a
+  // stop) is no factorization's failure, and a second solve would overrun it.
+  if (s.Converged() || s.status == SolveStatus::kMaxIterations ||
+      s.status == SolveStatus::kWatchdog || s.status == SolveStatus::kMaxTime ||
+      s.status == SolveStatus::kAbandoned)
+    return "";
   std::string why;
-  if (failures > 0) why = std::to_string(failures) + " factorization failure(s)";
+  if (s.failed_factorizations > 0)
+    why = std::to_string(s.failed_factorizations) + " factorization failure(s)";
   else if (s.ipopt_status == "Error_In_Step_Computation") why = "inertia not settled";
   else if (s.status == SolveStatus::kInternalError && s.ipopt_status.empty()) why = s.message;
   if (why.empty()) return why;
@@ -403,12 +410,10 @@ std::string FallbackReason(const IpoptSolver::Summary& s, int failures) {
          std::to_string(s.factorizations) + " factorizations (" + s.message + ")";
 }
 
-// One Ipopt call with the linear solver options.linear_solver names; the
-// number of our factorization's failures in it in *kkt_failures.
+// One Ipopt call with the linear solver options.linear_solver names.
 void SolveOnce(const IpoptSolver::Options& options, const Nlp& nlp, const StartPoint& start,
-               IpoptSolver::Summary* summary, int* kkt_failures) {
+               IpoptSolver::Summary* summary) {
   *summary = IpoptSolver::Summary{};
-  *kkt_failures = 0;
   std::string why;
   if (!options.IsValid(&why)) {
     summary->status = SolveStatus::kInvalidInput;
@@ -462,7 +467,6 @@ void SolveOnce(const IpoptSolver::Options& options, const Nlp& nlp, const StartP
     summary->solve_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     RecordKkt(context, before, summary);
-    if (context) *kkt_failures = context->Counts().failures - before.failures;
   };
   try {
     rc = app->OptimizeTNLP(tnlp);
@@ -498,10 +502,9 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
     std::remove(once.output_file.c_str());
     return;
   }
-  int failures = 0;
-  SolveOnce(options, nlp, start, summary, &failures);
+  SolveOnce(options, nlp, start, summary);
   if (options.linear_solver != kKktLinearSolver || !options.fallback_to_mumps) return;
-  const std::string reason = FallbackReason(*summary, failures);
+  const std::string reason = FallbackReason(*summary);
   if (reason.empty()) return;
   // The same call with MUMPS from the same start; ours's counts are kept.
   Options mumps = options;
@@ -512,6 +515,7 @@ void IpoptSolver::Solve(const Options& options, const Nlp& nlp, const StartPoint
   Solve(mumps, nlp, start, summary);
   summary->analyses = ours.analyses;
   summary->reused_analyses = ours.reused_analyses;
+  summary->failed_factorizations = ours.failed_factorizations;
   summary->factorizations = ours.factorizations;
   summary->singular_factorizations = ours.singular_factorizations;
   summary->linear_solves = ours.linear_solves;

@@ -86,8 +86,9 @@ class IpoptSolver {
     /// Hessian, and a call that converges anyway keeps its answer), or ends
     /// because no Hessian shift gave the inertia Ipopt needs
     /// (Error_In_Step_Computation), or throws, is solved again from the same
-    /// start with MUMPS, recorded in Summary::fallback_reason. False: such a
-    /// call ends as it ended.
+    /// start with MUMPS, recorded in Summary::fallback_reason. A call ended
+    /// by a budget (max_iterations, the watchdog, max_wall_seconds, a stop)
+    /// is not. False: such a call ends as it ended.
     bool fallback_to_mumps = true;
     /// Fault injection (tests): the n-th factorization of ours in this call
     /// and every later one fail as a non-finite matrix would (0 = never).
@@ -146,8 +147,9 @@ class IpoptSolver {
     /// not counted) what it did in this solve.
     std::string linear_solver;
     int analyses = 0, factorizations = 0, singular_factorizations = 0, linear_solves = 0;
-    /// Of the analyses, those taken from Options::kkt_analysis_cache.
-    int reused_analyses = 0;
+    /// Of the analyses, those taken from Options::kkt_analysis_cache; and
+    /// the entry-point calls of ours that failed (not counted above).
+    int reused_analyses = 0, failed_factorizations = 0;
     double factorization_seconds = 0.0;
     /// Non-empty when ours failed and the call was solved again with MUMPS
     /// (Options::fallback_to_mumps): why, and how far ours had come. The

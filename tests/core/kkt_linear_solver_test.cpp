@@ -83,6 +83,7 @@ TEST(KktLinearSolver, AFailedFactorizationFallsBackToMumpsAndSaysSo) {
   EXPECT_EQ(s.fallback_reason.rfind("cavopt: ", 0), 0u) << s.fallback_reason;
   EXPECT_NE(s.fallback_reason.find("factorization failure"), std::string::npos) << s.fallback_reason;
   EXPECT_EQ(s.factorizations, 2);  // ours, before the planted failure
+  EXPECT_GE(s.failed_factorizations, 1);
   EXPECT_NE(s.Report().find("Fallback to MUMPS"), std::string::npos);
 
   o.fallback_to_mumps = false;
@@ -91,6 +92,17 @@ TEST(KktLinearSolver, AFailedFactorizationFallsBackToMumpsAndSaysSo) {
   EXPECT_FALSE(none.Converged()) << none.Report();
   EXPECT_EQ(none.linear_solver, "cavopt");
   EXPECT_TRUE(none.fallback_reason.empty());
+
+  // A call a budget ends (here 2 iterations) is not solved again, failure or not.
+  o.fallback_to_mumps = true;
+  o.max_iterations = 2;
+  IpoptSolver::Summary budget;
+  IpoptSolver::Solve(o, nlp, testing::Hs71Start(), &budget);
+  EXPECT_FALSE(budget.Converged());
+  EXPECT_EQ(budget.status, SolveStatus::kMaxIterations);
+  EXPECT_GE(budget.failed_factorizations, 1);  // its second iteration's factorization failed
+  EXPECT_TRUE(budget.fallback_reason.empty()) << budget.Report();
+  o.max_iterations = IpoptSolver::Options{}.max_iterations;
 
   // An unplanted solve of ours takes no fallback.
   o.fallback_to_mumps = true;
