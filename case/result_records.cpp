@@ -99,6 +99,19 @@ std::vector<SensitivityRecord> SensitivityRecordsOf(const CaseResult& r) {
   return out;
 }
 
+FactorizationRecord FactorizationRecordOf(const CaseResult& r) {
+  FactorizationRecord f;
+  f.linear_solver = r.given.linear_solver;
+  if (f.linear_solver == kKktLinearSolver) {  // MUMPS's are not counted
+    f.factorizations = r.TotalFactorizations();
+    f.factorization_seconds = r.TotalFactorizationSeconds();
+  }
+  f.fallbacks = r.Fallbacks();
+  f.fallback_reason = r.FirstFallbackReason();
+  f.watchdog_reason = r.WatchdogReason();
+  return f;
+}
+
 SolutionRecord SolutionRecordOf(const CaseResult& r) {
   SolutionRecord s;
   const IpoptSolver::Summary& su = r.summary;
@@ -128,14 +141,13 @@ SolutionRecord SolutionRecordOf(const CaseResult& r) {
     s.impacted = r.verification->impacted;
   }
   s.stages_json = StagesJson(r).dump();
-  s.linear_solver = r.given.linear_solver;
-  if (s.linear_solver == kKktLinearSolver) {  // MUMPS's are not counted
-    s.factorizations = r.TotalFactorizations();
-    s.factorization_seconds = r.TotalFactorizationSeconds();
-  }
-  s.fallbacks = r.Fallbacks();
-  s.fallback_reason = r.FirstFallbackReason();
-  s.watchdog_reason = r.WatchdogReason();
+  FactorizationRecord f = FactorizationRecordOf(r);
+  s.linear_solver = std::move(f.linear_solver);
+  s.factorizations = f.factorizations;
+  s.factorization_seconds = f.factorization_seconds;
+  s.fallbacks = f.fallbacks;
+  s.fallback_reason = std::move(f.fallback_reason);
+  s.watchdog_reason = std::move(f.watchdog_reason);
   s.segments = r.mesh.NumSegments();
   s.zero_mode = r.mesh.zero_mode();
   s.mesh_max_error = r.IsSolutionUsable() ? r.MaxMeshError() : std::numeric_limits<double>::quiet_NaN();

@@ -73,6 +73,18 @@ struct SolutionRecord {
 const FieldTable<SolutionRecord>& SolutionFields();
 SolutionRecord SolutionRecordOf(const CaseResult& result);
 
+/// The factorization's figures of a solve (schema v10), as the `solution`
+/// and `attempt` rows hold them: what SolutionRecordOf puts in its
+/// linear_solver ... watchdog_reason, without building the rest.
+struct FactorizationRecord {
+  std::string linear_solver;
+  std::optional<int> factorizations;  // ours only: MUMPS's are not counted
+  std::optional<double> factorization_seconds;
+  int fallbacks = 0;
+  std::string fallback_reason, watchdog_reason;  // "" = none (NULL)
+};
+FactorizationRecord FactorizationRecordOf(const CaseResult& result);
+
 /// A `mesh_segment` row: one segment of a solution's final mesh (the
 /// segment number is the row's index).
 struct SegmentRecord {

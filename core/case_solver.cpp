@@ -60,11 +60,17 @@ bool CaseSolver::Options::IsValid(std::string* why) const {
   return verification.IsValid(why);
 }
 
-int CaseResult::TotalIterations() const {
-  int n = 0;
-  for (const StageRecord& s : stages) n += s.iterations;
-  return n;
+namespace {
+// A stage figure summed over a solve's stages.
+template <class T>
+T SumOverStages(const std::vector<StageRecord>& stages, T StageRecord::*member) {
+  T sum{};
+  for (const StageRecord& s : stages) sum += s.*member;
+  return sum;
 }
+}  // namespace
+
+int CaseResult::TotalIterations() const { return SumOverStages(stages, &StageRecord::iterations); }
 
 int CaseResult::Fallbacks() const {
   return static_cast<int>(std::count_if(stages.begin(), stages.end(), [](const StageRecord& s) {
@@ -79,21 +85,15 @@ std::string CaseResult::FirstFallbackReason() const {
 }
 
 int CaseResult::TotalFactorizations() const {
-  int n = 0;
-  for (const StageRecord& s : stages) n += s.factorizations;
-  return n;
+  return SumOverStages(stages, &StageRecord::factorizations);
 }
 
 int CaseResult::TotalAnalyses() const {
-  int n = 0;
-  for (const StageRecord& s : stages) n += s.analyses;
-  return n;
+  return SumOverStages(stages, &StageRecord::analyses);
 }
 
 double CaseResult::TotalFactorizationSeconds() const {
-  double t = 0.0;
-  for (const StageRecord& s : stages) t += s.factorization_seconds;
-  return t;
+  return SumOverStages(stages, &StageRecord::factorization_seconds);
 }
 
 std::string CaseResult::WatchdogReason() const {

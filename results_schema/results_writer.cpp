@@ -260,9 +260,8 @@ void ResultsWriter::RecordFailure(int64_t job_id, const std::string& reason, dou
 }
 
 void ResultsWriter::WriteAttemptFactorization(int64_t job_id, int attempt, const CaseResult& r) {
-  // The same figures as the solution's columns (SolutionRecordOf), for
-  // every attempt, kept or not.
-  const SolutionRecord s = SolutionRecordOf(r);
+  // The same figures as the solution's columns, for every attempt, kept or not.
+  const FactorizationRecord s = FactorizationRecordOf(r);
   Statement a = db_.Prepare(
       "UPDATE attempt SET linear_solver = ?, factorizations = ?, factorization_seconds = ?,"
       " fallbacks = ?, fallback_reason = ?, watchdog_reason = ? WHERE job_id = ? AND attempt = ?");

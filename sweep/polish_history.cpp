@@ -23,6 +23,10 @@ int AccidentsOfStart(const std::vector<AttemptRecord>& attempts, const AttemptRe
   return n;
 }
 
+bool RepeatedAfterAccident(AttemptOutcome o, int* accidents) {
+  return ByAccident(o) && ++*accidents <= kAccidentRepeats;
+}
+
 AttemptIndex IndexAttempts(const ResultsReader& reader) {
   AttemptIndex out;
   for (AttemptRecord& a : reader.Attempts()) out.emplace(std::make_pair(a.job_id, a.attempt), std::move(a));
@@ -49,7 +53,7 @@ bool TriedFrom(const AttemptIndex& attempts, int64_t job_id, int64_t neighbour, 
     const bool same = *a.seed_attempt == version ||
                       (seed_j && other_j && std::abs(*other_j - *seed_j) <= kSameOptimum * std::abs(*seed_j));
     if (!same) continue;
-    if (ByAccident(a.outcome) && ++accidents[*a.seed_attempt] <= kAccidentRepeats) continue;
+    if (RepeatedAfterAccident(a.outcome, &accidents[*a.seed_attempt])) continue;
     return true;
   }
   return false;

@@ -31,6 +31,10 @@ bool ByAccident(AttemptOutcome outcome);
 bool SameStart(const AttemptRecord& a, const AttemptRecord& b);
 /// How many of `attempts` (any order) are accidents of `a`'s start, `a` included.
 int AccidentsOfStart(const std::vector<AttemptRecord>& attempts, const AttemptRecord& a);
+/// For a walk over one start's final attempts in order: true if this one is
+/// an accident still to be made again (counted in *accidents), so it does
+/// not settle the start.
+bool RepeatedAfterAccident(AttemptOutcome outcome, int* accidents);
 
 /// Whether a case has started from a neighbour's solution `version`: from
 /// it, or from another of the neighbour's solutions with the same J (to

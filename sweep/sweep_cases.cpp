@@ -220,7 +220,7 @@ void Sweep::QueueRoundOne(JobState& j, const std::vector<AttemptRecord>& attempt
     for (const AttemptRecord& a : attempts)
       if (a.round == 1 && StartFromString(a.start) == start && IsFinal(a.outcome) &&
           !(retry && !a.converged)) {
-        if (ByAccident(a.outcome) && ++accidents <= kAccidentRepeats) continue;
+        if (RepeatedAfterAccident(a.outcome, &accidents)) continue;
         last = &a;
       }
     return last;
