@@ -18,7 +18,11 @@ nlohmann::json StagesJson(const CaseResult& r) {
                             {"status", ToString(s.status)},
                             {"iterations", s.iterations},
                             {"seconds", s.seconds},
-                            {"cost_J", s.cost}};
+                            {"cost_J", s.cost},
+                            {"stage", s.stage}};
+    if (s.heat_load_max)  // a step of the limit path, in the case key's unit
+      stage["heat_load_max_mj_m2"] =
+          *s.heat_load_max / FindCaseParameter("heat_load_max_mj_m2")->unit.si_per_unit;
     // Ours only (MUMPS's are not counted), and a fallback when there was one.
     if (s.used.linear_solver == kKktLinearSolver) stage["factorizations"] = s.factorizations;
     if (!s.fallback_reason.empty()) stage["fallback_reason"] = s.fallback_reason;

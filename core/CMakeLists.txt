@@ -18,6 +18,7 @@ add_library(cavopt_core
   rk4_propagator.cpp
   initial_guess.cpp
   continuation.cpp
+  limit_path.cpp
   derived_outputs.cpp
   cav_problem.cpp
   case_solve_stages.cpp

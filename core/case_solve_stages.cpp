@@ -13,19 +13,11 @@ double SecondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-namespace {
-
-std::string SeedName(const Mesh& mesh) {
-  std::string name = "seed(M=" + std::to_string(mesh.NumNodes());
-  if (mesh.NumSegments() > 1) name += ",K=" + std::to_string(mesh.NumSegments());
-  return name + ")";
-}
-
 StageRecord RecordOf(const Mesh& mesh, const IpoptSolver::Summary& s, const char* stage,
                      const IpoptSolver::Options& used) {
   return {mesh.NumNodes(), mesh.NumSegments(), s.status, s.iterations, s.solve_seconds,
           s.objective, stage, StageSettings::Of(used), s.fallback_reason, s.factorizations,
-          s.factorization_seconds, s.analyses};
+          s.factorization_seconds, s.analyses, std::nullopt};
 }
 
 // The watchdog's budget left for the next call: what the calls so far have
@@ -36,6 +28,14 @@ int WatchdogLeft(const CaseSolver::Options& options, const std::vector<StageReco
   int used = 0;
   for (const StageRecord& s : stages) used += s.iterations;
   return std::max(1, options.watchdog_iterations - used);
+}
+
+namespace {
+
+std::string SeedName(const Mesh& mesh) {
+  std::string name = "seed(M=" + std::to_string(mesh.NumNodes());
+  if (mesh.NumSegments() > 1) name += ",K=" + std::to_string(mesh.NumSegments());
+  return name + ")";
 }
 
 // What ends refinement after a converged pass with this estimate: "" = go on
@@ -154,15 +154,11 @@ CaseStart SeedStage(const CaseSolver::Options& options, const CavParameters& par
   return start;
 }
 
-namespace {
-// The start on `to`: the solution in `start` moved there, or the guess
-// sampled at its nodes.
 StartPoint StartOn(const CavProblem& problem, const CaseStart& start, const Transcription& to,
                    const CaseResult& r) {
   if (start.from) return problem.Transfer(*start.from, start.point, to);
   return StartPoint{CavProblem::Of(to).Sample(r.guess->trajectory), {}, {}, {}};
 }
-}  // namespace
 
 bool LadderStage(const CaseSolver::Options& options, const CavProblem& problem,
                  CaseStart* start, CaseResult* r) {

@@ -77,6 +77,17 @@ IpoptSolver::Options RungSettings(const CaseSolver::Options& options);
 /// appended.
 IpoptSolver::Options PassSettings(const CaseSolver::Options& options, const Mesh& mesh, int pass);
 
+/// The record of one Ipopt call of a stage ("rung", "limit", "pass").
+StageRecord RecordOf(const Mesh& mesh, const IpoptSolver::Summary& s, const char* stage,
+                     const IpoptSolver::Options& used);
+/// The watchdog's budget left for the next call: what the calls so far have
+/// not used of options.watchdog_iterations (at least 1), or 0 = none.
+int WatchdogLeft(const CaseSolver::Options& options, const std::vector<StageRecord>& stages);
+/// The start on `to`: the solution in `start` moved there, or the guess
+/// sampled at its nodes.
+StartPoint StartOn(const CavProblem& problem, const CaseStart& start, const Transcription& to,
+                   const CaseResult& r);
+
 /// Seed stage: result->seed_source (and result->guess when there is no seed).
 CaseStart SeedStage(const CaseSolver::Options& options, const CavParameters& params, int nodes,
                     const CaseSeed* seed, CaseResult* result);
@@ -84,6 +95,17 @@ CaseStart SeedStage(const CaseSolver::Options& options, const CavParameters& par
 /// (result->summary the failed rung's, with the rung named) if one fails.
 bool LadderStage(const CaseSolver::Options& options, const CavProblem& problem,
                  CaseStart* start, CaseResult* result);
+/// Whether a failed solve of a case is followed by the limit path
+/// (limit_path.hpp): from the guess, the path enabled, a heat-load limit set.
+bool TakesLimitPath(const CaseSolver::Options& options, const CavParameters& params,
+                    const CaseSeed* seed);
+/// Limit-path stage, after a ladder climbed without the limit: on
+/// start->target, the case without its heat-load limit, then the limit
+/// tightened to params' (LimitPath::Options); start then holds the last
+/// step's solution. False (result->summary the failed step's, the last limit
+/// reached in its message) if a step fails after its halvings.
+bool LimitPathStage(const CaseSolver::Options& options, const CavParameters& params,
+                    CaseStart* start, CaseResult* result);
 /// Refine stage: RefineLoop on start.target from start's point (the last
 /// converged pass is kept), then the finish stage.
 void RefineStage(const CaseSolver::Options& options, const CavProblem& problem,

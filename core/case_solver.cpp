@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <sstream>
@@ -55,6 +56,10 @@ bool CaseSolver::Options::IsValid(std::string* why) const {
   }
   if (watchdog_iterations < 0) {
     if (why) *why = "watchdog_iterations: must be >= 0 (0 = none)";
+    return false;
+  }
+  if (!limit_path.IsValid(why)) {
+    if (why) *why = "limit_path." + *why;
     return false;
   }
   return verification.IsValid(why);
@@ -138,8 +143,23 @@ CaseResult AdoptUnguarded(const CavParameters& params, const Mesh& mesh,
     s.dual_infeasibility = reported->dual_infeasibility;
   }
   FinishStage({}, CavProblem(params), to, std::nullopt, &r);
-  r.stages.push_back({r.nodes, mesh.NumSegments(), s.status, 0, 0.0, s.objective, "adopted", {}, "", 0, 0.0, 0});
+  r.stages.push_back({r.nodes, mesh.NumSegments(), s.status, 0, 0.0, s.objective, "adopted", {}, "", 0, 0.0, 0, std::nullopt});
   r.total_seconds = SecondsSince(t0);
+  return r;
+}
+
+// The stages of one solve into r: seed, ladder, (the limit path), refine.
+// With `via_path` the ladder runs without the heat-load limit and the limit
+// path tightens it before the refine stage.
+CaseResult SolveStages(const CaseSolver::Options& options, const CavParameters& params, int nodes,
+                       const CaseSeed* seed, bool via_path, CaseResult r) {
+  CaseStart start = SeedStage(options, params, nodes, seed, &r);
+  CavParameters ladder = params;
+  if (via_path) ladder.heat_load_max.reset();
+  if (!LadderStage(options, CavProblem(ladder), &start, &r) ||
+      (via_path && !LimitPathStage(options, params, &start, &r)))
+    return r;
+  RefineStage(options, CavProblem(params), start, &r);
   return r;
 }
 
@@ -156,13 +176,21 @@ CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameter
     r.summary.message = why;
     return r;
   }
-  const CavProblem problem(params);
-  CaseStart start = SeedStage(options, params, nodes, seed, &r);
-  if (!LadderStage(options, problem, &start, &r)) {
-    r.total_seconds = SecondsSince(t0);
-    return r;
+  // A guess start of a heat-limited case that fails at its limit is solved
+  // again by the limit path (issue 34; limit_path.hpp), the failed stages
+  // kept in the record before the path's.
+  r = SolveStages(options, params, nodes, seed, false, std::move(r));
+  if (TakesLimitPath(options, params, seed) && !r.Converged() &&
+      r.summary.status != SolveStatus::kWatchdog) {
+    CaseResult direct = std::move(r);
+    r = CaseResult{};
+    r.nodes = nodes;
+    r.given = direct.given;
+    r.stages = direct.stages;
+    r = SolveStages(options, params, nodes, seed, true, std::move(r));
+    r.summary.message += " (limit path, after the solve at the limit ended " +
+                         std::string(ToString(direct.summary.status)) + ")";
   }
-  RefineStage(options, problem, start, &r);
   r.total_seconds = SecondsSince(t0);
   if (options.verify) VerifyCase(params, options.verification, &r);
   return r;
@@ -246,6 +274,9 @@ std::string CaseResult::Report() const {
     std::snprintf(line, sizeof line, "  stage M=%-4d K=%-3d %-18s %4d it %8.3f s  J=%.6e",
                   st.nodes, st.segments, ToString(st.status), st.iterations, st.seconds, st.cost);
     s << line;
+    if (st.stage == "limit")
+      s << (st.heat_load_max ? "  heat-load limit " + std::to_string(int(std::lround(*st.heat_load_max / 1e6))) + " MJ/m^2"
+                             : std::string("  without the heat-load limit"));
     // What the stage changed of the settings asked for (its own rule).
     if (!given.linear_solver.empty() && !st.used.linear_solver.empty() && !(st.used == given))
       s << "  used: " << Describe(st.used);

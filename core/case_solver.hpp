@@ -16,6 +16,7 @@
 #include "core/cost_sensitivity.hpp"
 #include "core/derived_outputs.hpp"
 #include "core/initial_guess.hpp"
+#include "core/limit_path.hpp"
 #include "core/ipopt_solver.hpp"
 #include "core/mesh.hpp"
 #include "core/mesh_refinement.hpp"
@@ -53,8 +54,9 @@ struct StageRecord {
   int iterations = 0;
   double seconds = 0.0;
   double cost = 0.0;
-  /// "rung" (continuation), "pass" (the case's mesh or a refinement of it),
-  /// or "adopted" (a stored solution taken as it is).
+  /// "rung" (continuation), "limit" (a step of the limit path:
+  /// limit_path.hpp), "pass" (the case's mesh or a refinement of it), or
+  /// "adopted" (a stored solution taken as it is).
   std::string stage;
   StageSettings used;
   /// Non-empty when this call's factorization of ours failed and it was
@@ -64,6 +66,9 @@ struct StageRecord {
   int factorizations = 0;
   double factorization_seconds = 0.0;
   int analyses = 0;
+  /// A "limit" stage: the heat-load limit it solved with [J/m^2] (none = no
+  /// limit, the path's first step).
+  std::optional<double> heat_load_max;
 };
 
 /// One solve of the mesh-refinement loop and the error estimate of its answer.
@@ -193,6 +198,10 @@ struct CaseSolver {
     /// budget ends with kWatchdog (a refinement pass so ended keeps the
     /// last converged pass, as any failed pass does). 0 = no watchdog.
     int watchdog_iterations = 0;
+    /// A start from the guess with a heat-load limit that fails at its
+    /// limit: solved again by the ladder without the limit, then the limit
+    /// tightened step by step (limit_path.hpp).
+    LimitPath::Options limit_path;
     bool verify = false;
     PropagationOptions verification;
     SolutionCertificate::Options certificate;  // h = 0.001 s by default (spec §8)

@@ -89,6 +89,14 @@ class OptimizeJobKind final : public JobKind {
     // first be re-solved there, and land elsewhere.
     options.start_on_seed_mesh = w.start == "polish";
     options.watchdog_iterations = watchdog;
+    // The limit path (core/limit_path.hpp) only for a case's planned start:
+    // a case planned cold (a study of only tight limits) needs it, while an
+    // extra guess start has the planned chain beside it. Measured on
+    // studies/thesis.toml: the 1100 MJ/m^2 guess start, failed at its limit,
+    // reached J = 0.0613508 along the path, below the planned 0.0625261;
+    // kept in round 1, it sent polishing elsewhere and the study ended 2.9 %
+    // (1100) to 10.9 % (1400) above its best known J at 1100-1400 MJ/m^2.
+    if (w.start != "planned" && !w.start.empty()) options.limit_path.enabled = false;
     if (!seed && !w.start.empty() && w.start != "planned" && !ApplyGuessVariant(w.start, &options.guess))
       throw std::runtime_error("unknown start \"" + w.start + "\"");
     options.ipopt.output_file = w.ipopt_log;

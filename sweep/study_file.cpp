@@ -546,6 +546,12 @@ void ParseStudyTable(const Context& cx, const toml::value& v, StudyDefinition* s
       ParseStudyString(cx, k, *x, s);
     } else if (k == "extra_starts") {
       ParseExtraStarts(cx, *x, &s->search);
+    } else if (k == "guess_start") {
+      if (!x->is_boolean()) {
+        cx.Error(*x, "study.guess_start", "must be true or false");
+        continue;
+      }
+      s->search.guess_start = x->as_boolean();
     } else if (k == "polish_passes") {
       if (!x->is_integer() || !kPolishPasses.Holds(double(x->as_integer()))) {
         cx.Error(*x, "study.polish_passes", "must be an integer in " + kPolishPasses.Text());
@@ -569,7 +575,7 @@ void ParseStudyTable(const Context& cx, const toml::value& v, StudyDefinition* s
       (k == "seed_perturbation" ? s->search.seed_perturbation : s->search.watchdog_factor) = e;
     } else {
       cx.Error(*x, "study." + k,
-               "unknown key (name, description, seeding, extra_starts, polish_passes,"
+               "unknown key (name, description, seeding, extra_starts, guess_start, polish_passes,"
                " plan_width, seed_perturbation, watchdog_factor, include)");
     }
   }

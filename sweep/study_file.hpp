@@ -90,12 +90,24 @@ enum class SeedingMode { kNearest, kCold };
 struct SearchPolicy {
   /// Defaults by measurement on studies/thesis.toml (2 workers; issue 13's
   /// notes): the guess start cost 258 worker-s there and improved one case
-  /// (1.8 %), so it is not a default. Polishing reaches its fixed point
+  /// (1.8 %); issue 34 made it a default all the same (guess_start, below).
+  /// Polishing reaches its fixed point
   /// there in 7 passes (all 27 polished cases): after 3, four heat-limited
   /// cases still had untried neighbour solutions; passes 4-6 lowered them
   /// by 4-22 % (Q_max = 1400: 0.00918 -> 0.00721) for ~60 s of wall time,
   /// and the 7th found nothing. 8 leaves a pass to spare.
   std::vector<std::string> extra_starts = {};
+  /// Every case also starts from the program's own guess (issue 34): on an
+  /// 8-case q_min grid at N = 30 the planned chain alone ends on an optimum
+  /// family 24 % above the one a guess start finds (J 0.0081224 against
+  /// 0.0065358 at 11.97 kPa), and which family a run reached hung on
+  /// whether a worker crashed. On studies/thesis.toml it costs 27 % more
+  /// worker time (759 against 598 worker-s, one sitting) and lowers one case
+  /// (Q_max = 2000: 0.0046574 -> 0.0045717), none higher. A cold-planned
+  /// case's first start is this
+  /// start already. Study key `guess_start` (false = the planned chain and
+  /// `extra_starts` only, the policy before issue 34).
+  bool guess_start = true;
   int polish_passes = 8;
   /// The seeds are planned for a pool this wide, whatever runs them (so
   /// they depend on the study file alone). A wider plan has shorter

@@ -113,9 +113,11 @@ void Sweep::AddJobState(const PlanInput& in, std::optional<int64_t> planned_seed
   JobState j;
   j.input = in;
   j.planned_seed = planned_seed;
-  std::vector<std::string> names = policy.extra_starts;
-  for (const std::string& e : own_extra_starts)
-    if (std::find(names.begin(), names.end(), e) == names.end()) names.push_back(e);
+  std::vector<std::string> names;
+  if (policy.guess_start) names.push_back(ToString(Start{StartKind::kGuess, {}}));
+  for (const auto* list : {&policy.extra_starts, &own_extra_starts})
+    for (const std::string& e : *list)
+      if (std::find(names.begin(), names.end(), e) == names.end()) names.push_back(e);
   for (const std::string& e : names) {
     const std::optional<Start> start = StartFromString(e);
     if (!start) throw std::invalid_argument("extra start \"" + e + "\" is no start of a study");

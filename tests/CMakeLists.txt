@@ -37,7 +37,7 @@ cavopt_test(kkt_ipopt_tests core/kkt_linear_solver_test.cpp core/kkt_case_solve_
 cavopt_test(case_tests case/case_spec_test.cpp case/sha256_test.cpp case/sensitivity_units_test.cpp)
 target_link_libraries(case_tests PRIVATE cavopt_case)
 cavopt_test(core_solve_tests core/case_solver_test.cpp core/guidance_simulation_test.cpp
-  core/adaptive_mesh_test.cpp core/cost_sensitivity_test.cpp)
+  core/adaptive_mesh_test.cpp core/cost_sensitivity_test.cpp core/limit_path_test.cpp)
 target_link_libraries(core_solve_tests PRIVATE cavopt_case)
 cavopt_test(cli_tests cli/solve_command_test.cpp cli/export_command_test.cpp cli/study_commands_test.cpp
   cli/hardening_test.cpp cli/cluster_commands_test.cpp)
@@ -71,6 +71,7 @@ cavopt_test(sweep_tests
   sweep/store_faults_test.cpp
   sweep/study_limits_test.cpp
   sweep/search_policy_test.cpp
+  sweep/crash_independence_test.cpp
   sweep/trend_check_test.cpp
   sweep/case_source_test.cpp
   sweep/first_solve_test.cpp

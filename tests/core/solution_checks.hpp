@@ -16,11 +16,12 @@ inline constexpr double kDeg = M_PI / 180;
 
 inline double Wrap180(double deg) { return deg - 360.0 * std::floor((deg + 180.0) / 360.0); }
 
-inline void ExpectFeasible(const CavParameters& p, const CaseResult& r) {
+/// `max_violation` in NLP units (1e-6 unless a test says why not).
+inline void ExpectFeasible(const CavParameters& p, const CaseResult& r, double max_violation = 1e-6) {
   ASSERT_TRUE(r.Converged()) << r.Report();
   ASSERT_TRUE(r.trajectory);
   EXPECT_LE(r.summary.scaled_violation, 1e-6);
-  EXPECT_LE(r.summary.max_violation, 1e-6);
+  EXPECT_LE(r.summary.max_violation, max_violation);
   const LglTrajectory& t = *r.trajectory;
   const int last = t.NumNodes() - 1;
   const NodeVector x0 = t.Node(0), xf = t.Node(last);

@@ -145,8 +145,10 @@ TEST(CaseSource, ACaseAddedAfterTheFirstRoundIsSeededFromItsNearestSolvedNeighbo
   EXPECT_EQ(r.Job(x).case_hash, source.added.Hash());
   const auto sol = r.Solution(x);
   ASSERT_TRUE(sol && sol->converged);
-  // Its planned start: warm from the nearest solved case, that case's first
-  // solution named exactly, after every first solve of the study's cases.
+  // Its planned start: warm from the nearest solved case, that case's
+  // planned start's solution named exactly (README: dependants are seeded
+  // from the planned start, whichever of the seed's starts ended first),
+  // after every first solve of the study's cases.
   const std::string planned = " FROM attempt WHERE job_id = " + std::to_string(x) +
                               " AND round = 1 AND start = 'planned'";
   ASSERT_EQ(Count(r.db(), "SELECT count(*)" + planned), 1);
@@ -154,8 +156,8 @@ TEST(CaseSource, ACaseAddedAfterTheFirstRoundIsSeededFromItsNearestSolvedNeighbo
   EXPECT_EQ(seed, NearestInitial(r, ids, source.added.Real("q_min_kpa")));
   EXPECT_EQ(Count(r.db(), "SELECT planned_seed_job_id FROM job WHERE job_id = " + std::to_string(x)), seed);
   EXPECT_EQ(Count(r.db(), "SELECT seed_attempt" + planned),
-            Count(r.db(), "SELECT min(attempt) FROM attempt WHERE converged AND round = 1 AND job_id = " +
-                              std::to_string(seed)));
+            Count(r.db(), "SELECT attempt FROM attempt WHERE converged AND round = 1 AND start = 'planned'"
+                          " AND job_id = " + std::to_string(seed)));
   EXPECT_EQ(Count(r.db(), "SELECT outcome = 'converged'" + planned), 1);
   // Polished like the others: round 2 starts it from a neighbour, and starts
   // a neighbour from it; its verdict is written.

@@ -102,9 +102,9 @@ TEST_F(SearchPolicyRun, SameOptimaWithOneOrFourWorkersAndInAnyCaseOrder) {
 
 // A 1e-10 perturbation of every seed picks the same optima (J within 1e-6)
 // when the search is thorough: all six guess starts and polishing to the
-// fixed point. (With the default policy, polishing alone, it does not on
-// this study: measured, 2 of its 6 cases land on other optima; issue 13's
-// note.) Both runs must end at the fixed point.
+// fixed point. (With polishing alone, the policy before issue 34, it does
+// not on this study: measured, 2 of its 6 cases land on other optima; issue
+// 13's note.) Both runs must end at the fixed point.
 const std::string kThorough =
     "extra_starts = [\"guess\", \"bank_low\", \"bank_high\", \"reversal_early\", \"reversal_late\","
     " \"low_late\"]\npolish_passes = 10\n";
@@ -134,9 +134,15 @@ TEST(SearchPolicy, PerturbedSeedsPickTheSameOptimaWhenTheSearchIsThorough) {
 // watchdog reaches. Measured on this study without it: first solves of 6 to
 // 109 iterations, polishing starts of 5 to 19; a budget of half the first
 // solve's (at least 8) cuts the long ones.
+// Without the guess start (the policy this was measured on): with it, the
+// run without the watchdog reaches lower optima through long polishing
+// starts that a factor of 0.5 cuts (measured: all 6 cases, e.g. J 0.0086625
+// with the watchdog against 0.0075759 without). The default factor, 3, does
+// not fire on the thesis studies (README).
 TEST(SearchPolicy, TheWatchdogEndsLongPolishingStartsAndEveryCaseKeepsItsOptimum) {
-  const std::string off_db = RunInto(Load(Study("watchdog_factor = 0\n")), 2, "watchdog-off");
-  StudyDefinition on = Load(Study("watchdog_factor = 0.5\n"));
+  const std::string off_db =
+      RunInto(Load(Study("guess_start = false\nwatchdog_factor = 0\n")), 2, "watchdog-off");
+  StudyDefinition on = Load(Study("guess_start = false\nwatchdog_factor = 0.5\n"));
   on.search.watchdog_floor_iterations = 8;
   const std::string on_db = RunInto(on, 2, "watchdog-on");
   const auto budget = [](const ResultsReader& r, int64_t job) {
@@ -318,8 +324,9 @@ TEST_F(SearchPolicyRun, EveryAttemptIsKeptAndTheSolutionIsTheBest) {
 TEST(SearchPolicy, MultiStartFindsTheBetterOfTwoLocalOptima) {
   const std::string lists = "[11.97, 23.94]";
   const auto single =
-      Outcomes(RunInto(Load(Study("extra_starts = []\npolish_passes = 0", lists, "[0.1]")), 2, "single"));
-  const std::string db = RunInto(Load(Study("extra_starts = [\"guess\"]", lists, "[0.1]")), 2, "multi");
+      Outcomes(RunInto(Load(Study("guess_start = false\npolish_passes = 0", lists, "[0.1]")), 2, "single"));
+  // The default policy: the planned start and the guess start (issue 34).
+  const std::string db = RunInto(Load(Study("", lists, "[0.1]")), 2, "multi");
   const auto multi = Outcomes(db);
   ASSERT_EQ(single.size(), 2u);
   ASSERT_EQ(multi.size(), 2u);

@@ -173,8 +173,10 @@ TEST(StudyFile, SearchPolicyKeysAreReadAndChecked) {
   EXPECT_EQ(s.search.polish_passes, 8);
   EXPECT_EQ(s.search.seed_perturbation, 0.0);
   EXPECT_EQ(s.search.plan_width, 2);
+  EXPECT_TRUE(s.search.guess_start);  // issue 34
   std::string why;
   EXPECT_TRUE(s.search.IsValid(&why)) << why;
+  EXPECT_FALSE(Parse("[study]\nname = \"p\"\nguess_start = false\n").search.guess_start);
   s = Parse("[study]\nname = \"p\"\nextra_starts = [\"bank_low\", \"reversal_late\", \"bank_low\"]\n"
             "polish_passes = 0\nseed_perturbation = 1e-10\nplan_width = 50\n");
   EXPECT_EQ(s.search.plan_width, 50);
@@ -193,6 +195,11 @@ TEST(StudyFile, SearchPolicyKeysAreReadAndChecked) {
   EXPECT_EQ(e[0].line, 3);
   EXPECT_EQ(e[1].key, "study.seed_perturbation");
   EXPECT_EQ(e[1].line, 4);
+  e = Errors("[study]\nname = \"p\"\nguess_start = \"yes\"\n");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].key, "study.guess_start");
+  EXPECT_EQ(e[0].line, 3);
+  EXPECT_NE(e[0].message.find("true or false"), std::string::npos) << e[0].message;
   e = Errors("[study]\nname = \"p\"\nplan_width = 0\n");
   ASSERT_EQ(e.size(), 1u);
   EXPECT_EQ(e[0].key, "study.plan_width");

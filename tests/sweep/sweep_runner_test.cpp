@@ -45,10 +45,13 @@ StudyDefinition Load(const std::string& text) {
   return s;
 }
 
+// One planned start per case and its cold fallback (guess_start = false):
+// the counts below are the runner's handling of faults, not the search's.
 TEST(SweepRunner, CrashedAndHungSolvesAreRecordedAndTheRunGoesOn) {
   const StudyDefinition study = Load(R"(
 [study]
 name = "faults"
+guess_start = false
 polish_passes = 0
 [base]
 nodes = 30
@@ -291,6 +294,7 @@ TEST(SweepRunner, InterruptLetsRunningSolvesFinishThenResumes) {
 StudyDefinition FiveCases(const std::string& name) {
   return Load(R"([study]
 name = ")" + name + R"("
+guess_start = false
 extra_starts = []
 polish_passes = 0
 [base]

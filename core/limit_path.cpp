@@ -1,0 +1,109 @@
+#include "core/limit_path.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "core/case_solve_stages.hpp"
+#include "core/node_functions.hpp"
+
+namespace cavopt {
+
+bool LimitPath::Options::IsValid(std::string* why) const {
+  if (!(step_ratio > 0 && step_ratio < 1)) {
+    if (why) *why = "step_ratio: must lie in (0, 1)";
+    return false;
+  }
+  if (max_halvings < 0) {
+    if (why) *why = "max_halvings: must be >= 0";
+    return false;
+  }
+  return true;
+}
+
+bool TakesLimitPath(const CaseSolver::Options& options, const CavParameters& params,
+                    const CaseSeed* seed) {
+  return !seed && options.limit_path.enabled && params.heat_load_max.has_value();
+}
+
+namespace {
+
+std::string MjM2(double q) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f", q / 1e6);
+  return b;
+}
+
+// The heat load of a solution of `on` [J/m^2] (its heat-load row).
+double HeatLoadOf(const Transcription& on, const Eigen::VectorXd& x) {
+  Eigen::VectorXd g(on.NumConstraints());
+  on.Constraints(x, &g);
+  return g(CavProblem::Of(on).HeatRow()) * kHeatRowJM2;
+}
+
+// One step of the path: the case at heat-load limit `limit` (none = no
+// limit) on `mesh`, from *point; on success *point is its solution.
+bool SolveStep(const CaseSolver::Options& options, const CavParameters& params,
+               std::optional<double> limit, const Mesh& mesh, StartPoint* point,
+               IpoptSolver::Summary* s, CaseResult* r) {
+  CavParameters p = params;
+  p.heat_load_max = limit;
+  const std::unique_ptr<Transcription> on = CavProblem(p).Transcribe(mesh);
+  // A step only makes a start: the rungs' tolerance, the pass's ordering.
+  IpoptSolver::Options io = PassSettings(options, mesh, 0);
+  io.tolerance = std::max(io.tolerance, options.ladder_tolerance);
+  io.watchdog_iterations = WatchdogLeft(options, r->stages);
+  IpoptSolver::Solve(io, *on, *point, s);
+  StageRecord record = RecordOf(mesh, *s, "limit", io);
+  record.heat_load_max = limit;
+  r->stages.push_back(std::move(record));
+  if (!s->Converged()) return false;
+  *point = PointOf(*s);
+  return true;
+}
+
+}  // namespace
+
+// spec §5 (the heat-load limit, Eq. 2.24) is the constraint tightened here.
+bool LimitPathStage(const CaseSolver::Options& options, const CavParameters& params,
+                    CaseStart* start, CaseResult* r) {
+  const LimitPath::Options& lp = options.limit_path;
+  const double target = *params.heat_load_max;
+  const Mesh mesh = start->target;
+  CavParameters free = params;
+  free.heat_load_max.reset();
+  const CavProblem unlimited(free);
+  const std::unique_ptr<Transcription> first = unlimited.Transcribe(mesh);
+  StartPoint point = StartOn(unlimited, *start, *first, *r);
+  IpoptSolver::Summary s;
+  auto fail = [&](const std::string& what) {
+    r->summary = std::move(s);
+    r->summary.message += " (" + what + ")";
+    return false;
+  };
+  if (!SolveStep(options, params, std::nullopt, mesh, &point, &s, r))
+    return fail("heat-load limit path: the case without the limit failed");
+  double reached = HeatLoadOf(*first, point.x);
+  // Steps in log(limit), each at most log(step_ratio); a failed one halved.
+  double ratio = lp.step_ratio;
+  int halvings = 0;
+  while (reached > target) {
+    const double next = std::max(target, reached * ratio);
+    if (SolveStep(options, params, next, mesh, &point, &s, r)) {
+      reached = next;
+      halvings = 0;
+      ratio = lp.step_ratio;
+      continue;
+    }
+    if (++halvings > lp.max_halvings || s.status == SolveStatus::kWatchdog)
+      return fail("heat-load limit path: the step from " + MjM2(reached) + " to " + MjM2(next) +
+                  " MJ/m^2 failed after " + std::to_string(halvings - 1) +
+                  " halving(s); the last feasible limit on the path is " + MjM2(reached) + " MJ/m^2");
+    ratio = std::sqrt(ratio);
+  }
+  start->from = CavProblem(params).Transcribe(mesh);
+  start->point = std::move(point);
+  return true;
+}
+
+}  // namespace cavopt

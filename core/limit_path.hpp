@@ -1,0 +1,40 @@
+// Continuation in a binding limit (issue 34): a case started from the
+// program's guess whose solve at its heat-load limit fails
+// (`cavopt solve --nodes 100 --heat-load-max-mj-m2 1100` ended
+// Infeasible_Problem_Detected at the M = 25 rung, though the thesis study
+// reaches that case by its chain from the unlimited case) is solved again:
+// the ladder is climbed without the limit, and on the case's first mesh the
+// limit is tightened from the unlimited solution's heat load to the case's
+// in geometric steps, each warm-started from the last; a step that fails is
+// retried with its step halved. "Infeasible" is reported only when the path
+// itself fails, with the last limit it reached in the message.
+//
+// Only as a fallback: taken for every heat-limited guess start, the path
+// reached other optima than the direct solves, and through polishing the
+// thesis study ended 2.9-10.9 % higher at 1100-1400 MJ/m^2 (the path's
+// optima there are not the chain's).
+#pragma once
+
+#include <string>
+
+namespace cavopt {
+
+struct LimitPath {
+  struct Options {
+    /// Off: a failed solve at the limit is final (the behaviour before
+    /// issue 34).
+    bool enabled = true;
+    /// Each step tightens the limit to no less than this fraction of the
+    /// last one reached. Measured on `--nodes 100 --k3 0.1` at 1100 MJ/m^2
+    /// (a loaded machine): 0.85 took 5 steps, 89 s, and ended at J =
+    /// 0.0692; 0.93 took 11 steps, 52 s (smaller steps converge faster),
+    /// and ended at 0.06135, 2.9 % above the thesis study's 0.059619.
+    double step_ratio = 0.93;
+    /// A failed step is retried with its logarithmic step halved, at most
+    /// this many times in a row.
+    int max_halvings = 4;
+    bool IsValid(std::string* why) const;
+  };
+};
+
+}  // namespace cavopt
