@@ -170,25 +170,16 @@ void ResultsWriter::RecordJob(int64_t job_id, const std::function<void()>& rows,
 }
 
 namespace {
-// The replacement rule: the first result, or a better converged one.
-// A converged result replaces the stored solution when it meets its mesh
-// tolerance and the stored one does not, or when both stand alike there and
-// its J is lower (issue 34: a start that found a lower J on a mesh that
-// never met its tolerance, RK4 20 m off against 0.3 m, must not displace a
-// verified answer).
-bool Replaces(const std::optional<StoredSolution>& stored, const CaseResult& r) {
-  if (!stored) return true;
-  if (!r.Converged()) return false;
-  if (r.mesh_tolerance_met != stored->mesh_tolerance_met) return r.mesh_tolerance_met;
-  return r.metrics.cost_J < stored->cost_J;
+// The replacement rule: the first result, or a converged one of lower J.
+bool Replaces(std::optional<double> stored_j, const CaseResult& r) {
+  return !stored_j || (r.Converged() && r.metrics.cost_J < *stored_j);
 }
 }  // namespace
 
-std::optional<StoredSolution> ResultsWriter::StoredCost(int64_t job_id) {
-  Statement q = db_.Prepare(
-      "SELECT cost_J, mesh_tolerance_met FROM solution WHERE job_id = ? AND converged = 1");
+std::optional<double> ResultsWriter::StoredCost(int64_t job_id) {
+  Statement q = db_.Prepare("SELECT cost_J FROM solution WHERE job_id = ? AND converged = 1");
   q.Bind(1, job_id);
-  if (q.Step() && !q.IsNull(0)) return StoredSolution{q.Double(0), q.IsNull(1) || q.Int(1) != 0};
+  if (q.Step() && !q.IsNull(0)) return q.Double(0);
   return std::nullopt;
 }
 
@@ -203,8 +194,8 @@ bool ResultsWriter::RecordResult(int64_t job_id, const CaseSpec& spec, const Cas
   // comparison and the write are one write transaction: two workers on one
   // job (starts of one round) cannot both find themselves better.
   Transaction t(db_);
-  const std::optional<StoredSolution> stored = StoredCost(job_id);
-  const bool keep = Replaces(stored, r);
+  const std::optional<double> stored_j = StoredCost(job_id);
+  const bool keep = Replaces(stored_j, r);
   // What the attempt found, kept or not (case_optima).
   auto note_attempt = [&](bool kept) {
     if (!attempt) return;
@@ -217,14 +208,11 @@ bool ResultsWriter::RecordResult(int64_t job_id, const CaseSpec& spec, const Cas
     if (r.Converged() && r.summary.x.size() > 0) WriteAttemptPoint(job_id, *attempt, r);
   };
   if (!keep) {
-    char why[240];
+    char why[200];
     std::snprintf(why, sizeof why,
                   "not stored: the stored solution (J = %.10g) is as good or better than this"
-                  " one (%s, J = %.10g%s)",
-                  stored->cost_J, ToString(r.summary.status), r.metrics.cost_J,
-                  r.Converged() && !r.mesh_tolerance_met && stored->mesh_tolerance_met
-                      ? ", its mesh tolerance not met"
-                      : "");
+                  " one (%s, J = %.10g)",
+                  *stored_j, ToString(r.summary.status), r.metrics.cost_J);
     if (attempt)
       EndAttempt(job_id, *attempt,
                  r.Converged() ? AttemptOutcome::kConverged : AttemptOutcome::kNotConverged, why,

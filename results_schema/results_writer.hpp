@@ -53,12 +53,6 @@ struct JobEnd {
   std::optional<int> iterations;
 };
 
-/// What decides whether a new result replaces a job's stored solution.
-struct StoredSolution {
-  double cost_J = 0.0;
-  bool mesh_tolerance_met = true;
-};
-
 class ResultsWriter {
  public:
   explicit ResultsWriter(const std::string& path,
@@ -140,7 +134,7 @@ class ResultsWriter {
 
  private:
   void FinishJob(int64_t job_id, const JobEnd& end);
-  std::optional<StoredSolution> StoredCost(int64_t job_id);  // the converged solution's
+  std::optional<double> StoredCost(int64_t job_id);  // the converged solution's J
   void WriteAttemptPoint(int64_t job_id, int attempt, const CaseResult& r);
   void WriteAttemptFactorization(int64_t job_id, int attempt, const CaseResult& r);
   void InsertNlpPoint(int64_t job_id, CollocationScheme scheme, int layout, const StartPoint& p);

@@ -97,16 +97,20 @@ struct SearchPolicy {
   /// by 4-22 % (Q_max = 1400: 0.00918 -> 0.00721) for ~60 s of wall time,
   /// and the 7th found nothing. 8 leaves a pass to spare.
   std::vector<std::string> extra_starts = {};
-  /// Every case also starts from the program's own guess (issue 34): on an
-  /// 8-case q_min grid at N = 30 the planned chain alone ends on an optimum
-  /// family 24 % above the one a guess start finds (J 0.0081224 against
-  /// 0.0065358 at 11.97 kPa), and which family a run reached hung on
-  /// whether a worker crashed. On studies/thesis.toml it costs 27 % more
-  /// worker time (759 against 598 worker-s, one sitting) and lowers one case
-  /// (Q_max = 2000: 0.0046574 -> 0.0045717), none higher. A cold-planned
-  /// case's first start is this
-  /// start already. Study key `guess_start` (false = the planned chain and
-  /// `extra_starts` only, the policy before issue 34).
+  /// Every case on a fixed mesh also starts from the program's own guess
+  /// (issue 34): on an 8-case q_min grid at N = 30 the planned chain alone
+  /// ends on an optimum family 20-24 % above the one a guess start finds
+  /// (J 0.0081224 against 0.0065358 at 11.97 kPa), and which family a run
+  /// reached hung on whether a worker crashed. On studies/thesis.toml it
+  /// costs 27 % more worker time (759 against 598 worker-s, one sitting)
+  /// and lowers one case (Q_max = 2000: 0.0046574 -> 0.0045717), none
+  /// higher. Not on adaptive meshes: on studies/thesis_adaptive.toml the
+  /// guess starts' round-1 optima sent polishing to worse fixed points, 8
+  /// heat-limited cases 1.5-11.1 % higher (polishing is greedy: more starts
+  /// can end higher); `extra_starts = ["guess"]` asks for it there. A
+  /// cold-planned case's first start is this start already. Study key
+  /// `guess_start` (false = the planned chain and `extra_starts` only, the
+  /// policy before issue 34); read from the top study file only.
   bool guess_start = true;
   int polish_passes = 8;
   /// The seeds are planned for a pool this wide, whatever runs them (so

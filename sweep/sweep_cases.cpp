@@ -114,7 +114,9 @@ void Sweep::AddJobState(const PlanInput& in, std::optional<int64_t> planned_seed
   j.input = in;
   j.planned_seed = planned_seed;
   std::vector<std::string> names;
-  if (policy.guess_start) names.push_back(ToString(Start{StartKind::kGuess, {}}));
+  // The guess start of the default search: fixed meshes only (SearchPolicy::guess_start).
+  if (policy.guess_start && in.spec.SolverOptions().mesh.kind == MeshOptions::Kind::kFixed)
+    names.push_back(ToString(Start{StartKind::kGuess, {}}));
   for (const auto* list : {&policy.extra_starts, &own_extra_starts})
     for (const std::string& e : *list)
       if (std::find(names.begin(), names.end(), e) == names.end()) names.push_back(e);

@@ -235,37 +235,6 @@ TEST(ResultsWriter, AStoredSolutionIsReplacedOnlyByABetterOne) {
   EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM attempt WHERE reason LIKE 'not stored:%'"), 2);
 }
 
-// Issue 34: on an adaptive mesh a solution that met its mesh tolerance is
-// not displaced by a lower J that did not meet it; one that did not is
-// displaced by any converged result that did, whatever its J.
-TEST(ResultsWriter, AMeshThatMetItsToleranceWinsOverALowerJThatDidNot) {
-  const auto& c = SmallSolvedCase();
-  ASSERT_TRUE(c.result.Converged());
-  TempDir dir;
-  ResultsWriter w(dir.File("r.db"));
-  const int64_t job = w.AddJob(c.spec);
-  auto stored = [&] { return *ResultsReader(dir.File("r.db")).Solution(job); };
-  CaseResult unmet = c.result;
-  unmet.mesh_tolerance_met = false;
-  unmet.metrics.cost_J *= 0.9;
-  EXPECT_TRUE(w.RecordResult(job, c.spec, unmet, std::nullopt, w.BeginAttempt(job, std::nullopt, "log")));
-  EXPECT_FALSE(stored().mesh_tolerance_met);
-  // A higher J that met the tolerance replaces it.
-  EXPECT_TRUE(w.RecordResult(job, c.spec, c.result, std::nullopt, w.BeginAttempt(job, std::nullopt, "log")));
-  EXPECT_TRUE(stored().mesh_tolerance_met);
-  EXPECT_EQ(stored().metrics.cost_J, c.result.metrics.cost_J);
-  // A lower J that did not is recorded, not stored, and says why.
-  const int a = w.BeginAttempt(job, std::nullopt, "log");
-  EXPECT_FALSE(w.RecordResult(job, c.spec, unmet, std::nullopt, a));
-  EXPECT_EQ(stored().metrics.cost_J, c.result.metrics.cost_J);
-  EXPECT_EQ(Count(w.db(), "SELECT count(*) FROM attempt WHERE reason LIKE '%mesh tolerance not met%'"), 1);
-  // Between two that met it, J decides as before.
-  CaseResult better = c.result;
-  better.metrics.cost_J *= 0.99;
-  EXPECT_TRUE(w.RecordResult(job, c.spec, better, std::nullopt, w.BeginAttempt(job, std::nullopt, "log")));
-  EXPECT_EQ(stored().metrics.cost_J, better.metrics.cost_J);
-}
-
 // Schema v6: each converged attempt's J, tf and point are kept; the
 // solution's version is its kept attempt of lowest J (as of a round, too);
 // a solution stored without an attempt point is entered under its attempt.
