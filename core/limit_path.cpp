@@ -64,7 +64,7 @@ bool SolveStep(const CaseSolver::Options& options, const CavParameters& params,
 
 }  // namespace
 
-// spec §5 (the heat-load limit, Eq. 2.24) is the constraint tightened here.
+// The constraint tightened here: spec §6, the terminal heat load Q <= Q_max.
 bool LimitPathStage(const CaseSolver::Options& options, const CavParameters& params,
                     CaseStart* start, CaseResult* r) {
   const LimitPath::Options& lp = options.limit_path;
