@@ -74,7 +74,7 @@ int Plan(const PlanArgs& a) {
       },
       StudyPlanOptions{});
   const SearchPolicy& policy = s.search;
-  std::string extra;
+  std::string extra = policy.guess_start ? "the program's guess (fixed meshes)" : "";
   for (const std::string& e : policy.extra_starts) extra += (extra.empty() ? "" : ", ") + e;
   int own = 0;  // cases whose study file asks for starts of its own
   for (const StudyCase& c : s.DistinctCases()) own += !c.cold && !c.extra_starts.empty();
