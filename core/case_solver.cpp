@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <sstream>
@@ -182,14 +181,14 @@ CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameter
   r = SolveStages(options, params, nodes, seed, false, std::move(r));
   if (TakesLimitPath(options, params, seed) && !r.Converged() &&
       r.summary.status != SolveStatus::kWatchdog) {
-    CaseResult direct = std::move(r);
-    r = CaseResult{};
-    r.nodes = nodes;
-    r.given = direct.given;
-    r.stages = direct.stages;
-    r = SolveStages(options, params, nodes, seed, true, std::move(r));
-    r.summary.message += " (limit path, after the solve at the limit ended " +
-                         std::string(ToString(direct.summary.status)) + ")";
+    const SolveStatus direct = r.summary.status;
+    CaseResult path;
+    path.nodes = nodes;
+    path.given = r.given;
+    path.stages = std::move(r.stages);
+    r = SolveStages(options, params, nodes, seed, true, std::move(path));
+    r.summary.message +=
+        " (limit path, after the solve at the limit ended " + std::string(ToString(direct)) + ")";
   }
   r.total_seconds = SecondsSince(t0);
   if (options.verify) VerifyCase(params, options.verification, &r);
@@ -275,7 +274,7 @@ std::string CaseResult::Report() const {
                   st.nodes, st.segments, ToString(st.status), st.iterations, st.seconds, st.cost);
     s << line;
     if (st.stage == "limit")
-      s << (st.heat_load_max ? "  heat-load limit " + std::to_string(int(std::lround(*st.heat_load_max / 1e6))) + " MJ/m^2"
+      s << (st.heat_load_max ? "  heat-load limit " + FormatHeatLoadLimit(*st.heat_load_max)
                              : std::string("  without the heat-load limit"));
     // What the stage changed of the settings asked for (its own rule).
     if (!given.linear_solver.empty() && !st.used.linear_solver.empty() && !(st.used == given))

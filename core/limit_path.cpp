@@ -21,18 +21,18 @@ bool LimitPath::Options::IsValid(std::string* why) const {
   return true;
 }
 
+std::string FormatHeatLoadLimit(double q_j_m2) {
+  char b[40];
+  std::snprintf(b, sizeof b, "%.1f MJ/m^2", q_j_m2 / 1e6);
+  return b;
+}
+
 bool TakesLimitPath(const CaseSolver::Options& options, const CavParameters& params,
                     const CaseSeed* seed) {
   return !seed && options.limit_path.enabled && params.heat_load_max.has_value();
 }
 
 namespace {
-
-std::string MjM2(double q) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f", q / 1e6);
-  return b;
-}
 
 // The heat load of a solution of `on` [J/m^2] (its heat-load row).
 double HeatLoadOf(const Transcription& on, const Eigen::VectorXd& x) {
@@ -96,9 +96,9 @@ bool LimitPathStage(const CaseSolver::Options& options, const CavParameters& par
       continue;
     }
     if (++halvings > lp.max_halvings || s.status == SolveStatus::kWatchdog)
-      return fail("heat-load limit path: the step from " + MjM2(reached) + " to " + MjM2(next) +
-                  " MJ/m^2 failed after " + std::to_string(halvings - 1) +
-                  " halving(s); the last feasible limit on the path is " + MjM2(reached) + " MJ/m^2");
+      return fail("heat-load limit path: the step from " + FormatHeatLoadLimit(reached) + " to " +
+                  FormatHeatLoadLimit(next) + " failed after " + std::to_string(halvings - 1) +
+                  " halving(s); the last feasible limit on the path is " + FormatHeatLoadLimit(reached));
     ratio = std::sqrt(ratio);
   }
   start->from = CavProblem(params).Transcribe(mesh);

@@ -37,4 +37,7 @@ struct LimitPath {
   };
 };
 
+/// A heat-load limit [J/m^2] as people read it: "1100.0 MJ/m^2".
+std::string FormatHeatLoadLimit(double q_j_m2);
+
 }  // namespace cavopt

@@ -96,8 +96,9 @@ class OptimizeJobKind final : public JobKind {
     // reached J = 0.0613508 along the path, below the planned 0.0625261;
     // kept in round 1, it sent polishing elsewhere and the study ended 2.9 %
     // (1100) to 10.9 % (1400) above its best known J at 1100-1400 MJ/m^2.
-    if (w.start != "planned" && !w.start.empty()) options.limit_path.enabled = false;
-    if (!seed && !w.start.empty() && w.start != "planned" && !ApplyGuessVariant(w.start, &options.guess))
+    const bool planned = w.start.empty() || w.start == "planned";
+    if (!planned) options.limit_path.enabled = false;
+    if (!seed && !planned && !ApplyGuessVariant(w.start, &options.guess))
       throw std::runtime_error("unknown start \"" + w.start + "\"");
     options.ipopt.output_file = w.ipopt_log;
     if (!w.ipopt_log.empty()) std::ofstream(w.ipopt_log, std::ios::trunc);  // each Ipopt call appends

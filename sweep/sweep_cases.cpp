@@ -115,7 +115,7 @@ void Sweep::AddJobState(const PlanInput& in, std::optional<int64_t> planned_seed
   j.planned_seed = planned_seed;
   std::vector<std::string> names;
   // The guess start of the default search: fixed meshes only (SearchPolicy::guess_start).
-  if (policy.guess_start && in.spec.SolverOptions().mesh.kind == MeshOptions::Kind::kFixed)
+  if (policy.guess_start && in.spec.Text("mesh") != "adaptive")
     names.push_back(ToString(Start{StartKind::kGuess, {}}));
   for (const auto* list : {&policy.extra_starts, &own_extra_starts})
     for (const std::string& e : *list)
