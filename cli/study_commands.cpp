@@ -84,7 +84,12 @@ int Plan(const PlanArgs& a) {
             << " distinct cases, " << sp.already_done << " already solved in the database, "
             << sp.todo.size() << " to solve\n"
             << "search: round 1 from the planned seed" << (extra.empty() ? "" : " and " + extra)
-            << "; up to " << policy.polish_passes << " polishing round(s)\n";
+            << "; up to " << policy.polish_passes << " polishing round(s)"
+            << (policy.polish_optima > 1
+                    ? " from each neighbour's " + std::to_string(policy.polish_optima) + " lowest optima"
+                    : std::string())
+            << (policy.seed_limit_path ? "; seeds over a case's heat-load limit by the limit path" : "")
+            << "\n";
   const std::map<int64_t, ShardPlace> place = AssignShards(sp.jobs, a.shards);
   std::cout << "  #  seed            worker  est. start  est. end  " << (a.shards ? "shard  wave  " : "")
             << "case\n";
@@ -373,6 +378,7 @@ void AddStudyCommands(CLI::App& app, int* exit_code) {
   wk->add_option("--attempt", *attempt);
   wk->add_option("--busy-timeout", w->busy_timeout_s);
   wk->add_option("--seed-perturbation", w->seed_perturbation);
+  wk->add_flag("--seed-limit-path", w->seed_limit_path);
   wk->add_option("--watchdog-factor", w->watchdog_factor);
   wk->add_option("--watchdog-floor", w->watchdog_floor_iterations);
   wk->callback([w, seed, attempt, exit_code] {

@@ -106,6 +106,20 @@ bool TakesLimitPath(const CaseSolver::Options& options, const CavParameters& par
 /// reached in its message) if a step fails after its halvings.
 bool LimitPathStage(const CaseSolver::Options& options, const CavParameters& params,
                     CaseStart* start, CaseResult* result);
+/// Whether a seeded start of a heat-limited case goes by the seed limit path
+/// (LimitPath::Options::from_seeds): the seed's heat load is over the
+/// case's limit.
+bool TakesSeedLimitPath(const CaseSolver::Options& options, const CavParameters& params,
+                        const CaseSeed* seed);
+/// Seed limit-path stage: when the seed's solution in *start exceeds params'
+/// heat-load limit, the limit is tightened from the seed's heat load to
+/// params' on start->target, each step warm from the last (no unlimited
+/// solve first: the seed is already optimal at its own load); start then
+/// holds the last step's solution. True at once when the seed is feasible.
+/// False (result->summary the failed step's) if a step fails after its
+/// halvings.
+bool SeedLimitPathStage(const CaseSolver::Options& options, const CavParameters& params,
+                        CaseStart* start, CaseResult* result);
 /// Refine stage: RefineLoop on start.target from start's point (the last
 /// converged pass is kept), then the finish stage.
 void RefineStage(const CaseSolver::Options& options, const CavProblem& problem,

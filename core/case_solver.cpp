@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <iomanip>
 #include <sstream>
 
@@ -148,15 +147,17 @@ CaseResult AdoptUnguarded(const CavParameters& params, const Mesh& mesh,
 }
 
 // The stages of one solve into r: seed, ladder, (the limit path), refine.
-// With `via_path` the ladder runs without the heat-load limit and the limit
-// path tightens it before the refine stage.
+// With `via_path` the limit path tightens the heat-load limit before the
+// refine stage: from a guess, after a ladder climbed without the limit;
+// from a seed, from the seed's own heat load.
 CaseResult SolveStages(const CaseSolver::Options& options, const CavParameters& params, int nodes,
                        const CaseSeed* seed, bool via_path, CaseResult r) {
   CaseStart start = SeedStage(options, params, nodes, seed, &r);
   CavParameters ladder = params;
-  if (via_path) ladder.heat_load_max.reset();
-  if (!LadderStage(options, CavProblem(ladder), &start, &r) ||
-      (via_path && !LimitPathStage(options, params, &start, &r)))
+  if (via_path && !seed) ladder.heat_load_max.reset();
+  if (!LadderStage(options, CavProblem(ladder), &start, &r)) return r;
+  if (via_path && !(seed ? SeedLimitPathStage(options, params, &start, &r)
+                         : LimitPathStage(options, params, &start, &r)))
     return r;
   RefineStage(options, CavProblem(params), start, &r);
   return r;
@@ -175,10 +176,13 @@ CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameter
     r.summary.message = why;
     return r;
   }
+  // A seed over the case's heat-load limit is tightened to it along the
+  // limit path, from the seed's own load (LimitPath::Options::from_seeds).
   // A guess start of a heat-limited case that fails at its limit is solved
   // again by the limit path (issue 34; limit_path.hpp), the failed stages
   // kept in the record before the path's.
-  r = SolveStages(options, params, nodes, seed, false, std::move(r));
+  const bool seed_path = TakesSeedLimitPath(options, params, seed);
+  r = SolveStages(options, params, nodes, seed, seed_path, std::move(r));
   if (TakesLimitPath(options, params, seed) && !r.Converged() &&
       r.summary.status != SolveStatus::kWatchdog) {
     const SolveStatus direct = r.summary.status;

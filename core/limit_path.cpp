@@ -62,13 +62,47 @@ bool SolveStep(const CaseSolver::Options& options, const CavParameters& params,
   return true;
 }
 
-}  // namespace
-
-// The constraint tightened here: spec §6, the terminal heat load Q <= Q_max.
-bool LimitPathStage(const CaseSolver::Options& options, const CavParameters& params,
-                    CaseStart* start, CaseResult* r) {
+// The tightening loop shared by both paths: from a solution at heat load
+// `reached` in *point (on `mesh`), the limit tightened to params' in
+// geometric steps, a failed step retried with its logarithmic step halved.
+// The constraint tightened: spec §6, the terminal heat load Q <= Q_max.
+bool Tighten(const CaseSolver::Options& options, const CavParameters& params, const Mesh& mesh,
+             double reached, StartPoint* point, IpoptSolver::Summary* s, CaseResult* r,
+             std::string* failure) {
   const LimitPath::Options& lp = options.limit_path;
   const double target = *params.heat_load_max;
+  double ratio = lp.step_ratio;
+  int halvings = 0;
+  while (reached > target) {
+    const double next = std::max(target, reached * ratio);
+    if (SolveStep(options, params, next, mesh, point, s, r)) {
+      reached = next;
+      halvings = 0;
+      ratio = lp.step_ratio;
+      continue;
+    }
+    if (++halvings > lp.max_halvings || s->status == SolveStatus::kWatchdog) {
+      *failure = "heat-load limit path: the step from " + FormatHeatLoadLimit(reached) + " to " +
+                 FormatHeatLoadLimit(next) + " failed after " + std::to_string(halvings - 1) +
+                 " halving(s); the last feasible limit on the path is " +
+                 FormatHeatLoadLimit(reached);
+      return false;
+    }
+    ratio = std::sqrt(ratio);
+  }
+  return true;
+}
+
+// The path's end: *start holds its last solution, on `mesh`, of the case.
+void EndPath(const CavParameters& params, const Mesh& mesh, StartPoint point, CaseStart* start) {
+  start->from = CavProblem(params).Transcribe(mesh);
+  start->point = std::move(point);
+}
+
+}  // namespace
+
+bool LimitPathStage(const CaseSolver::Options& options, const CavParameters& params,
+                    CaseStart* start, CaseResult* r) {
   const Mesh mesh = start->target;
   CavParameters free = params;
   free.heat_load_max.reset();
@@ -83,26 +117,37 @@ bool LimitPathStage(const CaseSolver::Options& options, const CavParameters& par
   };
   if (!SolveStep(options, params, std::nullopt, mesh, &point, &s, r))
     return fail("heat-load limit path: the case without the limit failed");
-  double reached = HeatLoadOf(*first, point.x);
-  // Steps in log(limit), each at most log(step_ratio); a failed one halved.
-  double ratio = lp.step_ratio;
-  int halvings = 0;
-  while (reached > target) {
-    const double next = std::max(target, reached * ratio);
-    if (SolveStep(options, params, next, mesh, &point, &s, r)) {
-      reached = next;
-      halvings = 0;
-      ratio = lp.step_ratio;
-      continue;
-    }
-    if (++halvings > lp.max_halvings || s.status == SolveStatus::kWatchdog)
-      return fail("heat-load limit path: the step from " + FormatHeatLoadLimit(reached) + " to " +
-                  FormatHeatLoadLimit(next) + " failed after " + std::to_string(halvings - 1) +
-                  " halving(s); the last feasible limit on the path is " + FormatHeatLoadLimit(reached));
-    ratio = std::sqrt(ratio);
+  std::string failure;
+  if (!Tighten(options, params, mesh, HeatLoadOf(*first, point.x), &point, &s, r, &failure))
+    return fail(failure);
+  EndPath(params, mesh, std::move(point), start);
+  return true;
+}
+
+bool TakesSeedLimitPath(const CaseSolver::Options& options, const CavParameters& params,
+                        const CaseSeed* seed) {
+  if (!seed || !options.limit_path.from_seeds || !params.heat_load_max) return false;
+  const std::unique_ptr<Transcription> on = CavProblem(seed->params).Transcribe(seed->mesh);
+  if (seed->point.x.size() != on->NumVariables()) return false;  // the seed stage reports it
+  return HeatLoadOf(*on, seed->point.x) > *params.heat_load_max;
+}
+
+bool SeedLimitPathStage(const CaseSolver::Options& options, const CavParameters& params,
+                        CaseStart* start, CaseResult* r) {
+  const double reached = HeatLoadOf(*start->from, start->point.x);
+  if (!(reached > *params.heat_load_max)) return true;  // the seed is feasible here
+  const Mesh mesh = start->target;
+  const CavProblem problem(params);
+  const std::unique_ptr<Transcription> first = problem.Transcribe(mesh);
+  StartPoint point = StartOn(problem, *start, *first, *r);
+  IpoptSolver::Summary s;
+  std::string failure;
+  if (!Tighten(options, params, mesh, reached, &point, &s, r, &failure)) {
+    r->summary = std::move(s);
+    r->summary.message += " (" + failure + ", from the seed's " + FormatHeatLoadLimit(reached) + ")";
+    return false;
   }
-  start->from = CavProblem(params).Transcribe(mesh);
-  start->point = std::move(point);
+  EndPath(params, mesh, std::move(point), start);
   return true;
 }
 

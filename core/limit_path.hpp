@@ -13,6 +13,10 @@
 // reached other optima than the direct solves, and through polishing the
 // thesis study ended 2.9-10.9 % higher at 1100-1400 MJ/m^2 (the path's
 // optima there are not the chain's).
+//
+// From a seed (Options::from_seeds, study key seed_limit_path): a seed whose
+// heat load is over the case's limit is tightened from that load in the
+// same steps, with no unlimited solve first.
 #pragma once
 
 #include <string>
@@ -33,6 +37,16 @@ struct LimitPath {
     /// A failed step is retried with its logarithmic step halved, at most
     /// this many times in a row.
     int max_halvings = 4;
+    /// A seeded start whose seed's heat load exceeds the case's limit (a
+    /// neighbour with a looser limit) tightens the limit from the seed's
+    /// load to the case's in the same steps, each warm from the last,
+    /// instead of one solve at the case's limit. Off by default: measured
+    /// on studies/thesis_adaptive.toml (every seeded start of a study, the
+    /// study key `seed_limit_path`), it lowered Q_max = 1100-1400 by 0.001-
+    /// 0.114 % and raised 1600-1900 by 0.015-0.31 % with MUMPS (raised
+    /// 0.5-0.9 % with ours); the search is greedy, and which fixed point it
+    /// reaches moves with every start.
+    bool from_seeds = false;
     bool IsValid(std::string* why) const;
   };
 };

@@ -98,6 +98,7 @@ class OptimizeJobKind final : public JobKind {
     // (1100) to 10.9 % (1400) above its best known J at 1100-1400 MJ/m^2.
     const bool planned = w.start.empty() || w.start == "planned";
     if (!planned) options.limit_path.enabled = false;
+    options.limit_path.from_seeds = w.seed_limit_path;
     if (!seed && !planned && !ApplyGuessVariant(w.start, &options.guess))
       throw std::runtime_error("unknown start \"" + w.start + "\"");
     options.ipopt.output_file = w.ipopt_log;

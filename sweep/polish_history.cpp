@@ -1,5 +1,6 @@
 #include "sweep/polish_history.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace cavopt {
@@ -59,5 +60,31 @@ bool TriedFrom(const AttemptIndex& attempts, int64_t job_id, int64_t neighbour, 
   return false;
 }
 
+
+std::vector<int> DistinctOptima(const AttemptIndex& attempts, int64_t job_id, int version,
+                                int as_of, int count) {
+  constexpr double kSameOptimum = 1e-6;
+  std::vector<int> out = {version};
+  std::vector<double> costs;
+  if (const auto it = attempts.find({job_id, version}); it != attempts.end() && it->second.cost_J)
+    costs.push_back(*it->second.cost_J);
+  std::vector<std::pair<double, int>> others;
+  for (auto it = attempts.lower_bound({job_id, 0}); it != attempts.end() && it->first.first == job_id; ++it) {
+    const AttemptRecord& a = it->second;
+    if (a.attempt == version || !a.converged || !a.cost_J || !a.round || *a.round > as_of) continue;
+    others.push_back({*a.cost_J, a.attempt});
+  }
+  std::sort(others.begin(), others.end());
+  for (const auto& [j, attempt] : others) {
+    if (static_cast<int>(out.size()) >= count) break;
+    const bool seen = std::any_of(costs.begin(), costs.end(), [&, j = j](double c) {
+      return std::abs(c - j) <= kSameOptimum * std::abs(c);
+    });
+    if (seen) continue;
+    costs.push_back(j);
+    out.push_back(attempt);
+  }
+  return out;
+}
 
 }  // namespace cavopt

@@ -41,4 +41,10 @@ bool RepeatedAfterAccident(AttemptOutcome outcome, int* accidents);
 /// 1e-6, relative: the same optimum, as case_optima counts them).
 bool TriedFrom(const AttemptIndex& attempts, int64_t job_id, int64_t neighbour, int version);
 
+/// A case's lowest distinct optima by the end of round `as_of`, at most
+/// `count`: its solution `version` first, then the converged attempts of
+/// next higher J (distinct to 1e-6, relative, as TriedFrom counts them).
+std::vector<int> DistinctOptima(const AttemptIndex& attempts, int64_t job_id, int version,
+                                int as_of, int count);
+
 }  // namespace cavopt

@@ -29,8 +29,8 @@ struct KeyRange {
     return s.str();
   }
 };
-constexpr KeyRange kPolishPasses{0, 20}, kPlanWidth{1, 1024}, kSeedPerturbation{0, 1e-3},
-    kWatchdogFactor{0, 100};
+constexpr KeyRange kPolishPasses{0, 20}, kPolishOptima{1, 10}, kPlanWidth{1, 1024},
+    kSeedPerturbation{0, 1e-3}, kWatchdogFactor{0, 100};
 
 // Where a value starts in its file, in O(1): toml11's location() counts the
 // lines from the start of the file and copies the value's whole line, so
@@ -552,12 +552,24 @@ void ParseStudyTable(const Context& cx, const toml::value& v, StudyDefinition* s
         continue;
       }
       s->search.guess_start = x->as_boolean();
+    } else if (k == "seed_limit_path") {
+      if (!x->is_boolean()) {
+        cx.Error(*x, "study.seed_limit_path", "must be true or false");
+        continue;
+      }
+      s->search.seed_limit_path = x->as_boolean();
     } else if (k == "polish_passes") {
       if (!x->is_integer() || !kPolishPasses.Holds(double(x->as_integer()))) {
         cx.Error(*x, "study.polish_passes", "must be an integer in " + kPolishPasses.Text());
         continue;
       }
       s->search.polish_passes = static_cast<int>(x->as_integer());
+    } else if (k == "polish_optima") {
+      if (!x->is_integer() || !kPolishOptima.Holds(double(x->as_integer()))) {
+        cx.Error(*x, "study.polish_optima", "must be an integer in " + kPolishOptima.Text());
+        continue;
+      }
+      s->search.polish_optima = static_cast<int>(x->as_integer());
     } else if (k == "plan_width") {
       if (!x->is_integer() || !kPlanWidth.Holds(double(x->as_integer()))) {
         cx.Error(*x, "study.plan_width", "must be an integer in " + kPlanWidth.Text());
@@ -576,7 +588,7 @@ void ParseStudyTable(const Context& cx, const toml::value& v, StudyDefinition* s
     } else {
       cx.Error(*x, "study." + k,
                "unknown key (name, description, seeding, extra_starts, guess_start, polish_passes,"
-               " plan_width, seed_perturbation, watchdog_factor, include)");
+               " polish_optima, seed_limit_path, plan_width, seed_perturbation, watchdog_factor, include)");
     }
   }
 }
@@ -841,6 +853,8 @@ bool SearchPolicy::IsValid(std::string* why) const {
     if (!ApplyGuessVariant(n, &g)) return fail("extra_starts: no start named \"" + n + "\"");
   }
   if (!kPolishPasses.Holds(polish_passes)) return fail("polish_passes: must lie in " + kPolishPasses.Text());
+  if (!kPolishOptima.Holds(polish_optima))
+    return fail("polish_optima: must lie in " + kPolishOptima.Text());
   if (!kPlanWidth.Holds(plan_width)) return fail("plan_width: must lie in " + kPlanWidth.Text());
   if (!(neighbour_reach >= 1)) return fail("neighbour_reach: must be >= 1");
   if (max_neighbours < 1) return fail("max_neighbours: must be >= 1");

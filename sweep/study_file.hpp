@@ -9,6 +9,8 @@
 //   extra_starts = ["guess"]        # round 1 starts besides the planned neighbour (default none):
 //                                   # guess, bank_low, bank_high, reversal_early, reversal_late
 //   polish_passes = 8               # rounds of re-solving from neighbours' solutions (0 = off)
+//   polish_optima = 1               # polish from this many of each neighbour's lowest distinct optima
+//   seed_limit_path = false         # a seed over the case's heat-load limit is tightened to it stepwise
 //   plan_width = 2                  # the pool the seeds are planned for (wider: shorter
 //                                   # warm-start chains, for a cluster; sweep/study_shards.hpp)
 //   seed_perturbation = 0.0         # relative perturbation of every seed (a robustness check)
@@ -113,6 +115,22 @@ struct SearchPolicy {
   /// policy before issue 34); read from the top study file only.
   bool guess_start = true;
   int polish_passes = 8;
+  /// A polishing round starts each case from this many of each neighbour's
+  /// lowest distinct optima (its solution, then the optima of its other
+  /// converged attempts, distinct to 1e-6 relative), each at most once; 1 =
+  /// its solution only (the policy before). Measured on
+  /// studies/thesis_adaptive.toml with linear_solver = "cavopt" (2 workers,
+  /// one run after the other): 3 took 384 attempts and 437 s against 137
+  /// and 279 s, and moved Q_max = 1900 from 0.5 % above docs/results.md's J
+  /// to 0.38 % below, 1300-1400 below it, 1600-1700 still 0.10-0.28 % above.
+  /// Not yet a default: every default change moves the heat-limited cases
+  /// to other fixed points (issue 34), and the study has not been rerun
+  /// with MUMPS and 3.
+  int polish_optima = 1;
+  /// Every seeded start whose seed's heat load is over its case's limit
+  /// goes by the seed limit path (core/limit_path.hpp,
+  /// LimitPath::Options::from_seeds, where it is measured). Off by default.
+  bool seed_limit_path = false;
   /// The seeds are planned for a pool this wide, whatever runs them (so
   /// they depend on the study file alone). A wider plan has shorter
   /// warm-start chains and more cold starts: what a cluster needs

@@ -17,12 +17,14 @@ bool Sweep::NextRound() {
   for (int64_t id : order_) version[id] = writer_.SolutionVersion(id, as_of);
   const AttemptIndex attempts = IndexAttempts(reader_);
   std::vector<Task> tasks;
+  const int optima_per_neighbour = study_.search.polish_optima;
   for (int64_t id : order_) {
     if (!jobs_.at(id).polishable) continue;
     for (int64_t n : neighbours_[id]) {
       const std::optional<int> v = version[n];
-      if (!v || TriedFrom(attempts, id, n, *v)) continue;
-      tasks.push_back({id, as_of + 1, kPolish, n, *v, true});
+      if (!v) continue;
+      for (int a : DistinctOptima(attempts, n, *v, as_of, optima_per_neighbour))
+        if (!TriedFrom(attempts, id, n, a)) tasks.push_back({id, as_of + 1, kPolish, n, a, true});
     }
   }
   if (tasks.empty()) return false;

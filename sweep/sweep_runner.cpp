@@ -122,6 +122,7 @@ void Sweep::Launch(Task t) {
       argv.push_back("--seed-perturbation");
       argv.push_back(Fmt("%.17g", study_.search.seed_perturbation));
     }
+    if (study_.search.seed_limit_path) argv.push_back("--seed-limit-path");
     if (study_.search.watchdog_factor > 0) {
       argv.push_back("--watchdog-factor");
       argv.push_back(Fmt("%.17g", study_.search.watchdog_factor));

@@ -22,6 +22,9 @@ struct WorkerJob {
   std::string start;
   /// Relative perturbation of the seed's primal point (study seed_perturbation).
   double seed_perturbation = 0.0;
+  /// A seed over the case's heat-load limit is tightened to it along the
+  /// limit path (study seed_limit_path; core/limit_path.hpp).
+  bool seed_limit_path = false;
   /// A polishing start's watchdog (study watchdog_factor): its budget is this
   /// many times the iterations of the job's first attempt (0 = none), and at
   /// least the floor.

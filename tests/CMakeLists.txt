@@ -75,6 +75,7 @@ cavopt_test(sweep_tests
   sweep/trend_check_test.cpp
   sweep/case_source_test.cpp
   sweep/first_solve_test.cpp
+  sweep/polish_history_test.cpp
   sweep/slurm_submit_test.cpp
 )
 target_link_libraries(sweep_tests PRIVATE cavopt_sweep)

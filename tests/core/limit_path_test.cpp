@@ -1,7 +1,8 @@
 // The limit path (issue 34): a heat-limited case solved alone from the
 // program's guess converges where the direct solve was reported infeasible,
 // and a limit no trajectory can meet ends infeasible with the last limit the
-// path reached in its message.
+// path reached in its message. With from_seeds, a seed over the case's
+// limit is tightened to it from its own heat load.
 #include "core/limit_path.hpp"
 
 #include <gtest/gtest.h>
@@ -63,6 +64,69 @@ TEST(LimitPath, ALimitNoTrajectoryMeetsEndsInfeasibleNamingTheLastFeasibleLimit)
   EXPECT_NE(r.summary.message.find("the last feasible limit on the path is"), std::string::npos)
       << r.summary.message;
   EXPECT_EQ(r.stages.back().stage, "limit");
+}
+
+// The limits of a result's "limit" stages, in order (none for the unlimited
+// step).
+std::vector<double> PathLimits(const CaseResult& r) {
+  std::vector<double> limits;
+  for (const StageRecord& s : r.stages)
+    if (s.stage == "limit" && s.heat_load_max) limits.push_back(*s.heat_load_max);
+  return limits;
+}
+
+CaseSolver::Options FromSeeds() {
+  CaseSolver::Options o;
+  o.limit_path.from_seeds = true;
+  return o;
+}
+
+TEST(LimitPath, ASeedOverTheCasesLimitIsTightenedFromItsOwnHeatLoad) {
+  const CaseResult loose = SolveCase(CaseSolver::Options{}, HeatLimited(1700), 30);
+  ASSERT_TRUE(loose.Converged()) << loose.Report();
+  ASSERT_GT(loose.metrics.heat_load_mj_m2, 1400.0);
+  const CaseSeed seed = loose.AsSeed(HeatLimited(1700));
+  const CavParameters p = HeatLimited(1400);
+
+  const CaseResult r = SolveCase(FromSeeds(), p, 30, &seed);
+  ASSERT_TRUE(r.Converged()) << r.Report();
+  ExpectFeasible(p, r, /*max_violation=*/1e-5);
+  EXPECT_LE(r.metrics.heat_load_mj_m2, 1400.0 + 0.01);
+  EXPECT_NEAR(r.metrics.heat_load_mj_m2, 1400.0, 0.01);  // the limit binds
+  // No unlimited step and no solve at the case's limit first: the first
+  // limit one step below the seed's load, each later one at most one step
+  // below the last, the last the case's, then the solve at its tolerance.
+  const std::vector<double> limits = PathLimits(r);
+  ASSERT_GE(limits.size(), 2u) << r.Report();
+  const double ratio = LimitPath::Options{}.step_ratio;
+  EXPECT_EQ(r.stages.front().stage, "limit");
+  for (const StageRecord& s : r.stages)
+    if (s.stage == "limit") {
+      EXPECT_TRUE(s.heat_load_max.has_value());
+    }
+  EXPECT_NEAR(limits.front(), loose.metrics.heat_load_mj_m2 * 1e6 * ratio, 1e3);
+  for (size_t i = 1; i < limits.size(); ++i) {
+    EXPECT_LT(limits[i], limits[i - 1]);
+    EXPECT_GE(limits[i], limits[i - 1] * ratio * (1 - 1e-12));
+  }
+  EXPECT_DOUBLE_EQ(limits.back(), 1400e6);
+  EXPECT_EQ(r.stages.back().stage, "pass");
+
+  // Off (the default), the seed goes straight to the case's limit.
+  const CaseResult direct = SolveCase(CaseSolver::Options{}, p, 30, &seed);
+  ASSERT_TRUE(direct.Converged()) << direct.Report();
+  EXPECT_TRUE(PathLimits(direct).empty()) << direct.Report();
+  EXPECT_EQ(direct.stages.size(), 1u) << direct.Report();
+}
+
+TEST(LimitPath, ASeedWithinTheCasesLimitTakesNoPath) {
+  const CaseResult tight = SolveCase(CaseSolver::Options{}, HeatLimited(1400), 30);
+  ASSERT_TRUE(tight.Converged()) << tight.Report();
+  const CaseSeed seed = tight.AsSeed(HeatLimited(1400));
+  const CaseResult r = SolveCase(FromSeeds(), HeatLimited(1700), 30, &seed);
+  ASSERT_TRUE(r.Converged()) << r.Report();
+  EXPECT_TRUE(PathLimits(r).empty()) << r.Report();
+  EXPECT_EQ(r.stages.size(), 1u) << r.Report();
 }
 
 TEST(LimitPath, OptionsCheckThemselves) {

@@ -321,6 +321,59 @@ TEST_F(SearchPolicyRun, EveryAttemptIsKeptAndTheSolutionIsTheBest) {
 // lands on J ~ 8.1e-3; the program's own guess finds ~7.2e-3. (Measured on
 // the project's machine; a machine where both starts agree makes this test
 // fail, and then the pair no longer shows what it is here to show.)
+// polish_optima = 3: polishing starts also from a neighbour's optima other
+// than its solution (attempts not kept), each optimum of a neighbour once,
+// and only from converged attempts of rounds already ended.
+TEST(SearchPolicy, PolishingFromThreeOptimaUsesANeighboursOtherOptimaEachOnce) {
+  const std::string db =
+      RunInto(Load(Study("polish_optima = 3\npolish_passes = 3\nguess_start = true\n")), 2, "optima");
+  const ResultsReader r(db);
+  Statement q = r.db().Prepare(
+      "SELECT count(*), sum(sv.kept = 0), sum(sv.converged = 1 AND sv.round < a.round),"
+      " sum(EXISTS (SELECT 1 FROM attempt b JOIN attempt sw"
+      "   ON sw.job_id = b.seed_job_id AND sw.attempt = b.seed_attempt"
+      "   WHERE b.job_id = a.job_id AND b.attempt < a.attempt AND b.seed_job_id = a.seed_job_id"
+      "   AND abs(sw.cost_J - sv.cost_J) <= 1e-6 * sv.cost_J))"
+      " FROM attempt a JOIN attempt sv ON sv.job_id = a.seed_job_id AND sv.attempt = a.seed_attempt"
+      " WHERE a.start = 'polish'");
+  ASSERT_TRUE(q.Step());
+  const int64_t polishing = q.Int(0);
+  EXPECT_GE(polishing, 6);
+  EXPECT_GE(q.Int(1), 1);  // from an optimum that was not its neighbour's solution
+  EXPECT_EQ(q.Int(2), polishing);  // every seed converged, in an earlier round
+  EXPECT_EQ(q.Int(3), 0);  // no optimum of a neighbour twice
+  // Each case's solution is still its best converged attempt.
+  Statement best = r.db().Prepare(
+      "SELECT count(*), sum(abs(best_J - solution_J) <= 1e-12 * solution_J) FROM case_optima");
+  ASSERT_TRUE(best.Step());
+  EXPECT_EQ(best.Int(0), 6);
+  EXPECT_EQ(best.Int(1), 6);
+}
+
+// seed_limit_path = true reaches the workers: the 1400 MJ/m^2 case, seeded
+// from the 1700 one, is solved along the limit path (its stages name the
+// limits), and without the key it is not.
+TEST(SearchPolicy, TheSeedLimitPathKeyReachesTheWorkers) {
+  auto stages_at_1400 = [](const std::string& policy, const std::string& name) {
+    const std::string text = "[study]\nname = \"q\"\nguess_start = false\npolish_passes = 0\n" +
+                             policy + "\n[base]\nnodes = 30\nk3 = 0.1\n[[sweep]]\nkind = \"grid\"\n" +
+                             "heat_load_max_mj_m2 = [1700, 1400]\n";
+    const ResultsReader r(RunInto(Load(text), 1, name));
+    Statement q = r.db().Prepare(
+        "SELECT s.stages_json, j.seed_job_id IS NOT NULL, s.heat_load_mj_m2 FROM solution s"
+        " JOIN job j USING (job_id) WHERE j.heat_load_max_mj_m2 = 1400 AND s.converged = 1");
+    EXPECT_TRUE(q.Step());
+    EXPECT_EQ(q.Int(1), 1);  // seeded from the 1700 case
+    EXPECT_LE(q.Double(2), 1400.0 + 0.01);
+    return q.Text(0);
+  };
+  const std::string with = stages_at_1400("seed_limit_path = true", "seedpath");
+  EXPECT_NE(with.find("\"limit\""), std::string::npos) << with;
+  EXPECT_NE(with.find("heat_load_max_mj_m2"), std::string::npos) << with;
+  const std::string without = stages_at_1400("", "noseedpath");
+  EXPECT_EQ(without.find("\"limit\""), std::string::npos) << without;
+}
+
 TEST(SearchPolicy, MultiStartFindsTheBetterOfTwoLocalOptima) {
   const std::string lists = "[11.97, 23.94]";
   const auto single =

@@ -174,6 +174,8 @@ TEST(StudyFile, SearchPolicyKeysAreReadAndChecked) {
   EXPECT_EQ(s.search.seed_perturbation, 0.0);
   EXPECT_EQ(s.search.plan_width, 2);
   EXPECT_TRUE(s.search.guess_start);  // issue 34
+  EXPECT_EQ(s.search.polish_optima, 1);
+  EXPECT_FALSE(s.search.seed_limit_path);
   std::string why;
   EXPECT_TRUE(s.search.IsValid(&why)) << why;
   EXPECT_FALSE(Parse("[study]\nname = \"p\"\nguess_start = false\n").search.guess_start);
@@ -200,6 +202,20 @@ TEST(StudyFile, SearchPolicyKeysAreReadAndChecked) {
   EXPECT_EQ(e[0].key, "study.guess_start");
   EXPECT_EQ(e[0].line, 3);
   EXPECT_NE(e[0].message.find("true or false"), std::string::npos) << e[0].message;
+  s = Parse("[study]\nname = \"p\"\npolish_optima = 3\nseed_limit_path = true\n");
+  EXPECT_EQ(s.search.polish_optima, 3);
+  EXPECT_TRUE(s.search.seed_limit_path);
+  e = Errors("[study]\nname = \"p\"\npolish_optima = 0\nseed_limit_path = 1\n");
+  ASSERT_EQ(e.size(), 2u);
+  EXPECT_EQ(e[0].key, "study.polish_optima");
+  EXPECT_EQ(e[0].line, 3);
+  EXPECT_NE(e[0].message.find("[1, 10]"), std::string::npos) << e[0].message;
+  EXPECT_EQ(e[1].key, "study.seed_limit_path");
+  EXPECT_EQ(e[1].line, 4);
+  SearchPolicy wide;
+  wide.polish_optima = 11;
+  EXPECT_FALSE(wide.IsValid(&why));
+  EXPECT_EQ(why.rfind("polish_optima", 0), 0u) << why;
   e = Errors("[study]\nname = \"p\"\nplan_width = 0\n");
   ASSERT_EQ(e.size(), 1u);
   EXPECT_EQ(e[0].key, "study.plan_width");
