@@ -41,7 +41,7 @@ struct LimitPath {
     /// neighbour with a looser limit) tightens the limit from the seed's
     /// load to the case's in the same steps, each warm from the last,
     /// instead of one solve at the case's limit. Off by default: measured
-    /// on studies/thesis_adaptive.toml (every seeded start of a study, the
+    /// on the adaptive thesis study (every seeded start of a study, the
     /// study key `seed_limit_path`), it lowered Q_max = 1100-1400 by 0.001-
     /// 0.114 % and raised 1600-1900 by 0.015-0.31 % with MUMPS (raised
     /// 0.5-0.9 % with ours); the search is greedy, and which fixed point it
