@@ -107,8 +107,8 @@ bool TakesLimitPath(const CaseSolver::Options& options, const CavParameters& par
 bool LimitPathStage(const CaseSolver::Options& options, const CavParameters& params,
                     CaseStart* start, CaseResult* result);
 /// Whether a seeded start of a heat-limited case goes by the seed limit path
-/// (LimitPath::Options::from_seeds): the seed's heat load is over the
-/// case's limit.
+/// (LimitPath::Options::from_seeds); the stage takes no step when the
+/// seed's heat load is within the case's limit.
 bool TakesSeedLimitPath(const CaseSolver::Options& options, const CavParameters& params,
                         const CaseSeed* seed);
 /// Seed limit-path stage: when the seed's solution in *start exceeds params'

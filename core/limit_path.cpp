@@ -126,14 +126,15 @@ bool LimitPathStage(const CaseSolver::Options& options, const CavParameters& par
 
 bool TakesSeedLimitPath(const CaseSolver::Options& options, const CavParameters& params,
                         const CaseSeed* seed) {
-  if (!seed || !options.limit_path.from_seeds || !params.heat_load_max) return false;
-  const std::unique_ptr<Transcription> on = CavProblem(seed->params).Transcribe(seed->mesh);
-  if (seed->point.x.size() != on->NumVariables()) return false;  // the seed stage reports it
-  return HeatLoadOf(*on, seed->point.x) > *params.heat_load_max;
+  // Whether the seed is over the limit is decided by the stage, which has
+  // the seed's transcription at hand.
+  return seed && options.limit_path.from_seeds && params.heat_load_max.has_value();
 }
 
 bool SeedLimitPathStage(const CaseSolver::Options& options, const CavParameters& params,
                         CaseStart* start, CaseResult* r) {
+  // A seed of the wrong size is left to the refine stage to report.
+  if (start->point.x.size() != start->from->NumVariables()) return true;
   const double reached = HeatLoadOf(*start->from, start->point.x);
   if (!(reached > *params.heat_load_max)) return true;  // the seed is feasible here
   const Mesh mesh = start->target;
