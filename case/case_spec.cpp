@@ -529,6 +529,16 @@ std::string CaseSpec::PlanHash() const {
   return plan.Hash();
 }
 
+std::string CaseSpec::ProblemHash() const {
+  const CaseSpec defaults;
+  CaseSpec problem = *this;
+  const auto& t = CaseParameterTable();
+  for (size_t i = 0; i < t.size(); ++i)
+    if (t[i].role == ParamRole::kMesh || t[i].role == ParamRole::kSolver)
+      problem.values_[i] = defaults.values_[i];
+  return problem.Hash();
+}
+
 std::string CaseSpec::Label() const {
   const CaseSpec d;
   std::string s;

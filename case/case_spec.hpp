@@ -135,6 +135,11 @@ class CaseSpec {
   /// that shape only the flight (dispersions, V_f window, cycle, step,
   /// budget, retries) at their defaults. Equal PlanHash, equal plan.
   std::string PlanHash() const;
+  /// The identity of the problem a case poses, whatever it is solved on or
+  /// with: Hash() with every mesh and solver key (ParamRole kMesh, kSolver)
+  /// at its default. Equal ProblemHash, the same optimal control problem
+  /// (issue 34: a solution on one mesh is a start on another).
+  std::string ProblemHash() const;
   /// One-line description of the parameters that differ from the defaults.
   std::string Label() const;
 

@@ -90,6 +90,16 @@ int Plan(const PlanArgs& a) {
                     : std::string())
             << (policy.seed_limit_path ? "; seeds over a case's heat-load limit by the limit path" : "")
             << "\n";
+  // The imported starts (sweep/imported_starts.hpp): which databases, found or not.
+  int adaptive = 0;
+  for (const StudyCase& c : s.DistinctCases()) adaptive += c.spec.Text("mesh") == "adaptive";
+  std::string imports = s.seeding == SeedingMode::kCold || adaptive == 0
+                            ? ""
+                            : "adaptive cases from other meshes in the run's database";
+  for (const std::string& f : policy.seeds_from)
+    imports += (imports.empty() ? "" : "; ") + std::string("every case from ") + f +
+               (std::filesystem::exists(f) ? "" : " (missing: skipped)");
+  std::cout << "imported starts: " << (imports.empty() ? "none" : imports) << "\n";
   const std::map<int64_t, ShardPlace> place = AssignShards(sp.jobs, a.shards);
   std::cout << "  #  seed            worker  est. start  est. end  " << (a.shards ? "shard  wave  " : "")
             << "case\n";

@@ -311,6 +311,9 @@ void ShardMerge::MergeAttempts() {
     number[{a.sjob, a.sattempt}] = next[job]++;
     fresh.push_back(&a);
   }
+  // The imported solutions the attempts name (keyed by their source's uid,
+  // the same in every shard).
+  db_.Exec("INSERT OR IGNORE INTO main.imported_point SELECT * FROM s.imported_point");
   for (const Att* a : fresh) {
     const int64_t job = Job(a->sjob);
     const int n = number.at({a->sjob, a->sattempt});

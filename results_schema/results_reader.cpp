@@ -204,6 +204,17 @@ StartPoint PointOfRow(Statement& s) {
   return p;
 }
 
+// The mesh of a stored point from its JSON columns (at `col`: breaks,
+// degrees, zero mode), naming where it is in an error.
+Mesh MeshOfRow(const Database& db, Statement& s, int col, const std::string& where) {
+  try {
+    return Mesh(nlohmann::json::parse(s.Text(col)).get<std::vector<double>>(),
+                nlohmann::json::parse(s.Text(col + 1)).get<std::vector<int>>(), s.Int(col + 2) != 0);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(db.path() + ": " + where + ": stored point's mesh: " + e.what());
+  }
+}
+
 // A stored point is read only as a point of the transcription it was written
 // by (schema v9): by default the LGL transcription of the CAV, layout 1, the
 // one this program builds for a stored case.
@@ -258,14 +269,9 @@ std::optional<ResultsReader::StoredPoint> ResultsReader::AttemptPoint(int64_t jo
   if (!s.Step()) return std::nullopt;
   CheckPointLayout(db_, s, 7, job_id, " attempt " + std::to_string(attempt));
   StartPoint p = PointOfRow(s);
-  try {
-    return StoredPoint{std::move(p), Mesh(nlohmann::json::parse(s.Text(4)).get<std::vector<double>>(),
-                                          nlohmann::json::parse(s.Text(5)).get<std::vector<int>>(),
-                                          s.Int(6) != 0)};
-  } catch (const std::exception& e) {
-    throw std::runtime_error(db_.path() + ": job " + std::to_string(job_id) + " attempt " +
-                             std::to_string(attempt) + ": stored point's mesh: " + e.what());
-  }
+  return StoredPoint{std::move(p), MeshOfRow(db_, s, 4,
+                                             "job " + std::to_string(job_id) + " attempt " +
+                                                 std::to_string(attempt))};
 }
 
 namespace {
@@ -289,12 +295,13 @@ AttemptRecord ReadAttempt(Statement& s) {
   a.fallbacks = static_cast<int>(s.Int(15));
   a.fallback_reason = s.IsNull(16) ? "" : s.Text(16);
   a.watchdog_reason = s.IsNull(17) ? "" : s.Text(17);
+  a.seed_import = s.IsNull(18) ? "" : s.Text(18);
   return a;
 }
 constexpr const char* kAttemptColumns =
     "SELECT job_id, attempt, study_id, round, start, seed_job_id, seed_attempt, outcome, cost_J,"
     " coalesce(converged, outcome = 'converged'), kept, iterations, reason, linear_solver,"
-    " factorizations, fallbacks, fallback_reason, watchdog_reason FROM attempt";
+    " factorizations, fallbacks, fallback_reason, watchdog_reason, seed_import FROM attempt";
 }  // namespace
 
 std::vector<AttemptRecord> ResultsReader::Attempts(std::optional<int64_t> job_id) const {
@@ -311,6 +318,62 @@ std::optional<AttemptRecord> ResultsReader::Attempt(int64_t job_id, int attempt)
   s.Bind(1, job_id).Bind(2, int64_t{attempt});
   if (!s.Step()) return std::nullopt;
   return ReadAttempt(s);
+}
+
+std::optional<ImportedPoint> ResultsReader::SolutionAsImport(int64_t job_id) const {
+  Statement s = db_.Prepare(
+      "SELECT p.x, p.lambda, p.z_lower, p.z_upper, p.breaks_json, p.degrees_json, p.zero_mode,"
+      " p.scheme, p.layout, a.attempt, a.uid, a.cost_J, a.tf_s"
+      " FROM attempt a JOIN attempt_point p USING (job_id, attempt) JOIN solution s USING (job_id)"
+      " WHERE a.job_id = ? AND a.kept = 1 AND s.converged = 1 AND a.cost_J IS NOT NULL"
+      " ORDER BY a.cost_J, a.attempt LIMIT 1");
+  s.Bind(1, job_id);
+  if (!s.Step()) return std::nullopt;
+  const std::string which = " attempt " + std::to_string(s.Int(9));
+  CheckPointLayout(db_, s, 7, job_id, which);
+  ImportedPoint p;
+  p.point = PointOfRow(s);
+  p.mesh = MeshOfRow(db_, s, 4, "job " + std::to_string(job_id) + which);
+  p.source_job_id = job_id;
+  p.source_attempt = static_cast<int>(s.Int(9));
+  p.uid = s.Text(10);
+  p.cost_J = s.Double(11);
+  p.tf_s = s.OptionalDouble(12);
+  p.source_file = std::filesystem::absolute(db_.path()).lexically_normal().string();
+  const JobRecord job = Job(job_id);
+  p.source_case_hash = job.case_hash;
+  p.spec = job.spec;
+  return p;
+}
+
+std::optional<ImportedPoint> ResultsReader::Imported(const std::string& uid) const {
+  Statement s = db_.Prepare(
+      "SELECT x, lambda, z_lower, z_upper, breaks_json, degrees_json, zero_mode, scheme, layout,"
+      " source_file, source_job_id, source_attempt, source_case_hash, problem_hash, spec_json,"
+      " cost_J, tf_s FROM imported_point WHERE uid = ?");
+  s.Bind(1, uid);
+  if (!s.Step()) return std::nullopt;
+  const std::string where = "imported solution " + uid;
+  const std::string scheme = s.Text(7);
+  if (scheme != ToString(CollocationScheme::kLgl) || s.Int(8) != CavTranscription::kLayoutVersion)
+    throw std::runtime_error(db_.path() + ": " + where + " is a " + scheme + " point of layout " +
+                             std::to_string(s.Int(8)) + "; this cavopt reads lgl points of layout " +
+                             std::to_string(CavTranscription::kLayoutVersion));
+  ImportedPoint p;
+  p.uid = uid;
+  p.point = PointOfRow(s);
+  p.mesh = MeshOfRow(db_, s, 4, where);
+  p.source_file = s.Text(9);
+  p.source_job_id = s.Int(10);
+  p.source_attempt = static_cast<int>(s.Int(11));
+  p.source_case_hash = s.Text(12);
+  p.problem_hash = s.Text(13);
+  std::string why;
+  if (!CaseSpec::FromJson(nlohmann::json::parse(s.Text(14)), &p.spec, &why))
+    throw std::runtime_error(db_.path() + ": " + where + ": its case: " + why);
+  p.cost_J = s.Double(15);
+  p.tf_s = s.OptionalDouble(16);
+  return p;
 }
 
 }  // namespace cavopt

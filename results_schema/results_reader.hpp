@@ -15,6 +15,7 @@
 #include "core/ipopt_solver.hpp"
 #include "core/mesh.hpp"
 #include "core/trajectory.hpp"
+#include "results_schema/imported_point.hpp"
 #include "results_schema/job_state.hpp"
 #include "results_schema/sqlite_db.hpp"
 
@@ -50,7 +51,9 @@ struct AttemptRecord {
   std::optional<int> factorizations;
   int fallbacks = 0;
   std::string fallback_reason, watchdog_reason;  // "" = none
+  std::string seed_import;  // the imported solution it started from (schema v11; "" = none)
 };
+
 
 /// Which jobs an export or query covers; the criteria are ANDed.
 struct JobSelector {
@@ -103,6 +106,14 @@ class ResultsReader {
   /// The attempts of one job, or of every job (job_id none), by job and number.
   std::vector<AttemptRecord> Attempts(std::optional<int64_t> job_id = std::nullopt) const;
   std::optional<AttemptRecord> Attempt(int64_t job_id, int attempt) const;
+
+  /// The job's current solution as a start for the same problem elsewhere:
+  /// its kept attempt of lowest J with a stored point (none: no converged
+  /// solution, or one stored before schema v6 without its point), with that
+  /// attempt's uid and this file as its origin; problem_hash is left empty.
+  std::optional<ImportedPoint> SolutionAsImport(int64_t job_id) const;
+  /// An imported solution (imported_point), point and mesh included.
+  std::optional<ImportedPoint> Imported(const std::string& uid) const;
 
   Database& db() const { return db_; }
 

@@ -6,6 +6,7 @@
 
 #include "case/result_records.hpp"
 #include "case/sha256.hpp"
+#include "core/cav_transcription.hpp"
 #include "core/derived_outputs.hpp"
 #include "results_schema/record_io.hpp"
 #include "results_schema/schema_migrations.hpp"
@@ -310,14 +311,17 @@ int ResultsWriter::BeginAttempt(int64_t job_id, const AttemptStart& a, const std
   q.Reset();
   Statement s = db_.Prepare(
       "INSERT INTO attempt (job_id, attempt, seed_job_id, started_at, ipopt_log, seed_attempt,"
-      " study_id, round, start, uid) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, lower(hex(randomblob(16))))");
+      " study_id, round, start, seed_import, uid)"
+      " VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, lower(hex(randomblob(16))))");
   s.Bind(1, job_id).Bind(2, n);
   if (seed) s.Bind(3, *seed); else s.BindNull(3);
   s.Bind(4, UtcNow()).Bind(5, ipopt_log);
   if (a.seed_attempt) s.Bind(6, int64_t{*a.seed_attempt}); else s.BindNull(6);
   if (a.study_id) s.Bind(7, *a.study_id); else s.BindNull(7);
   if (a.round) s.Bind(8, int64_t{*a.round}); else s.BindNull(8);
-  s.Bind(9, !a.start.empty() ? a.start : seed ? std::string("neighbour") : std::string("guess")).Run();
+  s.Bind(9, !a.start.empty() ? a.start : seed ? std::string("neighbour") : std::string("guess"));
+  if (!a.seed_import.empty()) s.Bind(10, a.seed_import); else s.BindNull(10);
+  s.Run();
   t.Commit();
   return n;
 }
@@ -450,6 +454,23 @@ void ResultsWriter::EndRun(int64_t run_id, const std::string& outcome, int done,
   db_.Prepare("UPDATE run SET finished_at = ?, outcome = ?, jobs_done = ?, jobs_failed = ?"
               " WHERE run_id = ?")
       .Bind(1, UtcNow()).Bind(2, outcome).Bind(3, done).Bind(4, failed).Bind(5, run_id).Run();
+}
+
+void ResultsWriter::Import(const ImportedPoint& p) {
+  Statement s = db_.Prepare(
+      "INSERT OR IGNORE INTO imported_point (uid, source_file, source_job_id, source_attempt,"
+      " source_case_hash, problem_hash, spec_json, cost_J, tf_s, x, lambda, z_lower, z_upper,"
+      " breaks_json, degrees_json, zero_mode, scheme, layout, imported_at)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  s.Bind(1, p.uid).Bind(2, p.source_file).Bind(3, p.source_job_id).Bind(4, int64_t{p.source_attempt})
+      .Bind(5, p.source_case_hash).Bind(6, p.problem_hash).Bind(7, p.spec.ToJson().dump())
+      .Bind(8, p.cost_J);
+  if (p.tf_s) s.Bind(9, *p.tf_s); else s.BindNull(9);
+  s.BindBlob(10, ToVector(p.point.x)).BindBlob(11, ToVector(p.point.lambda))
+      .BindBlob(12, ToVector(p.point.z_lo)).BindBlob(13, ToVector(p.point.z_up))
+      .Bind(14, nlohmann::json(p.mesh.breaks()).dump()).Bind(15, nlohmann::json(p.mesh.degrees()).dump())
+      .Bind(16, int64_t{p.mesh.zero_mode()}).Bind(17, std::string(ToString(CollocationScheme::kLgl)))
+      .Bind(18, int64_t{CavTranscription::kLayoutVersion}).Bind(19, UtcNow()).Run();
 }
 
 }  // namespace cavopt

@@ -22,6 +22,7 @@
 #include "case/case_spec.hpp"
 #include "core/case_solver.hpp"
 #include "core/derived_outputs.hpp"
+#include "results_schema/imported_point.hpp"
 #include "results_schema/job_state.hpp"
 #include "results_schema/sqlite_db.hpp"
 
@@ -41,6 +42,7 @@ struct AttemptStart {
   std::optional<int64_t> study_id;
   std::optional<int> round;
   std::string start;  // empty: "neighbour" or "guess", as the seed says
+  std::string seed_import;  // an imported solution's uid (start "imported")
 };
 
 /// How a job that ran ends: done (no reason) or failed, and the attempt
@@ -120,6 +122,8 @@ class ResultsWriter {
   /// converged attempt, or 0). None: no converged solution (by then).
   std::optional<int> SolutionVersion(int64_t job_id, std::optional<int> as_of_round = std::nullopt);
   void SetOptimumCheck(int64_t job_id, OptimumCheck check);
+  /// Copies a solution into imported_point, once (by its uid).
+  void Import(const ImportedPoint& point);
 
   /// `run` rows: one per `cavopt run`; `shard` = (index, count), 1-based,
   /// for a run of one shard of a study.

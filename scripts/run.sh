@@ -2,7 +2,8 @@
 # The main job: install, build, then run every design study of the thesis
 # (studies/thesis.toml: 31 cases at up to 100 nodes, ~5 minutes on 2 cores
 # with neighbour polishing) and the same studies on adaptive meshes
-# (studies/thesis_adaptive.toml), each into its own database, and write
+# (studies/thesis_adaptive.toml, whose cases also start from the optima the
+# first study stored: seeds_from), each into its own database, and write
 # their CSVs, figures, tables, status (with the trend checks) and HTML
 # report (cavopt report); then check
 # that docs/results.md's tables agree with this run (exit 4 if not) and

@@ -10,6 +10,7 @@ add_library(cavopt_sweep
   worker_job.cpp
   start_kind.cpp
   first_solve.cpp
+  imported_starts.cpp
   case_source.cpp
   polish_history.cpp
   sweep_runner.cpp

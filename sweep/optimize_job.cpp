@@ -83,11 +83,23 @@ class OptimizeJobKind final : public JobKind {
       // A seed on another mesh is interpolated onto this case's (continuation.hpp).
       seed = CaseSeed{s.spec.Parameters(), *mesh, std::move(*point)};
     }
+    bool on_seed_mesh = w.start == "polish";
+    if (!w.seed_import.empty()) {  // a solution of the same problem, imported (sweep/imported_starts.hpp)
+      const ResultsReader reader(w.db_path, w.busy_timeout_s);
+      std::optional<ImportedPoint> p = reader.Imported(w.seed_import);
+      if (!p) throw std::runtime_error("imported solution " + w.seed_import + " is not in the database");
+      if (w.seed_perturbation > 0) PerturbSeed(w.seed_perturbation, &p->point.x);
+      // An adaptive solution is refined from its own mesh, as a polishing
+      // start is; the global segment's is interpolated onto the case's
+      // starting mesh (refining a 100-node segment costs ~95 ms an iteration).
+      on_seed_mesh = p->spec.Text("mesh") == "adaptive";
+      seed = CaseSeed{p->spec.Parameters(), p->mesh, std::move(p->point)};
+    }
     CaseSolver::Options options = spec.SolverOptions();
     // A polishing start refines from the neighbour's mesh, where its
     // solution lives; interpolated onto the coarse starting mesh it would
     // first be re-solved there, and land elsewhere.
-    options.start_on_seed_mesh = w.start == "polish";
+    options.start_on_seed_mesh = on_seed_mesh;
     options.watchdog_iterations = watchdog;
     // The limit path (core/limit_path.hpp) only for a case's planned start:
     // a case planned cold (a study of only tight limits) needs it, while an
@@ -99,7 +111,7 @@ class OptimizeJobKind final : public JobKind {
     const bool planned = w.start.empty() || w.start == "planned";
     if (!planned) options.limit_path.enabled = false;
     options.limit_path.from_seeds = w.seed_limit_path;
-    if (!seed && !planned && !ApplyGuessVariant(w.start, &options.guess))
+    if (!seed && !planned && w.start != "imported" && !ApplyGuessVariant(w.start, &options.guess))
       throw std::runtime_error("unknown start \"" + w.start + "\"");
     options.ipopt.output_file = w.ipopt_log;
     if (!w.ipopt_log.empty()) std::ofstream(w.ipopt_log, std::ios::trunc);  // each Ipopt call appends

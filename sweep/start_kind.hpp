@@ -1,6 +1,6 @@
 // The kinds of start of a job (issue 13), one spelling each: the run loop
 // works with the enum, the `attempt` table stores the text (unchanged:
-// "planned", "guess", a guess variant's name, "polish").
+// "planned", "guess", a guess variant's name, "polish", "imported").
 #pragma once
 
 #include <optional>
@@ -14,6 +14,7 @@ enum class StartKind {
   kGuess,    // round 1: cold from the program's guess (also the fallback of a failed warm start)
   kVariant,  // round 1: cold from a variant of the guess (core/initial_guess.hpp)
   kPolish,   // rounds 2...: from a neighbour's solution, named exactly
+  kImported, // round 1: from an imported solution of the same problem (attempt.seed_import)
 };
 
 /// A start: its kind and, for kVariant, the variant's name.

@@ -531,6 +531,31 @@ void ParseExtraStarts(const Context& cx, const toml::value& x, SearchPolicy* sea
   }
 }
 
+// [study] seeds_from = [ "db", ... ]: databases, relative to the study's
+// folder, each kept once.
+void ParseSeedsFrom(const Context& cx, const toml::value& x, SearchPolicy* search) {
+  search->seeds_from.clear();
+  if (!x.is_array()) {
+    cx.Error(x, "study.seeds_from", "must be a list of database files");
+    return;
+  }
+  for (const toml::value& f : x.as_array()) {
+    const std::string name = f.is_string() ? std::string(f.as_string()) : std::string();
+    if (name.empty()) {
+      cx.Error(f, "study.seeds_from", "must be a list of database file names");
+      continue;
+    }
+    const std::filesystem::path named(name);
+    const std::string path =
+        std::filesystem::absolute(named.is_absolute() ? named
+                                                      : std::filesystem::path(cx.file).parent_path() / named)
+            .lexically_normal()
+            .string();
+    if (std::find(search->seeds_from.begin(), search->seeds_from.end(), path) == search->seeds_from.end())
+      search->seeds_from.push_back(path);
+  }
+}
+
 // The [study] table into *s, its includes into *includes; each bad key is
 // reported and left at its default.
 void ParseStudyTable(const Context& cx, const toml::value& v, StudyDefinition* s,
@@ -546,6 +571,8 @@ void ParseStudyTable(const Context& cx, const toml::value& v, StudyDefinition* s
       ParseStudyString(cx, k, *x, s);
     } else if (k == "extra_starts") {
       ParseExtraStarts(cx, *x, &s->search);
+    } else if (k == "seeds_from") {
+      ParseSeedsFrom(cx, *x, &s->search);
     } else if (k == "guess_start") {
       if (!x->is_boolean()) {
         cx.Error(*x, "study.guess_start", "must be true or false");
@@ -588,7 +615,8 @@ void ParseStudyTable(const Context& cx, const toml::value& v, StudyDefinition* s
     } else {
       cx.Error(*x, "study." + k,
                "unknown key (name, description, seeding, extra_starts, guess_start, polish_passes,"
-               " polish_optima, seed_limit_path, plan_width, seed_perturbation, watchdog_factor, include)");
+               " polish_optima, seed_limit_path, seeds_from, plan_width, seed_perturbation, watchdog_factor,"
+               " include)");
     }
   }
 }

@@ -131,6 +131,16 @@ struct SearchPolicy {
   /// goes by the seed limit path (core/limit_path.hpp,
   /// LimitPath::Options::from_seeds, where it is measured). Off by default.
   bool seed_limit_path = false;
+  /// Databases whose stored solutions of the same problems (CaseSpec::
+  /// ProblemHash: every key but the mesh's and the solver's equal) become
+  /// extra round-1 starts (start "imported"), copied into the run's database
+  /// with their origin (imported_point), so that a known optimum survives a
+  /// code, solver or mesh change (issue 34). Paths as the study names them,
+  /// relative to its folder, resolved; a missing file is skipped with a
+  /// warning. Read from the top study file only. An adaptive case also
+  /// imports, from the run's own database, the solutions of its problem on
+  /// other meshes (sweep/imported_starts.hpp).
+  std::vector<std::string> seeds_from = {};
   /// The seeds are planned for a pool this wide, whatever runs them (so
   /// they depend on the study file alone). A wider plan has shorter
   /// warm-start chains and more cold starts: what a cluster needs

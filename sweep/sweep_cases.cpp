@@ -32,6 +32,16 @@ void Sweep::Prepare() {
   }
   std::set<int64_t> todo = RestoreAdded();
   PlanNeighbours();
+  {
+    // Solutions of the same problems stored elsewhere (seeds_from, and other
+    // meshes in this database), read before any start of this run.
+    std::set<int64_t> run_jobs;
+    for (const auto& [id, j] : jobs_) run_jobs.insert(id);
+    std::vector<std::string> warnings;
+    imports_ = std::make_unique<ImportedStarts>(study_.search.seeds_from, reader_, run_jobs,
+                                                study_.seeding != SeedingMode::kCold, &warnings);
+    for (const std::string& w : warnings) Warn(w);
+  }
 
   // What this study's plan already ran (a resumed run): the round it was in,
   // and which starts of the first solves are done.
@@ -218,12 +228,12 @@ void Sweep::QueueRoundOne(JobState& j, const std::vector<AttemptRecord>& attempt
   const int64_t id = j.input.job_id;
   // The attempt that settled a start (none: it is to be made, or made
   // again after an accident: kAccidentRepeats).
-  auto made = [&](const Start& start) -> const AttemptRecord* {
+  auto made = [&](const Start& start, const std::string& import = {}) -> const AttemptRecord* {
     const AttemptRecord* last = nullptr;
     int accidents = 0;
     for (const AttemptRecord& a : attempts)
-      if (a.round == 1 && StartFromString(a.start) == start && IsFinal(a.outcome) &&
-          !(retry && !a.converged)) {
+      if (a.round == 1 && StartFromString(a.start) == start && a.seed_import == import &&
+          IsFinal(a.outcome) && !(retry && !a.converged)) {
         if (RepeatedAfterAccident(a.outcome, &accidents)) continue;
         last = &a;
       }
@@ -250,6 +260,16 @@ void Sweep::QueueRoundOne(JobState& j, const std::vector<AttemptRecord>& attempt
       j.first.GuessEnded(SolutionOf(a->converged, a->attempt));
     } else {
       queue_.push_back({id, 1, kGuess, std::nullopt, std::nullopt, true});
+      ++j.outstanding;
+    }
+  }
+  // The imported starts: after the study's own, each once.
+  if (kinds_.For(j.input.spec).SeedsFromNeighbours()) {
+    for (const std::string& uid : imports_->For(j.input.spec, writer_)) {
+      if (made(kImported, uid)) continue;
+      Task t{id, 1, kImported, std::nullopt, std::nullopt, true};
+      t.seed_import = uid;
+      queue_.push_back(std::move(t));
       ++j.outstanding;
     }
   }

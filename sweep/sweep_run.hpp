@@ -23,6 +23,7 @@
 #include "results_schema/writer_lock.hpp"
 #include "sweep/case_source.hpp"
 #include "sweep/first_solve.hpp"
+#include "sweep/imported_starts.hpp"
 #include "sweep/job_kind.hpp"
 #include "sweep/seed_planner.hpp"
 #include "sweep/start_kind.hpp"
@@ -48,10 +49,11 @@ struct Task {
   std::optional<int> seed_attempt;  // which of the seed's solutions
   bool seed_chosen = false;
   bool dropped = false;  // a planned start that need not run (Ready says why)
+  std::string seed_import = {};  // an imported start's solution (imported_point uid)
 };
 
 inline const Start kPlanned{StartKind::kPlanned, {}}, kGuess{StartKind::kGuess, {}},
-    kPolish{StartKind::kPolish, {}};
+    kPolish{StartKind::kPolish, {}}, kImported{StartKind::kImported, {}};
 
 // A job's place in the plan and its first solve (sweep/first_solve.hpp).
 struct JobState {
@@ -148,6 +150,7 @@ class Sweep {
   std::vector<int64_t> order_;                       // plan order
   std::map<int64_t, std::vector<int64_t>> neighbours_;  // polishing
   std::map<int64_t, ShardPlace> place_;  // a sharded run: each case's first solve
+  std::unique_ptr<ImportedStarts> imports_;  // read when the run begins
   int round_ = 1;
   int initial_cases_ = 0;  // the source's initial cases; those added are linked after them
   int added_ = 0;          // cases the source added to the study (by this run or earlier ones)

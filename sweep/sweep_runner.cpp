@@ -102,6 +102,7 @@ void Sweep::Launch(Task t) {
   as.study_id = study_id_;
   as.round = t.round;
   as.start = ToString(t.start);
+  as.seed_import = t.seed_import;
   int attempt = 0;
   try {
     attempt = writer_.BeginAttempt(t.job_id, as, rel);
@@ -200,15 +201,17 @@ void Sweep::Finish(Running& r) {
   std::ostringstream line;
   line << "job " << t.job_id << " [" << j.input.spec.Label() << "] round " << t.round << " "
        << ToString(t.start) << ": ";
-  if (converged && closed->kept) {
+  const std::string from = t.seed ? "warm from job " + std::to_string(*t.seed)
+                           : !t.seed_import.empty() ? "warm from imported solution " + t.seed_import.substr(0, 8)
+                                                    : std::string("cold");
+  if (converged && closed->kept && t.seed_import.empty()) {
     line << kinds_.For(j.input.spec).DoneLine(reader_, t.job_id, wall, t.seed);
   } else if (converged) {
     line << "converged J=" << Fmt("%.6g", closed->cost_J.value_or(0.0)) << " " << Fmt("%.2f", wall)
-         << " s " << (t.seed ? "warm from job " + std::to_string(*t.seed) : std::string("cold"))
-         << ", not kept: the solution's J is as low or lower";
+         << " s " << from << (closed->kept ? ", kept" : ", not kept: the solution's J is as low or lower");
   } else {
     line << ToString(outcome) << " (" << reason << ") " << Fmt("%.2f", wall) << " s, attempt "
-         << r.attempt << (t.seed ? " warm from job " + std::to_string(*t.seed) : std::string(" cold"));
+         << r.attempt << " " << from;
   }
   Log(line.str());
 }

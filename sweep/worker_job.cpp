@@ -18,6 +18,7 @@ int RunWorkerJob(const WorkerJob& w) {
         if (const std::optional<AttemptRecord> a = reader.Attempt(w.job_id, *w.attempt)) {
           job.seed_attempt = a->seed_attempt;
           job.start = a->start;
+          job.seed_import = a->seed_import;
         }
     }
     const JobKinds kinds;

@@ -20,6 +20,8 @@ struct WorkerJob {
   /// which guess (core/initial_guess.hpp GuessVariantNames).
   std::optional<int> seed_attempt;
   std::string start;
+  /// An imported start's solution (attempt.seed_import: imported_point's uid).
+  std::string seed_import;
   /// Relative perturbation of the seed's primal point (study seed_perturbation).
   double seed_perturbation = 0.0;
   /// A seed over the case's heat-load limit is tightened to it along the

@@ -76,6 +76,7 @@ cavopt_test(sweep_tests
   sweep/case_source_test.cpp
   sweep/first_solve_test.cpp
   sweep/polish_history_test.cpp
+  sweep/imported_starts_test.cpp
   sweep/slurm_submit_test.cpp
 )
 target_link_libraries(sweep_tests PRIVATE cavopt_sweep)

@@ -159,6 +159,33 @@ TEST(CaseSpec, GuidanceParametersJoinTheIdentityOnlyWhenSet) {
   EXPECT_EQ(why.rfind("guidance_solve_budget_s", 0), 0u);
 }
 
+// Cases that differ only in their mesh or their solver pose one problem
+// (issue 34: a solution on one mesh is a start on another); a weight, a
+// limit or the vehicle make another.
+TEST(CaseSpec, ProblemHashIgnoresTheMeshAndTheSolver) {
+  std::string why;
+  const CaseSpec a;
+  CaseSpec b = a;
+  ASSERT_TRUE(b.Set("mesh", std::string("adaptive"), &why));
+  ASSERT_TRUE(b.Set("nodes", int64_t{81}, &why));
+  ASSERT_TRUE(b.Set("segments", int64_t{10}, &why));
+  ASSERT_TRUE(b.Set("mesh_tolerance", 1e-5, &why));
+  ASSERT_TRUE(b.Set("linear_solver", std::string("cavopt"), &why));
+  ASSERT_TRUE(b.Set("tolerance", 1e-9, &why));
+  ASSERT_TRUE(b.Set("verify", true, &why));
+  EXPECT_NE(a.Hash(), b.Hash());
+  EXPECT_EQ(a.ProblemHash(), b.ProblemHash());
+  for (const auto& [k, v] : std::vector<std::pair<std::string, double>>{
+           {"k3", 0.5}, {"q_min_kpa", 20.0}, {"heat_load_max_mj_m2", 1500.0}, {"ld_max", 2.2}}) {
+    CaseSpec c = b;
+    ASSERT_TRUE(c.Set(k, v, &why)) << k << ": " << why;
+    EXPECT_NE(c.ProblemHash(), b.ProblemHash()) << k;
+  }
+  CaseSpec g = a;
+  ASSERT_TRUE(g.Set("mode", std::string("guidance"), &why));
+  EXPECT_NE(g.ProblemHash(), a.ProblemHash());
+}
+
 // Flights that differ only in what the environment or the loop does share
 // their initial plan; a different mission or grid does not.
 TEST(CaseSpec, PlanHashIgnoresWhatShapesOnlyTheFlight) {

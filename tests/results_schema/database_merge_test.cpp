@@ -130,6 +130,48 @@ TEST(DatabaseMerge, MergingAShardTwiceChangesNothing) {
   }
 }
 
+// A shard's imported start (schema v11) arrives with the solution it
+// started from, once however often it is merged.
+TEST(DatabaseMerge, AnImportedStartArrivesWithItsImportedSolution) {
+  TempDir dir;
+  WriteShard(dir.File("src.db"), {12.0}, 1.0);
+  std::optional<ImportedPoint> p = ResultsReader(dir.File("src.db")).SolutionAsImport(1);
+  ASSERT_TRUE(p);
+  p->problem_hash = p->spec.ProblemHash();
+  {
+    ResultsWriter w(dir.File("a.db"));
+    const int64_t sid = w.AddStudy(kStudy);
+    const CaseSpec spec = Case(12.0);
+    const int64_t job = w.AddJob(spec);
+    w.LinkJob(sid, job, 0);
+    w.Import(*p);
+    w.Import(*p);  // once
+    AttemptStart a;
+    a.study_id = sid;
+    a.round = 1;
+    a.start = "imported";
+    a.seed_import = p->uid;
+    const int n = w.BeginAttempt(job, a, "log");
+    ASSERT_TRUE(w.RecordResult(job, spec, Variant(1.0, 0), std::nullopt, n));
+    w.EndRun(w.BeginRun(sid, 1, std::pair{1, 2}), "finished", 1, 0);
+    w.Checkpoint();
+  }
+  const std::string out = dir.File("out.db");
+  MergeShards({}, out, {dir.File("a.db")});
+  MergeShards({}, out, {dir.File("a.db")});
+  Database d(out, Database::Mode::kReadOnly);
+  EXPECT_EQ(Count(d, "SELECT count(*) FROM imported_point"), 1);
+  EXPECT_EQ(Count(d, "SELECT count(*) FROM attempt a JOIN imported_point i ON i.uid = a.seed_import"
+                     " WHERE a.start = 'imported'"),
+            1);
+  const std::optional<ImportedPoint> merged = ResultsReader(out).Imported(p->uid);
+  ASSERT_TRUE(merged);
+  EXPECT_EQ(merged->point.x, p->point.x);
+  EXPECT_EQ(merged->mesh, p->mesh);
+  EXPECT_EQ(merged->source_file, p->source_file);
+  EXPECT_EQ(merged->cost_J, p->cost_J);
+}
+
 TEST(DatabaseMerge, ConflictingDuplicatesKeepTheBetterSolutionAndEveryAttempt) {
   TempDir dir;
   WriteShard(dir.File("worse.db"), {12.0, 15.0}, 1.10);

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -212,6 +214,23 @@ TEST(StudyFile, SearchPolicyKeysAreReadAndChecked) {
   EXPECT_NE(e[0].message.find("[1, 10]"), std::string::npos) << e[0].message;
   EXPECT_EQ(e[1].key, "study.seed_limit_path");
   EXPECT_EQ(e[1].line, 4);
+  // seeds_from: databases relative to the study's folder, each once.
+  EXPECT_TRUE(s.search.seeds_from.empty());
+  s = Parse("[study]\nname = \"p\"\nseeds_from = [\"../results/thesis.db\", \"/data/x.db\","
+            " \"../results/thesis.db\"]\n");
+  const std::string here = std::filesystem::absolute("t.toml").parent_path().string();
+  EXPECT_EQ(s.search.seeds_from,
+            (std::vector<std::string>{
+                (std::filesystem::path(here) / "../results/thesis.db").lexically_normal().string(),
+                "/data/x.db"}));
+  e = Errors("[study]\nname = \"p\"\nseeds_from = \"thesis.db\"\n");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].key, "study.seeds_from");
+  EXPECT_EQ(e[0].line, 3);
+  e = Errors("[study]\nname = \"p\"\nseeds_from = [\"a.db\",\n  3]\n");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].key, "study.seeds_from");
+  EXPECT_EQ(e[0].line, 4);
   SearchPolicy wide;
   wide.polish_optima = 11;
   EXPECT_FALSE(wide.IsValid(&why));
