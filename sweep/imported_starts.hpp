@@ -11,10 +11,12 @@
 //     interrupted run of it got).
 // Each such solution is copied into the run's database once (imported_point,
 // keyed by its source attempt's uid) and the case gets one round-1 start
-// "imported" from it (attempt.seed_import). Sources are read once, when the
-// run begins; a missing seeds_from file is skipped with a warning.
+// "imported" from it (attempt.seed_import), unless its study starts it cold.
+// Sources are read once, when the run begins; a missing seeds_from file is
+// skipped with a warning.
 //
-//   ImportedStarts imports(study.search.seeds_from, reader, run_jobs, &warnings);
+//   ImportedStarts imports(study.search.seeds_from, reader, run_jobs,
+//                          /*other_meshes=*/true, &warnings);
 //   for (const std::string& uid : imports.For(spec, writer)) QueueImportedStart(uid);
 #pragma once
 

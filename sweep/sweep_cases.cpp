@@ -263,8 +263,9 @@ void Sweep::QueueRoundOne(JobState& j, const std::vector<AttemptRecord>& attempt
       ++j.outstanding;
     }
   }
-  // The imported starts: after the study's own, each once.
-  if (kinds_.For(j.input.spec).SeedsFromNeighbours()) {
+  // The imported starts: after the study's own, each once; not for a case
+  // its study starts cold (the start study measures cold starts).
+  if (kinds_.For(j.input.spec).SeedsFromNeighbours() && !j.input.cold) {
     for (const std::string& uid : imports_->For(j.input.spec, writer_)) {
       if (made(kImported, uid)) continue;
       Task t{id, 1, kImported, std::nullopt, std::nullopt, true};

@@ -131,6 +131,11 @@ TEST(ImportedStarts, ASeedDatabasesSolutionsOfTheSameCasesAreStartsWithTheirOrig
     EXPECT_LE(s->max_violation, 1e-6);
     EXPECT_GE(s->metrics.min_q_kpa, job.spec.Real("q_min_kpa") - 1e-6);
   }
+  // A study that starts its cases cold takes no imported start.
+  const std::string c = (dir / "c.db").string();
+  RunStudy(Load(dir, "c", Study("c", "seeding = \"cold\"\nseeds_from = [\"a.db\"]", "")), c);
+  EXPECT_TRUE(ImportedStartsOf(c).empty());
+  EXPECT_EQ(Count(c, "imported_point"), 0);
   // Run again: nothing imported twice, no start made twice.
   const int attempts = Count(b, "attempt");
   EXPECT_EQ(Count(b, "imported_point"), 2);
