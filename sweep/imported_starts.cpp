@@ -72,10 +72,4 @@ std::vector<std::string> ImportedStarts::For(const CaseSpec& spec, ResultsWriter
   return uids;
 }
 
-std::vector<std::pair<std::string, int>> ImportedStarts::Offered() const {
-  std::vector<std::pair<std::string, int>> out;
-  for (const Source& s : sources_) out.push_back({s.path, static_cast<int>(s.jobs.size())});
-  return out;
-}
-
 }  // namespace cavopt

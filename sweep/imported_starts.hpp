@@ -52,9 +52,6 @@ class ImportedStarts {
   /// each copied into `writer`'s database if it is not there yet.
   std::vector<std::string> For(const CaseSpec& spec, ResultsWriter& writer) const;
 
-  /// How many solutions each source offers (seeds_from's, then "this database").
-  std::vector<std::pair<std::string, int>> Offered() const;
-
  private:
   struct Source {
     std::string path;

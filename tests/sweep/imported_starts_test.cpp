@@ -7,9 +7,12 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "results_schema/results_reader.hpp"
@@ -37,9 +40,10 @@ StudyDefinition Load(const std::filesystem::path& dir, const std::string& name, 
   return s;
 }
 
-SweepRunner::Summary RunStudy(const StudyDefinition& study, const std::string& db, std::ostream* log = nullptr) {
+SweepRunner::Summary RunStudy(const StudyDefinition& study, const std::string& db, std::ostream* log = nullptr,
+                              const std::string& worker = CAVOPT_BINARY) {
   SweepRunner::Options o;
-  o.worker_binary = CAVOPT_BINARY;
+  o.worker_binary = worker;
   o.workers = 2;
   o.log = log;
   const SweepRunner::Summary s = RunSweep(o, study, db);
@@ -142,6 +146,63 @@ TEST(ImportedStarts, ASeedDatabasesSolutionsOfTheSameCasesAreStartsWithTheirOrig
   RunStudy(sb, b);
   EXPECT_EQ(Count(b, "attempt"), attempts);
   EXPECT_EQ(Count(b, "imported_point"), 2);
+}
+
+// A worker killed during a run that imports (tests/sweep/fixtures/
+// kill_worker.sh, from each start in turn): the killed start is made again
+// and every case ends with the uninterrupted run's J, to the bit (issue 34's
+// first item, for the new start kind). Without polishing, a case whose
+// solution is its imported start's would lose it if a killed import were
+// not made again; some trial must kill that very start.
+TEST(ImportedStarts, AWorkerKilledDuringAnImportedStartChangesNoAnswer) {
+  const auto dir = TempDir("kill");
+  const std::string a = (dir / "a.db").string(), clean = (dir / "clean.db").string();
+  RunStudy(Load(dir, "a", Study("a", "", "")), a);
+  const StudyDefinition sb =
+      Load(dir, "b",
+           "[study]\nname = \"b\"\nguess_start = false\npolish_passes = 0\nseeds_from = [\"a.db\"]\n"
+           "[base]\nnodes = 25\nk3 = 0.1\n[[sweep]]\nkind = \"grid\"\nq_min_kpa = [11.97, 20.0]\n");
+  RunStudy(sb, clean);
+  std::map<std::string, double> want;
+  std::set<std::string> decided;  // cases whose solution is their imported start's
+  {
+    const ResultsReader r(clean);
+    for (const JobRecord& j : r.Jobs({})) want[j.case_hash] = r.Solution(j.job_id)->metrics.cost_J;
+    Statement q = r.db().Prepare(
+        "SELECT j.case_hash FROM attempt a JOIN job j USING (job_id) JOIN solution s USING (job_id)"
+        " WHERE a.start = 'imported' AND a.kept = 1 AND a.cost_J = s.cost_J");
+    while (q.Step()) decided.insert(q.Text(0));
+  }
+  ASSERT_EQ(want.size(), 2u);
+  ASSERT_FALSE(decided.empty()) << "no case's solution is its imported start's";
+  const int starts = Count(clean, "attempt");
+  setenv("CAVOPT_REAL", CAVOPT_BINARY, 1);
+  setenv("CAVOPT_KILL_AFTER_S", "0.02", 1);
+  bool killed_a_deciding_import = false;
+  for (int n = 1; n <= starts; ++n) {
+    const auto trial = dir / ("kill" + std::to_string(n));
+    std::filesystem::create_directories(trial);
+    setenv("CAVOPT_KILL_COUNTER", (trial / "starts").c_str(), 1);
+    setenv("CAVOPT_KILL_NTH", std::to_string(n).c_str(), 1);
+    const std::string db = (trial / "r.db").string();
+    RunStudy(sb, db, nullptr, std::string(CAVOPT_SWEEP_FIXTURES) + "/kill_worker.sh");
+    SCOPED_TRACE("killed from start " + std::to_string(n));
+    const ResultsReader r(db);
+    Statement q = r.db().Prepare(
+        "SELECT j.case_hash, a.start FROM attempt a JOIN job j USING (job_id) WHERE a.outcome = 'crashed'");
+    int crashed = 0;
+    while (q.Step()) {
+      ++crashed;
+      killed_a_deciding_import |= q.Text(1) == "imported" && decided.count(q.Text(0));
+    }
+    EXPECT_LE(crashed, 1);
+    for (const JobRecord& j : r.Jobs({})) {
+      const double got = r.Solution(j.job_id)->metrics.cost_J;
+      EXPECT_EQ(std::memcmp(&got, &want.at(j.case_hash), sizeof got), 0) << j.label << ": " << got;
+    }
+  }
+  unsetenv("CAVOPT_KILL_COUNTER");
+  EXPECT_TRUE(killed_a_deciding_import) << "no trial killed the imported start a solution came from";
 }
 
 // In one database: a global N = 25 solution of the nominal, then an
