@@ -217,7 +217,7 @@ const FieldTable<MeshPassRecord>& MeshPassFields() {
       MemberField("status", &R::status),           MemberField("iterations", &R::iterations),
       MemberField("seconds", &R::seconds),         MemberField("cost_J", &R::cost_J),
       MemberField("max_error", &R::max_error),     MemberField("breaks_json", &R::breaks_json),
-      MemberField("degrees_json", &R::degrees_json),
+      MemberField("degrees_json", &R::degrees_json), TextOrNull("start", &R::start),
   };
   return fields;
 }
@@ -235,6 +235,7 @@ std::vector<MeshPassRecord> MeshPassRecordsOf(const CaseResult& r) {
     x.max_error = p.errors.empty() ? std::numeric_limits<double>::quiet_NaN() : p.max_error;
     x.breaks_json = nlohmann::json(p.mesh.breaks()).dump();
     x.degrees_json = nlohmann::json(p.mesh.degrees()).dump();
+    x.start = p.start;
     rows.push_back(std::move(x));
   }
   return rows;

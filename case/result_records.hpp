@@ -105,6 +105,7 @@ struct MeshPassRecord {
   int iterations = 0;
   double seconds = 0, cost_J = 0, max_error = 0;
   std::string breaks_json, degrees_json;
+  std::string start;  // schema v11: "" (NULL) = from the pass before; else how it started
 };
 const FieldTable<MeshPassRecord>& MeshPassFields();
 std::vector<MeshPassRecord> MeshPassRecordsOf(const CaseResult& result);

@@ -57,10 +57,12 @@ nlohmann::json SummaryJson(const CavParameters& p, const CaseResult& r) {
                         {"degree", sr.degree}, {"max_error", sr.max_error}});
   j["mesh"] = {{"breaks", r.mesh.breaks()}, {"degrees", r.mesh.degrees()}, {"segments", segments}};
   json passes = json::array();
-  for (const MeshPassRecord& pr : MeshPassRecordsOf(r))
+  for (const MeshPassRecord& pr : MeshPassRecordsOf(r)) {
     passes.push_back({{"segments", pr.segments}, {"nodes", pr.nodes}, {"status", pr.status},
                       {"iterations", pr.iterations}, {"seconds", pr.seconds},
                       {"cost_J", pr.cost_J}, {"max_error", pr.max_error}});
+    if (!pr.start.empty()) passes.back()["start"] = pr.start;
+  }
   j["passes"] = passes;
   if (r.verification) j["impacted"] = r.verification->impacted;
   j["nodes"] = r.nodes;

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <utility>
 
 namespace cavopt {
 
@@ -54,6 +56,23 @@ std::string WhyStop(const CaseSolver::Options& options, const Mesh& mesh, const 
   return "";
 }
 
+// After a refined mesh failed: the mesh the refinement rule makes from the
+// last converged one at the tolerance sqrt(estimate x target), a smaller
+// step toward the same target; none if that is the converged or the failed
+// mesh again.
+std::optional<Mesh> DampedStep(const CaseSolver::Options& options, const Mesh& converged,
+                               const std::vector<double>& errors, const std::vector<double>& peaks,
+                               const Mesh& failed) {
+  MeshRefinement::Options damped = options.mesh.refinement;
+  double worst = 0.0;
+  for (double e : errors) worst = std::max(worst, e);
+  if (!(worst > damped.tolerance) || !std::isfinite(worst)) return std::nullopt;
+  damped.tolerance = std::sqrt(worst * damped.tolerance);
+  Mesh m = options.refinement_rule(converged, errors, damped, &peaks);
+  if (m == converged || m == failed) return std::nullopt;
+  return m;
+}
+
 // One pass: the solve on `to` and its error estimate.
 MeshPass SolvePass(const CaseSolver::Options& options, const TranscribedProblem& problem,
                    const Transcription& to, int pass, const StartPoint& start,
@@ -63,7 +82,7 @@ MeshPass SolvePass(const CaseSolver::Options& options, const TranscribedProblem&
   io.watchdog_iterations = WatchdogLeft(options, *stages);
   IpoptSolver::Solve(io, to, start, s);
   stages->push_back(RecordOf(to.mesh(), *s, "pass", io));
-  MeshPass mp{pass, to.mesh(), s->status, s->iterations, 0.0, s->objective, 0.0, {}, {}};
+  MeshPass mp{pass, to.mesh(), s->status, s->iterations, 0.0, s->objective, 0.0, {}, {}, {}};
   if (s->x.size() == to.NumVariables() && s->x.allFinite()) {
     mp.errors = problem.EstimateMeshError(to, s->x, &mp.peaks);
     for (double e : mp.errors) mp.max_error = std::max(mp.max_error, e);
@@ -109,18 +128,41 @@ RefinedSolve RefineLoop(const CaseSolver::Options& options, const TranscribedPro
                         std::vector<StageRecord>* stages, std::vector<MeshPass>* passes) {
   const bool adaptive = options.mesh.kind == MeshOptions::Kind::kAdaptive;
   RefinedSolve out;  // out.kept: the last converged pass
+  std::vector<double> kept_peaks;
+  bool retried = false;
+  std::string start;  // how the next pass starts, if not from the one before
   for (int pass = 0;; ++pass) {
     IpoptSolver::Summary s;
-    const MeshPass mp = SolvePass(options, problem, *to, pass, point, &s, stages);
+    MeshPass mp = SolvePass(options, problem, *to, pass, point, &s, stages);
+    mp.start = std::exchange(start, std::string());
     passes->push_back(mp);
-    if (!s.Converged() && out.kept) {  // a refined mesh failed: keep the last good one
+    if (!s.Converged() && out.kept) {  // a refined mesh failed
+      // Issue 34: a damped step from the last converged pass (the mesh the
+      // rule makes at a tolerance geometrically halfway between that pass's
+      // estimate and the target), unless the watchdog or a deadline ended it.
+      std::optional<Mesh> damped;
+      // A damped step that fails itself ends refinement.
+      if (adaptive && mp.start.empty() && s.status != SolveStatus::kWatchdog &&
+          s.status != SolveStatus::kAbandoned)
+        damped = DampedStep(options, out.kept->mesh(), out.errors, kept_peaks, to->mesh());
+      if (damped) {
+        retried = true;
+        start = "damped step from pass " + std::to_string(out.kept_pass) + " (pass " +
+                std::to_string(pass) + " ended " + ToString(s.status) + ")";
+        to = problem.Transcribe(*damped);
+        point = problem.Transfer(*out.kept, PointOf(out.summary), *to);
+        continue;
+      }
       out.note = "refinement pass " + std::to_string(pass) + " ended " + ToString(s.status) +
-                 "; the solution of pass " + std::to_string(pass - 1) + " is kept";
+                 "; the solution of pass " + std::to_string(out.kept_pass) + " is kept" +
+                 (retried ? " (a damped step was tried)" : "");
       break;
     }
     out.kept = std::move(to);
+    out.kept_pass = pass;
     out.summary = std::move(s);
     out.errors = mp.errors;
+    kept_peaks = mp.peaks;
     if (!adaptive || !out.summary.Converged()) break;
     std::optional<Mesh> next;
     out.note = WhyStop(options, out.kept->mesh(), mp, &next);

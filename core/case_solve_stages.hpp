@@ -42,6 +42,7 @@ struct CaseStart {
 /// why refinement stopped short ("" when it did not, or the mesh is fixed).
 struct RefinedSolve {
   std::unique_ptr<Transcription> kept;
+  int kept_pass = 0;  // which pass it is
   IpoptSolver::Summary summary;
   std::vector<double> errors;
   std::string note;

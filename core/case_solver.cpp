@@ -290,10 +290,10 @@ std::string CaseResult::Report() const {
     s << std::left << std::setw(23) << "Watchdog" << w << "\n";
   if (passes.size() > 1)
     for (const MeshPass& p : passes) {
-      std::snprintf(line, sizeof line, "  mesh pass %d: M=%-4d K=%-3d %4d it %7.3f s  error %.2e\n",
+      std::snprintf(line, sizeof line, "  mesh pass %d: M=%-4d K=%-3d %4d it %7.3f s  error %.2e  %s",
                     p.pass, p.mesh.NumNodes(), p.mesh.NumSegments(), p.iterations, p.seconds,
-                    p.max_error);
-      s << line;
+                    p.max_error, ToString(p.status));
+      s << line << (p.start.empty() ? "" : ", " + p.start) << "\n";
     }
   const SolutionMetrics& m = metrics;
   std::snprintf(line, sizeof line, "%-22s %.6e (T1 %.4e, T2 %.4e, T3 %.4e)\n", "Cost J", m.cost_J,

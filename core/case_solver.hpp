@@ -82,6 +82,9 @@ struct MeshPass {
   double max_error = 0.0;          // largest segment error (mesh_error.hpp)
   std::vector<double> errors;      // per segment
   std::vector<double> peaks;       // per segment: where a split belongs (local tau)
+  /// "" = from the pass before; else how it started instead (a damped step
+  /// after a failed pass, issue 34).
+  std::string start;
 };
 
 struct CaseResult {

@@ -43,3 +43,7 @@ SELECT a.job_id, j.label, a.attempt, a.seed_job_id,
        a.seed_import, i.source_file AS seed_import_file, i.source_job_id AS seed_import_job,
        i.cost_J AS seed_import_J
 FROM attempt a JOIN job j USING (job_id) LEFT JOIN imported_point i ON i.uid = a.seed_import;
+
+-- How a refinement pass started when not from the pass before: a damped
+-- step after a failed pass (issue 34; NULL = from the pass before).
+ALTER TABLE mesh_pass ADD COLUMN start TEXT;

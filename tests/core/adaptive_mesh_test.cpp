@@ -9,6 +9,7 @@
 
 #include "core/case_solver.hpp"
 #include "core/mesh_error.hpp"
+#include "core/mesh_refinement.hpp"
 #include "tests/core/solution_checks.hpp"
 
 namespace cavopt {
@@ -105,21 +106,35 @@ TEST(AdaptiveMesh, StopsAtItsPassLimitAndSaysSo) {
 }
 
 // A refinement pass that does not converge (here: one Ipopt iteration
-// allowed) ends the loop with the last converged pass's answer.
-TEST(AdaptiveMesh, AFailedPassKeepsTheLastConvergedOne) {
+// allowed) is followed by one damped step from the last converged pass
+// (issue 34): the mesh the rule makes at the tolerance sqrt(estimate x
+// target), recorded as such. When that fails too, the loop ends with the
+// last converged pass's answer and says so.
+TEST(AdaptiveMesh, AFailedPassIsRetriedWithADampedStepThenKeepsTheLastConvergedOne) {
   const CavParameters p = CavParameters::Nominal();
   CaseSolver::Options o = Adaptive(4, 1e-9);
   o.mesh.refinement.pass_max_iterations = 1;
   const CaseResult r = SolveCase(o, p, 41);
   ExpectFeasible(p, r);
-  ASSERT_EQ(r.passes.size(), 2u);
+  ASSERT_EQ(r.passes.size(), 3u);
   EXPECT_EQ(r.passes[1].status, SolveStatus::kMaxIterations);
+  EXPECT_TRUE(r.passes[1].start.empty());
+  EXPECT_EQ(r.passes[2].status, SolveStatus::kMaxIterations);
+  EXPECT_EQ(r.passes[2].start, "damped step from pass 0 (pass 1 ended max_iterations)");
+  // The damped mesh: the rule's at the geometric mean of estimate and target.
+  MeshRefinement::Options damped = o.mesh.refinement;
+  damped.tolerance = std::sqrt(r.passes[0].max_error * damped.tolerance);
+  EXPECT_EQ(r.passes[2].mesh, RefineMesh(r.passes[0].mesh, r.passes[0].errors, damped, &r.passes[0].peaks));
+  EXPECT_NE(r.passes[2].mesh, r.passes[1].mesh);
+  EXPECT_LT(r.passes[2].mesh.NumNodes(), r.passes[1].mesh.NumNodes());
   EXPECT_EQ(r.mesh, r.passes[0].mesh);
   EXPECT_EQ(r.summary.objective, r.passes[0].cost);
   EXPECT_FALSE(r.mesh_tolerance_met);
-  EXPECT_NE(r.summary.message.find("refinement pass 1 ended max_iterations; the solution of pass 0 is kept"),
+  EXPECT_NE(r.summary.message.find("refinement pass 2 ended max_iterations; the solution of pass 0 is kept"
+                                   " (a damped step was tried)"),
             std::string::npos)
       << r.summary.message;
+  EXPECT_NE(r.Report().find("damped step from pass 0"), std::string::npos) << r.Report();
 }
 
 TEST(AdaptiveMesh, StopsBeforeTheNodeLimit) {

@@ -151,12 +151,20 @@ TEST(ResultsWriter, AnAdaptiveSolutionKeepsItsMeshAndPasses) {
   const std::string path = dir.File("a.db");
   int64_t job = 0;
   {
+    // A pass that started otherwise than from the one before says how
+    // (schema v11; the others store NULL).
+    CaseResult stored = r;
+    stored.passes[1].start = "damped step from pass 0 (pass 1 ended max_iterations)";
     ResultsWriter w(path);
     job = w.AddJob(spec);
     w.MarkRunning(job);
-    w.RecordResult(job, spec, r);
+    w.RecordResult(job, spec, stored);
   }
   const ResultsReader reader(path);
+  EXPECT_EQ(reader.MeshPasses(job)[1].start, "damped step from pass 0 (pass 1 ended max_iterations)");
+  EXPECT_EQ(Count(reader.db(), "SELECT count(*) FROM mesh_pass WHERE start IS NULL AND job_id = " +
+                                   std::to_string(job)),
+            int64_t(r.passes.size()) - 1);
   EXPECT_EQ(reader.Job(job).spec.Text("mesh"), "adaptive");
   const std::optional<Mesh> mesh = reader.SolutionMesh(job);
   ASSERT_TRUE(mesh);
