@@ -74,7 +74,9 @@ int Plan(const PlanArgs& a) {
       },
       StudyPlanOptions{});
   const SearchPolicy& policy = s.search;
-  std::string extra = policy.guess_start ? "the program's guess (fixed meshes)" : "";
+  int fixed = 0, adaptive = 0;  // cases on each kind of mesh
+  for (const StudyCase& c : s.DistinctCases()) (c.spec.Text("mesh") == "adaptive" ? adaptive : fixed) += 1;
+  std::string extra = policy.guess_start && fixed > 0 ? "the program's guess (fixed meshes)" : "";
   for (const std::string& e : policy.extra_starts) extra += (extra.empty() ? "" : ", ") + e;
   int own = 0;  // cases whose study file asks for starts of its own
   for (const StudyCase& c : s.DistinctCases()) own += !c.cold && !c.extra_starts.empty();
@@ -91,8 +93,6 @@ int Plan(const PlanArgs& a) {
             << (policy.seed_limit_path ? "; seeds over a case's heat-load limit by the limit path" : "")
             << "\n";
   // The imported starts (sweep/imported_starts.hpp): which databases, found or not.
-  int adaptive = 0;
-  for (const StudyCase& c : s.DistinctCases()) adaptive += c.spec.Text("mesh") == "adaptive";
   std::string imports = s.seeding == SeedingMode::kCold || adaptive == 0
                             ? ""
                             : "adaptive cases from other meshes in the run's database";

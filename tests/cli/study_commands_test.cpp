@@ -41,6 +41,25 @@ TEST(PlanCommand, ThreeByFourGridListsTwelve) {
   std::filesystem::remove_all(dir);
 }
 
+// The plan names the imported starts' sources (issue 34): the adaptive
+// thesis study's seed database, missing in a fresh clone's studies folder
+// until scripts/run.sh writes it; a fixed-mesh study without the key none,
+// and no guess start for an all-adaptive one.
+TEST(PlanCommand, NamesTheImportedStartsSources) {
+  CliRun r = RunCli("plan " + kStudies + "/thesis_adaptive.toml");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  const std::string db = (std::filesystem::path(kStudies) / "../results/thesis.db").lexically_normal().string();
+  EXPECT_NE(r.out.find("imported starts: adaptive cases from other meshes in the run's database; every case from " +
+                       db),
+            std::string::npos)
+      << r.out;
+  EXPECT_EQ(r.out.find("the program's guess (fixed meshes)"), std::string::npos) << r.out;
+  r = RunCli("plan " + kStudies + "/qmin.toml");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("imported starts: none\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("and the program's guess (fixed meshes)"), std::string::npos) << r.out;
+}
+
 TEST(ValidateCommand, EveryStudyFileOfTheProjectIsValid) {
   for (const auto& f : std::filesystem::directory_iterator(kStudies)) {
     if (f.path().extension() != ".toml") continue;
