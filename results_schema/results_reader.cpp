@@ -222,16 +222,14 @@ struct PointLayout {
   CollocationScheme scheme = CollocationScheme::kLgl;
   int layout = CavTranscription::kLayoutVersion;
 };
-void CheckPointLayout(const Database& db, Statement& s, int scheme_col, int64_t job_id,
-                      const std::string& which, const PointLayout& want = {}) {
+void CheckPointLayout(const Database& db, Statement& s, int scheme_col, const std::string& where,
+                      const PointLayout& want = {}) {
   const std::string scheme = s.Text(scheme_col);
   const int64_t layout = s.Int(scheme_col + 1);
   if (scheme == ToString(want.scheme) && layout == want.layout) return;
-  throw std::runtime_error(db.path() + ": job " + std::to_string(job_id) + which +
-                           ": the stored point is a " + scheme + " point of layout " +
-                           std::to_string(layout) + "; this cavopt reads " +
-                           ToString(want.scheme) + " points of layout " +
-                           std::to_string(want.layout));
+  throw std::runtime_error(db.path() + ": " + where + ": the stored point is a " + scheme +
+                           " point of layout " + std::to_string(layout) + "; this cavopt reads " +
+                           ToString(want.scheme) + " points of layout " + std::to_string(want.layout));
 }
 
 std::optional<StartPoint> ReadNlpPoint(const Database& db, int64_t job_id, const PointLayout& want) {
@@ -239,7 +237,7 @@ std::optional<StartPoint> ReadNlpPoint(const Database& db, int64_t job_id, const
       "SELECT x, lambda, z_lower, z_upper, scheme, layout FROM nlp_point WHERE job_id = ?");
   s.Bind(1, job_id);
   if (!s.Step()) return std::nullopt;
-  CheckPointLayout(db, s, 4, job_id, "", want);
+  CheckPointLayout(db, s, 4, "job " + std::to_string(job_id), want);
   return PointOfRow(s);
 }
 }  // namespace
@@ -267,11 +265,10 @@ std::optional<ResultsReader::StoredPoint> ResultsReader::AttemptPoint(int64_t jo
       " FROM attempt_point WHERE job_id = ? AND attempt = ?");
   s.Bind(1, job_id).Bind(2, int64_t{attempt});
   if (!s.Step()) return std::nullopt;
-  CheckPointLayout(db_, s, 7, job_id, " attempt " + std::to_string(attempt));
+  const std::string where = "job " + std::to_string(job_id) + " attempt " + std::to_string(attempt);
+  CheckPointLayout(db_, s, 7, where);
   StartPoint p = PointOfRow(s);
-  return StoredPoint{std::move(p), MeshOfRow(db_, s, 4,
-                                             "job " + std::to_string(job_id) + " attempt " +
-                                                 std::to_string(attempt))};
+  return StoredPoint{std::move(p), MeshOfRow(db_, s, 4, where)};
 }
 
 namespace {
@@ -329,11 +326,11 @@ std::optional<ImportedPoint> ResultsReader::SolutionAsImport(int64_t job_id) con
       " ORDER BY a.cost_J, a.attempt LIMIT 1");
   s.Bind(1, job_id);
   if (!s.Step()) return std::nullopt;
-  const std::string which = " attempt " + std::to_string(s.Int(9));
-  CheckPointLayout(db_, s, 7, job_id, which);
+  const std::string where = "job " + std::to_string(job_id) + " attempt " + std::to_string(s.Int(9));
+  CheckPointLayout(db_, s, 7, where);
   ImportedPoint p;
   p.point = PointOfRow(s);
-  p.mesh = MeshOfRow(db_, s, 4, "job " + std::to_string(job_id) + which);
+  p.mesh = MeshOfRow(db_, s, 4, where);
   p.source_job_id = job_id;
   p.source_attempt = static_cast<int>(s.Int(9));
   p.uid = s.Text(10);
@@ -354,11 +351,7 @@ std::optional<ImportedPoint> ResultsReader::Imported(const std::string& uid) con
   s.Bind(1, uid);
   if (!s.Step()) return std::nullopt;
   const std::string where = "imported solution " + uid;
-  const std::string scheme = s.Text(7);
-  if (scheme != ToString(CollocationScheme::kLgl) || s.Int(8) != CavTranscription::kLayoutVersion)
-    throw std::runtime_error(db_.path() + ": " + where + " is a " + scheme + " point of layout " +
-                             std::to_string(s.Int(8)) + "; this cavopt reads lgl points of layout " +
-                             std::to_string(CavTranscription::kLayoutVersion));
+  CheckPointLayout(db_, s, 7, where);
   ImportedPoint p;
   p.uid = uid;
   p.point = PointOfRow(s);
