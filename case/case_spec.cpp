@@ -17,7 +17,7 @@ namespace {
 // The keys that shape only a guided flight, not its initial plan (PlanHash).
 constexpr const char* kFlightKeys[] = {"speed_window_mps", "mass_offset",     "ld_offset",
                                        "density_offset",   "resolve_retries", "guidance_solve_budget_s",
-                                       "guidance_cycle_s", "guidance_step_s"};
+                                       "guidance_cycle_s", "guidance_step_s",  "resolve_max_iterations"};
 constexpr double kRad = M_PI / 180.0;
 
 // Every unit a key is given in (ParamUnit): the one place a factor is written.
@@ -171,6 +171,13 @@ std::vector<ParamInfo> SolverRows() {
       {.name = "mesh_max_degree", .kind = K::kInteger, .default_value = int64_t{mr.max_degree}, .min = 2,
        .max = 60, .role = R::kMesh, .help = "highest degree before a segment is split (adaptive mesh)",
        .added_later = true},
+      // Schema v12: the re-solves' budget in work (issue 35). Flights stored
+      // before it had no cap: they read as 0, and keep their hashes.
+      {.name = "resolve_max_iterations", .kind = K::kInteger,
+       .default_value = int64_t{GuidanceSimulation::Options{}.resolve_max_iterations}, .max = 100000,
+       .unit = kCount, .role = R::kGuidance,
+       .help = "Ipopt iterations of one re-solve (deterministic: the same flight on any machine); 0: no cap",
+       .added_later = true, .only_mode = "guidance", .stored_before = int64_t{0}},
   };
 }
 
@@ -436,6 +443,7 @@ GuidanceSimulation::Options CaseSpec::GuidanceOptions() const {
   g.dispersion.density_scale = 1.0 + Real("density_offset");
   g.resolve_retries = static_cast<int>(std::get<int64_t>(Get("resolve_retries")));
   g.max_solve_seconds = Real("guidance_solve_budget_s");
+  g.resolve_max_iterations = static_cast<int>(std::get<int64_t>(Get("resolve_max_iterations")));
   g.solver = SolverOptions();
   return g;
 }
@@ -503,12 +511,23 @@ bool CaseSpec::IsValid(std::string* why) const {
   return true;
 }
 
+namespace {
+// What a case of job kind `mode` stored before `info` existed meant by it
+// (ParamInfo::stored_before): the identity text leaves the key out there.
+const ParamValue& ValueBefore(const ParamInfo& info, const std::string& mode) {
+  if (info.stored_before && (info.only_mode.empty() || info.only_mode == mode))
+    return *info.stored_before;
+  return info.default_value;
+}
+}  // namespace
+
 std::string CaseSpec::CanonicalText() const {
   std::string s;
   const auto& t = CaseParameterTable();
+  const std::string& mode = Text("mode");
   for (size_t i = 0; i < t.size(); ++i) {
     const ParamValue& v = values_[i];
-    if (t[i].added_later && v == t[i].default_value) continue;
+    if (t[i].added_later && v == ValueBefore(t[i], mode)) continue;
     s += std::string(t[i].name) + "=";
     if (const double* d = std::get_if<double>(&v))
       s += ExactDouble(*d);
@@ -525,7 +544,9 @@ std::string CaseSpec::PlanHash() const {
   const CaseSpec defaults;
   CaseSpec plan = *this;
   std::string why;
-  for (const char* k : kFlightKeys) plan.Set(k, defaults.Get(k), &why);
+  // The flight keys as a case stored before them had them: plans keep their
+  // identity when a flight key is added.
+  for (const char* k : kFlightKeys) plan.Set(k, ValueBefore(*FindCaseParameter(k), "guidance"), &why);
   return plan.Hash();
 }
 
@@ -583,6 +604,11 @@ bool CaseSpec::FromJson(const nlohmann::json& j, CaseSpec* spec, std::string* wh
     }
     if (!s.Set(key, value, why)) return false;
   }
+  // A key the stored case does not name: what the program did before it.
+  for (const ParamInfo& info : CaseParameterTable())
+    if (info.stored_before && !j.contains(std::string(info.name)) &&
+        !s.Set(info.name, ValueBefore(info, s.Text("mode")), why))
+      return false;
   *spec = std::move(s);
   return true;
 }

@@ -71,6 +71,13 @@ struct ParamInfo {
   /// Non-empty: the parameter belongs to that job kind (`mode`) and must stay
   /// at its default in any other.
   std::string_view only_mode = {};
+  /// A parameter added later whose default is not what the program did
+  /// before it existed (a new behaviour by default): that earlier value.
+  /// In its job kind (only_mode) it, not the default, is what leaves the
+  /// identity text and what a stored case without the key is read as, so
+  /// the cases stored before keep their hashes and say how they were run,
+  /// and a case at the new default is a new case.
+  std::optional<ParamValue> stored_before = std::nullopt;
 };
 
 /// Every case parameter, in the canonical order (the order of the hash text

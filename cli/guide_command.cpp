@@ -16,6 +16,8 @@ struct GuideArgs {
   std::string nodes = "50", cycle = "10", step = "1", speed_window = "0";
   std::string mass_offset = "0", ld_offset = "0", density_offset = "0";
   std::string tol = "1e-6", solve_budget = "0", resolve_retries = "0";
+  std::string resolve_max_iterations =
+      std::to_string(GuidanceSimulation::Options{}.resolve_max_iterations);
 };
 
 bool BuildSpec(const GuideArgs& a, CaseSpec* spec, std::string* why) {
@@ -30,7 +32,8 @@ bool BuildSpec(const GuideArgs& a, CaseSpec* spec, std::string* why) {
       {"density_offset", &a.density_offset},
       {"tolerance", &a.tol},
       {"guidance_solve_budget_s", &a.solve_budget},
-      {"resolve_retries", &a.resolve_retries}};
+      {"resolve_retries", &a.resolve_retries},
+      {"resolve_max_iterations", &a.resolve_max_iterations}};
   if (!s.Set("mode", std::string("guidance"), why)) return false;
   for (const auto& [key, text] : values) {
     ParamValue v;
@@ -78,6 +81,7 @@ void AddGuideCommand(CLI::App& app, int* exit_code) {
   opt("--tol", &a->tol, "tolerance");
   opt("--solve-budget", &a->solve_budget, "guidance_solve_budget_s");
   opt("--resolve-retries", &a->resolve_retries, "resolve_retries");
+  opt("--resolve-max-iterations", &a->resolve_max_iterations, "resolve_max_iterations");
   c->callback([a, exit_code] { *exit_code = Run(*a); });
 }
 

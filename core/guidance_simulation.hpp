@@ -51,10 +51,19 @@ struct GuidanceSimulation {
     /// loop. N > 0: keep flying the last plan and re-solve again next cycle,
     /// up to N failures in a row before going open loop.
     int resolve_retries = 0;
-    /// > 0: each re-solve's Ipopt iterations are capped here (a budget that,
-    /// unlike the wall clock, gives the same flight on any machine; a re-solve
-    /// that reaches it counts as failed). 0: no cap beyond solver.ipopt's.
-    int resolve_max_iterations = 0;
+    /// > 0: each re-solve's Ipopt iterations are capped here, a budget in
+    /// work that gives the same flight on any machine (issue 35); a re-solve
+    /// that reaches it counts as failed (status max_iterations). The wall
+    /// clock (max_solve_seconds) stays as a safety, recorded when it fires
+    /// (status max_time or abandoned). 0: no cap beyond solver.ipopt's (every
+    /// flight before schema v12). 150, measured on studies/guidance.toml
+    /// (M = 50, 2 workers on 2 cores): it binds on 6 of 1151 re-solves, all
+    /// late (730-890 s) ones that failed or barely converged before (199-412
+    /// iterations); the longest re-solve took 5.7 s, 8.5 s with a build
+    /// beside the study, inside the 10 s cycle, and two runs (one of them
+    /// so loaded) stored the same flights to the bit. 100 would leave a
+    /// converged mid-flight re-solve (240 s, 97 iterations) 3 from failing.
+    int resolve_max_iterations = 150;
     /// The true environment's perturbation (applied to the environment only).
     Dispersion dispersion;
     double max_time_s = 5000.0;     // of the whole flight

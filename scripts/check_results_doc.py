@@ -22,15 +22,20 @@ import tomllib
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import tables  # noqa: E402
 
-MACHINE = {"iterations", "solve [s]"}
+MACHINE = {"iterations", "solve [s]",
+           # guidance: the re-solves' wall-clock times
+           "median solve [s]", "max solve [s]", "margin", "median re-solve [s]",
+           "max re-solve [s]", "median [s]", "99th pct [s]", "longest [s]", "over 1 s"}
 
 
 def parse_tables(text, spans=None):
-    """[(study file, kind, header, rows)] for each table after a heading
-    naming a study file (kind "sensitivity" where the heading says
-    "sensitivities", else "study"); with `spans`, also their (first, end)
+    """[(study file, kind, header, rows, heading)] for each table after a
+    heading naming a study file (kind "sensitivity" where the heading says
+    "sensitivities", else "study"; `heading` numbers the headings, so the
+    tables of one heading share it); with `spans`, also their (first, end)
     line numbers."""
     out, study, kind, lines = [], None, "study", text.splitlines()
+    heading = -1
     i = 0
     while i < len(lines):
         line = lines[i]
@@ -38,6 +43,7 @@ def parse_tables(text, spans=None):
             m = re.search(r"`(studies/[^`]+\.toml)`", line)
             study = m.group(1) if m else None
             kind = "sensitivity" if "sensitivities" in line.lower() else "study"
+            heading += 1
         elif line.startswith("|") and study and i + 1 < len(lines) and lines[i + 1].startswith("|-"):
             header = [c.strip() for c in line.strip("|").split("|")]
             first, i = i, i + 2
@@ -45,13 +51,23 @@ def parse_tables(text, spans=None):
             while i < len(lines) and lines[i].startswith("|"):
                 rows.append([c.strip() for c in lines[i].strip("|").split("|")])
                 i += 1
-            out.append((study, kind, header, rows))
+            out.append((study, kind, header, rows, heading))
             if spans is not None:
                 spans.append((first, i))
-            study = None  # one table per heading
             continue
         i += 1
     return out
+
+
+def wall_clock_bound(study):
+    """Why a study's flights depend on the machine's speed ("" if they do
+    not): re-solves under a wall-clock deadline, or with no iteration budget."""
+    base = study.get("base", {})
+    if base.get("guidance_solve_budget_s", 0) > 0:
+        return f"its re-solves have a {base['guidance_solve_budget_s']:g} s wall-clock deadline"
+    if base.get("mode") == "guidance" and base.get("resolve_max_iterations") == 0:
+        return "its re-solves have no iteration budget"
+    return ""
 
 
 def main():
@@ -71,48 +87,71 @@ def main():
         db = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
         db.row_factory = sqlite3.Row
         dbs.append(db)
-    problems, missing, checked = [], [], 0
-    for n, (study_file, kind, header, rows) in enumerate(doc):
+    problems, missing, unchecked, checked, written = [], [], [], 0, 0
+    shift = 0  # lines added by --write so far
+    headings = sorted({t[4] for t in doc})
+    for h in headings:
+        mine = [n for n, t in enumerate(doc) if t[4] == h]
+        study_file, kind = doc[mine[0]][0], doc[mine[0]][1]
         with open(os.path.join(args.root, study_file), "rb") as f:
-            name = tomllib.load(f)["study"]["name"]
+            study = tomllib.load(f)
+        name = study["study"]["name"]
         fresh = ""
         for db in dbs:
-            fresh = (tables.sensitivity_table if kind == "sensitivity" else tables.study_table)(db, name)
+            fresh = tables.sensitivity_table(db, name) if kind == "sensitivity" else tables.table_of(db, name)
             if fresh:
                 break
         if not fresh:
-            missing.append(name)
+            if name not in missing:
+                missing.append(name)
             continue
-        (_, _, fresh_header, fresh_rows), = parse_tables(f"# `{study_file}`\n" + fresh)
+        fresh_tables = parse_tables(f"# `{study_file}`\n" + fresh)
+        fresh_lines = []  # each fresh table's lines
+        for line, previous in zip(fresh.splitlines(), [""] + fresh.splitlines()):
+            if line.startswith("|"):
+                if not previous.startswith("|"):
+                    fresh_lines.append([])
+                fresh_lines[-1].append(line)
         if args.write:
-            first, end = spans[n]
-            table = [l for l in fresh.splitlines() if l.startswith("|")]
-            replaced[first:end] = table
-            shift = len(table) - (end - first)
-            spans[n + 1:] = [(a + shift, b + shift) for a, b in spans[n + 1:]]
+            # The heading's first tables, one for each fresh one, in order.
+            for n, table in zip(mine, fresh_lines):
+                first, end = spans[n]
+                replaced[first + shift:end + shift] = table
+                shift += len(table) - (end - first)
+            written += 1
             continue
-        if fresh_header != header:
-            problems.append(f"{name}: columns differ:\n  document: {header}\n  fresh:    {fresh_header}")
+        why = wall_clock_bound(study)
+        if why:
+            unchecked.append(f"{name} ({why})")
             continue
-        if len(fresh_rows) != len(rows):
-            problems.append(f"{name}: {len(rows)} rows in the document, {len(fresh_rows)} fresh")
+        if len(mine) < len(fresh_tables):
+            problems.append(f"{name}: {len(mine)} table(s) in the document, {len(fresh_tables)} fresh")
             continue
-        keep = [k for k, h in enumerate(header) if h not in MACHINE]
-        for a, b in zip(rows, fresh_rows):
-            for k in keep:
-                checked += 1
-                if a[k] != b[k]:
-                    problems.append(f"{name}: row {a[0]}: {header[k]} is {a[k]} in the document, {b[k]} fresh")
+        for n, (_, _, fresh_header, fresh_rows, _) in zip(mine, fresh_tables):
+            header, rows = doc[n][2], doc[n][3]
+            if fresh_header != header:
+                problems.append(f"{name}: columns differ:\n  document: {header}\n  fresh:    {fresh_header}")
+                continue
+            if len(fresh_rows) != len(rows):
+                problems.append(f"{name}: {len(rows)} rows in the document, {len(fresh_rows)} fresh")
+                continue
+            keep = [k for k, c in enumerate(header) if c not in MACHINE]
+            for a, b in zip(rows, fresh_rows):
+                for k in keep:
+                    checked += 1
+                    if a[k] != b[k]:
+                        problems.append(f"{name}: row {a[0]}: {header[k]} is {a[k]} in the document, {b[k]} fresh")
     if args.write:
         with open(args.doc, "w", encoding="utf-8") as f:
             f.write("\n".join(replaced) + "\n")
-        print(f"{args.doc}: {len(doc) - len(missing)} tables written"
+        print(f"{args.doc}: {written} section(s) written"
               + (f"; not in these databases: {', '.join(missing)}" if missing else ""))
         return
     for p in problems:
         print(p)
     print(f"{args.doc}: {len(doc)} tables, {checked} cells checked, {len(problems)} disagreement(s)"
-          + (f"; not checked (not in these databases): {', '.join(missing)}" if missing else ""))
+          + (f"; not checked (not in these databases): {', '.join(missing)}" if missing else "")
+          + (f"; not checked (the machine's speed decides): {', '.join(unchecked)}" if unchecked else ""))
     sys.exit(1 if problems else 0)
 
 

@@ -3,19 +3,22 @@
 # (studies/thesis.toml: 31 cases at up to 100 nodes, ~5 minutes on 2 cores
 # with neighbour polishing) and the same studies on adaptive meshes
 # (studies/thesis_adaptive.toml, whose cases also start from the optima the
-# first study stored: seeds_from), each into its own database, and write
+# first study stored: seeds_from), then the closed-loop guidance study
+# (studies/guidance.toml, 14 flights, ~2.5 minutes), each into its own
+# database, and write
 # their CSVs, figures, tables, status (with the trend checks) and HTML
 # report (cavopt report); then check
 # that docs/results.md's tables agree with this run (exit 4 if not) and
 # that no thesis case is above the lowest J any committed version of
 # docs/results.md printed for it (exit 5 if one is; it wins over 4).
-#   scripts/run.sh                      # the thesis, global and adaptive
+#   scripts/run.sh                      # the thesis, global and adaptive, and guidance
 #   scripts/run.sh studies/quick.toml   # any other study
 # Re-running resumes: solved cases are kept, only missing ones are solved.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 if [ $# -gt 0 ]; then studies=("$1"); else
-  studies=("$root/studies/thesis.toml" "$root/studies/thesis_adaptive.toml"); fi
+  studies=("$root/studies/thesis.toml" "$root/studies/thesis_adaptive.toml"
+           "$root/studies/guidance.toml"); fi
 "$root/scripts/install-deps.sh"
 "$root/scripts/build.sh"
 out="$root/results"

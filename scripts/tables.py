@@ -173,23 +173,41 @@ def guidance_table(db, study):
     return "\n".join(out) + "\n"
 
 
+# Every re-solve of a guidance study, counted by how it ended, then its work
+# and (machine) times.
+RESOLVES = ["re-solves", "converged", "iteration budget", "time budget", "abandoned",
+            "other failures", "median iterations", "max iterations",
+            "median [s]", "99th pct [s]", "longest [s]", "over 1 s"]
+
+
 def resolve_statistics(db, study):
-    """One sentence on every re-solve of a guidance study: how many, how many
-    failed or ran out of budget, and their times (median, 99th pct, max)."""
-    c = db.execute("SELECT c.status, c.solve_seconds FROM guidance_cycle c"
+    """A one-row table of every re-solve of a guidance study: how many, how
+    they ended (the iteration budget, the wall-clock safety or its deadline,
+    other failures), their iterations and their times (median, 99th pct,
+    max)."""
+    c = db.execute("SELECT c.status, c.iterations, c.solve_seconds FROM guidance_cycle c"
                    " JOIN study_job USING (job_id) JOIN study s USING (study_id)"
                    " WHERE s.name = ?", (study,)).fetchall()
     if not c:
         return ""
     t = [r["solve_seconds"] for r in c]
-    failed = sum(r["status"] != "converged" for r in c)
-    budget = sum(r["status"] == "max_time" for r in c)
-    abandoned = sum(r["status"] == "abandoned" for r in c)
-    return (f"Re-solves: {len(c)}, of which {failed} did not converge ({budget} stopped by"
-            f" their time budget, {abandoned} abandoned at its deadline);"
-            f" median {percentile(t, 0.5):.3f} s, 99th percentile"
-            f" {percentile(t, 0.99):.2f} s, longest {max(t):.3f} s;"
-            f" {sum(x > 1.0 for x in t)} took over 1 s.\n")
+    it = [r["iterations"] for r in c]
+    count = {k: sum(r["status"] == k for r in c)
+             for k in ("converged", "max_iterations", "max_time", "abandoned")}
+    cells = [len(c), count["converged"], count["max_iterations"], count["max_time"],
+             count["abandoned"], len(c) - sum(count.values()), f"{percentile(it, 0.5):.0f}",
+             max(it), f"{percentile(t, 0.5):.3f}", f"{percentile(t, 0.99):.2f}",
+             f"{max(t):.3f}", sum(x > 1.0 for x in t)]
+    return ("Every re-solve of the study:\n\n"
+            "| " + " | ".join(RESOLVES) + " |\n|" + "|".join(["---:"] * len(RESOLVES)) + "|\n"
+            "| " + " | ".join(str(x) for x in cells) + " |\n")
+
+
+def table_of(db, study):
+    """The table(s) of a study: a guidance study's flights, else its cases."""
+    has_guidance = db.execute(
+        "SELECT count(*) FROM sqlite_schema WHERE name = 'study_guidance'").fetchone()[0]
+    return (guidance_table(db, study) if has_guidance else "") or study_table(db, study)
 
 
 def main():
@@ -205,10 +223,7 @@ def main():
     for name in studies:
         desc = db.execute("SELECT description FROM study WHERE name = ? ORDER BY study_id DESC",
                           (name,)).fetchone()
-        has_guidance = db.execute(
-            "SELECT count(*) FROM sqlite_schema WHERE name = 'study_guidance'").fetchone()[0]
-        table = guidance_table(db, name) if has_guidance else ""
-        table = table or study_table(db, name)
+        table = table_of(db, name)
         if not table:
             continue
         print(f"### Study `{name}`" + (f": {desc[0]}" if desc and desc[0] else "") + "\n")

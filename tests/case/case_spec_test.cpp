@@ -159,6 +159,47 @@ TEST(CaseSpec, GuidanceParametersJoinTheIdentityOnlyWhenSet) {
   EXPECT_EQ(why.rfind("guidance_solve_budget_s", 0), 0u);
 }
 
+// The re-solves' iteration budget (issue 35) is on by default, a new
+// behaviour: a flight at the default is a new case, and a flight stored
+// before the key (no cap) keeps its hash and reads back as uncapped.
+TEST(CaseSpec, TheReSolveIterationBudgetIsANewCaseAndOldFlightsReadAsUncapped) {
+  std::string why;
+  CaseSpec flight;
+  ASSERT_TRUE(flight.Set("mode", std::string("guidance"), &why));
+  const int budget = GuidanceSimulation::Options{}.resolve_max_iterations;
+  ASSERT_GT(budget, 0);
+  EXPECT_EQ(flight.GuidanceOptions().resolve_max_iterations, budget);
+  EXPECT_NE(flight.CanonicalText().find("resolve_max_iterations=" + std::to_string(budget) + "\n"),
+            std::string::npos);
+  CaseSpec before = flight;  // as every flight was flown before schema v12
+  ASSERT_TRUE(before.Set("resolve_max_iterations", int64_t{0}, &why));
+  EXPECT_EQ(before.GuidanceOptions().resolve_max_iterations, 0);
+  EXPECT_EQ(before.CanonicalText().find("resolve_max_iterations"), std::string::npos);
+  EXPECT_NE(before.Hash(), flight.Hash());
+  EXPECT_EQ(before.PlanHash(), flight.PlanHash());  // the same initial plan
+  // A stored flight without the key is one flown before it: uncapped.
+  nlohmann::json old = before.ToJson();
+  old.erase("resolve_max_iterations");
+  CaseSpec read;
+  ASSERT_TRUE(CaseSpec::FromJson(old, &read, &why)) << why;
+  EXPECT_EQ(std::get<int64_t>(read.Get("resolve_max_iterations")), 0);
+  EXPECT_EQ(read.Hash(), before.Hash());
+  // An optimization never had it: at the default, out of its identity.
+  const CaseSpec optimization;
+  EXPECT_EQ(optimization.CanonicalText().find("resolve_max_iterations"), std::string::npos);
+  nlohmann::json opt = optimization.ToJson();
+  opt.erase("resolve_max_iterations");
+  ASSERT_TRUE(CaseSpec::FromJson(opt, &read, &why)) << why;
+  EXPECT_EQ(read.Hash(), optimization.Hash());
+  EXPECT_TRUE(read.IsValid(&why)) << why;
+  CaseSpec capped = optimization;
+  ASSERT_TRUE(capped.Set("resolve_max_iterations", int64_t{10}, &why));
+  EXPECT_FALSE(capped.IsValid(&why));
+  EXPECT_EQ(why.rfind("resolve_max_iterations", 0), 0u) << why;
+  EXPECT_FALSE(flight.Set("resolve_max_iterations", int64_t{-1}, &why));
+  EXPECT_EQ(why.rfind("resolve_max_iterations", 0), 0u) << why;
+}
+
 // Cases that differ only in their mesh or their solver pose one problem
 // (issue 34: a solution on one mesh is a start on another); a weight, a
 // limit or the vehicle make another.

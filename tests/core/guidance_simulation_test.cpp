@@ -115,6 +115,45 @@ TEST(GuidanceSimulation, RetriesThenOpenLoop) {
   EXPECT_LT(g.e_pos_m, 25e3);
 }
 
+// The iteration budget (issue 35) is a budget in work: where it binds is a
+// function of the flight's inputs, not of the machine, so the same flight
+// flown twice is the same to the bit, re-solves cut off at the budget
+// included. (A budget of 6 cuts many of the re-solves here, and the flight
+// misses by 254 km: this is a test of the budget, not of the guidance.)
+TEST(GuidanceSimulation, AnIterationBudgetFliesTheSameFlightTwiceToTheBit) {
+  GuidanceSimulation::Options o;
+  o.cycle_s = 20.0;  // fewer re-solves: a quicker test
+  o.solver.ipopt.tolerance = 1e-6;
+  o.dispersion.density_scale = 1.05;
+  o.resolve_max_iterations = 6;
+  o.resolve_retries = 1000;  // every cycle re-solves, cut off or not
+  const GuidanceResult a = SimulateGuidance(o, CavParameters::Nominal());
+  const GuidanceResult b = SimulateGuidance(o, CavParameters::Nominal());
+  ASSERT_TRUE(a.impacted && b.impacted);
+  ASSERT_EQ(a.cycles.size(), b.cycles.size());
+  int cut = 0;
+  for (size_t i = 0; i < a.cycles.size(); ++i) {
+    const GuidanceCycle &x = a.cycles[i], &y = b.cycles[i];
+    EXPECT_EQ(x.status, y.status) << i;
+    EXPECT_EQ(x.iterations, y.iterations) << i;
+    EXPECT_EQ(x.t_s, y.t_s) << i;
+    EXPECT_EQ(x.predicted_tf_s, y.predicted_tf_s) << i;
+    for (int k = 0; k < kStateDim; ++k) EXPECT_EQ(x.state[k], y.state[k]) << i << " " << k;
+    EXPECT_LE(x.iterations, o.resolve_max_iterations) << i;
+    if (x.status == SolveStatus::kMaxIterations) {
+      EXPECT_EQ(x.iterations, o.resolve_max_iterations) << i;
+      ++cut;
+    } else {
+      EXPECT_EQ(x.status, SolveStatus::kConverged) << i << ": " << ToString(x.status);
+    }
+  }
+  EXPECT_GT(cut, 0);
+  EXPECT_LT(cut, static_cast<int>(a.cycles.size()));
+  EXPECT_EQ(a.e_pos_m, b.e_pos_m);
+  EXPECT_EQ(a.e_speed_mps, b.e_speed_mps);
+  EXPECT_EQ(a.impact_time_s, b.impact_time_s);
+}
+
 // A wall-clock budget of 20 ms: whether a re-solve makes it depends on the
 // machine, so each cycle may go either way; one that does not stops at the
 // budget (max_time when Ipopt stops itself, abandoned when the deadline
