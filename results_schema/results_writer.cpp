@@ -2,6 +2,7 @@
 
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <stdexcept>
 
 #include "case/result_records.hpp"
@@ -83,6 +84,18 @@ int64_t ResultsWriter::AddJob(const CaseSpec& spec) {
 void ResultsWriter::LinkJob(int64_t study_id, int64_t job_id, int position) {
   db_.Prepare("INSERT OR IGNORE INTO study_job (study_id, job_id, position) VALUES (?, ?, ?)")
       .Bind(1, study_id).Bind(2, job_id).Bind(3, position).Run();
+}
+
+int ResultsWriter::UnlinkReplacedJobs(int64_t study_id, const std::vector<int64_t>& jobs) {
+  const std::set<int64_t> now(jobs.begin(), jobs.end());
+  std::vector<int64_t> replaced;
+  Statement q = db_.Prepare("SELECT job_id FROM study_job WHERE study_id = ? AND position < ?");
+  q.Bind(1, study_id).Bind(2, static_cast<int64_t>(jobs.size()));
+  while (q.Step())
+    if (!now.count(q.Int(0))) replaced.push_back(q.Int(0));
+  for (int64_t id : replaced)
+    db_.Prepare("DELETE FROM study_job WHERE study_id = ? AND job_id = ?").Bind(1, study_id).Bind(2, id).Run();
+  return static_cast<int>(replaced.size());
 }
 
 void ResultsWriter::MarkRunning(int64_t job_id, std::optional<int64_t> seed) {

@@ -66,6 +66,11 @@ class ResultsWriter {
   int64_t AddJob(const CaseSpec& spec);
   /// Records that `study_id` asked for `job_id` as its `position`-th case.
   void LinkJob(int64_t study_id, int64_t job_id, int position);
+  /// The study's first `jobs.size()` cases are `jobs` now: a job linked at
+  /// one of those positions that is none of them (a case whose identity a
+  /// newer program changed, e.g. a new default) is unlinked from the study;
+  /// the job and its results stay in the database. Returns how many.
+  int UnlinkReplacedJobs(int64_t study_id, const std::vector<int64_t>& jobs);
 
   /// status = running, attempts + 1, started_at = now, seed recorded.
   void MarkRunning(int64_t job_id, std::optional<int64_t> seed_job_id = std::nullopt);

@@ -57,12 +57,21 @@ void Sweep::Prepare() {
   if (round_ > 1) {
     // Killed while polishing: the first solves are complete (a source adds
     // cases only before polishing starts); the round it was in is rebuilt
-    // as it was planned, less the starts already made.
+    // as it was planned, less the starts already made. Only a case new to
+    // the study (its identity changed with the program, see Register) has
+    // a first solve still to make: it is made first.
+    std::deque<Task> first_solves;
+    for (Task& t : queue_)
+      if (t.round == 1 && mine[t.job_id].empty()) first_solves.push_back(std::move(t));
     queue_.clear();
     for (auto& [id, j] : jobs_) j.outstanding = 0;
     const int was = round_--;
     // Nothing left of it: it was complete, and the run goes on after it.
     if (!NextRound()) round_ = was;
+    for (auto t = first_solves.rbegin(); t != first_solves.rend(); ++t) {
+      ++jobs_.at(t->job_id).outstanding;
+      queue_.push_front(std::move(*t));
+    }
     queued = static_cast<int>(queue_.size());
   }
   Log("study " + study_.name + ": " + std::to_string(s_.cases) + " cases, " +
@@ -82,6 +91,12 @@ std::vector<int64_t> Sweep::Register(const std::vector<StudyCase>& initial) {
       ids.push_back(writer_.AddJob(c.spec));
       writer_.LinkJob(study_id, ids.back(), static_cast<int>(ids.size()) - 1);
     }
+    // The same study file run by a program that gives some of its cases
+    // another identity (a new default): the study is its cases now.
+    if (const int n = writer_.UnlinkReplacedJobs(study_id, ids); n > 0)
+      Log(std::to_string(n) + " case(s) of study " + st.name +
+          " stored by an earlier run are other cases for this program (their identity changed):"
+          " no longer the study's, kept in the database");
     return std::pair{study_id, ids};
   };
   const auto [study_id, job_ids] = add(study_, initial);

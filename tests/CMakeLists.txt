@@ -77,6 +77,7 @@ cavopt_test(sweep_tests
   sweep/first_solve_test.cpp
   sweep/polish_history_test.cpp
   sweep/imported_starts_test.cpp
+  sweep/study_upgrade_test.cpp
   sweep/slurm_submit_test.cpp
 )
 target_link_libraries(sweep_tests PRIVATE cavopt_sweep)
