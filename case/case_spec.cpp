@@ -512,10 +512,10 @@ bool CaseSpec::IsValid(std::string* why) const {
 }
 
 namespace {
-// What a case of job kind `mode` stored before `info` existed meant by it
+// What `spec`'s job kind stored before `info` existed meant by it
 // (ParamInfo::stored_before): the identity text leaves the key out there.
-const ParamValue& ValueBefore(const ParamInfo& info, const std::string& mode) {
-  if (info.stored_before && (info.only_mode.empty() || info.only_mode == mode))
+const ParamValue& ValueBefore(const ParamInfo& info, const CaseSpec& spec) {
+  if (info.stored_before && (info.only_mode.empty() || info.only_mode == spec.Text("mode")))
     return *info.stored_before;
   return info.default_value;
 }
@@ -524,10 +524,9 @@ const ParamValue& ValueBefore(const ParamInfo& info, const std::string& mode) {
 std::string CaseSpec::CanonicalText() const {
   std::string s;
   const auto& t = CaseParameterTable();
-  const std::string& mode = Text("mode");
   for (size_t i = 0; i < t.size(); ++i) {
     const ParamValue& v = values_[i];
-    if (t[i].added_later && v == ValueBefore(t[i], mode)) continue;
+    if (t[i].added_later && v == ValueBefore(t[i], *this)) continue;
     s += std::string(t[i].name) + "=";
     if (const double* d = std::get_if<double>(&v))
       s += ExactDouble(*d);
@@ -546,7 +545,7 @@ std::string CaseSpec::PlanHash() const {
   std::string why;
   // The flight keys as a case stored before them had them: plans keep their
   // identity when a flight key is added.
-  for (const char* k : kFlightKeys) plan.Set(k, ValueBefore(*FindCaseParameter(k), "guidance"), &why);
+  for (const char* k : kFlightKeys) plan.Set(k, ValueBefore(*FindCaseParameter(k), plan), &why);
   return plan.Hash();
 }
 
@@ -607,7 +606,7 @@ bool CaseSpec::FromJson(const nlohmann::json& j, CaseSpec* spec, std::string* wh
   // A key the stored case does not name: what the program did before it.
   for (const ParamInfo& info : CaseParameterTable())
     if (info.stored_before && !j.contains(std::string(info.name)) &&
-        !s.Set(info.name, ValueBefore(info, s.Text("mode")), why))
+        !s.Set(info.name, ValueBefore(info, s), why))
       return false;
   *spec = std::move(s);
   return true;

@@ -56,8 +56,8 @@ struct GuidanceSimulation {
     /// that reaches it counts as failed (status max_iterations). The wall
     /// clock (max_solve_seconds) stays as a safety, recorded when it fires
     /// (status max_time or abandoned). 0: no cap beyond solver.ipopt's (every
-    /// flight before schema v12). 150, measured on studies/guidance.toml
-    /// (M = 50, 2 workers on 2 cores): it binds on 6 of 1151 re-solves, all
+    /// flight before schema v12). 150, measured on the thesis's guidance
+    /// study (M = 50, 2 workers on 2 cores): it binds on 6 of 1151 re-solves, all
     /// late (730-890 s) ones that failed or barely converged before (199-412
     /// iterations); the longest re-solve took 5.7 s, 8.5 s with a build
     /// beside the study, inside the 10 s cycle, and two runs (one of them

@@ -32,8 +32,13 @@ from check_results_doc import parse_tables  # noqa: E402
 def case_costs(text):
     """{(study file, case key): printed J} of the document's study tables;
     the key is the cells before the J column (the swept parameters)."""
-    out = {}
-    for study_file, kind, header, rows in parse_tables(text):
+    out, seen = {}, set()
+    for study_file, kind, header, rows, heading in parse_tables(text):
+        # A heading's first table is its study's (those after it are read
+        # by people: comparisons, histories).
+        if heading in seen:
+            continue
+        seen.add(heading)
         if kind != "study" or "J" not in header:
             continue
         j = header.index("J")
