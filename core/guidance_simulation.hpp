@@ -61,8 +61,9 @@ struct GuidanceSimulation {
     /// late (730-890 s) ones that failed or barely converged before (199-412
     /// iterations); the longest re-solve took 5.7 s, 8.5 s with a build
     /// beside the study, inside the 10 s cycle, and two runs (one of them
-    /// so loaded) stored the same flights to the bit. 100 would leave a
-    /// converged mid-flight re-solve (240 s, 97 iterations) 3 from failing.
+    /// so loaded) stored the same flights to the bit. 100 would cut two
+    /// mid-flight re-solves that converge (122 and 129 iterations, at 130
+    /// and 230 s).
     int resolve_max_iterations = 150;
     /// The true environment's perturbation (applied to the environment only).
     Dispersion dispersion;
