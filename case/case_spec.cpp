@@ -540,7 +540,6 @@ std::string CaseSpec::CanonicalText() const {
 std::string CaseSpec::Hash() const { return Sha256Hex(CanonicalText()); }
 
 std::string CaseSpec::PlanHash() const {
-  const CaseSpec defaults;
   CaseSpec plan = *this;
   std::string why;
   // The flight keys as a case stored before them had them: plans keep their

@@ -93,8 +93,8 @@ int ResultsWriter::UnlinkReplacedJobs(int64_t study_id, const std::vector<int64_
   q.Bind(1, study_id).Bind(2, static_cast<int64_t>(jobs.size()));
   while (q.Step())
     if (!now.count(q.Int(0))) replaced.push_back(q.Int(0));
-  for (int64_t id : replaced)
-    db_.Prepare("DELETE FROM study_job WHERE study_id = ? AND job_id = ?").Bind(1, study_id).Bind(2, id).Run();
+  Statement d = db_.Prepare("DELETE FROM study_job WHERE study_id = ? AND job_id = ?");
+  for (int64_t id : replaced) d.Bind(1, study_id).Bind(2, id).Run();
   return static_cast<int>(replaced.size());
 }
 

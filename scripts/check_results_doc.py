@@ -105,13 +105,9 @@ def main():
             if name not in missing:
                 missing.append(name)
             continue
-        fresh_tables = parse_tables(f"# `{study_file}`\n" + fresh)
-        fresh_lines = []  # each fresh table's lines
-        for line, previous in zip(fresh.splitlines(), [""] + fresh.splitlines()):
-            if line.startswith("|"):
-                if not previous.startswith("|"):
-                    fresh_lines.append([])
-                fresh_lines[-1].append(line)
+        fresh_text, fresh_spans = f"# `{study_file}`\n" + fresh, []
+        fresh_tables = parse_tables(fresh_text, fresh_spans)
+        fresh_lines = [fresh_text.splitlines()[a:b] for a, b in fresh_spans]  # each table's lines
         if args.write:
             # The heading's first tables, one for each fresh one, in order.
             for n, table in zip(mine, fresh_lines):

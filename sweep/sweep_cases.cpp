@@ -68,10 +68,8 @@ void Sweep::Prepare() {
     const int was = round_--;
     // Nothing left of it: it was complete, and the run goes on after it.
     if (!NextRound()) round_ = was;
-    for (auto t = first_solves.rbegin(); t != first_solves.rend(); ++t) {
-      ++jobs_.at(t->job_id).outstanding;
-      queue_.push_front(std::move(*t));
-    }
+    for (const Task& t : first_solves) ++jobs_.at(t.job_id).outstanding;
+    queue_.insert(queue_.begin(), first_solves.begin(), first_solves.end());
     queued = static_cast<int>(queue_.size());
   }
   Log("study " + study_.name + ": " + std::to_string(s_.cases) + " cases, " +
