@@ -17,7 +17,8 @@ namespace {
 // The keys that shape only a guided flight, not its initial plan (PlanHash).
 constexpr const char* kFlightKeys[] = {"speed_window_mps", "mass_offset",     "ld_offset",
                                        "density_offset",   "resolve_retries", "guidance_solve_budget_s",
-                                       "guidance_cycle_s", "guidance_step_s",  "resolve_max_iterations"};
+                                       "guidance_cycle_s", "guidance_step_s",  "resolve_max_iterations",
+                                       "terminal_gamma_window_deg", "terminal_phase_s"};
 constexpr double kRad = M_PI / 180.0;
 
 // Every unit a key is given in (ParamUnit): the one place a factor is written.
@@ -178,6 +179,16 @@ std::vector<ParamInfo> SolverRows() {
        .unit = kCount, .role = R::kGuidance,
        .help = "Ipopt iterations of one re-solve (deterministic: the same flight on any machine); 0: no cap",
        .added_later = true, .only_mode = "guidance", .stored_before = int64_t{0}},
+      // Schema v13: the terminal phase of the re-solves (issue 35).
+      {.name = "terminal_gamma_window_deg", .kind = K::kReal,
+       .default_value = GuidanceSimulation::Options{}.terminal_gamma_window_rad / kDeg.si_per_unit,
+       .max = 10, .unit = kDeg, .role = R::kGuidance,
+       .help = "re-solves in the terminal phase accept gamma(tf) in gamma_f -/+ this [deg]; 0: exact",
+       .added_later = true, .only_mode = "guidance", .stored_before = 0.0},
+      {.name = "terminal_phase_s", .kind = K::kReal,
+       .default_value = GuidanceSimulation::Options{}.terminal_phase_s, .max = 1e4, .unit = kSecond,
+       .role = R::kGuidance, .help = "the terminal phase: re-solves with less than this of the plan left [s]",
+       .added_later = true, .only_mode = "guidance"},
   };
 }
 
@@ -444,6 +455,8 @@ GuidanceSimulation::Options CaseSpec::GuidanceOptions() const {
   g.resolve_retries = static_cast<int>(std::get<int64_t>(Get("resolve_retries")));
   g.max_solve_seconds = Real("guidance_solve_budget_s");
   g.resolve_max_iterations = static_cast<int>(std::get<int64_t>(Get("resolve_max_iterations")));
+  g.terminal_gamma_window_rad = Real("terminal_gamma_window_deg") * kDeg.si_per_unit;
+  g.terminal_phase_s = Real("terminal_phase_s");
   g.solver = SolverOptions();
   return g;
 }

@@ -18,6 +18,15 @@ struct GuideArgs {
   std::string tol = "1e-6", solve_budget = "0", resolve_retries = "0";
   std::string resolve_max_iterations =
       std::to_string(GuidanceSimulation::Options{}.resolve_max_iterations);
+  std::string terminal_gamma_window = Default("terminal_gamma_window_deg");
+  std::string terminal_phase = Default("terminal_phase_s");
+
+  // A real key's default as the flag shows it.
+  static std::string Default(const char* key) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%g", std::get<double>(FindCaseParameter(key)->default_value));
+    return text;
+  }
 };
 
 bool BuildSpec(const GuideArgs& a, CaseSpec* spec, std::string* why) {
@@ -33,7 +42,9 @@ bool BuildSpec(const GuideArgs& a, CaseSpec* spec, std::string* why) {
       {"tolerance", &a.tol},
       {"guidance_solve_budget_s", &a.solve_budget},
       {"resolve_retries", &a.resolve_retries},
-      {"resolve_max_iterations", &a.resolve_max_iterations}};
+      {"resolve_max_iterations", &a.resolve_max_iterations},
+      {"terminal_gamma_window_deg", &a.terminal_gamma_window},
+      {"terminal_phase_s", &a.terminal_phase}};
   if (!s.Set("mode", std::string("guidance"), why)) return false;
   for (const auto& [key, text] : values) {
     ParamValue v;
@@ -82,6 +93,8 @@ void AddGuideCommand(CLI::App& app, int* exit_code) {
   opt("--solve-budget", &a->solve_budget, "guidance_solve_budget_s");
   opt("--resolve-retries", &a->resolve_retries, "resolve_retries");
   opt("--resolve-max-iterations", &a->resolve_max_iterations, "resolve_max_iterations");
+  opt("--terminal-gamma-window", &a->terminal_gamma_window, "terminal_gamma_window_deg");
+  opt("--terminal-phase", &a->terminal_phase, "terminal_phase_s");
   c->callback([a, exit_code] { *exit_code = Run(*a); });
 }
 

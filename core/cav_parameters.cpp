@@ -67,6 +67,8 @@ bool CavParameters::IsValid(std::string* why) const {
   if (!(r0.norm() > m.re)) return Fail(why, "r0", "entry must lie above Re");
   if (!(speed_f_window >= 0.0 && speed_f_window < speed_f))
     return Fail(why, "speed_f_window", "must lie in [0, speed_f)");
+  if (!(gamma_f_window >= 0.0 && gamma_f_window < M_PI / 2))
+    return Fail(why, "gamma_f_window", "must lie in [0, 90) deg");
   if (alpha0 && !(*alpha0 >= alpha_min && *alpha0 <= alpha_max))
     return Fail(why, "alpha0", "must lie in [alpha_min, alpha_max]");
   if (sigma0 && !(std::abs(*sigma0) <= sigma_bound))

@@ -78,6 +78,9 @@ struct CavParameters {
   // thesis's proposed loosened terminal speed, V(tf) in V_f -/+ window.
   std::optional<double> alpha0, sigma0;    // [rad]; none = free
   double speed_f_window = 0.0;             // [m/s]; 0 = V(tf) = V_f exactly
+  /// gamma(tf) in gamma_f -/+ this (clipped to [-90, 90] deg) [rad]; 0 =
+  /// gamma(tf) = gamma_f exactly.
+  double gamma_f_window = 0.0;
   /// Drop the path constraints at node 0: its state is the true current
   /// state, which the NLP cannot change, and a dispersed vehicle may be just
   /// outside a path bound (q below q_min at a skip's apex) when re-solving.

@@ -150,7 +150,8 @@ void CavTranscription::Bounds(Eigen::VectorXd* x_lo, Eigen::VectorXd* x_up,
   (*g_up)(PathRow(last, kPathSpeed)) = (p.speed_f + p.speed_f_window) / units_.velocity;
   (*g_lo)(HeatRow()) = -kInf;
   (*g_up)(HeatRow()) = p.heat_load_max ? *p.heat_load_max / kHeatRowJM2 : kInf;
-  (*g_lo)(GammaRow()) = (*g_up)(GammaRow()) = std::sin(p.gamma_f);
+  (*g_lo)(GammaRow()) = std::sin(std::max(p.gamma_f - p.gamma_f_window, -M_PI / 2));
+  (*g_up)(GammaRow()) = std::sin(std::min(p.gamma_f + p.gamma_f_window, M_PI / 2));
 }
 
 double CavTranscription::Cost(const Eigen::VectorXd& z) const {

@@ -58,13 +58,14 @@ void Append(const PropagationResult& p, std::vector<double>* ts, std::vector<Nod
 }  // namespace
 
 CavParameters ResolveParameters(const CavParameters& nominal, const State<double>& x,
-                                double speed_window_mps) {
+                                double speed_window_mps, double gamma_window_rad) {
   CavParameters p = nominal;
   p.r0 = Eigen::Vector3d(x[kX], x[kY], x[kZ]);
   p.v0 = Eigen::Vector3d(x[kVx], x[kVy], x[kVz]);
   p.alpha0 = std::clamp(x[kAlpha], p.alpha_min, p.alpha_max);
   p.sigma0 = x[kSigma];
   p.speed_f_window = speed_window_mps;
+  p.gamma_f_window = gamma_window_rad;
   p.relax_initial_path = true;
   return p;
 }
@@ -99,6 +100,9 @@ bool GuidanceSimulation::Options::IsValid(std::string* why) const {
   if (!(cycle_s > 0)) return fail("cycle_s: must be > 0");
   if (!(step_s > 0 && step_s <= cycle_s)) return fail("step_s: must lie in (0, cycle_s]");
   if (!(speed_window_mps >= 0)) return fail("speed_window_mps: must be >= 0");
+  if (!(terminal_gamma_window_rad >= 0 && terminal_gamma_window_rad < M_PI / 2))
+    return fail("terminal_gamma_window_rad: must lie in [0, pi/2)");
+  if (!(terminal_phase_s >= 0)) return fail("terminal_phase_s: must be >= 0");
   if (!(budget_max_hessian_perturbation > 0))
     return fail("budget_max_hessian_perturbation: must be > 0");
   if (!(max_time_s > 0)) return fail("max_time_s: must be > 0");
@@ -236,7 +240,10 @@ GuidanceCycle Resolve(const GuidanceSimulation::Options& o, const CavParameters&
                       const Mesh& resolve_mesh, DeadlineRunner& runner, int cycle, double t,
                       const State<double>& x, FlownPlan* plan, bool* replaced) {
   const auto t_solve = Clock::now();
-  const CavParameters p = ResolveParameters(nominal, x, o.speed_window_mps);
+  const double left = plan->t0 + plan->trajectory.FinalTime() - t;
+  const bool terminal = left < o.terminal_phase_s;
+  const CavParameters p = ResolveParameters(nominal, x, o.speed_window_mps,
+                                            terminal ? o.terminal_gamma_window_rad : 0.0);
   GuidanceCycle c;
   c.index = cycle;
   c.t_s = t;

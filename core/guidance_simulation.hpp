@@ -11,6 +11,7 @@
 //   std::cout << r.Report();
 #pragma once
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,6 +32,23 @@ struct GuidanceSimulation {
     /// thesis proposes 500 so the closed loop can last longer. The initial
     /// plan always uses the mission's exact V_f.
     double speed_window_mps = 0.0;
+    /// The terminal phase: re-solves with less than terminal_phase_s of the
+    /// plan left accept gamma(tf) in gamma_f -/+ terminal_gamma_window_rad
+    /// (0: the exact gamma_f; the initial plan and the re-solves before the
+    /// phase always keep it).
+    /// Why (issue 35): gamma_f = -89.9 deg is imposed as sin gamma(tf), whose
+    /// slope there is cos gamma = 0.0017, so a dispersed vehicle that can
+    /// reach only -89.87 deg in its last seconds misses the row by 1e-6 and
+    /// Ipopt reports the re-solve infeasible (density +5 %: at 730 s, 17 s
+    /// before impact, 942 iterations), ending the loop 27 s out. With a
+    /// 0.1 deg window the same re-solve converges in 15-37 iterations.
+    /// Only in the terminal phase: a window on every re-solve changes every
+    /// plan a little, and on this chaotic problem that reshuffles the misses
+    /// (Monte Carlo: 46 of 100 flights better, one lost at 215 km). 30 s,
+    /// three cycles, measured against 60 s (density +5 %: 357 m against
+    /// 647 m, where a re-solve at 690 s still failed).
+    double terminal_gamma_window_rad = 0.1 * M_PI / 180.0;
+    double terminal_phase_s = 30.0;
     /// Solver of the initial plan (from the program's guess) and the re-solves.
     CaseSolver::Options solver;
     /// The budget of one re-solve, wall clock from the true state to the new
@@ -118,9 +136,10 @@ struct GuidanceResult {
 };
 
 /// The problem a re-solve poses: the nominal mission from the true state x,
-/// alpha and sigma held, the V_f window, node-0 path constraints dropped.
+/// alpha and sigma held, the V_f and gamma_f windows, node-0 path
+/// constraints dropped.
 CavParameters ResolveParameters(const CavParameters& nominal, const State<double>& x,
-                                double speed_window_mps);
+                                double speed_window_mps, double gamma_window_rad = 0.0);
 /// Its warm start: the rest of `plan` from `t_into_plan` on, moved onto the
 /// true state at its start (a correction fading to zero at its end), sampled
 /// on the new grid, with the multipliers of the solve that made the plan.

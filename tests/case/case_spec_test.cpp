@@ -200,6 +200,39 @@ TEST(CaseSpec, TheReSolveIterationBudgetIsANewCaseAndOldFlightsReadAsUncapped) {
   EXPECT_EQ(why.rfind("resolve_max_iterations", 0), 0u) << why;
 }
 
+// The terminal phase's keys (schema v13): a window makes another flight of
+// the same initial plan; a flight stored without the key had none.
+TEST(CaseSpec, TheTerminalGammaWindowIsAFlightKeyAndOldFlightsReadAsExact) {
+  std::string why;
+  CaseSpec exact;
+  ASSERT_TRUE(exact.Set("mode", std::string("guidance"), &why));
+  ASSERT_TRUE(exact.Set("terminal_gamma_window_deg", 0.0, &why));
+  EXPECT_EQ(exact.CanonicalText().find("terminal_gamma_window_deg"), std::string::npos);
+  EXPECT_EQ(exact.CanonicalText().find("terminal_phase_s"), std::string::npos);  // at its default
+  CaseSpec windowed = exact;  // the default window, another phase
+  ASSERT_TRUE(windowed.Set("terminal_gamma_window_deg", 0.1, &why));
+  EXPECT_EQ(std::get<double>(FindCaseParameter("terminal_gamma_window_deg")->default_value), 0.1);
+  ASSERT_TRUE(windowed.Set("terminal_phase_s", 40.0, &why));
+  EXPECT_NEAR(windowed.GuidanceOptions().terminal_gamma_window_rad, 0.1 * M_PI / 180, 1e-15);
+  EXPECT_EQ(windowed.GuidanceOptions().terminal_phase_s, 40.0);
+  EXPECT_NE(windowed.Hash(), exact.Hash());
+  EXPECT_EQ(windowed.PlanHash(), exact.PlanHash());
+  nlohmann::json old = exact.ToJson();
+  old.erase("terminal_gamma_window_deg");
+  old.erase("terminal_phase_s");
+  CaseSpec read;
+  ASSERT_TRUE(CaseSpec::FromJson(old, &read, &why)) << why;
+  EXPECT_EQ(read.Real("terminal_gamma_window_deg"), 0.0);
+  EXPECT_EQ(read.Hash(), exact.Hash());
+  CaseSpec optimization;  // at the default (out of its identity) unless set
+  EXPECT_EQ(optimization.CanonicalText().find("terminal_gamma_window_deg"), std::string::npos);
+  ASSERT_TRUE(optimization.Set("terminal_gamma_window_deg", 0.3, &why));
+  EXPECT_FALSE(optimization.IsValid(&why));
+  EXPECT_EQ(why.rfind("terminal_gamma_window_deg", 0), 0u) << why;
+  EXPECT_FALSE(exact.Set("terminal_gamma_window_deg", 11.0, &why));
+  EXPECT_EQ(why.rfind("terminal_gamma_window_deg", 0), 0u) << why;
+}
+
 // Cases that differ only in their mesh or their solver pose one problem
 // (issue 34: a solution on one mesh is a start on another); a weight, a
 // limit or the vehicle make another.

@@ -198,6 +198,27 @@ TEST(CavTranscription, BoundsFixTheBoundaryConditions) {
   EXPECT_TRUE(std::isinf(gu(t.HeatRow())));
 }
 
+// The gamma_f window of the guidance's terminal phase: sin gamma(tf) between
+// the window's edges, the lower one clipped at -90 deg (sin is not monotone
+// past it); none by default.
+TEST(CavTranscription, GammaWindowOpensTheTerminalFlightPathAngleRow) {
+  CavParameters p;
+  Eigen::VectorXd xl, xu, gl, gu;
+  p.gamma_f_window = 0.05 * M_PI / 180;
+  CavTranscription(p, 9).Bounds(&xl, &xu, &gl, &gu);
+  const int row = CavTranscription(p, 9).GammaRow();
+  EXPECT_DOUBLE_EQ(gl(row), std::sin(-89.95 * M_PI / 180));
+  EXPECT_DOUBLE_EQ(gu(row), std::sin(-89.85 * M_PI / 180));
+  p.gamma_f_window = 0.5 * M_PI / 180;
+  CavTranscription(p, 9).Bounds(&xl, &xu, &gl, &gu);
+  EXPECT_DOUBLE_EQ(gl(row), -1.0);
+  EXPECT_DOUBLE_EQ(gu(row), std::sin(-89.4 * M_PI / 180));
+  p.gamma_f_window = -0.1;
+  std::string why;
+  EXPECT_FALSE(p.IsValid(&why));
+  EXPECT_EQ(why.rfind("gamma_f_window", 0), 0u) << why;
+}
+
 // Guidance re-solves: alpha and sigma held at node 0, the V_f window.
 TEST(CavTranscription, GuidanceBoundsHoldInitialControlsAndOpenTheSpeedWindow) {
   CavParameters p;

@@ -221,6 +221,42 @@ TEST(GuidanceSimulation, GivenInitialPlanFliesTheSameFlight) {
   EXPECT_EQ(given.impact_time_s, own.impact_time_s);
 }
 
+// The terminal phase (issue 35). At the spec's settings the density +5 %
+// flight's re-solve at 730 s, 17 s before impact, cannot reach
+// gamma_f = -89.9 deg exactly (it reaches -89.87 deg: 1e-6 in sin gamma)
+// and ends infeasible or at its budget, so the loop ends 27 s out (measured
+// 788.7 m). With the window in the last 30 s every re-solve converges and
+// the loop closes until less than a cycle is left (measured 356.8 m); before
+// the terminal phase the two flights are the same to the bit.
+TEST(GuidanceSimulation, TheTerminalPhaseKeepsTheLastReSolvesConverging) {
+  GuidanceSimulation::Options o;
+  o.solver.ipopt.tolerance = 1e-6;
+  o.dispersion.density_scale = 1.05;
+  o.terminal_gamma_window_rad = 0.0;  // as the thesis and schema v12 flew it
+  const GuidanceResult exact = SimulateGuidance(o, CavParameters::Nominal());
+  o = {};  // the default terminal phase: 0.1 deg in the last 30 s
+  o.solver.ipopt.tolerance = 1e-6;
+  o.dispersion.density_scale = 1.05;
+  EXPECT_NEAR(o.terminal_gamma_window_rad, 0.1 * M_PI / 180, 1e-15);
+  EXPECT_EQ(o.terminal_phase_s, 30.0);
+  const GuidanceResult windowed = SimulateGuidance(o, CavParameters::Nominal());
+  ASSERT_TRUE(exact.impacted && windowed.impacted);
+  EXPECT_LT(exact.ConvergedCycles(), static_cast<int>(exact.cycles.size()));
+  EXPECT_EQ(windowed.ConvergedCycles(), static_cast<int>(windowed.cycles.size()));
+  EXPECT_GT(windowed.t_closed_loop_s, exact.t_closed_loop_s);
+  EXPECT_LT(windowed.predicted_tf_s - windowed.t_closed_loop_s, 2 * o.cycle_s);
+  EXPECT_LT(windowed.e_pos_m, 0.75 * exact.e_pos_m);
+  // Re-solves with more than 30 s of plan left are untouched.
+  size_t same = 0;
+  while (same < exact.cycles.size() && same < windowed.cycles.size() &&
+         exact.cycles[same].predicted_tf_s - exact.cycles[same].t_s > o.terminal_phase_s + o.cycle_s &&
+         exact.cycles[same].status == windowed.cycles[same].status &&
+         exact.cycles[same].iterations == windowed.cycles[same].iterations &&
+         exact.cycles[same].predicted_tf_s == windowed.cycles[same].predicted_tf_s)
+    ++same;
+  EXPECT_GT(same, exact.cycles.size() - 5);
+}
+
 TEST(GuidanceSimulation, OptionsCheckThemselves) {
   GuidanceSimulation::Options o;
   std::string why;
@@ -238,6 +274,14 @@ TEST(GuidanceSimulation, OptionsCheckThemselves) {
   o.budget_max_hessian_perturbation = 0.0;
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_EQ(why.rfind("budget_max_hessian_perturbation", 0), 0u);
+  o = {};
+  o.terminal_gamma_window_rad = -0.01;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why.rfind("terminal_gamma_window_rad", 0), 0u);
+  o = {};
+  o.terminal_phase_s = -1.0;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_EQ(why.rfind("terminal_phase_s", 0), 0u);
 }
 
 TEST(GuidanceResult, SolveTimeStatistics) {

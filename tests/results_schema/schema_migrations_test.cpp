@@ -156,8 +156,9 @@ std::map<std::string, std::string> SchemaShape(const Database& db) {
 // guided flight, so that migration 004 carries guidance rows; and
 // schema_v4_guidance.db, written by the v4 program (f755a84) from
 // fixtures/schema_v4_guidance.toml: two optimizations (one seeded) and a
-// flight with a re-solve budget, for migration 005. schema_v11.db also holds
-// a flight (fixtures/schema_v11.toml), for migration 012.
+// flight with a re-solve budget, for migration 005. schema_v11.db and
+// schema_v12.db also hold a flight (fixtures/schema_v11.toml, schema_v12.toml),
+// for migrations 012 and 013.
 class MigratedFixture : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
@@ -166,7 +167,8 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
   std::filesystem::copy_file(std::string(CAVOPT_FIXTURES) + "/" + GetParam(), path);
   const auto before = AllRows(Database(path, Database::Mode::kReadOnly));
   ASSERT_FALSE(before.at("job").empty());
-  if (GetParam().find("_guidance") != std::string::npos || GetParam() == "schema_v11.db") {
+  if (GetParam().find("_guidance") != std::string::npos || GetParam() == "schema_v11.db" ||
+      GetParam() == "schema_v12.db") {
     for (const char* t : {"guidance_run", "guidance_cycle", "guidance_sample", "sample"})
       ASSERT_FALSE(before.at(t).empty()) << t;
   }
@@ -193,10 +195,16 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
   }
   { const ResultsWriter fresh(dir.File("fresh.db")); }
   EXPECT_EQ(SchemaShape(migrated), SchemaShape(Database(dir.File("fresh.db"), Database::Mode::kReadOnly)));
-  // Migration 012: no stored job had an iteration cap on its re-solves.
-  Statement cap = migrated.Prepare("SELECT count(*) FROM job WHERE resolve_max_iterations != 0");
+  // Migration 012: no job stored before it had an iteration cap on its
+  // re-solves (schema_v12.db's flight was flown with the cap).
+  Statement cap = migrated.Prepare(
+      "SELECT count(*) FROM job WHERE resolve_max_iterations != 0 AND mode = 'guidance'");
   ASSERT_TRUE(cap.Step());
-  EXPECT_EQ(cap.Int(0), 0);
+  EXPECT_EQ(cap.Int(0), GetParam() == "schema_v12.db" ? 1 : 0);
+  // Migration 013: no stored flight had a terminal gamma_f window.
+  Statement window = migrated.Prepare("SELECT count(*) FROM job WHERE terminal_gamma_window_deg != 0");
+  ASSERT_TRUE(window.Step());
+  EXPECT_EQ(window.Int(0), 0);
   // The reader takes the migrated flight back as this program's records.
   const ResultsReader r(path);
   for (const JobRecord& j : r.Jobs({})) {
@@ -208,7 +216,10 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
     // 004's default (one cycle) for a v3 flight; the v4 fixture flew a 5 s budget.
     EXPECT_EQ(j.spec.Real("guidance_solve_budget_s"), GetParam() == "schema_v4_guidance.db" ? 5.0 : 0.0);
     // Every flight before schema v12 was flown with no iteration cap.
-    EXPECT_EQ(std::get<int64_t>(j.spec.Get("resolve_max_iterations")), 0);
+    EXPECT_EQ(std::get<int64_t>(j.spec.Get("resolve_max_iterations")),
+              GetParam() == "schema_v12.db" ? GuidanceSimulation::Options{}.resolve_max_iterations : 0);
+    // ... and every flight before schema v13 with the exact gamma_f.
+    EXPECT_EQ(j.spec.Real("terminal_gamma_window_deg"), 0.0);
     EXPECT_EQ(r.SolutionMesh(j.job_id), Mesh::Single(j.spec.Nodes() - 1));
   }
 }
