@@ -44,9 +44,9 @@ struct GuidanceSimulation {
     /// 0.1 deg window the same re-solve converges in 15-37 iterations.
     /// Only in the terminal phase: a window on every re-solve changes every
     /// plan a little, and on this chaotic problem that reshuffles the misses
-    /// (Monte Carlo: 46 of 100 flights better, one lost at 215 km). 30 s,
-    /// three cycles, measured against 60 s (density +5 %: 357 m against
-    /// 647 m, where a re-solve at 690 s still failed).
+    /// (Monte Carlo: 46 of 100 flights better, one lost at 215 km); in the
+    /// last 30 s, three cycles, CEP 596 -> 400 m (36 better, 20 worse, 44 the
+    /// same). 60 s did worse (density +5 %: 647 m against 357 m).
     double terminal_gamma_window_rad = 0.1 * M_PI / 180.0;
     double terminal_phase_s = 30.0;
     /// Solver of the initial plan (from the program's guess) and the re-solves.
