@@ -177,7 +177,12 @@ TEST(ImportedStarts, AWorkerKilledDuringAnImportedStartChangesNoAnswer) {
   ASSERT_FALSE(decided.empty()) << "no case's solution is its imported start's";
   const int starts = Count(clean, "attempt");
   setenv("CAVOPT_REAL", CAVOPT_BINARY, 1);
-  setenv("CAVOPT_KILL_AFTER_S", "0.02", 1);
+  // Killed as soon as it is launched: start n in launch order (the queue's,
+  // deterministic) dies in trial n, so some trial kills the deciding
+  // imported start. A kill 0.02 s in missed it in a CI run beside another
+  // test: a warm imported start at N = 25 can end before then, and the kill
+  // then fell on a later start.
+  setenv("CAVOPT_KILL_AFTER_S", "0", 1);
   bool killed_a_deciding_import = false;
   for (int n = 1; n <= starts; ++n) {
     const auto trial = dir / ("kill" + std::to_string(n));
