@@ -179,9 +179,9 @@ TEST(ImportedStarts, AWorkerKilledDuringAnImportedStartChangesNoAnswer) {
   setenv("CAVOPT_REAL", CAVOPT_BINARY, 1);
   // Killed as soon as it is launched: start n in launch order (the queue's,
   // deterministic) dies in trial n, so some trial kills the deciding
-  // imported start. A kill 0.02 s in missed it in a CI run beside another
-  // test: a warm imported start at N = 25 can end before then, and the kill
-  // then fell on a later start.
+  // imported start. A kill 0.02 s in falls on the first start still running
+  // then, which depends on how long each start takes: in one CI run, beside
+  // another test, no trial killed the deciding import.
   setenv("CAVOPT_KILL_AFTER_S", "0", 1);
   bool killed_a_deciding_import = false;
   for (int n = 1; n <= starts; ++n) {
