@@ -41,10 +41,10 @@ StudyDefinition Load(const std::filesystem::path& dir, const std::string& name, 
 }
 
 SweepRunner::Summary RunStudy(const StudyDefinition& study, const std::string& db, std::ostream* log = nullptr,
-                              const std::string& worker = CAVOPT_BINARY) {
+                              const std::string& worker = CAVOPT_BINARY, int workers = 2) {
   SweepRunner::Options o;
   o.worker_binary = worker;
-  o.workers = 2;
+  o.workers = workers;
   o.log = log;
   const SweepRunner::Summary s = RunSweep(o, study, db);
   EXPECT_EQ(s.outcome, SweepRunner::Outcome::kFinished);
@@ -177,11 +177,11 @@ TEST(ImportedStarts, AWorkerKilledDuringAnImportedStartChangesNoAnswer) {
   ASSERT_FALSE(decided.empty()) << "no case's solution is its imported start's";
   const int starts = Count(clean, "attempt");
   setenv("CAVOPT_REAL", CAVOPT_BINARY, 1);
-  // Killed as soon as it is launched: start n in launch order (the queue's,
-  // deterministic) dies in trial n, so some trial kills the deciding
-  // imported start. A kill 0.02 s in falls on the first start still running
-  // then, which depends on how long each start takes: in one CI run, beside
-  // another test, no trial killed the deciding import.
+  // The trials run one worker and kill each start as it is launched, so
+  // trial n kills start n of the queue's order and some trial kills the
+  // deciding imported start. With two workers, or a kill 0.02 s in, which
+  // start died depended on timing: beside another test (ctest -j2) no trial
+  // killed the deciding import, in 2 of 2 CI runs and 1 of 3 paired runs.
   setenv("CAVOPT_KILL_AFTER_S", "0", 1);
   bool killed_a_deciding_import = false;
   for (int n = 1; n <= starts; ++n) {
@@ -190,7 +190,7 @@ TEST(ImportedStarts, AWorkerKilledDuringAnImportedStartChangesNoAnswer) {
     setenv("CAVOPT_KILL_COUNTER", (trial / "starts").c_str(), 1);
     setenv("CAVOPT_KILL_NTH", std::to_string(n).c_str(), 1);
     const std::string db = (trial / "r.db").string();
-    RunStudy(sb, db, nullptr, std::string(CAVOPT_SWEEP_FIXTURES) + "/kill_worker.sh");
+    RunStudy(sb, db, nullptr, std::string(CAVOPT_SWEEP_FIXTURES) + "/kill_worker.sh", 1);
     SCOPED_TRACE("killed from start " + std::to_string(n));
     const ResultsReader r(db);
     Statement q = r.db().Prepare(
