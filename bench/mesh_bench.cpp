@@ -197,7 +197,8 @@ void BM_MeshWarmNeighbourOnItsFinalMesh(benchmark::State& state) {
 // One closed-loop re-solve as the guidance loop makes it, on K segments of
 // 51 nodes in all (K = 1: the thesis's global segment), at the guidance
 // study's tolerance (1e-6): a 10 s leg through a +5 % dense atmosphere, then
-// the re-solve from the remaining plan and its multipliers.
+// the re-solve from the remaining plan and its multipliers, with the loop's
+// barrier or Ipopt's adaptive one.
 void BM_MeshGuidanceResolve(benchmark::State& state) {
   const int segments = static_cast<int>(state.range(0));
   CaseSolver::Options o;
@@ -208,7 +209,16 @@ void BM_MeshGuidanceResolve(benchmark::State& state) {
   o.ipopt.kkt_analysis_cache = std::make_shared<kkt::AnalysisCache>();
   o.mesh.segments = segments;
   const int nodes = 51;
-  const std::optional<GuidanceLeg> cycle = MakeGuidanceLeg(o, nodes);
+  const CaseSolver::Options plan_options = o;
+  // Arg 2: 1 = the barrier of the loop's re-solves (GuidanceSimulation's
+  // default, monotone from 1e-7), 0 = Ipopt's adaptive one, the baseline.
+  if (state.range(2) != 0) {
+    o.ipopt.mu_strategy = GuidanceSimulation::Options{}.resolve_mu_strategy;
+    o.ipopt.warm_start_mu_init = GuidanceSimulation::Options{}.resolve_mu_init;
+  } else {
+    o.ipopt.mu_strategy = "adaptive";
+  }
+  const std::optional<GuidanceLeg> cycle = MakeGuidanceLeg(plan_options, nodes);
   if (!cycle) {
     state.SkipWithError("plan did not converge");
     return;
@@ -269,8 +279,8 @@ BENCHMARK(BM_MeshWarmNeighbourOnItsFinalMesh)->ArgName("linear_solver")->Arg(0)-
     ->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_MeshWarmNeighbourAdaptive)->ArgNames({"on_seed_mesh", "linear_solver"})
     ->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_MeshGuidanceResolve)->ArgNames({"segments", "linear_solver"})
-    ->ArgsProduct({{1, 5, 10}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_MeshGuidanceResolve)->ArgNames({"segments", "linear_solver", "loop_barrier"})
+    ->ArgsProduct({{1, 5, 10}, {0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_MeshIterationCost)
     ->ArgNames({"nodes", "segmented", "linear_solver"})
     ->ArgsProduct({{51, 101, 151, 201, 301, 401}, {1}, {0, 1}})

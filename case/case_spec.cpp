@@ -18,7 +18,10 @@ namespace {
 constexpr const char* kFlightKeys[] = {"speed_window_mps", "mass_offset",     "ld_offset",
                                        "density_offset",   "resolve_retries", "guidance_solve_budget_s",
                                        "guidance_cycle_s", "guidance_step_s",  "resolve_max_iterations",
-                                       "terminal_gamma_window_deg", "terminal_phase_s"};
+                                       "terminal_gamma_window_deg", "terminal_phase_s",
+                                       "resolve_mu_strategy", "resolve_mu_init",
+                                       "resolve_monotone_iterations", "resolve_fallback_iterations",
+                                       "resolve_q_min_relief"};
 constexpr double kRad = M_PI / 180.0;
 
 // Every unit a key is given in (ParamUnit): the one place a factor is written.
@@ -189,6 +192,34 @@ std::vector<ParamInfo> SolverRows() {
        .default_value = GuidanceSimulation::Options{}.terminal_phase_s, .max = 1e4, .unit = kSecond,
        .role = R::kGuidance, .help = "the terminal phase: re-solves with less than this of the plan left [s]",
        .added_later = true, .only_mode = "guidance"},
+      // Schema v14: the re-solves' barrier strategy (issue 32) and q_min
+      // relief (issue 35). Flights stored before it kept Ipopt's adaptive
+      // strategy, whose first barrier parameter was the warm starts' 1e-5,
+      // and had no relief.
+      {.name = "resolve_mu_strategy", .kind = K::kText,
+       .default_value = GuidanceSimulation::Options{}.resolve_mu_strategy,
+       .choices = {"adaptive", "monotone"}, .role = R::kGuidance,
+       .help = "Ipopt mu_strategy of the re-solves (monotone: from resolve_mu_init)",
+       .added_later = true, .only_mode = "guidance", .stored_before = std::string("adaptive")},
+      {.name = "resolve_mu_init", .kind = K::kReal,
+       .default_value = GuidanceSimulation::Options{}.resolve_mu_init, .min = 1e-12, .max = 1.0,
+       .role = R::kGuidance, .help = "the re-solves' first barrier parameter (canonical units)",
+       .added_later = true, .only_mode = "guidance", .stored_before = 1e-5},
+      {.name = "resolve_monotone_iterations", .kind = K::kInteger,
+       .default_value = int64_t{GuidanceSimulation::Options{}.resolve_monotone_iterations},
+       .max = 100000, .unit = kCount, .role = R::kGuidance,
+       .help = "a monotone re-solve unconverged after this many iterations goes on adaptive, q_min "
+               "relieved; 0: no fallback",
+       .added_later = true, .only_mode = "guidance", .stored_before = int64_t{0}},
+      {.name = "resolve_fallback_iterations", .kind = K::kInteger,
+       .default_value = int64_t{GuidanceSimulation::Options{}.resolve_fallback_iterations},
+       .max = 100000, .unit = kCount, .role = R::kGuidance,
+       .help = "the most iterations of a re-solve's adaptive fallback; 0: no fallback",
+       .added_later = true, .only_mode = "guidance", .stored_before = int64_t{0}},
+      {.name = "resolve_q_min_relief", .kind = K::kReal,
+       .default_value = GuidanceSimulation::Options{}.q_min_relief, .max = 0.5, .role = R::kGuidance,
+       .help = "the adaptive fallback of a re-solve has q_min x (1 - this); 0: q_min",
+       .added_later = true, .only_mode = "guidance", .stored_before = 0.0},
   };
 }
 
@@ -457,6 +488,11 @@ GuidanceSimulation::Options CaseSpec::GuidanceOptions() const {
   g.resolve_max_iterations = static_cast<int>(std::get<int64_t>(Get("resolve_max_iterations")));
   g.terminal_gamma_window_rad = Real("terminal_gamma_window_deg") * kDeg.si_per_unit;
   g.terminal_phase_s = Real("terminal_phase_s");
+  g.resolve_mu_strategy = Text("resolve_mu_strategy");
+  g.resolve_mu_init = Real("resolve_mu_init");
+  g.q_min_relief = Real("resolve_q_min_relief");
+  g.resolve_monotone_iterations = static_cast<int>(std::get<int64_t>(Get("resolve_monotone_iterations")));
+  g.resolve_fallback_iterations = static_cast<int>(std::get<int64_t>(Get("resolve_fallback_iterations")));
   g.solver = SolverOptions();
   return g;
 }

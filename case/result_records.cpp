@@ -311,6 +311,8 @@ const FieldTable<CycleRecord>& CycleFields() {
       MemberField("iterations", &R::iterations),
       MemberField("solve_seconds", &R::solve_seconds),
       MemberField("predicted_tf_s", &R::predicted_tf_s),
+      MemberField("q_min_relieved", &R::q_min_relieved),
+      MemberField("adaptive_fallback", &R::adaptive_fallback),
   };
   return fields;
 }
@@ -335,6 +337,8 @@ std::vector<CycleRecord> CycleRecordsOf(const CavParameters& params, const Guida
     c.iterations = gc.iterations;
     c.solve_seconds = gc.solve_seconds;
     if (gc.status == SolveStatus::kConverged) c.predicted_tf_s = gc.predicted_tf_s;
+    c.q_min_relieved = gc.q_min_relieved;
+    c.adaptive_fallback = gc.adaptive_fallback;
     rows.push_back(std::move(c));
   }
   return rows;

@@ -20,6 +20,13 @@ struct GuideArgs {
       std::to_string(GuidanceSimulation::Options{}.resolve_max_iterations);
   std::string terminal_gamma_window = Default("terminal_gamma_window_deg");
   std::string terminal_phase = Default("terminal_phase_s");
+  std::string resolve_mu_strategy = GuidanceSimulation::Options{}.resolve_mu_strategy;
+  std::string resolve_mu_init = Default("resolve_mu_init");
+  std::string q_min_relief = Default("resolve_q_min_relief");
+  std::string resolve_monotone_iterations =
+      std::to_string(GuidanceSimulation::Options{}.resolve_monotone_iterations);
+  std::string resolve_fallback_iterations =
+      std::to_string(GuidanceSimulation::Options{}.resolve_fallback_iterations);
 
   // A real key's default as the flag shows it.
   static std::string Default(const char* key) {
@@ -44,7 +51,12 @@ bool BuildSpec(const GuideArgs& a, CaseSpec* spec, std::string* why) {
       {"resolve_retries", &a.resolve_retries},
       {"resolve_max_iterations", &a.resolve_max_iterations},
       {"terminal_gamma_window_deg", &a.terminal_gamma_window},
-      {"terminal_phase_s", &a.terminal_phase}};
+      {"terminal_phase_s", &a.terminal_phase},
+      {"resolve_mu_strategy", &a.resolve_mu_strategy},
+      {"resolve_mu_init", &a.resolve_mu_init},
+      {"resolve_q_min_relief", &a.q_min_relief},
+      {"resolve_monotone_iterations", &a.resolve_monotone_iterations},
+      {"resolve_fallback_iterations", &a.resolve_fallback_iterations}};
   if (!s.Set("mode", std::string("guidance"), why)) return false;
   for (const auto& [key, text] : values) {
     ParamValue v;
@@ -95,6 +107,11 @@ void AddGuideCommand(CLI::App& app, int* exit_code) {
   opt("--resolve-max-iterations", &a->resolve_max_iterations, "resolve_max_iterations");
   opt("--terminal-gamma-window", &a->terminal_gamma_window, "terminal_gamma_window_deg");
   opt("--terminal-phase", &a->terminal_phase, "terminal_phase_s");
+  opt("--resolve-mu-strategy", &a->resolve_mu_strategy, "resolve_mu_strategy");
+  opt("--resolve-mu-init", &a->resolve_mu_init, "resolve_mu_init");
+  opt("--q-min-relief", &a->q_min_relief, "resolve_q_min_relief");
+  opt("--resolve-monotone-iterations", &a->resolve_monotone_iterations, "resolve_monotone_iterations");
+  opt("--resolve-fallback-iterations", &a->resolve_fallback_iterations, "resolve_fallback_iterations");
   c->callback([a, exit_code] { *exit_code = Run(*a); });
 }
 

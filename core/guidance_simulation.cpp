@@ -97,6 +97,13 @@ bool GuidanceSimulation::Options::IsValid(std::string* why) const {
   if (nodes < 4) return fail("nodes: must be >= 4");
   if (resolve_retries < 0) return fail("resolve_retries: must be >= 0");
   if (resolve_max_iterations < 0) return fail("resolve_max_iterations: must be >= 0");
+  if (!resolve_mu_strategy.empty() && resolve_mu_strategy != "adaptive" &&
+      resolve_mu_strategy != "monotone")
+    return fail("resolve_mu_strategy: must be empty, \"adaptive\" or \"monotone\"");
+  if (!(resolve_mu_init > 0)) return fail("resolve_mu_init: must be > 0");
+  if (!(q_min_relief >= 0 && q_min_relief < 1)) return fail("q_min_relief: must lie in [0, 1)");
+  if (resolve_monotone_iterations < 0) return fail("resolve_monotone_iterations: must be >= 0");
+  if (resolve_fallback_iterations < 0) return fail("resolve_fallback_iterations: must be >= 0");
   if (!(cycle_s > 0)) return fail("cycle_s: must be > 0");
   if (!(step_s > 0 && step_s <= cycle_s)) return fail("step_s: must lie in (0, cycle_s]");
   if (!(speed_window_mps >= 0)) return fail("speed_window_mps: must be >= 0");
@@ -254,23 +261,60 @@ GuidanceCycle Resolve(const GuidanceSimulation::Options& o, const CavParameters&
     c.solve_seconds = std::chrono::duration<double>(Clock::now() - t_solve).count();
     return c;
   }
-  StartPoint start = ResolveStart(p, resolve_mesh, plan->trajectory, t - plan->t0, plan->duals);
-  if (!o.warm_duals) start.lambda = start.z_lo = start.z_up = Eigen::VectorXd();
-  CaseSeed seed{p, resolve_mesh, std::move(start)};
   const double budget = o.max_solve_seconds > 0 ? o.max_solve_seconds : o.cycle_s;
+  const auto deadline =
+      t_solve + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(budget));
+  // One Ipopt call on problem q with `strategy` (as Ipopt's mu_strategy; ""
+  // = the solver's), at most `iterations`, and a watchdog (0 = none); *spent:
+  // from t_solve to its launch.
+  auto attempt = [&](const CavParameters& q, const std::string& strategy, int iterations,
+                     int watchdog, double* spent) {
+    StartPoint start = ResolveStart(q, resolve_mesh, plan->trajectory, t - plan->t0, plan->duals);
+    if (!o.warm_duals) start.lambda = start.z_lo = start.z_up = Eigen::VectorXd();
+    const CaseSeed seed{q, resolve_mesh, std::move(start)};
+    CaseSolver::Options ro = ResolveOptions(o, budget, t_solve, spent);
+    ro.ipopt.max_iterations = std::max(1, iterations);
+    ro.watchdog_iterations = watchdog;
+    if (!strategy.empty()) ro.ipopt.mu_strategy = strategy;
+    if (strategy == "monotone") ro.ipopt.warm_start_mu_init = o.resolve_mu_init;
+    // The budget is also a hard deadline: a re-solve still running then is
+    // abandoned (the vehicle keeps its plan) however far into an iteration.
+    return runner.Run(deadline, [&](std::stop_token stop) {
+      ro.ipopt.stop = std::move(stop);
+      return SolveCase(ro, q, o.nodes, &seed);
+    });
+  };
+  // The iteration budget covers every call of the cycle.
+  const int budget_iterations = o.resolve_max_iterations > 0
+                                    ? std::min(o.resolve_max_iterations, o.solver.ipopt.max_iterations)
+                                    : o.solver.ipopt.max_iterations;
+  int iterations_left = budget_iterations;
+  // The monotone barrier first; a re-solve it has not converged after
+  // resolve_monotone_iterations (or that it ended otherwise unconverged)
+  // goes on from its seed with the adaptive barrier and q_min relieved, for
+  // at most resolve_fallback_iterations, inside the budget.
+  const bool monotone = o.resolve_mu_strategy == "monotone" && o.resolve_monotone_iterations > 0 &&
+                        o.resolve_fallback_iterations > 0;
   double spent = 0.0;
-  CaseSolver::Options ro = ResolveOptions(o, budget, t_solve, &spent);
-  // The budget is also a hard deadline: a re-solve still running then is
-  // abandoned (the vehicle keeps its plan) however far into an iteration.
-  const DeadlineRun<CaseResult> run = runner.Run(
-      t_solve + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(budget)),
-      [&](std::stop_token stop) {
-        ro.ipopt.stop = std::move(stop);
-        return SolveCase(ro, p, o.nodes, &seed);
-      });
+  DeadlineRun<CaseResult> run =
+      attempt(p, o.resolve_mu_strategy, iterations_left,
+              monotone && o.resolve_monotone_iterations < iterations_left ? o.resolve_monotone_iterations : 0,
+              &spent);
+  iterations_left -= run.value.TotalIterations();
+  const SolveStatus first = run.value.summary.status;
+  if (monotone && run.in_time && !run.value.Converged() && iterations_left > 0 &&
+      first != SolveStatus::kMaxTime && first != SolveStatus::kAbandoned) {
+    CavParameters fallback = p;
+    fallback.q_min *= 1.0 - o.q_min_relief;
+    c.q_min_relieved = o.q_min_relief > 0;
+    c.adaptive_fallback = true;
+    run = attempt(fallback, "adaptive", std::min(iterations_left, o.resolve_fallback_iterations), 0,
+                  &spent);
+    iterations_left -= run.value.TotalIterations();
+  }
+  c.iterations = budget_iterations - iterations_left;
   const CaseResult& r = run.value;
   c.status = run.in_time ? r.summary.status : SolveStatus::kAbandoned;
-  c.iterations = r.TotalIterations();
   // What the vehicle waited: the seed, then the solve or the deadline (not
   // the abandoned solve's run to its next iteration's end).
   c.solve_seconds = spent + run.waited_seconds;

@@ -83,6 +83,48 @@ struct GuidanceSimulation {
     /// mid-flight re-solves that converge (122 and 129 iterations, at 130
     /// and 230 s).
     int resolve_max_iterations = 150;
+    /// The re-solves' barrier strategy and first barrier parameter (Ipopt's
+    /// mu_strategy and mu_init; "" = solver.ipopt's strategy). A re-solve
+    /// starts at the plan it replaces, a few metres from its optimum: with
+    /// "monotone" from 1e-7 it stays there, where the adaptive strategy
+    /// first raises mu and then spends a quality-function search in every
+    /// iteration coming back. The thesis's seven guidance flights (M = 50,
+    /// MUMPS): every re-solve converged either way; 425-436 iterations a
+    /// flight against 553-698, median re-solve 62-66 ms against 81-88 ms,
+    /// longest 356-456 ms against 328-2760 ms; misses 9.2 m unperturbed
+    /// (2.3 adaptive), the six dispersions 54-433 m against 53-495 m (four
+    /// of six better). On 10 segments of 51 nodes with our factorization:
+    /// median 11.9-14.3 ms against 19.2-24.3 ms, misses within 10 m of the
+    /// adaptive ones. From mu_init 1e-6 two of the seven flights lost their
+    /// loops, from 1e-8 one (docs/results.md, "Closed-loop guidance").
+    std::string resolve_mu_strategy = "monotone";
+    double resolve_mu_init = 1e-7;
+    /// A monotone re-solve not converged after resolve_monotone_iterations
+    /// (or ended unconverged before) goes on from its seed with the adaptive
+    /// strategy and q_min relieved (q_min_relief), for at most
+    /// resolve_fallback_iterations, inside resolve_max_iterations, which
+    /// covers both calls (either 0 = one call, no fallback). The monotone
+    /// barrier is fast next to the optimum and slow far from it: one window
+    /// flight's late re-solve spent its 150 iterations in 8.5 s, near the
+    /// 10 s cycle, where the wall-clock safety then fired in a loaded run.
+    /// A fallback converges within 10 iterations or not at all (Monte
+    /// Carlo: 26 of the 28 that converged, given 100), and late in a flight
+    /// its iterations are the slow ones (up to 70 ms against 15 ms), so
+    /// 75 + 25: at most 100 iterations a re-solve. (50 + 50 lost the loop
+    /// of the unperturbed flight on 10 segments at 130 s, a monotone
+    /// re-solve that converges in 72.)
+    int resolve_monotone_iterations = 75;
+    int resolve_fallback_iterations = 25;
+    /// The fallback's q_min is q_min x (1 - q_min_relief); 0 = q_min. Why:
+    /// the dispersed vehicle often re-plans riding the q_min arc (35.9 km,
+    /// 1875 m/s at 660-680 s), where under the nominal model no control
+    /// keeps q >= q_min for the next seconds (one such re-solve alone: 1000
+    /// iterations without converging; the least q a relieved one flies is
+    /// 0.26 % under q_min, and with 0.5 % or more relief it converges in
+    /// 14-37 iterations), and under the thesis's rule the failure ends the
+    /// loop. The flown trajectory may then pass up to this fraction under
+    /// q_min; each such re-solve is recorded (GuidanceCycle::q_min_relieved).
+    double q_min_relief = 0.02;
     /// The true environment's perturbation (applied to the environment only).
     Dispersion dispersion;
     double max_time_s = 5000.0;     // of the whole flight
@@ -99,6 +141,12 @@ struct GuidanceCycle {
   int iterations = 0;                // an abandoned one's: until it stopped
   double solve_seconds = 0.0;        // wall clock the vehicle waited for it (<= the budget)
   double predicted_tf_s = 0.0;       // impact time the new plan predicts (true time)
+  /// The monotone call did not converge and the re-solve went on with the
+  /// adaptive barrier (Options::resolve_monotone_iterations), with q_min
+  /// relieved when Options::q_min_relief > 0; status is then the second
+  /// call's, iterations both calls'.
+  bool adaptive_fallback = false;
+  bool q_min_relieved = false;
 };
 
 struct GuidanceResult {

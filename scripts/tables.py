@@ -176,16 +176,21 @@ def guidance_table(db, study):
 # Every re-solve of a guidance study, counted by how it ended, then its work
 # and (machine) times.
 RESOLVES = ["re-solves", "converged", "iteration budget", "time budget", "abandoned",
-            "other failures", "median iterations", "max iterations",
+            "other failures", "q_min relieved", "median iterations", "max iterations",
             "median [s]", "99th pct [s]", "longest [s]", "over 1 s"]
 
 
 def resolve_statistics(db, study):
     """A one-row table of every re-solve of a guidance study: how many, how
     they ended (the iteration budget, the wall-clock safety or its deadline,
-    other failures), their iterations and their times (median, 99th pct,
+    other failures), how many were made again with q_min relieved (schema
+    v14; 0 before), their iterations and their times (median, 99th pct,
     max)."""
-    c = db.execute("SELECT c.status, c.iterations, c.solve_seconds FROM guidance_cycle c"
+    has_relief = any(r[1] == "q_min_relieved"
+                     for r in db.execute("PRAGMA table_info(guidance_cycle)"))
+    relieved = "c.q_min_relieved" if has_relief else "0"
+    c = db.execute(f"SELECT c.status, c.iterations, c.solve_seconds, {relieved} AS relieved"
+                   " FROM guidance_cycle c"
                    " JOIN study_job USING (job_id) JOIN study s USING (study_id)"
                    " WHERE s.name = ?", (study,)).fetchall()
     if not c:
@@ -195,7 +200,8 @@ def resolve_statistics(db, study):
     count = {k: sum(r["status"] == k for r in c)
              for k in ("converged", "max_iterations", "max_time", "abandoned")}
     cells = [len(c), count["converged"], count["max_iterations"], count["max_time"],
-             count["abandoned"], len(c) - sum(count.values()), f"{percentile(it, 0.5):.0f}",
+             count["abandoned"], len(c) - sum(count.values()), sum(r["relieved"] for r in c),
+             f"{percentile(it, 0.5):.0f}",
              max(it), f"{percentile(t, 0.5):.3f}", f"{percentile(t, 0.99):.2f}",
              f"{max(t):.3f}", sum(x > 1.0 for x in t)]
     return ("Every re-solve of the study:\n\n"

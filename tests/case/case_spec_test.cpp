@@ -233,6 +233,60 @@ TEST(CaseSpec, TheTerminalGammaWindowIsAFlightKeyAndOldFlightsReadAsExact) {
   EXPECT_EQ(why.rfind("terminal_gamma_window_deg", 0), 0u) << why;
 }
 
+// Schema v14: the re-solves' barrier strategy and q_min relief shape the
+// flight, not its plan; a flight stored before them reads as what it was
+// flown with (Ipopt's adaptive strategy from 1e-5, no fallback, no relief),
+// keeping its hash.
+TEST(CaseSpec, TheResolveBarrierAndReliefAreFlightKeysAndOldFlightsReadAsBefore) {
+  std::string why;
+  CaseSpec adaptive;
+  ASSERT_TRUE(adaptive.Set("mode", std::string("guidance"), &why));
+  ASSERT_TRUE(adaptive.Set("resolve_mu_strategy", std::string("adaptive"), &why));
+  ASSERT_TRUE(adaptive.Set("resolve_mu_init", 1e-5, &why));
+  ASSERT_TRUE(adaptive.Set("resolve_monotone_iterations", int64_t{0}, &why));
+  ASSERT_TRUE(adaptive.Set("resolve_fallback_iterations", int64_t{0}, &why));
+  ASSERT_TRUE(adaptive.Set("resolve_q_min_relief", 0.0, &why));
+  EXPECT_EQ(adaptive.CanonicalText().find("resolve_mu_"), std::string::npos);
+  EXPECT_EQ(adaptive.CanonicalText().find("resolve_monotone"), std::string::npos);
+  EXPECT_EQ(adaptive.CanonicalText().find("resolve_q_min"), std::string::npos);
+  EXPECT_EQ(adaptive.GuidanceOptions().q_min_relief, 0.0);
+  EXPECT_EQ(adaptive.GuidanceOptions().resolve_mu_strategy, "adaptive");
+  CaseSpec monotone;  // the defaults
+  ASSERT_TRUE(monotone.Set("mode", std::string("guidance"), &why));
+  EXPECT_EQ(monotone.GuidanceOptions().resolve_mu_strategy, "monotone");
+  EXPECT_EQ(monotone.GuidanceOptions().resolve_mu_init, 1e-7);
+  EXPECT_EQ(monotone.GuidanceOptions().resolve_monotone_iterations, 75);
+  EXPECT_EQ(monotone.GuidanceOptions().resolve_fallback_iterations, 25);
+  EXPECT_EQ(monotone.GuidanceOptions().q_min_relief, 0.02);
+  EXPECT_NE(monotone.CanonicalText().find("resolve_mu_strategy"), std::string::npos);
+  EXPECT_NE(monotone.Hash(), adaptive.Hash());
+  EXPECT_EQ(monotone.PlanHash(), adaptive.PlanHash());
+  nlohmann::json old = adaptive.ToJson();
+  old.erase("resolve_mu_strategy");
+  old.erase("resolve_mu_init");
+  old.erase("resolve_monotone_iterations");
+  old.erase("resolve_fallback_iterations");
+  old.erase("resolve_q_min_relief");
+  CaseSpec read;
+  ASSERT_TRUE(CaseSpec::FromJson(old, &read, &why)) << why;
+  EXPECT_EQ(read.Text("resolve_mu_strategy"), "adaptive");
+  EXPECT_EQ(read.Real("resolve_mu_init"), 1e-5);
+  EXPECT_EQ(std::get<int64_t>(read.Get("resolve_monotone_iterations")), 0);
+  EXPECT_EQ(std::get<int64_t>(read.Get("resolve_fallback_iterations")), 0);
+  EXPECT_EQ(read.Real("resolve_q_min_relief"), 0.0);
+  EXPECT_EQ(read.Hash(), adaptive.Hash());
+  EXPECT_FALSE(monotone.Set("resolve_mu_strategy", std::string("probing"), &why));
+  EXPECT_EQ(why.rfind("resolve_mu_strategy", 0), 0u) << why;
+  EXPECT_FALSE(monotone.Set("resolve_mu_init", 0.0, &why));
+  EXPECT_EQ(why.rfind("resolve_mu_init", 0), 0u) << why;
+  EXPECT_FALSE(monotone.Set("resolve_q_min_relief", 0.6, &why));
+  EXPECT_EQ(why.rfind("resolve_q_min_relief", 0), 0u) << why;
+  CaseSpec optimization;
+  ASSERT_TRUE(optimization.Set("resolve_mu_strategy", std::string("adaptive"), &why));
+  EXPECT_FALSE(optimization.IsValid(&why));
+  EXPECT_EQ(why.rfind("resolve_mu_strategy", 0), 0u) << why;
+}
+
 // Cases that differ only in their mesh or their solver pose one problem
 // (issue 34: a solution on one mesh is a start on another); a weight, a
 // limit or the vehicle make another.

@@ -15,7 +15,7 @@ TEST(GuidanceSimulation, UnperturbedClosedLoopLandsOnTarget) {
   const GuidanceResult g = SimulateGuidance(o, CavParameters::Nominal());
   ASSERT_TRUE(g.initial_converged);
   ASSERT_TRUE(g.impacted);
-  // Measured 5.3 m and 0.28 m/s (the thesis's window is 500 m/s).
+  // Measured 9.2 m and 0.59 m/s (the thesis's window is 500 m/s).
   EXPECT_LT(g.e_pos_m, 20.0);
   EXPECT_LT(g.e_speed_mps, 2.0);
   EXPECT_GT(g.cycles.size(), 50u);
@@ -118,14 +118,15 @@ TEST(GuidanceSimulation, RetriesThenOpenLoop) {
 // The iteration budget (issue 35) is a budget in work: where it binds is a
 // function of the flight's inputs, not of the machine, so the same flight
 // flown twice is the same to the bit, re-solves cut off at the budget
-// included. (A budget of 6 cuts many of the re-solves here, and the flight
-// misses by 254 km: this is a test of the budget, not of the guidance.)
+// included. (A budget of 10 cuts some of the re-solves here; with the
+// monotone barrier 6 cut every one, and with the adaptive one the flight
+// missed by 254 km: this is a test of the budget, not of the guidance.)
 TEST(GuidanceSimulation, AnIterationBudgetFliesTheSameFlightTwiceToTheBit) {
   GuidanceSimulation::Options o;
   o.cycle_s = 20.0;  // fewer re-solves: a quicker test
   o.solver.ipopt.tolerance = 1e-6;
   o.dispersion.density_scale = 1.05;
-  o.resolve_max_iterations = 6;
+  o.resolve_max_iterations = 10;
   o.resolve_retries = 1000;  // every cycle re-solves, cut off or not
   const GuidanceResult a = SimulateGuidance(o, CavParameters::Nominal());
   const GuidanceResult b = SimulateGuidance(o, CavParameters::Nominal());
@@ -232,11 +233,13 @@ TEST(GuidanceSimulation, TheTerminalPhaseKeepsTheLastReSolvesConverging) {
   GuidanceSimulation::Options o;
   o.solver.ipopt.tolerance = 1e-6;
   o.dispersion.density_scale = 1.05;
+  o.resolve_mu_strategy = "adaptive";  // the re-solves as these numbers were measured (schema v13)
   o.terminal_gamma_window_rad = 0.0;  // as the thesis and schema v12 flew it
   const GuidanceResult exact = SimulateGuidance(o, CavParameters::Nominal());
   o = {};  // the default terminal phase: 0.1 deg in the last 30 s
   o.solver.ipopt.tolerance = 1e-6;
   o.dispersion.density_scale = 1.05;
+  o.resolve_mu_strategy = "adaptive";
   EXPECT_NEAR(o.terminal_gamma_window_rad, 0.1 * M_PI / 180, 1e-15);
   EXPECT_EQ(o.terminal_phase_s, 30.0);
   const GuidanceResult windowed = SimulateGuidance(o, CavParameters::Nominal());
@@ -257,6 +260,103 @@ TEST(GuidanceSimulation, TheTerminalPhaseKeepsTheLastReSolvesConverging) {
   EXPECT_GT(same, exact.cycles.size() - 5);
 }
 
+// A re-solve starts at the plan it replaces, next to its optimum; Ipopt's
+// monotone barrier from mu = 1e-7 stays there where the adaptive one first
+// wanders off (issue 32). Measured on 10 segments of 51 nodes with our
+// factorization, unperturbed: 375 iterations in all against 527, every
+// re-solve converged in both, misses 0.7 m and 0.5 m.
+TEST(GuidanceSimulation, MonotoneReSolvesConvergeInFewerIterations) {
+  GuidanceSimulation::Options o;
+  o.nodes = 51;
+  o.solver.ipopt.tolerance = 1e-6;
+  o.solver.ipopt.linear_solver = "cavopt";
+  o.solver.mesh.segments = 10;
+  EXPECT_EQ(o.resolve_mu_strategy, "monotone");
+  EXPECT_EQ(o.resolve_mu_init, 1e-7);
+  const GuidanceResult monotone = SimulateGuidance(o, CavParameters::Nominal());
+  o.resolve_mu_strategy = "adaptive";
+  const GuidanceResult adaptive = SimulateGuidance(o, CavParameters::Nominal());
+  auto iterations = [](const GuidanceResult& g) {
+    int n = 0;
+    for (const GuidanceCycle& c : g.cycles) n += c.iterations;
+    return n;
+  };
+  for (const GuidanceResult* g : {&monotone, &adaptive}) {
+    ASSERT_TRUE(g->initial_converged && g->impacted);
+    EXPECT_GT(g->cycles.size(), 40u);
+    EXPECT_EQ(g->ConvergedCycles(), static_cast<int>(g->cycles.size()));
+    EXPECT_LT(g->e_pos_m, 5.0);
+    EXPECT_LT(g->e_speed_mps, 2.0);
+  }
+  EXPECT_LT(iterations(monotone), 0.8 * iterations(adaptive));
+}
+
+// A monotone re-solve that has not converged after resolve_monotone_iterations
+// goes on from its seed with the adaptive barrier, inside the same budget;
+// forced here for every re-solve that needs more than one iteration (and
+// without the fallback's q_min relief).
+TEST(GuidanceSimulation, ALongMonotoneReSolveGoesOnAdaptive) {
+  GuidanceSimulation::Options o;
+  o.nodes = 51;
+  o.solver.ipopt.tolerance = 1e-6;
+  o.solver.ipopt.linear_solver = "cavopt";
+  o.solver.mesh.segments = 10;
+  o.resolve_monotone_iterations = 1;
+  o.resolve_fallback_iterations = o.resolve_max_iterations;  // the rest of the budget
+  o.q_min_relief = 0.0;  // the fallback alone
+  const GuidanceResult g = SimulateGuidance(o, CavParameters::Nominal());
+  ASSERT_TRUE(g.initial_converged && g.impacted);
+  int fallbacks = 0;
+  for (const GuidanceCycle& c : g.cycles) {
+    EXPECT_EQ(c.status, SolveStatus::kConverged) << c.index << ": " << ToString(c.status);
+    EXPECT_EQ(c.adaptive_fallback, c.iterations > 1) << c.index;  // the first call's 1, then the rest
+    EXPECT_LE(c.iterations, o.resolve_max_iterations);
+    EXPECT_FALSE(c.q_min_relieved);
+    fallbacks += c.adaptive_fallback;
+  }
+  EXPECT_GT(fallbacks, 0);
+  EXPECT_LT(g.e_pos_m, 5.0);
+}
+
+// A re-solve the monotone barrier cannot converge goes on adaptive with q_min
+// relieved (issue 35). This Monte Carlo flight (density +4.9 %) re-plans at
+// 680 s riding the q_min arc (35.9 km, 1878 m/s): under the nominal model no
+// control keeps q >= q_min in the next seconds, so the re-solve cannot
+// converge and, under the thesis's rule, the loop ends there. With 2 %
+// relief it converges and the loop stays closed to the end (measured 242 m).
+TEST(GuidanceSimulation, AReSolveTheMonotoneBarrierCannotConvergeGoesOnWithQminRelieved) {
+  GuidanceSimulation::Options o;
+  o.solver.ipopt.tolerance = 1e-6;
+  o.dispersion = {.mass_scale = 1 - 0.00696455036990572, .lift_scale = 1 + 0.00130270216390096,
+                  .density_scale = 1 + 0.0490091503693867};
+  EXPECT_EQ(o.q_min_relief, 0.02);
+  const GuidanceResult relieved = SimulateGuidance(o, CavParameters::Nominal());
+  o.q_min_relief = 0.0;  // the fallback without relief
+  const GuidanceResult strict = SimulateGuidance(o, CavParameters::Nominal());
+  ASSERT_TRUE(strict.impacted && relieved.impacted);
+  ASSERT_FALSE(strict.cycles.empty());
+  const GuidanceCycle& lost = strict.cycles.back();  // the failure that ended the loop
+  EXPECT_NE(lost.status, SolveStatus::kConverged);
+  EXPECT_TRUE(lost.adaptive_fallback);
+  EXPECT_FALSE(lost.q_min_relieved);
+  EXPECT_LE(lost.iterations, o.resolve_monotone_iterations + o.resolve_fallback_iterations);
+  ASSERT_GT(relieved.cycles.size(), strict.cycles.size());
+  const GuidanceCycle& saved = relieved.cycles[strict.cycles.size() - 1];
+  EXPECT_EQ(saved.t_s, lost.t_s);
+  EXPECT_TRUE(saved.adaptive_fallback && saved.q_min_relieved);
+  EXPECT_EQ(saved.status, SolveStatus::kConverged) << ToString(saved.status);
+  EXPECT_GT(saved.iterations, o.resolve_monotone_iterations);
+  // It is the first fallback of either flight: before it they are the same.
+  for (size_t i = 0; i + 1 < strict.cycles.size(); ++i) {
+    EXPECT_FALSE(strict.cycles[i].adaptive_fallback || relieved.cycles[i].adaptive_fallback) << i;
+    EXPECT_EQ(relieved.cycles[i].iterations, strict.cycles[i].iterations) << i;
+  }
+  // After it the loop stays closed.
+  EXPECT_EQ(relieved.ConvergedCycles(), static_cast<int>(relieved.cycles.size()));
+  EXPECT_GT(relieved.t_closed_loop_s, strict.t_closed_loop_s + 20.0);
+  EXPECT_LT(relieved.e_pos_m, strict.e_pos_m);
+}
+
 TEST(GuidanceSimulation, OptionsCheckThemselves) {
   GuidanceSimulation::Options o;
   std::string why;
@@ -270,18 +370,22 @@ TEST(GuidanceSimulation, OptionsCheckThemselves) {
   o = {};
   o.nodes = 2;
   EXPECT_FALSE(o.IsValid(&why));
-  o = {};
-  o.budget_max_hessian_perturbation = 0.0;
-  EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why.rfind("budget_max_hessian_perturbation", 0), 0u);
-  o = {};
-  o.terminal_gamma_window_rad = -0.01;
-  EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why.rfind("terminal_gamma_window_rad", 0), 0u);
-  o = {};
-  o.terminal_phase_s = -1.0;
-  EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why.rfind("terminal_phase_s", 0), 0u);
+  // Each field below, set out of range alone, is named by the message.
+  auto expect_invalid = [&](const char* field, auto set) {
+    GuidanceSimulation::Options bad;
+    set(bad);
+    EXPECT_FALSE(bad.IsValid(&why)) << field;
+    EXPECT_EQ(why.rfind(field, 0), 0u) << why;
+  };
+  using O = GuidanceSimulation::Options;
+  expect_invalid("budget_max_hessian_perturbation", [](O& b) { b.budget_max_hessian_perturbation = 0.0; });
+  expect_invalid("terminal_gamma_window_rad", [](O& b) { b.terminal_gamma_window_rad = -0.01; });
+  expect_invalid("terminal_phase_s", [](O& b) { b.terminal_phase_s = -1.0; });
+  expect_invalid("resolve_mu_strategy", [](O& b) { b.resolve_mu_strategy = "probing"; });
+  expect_invalid("resolve_mu_init", [](O& b) { b.resolve_mu_init = 0.0; });
+  expect_invalid("q_min_relief", [](O& b) { b.q_min_relief = 1.0; });
+  expect_invalid("resolve_monotone_iterations", [](O& b) { b.resolve_monotone_iterations = -1; });
+  expect_invalid("resolve_fallback_iterations", [](O& b) { b.resolve_fallback_iterations = -1; });
 }
 
 TEST(GuidanceResult, SolveTimeStatistics) {

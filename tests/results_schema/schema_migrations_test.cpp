@@ -156,9 +156,9 @@ std::map<std::string, std::string> SchemaShape(const Database& db) {
 // guided flight, so that migration 004 carries guidance rows; and
 // schema_v4_guidance.db, written by the v4 program (f755a84) from
 // fixtures/schema_v4_guidance.toml: two optimizations (one seeded) and a
-// flight with a re-solve budget, for migration 005. schema_v11.db and
-// schema_v12.db also hold a flight (fixtures/schema_v11.toml, schema_v12.toml),
-// for migrations 012 and 013.
+// flight with a re-solve budget, for migration 005. schema_v11.db,
+// schema_v12.db and schema_v13.db also hold a flight (fixtures/schema_v11.toml,
+// schema_v12.toml, schema_v13.toml), for migrations 012, 013 and 014.
 class MigratedFixture : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
@@ -167,8 +167,8 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
   std::filesystem::copy_file(std::string(CAVOPT_FIXTURES) + "/" + GetParam(), path);
   const auto before = AllRows(Database(path, Database::Mode::kReadOnly));
   ASSERT_FALSE(before.at("job").empty());
-  if (GetParam().find("_guidance") != std::string::npos || GetParam() == "schema_v11.db" ||
-      GetParam() == "schema_v12.db") {
+  const bool capped = GetParam() == "schema_v12.db" || GetParam() == "schema_v13.db";
+  if (GetParam().find("_guidance") != std::string::npos || GetParam() == "schema_v11.db" || capped) {
     for (const char* t : {"guidance_run", "guidance_cycle", "guidance_sample", "sample"})
       ASSERT_FALSE(before.at(t).empty()) << t;
   }
@@ -196,15 +196,29 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
   { const ResultsWriter fresh(dir.File("fresh.db")); }
   EXPECT_EQ(SchemaShape(migrated), SchemaShape(Database(dir.File("fresh.db"), Database::Mode::kReadOnly)));
   // Migration 012: no job stored before it had an iteration cap on its
-  // re-solves (schema_v12.db's flight was flown with the cap).
+  // re-solves (schema_v12.db's and v13's flights were flown with the cap).
   Statement cap = migrated.Prepare(
       "SELECT count(*) FROM job WHERE resolve_max_iterations != 0 AND mode = 'guidance'");
   ASSERT_TRUE(cap.Step());
-  EXPECT_EQ(cap.Int(0), GetParam() == "schema_v12.db" ? 1 : 0);
-  // Migration 013: no stored flight had a terminal gamma_f window.
-  Statement window = migrated.Prepare("SELECT count(*) FROM job WHERE terminal_gamma_window_deg != 0");
+  EXPECT_EQ(cap.Int(0), capped ? 1 : 0);
+  // Migration 013: no flight stored before it had a terminal gamma_f window.
+  const bool v13 = GetParam() == "schema_v13.db";
+  Statement window = migrated.Prepare(
+      "SELECT count(*) FROM job WHERE terminal_gamma_window_deg != 0 AND mode = 'guidance'");
   ASSERT_TRUE(window.Step());
-  EXPECT_EQ(window.Int(0), 0);
+  EXPECT_EQ(window.Int(0), v13 ? 1 : 0);
+  // Migration 014: every stored flight's re-solves kept the adaptive barrier.
+  // (one Ipopt call each: no monotone fallback, no q_min relief).
+  Statement barrier = migrated.Prepare(
+      "SELECT count(*) FROM job WHERE resolve_mu_strategy != 'adaptive' OR resolve_mu_init != 1e-5"
+      " OR resolve_monotone_iterations != 0 OR resolve_fallback_iterations != 0"
+      " OR resolve_q_min_relief != 0");
+  ASSERT_TRUE(barrier.Step());
+  EXPECT_EQ(barrier.Int(0), 0);
+  Statement calls = migrated.Prepare(
+      "SELECT count(*) FROM guidance_cycle WHERE q_min_relieved != 0 OR adaptive_fallback != 0");
+  ASSERT_TRUE(calls.Step());
+  EXPECT_EQ(calls.Int(0), 0);
   // The reader takes the migrated flight back as this program's records.
   const ResultsReader r(path);
   for (const JobRecord& j : r.Jobs({})) {
@@ -217,9 +231,15 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
     EXPECT_EQ(j.spec.Real("guidance_solve_budget_s"), GetParam() == "schema_v4_guidance.db" ? 5.0 : 0.0);
     // Every flight before schema v12 was flown with no iteration cap.
     EXPECT_EQ(std::get<int64_t>(j.spec.Get("resolve_max_iterations")),
-              GetParam() == "schema_v12.db" ? GuidanceSimulation::Options{}.resolve_max_iterations : 0);
-    // ... and every flight before schema v13 with the exact gamma_f.
-    EXPECT_EQ(j.spec.Real("terminal_gamma_window_deg"), 0.0);
+              capped ? GuidanceSimulation::Options{}.resolve_max_iterations : 0);
+    // ... every flight before schema v13 with the exact gamma_f ...
+    EXPECT_EQ(j.spec.Real("terminal_gamma_window_deg"), v13 ? 0.1 : 0.0);
+    // ... and every flight before schema v14 with Ipopt's adaptive barrier.
+    EXPECT_EQ(j.spec.Text("resolve_mu_strategy"), "adaptive");
+    EXPECT_EQ(j.spec.Real("resolve_mu_init"), 1e-5);
+    EXPECT_EQ(std::get<int64_t>(j.spec.Get("resolve_monotone_iterations")), 0);
+    EXPECT_EQ(std::get<int64_t>(j.spec.Get("resolve_fallback_iterations")), 0);
+    EXPECT_EQ(j.spec.Real("resolve_q_min_relief"), 0.0);
     EXPECT_EQ(r.SolutionMesh(j.job_id), Mesh::Single(j.spec.Nodes() - 1));
   }
 }
