@@ -144,7 +144,7 @@ struct CycleRecord {
   int iterations = 0;
   double solve_seconds = 0;
   std::optional<double> predicted_tf_s;  // only for a converged re-solve
-  bool q_min_relieved = false;           // made again with q_min relieved (schema v14)
+  bool q_min_relieved = false;           // its fallback relieved q_min (schema v14)
   bool adaptive_fallback = false;        // monotone, then the adaptive barrier (schema v14)
 };
 const FieldTable<CycleRecord>& CycleFields();

@@ -183,9 +183,9 @@ RESOLVES = ["re-solves", "converged", "iteration budget", "time budget", "abando
 def resolve_statistics(db, study):
     """A one-row table of every re-solve of a guidance study: how many, how
     they ended (the iteration budget, the wall-clock safety or its deadline,
-    other failures), how many were made again with q_min relieved (schema
-    v14; 0 before), their iterations and their times (median, 99th pct,
-    max)."""
+    other failures), how many went on in a fallback with q_min relieved
+    (schema v14; 0 before), their iterations and their times (median, 99th
+    pct, max)."""
     has_relief = any(r[1] == "q_min_relieved"
                      for r in db.execute("PRAGMA table_info(guidance_cycle)"))
     relieved = "c.q_min_relieved" if has_relief else "0"
