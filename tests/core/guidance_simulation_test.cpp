@@ -260,17 +260,24 @@ TEST(GuidanceSimulation, TheTerminalPhaseKeepsTheLastReSolvesConverging) {
   EXPECT_GT(same, exact.cycles.size() - 5);
 }
 
+// The guidance loop on 10 segments of 51 nodes with our factorization: quick
+// flights for the tests of the re-solves' barrier.
+GuidanceSimulation::Options OnTenSegmentsWithOurs() {
+  GuidanceSimulation::Options o;
+  o.nodes = 51;
+  o.solver.ipopt.tolerance = 1e-6;
+  o.solver.ipopt.linear_solver = "cavopt";
+  o.solver.mesh.segments = 10;
+  return o;
+}
+
 // A re-solve starts at the plan it replaces, next to its optimum; Ipopt's
 // monotone barrier from mu = 1e-7 stays there where the adaptive one first
 // wanders off (issue 32). Measured on 10 segments of 51 nodes with our
 // factorization, unperturbed: 375 iterations in all against 527, every
 // re-solve converged in both, misses 0.7 m and 0.5 m.
 TEST(GuidanceSimulation, MonotoneReSolvesConvergeInFewerIterations) {
-  GuidanceSimulation::Options o;
-  o.nodes = 51;
-  o.solver.ipopt.tolerance = 1e-6;
-  o.solver.ipopt.linear_solver = "cavopt";
-  o.solver.mesh.segments = 10;
+  GuidanceSimulation::Options o = OnTenSegmentsWithOurs();
   EXPECT_EQ(o.resolve_mu_strategy, "monotone");
   EXPECT_EQ(o.resolve_mu_init, 1e-7);
   const GuidanceResult monotone = SimulateGuidance(o, CavParameters::Nominal());
@@ -296,11 +303,7 @@ TEST(GuidanceSimulation, MonotoneReSolvesConvergeInFewerIterations) {
 // forced here for every re-solve that needs more than one iteration (and
 // without the fallback's q_min relief).
 TEST(GuidanceSimulation, ALongMonotoneReSolveGoesOnAdaptive) {
-  GuidanceSimulation::Options o;
-  o.nodes = 51;
-  o.solver.ipopt.tolerance = 1e-6;
-  o.solver.ipopt.linear_solver = "cavopt";
-  o.solver.mesh.segments = 10;
+  GuidanceSimulation::Options o = OnTenSegmentsWithOurs();
   o.resolve_monotone_iterations = 1;
   o.resolve_fallback_iterations = o.resolve_max_iterations;  // the rest of the budget
   o.q_min_relief = 0.0;  // the fallback alone
