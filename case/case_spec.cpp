@@ -175,6 +175,15 @@ std::vector<ParamInfo> SolverRows() {
       {.name = "mesh_max_degree", .kind = K::kInteger, .default_value = int64_t{mr.max_degree}, .min = 2,
        .max = 60, .role = R::kMesh, .help = "highest degree before a segment is split (adaptive mesh)",
        .added_later = true},
+  };
+}
+
+// How a guided flight's re-solves are made (added with schemas v12-v14),
+// after the solver's rows in the canonical order.
+std::vector<ParamInfo> GuidanceRows() {
+  using K = ParamKind;
+  using R = ParamRole;
+  return {
       // Schema v12: the re-solves' budget in work (issue 35). Flights stored
       // before it had no cap: they read as 0, and keep their hashes.
       {.name = "resolve_max_iterations", .kind = K::kInteger,
@@ -226,6 +235,7 @@ std::vector<ParamInfo> SolverRows() {
 std::vector<ParamInfo> MakeTable() {
   std::vector<ParamInfo> table = CaseRows();
   for (ParamInfo& row : SolverRows()) table.push_back(std::move(row));
+  for (ParamInfo& row : GuidanceRows()) table.push_back(std::move(row));
   return table;
 }
 
