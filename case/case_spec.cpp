@@ -119,7 +119,8 @@ std::vector<ParamInfo> SolverRows() {
        .choices = {"adaptive", "monotone"}, .help = "Ipopt mu_strategy"},
       {.name = "linear_solver", .kind = K::kText, .default_value = o.linear_solver,
        .choices = {"mumps", kKktLinearSolver},
-       .help = "Ipopt's linear solver: mumps, or cavopt (our kkt/ LDL^T as Ipopt's MA57)"},
+       .help = "Ipopt's linear solver: mumps, or cavopt (our kkt/ LDL^T as Ipopt's MA57); "
+               "not given, cavopt on a segmented or adaptive mesh, else mumps"},
       {.name = "verify", .kind = K::kBoolean, .default_value = false,
        .help = "RK4 verification to impact (spec §8)"},
       {.name = "verify_step_s", .kind = K::kReal, .default_value = 0.001, .max = 1, .min_exclusive = true,
@@ -670,11 +671,20 @@ bool CaseSpec::FromJson(const nlohmann::json& j, CaseSpec* spec, std::string* wh
   return true;
 }
 
-void ApplyAdaptiveStartDefaults(bool mesh_size_given, CaseSpec* spec) {
-  if (mesh_size_given || spec->Text("mesh") != "adaptive") return;
+void KeysGiven::Note(std::string_view key) {
+  mesh_size = mesh_size || key == "nodes" || key == "segments";
+  linear_solver = linear_solver || key == "linear_solver";
+}
+
+void ApplyMeshDependentDefaults(const KeysGiven& given, CaseSpec* spec) {
   std::string why;
-  spec->Set("nodes", int64_t{kAdaptiveStartNodes}, &why);
-  spec->Set("segments", int64_t{kAdaptiveStartSegments}, &why);
+  const bool adaptive = spec->Text("mesh") == "adaptive";
+  if (adaptive && !given.mesh_size) {
+    spec->Set("nodes", int64_t{kAdaptiveStartNodes}, &why);
+    spec->Set("segments", int64_t{kAdaptiveStartSegments}, &why);
+  }
+  if (!given.linear_solver && (adaptive || std::get<int64_t>(spec->Get("segments")) > 1))
+    spec->Set("linear_solver", std::string(kKktLinearSolver), &why);
 }
 
 }  // namespace cavopt

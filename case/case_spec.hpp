@@ -167,10 +167,27 @@ class CaseSpec {
 inline constexpr int kAdaptiveStartNodes = 81;
 inline constexpr int kAdaptiveStartSegments = 10;
 
-/// Gives an adaptive case that did not choose its mesh size (neither
-/// `nodes` nor `segments` given: `mesh_size_given` false) the adaptive
-/// starting mesh; any other case is left as it is. The values are set in
-/// the spec, so they are part of the case's identity like any other.
-void ApplyAdaptiveStartDefaults(bool mesh_size_given, CaseSpec* spec);
+/// Which of a case's keys its user gave (in a study file's base or sweep
+/// block, or as CLI flags): the defaults that depend on the mesh apply only
+/// to the keys not given.
+struct KeysGiven {
+  bool mesh_size = false;      // nodes or segments
+  bool linear_solver = false;
+  /// Notes that `key` was given.
+  void Note(std::string_view key);
+};
+
+/// The defaults that depend on the mesh, set in the spec so that they are
+/// part of the case's identity like any other value:
+/// * an adaptive case that chose no mesh size starts from
+///   kAdaptiveStartNodes in kAdaptiveStartSegments (issue 32 item 6);
+/// * a case on a segmented or adaptive mesh that chose no linear solver uses
+///   ours (kKktLinearSolver, issue 32): the cold nominal on an adaptive
+///   mesh 1.72 s against 2.40 s with MUMPS, the same J; a guidance
+///   re-solve on 10 segments 14.6 ms against 182 ms. A case on one global
+///   segment keeps MUMPS: there ours factorizes one dense front no faster
+///   (a guidance re-solve on 51 nodes 199 ms against 55 ms), and the
+///   thesis study with ours ends 6 cases above their best known J.
+void ApplyMeshDependentDefaults(const KeysGiven& given, CaseSpec* spec);
 
 }  // namespace cavopt

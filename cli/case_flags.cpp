@@ -41,8 +41,10 @@ bool CaseFlags::ToSpec(CaseSpec* spec, std::string* why) const {
     else if (!ParseParamValue(info, e->value, &v, why)) return false;
     if (!s.Set(name, v, why)) return false;
   }
-  ApplyAdaptiveStartDefaults(
-      entries_.at("nodes")->option->count() > 0 || entries_.at("segments")->option->count() > 0, &s);
+  KeysGiven given;
+  for (const auto& [name, e] : entries_)
+    if (e->option->count() > 0) given.Note(name);
+  ApplyMeshDependentDefaults(given, &s);
   if (!s.IsValid(why)) return false;
   *spec = std::move(s);
   return true;

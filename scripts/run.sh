@@ -20,7 +20,8 @@ if [ $# -gt 0 ]; then studies=("$1"); else
   studies=("$root/studies/thesis.toml" "$root/studies/thesis_adaptive.toml"
            "$root/studies/guidance.toml"); fi
 "$root/scripts/install-deps.sh"
-"$root/scripts/build.sh"
+# The program only: the tests and the benchmarks are scripts/test.sh's.
+"$root/scripts/build.sh" -DCAVOPT_BUILD_TESTS=OFF -DCAVOPT_BUILD_BENCH=OFF
 out="$root/results"
 mkdir -p "$out"
 cavopt="$root/build/cli/cavopt"

@@ -621,19 +621,17 @@ void ParseStudyTable(const Context& cx, const toml::value& v, StudyDefinition* s
   }
 }
 
-bool SizesTheMesh(const std::string& key) { return key == "nodes" || key == "segments"; }
-
 // The [base] table into *base (each bad value reported and left out), its
-// line into *line, and whether it gives nodes or segments into *sizes_mesh.
+// line into *line, and the keys it gives into *given.
 void ParseBase(const Context& cx, const toml::value& v, CaseSpec* base, int* line,
-               bool* sizes_mesh) {
+               KeysGiven* given) {
   if (!v.is_table()) {
     cx.Error(v, "base", "must be a table of case parameters");
     return;
   }
   *line = cx.Line(v);
   for (const auto& [k, x] : Ordered(v)) {
-    *sizes_mesh = *sizes_mesh || SizesTheMesh(k);
+    given->Note(k);
     ParamValue p;
     std::string why;
     if (ToParamValue(cx, k, *x, &p)) base->Set(k, p, &why);
@@ -657,7 +655,7 @@ void ParseSweeps(const Context& cx, const toml::value& v, std::vector<Block>* bl
 // that override's line, one made invalid by the base (`base_why`) not again.
 // False if there are too many cases to expand.
 bool ExpandBlocks(const std::string& path, const std::vector<Block>& blocks,
-                  const std::string& base_why, bool base_sizes_mesh, StudyDefinition* s,
+                  const std::string& base_why, const KeysGiven& base_given, StudyDefinition* s,
                   std::vector<StudyError>* errors) {
   const bool cold = s->seeding == SeedingMode::kCold;
   size_t total = 0;
@@ -670,12 +668,12 @@ bool ExpandBlocks(const std::string& path, const std::vector<Block>& blocks,
   for (const Block& b : blocks)
     for (const Overrides& o : b.cases) {
       StudyCase c{s->base, b.line, cold, s->search.extra_starts};
-      bool sizes_mesh = base_sizes_mesh;
+      KeysGiven given = base_given;
       for (const Override& x : o) {
         c.spec.Set(x.key, x.value, &why);
-        sizes_mesh = sizes_mesh || SizesTheMesh(x.key);
+        given.Note(x.key);
       }
-      ApplyAdaptiveStartDefaults(sizes_mesh, &c.spec);
+      ApplyMeshDependentDefaults(given, &c.spec);
       if (!c.spec.IsValid(&why)) {
         if (why == base_why) continue;  // reported once, for the base
         const auto [key, message] = SplitWhy(why);
@@ -749,13 +747,13 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
   std::vector<Block> blocks;
   Includes includes;
   int base_line = 0;
-  bool base_sizes_mesh = false;
+  KeysGiven base_given;
   for (const auto& [key, v] : Ordered(root)) {
     if (key == "study") {
       have_study = true;
       ParseStudyTable(cx, *v, &s, &includes);
     } else if (key == "base") {
-      ParseBase(cx, *v, &s.base, &base_line, &base_sizes_mesh);
+      ParseBase(cx, *v, &s.base, &base_line, &base_given);
     } else if (key == "sweep") {
       ParseSweeps(cx, *v, &blocks);
     } else {
@@ -769,14 +767,14 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
   // that problems of the cases themselves are reported in the same pass.
   std::string base_why;
   CaseSpec base_case = s.base;  // the base as a case of its own
-  ApplyAdaptiveStartDefaults(base_sizes_mesh, &base_case);
+  ApplyMeshDependentDefaults(base_given, &base_case);
   if (!s.base.IsValid(&base_why)) {
     const auto [key, message] = SplitWhy(base_why);
     errors->push_back({path, base_line, key, "base case: " + message});
   }
   if (blocks.empty() && includes.empty())
     s.entries.push_back({base_case, base_line, s.seeding == SeedingMode::kCold, s.search.extra_starts});
-  if (!ExpandBlocks(path, blocks, base_why, base_sizes_mesh, &s, errors)) return false;
+  if (!ExpandBlocks(path, blocks, base_why, base_given, &s, errors)) return false;
   IncludeStudies(path, includes, chain, &s, errors);
   if (!errors->empty()) return false;
   *study = std::move(s);

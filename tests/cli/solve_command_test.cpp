@@ -117,6 +117,7 @@ TEST(SolveCommand, AdaptiveMeshWithoutSizesStartsFromEightyOneNodesInTenSegments
   EXPECT_TRUE(j["converged"].get<bool>());
   EXPECT_EQ(j["nodes"].get<int>(), 81);
   EXPECT_EQ(j["mesh"]["segments"].size(), 10u);
+  EXPECT_EQ(j["stages"].back()["linear_solver"].get<std::string>(), "cavopt");  // ours there
   std::filesystem::remove_all(dir);
 }
 

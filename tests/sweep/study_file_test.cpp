@@ -51,6 +51,33 @@ TEST(StudyFile, AnAdaptiveCaseThatSizesNoMeshStartsFromTheFastStart) {
   EXPECT_EQ(sizes(s.entries[0]), std::pair(61, 1));  // the base sized it
 }
 
+// Issue 32: a case on a segmented or adaptive mesh that names no linear
+// solver uses ours; one on a single global segment keeps MUMPS; a solver
+// given in the base or the block is kept, and so are the global cases'
+// hashes (their identity text says mumps as before).
+TEST(StudyFile, ASegmentedOrAdaptiveCaseThatNamesNoSolverUsesOurs) {
+  auto solver = [](const StudyCase& c) { return c.spec.Text("linear_solver"); };
+  StudyDefinition s = Parse(
+      "[study]\nname = \"a\"\n[[sweep]]\nkind = \"list\"\n"
+      "cases = [ { k3 = 1.0 }, { segments = 5 }, { mesh = \"adaptive\" },"
+      " { mesh = \"adaptive\", segments = 1 }, { segments = 5, linear_solver = \"mumps\" } ]\n");
+  ASSERT_EQ(s.entries.size(), 5u);
+  EXPECT_EQ(solver(s.entries[0]), "mumps");
+  CaseSpec global;
+  std::string why;
+  ASSERT_TRUE(global.Set("k3", 1.0, &why)) << why;
+  EXPECT_EQ(s.entries[0].spec.Hash(), global.Hash());
+  EXPECT_EQ(solver(s.entries[1]), "cavopt");
+  EXPECT_EQ(solver(s.entries[2]), "cavopt");
+  EXPECT_EQ(solver(s.entries[3]), "cavopt");  // refinement splits the segment
+  EXPECT_EQ(solver(s.entries[4]), "mumps");
+  s = Parse("[study]\nname = \"a\"\n[base]\nlinear_solver = \"mumps\"\n[[sweep]]\nkind = \"list\"\n"
+            "cases = [ { mesh = \"adaptive\" } ]\n");
+  EXPECT_EQ(solver(s.entries[0]), "mumps");  // the base named it
+  s = Parse("[study]\nname = \"a\"\n[base]\nmesh = \"adaptive\"\n");
+  EXPECT_EQ(solver(s.entries[0]), "cavopt");
+}
+
 TEST(StudyFile, WeightStudyHasTwelveEntriesAndTenCases) {
   const StudyDefinition s = Parse(R"(
 [study]
