@@ -116,6 +116,44 @@ class ReportScripts(unittest.TestCase):
                                 "--rel", "1e-4"], capture_output=True, text=True)
         self.assertEqual(loose.returncode, 0, loose.stdout)
 
+    def test_compare_solvers_matches_cases_across_solvers_and_sums_the_attempts(self):
+        import shutil
+        import sqlite3
+        script = os.path.join(ROOT, "scripts", "compare_solvers.py")
+        # The same run as if solved with ours: the labels (and hashes) say
+        # the solver; one case's J 1e-3 lower.
+        other = os.path.join(self.tmp.name, "solver.db")
+        shutil.copy(self.db, other)
+        with sqlite3.connect(other) as db:
+            db.execute("UPDATE job SET label = label || ' linear_solver=cavopt',"
+                       " linear_solver = 'cavopt'")
+            (job,) = db.execute("SELECT min(job_id) FROM solution").fetchone()
+            db.execute("UPDATE solution SET cost_J = cost_J * (1 - 1e-3) WHERE job_id = ?", (job,))
+            its, secs = db.execute("SELECT SUM(iterations), SUM(wall_seconds) FROM attempt"
+                                   " WHERE job_id = ?", (job,)).fetchone()
+        out = subprocess.run([sys.executable, script, "--db", other, "--db", self.db],
+                             capture_output=True, text=True)
+        self.assertEqual(out.returncode, 0, out.stdout + out.stderr)
+        rows = [[c.strip() for c in l.strip("|").split("|")]
+                for l in out.stdout.splitlines() if l.startswith("|")]
+        self.assertEqual(rows[0][1:3], ["J (cavopt)", "J (mumps)"])
+        self.assertEqual(len(rows), 2 + 6 + 1)  # header, rule, cases, sum
+        self.assertEqual([r[3] for r in rows[2:8]].count("+0.0e+00"), 5)
+        first = rows[2]
+        self.assertEqual(first[3], "-1.0e-03")
+        self.assertEqual(int(first[4]), its)
+        self.assertEqual(int(first[5]), its)
+        self.assertAlmostEqual(float(first[6]), secs, delta=0.05)
+        total = sum(int(r[5]) for r in rows[2:8])
+        self.assertEqual(int(rows[-1][5]), total)
+        # A case one run lacks is named, and the exit says so.
+        with sqlite3.connect(other) as db:
+            db.execute("DELETE FROM job WHERE job_id = (SELECT max(job_id) FROM job)")
+        gone = subprocess.run([sys.executable, script, "--db", other, "--db", self.db],
+                              capture_output=True, text=True)
+        self.assertEqual(gone.returncode, 1, gone.stdout)
+        self.assertIn("| missing |", gone.stdout)
+
     def _doc_repo(self, factor):
         """A git checkout holding studies/small.toml and two versions of a
         docs/results.md with its table: first with the first case's J times
