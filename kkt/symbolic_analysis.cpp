@@ -30,30 +30,62 @@ double FrontFlops(int rows, int pivots) {
 
 namespace {
 
+// Lists of indices in one buffer: list k is idx[ptr[k] .. ptr[k+1]). The
+// analysis works on thousands of short lists; one allocation for all of
+// them instead of one each (the allocator was a third of its time).
+struct Lists {
+  std::vector<int> ptr, idx;
+  int Size(int k) const { return ptr[k + 1] - ptr[k]; }
+  const int* begin(int k) const { return idx.data() + ptr[k]; }
+  const int* end(int k) const { return idx.data() + ptr[k + 1]; }
+};
+
 // Pattern (strictly lower part) of P A P^T by rows: for each new row i, the
-// new columns j < i with a nonzero (i, j). Also the diagonal-inclusive lower
-// pattern by columns.
-void PermutedPattern(const SparseSymmetric& a, const std::vector<int>& inverse,
-                     std::vector<std::vector<int>>* by_row, std::vector<std::vector<int>>* by_col) {
-  by_row->assign(a.n, {});
-  by_col->assign(a.n, {});
-  for (int j = 0; j < a.n; ++j)
+// new columns j < i with a nonzero (i, j), in the order of A's entries. Also
+// the diagonal-inclusive lower pattern by columns, each column's rows
+// ascending.
+void PermutedPattern(const SparseSymmetric& a, const std::vector<int>& inverse, Lists* by_row,
+                     Lists* by_col) {
+  const int n = a.n;
+  by_row->ptr.assign(n + 1, 0);
+  by_col->ptr.assign(n + 1, 0);
+  std::vector<char> diagonal(n, 0);
+  for (int j = 0; j < n; ++j)
     for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
       int r = inverse[a.row_idx[p]], c = inverse[j];
       if (r < c) std::swap(r, c);
-      if (r != c) (*by_row)[r].push_back(c);
-      (*by_col)[c].push_back(r);
+      if (r != c) ++by_row->ptr[r + 1];
+      else diagonal[c] = 1;
+      ++by_col->ptr[c + 1];
     }
-  for (auto& v : *by_col) std::sort(v.begin(), v.end());
+  for (int k = 0; k < n; ++k) {
+    by_row->ptr[k + 1] += by_row->ptr[k];
+    by_col->ptr[k + 1] += by_col->ptr[k];
+  }
+  by_row->idx.resize(by_row->ptr[n]);
+  by_col->idx.resize(by_col->ptr[n]);
+  std::vector<int> fill(by_row->ptr.begin(), by_row->ptr.end() - 1);
+  for (int j = 0; j < n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
+      int r = inverse[a.row_idx[p]], c = inverse[j];
+      if (r < c) std::swap(r, c);
+      if (r != c) by_row->idx[fill[r]++] = c;
+    }
+  // Rows in increasing order: each column's list comes out sorted.
+  fill.assign(by_col->ptr.begin(), by_col->ptr.end() - 1);
+  for (int r = 0; r < n; ++r) {
+    if (diagonal[r]) by_col->idx[fill[r]++] = r;
+    for (const int* c = by_row->begin(r); c != by_row->end(r); ++c) by_col->idx[fill[*c]++] = r;
+  }
 }
 
 // Liu's elimination tree with path compression.
-std::vector<int> EliminationTree(const std::vector<std::vector<int>>& by_row) {
-  const int n = static_cast<int>(by_row.size());
+std::vector<int> EliminationTree(const Lists& by_row) {
+  const int n = static_cast<int>(by_row.ptr.size()) - 1;
   std::vector<int> parent(n, -1), ancestor(n, -1);
   for (int i = 0; i < n; ++i)
-    for (int j : by_row[i]) {
-      int k = j;
+    for (const int* j = by_row.begin(i); j != by_row.end(i); ++j) {
+      int k = *j;
       while (k != -1 && k != i) {
         const int next = ancestor[k];
         ancestor[k] = i;
@@ -211,6 +243,51 @@ std::vector<int> ZeroDiagonalPairs(const SparseSymmetric& a, double ratio,
   return partner;
 }
 
+// The symmetric pattern of the graph whose node k is the columns
+// members[node_ptr[k] .. node_ptr[k + 1]) of `a` (node_of: each column's
+// node), diagonal included, rows of each column ascending: what Eigen's
+// AMDOrdering would build from it (A^T + A) before calling the same
+// routine, built here without the triplets and the copies.
+Eigen::SparseMatrix<double, Eigen::ColMajor, int> CompressedGraph(
+    const SparseSymmetric& a, const std::vector<int>& node_of, const std::vector<int>& node_ptr,
+    const std::vector<int>& members) {
+  const int n = a.n, nn = static_cast<int>(node_ptr.size()) - 1;
+  std::vector<int> deg(n + 1, 0);  // the full symmetric pattern of `a`, by column
+  for (int j = 0; j < n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p)
+      if (a.row_idx[p] != j) {
+        ++deg[j + 1];
+        ++deg[a.row_idx[p] + 1];
+      }
+  for (int j = 0; j < n; ++j) deg[j + 1] += deg[j];
+  std::vector<int> adj(deg[n]), fill(deg.begin(), deg.end() - 1);
+  for (int j = 0; j < n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p)
+      if (const int i = a.row_idx[p]; i != j) {
+        adj[fill[j]++] = i;
+        adj[fill[i]++] = j;
+      }
+  std::vector<int> outer = {0}, inner, mark(nn, -1);
+  outer.reserve(nn + 1);
+  inner.reserve(adj.size() + nn);
+  for (int k = 0; k < nn; ++k) {
+    const size_t start = inner.size();
+    mark[k] = k;
+    inner.push_back(k);
+    for (int q = node_ptr[k]; q < node_ptr[k + 1]; ++q)
+      for (int e = deg[members[q]]; e < deg[members[q] + 1]; ++e)
+        if (const int other = node_of[adj[e]]; mark[other] != k) {
+          mark[other] = k;
+          inner.push_back(other);
+        }
+    std::sort(inner.begin() + static_cast<std::ptrdiff_t>(start), inner.end());
+    outer.push_back(static_cast<int>(inner.size()));
+  }
+  const std::vector<double> ones(inner.size(), 1.0);
+  return Eigen::Map<const Eigen::SparseMatrix<double, Eigen::ColMajor, int>>(
+      nn, nn, static_cast<int>(inner.size()), outer.data(), inner.data(), ones.data());
+}
+
 // Step 1 of Analyze: the fill-reducing order (order[new] = old column) of the
 // graph with each zero-diagonal pair as one node, a pair expanded as
 // (zero-diagonal column, neighbour), consecutive.
@@ -237,20 +314,10 @@ std::vector<int> FillReducingOrder(const SparseSymmetric& a, const SymbolicOptio
   std::vector<int> node_order(nn);
   std::iota(node_order.begin(), node_order.end(), 0);
   if (options.ordering == SymbolicOptions::Ordering::kAmd && nn > 0) {
-    Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern(nn, nn);
-    std::vector<Eigen::Triplet<double, int>> t;
-    t.reserve(a.NumNonZeros() * 2 + nn);
-    for (int k = 0; k < nn; ++k) t.emplace_back(k, k, 1.0);
-    for (int j = 0; j < n; ++j)
-      for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
-        const int r = node_of[a.row_idx[p]], c = node_of[j];
-        if (r == c) continue;
-        t.emplace_back(r, c, 1.0);
-        t.emplace_back(c, r, 1.0);
-      }
-    pattern.setFromTriplets(t.begin(), t.end());
+    Eigen::SparseMatrix<double, Eigen::ColMajor, int> pattern =
+        CompressedGraph(a, node_of, node_ptr, members);
     Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> p;
-    Eigen::AMDOrdering<int>()(pattern, p);
+    Eigen::internal::minimum_degree_ordering(pattern, p);  // AMDOrdering's own routine (Eigen 3.4)
     for (int k = 0; k < nn; ++k) node_order[k] = p.indices()[k];  // node_order[new] = old
   }
   std::vector<int> order;
@@ -262,38 +329,43 @@ std::vector<int> FillReducingOrder(const SparseSymmetric& a, const SymbolicOptio
 }
 
 // Step 3 of Analyze: the row structure of each column of L below its
-// diagonal (children before parents), and each column's number of children.
-std::vector<std::vector<int>> ColumnStructures(const std::vector<std::vector<int>>& by_col,
-                                               const std::vector<int>& parent,
-                                               std::vector<int>* child_count) {
+// diagonal, ascending (children before parents), and each column's number
+// of children.
+Lists ColumnStructures(const Lists& by_col, const std::vector<int>& parent,
+                       std::vector<int>* child_count) {
   const int n = static_cast<int>(parent.size());
-  std::vector<std::vector<int>> col_struct(n);
   std::vector<int> mark(n, -1), &nchild = *child_count;
   nchild.assign(n, 0);
-  std::vector<std::vector<int>> kids(n);
-  for (int j = 0; j < n; ++j)
+  std::vector<int> head(n, -1), next(n, -1);  // each column's children, linked
+  for (int j = n - 1; j >= 0; --j)
     if (parent[j] != -1) {
-      kids[parent[j]].push_back(j);
+      next[j] = head[parent[j]];
+      head[parent[j]] = j;
       ++nchild[parent[j]];
     }
+  Lists col;
+  col.ptr.assign(n + 1, 0);
+  col.idx.reserve(static_cast<size_t>(by_col.ptr[n]) * 4);
   for (int j = 0; j < n; ++j) {
-    std::vector<int>& st = col_struct[j];
+    const size_t start = col.idx.size();
     mark[j] = j;
-    for (int r : by_col[j])
-      if (mark[r] != j) {
-        mark[r] = j;
-        st.push_back(r);
+    for (const int* r = by_col.begin(j); r != by_col.end(j); ++r)
+      if (mark[*r] != j) {
+        mark[*r] = j;
+        col.idx.push_back(*r);
       }
-    for (int c : kids[j]) {
-      for (int r : col_struct[c])
+    for (int c = head[j]; c != -1; c = next[c])
+      for (int q = col.ptr[c]; q < col.ptr[c + 1]; ++q) {
+        const int r = col.idx[q];  // by index: the push below may move the buffer
         if (mark[r] != j) {
           mark[r] = j;
-          st.push_back(r);
+          col.idx.push_back(r);
         }
-    }
-    std::sort(st.begin(), st.end());  // j itself was marked first, so never pushed
+      }
+    std::sort(col.idx.begin() + static_cast<std::ptrdiff_t>(start), col.idx.end());  // j was marked first, so never pushed
+    col.ptr[j + 1] = static_cast<int>(col.idx.size());
   }
-  return col_struct;
+  return col;
 }
 
 // Step 6 of Analyze: the front, column and row of every matrix entry, by
@@ -392,7 +464,7 @@ bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& 
   for (int k = 0; k < n; ++k) inverse[order[k]] = k;
 
   // 2. Elimination tree and its postorder; the final order composes both.
-  std::vector<std::vector<int>> by_row, by_col;
+  Lists by_row, by_col;
   PermutedPattern(a, inverse, &by_row, &by_col);
   const std::vector<int> post = Postorder(EliminationTree(by_row));
   s.perm.resize(n);
@@ -404,7 +476,7 @@ bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& 
 
   // 3. Column structures of L (rows below the diagonal), children first.
   std::vector<int> nchild;
-  const std::vector<std::vector<int>> col_struct = ColumnStructures(by_col, parent, &nchild);
+  const Lists col_struct = ColumnStructures(by_col, parent, &nchild);
 
   // 4. Fundamental supernodes: j joins j-1's when it is j-1's parent, its
   // only child, and the structures nest exactly.
@@ -412,7 +484,7 @@ bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& 
   std::vector<int> sn_of(n);
   for (int j = 0; j < n; ++j) {
     const bool join = j > 0 && parent[j - 1] == j && nchild[j] == 1 &&
-                      col_struct[j - 1].size() == col_struct[j].size() + 1;
+                      col_struct.Size(j - 1) == col_struct.Size(j) + 1;
     if (!join) sn_first.push_back(j);
     sn_of[j] = static_cast<int>(sn_first.size()) - 1;
   }
@@ -465,8 +537,8 @@ bool SymbolicAnalysis::Analyze(const SparseSymmetric& a, const SymbolicOptions& 
     s.parent[id] = p == -1 ? -1 : new_id[p];
   }
   for (int id = 0; id < count; ++id) {
-    const std::vector<int>& st = col_struct[last_col[id]];
-    s.struct_rows.insert(s.struct_rows.end(), st.begin(), st.end());
+    s.struct_rows.insert(s.struct_rows.end(), col_struct.begin(last_col[id]),
+                         col_struct.end(last_col[id]));
     s.struct_ptr[id + 1] = static_cast<int>(s.struct_rows.size());
   }
   s.child_ptr.assign(count + 1, 0);
