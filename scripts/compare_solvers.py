@@ -46,21 +46,21 @@ def main():
     print(f"| case | J ({sa}) | J ({sb}) | relative | iterations ({sa}) | iterations ({sb}) "
           f"| seconds ({sa}) | seconds ({sb}) |")
     print("|---|---:|---:|---:|---:|---:|---:|---:|")
+    fmt = lambda j: "failed" if j is None else f"{j:.9g}"  # a case without a solution
     missing = 0
     total = [0, 0, 0.0, 0.0]
     for key, (ja, ia, ta, _) in a.items():
         if key not in b:
-            print(f"| {key} | {ja:.9g} | missing | | {ia} | | {ta:.1f} | |")
+            print(f"| {key} | {fmt(ja)} | missing | | {ia} | | {ta:.1f} | |")
             missing += 1
             continue
         jb, ib, tb, _ = b[key]
         rel = "" if ja is None or jb is None else f"{(ja - jb) / abs(jb):+.1e}"
-        fmt = lambda j: "failed" if j is None else f"{j:.9g}"
         print(f"| {key} | {fmt(ja)} | {fmt(jb)} | {rel} | {ia} | {ib} | {ta:.1f} | {tb:.1f} |")
         total = [total[0] + ia, total[1] + ib, total[2] + ta, total[3] + tb]
     for key in b:
         if key not in a:
-            print(f"| {key} | missing | {b[key][0]:.9g} | | | {b[key][1]} | | {b[key][2]:.1f} |")
+            print(f"| {key} | missing | {fmt(b[key][0])} | | | {b[key][1]} | | {b[key][2]:.1f} |")
             missing += 1
     print(f"| all cases | | | | {total[0]} | {total[1]} | {total[2]:.1f} | {total[3]:.1f} |")
     return 1 if missing else 0
