@@ -264,6 +264,11 @@ const FieldTable<FlightRecord>& FlightFields() {
       MemberField("median_solve_s", &R::median_solve_s),
       MemberField("max_solve_s", &R::max_solve_s),
       MemberField("real_time_margin", &R::real_time_margin),
+      MemberField("min_q_kpa", &R::min_q_kpa),
+      MemberField("max_q_kpa", &R::max_q_kpa),
+      MemberField("max_accel_g", &R::max_accel_g),
+      MemberField("max_heat_rate_w_m2", &R::max_heat_rate_w_m2),
+      MemberField("heat_load_mj_m2", &R::heat_load_mj_m2),
   };
   return fields;
 }
@@ -290,6 +295,13 @@ FlightRecord FlightRecordOf(const CaseSpec& spec, const GuidanceResult& g) {
   f.median_solve_s = g.MedianSolveSeconds();
   f.max_solve_s = g.MaxSolveSeconds();
   f.real_time_margin = g.RealTimeMargin(spec.Real("guidance_cycle_s"));
+  const FlownPathValues& p = g.flown_path;  // in the units of the case keys q_min, Q_max
+  const double pa_per_kpa = FindCaseParameter("q_min_kpa")->unit.si_per_unit;
+  f.min_q_kpa = p.min_q_pa / pa_per_kpa;
+  f.max_q_kpa = p.max_q_pa / pa_per_kpa;
+  f.max_accel_g = p.max_accel_mps2 / spec.Parameters().model.g0;
+  f.max_heat_rate_w_m2 = p.max_heat_rate_w_m2;
+  f.heat_load_mj_m2 = p.heat_load_j_m2 / FindCaseParameter("heat_load_max_mj_m2")->unit.si_per_unit;
   return f;
 }
 

@@ -131,6 +131,9 @@ struct FlightRecord {
   double predicted_tf_s = 0, initial_tf_s = 0;
   int cycles = 0, converged_cycles = 0;
   double median_solve_s = 0, max_solve_s = 0, real_time_margin = 0;
+  // The path constraints flown, true environment (schema v15; NaN before).
+  double min_q_kpa = 0, max_q_kpa = 0, max_accel_g = 0, max_heat_rate_w_m2 = 0;
+  double heat_load_mj_m2 = 0;
 };
 const FieldTable<FlightRecord>& FlightFields();
 FlightRecord FlightRecordOf(const CaseSpec& spec, const GuidanceResult& result);

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <limits>
 #include <cstdio>
 #include <sstream>
 #include <utility>
@@ -121,6 +123,11 @@ bool GuidanceSimulation::Options::IsValid(std::string* why) const {
 int GuidanceResult::CyclesWith(SolveStatus status) const {
   const auto ended_so = [status](const GuidanceCycle& c) { return c.status == status; };
   return static_cast<int>(std::count_if(cycles.begin(), cycles.end(), ended_so));
+}
+
+FlownPathValues FlownPathValues::Unknown() {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  return {nan, nan, nan, nan, nan};
 }
 
 int GuidanceResult::ConvergedCycles() const { return CyclesWith(SolveStatus::kConverged); }
@@ -429,12 +436,36 @@ GuidanceResult FlyUnguarded(const GuidanceSimulation::Options& o, const CavParam
   g.flown.emplace(
       Eigen::Map<Eigen::VectorXd>(flown.ts.data(), static_cast<Eigen::Index>(flown.ts.size())),
       std::move(m));
+  g.flown_path = EvaluateFlownPath(nominal, o.dispersion, *g.flown);
   g.last_plan = plan.trajectory;
   g.last_plan_start_s = plan.t0;
   return g;
 }
 
 }  // namespace
+
+FlownPathValues EvaluateFlownPath(const CavParameters& params, const Dispersion& d,
+                                  const SampledTrajectory& flown) {
+  const Eigen::VectorXd& t = flown.times();
+  if (t.size() == 0) return FlownPathValues::Unknown();
+  FlownPathValues v{HUGE_VAL, 0, 0, 0, 0};
+  const ModelConstants& c = params.model;
+  double last_rate = 0;
+  for (Eigen::Index i = 0; i < t.size(); ++i) {
+    State<double> x{};
+    for (int k = 0; k < kStateDim; ++k) x[k] = flown.values()(i, k);
+    FlightPoint<double> p = EvaluateFlightPoint(x, c, d.density_scale);
+    p.lift *= d.lift_scale;  // spec §10: the true vehicle's lift and mass
+    const double rate = HeatRate(p, c);
+    v.min_q_pa = std::min(v.min_q_pa, p.q);
+    v.max_q_pa = std::max(v.max_q_pa, p.q);
+    v.max_accel_mps2 = std::max(v.max_accel_mps2, SensedAcceleration(p, c) / d.mass_scale);
+    v.max_heat_rate_w_m2 = std::max(v.max_heat_rate_w_m2, rate);
+    if (i > 0) v.heat_load_j_m2 += 0.5 * (rate + last_rate) * (t(i) - t(i - 1));
+    last_rate = rate;
+  }
+  return v;
+}
 
 GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& options,
                                 const CavParameters& params, const CaseResult* initial_plan) {

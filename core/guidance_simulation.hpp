@@ -149,6 +149,20 @@ struct GuidanceCycle {
   bool q_min_relieved = false;
 };
 
+/// The path constraints of spec §2 over a flown trajectory, SI. NaN when
+/// nothing was flown.
+struct FlownPathValues {
+  double min_q_pa = 0, max_q_pa = 0;
+  double max_accel_mps2 = 0;        // sensed, sqrt(L^2 + D^2) / m
+  double max_heat_rate_w_m2 = 0;
+  double heat_load_j_m2 = 0;        // trapezoid rule over the flown samples
+  static FlownPathValues Unknown();
+};
+/// Those values along `flown` (rows: state then control, as the record
+/// keeps them) under `params` and the true environment's `dispersion`.
+FlownPathValues EvaluateFlownPath(const CavParameters& params, const Dispersion& dispersion,
+                                  const SampledTrajectory& flown);
+
 struct GuidanceResult {
   /// Empty when the flight was flown; otherwise why it could not be (invalid
   /// options or mission, or an initial plan without a trajectory).
@@ -170,6 +184,10 @@ struct GuidanceResult {
   double predicted_tf_s = 0.0;       // the last plan's impact time
   double dtf_s = 0.0;                // actual - predicted final time (dTf)
   std::optional<SampledTrajectory> flown;       // the true trajectory, every step
+  /// The path constraints' values along `flown`, in the true environment
+  /// (the dispersions included): what the vehicle met, which a relieved
+  /// re-solve (Options::q_min_relief) can put below the mission's q_min.
+  FlownPathValues flown_path = FlownPathValues::Unknown();
   std::optional<LglTrajectory> last_plan;       // in its own time (0 = plan start)
   double last_plan_start_s = 0.0;
 

@@ -100,6 +100,8 @@ const std::vector<CaseColumn>& CaseColumns() {
       {"median_solve_s", "g.median_solve_s", "median solve [s]", true},
       {"max_solve_s", "g.max_solve_s", "max solve [s]", true},
       {"real_time_margin", "g.real_time_margin", "cycle / max solve", true},
+      {"min_q_flown_kpa", "g.min_q_kpa", "least q flown [kPa]", true},
+      {"heat_load_flown_mj_m2", "g.heat_load_mj_m2", "heat load flown [MJ/m²]", true},
       {"cycle_length_s", "CASE WHEN g.job_id IS NOT NULL THEN j.guidance_cycle_s END", "cycle length [s]",
        false},
   };

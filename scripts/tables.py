@@ -128,7 +128,8 @@ GUIDANCE = [("e_pos_m", "e_pos [m]", "{:.1f}"), ("e_speed_mps", "e_speed [m/s]",
             ("converged_cycles", "converged", "{:d}"),
             ("median_solve_s", "median solve [s]", "{:.3f}"),
             ("max_solve_s", "max solve [s]", "{:.3f}"),
-            ("real_time_margin", "margin", "{:.1f}")]
+            ("real_time_margin", "margin", "{:.1f}"),
+            ("min_q_kpa", "min q flown [kPa]", "{:.2f}")]
 
 
 def percentile(values, q):
@@ -152,14 +153,17 @@ def guidance_table(db, study):
         miss = [r["e_pos_m"] for r in rows if r["impacted"]]
         speed = [r["e_speed_mps"] for r in rows if r["impacted"]]
         solve_max = max(r["max_solve_s"] or 0 for r in rows)
+        flown_q = [r["min_q_kpa"] for r in rows
+                   if "min_q_kpa" in r.keys() and r["min_q_kpa"] is not None]
         out += ["| flights | impacted | median miss [m] | 90th pct miss [m] | CEP [m] |"
                 " max miss [m] | median e_speed [m/s] | max e_speed [m/s] |"
-                " median re-solve [s] | max re-solve [s] |",
-                "|" + "|".join(["---:"] * 10) + "|",
+                " median re-solve [s] | max re-solve [s] | min q flown [kPa] |",
+                "|" + "|".join(["---:"] * 11) + "|",
                 f"| {len(rows)} | {len(miss)} | {percentile(miss, 0.5):.1f} |"
                 f" {percentile(miss, 0.9):.1f} | {percentile(miss, 0.5):.1f} | {max(miss):.1f} |"
                 f" {percentile(speed, 0.5):.2f} | {max(speed):.2f} |"
-                f" {percentile([r['median_solve_s'] for r in rows], 0.5):.3f} | {solve_max:.3f} |",
+                f" {percentile([r['median_solve_s'] for r in rows], 0.5):.3f} | {solve_max:.3f} |"
+                f" {fmt(min(flown_q) if flown_q else None, '{:.2f}')} |",
                 "", "The five largest misses:", ""]
         rows = sorted(rows, key=lambda r: -(r["e_pos_m"] or 0))[:5]
     header = ["mass", "L/D", "density", "V_f window [m/s]"] + [h for _, h, _ in GUIDANCE]
@@ -167,7 +171,8 @@ def guidance_table(db, study):
     for r in rows:
         cells = [f"{100 * r['mass_offset']:+.2f} %", f"{100 * r['ld_offset']:+.2f} %",
                  f"{100 * r['density_offset']:+.2f} %", f"±{r['speed_window_mps']:g}"]
-        cells += [fmt(r[c], p) for c, _, p in GUIDANCE]
+        # A database before schema v15 has no flown path: its cells read "—".
+        cells += [fmt(r[c] if c in r.keys() else None, p) for c, _, p in GUIDANCE]
         out.append("| " + " | ".join(cells) + " |")
     out += ["", resolve_statistics(db, study)]
     return "\n".join(out) + "\n"

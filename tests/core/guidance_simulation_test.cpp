@@ -358,6 +358,53 @@ TEST(GuidanceSimulation, AReSolveTheMonotoneBarrierCannotConvergeGoesOnWithQminR
   EXPECT_EQ(relieved.ConvergedCycles(), static_cast<int>(relieved.cycles.size()));
   EXPECT_GT(relieved.t_closed_loop_s, strict.t_closed_loop_s + 20.0);
   EXPECT_LT(relieved.e_pos_m, strict.e_pos_m);
+  // The flight says how low q went (schema v15). A relieved plan may go
+  // under q_min by the relief; this vehicle flies a 4.9 % denser atmosphere
+  // than it plans with, so the true q stays above q_min (12546 Pa, against
+  // 11970), in both flights.
+  const double q_min = CavParameters::Nominal().q_min;
+  EXPECT_GE(relieved.flown_path.min_q_pa, (1 - 0.02) * q_min);
+  EXPECT_GE(strict.flown_path.min_q_pa, q_min);
+  EXPECT_GT(relieved.flown_path.max_q_pa, 10 * q_min);  // the final dive
+}
+
+// The path constraints of a flown record are those of the true environment:
+// a denser atmosphere raises q in proportion and the heating rate by its
+// square root, a heavier vehicle feels less acceleration; the heat load is
+// the trapezoid rule over the record's times.
+TEST(GuidanceSimulation, TheFlownPathIsMeasuredInTheTrueEnvironment) {
+  const CavParameters p = CavParameters::Nominal();
+  State<double> x0{};
+  for (int k = 0; k < 3; ++k) {
+    x0[kX + k] = p.r0[k];
+    x0[kVx + k] = p.v0[k];
+  }
+  x0[kAlpha] = 0.2;  // lift as well as drag
+  Eigen::MatrixXd rows(3, kNodeDim);
+  for (int i = 0; i < 3; ++i) {
+    rows.row(i).setZero();
+    for (int k = 0; k < kStateDim; ++k) rows(i, k) = x0[k];
+  }
+  rows(1, kX) += 2000.0;  // 2 km higher at the second sample
+  Eigen::VectorXd t(3);
+  t << 0.0, 1.0, 3.0;
+  const SampledTrajectory flown(t, rows);
+  const FlownPathValues nominal = EvaluateFlownPath(p, {}, flown);
+  const FlownPathValues denser =
+      EvaluateFlownPath(p, {.mass_scale = 1.1, .lift_scale = 1.0, .density_scale = 1.05}, flown);
+  const FlightPoint<double> at0 = EvaluateFlightPoint(x0, p.model);
+  EXPECT_NEAR(nominal.max_q_pa, at0.q, 1e-9 * at0.q);
+  EXPECT_LT(nominal.min_q_pa, nominal.max_q_pa);  // the higher sample
+  EXPECT_NEAR(denser.min_q_pa, 1.05 * nominal.min_q_pa, 1e-12 * nominal.min_q_pa);
+  EXPECT_NEAR(denser.max_heat_rate_w_m2, std::sqrt(1.05) * nominal.max_heat_rate_w_m2,
+              1e-12 * nominal.max_heat_rate_w_m2);
+  EXPECT_NEAR(denser.max_accel_mps2, 1.05 / 1.1 * nominal.max_accel_mps2,
+              1e-12 * nominal.max_accel_mps2);
+  const double r0 = HeatRate(at0, p.model);
+  State<double> x1 = x0;
+  x1[kX] += 2000.0;
+  const double r1 = HeatRate(EvaluateFlightPoint(x1, p.model), p.model);
+  EXPECT_NEAR(nominal.heat_load_j_m2, 0.5 * (r0 + r1) * 1.0 + 0.5 * (r1 + r0) * 2.0, 1e-9 * r0);
 }
 
 TEST(GuidanceSimulation, OptionsCheckThemselves) {

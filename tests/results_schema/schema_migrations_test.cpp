@@ -156,9 +156,9 @@ std::map<std::string, std::string> SchemaShape(const Database& db) {
 // guided flight, so that migration 004 carries guidance rows; and
 // schema_v4_guidance.db, written by the v4 program (f755a84) from
 // fixtures/schema_v4_guidance.toml: two optimizations (one seeded) and a
-// flight with a re-solve budget, for migration 005. schema_v11.db,
-// schema_v12.db and schema_v13.db also hold a flight (fixtures/schema_v11.toml,
-// schema_v12.toml, schema_v13.toml), for migrations 012, 013 and 014.
+// flight with a re-solve budget, for migration 005. schema_v11.db to
+// schema_v14.db also hold a flight (fixtures/schema_v11.toml to
+// schema_v14.toml), for migrations 012 to 015.
 class MigratedFixture : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
@@ -167,7 +167,8 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
   std::filesystem::copy_file(std::string(CAVOPT_FIXTURES) + "/" + GetParam(), path);
   const auto before = AllRows(Database(path, Database::Mode::kReadOnly));
   ASSERT_FALSE(before.at("job").empty());
-  const bool capped = GetParam() == "schema_v12.db" || GetParam() == "schema_v13.db";
+  const bool v14 = GetParam() == "schema_v14.db";
+  const bool capped = GetParam() == "schema_v12.db" || GetParam() == "schema_v13.db" || v14;
   if (GetParam().find("_guidance") != std::string::npos || GetParam() == "schema_v11.db" || capped) {
     for (const char* t : {"guidance_run", "guidance_cycle", "guidance_sample", "sample"})
       ASSERT_FALSE(before.at(t).empty()) << t;
@@ -202,19 +203,27 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
   ASSERT_TRUE(cap.Step());
   EXPECT_EQ(cap.Int(0), capped ? 1 : 0);
   // Migration 013: no flight stored before it had a terminal gamma_f window.
-  const bool v13 = GetParam() == "schema_v13.db";
+  const bool v13 = GetParam() == "schema_v13.db" || v14;
   Statement window = migrated.Prepare(
       "SELECT count(*) FROM job WHERE terminal_gamma_window_deg != 0 AND mode = 'guidance'");
   ASSERT_TRUE(window.Step());
   EXPECT_EQ(window.Int(0), v13 ? 1 : 0);
-  // Migration 014: every stored flight's re-solves kept the adaptive barrier.
-  // (one Ipopt call each: no monotone fallback, no q_min relief).
+  // Migration 014: every flight stored before it kept the adaptive barrier
+  // (one Ipopt call each: no monotone fallback, no q_min relief); v14's
+  // flight ran the monotone barrier.
   Statement barrier = migrated.Prepare(
-      "SELECT count(*) FROM job WHERE resolve_mu_strategy != 'adaptive' OR resolve_mu_init != 1e-5"
+      "SELECT count(*) FROM job WHERE (resolve_mu_strategy != 'adaptive' OR resolve_mu_init != 1e-5"
       " OR resolve_monotone_iterations != 0 OR resolve_fallback_iterations != 0"
-      " OR resolve_q_min_relief != 0");
+      " OR resolve_q_min_relief != 0) AND mode = 'guidance'");
   ASSERT_TRUE(barrier.Step());
-  EXPECT_EQ(barrier.Int(0), 0);
+  EXPECT_EQ(barrier.Int(0), v14 ? 1 : 0);
+  // Migration 015: no flight stored before it kept its flown path constraints.
+  Statement flown = migrated.Prepare(
+      "SELECT count(*) FROM guidance_run WHERE min_q_kpa IS NOT NULL OR max_q_kpa IS NOT NULL"
+      " OR max_accel_g IS NOT NULL OR max_heat_rate_w_m2 IS NOT NULL"
+      " OR heat_load_mj_m2 IS NOT NULL");
+  ASSERT_TRUE(flown.Step());
+  EXPECT_EQ(flown.Int(0), 0);
   Statement calls = migrated.Prepare(
       "SELECT count(*) FROM guidance_cycle WHERE q_min_relieved != 0 OR adaptive_fallback != 0");
   ASSERT_TRUE(calls.Step());
@@ -234,12 +243,18 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
               capped ? GuidanceSimulation::Options{}.resolve_max_iterations : 0);
     // ... every flight before schema v13 with the exact gamma_f ...
     EXPECT_EQ(j.spec.Real("terminal_gamma_window_deg"), v13 ? 0.1 : 0.0);
-    // ... and every flight before schema v14 with Ipopt's adaptive barrier.
-    EXPECT_EQ(j.spec.Text("resolve_mu_strategy"), "adaptive");
-    EXPECT_EQ(j.spec.Real("resolve_mu_init"), 1e-5);
-    EXPECT_EQ(std::get<int64_t>(j.spec.Get("resolve_monotone_iterations")), 0);
-    EXPECT_EQ(std::get<int64_t>(j.spec.Get("resolve_fallback_iterations")), 0);
-    EXPECT_EQ(j.spec.Real("resolve_q_min_relief"), 0.0);
+    // ... every flight before schema v14 with Ipopt's adaptive barrier ...
+    const GuidanceSimulation::Options now;
+    EXPECT_EQ(j.spec.Text("resolve_mu_strategy"), v14 ? now.resolve_mu_strategy : "adaptive");
+    EXPECT_EQ(j.spec.Real("resolve_mu_init"), v14 ? now.resolve_mu_init : 1e-5);
+    EXPECT_EQ(std::get<int64_t>(j.spec.Get("resolve_monotone_iterations")),
+              v14 ? now.resolve_monotone_iterations : 0);
+    EXPECT_EQ(std::get<int64_t>(j.spec.Get("resolve_fallback_iterations")),
+              v14 ? now.resolve_fallback_iterations : 0);
+    EXPECT_EQ(j.spec.Real("resolve_q_min_relief"), v14 ? now.q_min_relief : 0.0);
+    // ... and every flight before schema v15 reads its flown path as unknown.
+    EXPECT_TRUE(std::isnan(f->min_q_kpa));
+    EXPECT_TRUE(std::isnan(f->heat_load_mj_m2));
     EXPECT_EQ(r.SolutionMesh(j.job_id), Mesh::Single(j.spec.Nodes() - 1));
   }
 }

@@ -66,6 +66,13 @@ TEST(GuidanceJob, FlightIsStoredWholeWithItsAttempt) {
   EXPECT_TRUE(f->impacted);
   EXPECT_TRUE(SameBits(f->e_pos_m, g.e_pos_m));
   EXPECT_TRUE(SameBits(f->t_closed_loop_s, g.t_closed_loop_s));
+  // The path constraints flown, in the keys' units (schema v15).
+  EXPECT_TRUE(SameBits(f->min_q_kpa, g.flown_path.min_q_pa / 1e3));
+  EXPECT_TRUE(SameBits(f->max_q_kpa, g.flown_path.max_q_pa / 1e3));
+  EXPECT_TRUE(SameBits(f->heat_load_mj_m2, g.flown_path.heat_load_j_m2 / 1e6));
+  EXPECT_TRUE(SameBits(f->max_heat_rate_w_m2, g.flown_path.max_heat_rate_w_m2));
+  EXPECT_NEAR(f->max_accel_g, g.flown_path.max_accel_mps2 / 9.80665, 1e-12 * f->max_accel_g);
+  EXPECT_GT(f->min_q_kpa, 0.0);
   // Solve times are the worker's own (wall clock): consistent with its cycles.
   double longest = 0.0;
   for (const CycleRecord& c : reader.Cycles(job)) longest = std::max(longest, c.solve_seconds);
