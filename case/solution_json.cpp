@@ -19,8 +19,9 @@ nlohmann::json StagesJson(const CaseResult& r) {
                             {"iterations", s.iterations},
                             {"seconds", s.seconds},
                             {"cost_J", s.cost},
-                            {"stage", s.stage},
-                            {"linear_solver", s.used.linear_solver}};
+                            {"stage", s.stage}};
+    // The solver of a stage that solved (an adopted plan's stage did not).
+    if (!s.used.linear_solver.empty()) stage["linear_solver"] = s.used.linear_solver;
     if (s.heat_load_max)  // a step of the limit path, in the case key's unit
       stage["heat_load_max_mj_m2"] =
           *s.heat_load_max / FindCaseParameter("heat_load_max_mj_m2")->unit.si_per_unit;
