@@ -183,8 +183,10 @@ struct KeysGiven {
 ///   kAdaptiveStartNodes in kAdaptiveStartSegments (issue 32 item 6);
 /// * a case on a segmented or adaptive mesh that chose no linear solver uses
 ///   ours (kKktLinearSolver, issue 32): the cold nominal on an adaptive
-///   mesh 1.72 s against 2.40 s with MUMPS, the same J; a guidance
-///   re-solve on 10 segments 14.6 ms against 182 ms. A case on one global
+///   mesh 1.68 s against 2.26 s with MUMPS, the same J
+///   (BM_MeshColdNominalAdaptive); studies/thesis_adaptive.toml 116.7 s
+///   against 197.2 s; a guidance re-solve on 10 segments 14.6 ms against
+///   182 ms. A case on one global
 ///   segment keeps MUMPS: there ours factorizes one dense front no faster
 ///   (a guidance re-solve on 51 nodes 199 ms against 55 ms), and the
 ///   thesis study with ours ends 6 cases above their best known J.
