@@ -446,8 +446,7 @@ GuidanceResult FlyUnguarded(const GuidanceSimulation::Options& o, const CavParam
 
 FlownPathValues EvaluateFlownPath(const CavParameters& params, const Dispersion& d,
                                   const SampledTrajectory& flown) {
-  const Eigen::VectorXd& t = flown.times();
-  if (t.size() == 0) return FlownPathValues::Unknown();
+  const Eigen::VectorXd& t = flown.times();  // at least two samples (SampledTrajectory)
   FlownPathValues v{HUGE_VAL, 0, 0, 0, 0};
   const ModelConstants& c = params.model;
   double last_rate = 0;

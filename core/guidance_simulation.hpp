@@ -149,8 +149,8 @@ struct GuidanceCycle {
   bool q_min_relieved = false;
 };
 
-/// The path constraints of spec §2 over a flown trajectory, SI. NaN when
-/// nothing was flown.
+/// The path constraints of spec §2 over a flown trajectory, SI; Unknown()
+/// (NaN) for a flight that was not flown.
 struct FlownPathValues {
   double min_q_pa = 0, max_q_pa = 0;
   double max_accel_mps2 = 0;        // sensed, sqrt(L^2 + D^2) / m
