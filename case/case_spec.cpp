@@ -21,7 +21,8 @@ constexpr const char* kFlightKeys[] = {"speed_window_mps", "mass_offset",     "l
                                        "terminal_gamma_window_deg", "terminal_phase_s",
                                        "resolve_mu_strategy", "resolve_mu_init",
                                        "resolve_monotone_iterations", "resolve_fallback_iterations",
-                                       "resolve_q_min_relief"};
+                                       "resolve_q_min_relief", "terminal_cycle_s",
+                                       "terminal_speed_window_mps"};
 constexpr double kRad = M_PI / 180.0;
 
 // Every unit a key is given in (ParamUnit): the one place a factor is written.
@@ -229,6 +230,18 @@ std::vector<ParamInfo> GuidanceRows() {
       {.name = "resolve_q_min_relief", .kind = K::kReal,
        .default_value = GuidanceSimulation::Options{}.q_min_relief, .max = 0.5, .role = R::kGuidance,
        .help = "the adaptive fallback of a re-solve has q_min x (1 - this); 0: q_min",
+       .added_later = true, .only_mode = "guidance", .stored_before = 0.0},
+      // Schema v16: the terminal phase's cadence and speed window (issue
+      // 35). Flights stored before it re-solved every guidance cycle to the
+      // end and kept the exact V_f.
+      {.name = "terminal_cycle_s", .kind = K::kReal,
+       .default_value = GuidanceSimulation::Options{}.terminal_cycle_s, .max = 1000, .unit = kSecond,
+       .role = R::kGuidance, .help = "the guidance cycle in the terminal phase [s]; 0: guidance_cycle_s",
+       .added_later = true, .only_mode = "guidance", .stored_before = 0.0},
+      {.name = "terminal_speed_window_mps", .kind = K::kReal,
+       .default_value = GuidanceSimulation::Options{}.terminal_speed_window_mps, .max = 1000,
+       .unit = kMps, .role = R::kGuidance,
+       .help = "re-solves in the terminal phase accept V(tf) in V_f -/+ at least this [m/s]; 0: exact",
        .added_later = true, .only_mode = "guidance", .stored_before = 0.0},
   };
 }
@@ -499,6 +512,8 @@ GuidanceSimulation::Options CaseSpec::GuidanceOptions() const {
   g.resolve_max_iterations = static_cast<int>(std::get<int64_t>(Get("resolve_max_iterations")));
   g.terminal_gamma_window_rad = Real("terminal_gamma_window_deg") * kDeg.si_per_unit;
   g.terminal_phase_s = Real("terminal_phase_s");
+  g.terminal_cycle_s = Real("terminal_cycle_s");
+  g.terminal_speed_window_mps = Real("terminal_speed_window_mps");
   g.resolve_mu_strategy = Text("resolve_mu_strategy");
   g.resolve_mu_init = Real("resolve_mu_init");
   g.q_min_relief = Real("resolve_q_min_relief");

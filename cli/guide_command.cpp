@@ -14,12 +14,15 @@ namespace {
 // guidance case, so they share the case table's ranges with study files.
 struct GuideArgs {
   std::string nodes = "50", cycle = "10", step = "1", speed_window = "0";
+  std::string mesh = "fixed", segments = "1";
   std::string mass_offset = "0", ld_offset = "0", density_offset = "0";
   std::string tol = "1e-6", solve_budget = "0", resolve_retries = "0";
   std::string resolve_max_iterations =
       std::to_string(GuidanceSimulation::Options{}.resolve_max_iterations);
   std::string terminal_gamma_window = Default("terminal_gamma_window_deg");
   std::string terminal_phase = Default("terminal_phase_s");
+  std::string terminal_cycle = Default("terminal_cycle_s");
+  std::string terminal_speed_window = Default("terminal_speed_window_mps");
   std::string resolve_mu_strategy = GuidanceSimulation::Options{}.resolve_mu_strategy;
   std::string resolve_mu_init = Default("resolve_mu_init");
   std::string q_min_relief = Default("resolve_q_min_relief");
@@ -40,6 +43,8 @@ bool BuildSpec(const GuideArgs& a, CaseSpec* spec, std::string* why) {
   CaseSpec s;
   const std::pair<const char*, const std::string*> values[] = {
       {"nodes", &a.nodes},
+      {"mesh", &a.mesh},
+      {"segments", &a.segments},
       {"guidance_cycle_s", &a.cycle},
       {"guidance_step_s", &a.step},
       {"speed_window_mps", &a.speed_window},
@@ -52,6 +57,8 @@ bool BuildSpec(const GuideArgs& a, CaseSpec* spec, std::string* why) {
       {"resolve_max_iterations", &a.resolve_max_iterations},
       {"terminal_gamma_window_deg", &a.terminal_gamma_window},
       {"terminal_phase_s", &a.terminal_phase},
+      {"terminal_cycle_s", &a.terminal_cycle},
+      {"terminal_speed_window_mps", &a.terminal_speed_window},
       {"resolve_mu_strategy", &a.resolve_mu_strategy},
       {"resolve_mu_init", &a.resolve_mu_init},
       {"resolve_q_min_relief", &a.q_min_relief},
@@ -63,6 +70,11 @@ bool BuildSpec(const GuideArgs& a, CaseSpec* spec, std::string* why) {
     if (!ParseParamValue(*FindCaseParameter(key), *text, &v, why) || !s.Set(key, v, why))
       return false;
   }
+  // The flags always give a mesh size and never a linear solver: a
+  // segmented or adaptive flight uses ours, as in a study file.
+  KeysGiven given;
+  given.mesh_size = true;
+  ApplyMeshDependentDefaults(given, &s);
   if (!s.IsValid(why)) return false;
   *spec = std::move(s);
   return true;
@@ -95,6 +107,8 @@ void AddGuideCommand(CLI::App& app, int* exit_code) {
     c->add_option(flag, *v, std::string(p->help) + " [" + key + "]")->capture_default_str();
   };
   opt("--nodes", &a->nodes, "nodes");
+  opt("--mesh", &a->mesh, "mesh");
+  opt("--segments", &a->segments, "segments");
   opt("--cycle", &a->cycle, "guidance_cycle_s");
   opt("--step", &a->step, "guidance_step_s");
   opt("--speed-window", &a->speed_window, "speed_window_mps");
@@ -107,6 +121,8 @@ void AddGuideCommand(CLI::App& app, int* exit_code) {
   opt("--resolve-max-iterations", &a->resolve_max_iterations, "resolve_max_iterations");
   opt("--terminal-gamma-window", &a->terminal_gamma_window, "terminal_gamma_window_deg");
   opt("--terminal-phase", &a->terminal_phase, "terminal_phase_s");
+  opt("--terminal-cycle", &a->terminal_cycle, "terminal_cycle_s");
+  opt("--terminal-speed-window", &a->terminal_speed_window, "terminal_speed_window_mps");
   opt("--resolve-mu-strategy", &a->resolve_mu_strategy, "resolve_mu_strategy");
   opt("--resolve-mu-init", &a->resolve_mu_init, "resolve_mu_init");
   opt("--q-min-relief", &a->q_min_relief, "resolve_q_min_relief");

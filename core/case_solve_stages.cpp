@@ -19,7 +19,7 @@ StageRecord RecordOf(const Mesh& mesh, const IpoptSolver::Summary& s, const char
                      const IpoptSolver::Options& used) {
   return {mesh.NumNodes(), mesh.NumSegments(), s.status, s.iterations, s.solve_seconds,
           s.objective, stage, StageSettings::Of(used), s.fallback_reason, s.factorizations,
-          s.factorization_seconds, s.analyses, std::nullopt};
+          s.factorization_seconds, s.analyses, s.reused_analyses, std::nullopt};
 }
 
 // The watchdog's budget left for the next call: what the calls so far have

@@ -14,10 +14,15 @@ bool MeshOptions::IsValid(std::string* why) const {
     if (why) *why = "segments: must lie in [1, " + std::to_string(kMaxSegments) + "]";
     return false;
   }
+  if (given && kind != Kind::kFixed) {
+    if (why) *why = "given: a mesh given whole must be fixed";
+    return false;
+  }
   return refinement.IsValid(why);
 }
 
 Mesh StartingMesh(const MeshOptions& options, int nodes) {
+  if (options.given) return *options.given;
   // The thesis's single segment has no zero mode; every other mesh has.
   const bool zero_mode = options.segments > 1 || options.kind == MeshOptions::Kind::kAdaptive;
   return Mesh::Uniform(options.segments, nodes, zero_mode);
@@ -141,7 +146,7 @@ CaseResult AdoptUnguarded(const CavParameters& params, const Mesh& mesh,
     s.dual_infeasibility = reported->dual_infeasibility;
   }
   FinishStage({}, CavProblem(params), to, std::nullopt, &r);
-  r.stages.push_back({r.nodes, mesh.NumSegments(), s.status, 0, 0.0, s.objective, "adopted", {}, "", 0, 0.0, 0, std::nullopt});
+  r.stages.push_back({r.nodes, mesh.NumSegments(), s.status, 0, 0.0, s.objective, "adopted", {}, "", 0, 0.0, 0, 0, std::nullopt});
   r.total_seconds = SecondsSince(t0);
   return r;
 }

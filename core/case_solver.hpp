@@ -66,6 +66,7 @@ struct StageRecord {
   int factorizations = 0;
   double factorization_seconds = 0.0;
   int analyses = 0;
+  int reused_analyses = 0;  // of those, taken from the analysis cache
   /// A "limit" stage: the heat-load limit it solved with [J/m^2] (none = no
   /// limit, the path's first step).
   std::optional<double> heat_load_max;
@@ -149,6 +150,9 @@ struct MeshOptions {
   static constexpr int kMaxSegments = 200;
   Kind kind = Kind::kFixed;
   int segments = 1;
+  /// A fixed mesh given whole (Kind::kFixed only), instead of `segments`
+  /// equal ones: the guidance re-solves' remaining plan mesh (issue 35).
+  std::optional<Mesh> given;
   MeshRefinement::Options refinement;
   bool IsValid(std::string* why) const;
 };
@@ -225,7 +229,8 @@ CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& pa
 /// For a caller that first decides whether the solution is worth checking.
 void VerifyCase(const CavParameters& params, const PropagationOptions& options, CaseResult* r);
 
-/// The starting mesh of options.mesh for `nodes` nodes.
+/// The starting mesh of options.mesh for `nodes` nodes (options.given, if
+/// set, whatever `nodes`).
 Mesh StartingMesh(const MeshOptions& options, int nodes);
 
 /// A solution already found for exactly this case (a stored one): what

@@ -112,6 +112,9 @@ bool GuidanceSimulation::Options::IsValid(std::string* why) const {
   if (!(terminal_gamma_window_rad >= 0 && terminal_gamma_window_rad < M_PI / 2))
     return fail("terminal_gamma_window_rad: must lie in [0, pi/2)");
   if (!(terminal_phase_s >= 0)) return fail("terminal_phase_s: must be >= 0");
+  if (!(terminal_cycle_s >= 0 && std::isfinite(terminal_cycle_s)))
+    return fail("terminal_cycle_s: must be finite and >= 0");
+  if (!(terminal_speed_window_mps >= 0)) return fail("terminal_speed_window_mps: must be >= 0");
   if (!(budget_max_hessian_perturbation > 0))
     return fail("budget_max_hessian_perturbation: must be > 0");
   if (!(max_time_s > 0)) return fail("max_time_s: must be > 0");
@@ -151,8 +154,10 @@ double GuidanceResult::RealTimeMargin(double cycle_s) const {
   // An abandoned re-solve did not finish by its deadline: real time was not
   // kept, however short the deadline (its waited time is not its length).
   if (CyclesWith(SolveStatus::kAbandoned) > 0) return 0.0;
-  const double m = MaxSolveSeconds();
-  return m > 0 ? cycle_s / m : 0.0;
+  double margin = HUGE_VAL;
+  for (const GuidanceCycle& c : cycles)
+    if (c.solve_seconds > 0) margin = std::min(margin, (c.cycle_s > 0 ? c.cycle_s : cycle_s) / c.solve_seconds);
+  return std::isfinite(margin) ? margin : 0.0;
 }
 
 std::string GuidanceResult::Report(double cycle_s) const {
@@ -170,7 +175,7 @@ std::string GuidanceResult::Report(double cycle_s) const {
        int(cycles.size()), ConvergedCycles(), CyclesWith(SolveStatus::kMaxTime),
        CyclesWith(SolveStatus::kAbandoned));
   line("Solve time per cycle", "median %.3f s, max %.3f s", MedianSolveSeconds(), MaxSolveSeconds());
-  line("Real-time margin", "%.1f (cycle %.0f s / max solve)", RealTimeMargin(cycle_s), cycle_s);
+  line("Real-time margin", "%.1f (least of a re-solve's cycle / its time)", RealTimeMargin(cycle_s));
   line("Impact", "%s at %.1f s", impacted ? "yes" : "NO", impact_time_s);
   line("Terminal errors", "e_pos %.1f m, e_speed %.2f m/s", e_pos_m, e_speed_mps);
   line("T_CL, T_OL, dTf", "%.1f s, %.1f s, %.2f s", t_closed_loop_s, t_open_loop_s, dtf_s);
@@ -188,7 +193,8 @@ using Clock = std::chrono::steady_clock;
 struct FlownPlan {
   LglTrajectory trajectory;
   double t0 = 0.0;
-  StartPoint duals;
+  StartPoint solution;  // of the solve that made the plan (x, then its multipliers)
+  Mesh mesh;            // that solve's
 };
 
 // What the flight flew: the true trajectory at every step, and its last leg
@@ -211,30 +217,50 @@ CaseResult InitialPlan(const GuidanceSimulation::Options& o, const CavParameters
   return SolveCase(initial_options, nominal, o.nodes);
 }
 
-// The initial plan's multipliers, moved onto the re-solves' mesh when it was
-// solved on another.
-StartPoint InitialDuals(const CavParameters& nominal, const CaseResult& initial,
-                        const Mesh& resolve_mesh) {
-  StartPoint duals{Eigen::VectorXd(), initial.summary.lambda, initial.summary.z_lo,
-                   initial.summary.z_up};
-  if (!(initial.mesh == resolve_mesh) && initial.summary.IsSolutionUsable() && duals.HasMultipliers()) {
-    const StartPoint moved = TransferSolution(CavTranscription(nominal, initial.mesh),
-                                              StartPoint{initial.summary.x, duals.lambda,
-                                                         duals.z_lo, duals.z_up},
-                                              CavTranscription(nominal, resolve_mesh));
-    duals = StartPoint{Eigen::VectorXd(), moved.lambda, moved.z_lo, moved.z_up};
+// A plan's solution (primal and multipliers) moved onto `to` when it was
+// solved on a mesh of other degrees. On the same degrees it is kept as it is,
+// node for node: a re-solve's nodes sit where the plan's did in its own
+// normalized time, as on the fixed mesh every cycle.
+StartPoint MovedSolution(const CavParameters& nominal, const StartPoint& solution,
+                         const Mesh& from, const Mesh& to) {
+  if (from.degrees() == to.degrees() || !solution.HasMultipliers()) return solution;
+  if (solution.x.size() != CavTranscription(nominal, from).NumVariables()) return StartPoint{};
+  return TransferSolution(CavTranscription(nominal, from), solution, CavTranscription(nominal, to));
+}
+
+// The initial plan's solution, moved onto the re-solves' fixed mesh when it
+// was solved on another (a carried mesh starts as the plan's own).
+FlownPlan InitialFlownPlan(const CavParameters& nominal, const CaseResult& initial,
+                           const Mesh* fixed_mesh) {
+  FlownPlan plan{*initial.trajectory, 0.0,
+                 StartPoint{initial.summary.x, initial.summary.lambda, initial.summary.z_lo,
+                            initial.summary.z_up},
+                 initial.mesh};
+  if (fixed_mesh && !(initial.mesh == *fixed_mesh)) {
+    plan.solution = MovedSolution(nominal, plan.solution, initial.mesh, *fixed_mesh);
+    plan.mesh = *fixed_mesh;
   }
-  return duals;
+  return plan;
+}
+
+// The mesh of a re-solve at time t: the fixed one, or the rest of the plan's
+// own mesh (issue 35: an adaptive plan's segments follow its skips and its
+// dive, where equal segments of the same nodes converge to another optimum).
+Mesh ResolveMesh(const Mesh* fixed_mesh, const FlownPlan& plan, double t) {
+  if (fixed_mesh) return *fixed_mesh;
+  const double fraction = (t - plan.t0) / plan.trajectory.FinalTime();
+  return RemainingMesh(plan.mesh, std::clamp(fraction, 0.0, std::nextafter(1.0, 0.0)));
 }
 
 // A re-solve's solver options: the fixed mesh, no verification, and its
 // budget. A plan that arrives after its budget is of no use in flight: Ipopt
 // gets what is left of it after the seed was built (wall clock), `*spent`.
-CaseSolver::Options ResolveOptions(const GuidanceSimulation::Options& o, double budget,
-                                   Clock::time_point t_solve, double* spent) {
+CaseSolver::Options ResolveOptions(const GuidanceSimulation::Options& o, const Mesh& mesh,
+                                   double budget, Clock::time_point t_solve, double* spent) {
   CaseSolver::Options ro = o.solver;
   ro.verify = false;
   ro.mesh.kind = MeshOptions::Kind::kFixed;
+  ro.mesh.given = mesh;
   const auto launch = Clock::now();
   *spent = std::chrono::duration<double>(launch - t_solve).count();
   ro.ipopt.max_wall_seconds = std::max(budget - *spent, 1e-3);
@@ -246,20 +272,31 @@ CaseSolver::Options ResolveOptions(const GuidanceSimulation::Options& o, double 
   return ro;
 }
 
+// The symbolic analyses of ours a solve made afresh.
+int NewAnalyses(const CaseResult& r) {
+  int n = 0;
+  for (const StageRecord& s : r.stages) n += s.analyses - s.reused_analyses;
+  return n;
+}
+
 // The re-solve of cycle `cycle` from the true state x at time t, alpha and
 // sigma held (spec §10), warm-started from the plan being flown. One that
 // converged in time becomes the plan (*replaced is then set). Returns the
 // cycle's record.
 GuidanceCycle Resolve(const GuidanceSimulation::Options& o, const CavParameters& nominal,
-                      const Mesh& resolve_mesh, DeadlineRunner& runner, int cycle, double t,
-                      const State<double>& x, FlownPlan* plan, bool* replaced) {
+                      const Mesh* fixed_mesh, DeadlineRunner& runner, int cycle, double cycle_s,
+                      double t, const State<double>& x, FlownPlan* plan, bool* replaced) {
   const auto t_solve = Clock::now();
+  const Mesh resolve_mesh = ResolveMesh(fixed_mesh, *plan, t);
+  const StartPoint multipliers = MovedSolution(nominal, plan->solution, plan->mesh, resolve_mesh);
   const double left = plan->t0 + plan->trajectory.FinalTime() - t;
   const bool terminal = left < o.terminal_phase_s;
-  const CavParameters p = ResolveParameters(nominal, x, o.speed_window_mps,
-                                            terminal ? o.terminal_gamma_window_rad : 0.0);
+  const CavParameters p = ResolveParameters(
+      nominal, x, terminal ? std::max(o.speed_window_mps, o.terminal_speed_window_mps) : o.speed_window_mps,
+      terminal ? o.terminal_gamma_window_rad : 0.0);
   GuidanceCycle c;
   c.index = cycle;
+  c.cycle_s = cycle_s;
   c.t_s = t;
   c.state = x;
   std::string invalid;
@@ -268,7 +305,7 @@ GuidanceCycle Resolve(const GuidanceSimulation::Options& o, const CavParameters&
     c.solve_seconds = std::chrono::duration<double>(Clock::now() - t_solve).count();
     return c;
   }
-  const double budget = o.max_solve_seconds > 0 ? o.max_solve_seconds : o.cycle_s;
+  const double budget = o.max_solve_seconds > 0 ? o.max_solve_seconds : cycle_s;
   const auto deadline =
       t_solve + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(budget));
   // One Ipopt call on problem q with `strategy` (as Ipopt's mu_strategy; ""
@@ -276,10 +313,10 @@ GuidanceCycle Resolve(const GuidanceSimulation::Options& o, const CavParameters&
   // from t_solve to its launch.
   auto attempt = [&](const CavParameters& q, const std::string& strategy, int iterations,
                      int watchdog, double* spent) {
-    StartPoint start = ResolveStart(q, resolve_mesh, plan->trajectory, t - plan->t0, plan->duals);
+    StartPoint start = ResolveStart(q, resolve_mesh, plan->trajectory, t - plan->t0, multipliers);
     if (!o.warm_duals) start.lambda = start.z_lo = start.z_up = Eigen::VectorXd();
     const CaseSeed seed{q, resolve_mesh, std::move(start)};
-    CaseSolver::Options ro = ResolveOptions(o, budget, t_solve, spent);
+    CaseSolver::Options ro = ResolveOptions(o, resolve_mesh, budget, t_solve, spent);
     ro.ipopt.max_iterations = std::max(1, iterations);
     ro.watchdog_iterations = watchdog;
     if (!strategy.empty()) ro.ipopt.mu_strategy = strategy;
@@ -308,6 +345,7 @@ GuidanceCycle Resolve(const GuidanceSimulation::Options& o, const CavParameters&
               monotone && o.resolve_monotone_iterations < iterations_left ? o.resolve_monotone_iterations : 0,
               &spent);
   iterations_left -= run.value.TotalIterations();
+  c.new_analyses = NewAnalyses(run.value);
   const SolveStatus first = run.value.summary.status;
   if (monotone && run.in_time && !run.value.Converged() && iterations_left > 0 &&
       first != SolveStatus::kMaxTime && first != SolveStatus::kAbandoned) {
@@ -318,16 +356,19 @@ GuidanceCycle Resolve(const GuidanceSimulation::Options& o, const CavParameters&
     run = attempt(fallback, "adaptive", std::min(iterations_left, o.resolve_fallback_iterations), 0,
                   &spent);
     iterations_left -= run.value.TotalIterations();
+    c.new_analyses += NewAnalyses(run.value);
   }
   c.iterations = budget_iterations - iterations_left;
   const CaseResult& r = run.value;
+  c.nodes = resolve_mesh.NumNodes();
   c.status = run.in_time ? r.summary.status : SolveStatus::kAbandoned;
   // What the vehicle waited: the seed, then the solve or the deadline (not
   // the abandoned solve's run to its next iteration's end).
   c.solve_seconds = spent + run.waited_seconds;
   if (run.in_time && r.Converged() && r.trajectory) {
     plan->trajectory = *r.trajectory;
-    plan->duals = StartPoint{Eigen::VectorXd(), r.summary.lambda, r.summary.z_lo, r.summary.z_up};
+    plan->solution = StartPoint{r.summary.x, r.summary.lambda, r.summary.z_lo, r.summary.z_up};
+    plan->mesh = r.mesh;
     plan->t0 = t;
     c.predicted_tf_s = t + plan->trajectory.FinalTime();
     *replaced = true;
@@ -335,13 +376,24 @@ GuidanceCycle Resolve(const GuidanceSimulation::Options& o, const CavParameters&
   return c;
 }
 
+// The length of the cycle that starts with `left` of the plan to fly:
+// terminal_cycle_s in the terminal phase (at least a step, at most a cycle).
+double CycleLength(const GuidanceSimulation::Options& o, double left) {
+  return o.terminal_cycle_s > 0 && left < o.terminal_phase_s
+             ? std::clamp(o.terminal_cycle_s, o.step_s, o.cycle_s)
+             : o.cycle_s;
+}
+
 // Flies the plan from its first node, one cycle at a time, re-solving at the
 // end of each while the loop is closed; open loop to impact once it is not
 // (a re-solve failed more than o.resolve_retries times in a row, or less than
 // a cycle is left). Each cycle is recorded in g->cycles.
 Flown FlyCycles(const GuidanceSimulation::Options& o, const CavParameters& nominal,
-                const Mesh& resolve_mesh, bool closed, FlownPlan* plan, GuidanceResult* g) {
-  const double min_remaining = o.min_remaining_s < 0 ? o.cycle_s : o.min_remaining_s;
+                const Mesh* fixed_mesh, bool closed, FlownPlan* plan, GuidanceResult* g) {
+  const auto left_at = [plan](double t) { return plan->t0 + plan->trajectory.FinalTime() - t; };
+  const auto too_little_left = [&](double left) {
+    return left < (o.min_remaining_s < 0 ? CycleLength(o, left) : o.min_remaining_s);
+  };
   PropagationOptions env;
   env.step = o.step_s;
   env.sample_interval = o.step_s;
@@ -355,14 +407,14 @@ Flown FlyCycles(const GuidanceSimulation::Options& o, const CavParameters& nomin
   Flown flown;
   DeadlineRunner runner;  // the re-solves' thread
   for (int cycle = 1;; ++cycle) {
-    if (!closed || plan->t0 + plan->trajectory.FinalTime() - t < min_remaining) {
+    if (!closed || too_little_left(left_at(t))) {
       env.max_time = o.max_time_s;  // open loop to impact
       flown.leg =
           PropagateToImpact(nominal, x, t, PlanControl(nominal, plan->trajectory, plan->t0), env);
       Append(flown.leg, &flown.ts, &flown.vs);
       break;
     }
-    env.max_time = t + o.cycle_s;
+    env.max_time = t + CycleLength(o, left_at(t));
     flown.leg =
         PropagateToImpact(nominal, x, t, PlanControl(nominal, plan->trajectory, plan->t0), env);
     Append(flown.leg, &flown.ts, &flown.vs);
@@ -370,12 +422,13 @@ Flown FlyCycles(const GuidanceSimulation::Options& o, const CavParameters& nomin
     t = flown.leg.impact_time;  // the end of the cycle
     x = flown.leg.final_state;
     // Less than a cycle left: no more re-solves, the plan is flown to impact.
-    if (plan->t0 + plan->trajectory.FinalTime() - t < min_remaining) {
+    if (too_little_left(left_at(t))) {
       closed = false;
       continue;
     }
     bool replaced = false;
-    const GuidanceCycle c = Resolve(o, nominal, resolve_mesh, runner, cycle, t, x, plan, &replaced);
+    const GuidanceCycle c = Resolve(o, nominal, fixed_mesh, runner, cycle, CycleLength(o, left_at(t)),
+                                    t, x, plan, &replaced);
     if (replaced) g->t_closed_loop_s = t;
     else closed = ++failures_in_a_row <= o.resolve_retries;
     if (c.status == SolveStatus::kConverged) failures_in_a_row = 0;
@@ -411,10 +464,14 @@ GuidanceResult FlyUnguarded(const GuidanceSimulation::Options& o, const CavParam
     return g;
   }
 
-  // Re-solves run on the fixed mesh of o.nodes and solver.mesh.segments: a
-  // refinement loop per cycle would not fit the cycle, and the remaining
-  // flight shrinks under any mesh refined for the whole of it.
+  // Re-solves run on a fixed mesh, o.nodes on solver.mesh.segments; or,
+  // when the plan is adaptive, on the rest of the mesh of the plan they
+  // replace (RemainingMesh), which sheds a segment once the flight has
+  // passed half of it. No refinement loop per cycle: it would not fit the
+  // cycle.
   const Mesh resolve_mesh = StartingMesh(o.solver.mesh, o.nodes);
+  const bool carried = o.solver.mesh.kind == MeshOptions::Kind::kAdaptive;
+  const Mesh* fixed_mesh = carried ? nullptr : &resolve_mesh;
   g.initial = InitialPlan(o, nominal, initial_plan, resolve_mesh);
   const CaseResult& initial = *g.initial;
   g.initial_converged = initial.Converged();
@@ -426,8 +483,14 @@ GuidanceResult FlyUnguarded(const GuidanceSimulation::Options& o, const CavParam
   }
   g.initial_tf_s = initial.trajectory->FinalTime();
 
-  FlownPlan plan{*initial.trajectory, 0.0, InitialDuals(nominal, initial, resolve_mesh)};
-  Flown flown = FlyCycles(o, nominal, resolve_mesh, initial.Converged(), &plan, &g);
+  FlownPlan plan = InitialFlownPlan(nominal, initial, fixed_mesh);
+  // The re-solves keep their analyses' zero-diagonal pairs while these hold
+  // (kkt::PairReuse): with the pairs each matrix would choose, every
+  // re-solve analyzed its unchanged pattern afresh.
+  GuidanceSimulation::Options flight = o;
+  flight.solver.ipopt.kkt_analysis_cache =
+      std::make_shared<kkt::AnalysisCache>(kkt::kAnalysisCacheSize, kkt::PairReuse::kWhileTheyHold);
+  Flown flown = FlyCycles(flight, nominal, fixed_mesh, initial.Converged(), &plan, &g);
 
   RecordImpact(nominal, flown.leg, plan, &g);
   const std::vector<NodeVector>& vs = flown.vs;

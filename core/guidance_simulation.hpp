@@ -49,6 +49,23 @@ struct GuidanceSimulation {
     /// same). 60 s did worse (density +5 %: 647 m against 357 m).
     double terminal_gamma_window_rad = 0.1 * M_PI / 180.0;
     double terminal_phase_s = 30.0;
+    /// The guidance cycle in the terminal phase [s] (0: cycle_s; at least
+    /// step_s and at most cycle_s of it are used), and the
+    /// speed window its re-solves accept at least, V_f -/+ this [m/s] (0:
+    /// as before it). Why (issue 35): with 10 s cycles to the end a flight
+    /// flies its last 13-19 s open loop, and a density error of 5 % moves
+    /// the impact 430-530 m in them (the guidance study on the adaptive
+    /// plan's mesh); re-solving every second there, the exact V_f becomes
+    /// unreachable in the dispersed atmosphere a few seconds later, every
+    /// re-solve fails and the loop ends as early (density -5 %: 418 m at a
+    /// 2 s cycle, 385 m at 1 s); with V_f -/+ 50 m/s in the last 30 s the
+    /// re-solves keep the target. Measured on that study: the six exact-V_f
+    /// dispersions 1.0-68 m but L/D -1 % (302 m, its loop lost at 570 s,
+    /// before the phase) against 82-527 m; speed errors 0.7-8.4 m/s against
+    /// 0.2-26 m/s; 2 s cycles 5.9-100 m; a 20 m/s window 134 m at density
+    /// -5 %.
+    double terminal_cycle_s = 1.0;
+    double terminal_speed_window_mps = 50.0;
     /// Solver of the initial plan (from the program's guess) and the re-solves.
     CaseSolver::Options solver;
     /// The budget of one re-solve, wall clock from the true state to the new
@@ -147,6 +164,14 @@ struct GuidanceCycle {
   /// call's, iterations both calls'.
   bool adaptive_fallback = false;
   bool q_min_relieved = false;
+  /// The cycle it had to finish in [s] (its wall-clock budget with no
+  /// explicit one): cycle_s, or terminal_cycle_s in the terminal phase. Not
+  /// stored: a flight read back has 0 (RealTimeMargin then takes cycle_s).
+  double cycle_s = 0.0;
+  /// The re-solve's mesh size, and the symbolic analyses of ours it made
+  /// afresh (not from the flight's cache). Not stored.
+  int nodes = 0;
+  int new_analyses = 0;
 };
 
 /// The path constraints of spec §2 over a flown trajectory, SI; Unknown()
@@ -195,8 +220,10 @@ struct GuidanceResult {
   int CyclesWith(SolveStatus status) const;  // re-solves that ended so
   double MedianSolveSeconds() const;
   double MaxSolveSeconds() const;
-  /// cycle length / maximum re-solve time; > 1 means real time is kept; 0
-  /// when a re-solve was abandoned at its deadline (its length is unknown).
+  /// The least of each re-solve's cycle length over its time (a cycle of
+  /// unknown length, GuidanceCycle::cycle_s = 0, taken as `cycle_s`); > 1
+  /// means real time is kept; 0 when a re-solve was abandoned at its
+  /// deadline (its length is unknown).
   double RealTimeMargin(double cycle_s) const;
   std::string Report(double cycle_s) const;
 };

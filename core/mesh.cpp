@@ -82,4 +82,25 @@ std::string Mesh::Describe() const {
   return out.str();
 }
 
+Mesh RemainingMesh(const Mesh& mesh, double fraction) {
+  if (!(fraction >= 0.0 && fraction < 1.0))
+    throw std::invalid_argument("RemainingMesh: fraction must lie in [0, 1)");
+  const int first = std::min(mesh.SegmentAt(2.0 * fraction - 1.0), mesh.NumSegments() - 1);
+  std::vector<double> breaks = {0.0};
+  std::vector<int> degrees = {mesh.Degree(first)};
+  int next = first + 1;
+  // Less than half of the segment holding `fraction` is left: it joins the next.
+  if (next < mesh.NumSegments() &&
+      mesh.Break(next) - fraction < 0.5 * mesh.Fraction(first)) {
+    degrees[0] = std::max(degrees[0], mesh.Degree(next));
+    ++next;
+  }
+  for (int s = next; s < mesh.NumSegments(); ++s) {
+    breaks.push_back((mesh.Break(s) - fraction) / (1.0 - fraction));
+    degrees.push_back(mesh.Degree(s));
+  }
+  breaks.push_back(1.0);
+  return Mesh(std::move(breaks), std::move(degrees), mesh.zero_mode());
+}
+
 }  // namespace cavopt

@@ -64,4 +64,14 @@ class Mesh {
   bool zero_mode_ = false;
 };
 
+/// The mesh of the rest of a horizon from `fraction` (of tf, in [0, 1)) on,
+/// on the rest's own normalized time: the breaks after `fraction` rescaled
+/// onto [0, 1], each segment keeping its degree. The segment holding
+/// `fraction` keeps what is left of it while that is at least half of it;
+/// less, and it joins the next one, at the larger of the two degrees (so a
+/// shrinking horizon sheds segments one at a time, never resolution).
+/// Guidance re-solves fly the remaining flight on the mesh of the plan they
+/// replace (issue 35). Throws std::invalid_argument outside [0, 1).
+Mesh RemainingMesh(const Mesh& mesh, double fraction);
+
 }  // namespace cavopt

@@ -33,6 +33,15 @@ bool AnalysisCache::Analyze(const SparseSymmetric& a, const SymbolicOptions& opt
   return true;
 }
 
+std::optional<ZeroDiagonalPairing> AnalysisCache::Pairs(const SparseSymmetric& a,
+                                                        const SymbolicOptions& options) const {
+  const std::lock_guard<std::mutex> lock(mutex_);
+  for (const Entry& e : entries_)
+    if (e.col_ptr == a.col_ptr && e.row_idx == a.row_idx && SameOptions(e.options, options))
+      return e.pairing;
+  return std::nullopt;
+}
+
 int AnalysisCache::Size() const {
   const std::lock_guard<std::mutex> lock(mutex_);
   return static_cast<int>(entries_.size());

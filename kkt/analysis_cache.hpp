@@ -14,6 +14,7 @@
 
 #include <list>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,9 +26,19 @@ namespace cavopt::kkt {
 /// How many analyses a cache keeps by default (least recently used dropped).
 inline constexpr int kAnalysisCacheSize = 4;
 
+/// Whether a cache hit needs the zero-diagonal pairs the new values choose
+/// (exact: a hit is what a fresh analysis gives), or keeps a cached
+/// analysis's pairs while they still hold for the new values
+/// (SymbolicAnalysis::PairsStillHold). The pairs follow the largest
+/// entries, which move from matrix to matrix, so with exact pairs the
+/// guidance re-solves of one mesh missed every time (each of the 78 of an
+/// unperturbed flight on 10 segments analyzed afresh, issue 35).
+enum class PairReuse { kExact, kWhileTheyHold };
+
 class AnalysisCache {
  public:
-  explicit AnalysisCache(int capacity = kAnalysisCacheSize) : capacity_(capacity) {}
+  explicit AnalysisCache(int capacity = kAnalysisCacheSize, PairReuse reuse = PairReuse::kExact)
+      : capacity_(capacity), reuse_(reuse) {}
   AnalysisCache(const AnalysisCache&) = delete;
   AnalysisCache& operator=(const AnalysisCache&) = delete;
 
@@ -38,6 +49,11 @@ class AnalysisCache {
                const ZeroDiagonalPairing& pairing, SymbolicAnalysis* out, bool* hit,
                std::string* why);
   int Size() const;
+  PairReuse Reuse() const { return reuse_; }
+  /// The pairs of the most recently used analysis of this pattern and these
+  /// options, if the cache keeps one.
+  std::optional<ZeroDiagonalPairing> Pairs(const SparseSymmetric& a,
+                                           const SymbolicOptions& options) const;
 
  private:
   struct Entry {
@@ -47,6 +63,7 @@ class AnalysisCache {
     SymbolicAnalysis analysis;
   };
   const int capacity_;
+  const PairReuse reuse_;
   mutable std::mutex mutex_;
   std::list<Entry> entries_;  // most recently used first
 };

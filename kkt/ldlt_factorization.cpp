@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "kkt/analysis_cache.hpp"
 #include "kkt/ruiz_scaling.hpp"
@@ -59,15 +60,16 @@ bool LdltFactorization::Analyze(const SparseSymmetric& pattern, const LdltOption
   options_ = options;
   // The zero-diagonal pairs are chosen on the matrix the threshold test
   // will see: S A S when scaling.
-  bool ok;
-  if (options.scaling && !pattern.values.empty()) {
-    SparseSymmetric scaled;
-    RuizScale(pattern, kAnalysisSweeps, &scale_, &scaled);
-    ok = AnalyzeSymbolic(pattern, SymbolicAnalysis::ChoosePairs(scaled, options.symbolic), why);
-  } else {
-    ok = AnalyzeSymbolic(pattern, SymbolicAnalysis::ChoosePairs(pattern, options.symbolic), why);
+  SparseSymmetric scaled;
+  if (options.scaling && !pattern.values.empty()) RuizScale(pattern, kAnalysisSweeps, &scale_, &scaled);
+  const SparseSymmetric& seen = options.scaling && !pattern.values.empty() ? scaled : pattern;
+  std::optional<ZeroDiagonalPairing> pairing;
+  if (cache_ != nullptr && cache_->Reuse() == PairReuse::kWhileTheyHold) {
+    pairing = cache_->Pairs(pattern, options.symbolic);
+    if (pairing && !SymbolicAnalysis::PairsStillHold(seen, options.symbolic, *pairing)) pairing.reset();
   }
-  if (!ok) return false;
+  if (!pairing) pairing = SymbolicAnalysis::ChoosePairs(seen, options.symbolic);
+  if (!AnalyzeSymbolic(pattern, *pairing, why)) return false;
   pattern_col_ptr_ = pattern.col_ptr;
   pattern_row_ = pattern.row_idx;
   const int nf = symbolic_.NumFronts();

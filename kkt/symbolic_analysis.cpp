@@ -184,23 +184,33 @@ void AugmentPairs(const SparseSymmetric& a, const IsZero& is_zero, std::vector<i
 // is the largest of both its row and its column, the 2x2 pivot the
 // threshold test accepts; taking a column's largest entry in column order
 // would hand a later row's only good partner to an earlier row.
-std::vector<int> ZeroDiagonalPairs(const SparseSymmetric& a, double ratio,
-                                   std::vector<char>* zero_side, int* pairs) {
-  const int n = a.n;
-  std::vector<double> diag(n, 0.0), col_max(n, 0.0);
-  for (int j = 0; j < n; ++j)
+// An entry at most this times both its columns' largest cannot carry a pivot.
+constexpr double kNegligible = 1e-8;
+
+// |diagonal| and the largest |off-diagonal entry| of each column.
+void DiagonalAndColumnMax(const SparseSymmetric& a, std::vector<double>* diag,
+                          std::vector<double>* col_max) {
+  diag->assign(a.n, 0.0);
+  col_max->assign(a.n, 0.0);
+  for (int j = 0; j < a.n; ++j)
     for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
       const int i = a.row_idx[p];
       const double v = a.values.empty() ? 0.0 : std::abs(a.values[p]);
       if (i == j) {
-        diag[j] = v;
+        (*diag)[j] = v;
         continue;
       }
-      col_max[i] = std::max(col_max[i], v);
-      col_max[j] = std::max(col_max[j], v);
+      (*col_max)[i] = std::max((*col_max)[i], v);
+      (*col_max)[j] = std::max((*col_max)[j], v);
     }
+}
+
+std::vector<int> ZeroDiagonalPairs(const SparseSymmetric& a, double ratio,
+                                   std::vector<char>* zero_side, int* pairs) {
+  const int n = a.n;
+  std::vector<double> diag, col_max;
+  DiagonalAndColumnMax(a, &diag, &col_max);
   auto is_zero = [&](int j) { return col_max[j] > 0.0 && diag[j] <= ratio * col_max[j]; };
-  constexpr double kNegligible = 1e-8;
   struct Edge {
     double v;
     int zero, other;
@@ -424,6 +434,34 @@ void PredictCost(SymbolicAnalysis* out) {
 }
 
 }  // namespace
+
+bool SymbolicAnalysis::PairsStillHold(const SparseSymmetric& a, const SymbolicOptions& options,
+                                      const ZeroDiagonalPairing& pairing) {
+  if (static_cast<int>(pairing.partner.size()) != a.n) return false;
+  if (!options.pair_zero_diagonals) return pairing.pairs == 0;
+  std::vector<double> diag, col_max;
+  DiagonalAndColumnMax(a, &diag, &col_max);
+  const double ratio = options.zero_diagonal_ratio;
+  // Each pair's entry, for the pairs' zero sides: found column by column.
+  std::vector<double> coupling(a.n, 0.0);
+  for (int j = 0; j < a.n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
+      const int i = a.row_idx[p];
+      if (i != j && pairing.partner[j] == i && !a.values.empty())
+        coupling[pairing.zero_side[j] ? j : i] = std::abs(a.values[p]);
+    }
+  for (int j = 0; j < a.n; ++j) {
+    const int q = pairing.partner[j];
+    const bool zero = col_max[j] > 0.0 && diag[j] <= ratio * col_max[j];
+    if (q == -1) {
+      if (zero) return false;  // a zero diagonal the pairs leave alone
+      continue;
+    }
+    if (pairing.zero_side[j] && !(coupling[j] > kNegligible * std::max(col_max[j], col_max[q])))
+      return false;  // the pair's entry can no longer carry its pivot
+  }
+  return true;
+}
 
 ZeroDiagonalPairing SymbolicAnalysis::ChoosePairs(const SparseSymmetric& a,
                                                   const SymbolicOptions& options) {

@@ -93,6 +93,13 @@ struct SymbolicAnalysis {
   /// The pairs Analyze chooses for `a` (cheap beside the rest of the
   /// analysis, which depends on the values only through them).
   static ZeroDiagonalPairing ChoosePairs(const SparseSymmetric& a, const SymbolicOptions& options);
+  /// Whether `pairing` (chosen on earlier values of a's pattern) still
+  /// serves a's values: every zero diagonal is paired, and every pair's
+  /// entry can carry a pivot (not negligible beside its columns' largest).
+  /// Other pairs than ChoosePairs' would make only cost delays, never a
+  /// wrong inertia: the numeric phase pivots on the values.
+  static bool PairsStillHold(const SparseSymmetric& a, const SymbolicOptions& options,
+                             const ZeroDiagonalPairing& pairing);
   /// Analyze with the pairs given (ChoosePairs' for the same matrix: the
   /// same result as Analyze).
   static bool Analyze(const SparseSymmetric& a, const SymbolicOptions& options,

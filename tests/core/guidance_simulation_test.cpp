@@ -12,6 +12,8 @@ namespace {
 TEST(GuidanceSimulation, UnperturbedClosedLoopLandsOnTarget) {
   GuidanceSimulation::Options o;
   o.solver.ipopt.tolerance = 1e-6;
+  o.terminal_cycle_s = 0.0;  // the spec's loop: a re-solve every 10 s to the end
+  o.terminal_speed_window_mps = 0.0;
   const GuidanceResult g = SimulateGuidance(o, CavParameters::Nominal());
   ASSERT_TRUE(g.initial_converged);
   ASSERT_TRUE(g.impacted);
@@ -32,6 +34,56 @@ TEST(GuidanceSimulation, UnperturbedClosedLoopLandsOnTarget) {
   EXPECT_NEAR(g.flown->FinalTime(), g.impact_time_s, 1e-9);
   const NodeVector end = g.flown->At(g.impact_time_s);
   EXPECT_NEAR(end.head<3>().norm(), CavParameters::Nominal().model.re, 1e-3);
+}
+
+// Issue 35: the initial plan on an adaptive mesh, each re-solve on the rest of
+// the mesh of the plan it replaces, re-solving every second in the terminal
+// phase. Unperturbed, measured 0.4 m and 0.73 m/s (9.2 m on the global
+// 50-node segment), 92 re-solves of 186-151 nodes, 3 fresh analyses.
+TEST(GuidanceSimulation, OnTheAdaptivePlansMeshTheReSolvesFlyTheRestOfIt) {
+  GuidanceSimulation::Options o;
+  o.nodes = 51;
+  o.solver.ipopt.tolerance = 1e-6;
+  o.solver.ipopt.linear_solver = "cavopt";
+  o.solver.mesh.kind = MeshOptions::Kind::kAdaptive;
+  o.solver.mesh.segments = 10;
+  const GuidanceResult g = SimulateGuidance(o, CavParameters::Nominal());
+  ASSERT_TRUE(g.initial_converged && g.impacted) << g.failure;
+  EXPECT_GT(g.initial->mesh.NumSegments(), 10);  // refined
+  EXPECT_LT(g.e_pos_m, 1.0);
+  EXPECT_LT(g.e_speed_mps, 2.0);
+  ASSERT_GT(g.cycles.size(), 60u);
+  EXPECT_EQ(g.ConvergedCycles(), static_cast<int>(g.cycles.size()));
+  // The first re-solve flies the plan's own mesh (less what it shed); the
+  // mesh only sheds segments after that, and a pattern is analyzed once:
+  // a fresh analysis only where the mesh or the terminal problem changed.
+  // (Measured: 22 fresh analyses in 89 re-solves, one where a pattern's
+  // pairs no longer held.)
+  EXPECT_LE(g.cycles.front().nodes, g.initial->mesh.NumNodes());
+  int fresh = 0, changes = 1, unchanged_but_fresh = 0;
+  for (size_t i = 0; i < g.cycles.size(); ++i) {
+    const GuidanceCycle& c = g.cycles[i];
+    fresh += c.new_analyses;
+    if (i == 0) continue;
+    const GuidanceCycle& before = g.cycles[i - 1];
+    EXPECT_LE(c.nodes, before.nodes) << i;
+    const bool changed = c.nodes != before.nodes || c.cycle_s != before.cycle_s;
+    changes += changed;
+    unchanged_but_fresh += !changed && c.new_analyses > 0;
+  }
+  EXPECT_GE(fresh, changes);
+  EXPECT_LE(unchanged_but_fresh, 2);
+  EXPECT_LT(changes, static_cast<int>(g.cycles.size()) / 3);
+  // 10 s cycles, then 1 s ones in the terminal phase, to the last second.
+  int terminal = 0;
+  for (size_t i = 1; i < g.cycles.size(); ++i) {
+    const double dt = g.cycles[i].t_s - g.cycles[i - 1].t_s;
+    EXPECT_NEAR(dt, g.cycles[i - 1].cycle_s, 1e-9) << i;
+    terminal += g.cycles[i].cycle_s == o.terminal_cycle_s;
+  }
+  EXPECT_GT(terminal, 20);
+  EXPECT_LT(g.t_open_loop_s, 2 * o.terminal_cycle_s + 1.0);
+  EXPECT_GT(g.RealTimeMargin(o.cycle_s), 1.0);
 }
 
 TEST(GuidanceSimulation, DispersionActsOnTheEnvironmentOnly) {
@@ -235,11 +287,15 @@ TEST(GuidanceSimulation, TheTerminalPhaseKeepsTheLastReSolvesConverging) {
   o.dispersion.density_scale = 1.05;
   o.resolve_mu_strategy = "adaptive";  // the re-solves as these numbers were measured (schema v13)
   o.terminal_gamma_window_rad = 0.0;  // as the thesis and schema v12 flew it
+  o.terminal_cycle_s = 0.0;           // 10 s cycles to the end, the exact V_f (schema v15)
+  o.terminal_speed_window_mps = 0.0;
   const GuidanceResult exact = SimulateGuidance(o, CavParameters::Nominal());
   o = {};  // the default terminal phase: 0.1 deg in the last 30 s
   o.solver.ipopt.tolerance = 1e-6;
   o.dispersion.density_scale = 1.05;
   o.resolve_mu_strategy = "adaptive";
+  o.terminal_cycle_s = 0.0;
+  o.terminal_speed_window_mps = 0.0;
   EXPECT_NEAR(o.terminal_gamma_window_rad, 0.1 * M_PI / 180, 1e-15);
   EXPECT_EQ(o.terminal_phase_s, 30.0);
   const GuidanceResult windowed = SimulateGuidance(o, CavParameters::Nominal());
@@ -268,6 +324,8 @@ GuidanceSimulation::Options OnTenSegmentsWithOurs() {
   o.solver.ipopt.tolerance = 1e-6;
   o.solver.ipopt.linear_solver = "cavopt";
   o.solver.mesh.segments = 10;
+  o.terminal_cycle_s = 0.0;  // the 10 s loop to the end, as these tests measured it
+  o.terminal_speed_window_mps = 0.0;
   return o;
 }
 
@@ -333,6 +391,8 @@ TEST(GuidanceSimulation, AReSolveTheMonotoneBarrierCannotConvergeGoesOnWithQminR
   o.dispersion = {.mass_scale = 1 - 0.00696455036990572, .lift_scale = 1 + 0.00130270216390096,
                   .density_scale = 1 + 0.0490091503693867};
   EXPECT_EQ(o.q_min_relief, 0.02);
+  o.terminal_cycle_s = 0.0;  // the 10 s loop to the end, as measured (schema v15)
+  o.terminal_speed_window_mps = 0.0;
   const GuidanceResult relieved = SimulateGuidance(o, CavParameters::Nominal());
   o.q_min_relief = 0.0;  // the fallback without relief
   const GuidanceResult strict = SimulateGuidance(o, CavParameters::Nominal());
@@ -431,6 +491,8 @@ TEST(GuidanceSimulation, OptionsCheckThemselves) {
   expect_invalid("budget_max_hessian_perturbation", [](O& b) { b.budget_max_hessian_perturbation = 0.0; });
   expect_invalid("terminal_gamma_window_rad", [](O& b) { b.terminal_gamma_window_rad = -0.01; });
   expect_invalid("terminal_phase_s", [](O& b) { b.terminal_phase_s = -1.0; });
+  expect_invalid("terminal_cycle_s", [](O& b) { b.terminal_cycle_s = -1.0; });
+  expect_invalid("terminal_speed_window_mps", [](O& b) { b.terminal_speed_window_mps = -1.0; });
   expect_invalid("resolve_mu_strategy", [](O& b) { b.resolve_mu_strategy = "probing"; });
   expect_invalid("resolve_mu_init", [](O& b) { b.resolve_mu_init = 0.0; });
   expect_invalid("q_min_relief", [](O& b) { b.q_min_relief = 1.0; });

@@ -47,6 +47,28 @@ TEST(Mesh, FindsTheSegmentOfATimeAndOfANode) {
   EXPECT_DOUBLE_EQ(m.LocalTau(1, m.GlobalTau(1, 0.3)), 0.3);
 }
 
+// A guidance re-solve's mesh (issue 35): the rest of the plan's mesh on its
+// own normalized time; the segment the flight is in keeps what is left of it
+// until less than half is, then joins the next at the larger degree.
+TEST(Mesh, TheRemainingMeshRescalesTheBreaksAhead) {
+  const Mesh m({0.0, 0.25, 0.5, 1.0}, {3, 6, 4});
+  EXPECT_EQ(RemainingMesh(m, 0.0), m);
+  const Mesh early = RemainingMesh(m, 0.1);  // 0.15 of segment 0's 0.25 left
+  EXPECT_EQ(early.degrees(), (std::vector<int>{3, 6, 4}));
+  ASSERT_EQ(early.NumSegments(), 3);
+  EXPECT_DOUBLE_EQ(early.Break(1), 0.15 / 0.9);
+  EXPECT_DOUBLE_EQ(early.Break(2), 0.4 / 0.9);
+  EXPECT_TRUE(early.zero_mode());
+  const Mesh late = RemainingMesh(m, 0.2);  // 0.05 left: joins segment 1
+  EXPECT_EQ(late.degrees(), (std::vector<int>{6, 4}));
+  EXPECT_DOUBLE_EQ(late.Break(1), 0.3 / 0.8);
+  EXPECT_EQ(RemainingMesh(m, 0.25).degrees(), (std::vector<int>{6, 4}));  // on a break
+  EXPECT_EQ(RemainingMesh(m, 0.9), Mesh({0.0, 1.0}, {4}, true));
+  EXPECT_EQ(RemainingMesh(Mesh({0.0, 0.5, 1.0}, {5, 3}), 0.3).degrees(), (std::vector<int>{5}));
+  EXPECT_THROW(RemainingMesh(m, 1.0), std::invalid_argument);
+  EXPECT_THROW(RemainingMesh(m, -0.1), std::invalid_argument);
+}
+
 // A different cubic on each segment is reproduced exactly, and a smooth
 // function's interpolation error falls like h^(N+1) as segments are halved.
 TEST(SegmentedInterpolant, IsThePolynomialOfEachSegment) {
