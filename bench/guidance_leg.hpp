@@ -15,9 +15,11 @@ struct GuidanceLeg {
   CaseResult plan;
   CavParameters next;  // the re-solve's problem from the true state after 10 s
   StartPoint duals;    // the plan's multipliers
-  /// The re-solve's seed: the remaining plan on the plan's mesh.
-  CaseSeed Seed() const {
-    return CaseSeed{next, plan.mesh, ResolveStart(next, plan.mesh, *plan.trajectory, 10.0, duals)};
+  /// The re-solve's seed: the remaining plan on the plan's mesh, or on
+  /// `mesh` (one of the plan mesh's degrees: the multipliers fit it).
+  CaseSeed Seed(const std::optional<Mesh>& mesh = std::nullopt) const {
+    const Mesh& on = mesh ? *mesh : plan.mesh;
+    return CaseSeed{next, on, ResolveStart(next, on, *plan.trajectory, 10.0, duals)};
   }
 };
 

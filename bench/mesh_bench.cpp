@@ -195,21 +195,26 @@ void BM_MeshWarmNeighbourOnItsFinalMesh(benchmark::State& state) {
 }
 
 // One closed-loop re-solve as the guidance loop makes it, on K segments of
-// 51 nodes in all (K = 1: the thesis's global segment), at the guidance
-// study's tolerance (1e-6): a 10 s leg through a +5 % dense atmosphere, then
-// the re-solve from the remaining plan and its multipliers, with the loop's
-// barrier or Ipopt's adaptive one.
+// 51 nodes in all (K = 1: the thesis's global segment; K = 0: the studies'
+// loop, the plan adaptive from 10 segments of 51 nodes and the re-solve on
+// the rest of its mesh), at the guidance study's tolerance (1e-6): a 10 s
+// leg through a +5 % dense atmosphere, then the re-solve from the remaining
+// plan and its multipliers, with the loop's barrier or Ipopt's adaptive one.
 void BM_MeshGuidanceResolve(benchmark::State& state) {
   const int segments = static_cast<int>(state.range(0));
+  const bool carried = segments == 0;
   CaseSolver::Options o;
   o.ipopt.linear_solver = LinearSolver(state, 1);
   o.ipopt.tolerance = 1e-6;
   // One cache for the re-solves, as a flight has (SimulateGuidance): the
-  // structure is kept from re-solve to re-solve (ours; MUMPS analyzes anew).
-  o.ipopt.kkt_analysis_cache = std::make_shared<kkt::AnalysisCache>();
-  o.mesh.segments = segments;
+  // structure and its pairs kept from re-solve to re-solve (ours; MUMPS
+  // analyzes anew).
+  o.ipopt.kkt_analysis_cache =
+      std::make_shared<kkt::AnalysisCache>(kkt::kAnalysisCacheSize, kkt::PairReuse::kWhileTheyHold);
+  o.mesh.segments = carried ? 10 : segments;
   const int nodes = 51;
-  const CaseSolver::Options plan_options = o;
+  CaseSolver::Options plan_options = o;
+  if (carried) plan_options.mesh.kind = MeshOptions::Kind::kAdaptive;
   // Arg 2: 1 = the barrier of the loop's re-solves (GuidanceSimulation's
   // default, monotone from 1e-7), 0 = Ipopt's adaptive one, the baseline.
   if (state.range(2) != 0) {
@@ -223,11 +228,18 @@ void BM_MeshGuidanceResolve(benchmark::State& state) {
     state.SkipWithError("plan did not converge");
     return;
   }
+  if (carried) {
+    o.mesh.given = RemainingMesh(cycle->plan.mesh, 10.0 / cycle->plan.trajectory->FinalTime());
+    if (o.mesh.given->degrees() != cycle->plan.mesh.degrees()) {  // the plan's multipliers would not fit
+      state.SkipWithError("the re-solve's mesh shed a segment of the plan's");
+      return;
+    }
+  }
   int iterations = 0;
   double seconds = 0.0;
   CaseResult r;
   for (auto _ : state) {
-    const CaseSeed seed = cycle->Seed();
+    const CaseSeed seed = cycle->Seed(o.mesh.given);
     ResetMumpsCounts();
     r = SolveCase(o, cycle->next, nodes, &seed);
     if (!r.Converged()) state.SkipWithError("re-solve did not converge");
@@ -280,7 +292,7 @@ BENCHMARK(BM_MeshWarmNeighbourOnItsFinalMesh)->ArgName("linear_solver")->Arg(0)-
 BENCHMARK(BM_MeshWarmNeighbourAdaptive)->ArgNames({"on_seed_mesh", "linear_solver"})
     ->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_MeshGuidanceResolve)->ArgNames({"segments", "linear_solver", "loop_barrier"})
-    ->ArgsProduct({{1, 5, 10}, {0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(5);
+    ->ArgsProduct({{0, 1, 5, 10}, {0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_MeshIterationCost)
     ->ArgNames({"nodes", "segmented", "linear_solver"})
     ->ArgsProduct({{51, 101, 151, 201, 301, 401}, {1}, {0, 1}})

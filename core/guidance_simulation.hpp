@@ -22,8 +22,9 @@ namespace cavopt {
 
 struct GuidanceSimulation {
   struct Options {
-    int nodes = 50;                 // M of every solve (re-solves: solver.mesh.segments
-                                    // fixed segments; the plan may be adaptive)
+    int nodes = 50;                 // M of every solve on solver.mesh.segments; an
+                                    // adaptive plan's starting mesh, whose re-solves
+                                    // then fly the rest of the plan's mesh
     double cycle_s = 10.0;          // guidance cycle
     double step_s = 1.0;            // RK4 step of the environment
     /// Re-solving stops when the plan has less than this left [s]; < 0 = one cycle.
@@ -60,10 +61,10 @@ struct GuidanceSimulation {
     /// re-solve fails and the loop ends as early (density -5 %: 418 m at a
     /// 2 s cycle, 385 m at 1 s); with V_f -/+ 50 m/s in the last 30 s the
     /// re-solves keep the target. Measured on that study: the six exact-V_f
-    /// dispersions 1.0-68 m but L/D -1 % (302 m, its loop lost at 570 s,
-    /// before the phase) against 82-527 m; speed errors 0.7-8.4 m/s against
-    /// 0.2-26 m/s; 2 s cycles 5.9-100 m; a 20 m/s window 134 m at density
-    /// -5 %.
+    /// dispersions 1.0-99 m but L/D -1 % (302 m, its loop lost at 580 s,
+    /// before the phase) against 81-527 m; their speed errors 1.2-8.1 m/s
+    /// against 1.0-26 m/s; with 2 s cycles 5.9-100 m; a 20 m/s window 134 m
+    /// at density -5 % (docs/results.md, "Closed-loop guidance").
     double terminal_cycle_s = 1.0;
     double terminal_speed_window_mps = 50.0;
     /// Solver of the initial plan (from the program's guess) and the re-solves.
