@@ -224,8 +224,9 @@ CaseResult InitialPlan(const GuidanceSimulation::Options& o, const CavParameters
 StartPoint MovedSolution(const CavParameters& nominal, const StartPoint& solution,
                          const Mesh& from, const Mesh& to) {
   if (from.degrees() == to.degrees() || !solution.HasMultipliers()) return solution;
-  if (solution.x.size() != CavTranscription(nominal, from).NumVariables()) return StartPoint{};
-  return TransferSolution(CavTranscription(nominal, from), solution, CavTranscription(nominal, to));
+  const CavTranscription on(nominal, from);
+  if (solution.x.size() != on.NumVariables()) return StartPoint{};
+  return TransferSolution(on, solution, CavTranscription(nominal, to));
 }
 
 // The initial plan's solution, moved onto the re-solves' fixed mesh when it
@@ -532,13 +533,8 @@ FlownPathValues EvaluateFlownPath(const CavParameters& params, const Dispersion&
 GuidanceResult SimulateGuidance(const GuidanceSimulation::Options& options,
                                 const CavParameters& params, const CaseResult* initial_plan) {
   try {
-    if (!options.solver.ipopt.kkt_analysis_cache) {
-      // The flight's re-solves share their analyses (the remaining flight's
-      // mesh keeps its pattern from cycle to cycle).
-      GuidanceSimulation::Options with_cache = options;
-      with_cache.solver.ipopt.kkt_analysis_cache = std::make_shared<kkt::AnalysisCache>();
-      return FlyUnguarded(with_cache, params, initial_plan);
-    }
+    // The re-solves get the flight's own analysis cache (FlyUnguarded); the
+    // initial plan, as any case solve, its own.
     return FlyUnguarded(options, params, initial_plan);
   } catch (const std::exception& e) {  // outcomes are data: the flight says why it ended
     GuidanceResult g;
