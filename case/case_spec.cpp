@@ -22,7 +22,7 @@ constexpr const char* kFlightKeys[] = {"speed_window_mps", "mass_offset",     "l
                                        "resolve_mu_strategy", "resolve_mu_init",
                                        "resolve_monotone_iterations", "resolve_fallback_iterations",
                                        "resolve_q_min_relief", "terminal_cycle_s",
-                                       "terminal_speed_window_mps"};
+                                       "terminal_speed_window_mps", "aero_estimate_time_constant_s"};
 constexpr double kRad = M_PI / 180.0;
 
 // Every unit a key is given in (ParamUnit): the one place a factor is written.
@@ -242,6 +242,13 @@ std::vector<ParamInfo> GuidanceRows() {
        .default_value = GuidanceSimulation::Options{}.terminal_speed_window_mps, .max = 1000,
        .unit = kMps, .role = R::kGuidance,
        .help = "re-solves in the terminal phase accept V(tf) in V_f -/+ at least this [m/s]; 0: exact",
+       .added_later = true, .only_mode = "guidance", .stored_before = 0.0},
+      // Schema v17: the re-solves plan with the sensed lift and drag (issue
+      // 35). Flights stored before it planned with the nominal model.
+      {.name = "aero_estimate_time_constant_s", .kind = K::kReal,
+       .default_value = GuidanceSimulation::Options{}.aero_estimate_time_constant_s, .max = 1e4,
+       .unit = kSecond, .role = R::kGuidance,
+       .help = "re-solves plan with the sensed/modelled lift and drag, filtered with this time constant [s]; 0: the nominal model",
        .added_later = true, .only_mode = "guidance", .stored_before = 0.0},
   };
 }
@@ -514,6 +521,7 @@ GuidanceSimulation::Options CaseSpec::GuidanceOptions() const {
   g.terminal_phase_s = Real("terminal_phase_s");
   g.terminal_cycle_s = Real("terminal_cycle_s");
   g.terminal_speed_window_mps = Real("terminal_speed_window_mps");
+  g.aero_estimate_time_constant_s = Real("aero_estimate_time_constant_s");
   g.resolve_mu_strategy = Text("resolve_mu_strategy");
   g.resolve_mu_init = Real("resolve_mu_init");
   g.q_min_relief = Real("resolve_q_min_relief");

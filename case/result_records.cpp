@@ -325,6 +325,8 @@ const FieldTable<CycleRecord>& CycleFields() {
       MemberField("predicted_tf_s", &R::predicted_tf_s),
       MemberField("q_min_relieved", &R::q_min_relieved),
       MemberField("adaptive_fallback", &R::adaptive_fallback),
+      MemberField("drag_scale", &R::drag_scale),
+      MemberField("lift_scale", &R::lift_scale),
   };
   return fields;
 }
@@ -351,6 +353,8 @@ std::vector<CycleRecord> CycleRecordsOf(const CavParameters& params, const Guida
     if (gc.status == SolveStatus::kConverged) c.predicted_tf_s = gc.predicted_tf_s;
     c.q_min_relieved = gc.q_min_relieved;
     c.adaptive_fallback = gc.adaptive_fallback;
+    c.drag_scale = gc.scales.drag;
+    c.lift_scale = gc.scales.lift;
     rows.push_back(std::move(c));
   }
   return rows;

@@ -149,6 +149,7 @@ struct CycleRecord {
   std::optional<double> predicted_tf_s;  // only for a converged re-solve
   bool q_min_relieved = false;           // its fallback relieved q_min (schema v14)
   bool adaptive_fallback = false;        // monotone, then the adaptive barrier (schema v14)
+  double drag_scale = 1, lift_scale = 1;  // the sensed scales it planned with (schema v17)
 };
 const FieldTable<CycleRecord>& CycleFields();
 std::vector<CycleRecord> CycleRecordsOf(const CavParameters& params, const GuidanceResult& result);

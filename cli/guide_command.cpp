@@ -23,6 +23,7 @@ struct GuideArgs {
   std::string terminal_phase = Default("terminal_phase_s");
   std::string terminal_cycle = Default("terminal_cycle_s");
   std::string terminal_speed_window = Default("terminal_speed_window_mps");
+  std::string aero_estimate = Default("aero_estimate_time_constant_s");
   std::string resolve_mu_strategy = GuidanceSimulation::Options{}.resolve_mu_strategy;
   std::string resolve_mu_init = Default("resolve_mu_init");
   std::string q_min_relief = Default("resolve_q_min_relief");
@@ -59,6 +60,7 @@ bool BuildSpec(const GuideArgs& a, CaseSpec* spec, std::string* why) {
       {"terminal_phase_s", &a.terminal_phase},
       {"terminal_cycle_s", &a.terminal_cycle},
       {"terminal_speed_window_mps", &a.terminal_speed_window},
+      {"aero_estimate_time_constant_s", &a.aero_estimate},
       {"resolve_mu_strategy", &a.resolve_mu_strategy},
       {"resolve_mu_init", &a.resolve_mu_init},
       {"resolve_q_min_relief", &a.q_min_relief},
@@ -123,6 +125,7 @@ void AddGuideCommand(CLI::App& app, int* exit_code) {
   opt("--terminal-phase", &a->terminal_phase, "terminal_phase_s");
   opt("--terminal-cycle", &a->terminal_cycle, "terminal_cycle_s");
   opt("--terminal-speed-window", &a->terminal_speed_window, "terminal_speed_window_mps");
+  opt("--aero-estimate", &a->aero_estimate, "aero_estimate_time_constant_s");
   opt("--resolve-mu-strategy", &a->resolve_mu_strategy, "resolve_mu_strategy");
   opt("--resolve-mu-init", &a->resolve_mu_init, "resolve_mu_init");
   opt("--q-min-relief", &a->q_min_relief, "resolve_q_min_relief");

@@ -23,6 +23,7 @@ add_library(cavopt_core
   cav_problem.cpp
   case_solve_stages.cpp
   case_solver.cpp
+  aero_scale_estimator.cpp
   guidance_simulation.cpp
 )
 target_include_directories(cavopt_core PUBLIC ${PROJECT_SOURCE_DIR})

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <utility>
 
+#include "core/aero_scale_estimator.hpp"
 #include "core/cav_transcription.hpp"
 #include "core/continuation.hpp"
 #include "core/deadline_runner.hpp"
@@ -54,6 +55,19 @@ void Append(const PropagationResult& p, std::vector<double>* ts, std::vector<Nod
   for (Eigen::Index i = ts->empty() ? 0 : 1; i < s.times().size(); ++i) {
     ts->push_back(s.times()(i));
     vs->push_back(s.values().row(i).transpose());
+  }
+}
+
+// Feeds the filter the accelerations sensed along a leg, one sample a step
+// (its first sample is the previous leg's last).
+void Sense(const CavParameters& nominal, const Dispersion& d, const PropagationResult& leg,
+           AeroScaleFilter* filter) {
+  const SampledTrajectory& s = *leg.samples;
+  for (Eigen::Index i = 1; i < s.times().size(); ++i) {
+    State<double> x{};
+    for (int k = 0; k < kStateDim; ++k) x[k] = s.values()(i, k);
+    filter->Update(x, SensedAeroAcceleration(x, nominal.model, d), nominal.model,
+                   s.times()(i) - s.times()(i - 1));
   }
 }
 
@@ -115,6 +129,8 @@ bool GuidanceSimulation::Options::IsValid(std::string* why) const {
   if (!(terminal_cycle_s >= 0 && std::isfinite(terminal_cycle_s)))
     return fail("terminal_cycle_s: must be finite and >= 0");
   if (!(terminal_speed_window_mps >= 0)) return fail("terminal_speed_window_mps: must be >= 0");
+  if (!(aero_estimate_time_constant_s >= 0 && std::isfinite(aero_estimate_time_constant_s)))
+    return fail("aero_estimate_time_constant_s: must be finite and >= 0");
   if (!(budget_max_hessian_perturbation > 0))
     return fail("budget_max_hessian_perturbation: must be > 0");
   if (!(max_time_s > 0)) return fail("max_time_s: must be > 0");
@@ -286,17 +302,23 @@ int NewAnalyses(const CaseResult& r) {
 // cycle's record.
 GuidanceCycle Resolve(const GuidanceSimulation::Options& o, const CavParameters& nominal,
                       const Mesh* fixed_mesh, DeadlineRunner& runner, int cycle, double cycle_s,
-                      double t, const State<double>& x, FlownPlan* plan, bool* replaced) {
+                      double t, const State<double>& x, const AeroScales& scales, FlownPlan* plan,
+                      bool* replaced) {
   const auto t_solve = Clock::now();
   const Mesh resolve_mesh = ResolveMesh(fixed_mesh, *plan, t);
   const StartPoint multipliers = MovedSolution(nominal, plan->solution, plan->mesh, resolve_mesh);
   const double left = plan->t0 + plan->trajectory.FinalTime() - t;
   const bool terminal = left < o.terminal_phase_s;
-  const CavParameters p = ResolveParameters(
-      nominal, x, terminal ? std::max(o.speed_window_mps, o.terminal_speed_window_mps) : o.speed_window_mps,
-      terminal ? o.terminal_gamma_window_rad : 0.0);
+  // The mission from the true state, under the model the vehicle is sensed
+  // to fly (1 and 1 without the estimator).
+  const CavParameters p = WithAeroScales(
+      ResolveParameters(nominal, x,
+                        terminal ? std::max(o.speed_window_mps, o.terminal_speed_window_mps) : o.speed_window_mps,
+                        terminal ? o.terminal_gamma_window_rad : 0.0),
+      scales);
   GuidanceCycle c;
   c.index = cycle;
+  c.scales = scales;
   c.cycle_s = cycle_s;
   c.t_s = t;
   c.state = x;
@@ -407,6 +429,8 @@ Flown FlyCycles(const GuidanceSimulation::Options& o, const CavParameters& nomin
   int failures_in_a_row = 0;
   Flown flown;
   DeadlineRunner runner;  // the re-solves' thread
+  const bool estimate = o.aero_estimate_time_constant_s > 0;
+  AeroScaleFilter filter(estimate ? o.aero_estimate_time_constant_s : 1.0);
   for (int cycle = 1;; ++cycle) {
     if (!closed || too_little_left(left_at(t))) {
       env.max_time = o.max_time_s;  // open loop to impact
@@ -420,6 +444,7 @@ Flown FlyCycles(const GuidanceSimulation::Options& o, const CavParameters& nomin
         PropagateToImpact(nominal, x, t, PlanControl(nominal, plan->trajectory, plan->t0), env);
     Append(flown.leg, &flown.ts, &flown.vs);
     if (flown.leg.impacted) break;
+    if (estimate) Sense(nominal, o.dispersion, flown.leg, &filter);
     t = flown.leg.impact_time;  // the end of the cycle
     x = flown.leg.final_state;
     // Less than a cycle left: no more re-solves, the plan is flown to impact.
@@ -429,7 +454,7 @@ Flown FlyCycles(const GuidanceSimulation::Options& o, const CavParameters& nomin
     }
     bool replaced = false;
     const GuidanceCycle c = Resolve(o, nominal, fixed_mesh, runner, cycle, CycleLength(o, left_at(t)),
-                                    t, x, plan, &replaced);
+                                    t, x, filter.estimate(), plan, &replaced);
     if (replaced) g->t_closed_loop_s = t;
     else closed = ++failures_in_a_row <= o.resolve_retries;
     if (c.status == SolveStatus::kConverged) failures_in_a_row = 0;

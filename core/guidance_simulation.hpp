@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "core/aero_scale_estimator.hpp"
 #include "core/case_solver.hpp"
 
 namespace cavopt {
@@ -143,6 +144,20 @@ struct GuidanceSimulation {
     /// loop. The flown trajectory may then pass up to this fraction under
     /// q_min; each such re-solve is recorded (GuidanceCycle::q_min_relieved).
     double q_min_relief = 0.02;
+    /// > 0: the re-solves plan with the lift and drag the vehicle is sensed
+    /// to fly, the ratios of the sensed to the modelled accelerations over
+    /// the steps flown (AeroScaleFilter, this time constant [s]); 0: with
+    /// the nominal model, as the thesis does. Why (issue 35): under the
+    /// nominal model a vehicle with less lift or less dense air than planned
+    /// falls behind every plan, until from 490-610 s no plan reaches the
+    /// exact V_f and gamma_f under q_min and the loop is lost (Monte Carlo:
+    /// 42 loops lost, the 90th percentile 4.1 km, the worst 14.1 km; L/D -1 %
+    /// 302 m). Planning with the sensed scales: no loop lost, the 90th
+    /// percentile 2.3 m, the worst 8.5 m; the seven exact-V_f flights
+    /// 0.3-2.1 m. Time constants of 3, 10 and 30 s fly the worst of those
+    /// flights to 1.9, 2.1 and 2.2 m; 10 s, one cycle, so the estimate
+    /// follows a density error that changes along the flight.
+    double aero_estimate_time_constant_s = 10.0;
     /// The true environment's perturbation (applied to the environment only).
     Dispersion dispersion;
     double max_time_s = 5000.0;     // of the whole flight
@@ -173,6 +188,9 @@ struct GuidanceCycle {
   /// afresh (not from the flight's cache). Not stored.
   int nodes = 0;
   int new_analyses = 0;
+  /// The sensed-over-modelled scales the re-solve planned with (1 and 1
+  /// without the estimator, Options::aero_estimate_time_constant_s).
+  AeroScales scales;
 };
 
 /// The path constraints of spec §2 over a flown trajectory, SI; Unknown()

@@ -132,6 +132,10 @@ GUIDANCE = [("e_pos_m", "e_pos [m]", "{:.1f}"), ("e_speed_mps", "e_speed [m/s]",
             ("min_q_kpa", "min q flown [kPa]", "{:.2f}")]
 
 
+# The terminal speed the mission accepts, V_f -/+ this (spec §8).
+MISSION_SPEED_WINDOW_MPS = 500.0
+
+
 def percentile(values, q):
     v = sorted(values)
     if not v:
@@ -149,7 +153,7 @@ def guidance_table(db, study):
     if not rows:
         return ""
     out = []
-    if len(rows) > 20:
+    if len(rows) > 30:
         miss = [r["e_pos_m"] for r in rows if r["impacted"]]
         speed = [r["e_speed_mps"] for r in rows if r["impacted"]]
         solve_max = max(r["max_solve_s"] or 0 for r in rows)
@@ -157,20 +161,29 @@ def guidance_table(db, study):
                    if "min_q_kpa" in r.keys() and r["min_q_kpa"] is not None]
         out += ["| flights | impacted | median miss [m] | 90th pct miss [m] | CEP [m] |"
                 " max miss [m] | median e_speed [m/s] | max e_speed [m/s] |"
+                f" e_speed within ±{MISSION_SPEED_WINDOW_MPS:g} m/s |"
                 " median re-solve [s] | max re-solve [s] | min q flown [kPa] |",
-                "|" + "|".join(["---:"] * 11) + "|",
+                "|" + "|".join(["---:"] * 12) + "|",
                 f"| {len(rows)} | {len(miss)} | {percentile(miss, 0.5):.1f} |"
                 f" {percentile(miss, 0.9):.1f} | {percentile(miss, 0.5):.1f} | {max(miss):.1f} |"
                 f" {percentile(speed, 0.5):.2f} | {max(speed):.2f} |"
+                f" {sum(v <= MISSION_SPEED_WINDOW_MPS for v in speed)} |"
                 f" {percentile([r['median_solve_s'] for r in rows], 0.5):.3f} | {solve_max:.3f} |"
                 f" {fmt(min(flown_q) if flown_q else None, '{:.2f}')} |",
                 "", "The five largest misses:", ""]
         rows = sorted(rows, key=lambda r: -(r["e_pos_m"] or 0))[:5]
-    header = ["mass", "L/D", "density", "V_f window [m/s]"] + [h for _, h, _ in GUIDANCE]
+    # Schema v17: whether the re-solves planned with the sensed lift and drag
+    # (the filter's time constant) or with the nominal model ("off").
+    sensed = bool(rows) and "aero_estimate_time_constant_s" in rows[0].keys()
+    header = (["mass", "L/D", "density", "V_f window [m/s]"] + (["sensed scales"] if sensed else [])
+              + [h for _, h, _ in GUIDANCE])
     out += ["| " + " | ".join(header) + " |", "|" + "|".join(["---:"] * len(header)) + "|"]
     for r in rows:
         cells = [f"{100 * r['mass_offset']:+.2f} %", f"{100 * r['ld_offset']:+.2f} %",
                  f"{100 * r['density_offset']:+.2f} %", f"±{r['speed_window_mps']:g}"]
+        if sensed:
+            tau = r["aero_estimate_time_constant_s"]
+            cells.append(f"τ {tau:g} s" if tau else "off")
         # A database before schema v15 has no flown path: its cells read "—".
         cells += [fmt(r[c] if c in r.keys() else None, p) for c, _, p in GUIDANCE]
         out.append("| " + " | ".join(cells) + " |")

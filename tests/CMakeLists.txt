@@ -24,6 +24,7 @@ cavopt_test(core_unit_tests
   core/trapezoidal_staged_solve_test.cpp
   core/derived_outputs_test.cpp
   core/rk4_propagator_test.cpp
+  core/aero_scale_estimator_test.cpp
   core/ipopt_solver_test.cpp
   core/deadline_runner_test.cpp
   core/continuation_test.cpp

@@ -90,6 +90,7 @@ TEST(GuidanceSimulation, DispersionActsOnTheEnvironmentOnly) {
   GuidanceSimulation::Options o;
   o.cycle_s = 20.0;  // fewer re-solves: a quicker test
   o.solver.ipopt.tolerance = 1e-6;
+  o.aero_estimate_time_constant_s = 0.0;  // the thesis's loop: re-solves on the nominal model
   const GuidanceResult nominal = SimulateGuidance(o, CavParameters::Nominal());
   o.dispersion.density_scale = 1.05;
   const GuidanceResult dense = SimulateGuidance(o, CavParameters::Nominal());
@@ -289,6 +290,7 @@ TEST(GuidanceSimulation, TheTerminalPhaseKeepsTheLastReSolvesConverging) {
   o.terminal_gamma_window_rad = 0.0;  // as the thesis and schema v12 flew it
   o.terminal_cycle_s = 0.0;           // 10 s cycles to the end, the exact V_f (schema v15)
   o.terminal_speed_window_mps = 0.0;
+  o.aero_estimate_time_constant_s = 0.0;  // the nominal model (schema v16)
   const GuidanceResult exact = SimulateGuidance(o, CavParameters::Nominal());
   o = {};  // the default terminal phase: 0.1 deg in the last 30 s
   o.solver.ipopt.tolerance = 1e-6;
@@ -296,6 +298,7 @@ TEST(GuidanceSimulation, TheTerminalPhaseKeepsTheLastReSolvesConverging) {
   o.resolve_mu_strategy = "adaptive";
   o.terminal_cycle_s = 0.0;
   o.terminal_speed_window_mps = 0.0;
+  o.aero_estimate_time_constant_s = 0.0;
   EXPECT_NEAR(o.terminal_gamma_window_rad, 0.1 * M_PI / 180, 1e-15);
   EXPECT_EQ(o.terminal_phase_s, 30.0);
   const GuidanceResult windowed = SimulateGuidance(o, CavParameters::Nominal());
@@ -393,6 +396,7 @@ TEST(GuidanceSimulation, AReSolveTheMonotoneBarrierCannotConvergeGoesOnWithQminR
   EXPECT_EQ(o.q_min_relief, 0.02);
   o.terminal_cycle_s = 0.0;  // the 10 s loop to the end, as measured (schema v15)
   o.terminal_speed_window_mps = 0.0;
+  o.aero_estimate_time_constant_s = 0.0;  // on the nominal model (schema v16)
   const GuidanceResult relieved = SimulateGuidance(o, CavParameters::Nominal());
   o.q_min_relief = 0.0;  // the fallback without relief
   const GuidanceResult strict = SimulateGuidance(o, CavParameters::Nominal());
@@ -426,6 +430,45 @@ TEST(GuidanceSimulation, AReSolveTheMonotoneBarrierCannotConvergeGoesOnWithQminR
   EXPECT_GE(relieved.flown_path.min_q_pa, (1 - 0.02) * q_min);
   EXPECT_GE(strict.flown_path.min_q_pa, q_min);
   EXPECT_GT(relieved.flown_path.max_q_pa, 10 * q_min);  // the final dive
+}
+
+// Issue 35: a vehicle with 1 % less lift than planned falls behind every plan
+// made with the nominal model, until from 580 s no plan reaches the exact V_f
+// under q_min and the loop is lost (measured 302 m, 80 s open loop).
+// Planning with the lift and drag it is sensed to fly, every re-solve
+// converges and it lands within metres (measured 1.5 m), the estimate at
+// the sensed ratios; and the flight is still a function of its inputs.
+TEST(GuidanceSimulation, PlanningWithTheSensedLiftAWeakerVehicleKeepsItsLoop) {
+  GuidanceSimulation::Options o;
+  o.nodes = 51;
+  o.solver.ipopt.tolerance = 1e-6;
+  o.solver.ipopt.linear_solver = "cavopt";
+  o.solver.mesh.kind = MeshOptions::Kind::kAdaptive;
+  o.solver.mesh.segments = 10;
+  o.dispersion.lift_scale = 0.99;
+  EXPECT_EQ(o.aero_estimate_time_constant_s, 10.0);
+  const GuidanceResult sensed = SimulateGuidance(o, CavParameters::Nominal());
+  o.aero_estimate_time_constant_s = 0.0;
+  const GuidanceResult nominal = SimulateGuidance(o, CavParameters::Nominal());
+  ASSERT_TRUE(sensed.impacted && nominal.impacted) << sensed.failure << nominal.failure;
+  EXPECT_EQ(sensed.initial_tf_s, nominal.initial_tf_s);  // the same plan before launch
+  EXPECT_NE(nominal.cycles.back().status, SolveStatus::kConverged);
+  EXPECT_GT(nominal.t_open_loop_s, 30.0);
+  EXPECT_GT(nominal.e_pos_m, 100.0);
+  EXPECT_EQ(sensed.ConvergedCycles(), static_cast<int>(sensed.cycles.size()));
+  EXPECT_LT(sensed.t_open_loop_s, 5.0);
+  EXPECT_LT(sensed.e_pos_m, 10.0);
+  EXPECT_LT(sensed.e_speed_mps, 5.0);
+  // The first re-solve planned with 1 - exp(-1) of the lift error, the last
+  // with all of it; drag as modelled; the nominal flight with 1 and 1.
+  EXPECT_NEAR(sensed.cycles.front().scales.lift, 1.0 - 0.01 * (1.0 - std::exp(-1.0)), 1e-9);
+  EXPECT_NEAR(sensed.cycles.back().scales.lift, 0.99, 1e-9);
+  for (const GuidanceCycle& c : sensed.cycles) EXPECT_NEAR(c.scales.drag, 1.0, 1e-12) << c.index;
+  for (const GuidanceCycle& c : nominal.cycles) EXPECT_EQ(c.scales.lift, 1.0) << c.index;
+  o.aero_estimate_time_constant_s = 10.0;
+  const GuidanceResult again = SimulateGuidance(o, CavParameters::Nominal());
+  EXPECT_EQ(again.e_pos_m, sensed.e_pos_m);
+  EXPECT_EQ(again.cycles.size(), sensed.cycles.size());
 }
 
 // The path constraints of a flown record are those of the true environment:
@@ -493,6 +536,7 @@ TEST(GuidanceSimulation, OptionsCheckThemselves) {
   expect_invalid("terminal_phase_s", [](O& b) { b.terminal_phase_s = -1.0; });
   expect_invalid("terminal_cycle_s", [](O& b) { b.terminal_cycle_s = -1.0; });
   expect_invalid("terminal_speed_window_mps", [](O& b) { b.terminal_speed_window_mps = -1.0; });
+  expect_invalid("aero_estimate_time_constant_s", [](O& b) { b.aero_estimate_time_constant_s = -1.0; });
   expect_invalid("resolve_mu_strategy", [](O& b) { b.resolve_mu_strategy = "probing"; });
   expect_invalid("resolve_mu_init", [](O& b) { b.resolve_mu_init = 0.0; });
   expect_invalid("q_min_relief", [](O& b) { b.q_min_relief = 1.0; });

@@ -157,8 +157,8 @@ std::map<std::string, std::string> SchemaShape(const Database& db) {
 // schema_v4_guidance.db, written by the v4 program (f755a84) from
 // fixtures/schema_v4_guidance.toml: two optimizations (one seeded) and a
 // flight with a re-solve budget, for migration 005. schema_v11.db to
-// schema_v15.db also hold a flight (fixtures/schema_v11.toml to
-// schema_v15.toml), for migrations 012 to 016.
+// schema_v16.db also hold a flight (fixtures/schema_v11.toml to
+// schema_v16.toml), for migrations 012 to 017.
 class MigratedFixture : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
@@ -167,7 +167,8 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
   std::filesystem::copy_file(std::string(CAVOPT_FIXTURES) + "/" + GetParam(), path);
   const auto before = AllRows(Database(path, Database::Mode::kReadOnly));
   ASSERT_FALSE(before.at("job").empty());
-  const bool v15 = GetParam() == "schema_v15.db";
+  const bool v16 = GetParam() == "schema_v16.db";
+  const bool v15 = GetParam() == "schema_v15.db" || v16;
   const bool v14 = GetParam() == "schema_v14.db" || v15;
   const bool capped = GetParam() == "schema_v12.db" || GetParam() == "schema_v13.db" || v14;
   if (GetParam().find("_guidance") != std::string::npos || GetParam() == "schema_v11.db" || capped) {
@@ -225,16 +226,24 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
       " OR heat_load_mj_m2 IS NOT NULL");
   ASSERT_TRUE(flown.Step());
   EXPECT_EQ(flown.Int(0), v15 ? 1 : 0);
+  // (v16's flight went on in one fallback; no earlier fixture's did.)
   Statement calls = migrated.Prepare(
       "SELECT count(*) FROM guidance_cycle WHERE q_min_relieved != 0 OR adaptive_fallback != 0");
   ASSERT_TRUE(calls.Step());
-  EXPECT_EQ(calls.Int(0), 0);
+  EXPECT_EQ(calls.Int(0), v16 ? 1 : 0);
   // Migration 016: no flight stored before it had a terminal cadence or
   // speed window.
   Statement terminal = migrated.Prepare(
-      "SELECT count(*) FROM job WHERE terminal_cycle_s != 0 OR terminal_speed_window_mps != 0");
+      "SELECT count(*) FROM job WHERE (terminal_cycle_s != 0 OR terminal_speed_window_mps != 0)"
+      " AND mode = 'guidance'");
   ASSERT_TRUE(terminal.Step());
-  EXPECT_EQ(terminal.Int(0), 0);
+  EXPECT_EQ(terminal.Int(0), v16 ? 1 : 0);
+  // Migration 017: no flight stored before it planned with sensed scales.
+  Statement sensed = migrated.Prepare(
+      "SELECT (SELECT count(*) FROM job WHERE aero_estimate_time_constant_s != 0) +"
+      " (SELECT count(*) FROM guidance_cycle WHERE drag_scale != 1 OR lift_scale != 1)");
+  ASSERT_TRUE(sensed.Step());
+  EXPECT_EQ(sensed.Int(0), 0);
   // The reader takes the migrated flight back as this program's records.
   const ResultsReader r(path);
   for (const JobRecord& j : r.Jobs({})) {
@@ -262,10 +271,16 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
     // ... every flight before schema v15 reads its flown path as unknown ...
     EXPECT_EQ(std::isnan(f->min_q_kpa), !v15);
     EXPECT_EQ(std::isnan(f->heat_load_mj_m2), !v15);
-    // ... and every flight before schema v16 re-solved every guidance cycle
-    // to the end with the exact V_f.
-    EXPECT_EQ(j.spec.Real("terminal_cycle_s"), 0.0);
-    EXPECT_EQ(j.spec.Real("terminal_speed_window_mps"), 0.0);
+    // ... every flight before schema v16 re-solved every guidance cycle to
+    // the end with the exact V_f ...
+    EXPECT_EQ(j.spec.Real("terminal_cycle_s"), v16 ? now.terminal_cycle_s : 0.0);
+    EXPECT_EQ(j.spec.Real("terminal_speed_window_mps"), v16 ? now.terminal_speed_window_mps : 0.0);
+    // ... and every one before schema v17 planned with the nominal model.
+    EXPECT_EQ(j.spec.Real("aero_estimate_time_constant_s"), 0.0);
+    for (const CycleRecord& c : r.Cycles(j.job_id)) {
+      EXPECT_EQ(c.drag_scale, 1.0);
+      EXPECT_EQ(c.lift_scale, 1.0);
+    }
     EXPECT_EQ(r.SolutionMesh(j.job_id), Mesh::Single(j.spec.Nodes() - 1));
   }
 }
