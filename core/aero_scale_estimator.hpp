@@ -50,7 +50,8 @@ class AeroScaleFilter {
 /// `params` with a model that reproduces the scaled accelerations at every
 /// state: the drag ratio taken as density (rho0), since the dynamics see only
 /// rho / m and q_min bounds rho V^2 / 2; the lift ratio over it as C_Lalpha,
-/// with K scaled by its inverse square so the drag polar is unchanged.
+/// with K scaled by its inverse square so the drag polar is unchanged. The
+/// heating rate, normalized by rho0 (spec §2), stays the nominal model's.
 CavParameters WithAeroScales(const CavParameters& params, const AeroScales& s);
 
 }  // namespace cavopt

@@ -149,14 +149,16 @@ struct GuidanceSimulation {
     /// the steps flown (AeroScaleFilter, this time constant [s]); 0: with
     /// the nominal model, as the thesis does. Why (issue 35): under the
     /// nominal model a vehicle with less lift or less dense air than planned
-    /// falls behind every plan, until from 490-610 s no plan reaches the
+    /// falls behind every plan, until from 500-610 s no plan reaches the
     /// exact V_f and gamma_f under q_min and the loop is lost (Monte Carlo:
     /// 42 loops lost, the 90th percentile 4.1 km, the worst 14.1 km; L/D -1 %
     /// 302 m). Planning with the sensed scales: no loop lost, the 90th
     /// percentile 2.3 m, the worst 8.5 m; the seven exact-V_f flights
-    /// 0.3-2.1 m. Time constants of 3, 10 and 30 s fly the worst of those
-    /// flights to 1.9, 2.1 and 2.2 m; 10 s, one cycle, so the estimate
-    /// follows a density error that changes along the flight.
+    /// 0.3-2.1 m. Time constants of 3, 10 and 30 s fly the Monte Carlo's
+    /// worst flight on the nominal model to 1.9, 2.1 and 2.2 m; 10 s, one
+    /// cycle, so the estimate follows a density error that changes along
+    /// the flight. A lighter vehicle is taken for denser air (AeroScaleFilter
+    /// cannot tell them apart) and flies q under q_min by its mass error.
     double aero_estimate_time_constant_s = 10.0;
     /// The true environment's perturbation (applied to the environment only).
     Dispersion dispersion;
