@@ -36,17 +36,24 @@ TEST(GuidanceSimulation, UnperturbedClosedLoopLandsOnTarget) {
   EXPECT_NEAR(end.head<3>().norm(), CavParameters::Nominal().model.re, 1e-3);
 }
 
-// Issue 35: the initial plan on an adaptive mesh, each re-solve on the rest of
-// the mesh of the plan it replaces, re-solving every second in the terminal
-// phase. Unperturbed, measured 0.4 m and 0.73 m/s (9.2 m on the global
-// 50-node segment), 92 re-solves of 186-151 nodes, 3 fresh analyses.
-TEST(GuidanceSimulation, OnTheAdaptivePlansMeshTheReSolvesFlyTheRestOfIt) {
+// The guidance studies' loop: the plan adaptive from 10 segments of 51
+// nodes, each re-solve on the rest of its mesh, with our factorization.
+GuidanceSimulation::Options TheStudiesLoop() {
   GuidanceSimulation::Options o;
   o.nodes = 51;
   o.solver.ipopt.tolerance = 1e-6;
   o.solver.ipopt.linear_solver = "cavopt";
   o.solver.mesh.kind = MeshOptions::Kind::kAdaptive;
   o.solver.mesh.segments = 10;
+  return o;
+}
+
+// Issue 35: the initial plan on an adaptive mesh, each re-solve on the rest of
+// the mesh of the plan it replaces, re-solving every second in the terminal
+// phase. Unperturbed, measured 0.4 m and 0.73 m/s (9.2 m on the global
+// 50-node segment), 92 re-solves of 186-151 nodes, 3 fresh analyses.
+TEST(GuidanceSimulation, OnTheAdaptivePlansMeshTheReSolvesFlyTheRestOfIt) {
+  GuidanceSimulation::Options o = TheStudiesLoop();
   const GuidanceResult g = SimulateGuidance(o, CavParameters::Nominal());
   ASSERT_TRUE(g.initial_converged && g.impacted) << g.failure;
   EXPECT_GT(g.initial->mesh.NumSegments(), 10);  // refined
@@ -439,12 +446,7 @@ TEST(GuidanceSimulation, AReSolveTheMonotoneBarrierCannotConvergeGoesOnWithQminR
 // converges and it lands within metres (measured 1.5 m), the estimate at
 // the sensed ratios; and the flight is still a function of its inputs.
 TEST(GuidanceSimulation, PlanningWithTheSensedLiftAWeakerVehicleKeepsItsLoop) {
-  GuidanceSimulation::Options o;
-  o.nodes = 51;
-  o.solver.ipopt.tolerance = 1e-6;
-  o.solver.ipopt.linear_solver = "cavopt";
-  o.solver.mesh.kind = MeshOptions::Kind::kAdaptive;
-  o.solver.mesh.segments = 10;
+  GuidanceSimulation::Options o = TheStudiesLoop();
   o.dispersion.lift_scale = 0.99;
   EXPECT_EQ(o.aero_estimate_time_constant_s, 10.0);
   const GuidanceResult sensed = SimulateGuidance(o, CavParameters::Nominal());
