@@ -223,6 +223,71 @@ bool LadderStage(const CaseSolver::Options& options, const CavProblem& problem,
   return true;
 }
 
+namespace {
+
+// Whether an adaptive refinement ended with its tolerance met.
+bool MetTolerance(const CaseSolver::Options& options, const RefinedSolve& d) {
+  if (!d.summary.Converged() || d.errors.empty()) return false;
+  return *std::max_element(d.errors.begin(), d.errors.end()) <= options.mesh.refinement.tolerance;
+}
+
+// Issue 34: a cold start whose starting mesh was too coarse for its first
+// solve (it failed, or it alone converged and no refined mesh did, so the
+// tolerance is unmet) starts again on the starting mesh's breaks with every
+// segment at max_degree. Measured from the program's guess (nominal case):
+// 36 nodes on 6 segments and 41 on 10 ended at the iteration limit, 25 on 5
+// converged at J = 0.16 with an estimate of 9 and no refined pass converged;
+// at degree 10 (61/6, 101/10, 51/5) each converges and meets the tolerance.
+// None for seeded starts, a time or watchdog stop, or no refinement asked.
+std::optional<Mesh> RaisedStart(const CaseSolver::Options& options, const CaseStart& start,
+                                const RefinedSolve& done, const CaseResult& r) {
+  const MeshRefinement::Options& ro = options.mesh.refinement;
+  if (options.mesh.kind != MeshOptions::Kind::kAdaptive || r.seed_source != "guess" ||
+      ro.max_passes == 0 || done.kept_pass != 0 || MetTolerance(options, done))
+    return std::nullopt;
+  const SolveStatus status = r.passes.empty() ? done.summary.status : r.passes.back().status;
+  if (status == SolveStatus::kWatchdog || status == SolveStatus::kAbandoned ||
+      status == SolveStatus::kMaxTime)
+    return std::nullopt;
+  const Mesh& m = start.target;
+  std::vector<int> degrees(m.degrees().size(), ro.max_degree);
+  Mesh raised(m.breaks(), std::move(degrees), m.zero_mode());
+  if (raised == m || raised.NumNodes() > ro.max_nodes) return std::nullopt;
+  return raised;
+}
+
+// The raised start refined, its passes numbered after the first start's. It
+// replaces the first start's answer if it is better: the tolerance met, else
+// converged where the first was not; the first is kept otherwise, and the
+// message says the raised start was tried.
+RefinedSolve RefineRaised(const CaseSolver::Options& options, const CavProblem& problem,
+                          const CaseStart& start, const Mesh& raised, RefinedSolve first,
+                          CaseResult* r) {
+  std::unique_ptr<Transcription> to = problem.Transcribe(raised);
+  StartPoint point = StartOn(problem, start, *to, *r);
+  std::vector<MeshPass> passes;
+  RefinedSolve again = RefineLoop(options, problem, std::move(to), std::move(point), &r->stages, &passes);
+  const bool better = MetTolerance(options, again) ||
+                      (again.summary.Converged() && !first.summary.Converged());
+  const std::string what = "the starting mesh at degree " + std::to_string(options.mesh.refinement.max_degree);
+  if (!better) {
+    first.note += std::string(first.note.empty() ? "" : "; ") + what + " was tried and ended " +
+                  ToString(again.summary.status);
+    return first;
+  }
+  const int offset = static_cast<int>(r->passes.size());
+  passes.front().start = what + " (the first start ended " + ToString(first.summary.status) +
+                         (first.summary.Converged() ? ", its tolerance unmet)" : ")");
+  for (MeshPass& mp : passes) {
+    mp.pass += offset;
+    r->passes.push_back(std::move(mp));
+  }
+  again.kept_pass += offset;
+  return again;
+}
+
+}  // namespace
+
 void RefineStage(const CaseSolver::Options& options, const CavProblem& problem,
                  const CaseStart& start, CaseResult* r) {
   const bool adaptive = options.mesh.kind == MeshOptions::Kind::kAdaptive;
@@ -230,6 +295,8 @@ void RefineStage(const CaseSolver::Options& options, const CavProblem& problem,
   StartPoint point = StartOn(problem, start, *first, *r);
   RefinedSolve done =
       RefineLoop(options, problem, std::move(first), std::move(point), &r->stages, &r->passes);
+  if (std::optional<Mesh> raised = RaisedStart(options, start, done, *r))
+    done = RefineRaised(options, problem, start, *raised, std::move(done), r);
   r->summary = std::move(done.summary);
   if (!done.note.empty()) r->summary.message += " (" + done.note + ")";
   FinishStage(options.certificate, problem, *done.kept, std::move(done.errors), r);

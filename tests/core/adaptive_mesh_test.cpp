@@ -137,6 +137,36 @@ TEST(AdaptiveMesh, AFailedPassIsRetriedWithADampedStepThenKeepsTheLastConvergedO
   EXPECT_NE(r.Report().find("damped step from pass 0"), std::string::npos) << r.Report();
 }
 
+// Issue 34: a cold start on a mesh too coarse for its first solve (41 nodes
+// on 10 segments, degree 4: the iteration limit, here 400) starts again on
+// the same breaks at the highest degree and is refined from there: it
+// converges, meets the tolerance and is recorded, its passes numbered after
+// the failed one. (Measured: J = 0.00450793, the optimum the 81-node start
+// reaches, 163 nodes; the first start alone ended at 3000 iterations.)
+TEST(AdaptiveMesh, ACoarseStartThatFailsStartsAgainAtTheHighestDegree) {
+  const CavParameters p = CavParameters::Nominal();
+  CaseSolver::Options o = Adaptive(10, 1e-5);
+  o.ipopt.max_iterations = 400;
+  o.ipopt.linear_solver = "cavopt";
+  const CaseResult r = SolveCase(o, p, 41);
+  ExpectFeasible(p, r);
+  EXPECT_TRUE(r.mesh_tolerance_met) << r.summary.message;
+  ASSERT_GE(r.passes.size(), 2u);
+  EXPECT_EQ(r.passes[0].status, SolveStatus::kMaxIterations);
+  EXPECT_EQ(r.passes[0].mesh, Mesh::Uniform(10, 41, true));
+  EXPECT_EQ(r.passes[1].mesh, Mesh(r.passes[0].mesh.breaks(), std::vector<int>(10, 10), true));
+  EXPECT_EQ(r.passes[1].start, "the starting mesh at degree 10 (the first start ended max_iterations)");
+  for (size_t i = 0; i < r.passes.size(); ++i) EXPECT_EQ(r.passes[i].pass, static_cast<int>(i));
+  EXPECT_EQ(r.mesh, r.passes.back().mesh);
+  EXPECT_NEAR(r.metrics.cost_J, 0.00450793, 1e-6);
+  // A start that asks for no refinement is not retried.
+  CaseSolver::Options no_retry = o;
+  no_retry.mesh.refinement.max_passes = 0;
+  const CaseResult once = SolveCase(no_retry, p, 41);
+  EXPECT_EQ(once.passes.size(), 1u);
+  EXPECT_EQ(once.summary.status, SolveStatus::kMaxIterations);
+}
+
 TEST(AdaptiveMesh, StopsBeforeTheNodeLimit) {
   const CavParameters p = CavParameters::Nominal();
   CaseSolver::Options o = Adaptive(4, 1e-9);
