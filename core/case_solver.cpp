@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <iomanip>
 #include <sstream>
 
@@ -63,6 +64,10 @@ bool CaseSolver::Options::IsValid(std::string* why) const {
   }
   if (!limit_path.IsValid(why)) {
     if (why) *why = "limit_path." + *why;
+    return false;
+  }
+  if (!(verify_max_miss_m >= 0) || verify_refine_rounds < 0) {
+    if (why) *why = "verify_max_miss_m, verify_refine_rounds: must be >= 0";
     return false;
   }
   return verification.IsValid(why);
@@ -200,7 +205,7 @@ CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameter
         " (limit path, after the solve at the limit ended " + std::string(ToString(direct)) + ")";
   }
   r.total_seconds = SecondsSince(t0);
-  if (options.verify) VerifyCase(params, options.verification, &r);
+  if (options.verify) VerifyAndRefine(options, params, &r);
   return r;
 }
 
@@ -220,6 +225,50 @@ void VerifyCase(const CavParameters& params, const PropagationOptions& options, 
   const auto t0 = std::chrono::steady_clock::now();
   r->verification = VerifyByPropagation(params, *r->trajectory, options);
   r->total_seconds += SecondsSince(t0);
+}
+
+void VerifyAndRefine(const CaseSolver::Options& options, const CavParameters& params, CaseResult* r) {
+  VerifyCase(params, options.verification, r);
+  if (options.mesh.kind != MeshOptions::Kind::kAdaptive || !(options.verify_max_miss_m > 0)) return;
+  CaseSolver::Options o = options;
+  o.verify = false;
+  o.start_on_seed_mesh = true;
+  for (int round = 0; round < options.verify_refine_rounds; ++round) {
+    if (!r->Converged() || !r->verification || !(r->verification->e_pos_m > options.verify_max_miss_m))
+      return;
+    o.mesh.refinement.tolerance /= 3.0;
+    const CaseSeed seed = r->AsSeed(params);
+    CaseResult t = SolveCase(o, params, r->nodes, &seed);
+    VerifyCase(params, options.verification, &t);
+    char text[96];
+    std::snprintf(text, sizeof text, " (RK4 missed by %.1f m: refined at mesh tolerance %.1e, ",
+                  r->verification->e_pos_m, o.mesh.refinement.tolerance);
+    std::string note = text;
+    if (t.verification) {
+      std::snprintf(text, sizeof text, "%.1f m", t.verification->e_pos_m);
+      note += text;
+    } else {
+      note += "not verified";
+    }
+    if (!t.Converged()) note += std::string(", ") + ToString(t.summary.status);
+    if (!t.Converged() || !t.verification || !(t.verification->e_pos_m < r->verification->e_pos_m)) {
+      r->summary.message += note + "; the first answer is kept)";
+      r->total_seconds += t.total_seconds;
+      return;
+    }
+    note += ")";
+    const int offset = static_cast<int>(r->passes.size());
+    for (MeshPass& mp : t.passes) mp.pass += offset;
+    t.passes.insert(t.passes.begin(), r->passes.begin(), r->passes.end());
+    t.stages.insert(t.stages.begin(), r->stages.begin(), r->stages.end());
+    t.total_seconds += r->total_seconds;
+    t.summary.message += note;
+    t.seed_source = r->seed_source;
+    t.guess = std::move(r->guess);
+    t.given = r->given;
+    t.mesh_tolerance_met = t.Converged() && t.MaxMeshError() <= options.mesh.refinement.tolerance;
+    *r = std::move(t);
+  }
 }
 
 CaseResult AdoptSolution(const CavParameters& params, const Mesh& mesh, const StartPoint& solution,

@@ -211,6 +211,16 @@ struct CaseSolver {
     LimitPath::Options limit_path;
     bool verify = false;
     PropagationOptions verification;
+    /// Adaptive meshes, with verify: a solution whose RK4 check misses the
+    /// target by more than this [m] is refined further from its own mesh at
+    /// a third of the tolerance (then a ninth), at most verify_refine_rounds
+    /// times, and the refined answer replaces it when it converges and
+    /// verifies closer (VerifyAndRefine). 0 = off. Why (issue 34): the
+    /// adaptive Q_max = 2000 MJ/m^2 case met its tolerance (estimate 7.9e-6)
+    /// and missed by 43.4 m; at 3.3e-6 it verifies to 0.4 m. No case of the
+    /// adaptive thesis study verifies worse than 4.5 m.
+    double verify_max_miss_m = 10.0;
+    int verify_refine_rounds = 2;
     SolutionCertificate::Options certificate;  // h = 0.001 s by default (spec §8)
     bool IsValid(std::string* why) const;
   };
@@ -228,6 +238,13 @@ CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& pa
 /// options.verify: r->verification set, its time added to r->total_seconds.
 /// For a caller that first decides whether the solution is worth checking.
 void VerifyCase(const CavParameters& params, const PropagationOptions& options, CaseResult* r);
+/// VerifyCase, then, on an adaptive mesh whose check misses the target by
+/// more than options.verify_max_miss_m, the refinement rounds that option
+/// describes: a round's solve is seeded from the answer on its own mesh, its
+/// stages and passes follow the ones before in the record (the passes
+/// numbered on), and the message says what the check missed and what the
+/// round reached. Its time is added to r->total_seconds.
+void VerifyAndRefine(const CaseSolver::Options& options, const CavParameters& params, CaseResult* r);
 
 /// The starting mesh of options.mesh for `nodes` nodes (options.given, if
 /// set, whatever `nodes`).

@@ -122,7 +122,7 @@ class OptimizeJobKind final : public JobKind {
     options.verify = false;
     CaseResult r = SolveCase(options, spec.Parameters(), spec.Nodes(), seed ? &*seed : nullptr);
     ResultsWriter writer(w.db_path, w.busy_timeout_s);
-    if (verify && writer.WouldStore(w.job_id, r)) VerifyCase(spec.Parameters(), options.verification, &r);
+    if (verify && writer.WouldStore(w.job_id, r)) VerifyAndRefine(options, spec.Parameters(), &r);
     writer.RecordResult(w.job_id, spec, r, w.seed_job_id, w.attempt);
     std::cout << r.Report();
     return r.Converged() ? kWorkerConverged : kWorkerNotConverged;

@@ -167,6 +167,39 @@ TEST(AdaptiveMesh, ACoarseStartThatFailsStartsAgainAtTheHighestDegree) {
   EXPECT_EQ(once.summary.status, SolveStatus::kMaxIterations);
 }
 
+// Issue 34: an adaptive answer that meets its tolerance but misses the target
+// by more than verify_max_miss_m in the RK4 check is refined further at a
+// third of the tolerance. Q_max = 2000 MJ/m^2 from the guess met 1e-5
+// (estimate 7.9e-6) and missed by 43.4 m (measured); refined at 3.3e-6 it
+// verifies to 0.4 m on the same optimum.
+TEST(AdaptiveMesh, AnAnswerThatMissesTheTargetInTheRk4CheckIsRefinedFurther) {
+  CavParameters p = CavParameters::Nominal();
+  p.heat_load_max = 2000e6;
+  CaseSolver::Options o = Adaptive(10, 1e-5);
+  o.ipopt.linear_solver = "cavopt";
+  o.verify = true;
+  o.verify_max_miss_m = 0.0;  // off: the answer as refinement leaves it
+  const CaseResult once = SolveCase(o, p, 81);
+  ExpectFeasible(p, once);
+  ASSERT_TRUE(once.verification);
+  EXPECT_TRUE(once.mesh_tolerance_met);
+  EXPECT_GT(once.verification->e_pos_m, 10.0);
+  o.verify_max_miss_m = 10.0;
+  EXPECT_EQ(o.verify_max_miss_m, CaseSolver::Options{}.verify_max_miss_m);
+  const CaseResult r = SolveCase(o, p, 81);
+  ExpectFeasible(p, r);
+  ASSERT_TRUE(r.verification);
+  EXPECT_LT(r.verification->e_pos_m, 10.0);
+  EXPECT_TRUE(r.mesh_tolerance_met);
+  EXPECT_LE(r.MaxMeshError(), 1e-5 / 3.0);
+  EXPECT_NE(r.summary.message.find("RK4 missed by"), std::string::npos) << r.summary.message;
+  EXPECT_NEAR(r.metrics.cost_J, once.metrics.cost_J, 1e-4 * once.metrics.cost_J);  // the same optimum
+  ASSERT_GT(r.passes.size(), once.passes.size());
+  for (size_t i = 0; i < r.passes.size(); ++i) EXPECT_EQ(r.passes[i].pass, static_cast<int>(i));
+  EXPECT_EQ(r.seed_source, "guess");
+  EXPECT_EQ(r.mesh, r.passes.back().mesh);
+}
+
 TEST(AdaptiveMesh, StopsBeforeTheNodeLimit) {
   const CavParameters p = CavParameters::Nominal();
   CaseSolver::Options o = Adaptive(4, 1e-9);
