@@ -194,11 +194,16 @@ TEST(IpoptSolver, ExtraOptionsAreParsedByTypeAndUnknownOnesNamed) {
   IpoptSolver::Solve(o, Hs71(), Hs71Start(), &sum);
   EXPECT_LE(sum.iterations, 3);  // the integer arrived as max_iter
   EXPECT_NE(sum.status, SolveStatus::kInvalidInput) << sum.message;  // and 1e-3 as tol
-  // A number that is not an integer reaches Ipopt as a number: a CPU budget
-  // of 1 ns stops it after its first iteration.
-  o.extra = {{"max_cpu_time", "1e-9"}};
+  // A number that is not an integer reaches Ipopt as a number: loose
+  // tolerances end the solve in fewer iterations than the default ones.
+  // (A CPU budget of 1 ns did not always stop HS71: the clock's resolution.)
+  IpoptSolver::Summary strict;
+  IpoptSolver::Solve(IpoptSolver::Options{}, Hs71(), Hs71Start(), &strict);
+  o.extra = {{"tol", "0.5"}, {"dual_inf_tol", "1e6"}, {"constr_viol_tol", "0.5"},
+             {"compl_inf_tol", "1e6"}};
   IpoptSolver::Solve(o, Hs71(), Hs71Start(), &sum);
-  EXPECT_EQ(sum.status, SolveStatus::kMaxTime) << sum.message;
+  EXPECT_EQ(sum.status, SolveStatus::kConverged) << sum.message;
+  EXPECT_LT(sum.iterations, strict.iterations);
   o.extra = {{"no_such_ipopt_option", "1"}};
   IpoptSolver::Solve(o, Hs71(), Hs71Start(), &sum);
   EXPECT_EQ(sum.status, SolveStatus::kInvalidInput);
