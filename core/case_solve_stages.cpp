@@ -93,6 +93,14 @@ MeshPass SolvePass(const CaseSolver::Options& options, const TranscribedProblem&
 
 }  // namespace
 
+void AppendPasses(std::vector<MeshPass> later, std::vector<MeshPass>* to) {
+  const int offset = static_cast<int>(to->size());
+  for (MeshPass& mp : later) {
+    mp.pass += offset;
+    to->push_back(std::move(mp));
+  }
+}
+
 StageSettings StageSettings::Of(const IpoptSolver::Options& o) {
   return {o.linear_solver, o.mumps_pivot_order, o.max_iterations, o.tolerance};
 }
@@ -278,10 +286,7 @@ RefinedSolve RefineRaised(const CaseSolver::Options& options, const CavProblem& 
   const int offset = static_cast<int>(r->passes.size());
   passes.front().start = what + " (the first start ended " + ToString(first.summary.status) +
                          (first.summary.Converged() ? ", its tolerance unmet)" : ")");
-  for (MeshPass& mp : passes) {
-    mp.pass += offset;
-    r->passes.push_back(std::move(mp));
-  }
+  AppendPasses(std::move(passes), &r->passes);
   again.kept_pass += offset;
   return again;
 }

@@ -48,6 +48,10 @@ struct RefinedSolve {
   std::string note;
 };
 
+/// Appends a later start's passes to *to, numbered on after the last one
+/// (mesh_pass is keyed by its number).
+void AppendPasses(std::vector<MeshPass> later, std::vector<MeshPass>* to);
+
 /// The refine loop of any problem: solves `first` from `point`, then, if
 /// options.mesh is adaptive, the meshes options.refinement_rule makes until
 /// the tolerance is met, the passes or nodes are spent, or a pass fails.

@@ -257,9 +257,8 @@ void VerifyAndRefine(const CaseSolver::Options& options, const CavParameters& pa
       return;
     }
     note += ")";
-    const int offset = static_cast<int>(r->passes.size());
-    for (MeshPass& mp : t.passes) mp.pass += offset;
-    t.passes.insert(t.passes.begin(), r->passes.begin(), r->passes.end());
+    AppendPasses(std::move(t.passes), &r->passes);
+    t.passes = std::move(r->passes);
     t.stages.insert(t.stages.begin(), r->stages.begin(), r->stages.end());
     t.total_seconds += r->total_seconds;
     t.summary.message += note;

@@ -161,29 +161,36 @@ std::map<std::string, std::string> SchemaShape(const Database& db) {
 // schema_v16.toml), for migrations 012 to 017.
 class MigratedFixture : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
-  TempDir dir;
-  const std::string path = dir.File("old.db");
-  std::filesystem::copy_file(std::string(CAVOPT_FIXTURES) + "/" + GetParam(), path);
-  const auto before = AllRows(Database(path, Database::Mode::kReadOnly));
-  ASSERT_FALSE(before.at("job").empty());
-  const bool v16 = GetParam() == "schema_v16.db";
-  const bool v15 = GetParam() == "schema_v15.db" || v16;
-  const bool v14 = GetParam() == "schema_v14.db" || v15;
-  const bool capped = GetParam() == "schema_v12.db" || GetParam() == "schema_v13.db" || v14;
-  if (GetParam().find("_guidance") != std::string::npos || GetParam() == "schema_v11.db" || capped) {
-    for (const char* t : {"guidance_run", "guidance_cycle", "guidance_sample", "sample"})
-      ASSERT_FALSE(before.at(t).empty()) << t;
+// Which later features a fixture's program already had, from its name.
+struct FixtureEra {
+  bool v13, v14, v15, v16;
+  bool capped;      // its flight had an iteration cap on its re-solves (v12 on)
+  bool v4_budget;   // the v4 fixture flew a 5 s re-solve budget
+  explicit FixtureEra(const std::string& name)
+      : v13(false), v14(false), v15(false), v16(name == "schema_v16.db"), capped(false),
+        v4_budget(name == "schema_v4_guidance.db") {
+    v15 = name == "schema_v15.db" || v16;
+    v14 = name == "schema_v14.db" || v15;
+    capped = name == "schema_v12.db" || name == "schema_v13.db" || v14;
+    v13 = name == "schema_v13.db" || v14;
   }
-  { const ResultsWriter migrate(path); }
-  const Database migrated(path, Database::Mode::kReadOnly);
-  const auto after = AllRows(migrated);
+};
+
+// The one number a counting query returns.
+int64_t Count(const Database& db, const char* sql) {
+  Statement q = db.Prepare(sql);
+  EXPECT_TRUE(q.Step()) << sql;
+  return q.Int(0);
+}
+
+// Every old column=value pair is still in its row (new columns may follow;
+// the key columns lead, so the sorted orders agree).
+void ExpectEveryOldValueKept(const std::map<std::string, std::vector<std::string>>& before,
+                             const std::map<std::string, std::vector<std::string>>& after) {
   for (const auto& [table, rows] : before) {
     ASSERT_TRUE(after.count(table)) << table << " was dropped";
     ASSERT_EQ(after.at(table).size(), rows.size()) << table;
     for (size_t i = 0; i < rows.size(); ++i) {
-      // Every old column=value pair is still in the row (new columns may
-      // follow; the key columns lead, so the sorted orders agree).
       const std::string& now = after.at(table)[i];
       size_t at = 0;
       while (at < rows[i].size()) {
@@ -196,56 +203,52 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
       }
     }
   }
-  { const ResultsWriter fresh(dir.File("fresh.db")); }
-  EXPECT_EQ(SchemaShape(migrated), SchemaShape(Database(dir.File("fresh.db"), Database::Mode::kReadOnly)));
+}
+
+// The columns migrations 012 to 017 added hold what the old flights flew.
+void ExpectTheAddedColumnsSayWhatWasFlown(const Database& migrated, const FixtureEra& e) {
   // Migration 012: no job stored before it had an iteration cap on its
   // re-solves (schema_v12.db's and v13's flights were flown with the cap).
-  Statement cap = migrated.Prepare(
-      "SELECT count(*) FROM job WHERE resolve_max_iterations != 0 AND mode = 'guidance'");
-  ASSERT_TRUE(cap.Step());
-  EXPECT_EQ(cap.Int(0), capped ? 1 : 0);
+  EXPECT_EQ(Count(migrated, "SELECT count(*) FROM job WHERE resolve_max_iterations != 0 AND mode = 'guidance'"),
+            e.capped ? 1 : 0);
   // Migration 013: no flight stored before it had a terminal gamma_f window.
-  const bool v13 = GetParam() == "schema_v13.db" || v14;
-  Statement window = migrated.Prepare(
-      "SELECT count(*) FROM job WHERE terminal_gamma_window_deg != 0 AND mode = 'guidance'");
-  ASSERT_TRUE(window.Step());
-  EXPECT_EQ(window.Int(0), v13 ? 1 : 0);
+  EXPECT_EQ(Count(migrated, "SELECT count(*) FROM job WHERE terminal_gamma_window_deg != 0 AND mode = 'guidance'"),
+            e.v13 ? 1 : 0);
   // Migration 014: every flight stored before it kept the adaptive barrier
   // (one Ipopt call each: no monotone fallback, no q_min relief); v14's
   // flight ran the monotone barrier.
-  Statement barrier = migrated.Prepare(
-      "SELECT count(*) FROM job WHERE (resolve_mu_strategy != 'adaptive' OR resolve_mu_init != 1e-5"
-      " OR resolve_monotone_iterations != 0 OR resolve_fallback_iterations != 0"
-      " OR resolve_q_min_relief != 0) AND mode = 'guidance'");
-  ASSERT_TRUE(barrier.Step());
-  EXPECT_EQ(barrier.Int(0), v14 ? 1 : 0);
+  EXPECT_EQ(Count(migrated,
+                  "SELECT count(*) FROM job WHERE (resolve_mu_strategy != 'adaptive' OR resolve_mu_init != 1e-5"
+                  " OR resolve_monotone_iterations != 0 OR resolve_fallback_iterations != 0"
+                  " OR resolve_q_min_relief != 0) AND mode = 'guidance'"),
+            e.v14 ? 1 : 0);
   // Migration 015: no flight stored before it kept its flown path constraints.
-  Statement flown = migrated.Prepare(
-      "SELECT count(*) FROM guidance_run WHERE min_q_kpa IS NOT NULL OR max_q_kpa IS NOT NULL"
-      " OR max_accel_g IS NOT NULL OR max_heat_rate_w_m2 IS NOT NULL"
-      " OR heat_load_mj_m2 IS NOT NULL");
-  ASSERT_TRUE(flown.Step());
-  EXPECT_EQ(flown.Int(0), v15 ? 1 : 0);
+  EXPECT_EQ(Count(migrated,
+                  "SELECT count(*) FROM guidance_run WHERE min_q_kpa IS NOT NULL OR max_q_kpa IS NOT NULL"
+                  " OR max_accel_g IS NOT NULL OR max_heat_rate_w_m2 IS NOT NULL"
+                  " OR heat_load_mj_m2 IS NOT NULL"),
+            e.v15 ? 1 : 0);
   // (v16's flight went on in one fallback; no earlier fixture's did.)
-  Statement calls = migrated.Prepare(
-      "SELECT count(*) FROM guidance_cycle WHERE q_min_relieved != 0 OR adaptive_fallback != 0");
-  ASSERT_TRUE(calls.Step());
-  EXPECT_EQ(calls.Int(0), v16 ? 1 : 0);
+  EXPECT_EQ(Count(migrated,
+                  "SELECT count(*) FROM guidance_cycle WHERE q_min_relieved != 0 OR adaptive_fallback != 0"),
+            e.v16 ? 1 : 0);
   // Migration 016: no flight stored before it had a terminal cadence or
   // speed window.
-  Statement terminal = migrated.Prepare(
-      "SELECT count(*) FROM job WHERE (terminal_cycle_s != 0 OR terminal_speed_window_mps != 0)"
-      " AND mode = 'guidance'");
-  ASSERT_TRUE(terminal.Step());
-  EXPECT_EQ(terminal.Int(0), v16 ? 1 : 0);
+  EXPECT_EQ(Count(migrated,
+                  "SELECT count(*) FROM job WHERE (terminal_cycle_s != 0 OR terminal_speed_window_mps != 0)"
+                  " AND mode = 'guidance'"),
+            e.v16 ? 1 : 0);
   // Migration 017: no flight stored before it planned with sensed scales.
-  Statement sensed = migrated.Prepare(
-      "SELECT (SELECT count(*) FROM job WHERE aero_estimate_time_constant_s != 0) +"
-      " (SELECT count(*) FROM guidance_cycle WHERE drag_scale != 1 OR lift_scale != 1)");
-  ASSERT_TRUE(sensed.Step());
-  EXPECT_EQ(sensed.Int(0), 0);
-  // The reader takes the migrated flight back as this program's records.
+  EXPECT_EQ(Count(migrated,
+                  "SELECT (SELECT count(*) FROM job WHERE aero_estimate_time_constant_s != 0) +"
+                  " (SELECT count(*) FROM guidance_cycle WHERE drag_scale != 1 OR lift_scale != 1)"),
+            0);
+}
+
+// The reader takes the migrated flights back as this program's records.
+void ExpectTheReaderTakesTheFlightsBack(const std::string& path, const FixtureEra& e) {
   const ResultsReader r(path);
+  const GuidanceSimulation::Options now;
   for (const JobRecord& j : r.Jobs({})) {
     if (j.spec.Text("mode") != "guidance") continue;
     const std::optional<FlightRecord> f = r.Flight(j.job_id);
@@ -253,28 +256,27 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
     EXPECT_TRUE(f->impacted);
     EXPECT_EQ(size_t(f->cycles), r.Cycles(j.job_id).size());
     // 004's default (one cycle) for a v3 flight; the v4 fixture flew a 5 s budget.
-    EXPECT_EQ(j.spec.Real("guidance_solve_budget_s"), GetParam() == "schema_v4_guidance.db" ? 5.0 : 0.0);
+    EXPECT_EQ(j.spec.Real("guidance_solve_budget_s"), e.v4_budget ? 5.0 : 0.0);
     // Every flight before schema v12 was flown with no iteration cap.
     EXPECT_EQ(std::get<int64_t>(j.spec.Get("resolve_max_iterations")),
-              capped ? GuidanceSimulation::Options{}.resolve_max_iterations : 0);
+              e.capped ? now.resolve_max_iterations : 0);
     // ... every flight before schema v13 with the exact gamma_f ...
-    EXPECT_EQ(j.spec.Real("terminal_gamma_window_deg"), v13 ? 0.1 : 0.0);
+    EXPECT_EQ(j.spec.Real("terminal_gamma_window_deg"), e.v13 ? 0.1 : 0.0);
     // ... every flight before schema v14 with Ipopt's adaptive barrier ...
-    const GuidanceSimulation::Options now;
-    EXPECT_EQ(j.spec.Text("resolve_mu_strategy"), v14 ? now.resolve_mu_strategy : "adaptive");
-    EXPECT_EQ(j.spec.Real("resolve_mu_init"), v14 ? now.resolve_mu_init : 1e-5);
+    EXPECT_EQ(j.spec.Text("resolve_mu_strategy"), e.v14 ? now.resolve_mu_strategy : "adaptive");
+    EXPECT_EQ(j.spec.Real("resolve_mu_init"), e.v14 ? now.resolve_mu_init : 1e-5);
     EXPECT_EQ(std::get<int64_t>(j.spec.Get("resolve_monotone_iterations")),
-              v14 ? now.resolve_monotone_iterations : 0);
+              e.v14 ? now.resolve_monotone_iterations : 0);
     EXPECT_EQ(std::get<int64_t>(j.spec.Get("resolve_fallback_iterations")),
-              v14 ? now.resolve_fallback_iterations : 0);
-    EXPECT_EQ(j.spec.Real("resolve_q_min_relief"), v14 ? now.q_min_relief : 0.0);
+              e.v14 ? now.resolve_fallback_iterations : 0);
+    EXPECT_EQ(j.spec.Real("resolve_q_min_relief"), e.v14 ? now.q_min_relief : 0.0);
     // ... every flight before schema v15 reads its flown path as unknown ...
-    EXPECT_EQ(std::isnan(f->min_q_kpa), !v15);
-    EXPECT_EQ(std::isnan(f->heat_load_mj_m2), !v15);
+    EXPECT_EQ(std::isnan(f->min_q_kpa), !e.v15);
+    EXPECT_EQ(std::isnan(f->heat_load_mj_m2), !e.v15);
     // ... every flight before schema v16 re-solved every guidance cycle to
     // the end with the exact V_f ...
-    EXPECT_EQ(j.spec.Real("terminal_cycle_s"), v16 ? now.terminal_cycle_s : 0.0);
-    EXPECT_EQ(j.spec.Real("terminal_speed_window_mps"), v16 ? now.terminal_speed_window_mps : 0.0);
+    EXPECT_EQ(j.spec.Real("terminal_cycle_s"), e.v16 ? now.terminal_cycle_s : 0.0);
+    EXPECT_EQ(j.spec.Real("terminal_speed_window_mps"), e.v16 ? now.terminal_speed_window_mps : 0.0);
     // ... and every one before schema v17 planned with the nominal model.
     EXPECT_EQ(j.spec.Real("aero_estimate_time_constant_s"), 0.0);
     for (const CycleRecord& c : r.Cycles(j.job_id)) {
@@ -283,6 +285,26 @@ TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
     }
     EXPECT_EQ(r.SolutionMesh(j.job_id), Mesh::Single(j.spec.Nodes() - 1));
   }
+}
+
+TEST_P(MigratedFixture, KeepsEveryValueAndReachesTheFreshSchema) {
+  TempDir dir;
+  const std::string path = dir.File("old.db");
+  std::filesystem::copy_file(std::string(CAVOPT_FIXTURES) + "/" + GetParam(), path);
+  const auto before = AllRows(Database(path, Database::Mode::kReadOnly));
+  ASSERT_FALSE(before.at("job").empty());
+  const FixtureEra era(GetParam());
+  if (GetParam().find("_guidance") != std::string::npos || GetParam() == "schema_v11.db" || era.capped) {
+    for (const char* t : {"guidance_run", "guidance_cycle", "guidance_sample", "sample"})
+      ASSERT_FALSE(before.at(t).empty()) << t;
+  }
+  { const ResultsWriter migrate(path); }
+  const Database migrated(path, Database::Mode::kReadOnly);
+  ExpectEveryOldValueKept(before, AllRows(migrated));
+  { const ResultsWriter fresh(dir.File("fresh.db")); }
+  EXPECT_EQ(SchemaShape(migrated), SchemaShape(Database(dir.File("fresh.db"), Database::Mode::kReadOnly)));
+  ExpectTheAddedColumnsSayWhatWasFlown(migrated, era);
+  ExpectTheReaderTakesTheFlightsBack(path, era);
 }
 
 std::vector<std::string> FixtureFiles() {
