@@ -33,6 +33,7 @@ file(RELATIVE_PATH CAVOPT_ASSETS_FROM_BIN "/${CMAKE_INSTALL_BINDIR}" "/${CMAKE_I
 set(CAVOPT_WARNINGS -Wall -Wextra -Werror)
 
 add_subdirectory(kkt)
+add_subdirectory(design)
 add_subdirectory(core)
 add_subdirectory(case)
 add_subdirectory(results_schema)

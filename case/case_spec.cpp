@@ -253,10 +253,28 @@ std::vector<ParamInfo> GuidanceRows() {
   };
 }
 
+// Schema v18 (issue 36): whether a start from the guess that fails at its
+// heat-load limit goes down the limit path (core/limit_path.hpp). A
+// frontier turns it off: the path finds the boundary of one start by
+// stepping (125-220 s an infeasible case on the adaptive mesh), where a
+// frontier wants a quick verdict at each limit it bisects.
+std::vector<ParamInfo> LaterSolverRows() {
+  using K = ParamKind;
+  using R = ParamRole;
+  return {
+      {.name = "limit_path", .kind = K::kBoolean, .default_value = LimitPath::Options{}.enabled,
+       .role = R::kSolver,
+       .help = "a start from the guess that fails at its heat-load limit is solved without it and the "
+               "limit tightened step by step; false: the failure is final",
+       .added_later = true},
+  };
+}
+
 std::vector<ParamInfo> MakeTable() {
   std::vector<ParamInfo> table = CaseRows();
   for (ParamInfo& row : SolverRows()) table.push_back(std::move(row));
   for (ParamInfo& row : GuidanceRows()) table.push_back(std::move(row));
+  for (ParamInfo& row : LaterSolverRows()) table.push_back(std::move(row));
   return table;
 }
 
@@ -492,6 +510,7 @@ CaseSolver::Options CaseSpec::SolverOptions() const {
   o.ipopt.linear_solver = std::get<std::string>(Get("linear_solver"));
   o.verify = std::get<bool>(Get("verify"));
   o.verification.step = Real("verify_step_s");
+  o.limit_path.enabled = std::get<bool>(Get("limit_path"));
   o.mesh.kind = Text("mesh") == "adaptive" ? MeshOptions::Kind::kAdaptive : MeshOptions::Kind::kFixed;
   o.mesh.segments = static_cast<int>(std::get<int64_t>(Get("segments")));
   o.mesh.refinement.tolerance = Real("mesh_tolerance");

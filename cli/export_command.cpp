@@ -20,7 +20,7 @@ int Run(const ExportArgs& a) {
   ExportOptions o;
   if (!ParseExportWhat(a.what, &o.what)) {
     std::cerr << "cavopt export: --what must be nodes, summary, samples, propagated, guidance,"
-                 " cycles or flown\n";
+                 " cycles, flown, search or frontier\n";
     return 2;
   }
   o.selector.study = a.study;
@@ -58,7 +58,8 @@ void AddExportCommand(CLI::App& app, int* exit_code) {
   c->add_option("--what", a->what,
                 "nodes (LGL nodes), summary (one row per case), samples (interpolant at --dt),"
                 " propagated (RK4 trajectory), guidance (one row per guided flight), cycles"
-                " (its re-solves), flown (its true trajectory)")
+                " (its re-solves), flown (its true trajectory), search (each design search's steps),"
+                " frontier (each feasibility frontier's brackets)")
       ->capture_default_str();
   c->add_option("--study", a->study, "Only the jobs of this study (by name)");
   c->add_option("--job", a->jobs, "Only these job ids (repeatable)");

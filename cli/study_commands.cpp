@@ -7,12 +7,15 @@
 #include <iostream>
 #include <map>
 #include <memory>
+#include <optional>
 #include <set>
+#include <sstream>
 
 #include "cli/blas_kernel.hpp"
 #include "results_schema/results_reader.hpp"
 #include "results_schema/results_writer.hpp"
 #include "results_schema/schema_migrations.hpp"
+#include "results_schema/search_records.hpp"
 #include "sweep/job_kind.hpp"
 #include "sweep/seed_planner.hpp"
 #include "sweep/study_file.hpp"
@@ -155,6 +158,8 @@ struct RunArgs {
   std::string shard;  // "I/N"
 };
 
+std::string SearchProgress(Database& d);
+
 int Run(RunArgs& a) {
   StudyDefinition s;
   if (!Load(a.study, &s)) return 2;
@@ -180,6 +185,7 @@ int Run(RunArgs& a) {
     const SweepRunner::Summary sum = RunSweep(a.options, s, a.db);
     if (!a.quiet) {
       std::cout << sum.Report() << "  database         " << a.db << "\n";
+      if (!s.searches.empty()) std::cout << SearchProgress(ResultsReader(a.db).db());
       // Which BLAS kernels this machine's answers came from (blas_kernel.hpp).
       if (*BlasKernelName()) std::cout << "  BLAS kernels     OpenBLAS " << BlasKernelName() << "\n";
     }
@@ -208,6 +214,54 @@ std::string Fmt1(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%.1f", v);
   return b;
+}
+
+std::string Fmt6(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+// Each design search's state (issue 36): where it stands, its answer so far
+// and what it took; a frontier's brackets.
+std::string SearchProgress(Database& d) {
+  std::ostringstream out;
+  const std::vector<SearchRecord> searches = ReadSearchRecords(d);
+  if (searches.empty()) return "";
+  out << "design searches:\n";
+  char b[512];
+  std::optional<int64_t> study;
+  for (const SearchRecord& r : searches) {
+    if (r.study_id != study) {
+      Statement q = d.Prepare("SELECT name, file_hash FROM study WHERE study_id = ?");
+      q.Bind(1, r.study_id);
+      if (q.Step()) out << "  study " << q.Text(0) << " (registration " << r.study_id << ", file "
+                        << q.Text(1).substr(0, 8) << "):\n";
+      study = r.study_id;
+    }
+    std::snprintf(b, sizeof b, "  %-24s %-9s %-8s %3d evaluation(s), %3d solve(s)%s%s\n", r.name.c_str(),
+                  r.kind.c_str(), r.state.c_str(), r.evaluations, r.solves,
+                  r.result.empty() ? "" : ("  " + r.result).c_str(),
+                  r.reason.empty() ? "" : ("  (" + r.reason + ")").c_str());
+    out << b << "    " << r.definition << "\n";
+    if (r.best_job_id && r.best_objective) {
+      std::string x;
+      for (size_t i = 0; i < r.variables.size() && i < r.best_variables.size(); ++i)
+        x += (i ? ", " : "") + r.variables[i] + " = " + Fmt6(r.best_variables[i]);
+      out << "    best: " << x << " (job " << *r.best_job_id << "), objective " << Fmt6(*r.best_objective) << "\n";
+    }
+    for (const FrontierPointRecord& f : r.frontier) {
+      std::string at = f.swept_parameter.empty() ? "base" : f.swept_parameter + " = " + Fmt6(*f.swept_value);
+      std::snprintf(b, sizeof b, "    %-22s %-13s feasible %s (job %s), other %s (%s), width %s\n", at.c_str(),
+                    f.state.c_str(), f.feasible_value ? Fmt6(*f.feasible_value).c_str() : "-",
+                    f.feasible_job_id ? std::to_string(*f.feasible_job_id).c_str() : "-",
+                    f.other_value ? Fmt6(*f.other_value).c_str() : "-",
+                    f.other_result.empty() ? "-" : f.other_result.c_str(),
+                    f.width ? Fmt6(*f.width).c_str() : "-");
+      out << b;
+    }
+  }
+  return out.str();
 }
 
 int Status(const std::string& db) {
@@ -282,6 +336,7 @@ int Status(const std::string& db) {
                   scalar("SELECT sum(impacted) FROM guidance_run"),
                   scalar("SELECT max(e_pos_m) FROM guidance_run WHERE impacted"),
                   scalar("SELECT max(max_solve_s) FROM guidance_run"));
+    std::cout << SearchProgress(d);
     std::cout << SlurmProgress(db);
     Statement f = d.Prepare("SELECT job_id, label, coalesce(failure_reason, status) FROM failed_jobs");
     bool header = false;

@@ -37,6 +37,40 @@ std::string IdList(const std::vector<StudyRow>& studies) {
 }
 }  // namespace
 
+namespace {
+
+// A study's design searches (schema v18, issue 36): each search, its steps
+// and a frontier's brackets; empty before v18.
+nlohmann::json SearchTables(const Database& db, int64_t study_id) {
+  nlohmann::json out = nlohmann::json::array();
+  if (db.UserVersion() < 18) return out;
+  Statement q = db.Prepare("SELECT name FROM design_search WHERE study_id = ?1 ORDER BY name");
+  q.Bind(1, study_id);
+  while (q.Step()) {
+    const std::string name = q.Text(0);
+    // QueryTable binds integers only: the name is quoted into the SQL.
+    std::string quoted = "'";
+    for (char c : name) quoted += c == '\'' ? std::string("''") : std::string(1, c);
+    quoted += "'";
+    const std::string where = " WHERE study_id = ?1 AND name = " + quoted;
+    out.push_back({
+        {"search", QueryTable(db, "SELECT name, kind, definition, variables, constraints, state, result, reason,"
+                                  " evaluations, solves, best_job_id, best_objective, best_variables"
+                                  " FROM design_search" + where, {study_id}, 10)},
+        {"steps", QueryTable(db, "SELECT step, evaluation, frontier_position, job_id, result, feasible,"
+                                 " objective, json_extract(variables, '$[0]') AS x0,"
+                                 " json_extract(variables, '$[1]') AS x1,"
+                                 " json_extract(constraint_values, '$[0]') AS c0 FROM design_search_step" +
+                                     where + " ORDER BY step", {study_id}, 10)},
+        {"frontier", QueryTable(db, "SELECT position, swept_parameter, swept_value, searched_parameter, state,"
+                                    " feasible_value, other_value, other_result, width FROM design_frontier_point" +
+                                        where + " ORDER BY position", {study_id}, 10)}});
+  }
+  return out;
+}
+
+}  // namespace
+
 nlohmann::json ReportData(const ResultsReader& reader, const ReportDataOptions& options,
                           ReportDataCounts* counts) {
   const Database& db = reader.db();
@@ -82,6 +116,7 @@ nlohmann::json ReportData(const ResultsReader& reader, const ReportDataOptions& 
     s["cases"] = CaseTable(db, st.id, s["parameters"]);
     s["failures"] = FailedCases(db, st.id, section);
     s["attempts"] = AttemptTable(db, st.id);
+    s["searches"] = SearchTables(db, st.id);
     c.cases += static_cast<int>(s["cases"]["rows"].size());
     c.failures += static_cast<int>(s["failures"].size());
     for (const nlohmann::json& row : s["cases"]["rows"]) jobs.insert(row[1].get<int64_t>());

@@ -22,6 +22,7 @@ add_library(cavopt_store
   writer_lock.cpp
   csv_export.cpp
   replace_file.cpp
+  search_records.cpp
 )
 target_include_directories(cavopt_store PUBLIC ${PROJECT_SOURCE_DIR}
                            PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

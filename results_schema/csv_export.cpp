@@ -152,6 +152,41 @@ bool ExportOptions::IsValid(std::string* why) const {
   return true;
 }
 
+namespace {
+
+// A text as an SQL literal.
+std::string SqlQuote(const std::string& text) {
+  std::string q = "'";
+  for (char c : text) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
+// The design searches' steps or frontier points of the selected studies'
+// searches and jobs; a point's first two variables and first constraint
+// unpacked for plotting (x0, x1, c0), the JSON arrays beside them.
+long WriteSearches(Database& db, const ExportOptions& o, const std::string& in, std::ostream& out) {
+  if (db.UserVersion() < 18) return WriteQuery(db, "SELECT NULL AS no_design_searches WHERE 0", out);
+  const std::string study = o.selector.study.empty() ? "" : " AND st.name = " + SqlQuote(o.selector.study);
+  if (o.what == ExportWhat::kFrontier)
+    return WriteQuery(db,
+                      "SELECT st.name AS study, f.name AS search, f.position, f.swept_parameter, f.swept_value,"
+                      " f.searched_parameter, f.state, f.feasible_value, f.feasible_job_id, f.other_value,"
+                      " f.other_job_id, f.other_result, f.width, f.evaluations FROM design_frontier_point f"
+                      " JOIN study st USING (study_id) WHERE 1" + study + " ORDER BY study, search, position",
+                      out);
+  return WriteQuery(db,
+                    "SELECT p.study, p.search, p.kind, p.step, p.evaluation, p.frontier_position, p.job_id,"
+                    " p.label, p.result, p.feasible, p.objective, json_extract(p.variables, '$[0]') AS x0,"
+                    " json_extract(p.variables, '$[1]') AS x1, json_extract(p.constraint_values, '$[0]') AS c0,"
+                    " p.variables, p.constraint_values, p.gradient, p.cost_J, p.e_pos_m, p.certified"
+                    " FROM design_search_path p WHERE p.job_id IN " + in +
+                    (o.selector.study.empty() ? "" : " AND p.study = " + SqlQuote(o.selector.study)) +
+                    " ORDER BY p.study, p.search, p.step",
+                    out);
+}
+
+}  // namespace
+
 bool ParseExportWhat(const std::string& text, ExportWhat* what) {
   if (text == "nodes") *what = ExportWhat::kNodes;
   else if (text == "summary") *what = ExportWhat::kSummary;
@@ -160,6 +195,8 @@ bool ParseExportWhat(const std::string& text, ExportWhat* what) {
   else if (text == "guidance") *what = ExportWhat::kGuidance;
   else if (text == "cycles") *what = ExportWhat::kCycles;
   else if (text == "flown") *what = ExportWhat::kFlown;
+  else if (text == "search") *what = ExportWhat::kSearch;
+  else if (text == "frontier") *what = ExportWhat::kFrontier;
   else return false;
   return true;
 }
@@ -187,6 +224,9 @@ long ExportCsv(const ResultsReader& reader, const ExportOptions& o, std::ostream
       return WriteQuery(db, LongTableSql(db, "guidance_cycle", "cycle", true, in), out);
     case ExportWhat::kFlown:
       return WriteQuery(db, LongTableSql(db, "guidance_sample", "i", true, in), out);
+    case ExportWhat::kSearch:
+    case ExportWhat::kFrontier:
+      return WriteSearches(db, o, in, out);
   }
   return 0;
 }

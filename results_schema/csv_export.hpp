@@ -19,6 +19,8 @@ enum class ExportWhat {
   kGuidance,    // one row per guided flight (the guidance_summary view)
   kCycles,      // one row per guidance re-solve
   kFlown,       // the true trajectory of each guided flight
+  kSearch,      // one row per step of each design search (design_search_path)
+  kFrontier,    // one row per feasibility frontier point (design_frontier_point)
 };
 
 /// The most rows `samples` writes in one export (a 1 ms step over a few
@@ -32,7 +34,8 @@ struct ExportOptions {
   bool IsValid(std::string* why) const;
 };
 
-/// Parses "nodes", "summary", "samples", "propagated", "guidance", "cycles", "flown".
+/// Parses "nodes", "summary", "samples", "propagated", "guidance", "cycles",
+/// "flown", "search", "frontier".
 bool ParseExportWhat(const std::string& text, ExportWhat* what);
 
 /// Writes the CSV; returns the number of data rows.

@@ -57,6 +57,8 @@ void CopyRows(Database& db, const std::string& table, const std::string& where,
 // The tables that hold a job's solution (and a guided flight): every table
 // with a job_id column but the job itself, its study links and its attempts.
 // The solution first and the flight before its cycles (their foreign keys).
+// Not a design search's rows (design_*): they name their cases, they are no
+// part of one, and a shard writes none (it runs its study's initial cases).
 std::vector<std::string> SolutionTables(const Database& db) {
   std::vector<std::string> tables = {"solution", "guidance_run"};
   Statement t = db.Prepare(
@@ -64,7 +66,7 @@ std::vector<std::string> SolutionTables(const Database& db) {
   while (t.Step()) {
     const std::string name = t.Text(0);
     if (name == "job" || name == "study_job" || name == "attempt" || name == "attempt_point" ||
-        name == "solution" || name == "guidance_run")
+        name == "solution" || name == "guidance_run" || name.rfind("design_", 0) == 0)
       continue;
     for (const std::string& c : Columns(db, name))
       if (c == "job_id") tables.push_back(name);

@@ -29,8 +29,65 @@ SWEPT = [("nodes", "M", ""), ("k1", "k1", ""), ("k2", "k2", ""), ("k3", "k3", ""
          ("ld_max", "(L/D)max", "")]
 
 
+def has_design_searches(conn, name):
+    if not conn.execute("SELECT count(*) FROM sqlite_schema WHERE name = 'design_search'").fetchone()[0]:
+        return False
+    return conn.execute("SELECT count(*) FROM design_search d JOIN study s USING (study_id)"
+                        " WHERE s.name = ?", (name,)).fetchone()[0] > 0
+
+
+def design_figures(conn, study, out, written):
+    """A design study (issue 36): each optimizing search's path, each
+    frontier's brackets, the reference grid's J with the answers on it."""
+    import json
+    p = os.path.join(out, study)
+    rows = conn.execute("SELECT d.* FROM design_search d JOIN study s USING (study_id) WHERE s.name = ?"
+                        " ORDER BY d.name", (study,)).fetchall()
+    opt = [d for d in rows if d["kind"] == "optimize"]
+    if opt:
+        fig, axes = plt.subplots(len(opt), 1, figsize=(8, 3.2 * len(opt)), squeeze=False)
+        for ax, d in zip(axes[:, 0], opt):
+            steps = conn.execute("SELECT * FROM design_search_step WHERE study_id = ? AND name = ? AND"
+                                 " evaluation > 0 ORDER BY step", (d["study_id"], d["name"])).fetchall()
+            e = [s["evaluation"] for s in steps]
+            ax.plot(e, [s["objective"] for s in steps], "-", color="C0")
+            ax.scatter(e, [s["objective"] for s in steps], c=["C0" if s["feasible"] else "white" for s in steps],
+                       edgecolors="C0", zorder=3, label="objective (filled: feasible)")
+            ax.set_xlabel("evaluation [count]")
+            ax.set_ylabel(d["definition"].split(" over ")[0].replace("minimize ", "").replace("maximize ", ""))
+            cons = json.loads(d["constraints"])
+            if cons:
+                ax2 = ax.twinx()
+                c0 = [json.loads(s["constraint_values"])[0] if s["constraint_values"] else None for s in steps]
+                ax2.semilogy(e, c0, ":", marker="s", color="C1", label=cons[0])
+                bound = float(cons[0].split()[-1])
+                ax2.axhline(bound, color="C1", lw=0.8)
+                ax2.set_ylabel(cons[0].split()[0])
+            ax.set_title(f"{d['name']}: {d['evaluations']} evaluations, {d['solves']} solves", fontsize=10)
+            ax.grid(alpha=0.3)
+        save(fig, f"{p}_search_paths.png", written)
+    for d in [d for d in rows if d["kind"] == "frontier"]:
+        pts = conn.execute("SELECT * FROM design_frontier_point WHERE study_id = ? AND name = ? ORDER BY position",
+                           (d["study_id"], d["name"])).fetchall()
+        if not pts or not pts[0]["swept_parameter"]:
+            continue
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        x = [q["swept_value"] for q in pts]
+        f = [q["feasible_value"] for q in pts]
+        lo = [(q["feasible_value"] - q["other_value"]) if q["feasible_value"] is not None
+              and q["other_value"] is not None else 0 for q in pts]
+        ax.errorbar(x, f, yerr=[lo, [0] * len(lo)], fmt="o-", capsize=3, label="feasible end; bar to the other end")
+        ax.set_xlabel(pts[0]["swept_parameter"])
+        ax.set_ylabel(pts[0]["searched_parameter"] + " (lowest feasible)")
+        ax.set_title(f"{d['name']}", fontsize=10)
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        save(fig, f"{p}_{d['name']}.png", written)
+
+
 def default_studies(conn, max_cases):
-    """Every study with at most max_cases cases, and every guidance study."""
+    """Every study with at most max_cases cases, every guidance study, and
+    every design study."""
     has_guidance = conn.execute(
         "SELECT count(*) FROM sqlite_schema WHERE name = 'study_guidance'").fetchone()[0]
     names = []
@@ -38,7 +95,7 @@ def default_studies(conn, max_cases):
                                 " USING (study_id) GROUP BY s.study_id ORDER BY s.study_id"):
         guided = has_guidance and conn.execute(
             "SELECT count(*) FROM study_guidance WHERE study = ?", (name,)).fetchone()[0]
-        if n <= max_cases or guided:
+        if n <= max_cases or guided or has_design_searches(conn, name):
             names.append(name)
     return names
 
@@ -340,7 +397,9 @@ def main():
     has_guidance = conn.execute(
         "SELECT count(*) FROM sqlite_schema WHERE name = 'guidance_run'").fetchone()[0]
     for s in studies:
-        if has_guidance and conn.execute(
+        if has_design_searches(conn, s):
+            design_figures(conn, s, args.out, written)
+        elif has_guidance and conn.execute(
                 "SELECT count(*) FROM study_guidance WHERE study = ?", (s,)).fetchone()[0]:
             guidance_figures(args.cavopt, args.db, s, args.out, written)
         else:

@@ -4,13 +4,16 @@
 # with neighbour polishing) and the same studies on adaptive meshes
 # (studies/thesis_adaptive.toml, whose cases also start from the optima the
 # first study stored: seeds_from), then the closed-loop guidance study
-# (studies/guidance.toml, 14 flights, ~2.5 minutes), each into its own
-# database, and write
+# (studies/guidance.toml, 21 flights, ~2.5 minutes) and the design searches
+# (studies/design.toml: the smallest Q_max with J <= 0.01 by SLSQP and by
+# COBYLA, feasibility frontiers; issue 36), each into its own database,
+# and write
 # their CSVs, figures, tables, status (with the trend checks) and HTML
 # report (cavopt report); then check
 # that docs/results.md's tables agree with this run (exit 4 if not) and
 # that no thesis case is above the lowest J any committed version of
-# docs/results.md printed for it (exit 5 if one is; it wins over 4).
+# docs/results.md printed for it (exit 5 if one is; it wins over 4), and
+# that the design searches agree with their references (exit 6 if not).
 #   scripts/run.sh                      # the thesis, global and adaptive, and guidance
 #   scripts/run.sh studies/quick.toml   # any other study
 # Re-running resumes: solved cases are kept, only missing ones are solved.
@@ -18,7 +21,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 if [ $# -gt 0 ]; then studies=("$1"); else
   studies=("$root/studies/thesis.toml" "$root/studies/thesis_adaptive.toml"
-           "$root/studies/guidance.toml"); fi
+           "$root/studies/guidance.toml" "$root/studies/design.toml"); fi
 "$root/scripts/install-deps.sh"
 # The program only: the tests and the benchmarks are scripts/test.sh's.
 "$root/scripts/build.sh" -DCAVOPT_BUILD_TESTS=OFF -DCAVOPT_BUILD_BENCH=OFF
@@ -33,6 +36,10 @@ for study in "${studies[@]}"; do
   # 1: some cases failed; they are recorded and the tables show them.
   if [ "$rc" -gt 1 ]; then exit "$rc"; fi
   "$cavopt" export --db "$db" --what summary -o "$out/${name}_summary.csv"
+  if [ "$(sqlite3 "$db" "SELECT count(*) FROM design_search" 2>/dev/null || echo 0)" -gt 0 ]; then
+    "$cavopt" export --db "$db" --what search -o "$out/${name}_search.csv"
+    "$cavopt" export --db "$db" --what frontier -o "$out/${name}_frontier.csv"
+  fi
   /usr/bin/python3 "$root/scripts/tables.py" --db "$db" > "$out/${name}_tables.md"
   "$cavopt" status --db "$db" > "$out/${name}_status.txt"
   figures="$out/figures"
@@ -62,6 +69,13 @@ if [ -f "$out/thesis.db" ] && [[ " ${studies[*]} " == *"/studies/thesis.toml "* 
   if ! /usr/bin/python3 "$root/scripts/check_best_known.py" --doc "$root/docs/results.md" --db "$out/thesis.db"; then
     echo "this run is above optima docs/results.md once printed (above)" >&2
     status=5
+  fi
+fi
+# The design searches against the trade curve and their reference grid.
+if [ -f "$out/design.db" ] && [[ " ${studies[*]} " == *"/studies/design.toml "* ]]; then
+  if ! /usr/bin/python3 "$root/scripts/check_design.py" --db "$out/design.db" --bracket 1300 1400; then
+    echo "a design search disagrees with its reference (above)" >&2
+    [ "$status" -ne 0 ] || status=6
   fi
 fi
 exit "$status"

@@ -9,6 +9,7 @@ maximum crosstrack, iterations, solve time, and RK4 terminal errors where the
 case was verified. Generated from the database, never typed.
 """
 import argparse
+import json
 import sqlite3
 import sys
 
@@ -227,8 +228,104 @@ def resolve_statistics(db, study):
             "| " + " | ".join(str(x) for x in cells) + " |\n")
 
 
+def has_design_searches(db, study):
+    if not db.execute("SELECT count(*) FROM sqlite_schema WHERE name = 'design_search'").fetchone()[0]:
+        return False
+    return db.execute("SELECT count(*) FROM design_search d JOIN study s USING (study_id) WHERE s.name = ?",
+                      (study,)).fetchone()[0] > 0
+
+
+def design_reference(db, study):
+    """The study's own cases (polished, not a search's), by the one
+    parameter they vary, with J: [(value, J or None)], and that parameter."""
+    rows = db.execute(
+        "SELECT ss.* FROM study_summary ss JOIN job j ON j.job_id = ss.job_id"
+        " WHERE ss.study = ? AND coalesce(j.optimum_check, '') != 'not_polished' ORDER BY ss.position",
+        (study,)).fetchall()
+    swept = swept_columns(rows) if rows else []
+    if len(swept) != 1:
+        return None, []
+    col = swept[0][0]
+    return col, sorted((r[col], r["cost_J"] if r["converged"] else None) for r in rows)
+
+
+def reference_bracket(points, bound):
+    """Where the reference grid's J crosses `bound` going up the parameter:
+    (the largest value with J over it, the smallest above that with J at or
+    under it), or None."""
+    over = [v for v, j in points if j is None or j > bound]
+    if not over:
+        return None
+    top = max(over)
+    under = [v for v, j in points if v > top and j is not None and j <= bound]
+    return (top, min(under)) if under else None
+
+
+def design_table(db, study):
+    """A study's design searches: each answer and what it took, the
+    reference grid's bracket beside a search whose constraint it crosses,
+    and each frontier's brackets."""
+    searches = db.execute(
+        "SELECT d.* FROM design_search d JOIN study s USING (study_id) WHERE s.name = ?"
+        " ORDER BY d.name", (study,)).fetchall()
+    col, points = design_reference(db, study)
+    out = ["| search | kind | question | state | NLopt | evaluations | solves | answer | J there"
+           " | e_pos [m] | certificate | reference grid bracket |",
+           "|---|---|---|---|---|---:|---:|---:|---:|---:|---|---|"]
+    frontiers = []
+    for d in searches:
+        if d["kind"] == "frontier":
+            frontiers.append(d)
+        best = db.execute("SELECT cost_J, e_pos_m, certificate FROM solution WHERE job_id = ?",
+                          (d["best_job_id"],)).fetchone() if d["best_job_id"] else None
+        bracket = "—"
+        cons = json.loads(d["constraints"])
+        variables = json.loads(d["variables"])
+        if d["kind"] == "optimize" and col and variables == [col] and len(cons) == 1 \
+                and cons[0].startswith("J <= "):
+            b = reference_bracket(points, float(cons[0][5:]))
+            if b:
+                bracket = f"({b[0]:g}, {b[1]:g}]"
+        answer = "—"
+        if d["best_variables"]:
+            answer = ", ".join(f"{x:.6g}" for x in json.loads(d["best_variables"]))
+        out.append("| " + " | ".join([
+            d["name"], d["kind"], d["definition"].replace("|", "/"), d["state"], d["result"] or "—",
+            str(d["evaluations"]), str(d["solves"]), answer,
+            fmt(best["cost_J"], "{:.6g}") if best else "—",
+            fmt(best["e_pos_m"], "{:.1f}") if best else "—",
+            (best["certificate"] or "—") if best else "—", bracket]) + " |")
+    for d in frontiers:
+        pts = db.execute(
+            "SELECT * FROM design_frontier_point WHERE study_id = ? AND name = ? ORDER BY position",
+            (d["study_id"], d["name"])).fetchall()
+        swept = pts[0]["swept_parameter"] if pts and pts[0]["swept_parameter"] else None
+        out.append(f"\nFrontier `{d['name']}`: {d['definition']}.\n")
+        out.append("| " + (swept or "at") + " | state | feasible | its J | its e_pos [m] | other end"
+                   " | classified | width | evaluations |")
+        out.append("|---:|---|---:|---:|---:|---:|---|---:|---:|")
+        for p in pts:
+            fj = db.execute("SELECT cost_J, e_pos_m FROM solution WHERE job_id = ?",
+                            (p["feasible_job_id"],)).fetchone() if p["feasible_job_id"] else None
+            out.append("| " + " | ".join([
+                f"{p['swept_value']:g}" if swept else "base", p["state"].replace("_", " "),
+                fmt(p["feasible_value"], "{:g}"), fmt(fj[0], "{:.6g}") if fj else "—",
+                fmt(fj[1], "{:.1f}") if fj else "—", fmt(p["other_value"], "{:g}"),
+                p["other_result"] or "—", fmt(p["width"], "{:g}"), str(p["evaluations"])]) + " |")
+    if col:
+        out.append(f"\nThe reference grid (the study's own cases, polished), by {col}:\n")
+        out.append("| " + col + " | J |")
+        out.append("|---:|---:|")
+        for v, j in points:
+            out.append(f"| {v:g} | " + (fmt(j, "{:.6g}") if j is not None else "not converged") + " |")
+    return "\n".join(out) + "\n"
+
+
 def table_of(db, study):
-    """The table(s) of a study: a guidance study's flights, else its cases."""
+    """The table(s) of a study: a design study's searches, a guidance
+    study's flights, else its cases."""
+    if has_design_searches(db, study):
+        return design_table(db, study)
     has_guidance = db.execute(
         "SELECT count(*) FROM sqlite_schema WHERE name = 'study_guidance'").fetchone()[0]
     return (guidance_table(db, study) if has_guidance else "") or study_table(db, study)

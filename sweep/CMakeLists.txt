@@ -1,5 +1,8 @@
 add_library(cavopt_sweep
   study_file.cpp
+  study_search.cpp
+  search_block.cpp
+  design_case_source.cpp
   seed_planner.cpp
   study_plan.cpp
   study_shards.cpp
@@ -21,4 +24,4 @@ add_library(cavopt_sweep
 )
 target_include_directories(cavopt_sweep PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_options(cavopt_sweep PRIVATE ${CAVOPT_WARNINGS})
-target_link_libraries(cavopt_sweep PUBLIC cavopt_store PRIVATE toml11::toml11)
+target_link_libraries(cavopt_sweep PUBLIC cavopt_store cavopt_design PRIVATE toml11::toml11)

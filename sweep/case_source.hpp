@@ -23,6 +23,8 @@
 
 namespace cavopt {
 
+class ResultsWriter;
+
 /// What a source sees of the run when asked for more: the run's cases so far
 /// (the initial ones and those added, on a resumed run those of earlier runs
 /// too), and the store, read-only, for their results.
@@ -60,6 +62,15 @@ class CaseSource {
   /// so a source may decide from the view alone. An added case follows its
   /// study's seeding and extra starts.
   virtual std::vector<CaseSpec> More(const CaseSourceView& view) = 0;
+  /// Whether the run polishes this case (as its study asks); a source whose
+  /// decisions read its cases' first solves says no for those it added.
+  virtual bool Polishes(const CaseSpec&) const { return true; }
+  /// The round-1 starts an added case makes besides its study's
+  /// (SearchPolicy::extra_starts), by start name.
+  virtual std::vector<std::string> ExtraStarts(const CaseSpec&) const { return {}; }
+  /// After each More: the source's own rows written (a design search's
+  /// path), so that the store says where it stands.
+  virtual void Record(ResultsWriter&, int64_t /*study_id*/) {}
 };
 
 /// The study file's cases, all at once: nothing is added later.

@@ -13,8 +13,16 @@
 #include <toml.hpp>
 
 #include "core/initial_guess.hpp"
+#include "sweep/search_block.hpp"
+#include "sweep/study_toml.hpp"
 
 namespace cavopt {
+
+using study_toml::Context;
+using study_toml::OffsetOf;
+using study_toml::Ordered;
+using study_toml::SplitWhy;
+using study_toml::ToParamValue;
 
 namespace {
 
@@ -31,54 +39,6 @@ struct KeyRange {
 };
 constexpr KeyRange kPolishPasses{0, 20}, kPolishOptima{1, 10}, kPlanWidth{1, 1024},
     kSeedPerturbation{0, 1e-3}, kWatchdogFactor{0, 100};
-
-// Where a value starts in its file, in O(1): toml11's location() counts the
-// lines from the start of the file and copies the value's whole line, so
-// calling it for every value of a long list is quadratic in the file size.
-size_t OffsetOf(const toml::value& v) {
-  const auto* r = dynamic_cast<const toml::detail::region*>(toml::detail::get_region(v));
-  if (!r || !r->is_ok()) return 0;
-  return static_cast<size_t>(r->first() - r->begin());
-}
-
-struct Context {
-  std::string file;
-  std::vector<StudyError>* errors;
-  std::vector<size_t> line_starts;  // offsets of each line's first character
-  explicit Context(std::string f, std::vector<StudyError>* e, const std::string& text)
-      : file(std::move(f)), errors(e) {
-    line_starts.push_back(0);
-    for (size_t i = 0; i < text.size(); ++i)
-      if (text[i] == '\n') line_starts.push_back(i + 1);
-  }
-  int Line(const toml::value& v) const {
-    const size_t off = OffsetOf(v);
-    return static_cast<int>(std::upper_bound(line_starts.begin(), line_starts.end(), off) -
-                            line_starts.begin());
-  }
-  void Error(const toml::value& at, const std::string& key, const std::string& message) const {
-    errors->push_back({file, Line(at), key, message});
-  }
-};
-
-// "key: message" split in two (a message without a key keeps it all).
-std::pair<std::string, std::string> SplitWhy(const std::string& why) {
-  const auto c = why.find(": ");
-  if (c == std::string::npos) return {"", why};
-  return {why.substr(0, c), why.substr(c + 2)};
-}
-
-// The entries of a table, ordered by their line in the file (toml11 keeps
-// tables unordered), so errors and the expansion follow the file.
-std::vector<std::pair<std::string, const toml::value*>> Ordered(const toml::value& table) {
-  std::vector<std::pair<std::string, const toml::value*>> v;
-  for (const auto& [k, x] : table.as_table()) v.emplace_back(k, &x);
-  std::sort(v.begin(), v.end(), [](const auto& a, const auto& b) {
-    const size_t oa = OffsetOf(*a.second), ob = OffsetOf(*b.second);
-    return oa != ob ? oa < ob : a.first < b.first;
-  });
-  return v;
-}
 
 // The deepest nesting of arrays and inline tables, outside strings and
 // comments, and the line where it is first passed `limit` (0 if never): a
@@ -123,35 +83,6 @@ std::string TooManyCases(double n) {
   std::snprintf(b, sizeof b, "expands into %.0f cases; a study may have at most %zu", n,
                 StudyLimits::kMaxCases);
   return b;
-}
-
-// A TOML scalar as a parameter value of `info`'s kind; false after reporting.
-bool ToParamValue(const Context& cx, const std::string& key, const toml::value& v,
-                  ParamValue* out) {
-  const ParamInfo* info = FindCaseParameter(key);
-  if (!info) {
-    cx.Error(v, key, "unknown parameter");
-    return false;
-  }
-  ParamValue p;
-  if (v.is_integer()) p = static_cast<int64_t>(v.as_integer());
-  else if (v.is_floating()) p = static_cast<double>(v.as_floating());
-  else if (v.is_boolean()) p = v.as_boolean();
-  else if (v.is_string()) {
-    p = static_cast<std::string>(v.as_string());
-    if (info->kind == ParamKind::kOptionalReal && std::get<std::string>(p) == "none")
-      p = std::monostate{};
-  } else {
-    cx.Error(v, key, "must be a single value here");
-    return false;
-  }
-  std::string why;
-  if (!CheckParamValue(*info, &p, &why)) {
-    cx.Error(v, key, SplitWhy(why).second);
-    return false;
-  }
-  *out = std::move(p);
-  return true;
 }
 
 // (key, value, line of the value) applied to the base, in order.
@@ -728,6 +659,15 @@ void IncludeStudies(const std::string& path, const Includes& includes,
       continue;
     }
     s->entries.insert(s->entries.end(), part.entries.begin(), part.entries.end());
+    bool named_twice = false;
+    for (const StudySearch& x : part.searches)
+      for (const StudySearch& y : s->searches)
+        if (x.name == y.name) {
+          errors->push_back({path, line, "study.include",
+                             "\"" + file + "\" has a search named " + x.name + ", as this study has"});
+          named_twice = true;
+        }
+    if (!named_twice) s->searches.insert(s->searches.end(), part.searches.begin(), part.searches.end());
     for (StudyDefinition& sub : part.included) s->included.push_back(std::move(sub));
     part.included.clear();
     s->included.push_back(std::move(part));
@@ -748,6 +688,7 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
   Includes includes;
   int base_line = 0;
   KeysGiven base_given;
+  const toml::value* searches = nullptr;  // parsed on the base, once it is read
   for (const auto& [key, v] : Ordered(root)) {
     if (key == "study") {
       have_study = true;
@@ -756,8 +697,10 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
       ParseBase(cx, *v, &s.base, &base_line, &base_given);
     } else if (key == "sweep") {
       ParseSweeps(cx, *v, &blocks);
+    } else if (key == "search") {
+      searches = v;
     } else {
-      cx.Error(*v, key, "unknown key or table (study, base, sweep)");
+      cx.Error(*v, key, "unknown key or table (study, base, sweep, search)");
     }
   }
   if (!have_study || s.name.empty())
@@ -774,6 +717,7 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
   }
   if (blocks.empty() && includes.empty())
     s.entries.push_back({base_case, base_line, s.seeding == SeedingMode::kCold, s.search.extra_starts});
+  if (searches) ParseSearchBlocks(cx, *searches, base_case, base_given, &s.searches);
   if (!ExpandBlocks(path, blocks, base_why, base_given, &s, errors)) return false;
   IncludeStudies(path, includes, chain, &s, errors);
   if (!errors->empty()) return false;

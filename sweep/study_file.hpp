@@ -37,12 +37,16 @@
 //   [[sweep]]
 //   kind = "list"                   # explicit cases, each a table of overrides
 //   cases = [ { k1 = 10 }, { q_min_kpa = 20.0, heat_load_max_mj_m2 = 1500 } ]
+//
+//   [[search]]                      # a design search or a feasibility frontier
+//   ...                             # (sweep/study_search.hpp)
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "case/case_spec.hpp"
+#include "sweep/study_search.hpp"
 
 namespace cavopt {
 
@@ -178,6 +182,10 @@ struct StudyDefinition {
   std::vector<StudyCase> DistinctCases() const;
   /// The included studies (already expanded into `entries` too).
   std::vector<StudyDefinition> included;
+  /// The [[search]] blocks (sweep/study_search.hpp), this file's and its
+  /// included files', each name once; their cases are added as the run
+  /// goes on (sweep/design_case_source.hpp).
+  std::vector<StudySearch> searches;
 };
 
 /// Parses, validates and expands a study file and the files it includes. On

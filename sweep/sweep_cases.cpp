@@ -114,7 +114,7 @@ std::set<int64_t> Sweep::RestoreAdded() {
     ++added_;
     const JobRecord rec = reader_.Job(a.job_id);
     if (jobs_.count(a.job_id)) continue;  // an initial case too
-    AddJobState({a.job_id, rec.spec, IsCold(rec.spec)}, a.planned_seed, {});
+    AddJobState({a.job_id, rec.spec, IsCold(rec.spec)}, a.planned_seed, source_.ExtraStarts(rec.spec));
     ++s_.cases;
     s_.already_done += rec.status == JobStatus::kDone;
     StudyPlanOptions po;
@@ -150,7 +150,7 @@ void Sweep::AddJobState(const PlanInput& in, std::optional<int64_t> planned_seed
   }
   j.history.job_id = in.job_id;
   j.history.planned_seed = j.planned_seed;
-  j.polishable = !in.cold && policy.polish_passes > 0;
+  j.polishable = !in.cold && policy.polish_passes > 0 && source_.Polishes(in.spec);
   writer_.SetPlannedSeed(in.job_id, j.planned_seed);
   kinds_.For(in.spec).OnQueued(in.job_id, in.spec);
   order_.push_back(in.job_id);
@@ -199,6 +199,7 @@ bool Sweep::AddFromSource() {
   std::map<std::string, PlanInput> fresh;  // by case hash: the plan's order
   for (const CaseSpec& spec : source_.More(view))
     if (!view.Has(spec)) fresh.emplace(spec.Hash(), PlanInput{0, spec, IsCold(spec)});
+  source_.Record(writer_, study_id_);
   if (fresh.empty()) return false;
   std::vector<PlanInput> todo;
   for (auto& [hash, in] : fresh) {
@@ -215,7 +216,7 @@ bool Sweep::AddFromSource() {
     // Linked in plan order, once its planned seed is stored: a resumed run
     // reads them back so (RestoreAdded); one killed before the link is
     // asked for again.
-    AddJobState(*by_id.at(p.job_id), p.seed, {});
+    AddJobState(*by_id.at(p.job_id), p.seed, source_.ExtraStarts(by_id.at(p.job_id)->spec));
     writer_.LinkJob(study_id_, p.job_id, initial_cases_ + added_++);
   }
   PlanNeighbours();

@@ -1,5 +1,7 @@
 #include "sweep/sweep_runner.hpp"
 
+#include "sweep/design_case_source.hpp"
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -441,6 +443,10 @@ SweepRunner::Summary RunSweep(const SweepRunner::Options& options, CaseSource& s
 
 SweepRunner::Summary RunSweep(const SweepRunner::Options& options, const StudyDefinition& study,
                               const std::string& db_path) {
+  if (!study.searches.empty()) {
+    DesignCaseSource source(study);
+    return RunSweep(options, source, db_path);
+  }
   StudyCaseSource source(study);
   return RunSweep(options, source, db_path);
 }

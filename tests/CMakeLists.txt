@@ -32,6 +32,8 @@ cavopt_test(core_unit_tests
   core/segmented_mesh_test.cpp
   core/costate_estimate_test.cpp
 )
+cavopt_test(design_tests design/optimize_search_test.cpp design/frontier_search_test.cpp)
+target_link_libraries(design_tests PRIVATE cavopt_design)
 cavopt_test(kkt_tests kkt/ldlt_factorization_test.cpp kkt/hsl_ma57_interface_test.cpp)
 # Our factorization as Ipopt's linear solver, beside MUMPS (issue 32).
 cavopt_test(kkt_ipopt_tests core/kkt_linear_solver_test.cpp core/kkt_case_solve_test.cpp)
@@ -62,6 +64,8 @@ target_compile_definitions(store_tests PRIVATE
   CAVOPT_FIXTURES="${CMAKE_CURRENT_SOURCE_DIR}/results_schema/fixtures")
 cavopt_test(sweep_tests
   sweep/study_file_test.cpp
+  sweep/study_search_test.cpp
+  sweep/design_case_source_test.cpp
   sweep/seed_planner_test.cpp
   sweep/sweep_runner_test.cpp
   sweep/study_shards_test.cpp

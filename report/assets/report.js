@@ -198,6 +198,14 @@
       body.appendChild(el('div', { className: 'plots' }, g.plots.map(p => p.div)));
       pending.push(...g.plots.map(p => p.draw));
     }
+    if ((study.searches || []).length) {
+      body.appendChild(el('h3', { text: 'Design searches' }));
+      body.appendChild(el('p', { className: 'note', text: 'Each search\'s path (the objective and the first constraint\'s output at each evaluation, feasible ones filled) and each frontier\'s brackets (the feasible end, with a bar to the other end).' }));
+      const s = searchPlots(study.searches);
+      body.appendChild(s.table);
+      body.appendChild(el('div', { className: 'plots' }, s.plots.map(p => p.div)));
+      pending.push(...s.plots.map(p => p.draw));
+    }
     const solved = cases.filter(c => c.total_iterations !== null && c.total_iterations !== undefined);
     if (solved.length) {
       body.appendChild(el('h3', { text: 'Solver statistics' }));
@@ -390,6 +398,41 @@
       { div: ndiv, draw: () => draw(ndiv, series('nodes', 'nodes'), { xaxis: axis('refinement pass [count]'),
         yaxis: axis('mesh nodes [count]'), showlegend: legend }) },
     ];
+  }
+
+  // ---- design searches ----------------------------------------------------
+  function searchPlots(searches) {
+    const head = ['search', 'kind', 'question', 'state', 'result', 'evaluations', 'solves', 'answer', 'objective'];
+    const rows = searches.map(x => rowsOf(x.search)[0]);
+    const table = el('table', {}, [el('tr', {}, head.map(h => el('th', { text: h }))),
+      ...rows.map(r => el('tr', {}, [r.name, r.kind, r.definition, r.state, r.result || r.reason || '',
+        r.evaluations, r.solves, r.best_variables || '', fmt(r.best_objective)].map(v => el('td', { text: String(v === null ? '' : v) }))))]);
+    const plots = [];
+    searches.forEach((x, i) => {
+      const r = rows[i];
+      const steps = rowsOf(x.steps).filter(p => p.evaluation > 0);
+      if (r.kind === 'optimize') {
+        const div = plotBox(`${r.name}: path`);
+        const cons = JSON.parse(r.constraints || '[]');
+        const traces = [{ x: steps.map(p => p.evaluation), y: steps.map(p => p.objective), name: 'objective',
+          mode: 'lines+markers', marker: { symbol: steps.map(p => p.feasible ? 'circle' : 'circle-open'), size: 8 } }];
+        if (cons.length) traces.push({ x: steps.map(p => p.evaluation), y: steps.map(p => p.c0), name: cons[0],
+          mode: 'lines+markers', yaxis: 'y2', line: { dash: 'dot' } });
+        plots.push({ div, draw: () => draw(div, traces, { xaxis: axis('evaluation [count]'), yaxis: axis('objective'),
+          yaxis2: axis(cons[0] || '', { overlaying: 'y', side: 'right', type: 'log' }) }) });
+      } else {
+        const pts = rowsOf(x.frontier);
+        const swept = pts.length && pts[0].swept_parameter;
+        const div = plotBox(`${r.name}: frontier`);
+        const xs = pts.map((p, k) => swept ? p.swept_value : k);
+        plots.push({ div, draw: () => draw(div, [{ x: xs, y: pts.map(p => p.feasible_value), name: 'feasible end',
+          mode: 'lines+markers', text: pts.map(p => p.state),
+          error_y: { type: 'data', symmetric: false, array: pts.map(() => 0),
+            arrayminus: pts.map(p => (p.feasible_value !== null && p.other_value !== null) ? p.feasible_value - p.other_value : 0) } }],
+          { xaxis: axis(swept ? label(swept) : 'point'), yaxis: axis(label(pts.length ? pts[0].searched_parameter : '')) }) });
+      }
+    });
+    return { table, plots };
   }
 
   // ---- guided flights -----------------------------------------------------

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The layers (docs/architecture.md): kkt <- core <- case <- results_schema <- sweep
+# The layers (docs/architecture.md): kkt <- core <- case <- results_schema <- sweep, design <- sweep
 # <- cli, and results_schema <- report <- cli. A lower layer includes nothing of a higher one; the numerical core
 # includes no JSON, SQL, hashing, TOML or study-file code; only the job kinds
 # (and the case table's generic only_mode rule) look at a case's mode.
@@ -23,6 +23,7 @@ forbid() {  # forbid LABEL DIRS... -- PATTERN
 }
 forbid "kkt includes no other layer" kkt -- '#include "(core|case|results_schema|sweep|report|cli)/'
 forbid "kkt uses no Ipopt" kkt -- '#include <(Ip|HSL)'
+forbid "design includes no other layer" design -- '#include "(kkt|core|case|results_schema|sweep|report|cli)/'
 forbid "core includes no higher layer" core -- '#include "(case|results_schema|sweep|cli)/'
 forbid "core uses no JSON, SQL, hashing or TOML" core -- 'nlohmann|sqlite|toml|nettle|openssl|[Ss]ha256'
 forbid "case includes no store, sweep or CLI" case -- '#include "(results_schema|sweep|cli)/'

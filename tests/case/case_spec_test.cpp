@@ -25,6 +25,20 @@ TEST(CaseSpec, DefaultsAreTheSpecsNominalCase) {
   EXPECT_TRUE(s.IsValid(&why)) << why;
 }
 
+// limit_path (schema v18): on by default, and a case at the default keeps
+// the identity it had before the key existed.
+TEST(CaseSpec, TheLimitPathKeyTurnsTheLimitPathOffAndIsAbsentAtItsDefault) {
+  CaseSpec s;
+  EXPECT_TRUE(s.SolverOptions().limit_path.enabled);
+  EXPECT_EQ(s.CanonicalText().find("limit_path"), std::string::npos);
+  const std::string before = s.Hash();
+  std::string why;
+  ASSERT_TRUE(s.Set("limit_path", false, &why)) << why;
+  EXPECT_FALSE(s.SolverOptions().limit_path.enabled);
+  EXPECT_NE(s.Hash(), before);
+  EXPECT_NE(s.CanonicalText().find("limit_path=false"), std::string::npos) << s.CanonicalText();
+}
+
 TEST(CaseSpec, SetConvertsUnitsAndAppliesTheLdRule) {
   CaseSpec s;
   std::string why;

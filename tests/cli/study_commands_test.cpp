@@ -81,6 +81,52 @@ TEST(ValidateCommand, BrokenFileNamesEachErrorAndWritesNothing) {
     EXPECT_NE(r.out.find(e), std::string::npos) << e << "\n" << r.out;
 }
 
+// A bad [[search]] (issue 36) is refused by `run` before anything is
+// written, each error with file, line and key.
+TEST(RunCommand, ABadSearchDefinitionIsRefusedAndWritesNothing) {
+  const auto dir = std::filesystem::temp_directory_path() / ("cavopt_badsearch_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "bad.toml";
+  std::ofstream(file) << "[study]\nname = \"bad\"\n[base]\nnodes = 20\n"
+                         "[[search]]\nname = \"s\"\nalgorithm = \"LD_NOSUCH\"\nminimize = \"lift\"\n"
+                         "variables = { heat_load_max_mj_m2 = { min = -1, max = 2000 } }\n"
+                         "constraints = [\"k1 <= 3\"]\n";
+  const std::string db = (dir / "r.db").string();
+  const CliRun r = RunCli("run " + file.string() + " --db " + db);
+  EXPECT_EQ(r.rc, 2) << r.out;
+  for (const char* e : {"bad.toml:9: search.variables.heat_load_max_mj_m2.min: outside the parameter's range",
+                        "bad.toml:7: search.algorithm: NLopt has no algorithm \"LD_NOSUCH\"",
+                        "bad.toml:5: search.minimize: \"lift\" is neither an output",
+                        "bad.toml:5: search.constraints: \"k1\" is not an output", "4 error(s)"})
+    EXPECT_NE(r.out.find(e), std::string::npos) << e << "\n" << r.out;
+  EXPECT_FALSE(std::filesystem::exists(db));
+  std::filesystem::remove_all(dir);
+}
+
+// A search's state in `cavopt status`, its path in `cavopt export`.
+TEST(StatusCommand, ShowsADesignSearchAndExportWritesItsPath) {
+  const auto dir = std::filesystem::temp_directory_path() / ("cavopt_search_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "s.toml";
+  std::ofstream(file) << "[study]\nname = \"tiny\"\npolish_passes = 0\n[base]\nnodes = 20\n"
+                         "[[search]]\nname = \"lowest_j\"\nalgorithm = \"LN_COBYLA\"\nminimize = \"J\"\n"
+                         "variables = { k3 = { min = 0.05, max = 0.2, start = 0.1 } }\nmax_evaluations = 3\n";
+  const std::string db = (dir / "r.db").string();
+  const CliRun run = RunCli("run " + file.string() + " --db " + db);
+  ASSERT_EQ(run.rc, 0) << run.out;
+  EXPECT_NE(run.out.find("lowest_j"), std::string::npos) << run.out;  // the answer, printed
+  const CliRun s = RunCli("status --db " + db);
+  ASSERT_EQ(s.rc, 0) << s.out;
+  for (const char* t : {"design searches:", "lowest_j", "finished", "3 evaluation(s)", "MAXEVAL_REACHED",
+                        "minimize J over k3 in [0.05, 0.2] (LN_COBYLA)", "best: k3 = "})
+    EXPECT_NE(s.out.find(t), std::string::npos) << t << "\n" << s.out;
+  const CliRun e = RunCli("export --db " + db + " --what search");
+  ASSERT_EQ(e.rc, 0) << e.out;
+  EXPECT_NE(e.out.find("study,search,kind,step"), std::string::npos) << e.out;
+  EXPECT_NE(e.out.find("tiny,lowest_j,optimize,3,3"), std::string::npos) << e.out;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(StatusCommand, SummarizesARunDatabase) {
   const auto dir = std::filesystem::temp_directory_path() / ("cavopt_status_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);

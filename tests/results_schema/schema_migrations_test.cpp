@@ -157,18 +157,19 @@ std::map<std::string, std::string> SchemaShape(const Database& db) {
 // schema_v4_guidance.db, written by the v4 program (f755a84) from
 // fixtures/schema_v4_guidance.toml: two optimizations (one seeded) and a
 // flight with a re-solve budget, for migration 005. schema_v11.db to
-// schema_v16.db also hold a flight (fixtures/schema_v11.toml to
-// schema_v16.toml), for migrations 012 to 017.
+// schema_v17.db also hold a flight (fixtures/schema_v11.toml to
+// schema_v17.toml), for migrations 012 to 018.
 class MigratedFixture : public ::testing::TestWithParam<std::string> {};
 
 // Which later features a fixture's program already had, from its name.
 struct FixtureEra {
-  bool v13, v14, v15, v16;
+  bool v13, v14, v15, v16, v17;
   bool capped;      // its flight had an iteration cap on its re-solves (v12 on)
   bool v4_budget;   // the v4 fixture flew a 5 s re-solve budget
   explicit FixtureEra(const std::string& name)
-      : v13(false), v14(false), v15(false), v16(name == "schema_v16.db"), capped(false),
+      : v13(false), v14(false), v15(false), v16(false), v17(name == "schema_v17.db"), capped(false),
         v4_budget(name == "schema_v4_guidance.db") {
+    v16 = name == "schema_v16.db" || v17;
     v15 = name == "schema_v15.db" || v16;
     v14 = name == "schema_v14.db" || v15;
     capped = name == "schema_v12.db" || name == "schema_v13.db" || v14;
@@ -205,7 +206,7 @@ void ExpectEveryOldValueKept(const std::map<std::string, std::vector<std::string
   }
 }
 
-// The columns migrations 012 to 017 added hold what the old flights flew.
+// The columns migrations 012 to 018 added hold what the old flights flew.
 void ExpectTheAddedColumnsSayWhatWasFlown(const Database& migrated, const FixtureEra& e) {
   // Migration 012: no job stored before it had an iteration cap on its
   // re-solves (schema_v12.db's and v13's flights were flown with the cap).
@@ -238,10 +239,18 @@ void ExpectTheAddedColumnsSayWhatWasFlown(const Database& migrated, const Fixtur
                   "SELECT count(*) FROM job WHERE (terminal_cycle_s != 0 OR terminal_speed_window_mps != 0)"
                   " AND mode = 'guidance'"),
             e.v16 ? 1 : 0);
-  // Migration 017: no flight stored before it planned with sensed scales.
-  EXPECT_EQ(Count(migrated,
-                  "SELECT (SELECT count(*) FROM job WHERE aero_estimate_time_constant_s != 0) +"
-                  " (SELECT count(*) FROM guidance_cycle WHERE drag_scale != 1 OR lift_scale != 1)"),
+  // Migration 017: no flight stored before it planned with sensed scales
+  // (v17's did, with a 10 s filter).
+  EXPECT_EQ(Count(migrated, "SELECT count(*) FROM job WHERE aero_estimate_time_constant_s != 0 AND mode = 'guidance'"),
+            e.v17 ? 1 : 0);
+  EXPECT_EQ(Count(migrated, "SELECT count(*) > 0 FROM guidance_cycle WHERE drag_scale != 1 OR lift_scale != 1"),
+            e.v17 ? 1 : 0);
+  // Migration 018: every case before it went down the heat-load limit
+  // path where a cold start failed at its limit; and no database held a
+  // design search.
+  EXPECT_EQ(Count(migrated, "SELECT count(*) FROM job WHERE limit_path != 1"), 0);
+  EXPECT_EQ(Count(migrated, "SELECT (SELECT count(*) FROM design_search) + (SELECT count(*) FROM"
+                            " design_search_step) + (SELECT count(*) FROM design_frontier_point)"),
             0);
 }
 
@@ -278,8 +287,9 @@ void ExpectTheReaderTakesTheFlightsBack(const std::string& path, const FixtureEr
     EXPECT_EQ(j.spec.Real("terminal_cycle_s"), e.v16 ? now.terminal_cycle_s : 0.0);
     EXPECT_EQ(j.spec.Real("terminal_speed_window_mps"), e.v16 ? now.terminal_speed_window_mps : 0.0);
     // ... and every one before schema v17 planned with the nominal model.
-    EXPECT_EQ(j.spec.Real("aero_estimate_time_constant_s"), 0.0);
+    EXPECT_EQ(j.spec.Real("aero_estimate_time_constant_s"), e.v17 ? 10.0 : 0.0);
     for (const CycleRecord& c : r.Cycles(j.job_id)) {
+      if (e.v17) continue;
       EXPECT_EQ(c.drag_scale, 1.0);
       EXPECT_EQ(c.lift_scale, 1.0);
     }

@@ -1,0 +1,58 @@
+// A design search as the store holds it (schema v18, 018_design_search.sql):
+// the search, its steps and a frontier's brackets, as plain rows. The sweep
+// writes a search's replay whole after each of its steps (ResultsWriter::
+// WriteSearch); `cavopt status`, the export and the report read it back.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "results_schema/sqlite_db.hpp"
+
+namespace cavopt {
+
+struct SearchStepRecord {
+  int step = 0;        // 1-based
+  int evaluation = 0;  // 0: a difference point
+  std::optional<int> frontier_position;
+  std::optional<int64_t> job_id;
+  std::string result;  // solved, infeasible, failed
+  bool feasible = false;
+  std::optional<double> objective;
+  std::vector<double> variables, constraint_values, gradient;
+};
+
+struct FrontierPointRecord {
+  int position = 0;
+  std::string swept_parameter;  // "" = one point at the base
+  std::optional<double> swept_value;
+  std::string searched_parameter;
+  std::string state;
+  std::optional<double> feasible_value, other_value, width;
+  std::optional<int64_t> feasible_job_id, other_job_id;
+  std::string other_result;
+  int evaluations = 0;
+};
+
+struct SearchRecord {
+  int64_t study_id = 0;
+  std::string name, kind, definition, algorithm;  // algorithm "" for a frontier
+  std::vector<std::string> variables, constraints;
+  std::string state, result, reason;
+  int evaluations = 0, solves = 0;
+  std::optional<int64_t> best_job_id;
+  std::optional<double> best_objective;
+  std::vector<double> best_variables;
+  std::vector<SearchStepRecord> steps;
+  std::vector<FrontierPointRecord> frontier;
+};
+
+/// Replaces the stored rows of (record.study_id, record.name), in one transaction.
+void WriteSearchRecord(Database& db, const SearchRecord& record);
+/// The searches stored (of one study, or all), by study and name; none
+/// in a database older than schema v18.
+std::vector<SearchRecord> ReadSearchRecords(Database& db, std::optional<int64_t> study_id = std::nullopt);
+
+}  // namespace cavopt

@@ -1,0 +1,216 @@
+#include "sweep/design_case_source.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "results_schema/results_writer.hpp"
+
+namespace cavopt {
+
+namespace {
+
+using design::Evaluation;
+
+// The stored outputs of a converged solution, by SearchOutputs' names.
+std::map<std::string, double> OutputsOf(const SolutionRecord& s) {
+  const SolutionMetrics& m = s.metrics;
+  std::map<std::string, double> o = {
+      {"J", m.cost_J},
+      {"tf_s", m.tf_s},
+      {"heat_load_mj_m2", m.heat_load_mj_m2},
+      {"max_q_kpa", m.max_q_kpa},
+      {"min_q_kpa", m.min_q_kpa},
+      {"alpha_max_deg", m.alpha_max_deg},
+      {"max_crosstrack_km", m.max_crosstrack_km},
+      {"max_accel_g", m.max_accel_g},
+      {"max_heat_rate_w_m2", m.max_heat_rate_w_m2},
+      {"e_pos_m", s.e_pos_m.value_or(NAN)},
+      {"e_speed_mps", s.e_speed_mps.value_or(NAN)},
+  };
+  return o;
+}
+
+// Ended by Ipopt's infeasibility detection (the attempt's reason is the
+// solve's status, results_writer.cpp: "not converged: infeasible (...)").
+bool EndedInfeasible(const AttemptRecord& a) {
+  return a.outcome == AttemptOutcome::kNotConverged &&
+         a.reason.rfind("not converged: infeasible", 0) == 0;
+}
+
+SearchStepRecord StepRecord(const design::SearchStep& p, std::optional<int> frontier_position) {
+  SearchStepRecord r;
+  r.evaluation = p.evaluation;
+  r.frontier_position = frontier_position;
+  if (p.id) r.job_id = p.id;
+  r.result = ToString(p.result);
+  r.feasible = p.feasible;
+  r.objective = p.objective;
+  r.variables = p.x;
+  r.constraint_values = p.constraints;
+  r.gradient = p.gradient;
+  return r;
+}
+
+int DistinctJobs(const std::vector<design::SearchStep>& path) {
+  std::set<int64_t> ids;
+  for (const design::SearchStep& p : path) ids.insert(p.id);
+  return static_cast<int>(ids.size());
+}
+
+void RecordOptimize(const StudySearch& s, const design::OptimizeOutcome& o, SearchRecord* r) {
+  r->algorithm = s.optimize.algorithm;
+  for (const design::OutputConstraint& c : s.optimize.constraints) r->constraints.push_back(c.ToString());
+  r->state = ToString(o.state);
+  r->result = o.nlopt_result;
+  r->reason = o.reason;
+  r->evaluations = o.evaluations;
+  r->solves = DistinctJobs(o.path);
+  if (const design::SearchStep* b = o.Best()) {
+    r->best_job_id = b->id;
+    r->best_objective = b->objective;
+    r->best_variables = b->x;
+  }
+  for (const design::SearchStep& p : o.path) r->steps.push_back(StepRecord(p, std::nullopt));
+}
+
+void RecordFrontier(const StudySearch& s, const design::FrontierOutcome& f, SearchRecord* r) {
+  r->state = f.Finished() ? "finished" : "running";
+  r->evaluations = static_cast<int>(f.path.size());
+  r->solves = DistinctJobs(f.path);
+  // Steps are walked point by point: each point's are together, in order.
+  size_t at = 0;
+  for (size_t i = 0; i < f.points.size(); ++i) {
+    const design::FrontierPoint& p = f.points[i];
+    for (int k = 0; k < p.evaluations && at < f.path.size(); ++k)
+      r->steps.push_back(StepRecord(f.path[at++], static_cast<int>(i)));
+    FrontierPointRecord x;
+    x.position = static_cast<int>(i);
+    x.swept_parameter = s.frontier.swept;
+    x.swept_value = p.swept_value;
+    x.searched_parameter = s.frontier.searched.name;
+    x.state = ToString(p.state);
+    x.feasible_value = p.feasible;
+    x.other_value = p.other;
+    if (p.feasible) x.feasible_job_id = p.feasible_id;
+    if (p.other) {
+      x.other_job_id = p.other_id;
+      x.other_result = ToString(p.other_result);
+    }
+    if (p.feasible && p.other) x.width = p.Width();
+    x.evaluations = p.evaluations;
+    r->frontier.push_back(x);
+  }
+}
+
+}  // namespace
+
+Evaluation StoredEvaluations::Read(int64_t id, const std::vector<std::string>& variables) const {
+  Evaluation e;
+  e.id = id;
+  const std::optional<SolutionRecord> s = reader_.Solution(id);
+  if (s && s->converged) {
+    e.result = Evaluation::Result::kSolved;
+    e.outputs = OutputsOf(*s);
+    // dJ/dp from the certificate, per unit of each key (solution_sensitivity).
+    std::map<std::string, double> dj;
+    for (const SensitivityRecord& r : reader_.Sensitivities(id))
+      if (std::isfinite(r.dj_dp)) dj[r.parameter] = r.dj_dp;
+    std::vector<double> g;
+    for (const std::string& v : variables)
+      if (dj.count(v)) g.push_back(dj.at(v));
+    if (g.size() == variables.size()) e.gradients["J"] = g;
+    return e;
+  }
+  int ended = 0, infeasible = 0;
+  for (const AttemptRecord& a : reader_.Attempts(id)) {
+    if (a.round && *a.round > 1) continue;  // the first solve's starts
+    if (a.outcome == AttemptOutcome::kRunning || a.outcome == AttemptOutcome::kInterrupted) continue;
+    ++ended;
+    infeasible += EndedInfeasible(a);
+  }
+  e.result = ended > 0 && infeasible == ended ? Evaluation::Result::kInfeasible
+                                              : Evaluation::Result::kFailed;
+  e.reason = reader_.Job(id).failure_reason.value_or(s ? s->status : "no solution");
+  return e;
+}
+
+const Evaluation& StoredEvaluations::Of(int64_t id, const std::vector<std::string>& variables) {
+  const auto key = std::make_pair(id, variables);
+  auto it = cache_.find(key);
+  if (it == cache_.end()) it = cache_.emplace(key, Read(id, variables)).first;
+  return it->second;
+}
+
+SearchReplay ReplaySearch(const StudySearch& s, StoredEvaluations& stored,
+                          const std::map<std::string, int64_t>& job_of) {
+  SearchReplay r;
+  const std::vector<std::string> variables = s.Variables();
+  const design::EvaluationLookup lookup = [&](const design::Point& x) -> const Evaluation* {
+    const auto it = job_of.find(s.CaseAt(x).Hash());
+    return it == job_of.end() ? nullptr : &stored.Of(it->second, variables);
+  };
+  r.record.name = s.name;
+  r.record.kind = ToString(s.kind);
+  r.record.definition = s.Describe();
+  r.record.variables = variables;
+  std::vector<design::Point> missing;
+  if (s.kind == StudySearch::Kind::kOptimize) {
+    r.optimize = design::ReplayOptimize(s.optimize, lookup);
+    RecordOptimize(s, r.optimize, &r.record);
+    missing = r.optimize.missing;
+  } else {
+    r.frontier = design::ReplayFrontier(s.frontier, lookup);
+    RecordFrontier(s, r.frontier, &r.record);
+    missing = r.frontier.missing;
+  }
+  for (size_t i = 0; i < r.record.steps.size(); ++i) r.record.steps[i].step = static_cast<int>(i + 1);
+  for (const design::Point& x : missing) r.missing.push_back(s.CaseAt(x));
+  return r;
+}
+
+DesignCaseSource::DesignCaseSource(const StudyDefinition& study) : study_(study) {
+  for (const StudyCase& c : study_.DistinctCases()) initial_.insert(c.spec.Hash());
+}
+
+std::vector<CaseSpec> DesignCaseSource::More(const CaseSourceView& view) {
+  std::map<std::string, int64_t> job_of;
+  for (const CaseSourceView::Case& c : view.Cases()) job_of[c.spec.Hash()] = c.job_id;
+  if (!stored_ || stored_reader_ != &view.Results()) {
+    stored_ = std::make_unique<StoredEvaluations>(view.Results());
+    stored_reader_ = &view.Results();
+  }
+  std::vector<CaseSpec> more;
+  last_.clear();
+  for (const StudySearch& s : study_.searches) {
+    SearchReplay r = ReplaySearch(s, *stored_, job_of);
+    more.insert(more.end(), r.missing.begin(), r.missing.end());
+    last_.push_back(std::move(r.record));
+  }
+  return more;
+}
+
+bool DesignCaseSource::Polishes(const CaseSpec& spec) const { return initial_.count(spec.Hash()) > 0; }
+
+std::vector<std::string> DesignCaseSource::ExtraStarts(const CaseSpec& spec) const {
+  std::vector<std::string> starts;
+  for (const StudySearch& s : study_.searches) {
+    design::Point x;
+    for (const std::string& v : s.Variables()) {
+      if (!spec.IsSet(v)) break;
+      x.push_back(spec.Real(v));
+    }
+    if (x.size() != s.Variables().size() || s.CaseAt(x).Hash() != spec.Hash()) continue;
+    for (const std::string& e : s.extra_starts)
+      if (std::find(starts.begin(), starts.end(), e) == starts.end()) starts.push_back(e);
+  }
+  return starts;
+}
+
+void DesignCaseSource::Record(ResultsWriter& writer, int64_t study_id) {
+  for (SearchRecord& r : last_) {
+    r.study_id = study_id;
+    WriteSearchRecord(writer.db(), r);
+  }
+}
+
+}  // namespace cavopt

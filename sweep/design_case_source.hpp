@@ -1,0 +1,86 @@
+// The cases of a study with [[search]] blocks (issue 36): the study's own
+// list, then, each time the run's first solves drain, the points its
+// searches ask for next. Each search is replayed against the store
+// (design/optimize_search.hpp, design/frontier_search.hpp), so it is a
+// function of the evaluations stored: a resumed run replays it, re-solves
+// nothing, and goes on from where it was.
+//
+//   DesignCaseSource source(study);
+//   RunSweep(options, source, "design.db");   // cases added until every search ends
+//
+// An evaluation is the case's first solve: its planned start from the
+// nearest solved case, and the study's extra starts (the program's guess on
+// a fixed mesh). Its result: solved (converged; verified and certified as
+// the case asks), infeasible (no start converged and every start that ended
+// was ended by Ipopt's infeasibility detection, Infeasible_Problem_Detected:
+// the warm start from a feasible neighbour and the cold guess alike), or
+// failed (anything else: an iteration or time limit, a restoration or
+// numerical failure, a crash). The cases the searches add are not polished:
+// polishing after the search would change the values it was steered by, and
+// a resumed search would take another path.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "design/frontier_search.hpp"
+#include "design/optimize_search.hpp"
+#include "results_schema/search_records.hpp"
+#include "sweep/case_source.hpp"
+
+namespace cavopt {
+
+/// A search replayed against the stored evaluations.
+struct SearchReplay {
+  design::OptimizeOutcome optimize;  // kind optimize
+  design::FrontierOutcome frontier;  // kind frontier
+  std::vector<CaseSpec> missing;     // the cases to solve next
+  bool Finished() const { return missing.empty(); }
+  SearchRecord record;               // as the store holds it (study_id left 0)
+};
+
+/// Evaluations read from the store, each once (a case's first solve is
+/// final by the time a search reads it).
+class StoredEvaluations {
+ public:
+  explicit StoredEvaluations(const ResultsReader& reader) : reader_(reader) {}
+  /// The evaluation of job `id` for a search over `variables`.
+  const design::Evaluation& Of(int64_t id, const std::vector<std::string>& variables);
+
+ private:
+  design::Evaluation Read(int64_t id, const std::vector<std::string>& variables) const;
+  const ResultsReader& reader_;
+  std::map<std::pair<int64_t, std::vector<std::string>>, design::Evaluation> cache_;
+};
+
+/// `job_of` maps a case hash to the run's job of that case (cases the run
+/// does not have are missing).
+SearchReplay ReplaySearch(const StudySearch& search, StoredEvaluations& stored,
+                          const std::map<std::string, int64_t>& job_of);
+
+class DesignCaseSource : public CaseSource {
+ public:
+  explicit DesignCaseSource(const StudyDefinition& study);
+  const StudyDefinition& Study() const override { return study_; }
+  std::vector<StudyCase> Initial() const override { return study_.DistinctCases(); }
+  std::vector<CaseSpec> More(const CaseSourceView& view) override;
+  /// The study's own cases are polished as the study asks; a search's not.
+  bool Polishes(const CaseSpec& spec) const override;
+  /// A search's case makes its search's extra starts (StudySearch::extra_starts).
+  std::vector<std::string> ExtraStarts(const CaseSpec& spec) const override;
+  /// Every search's rows as of the last More.
+  void Record(ResultsWriter& writer, int64_t study_id) override;
+
+ private:
+  const StudyDefinition& study_;
+  std::set<std::string> initial_;  // case hashes of the study's own list
+  std::vector<SearchRecord> last_;
+  std::unique_ptr<StoredEvaluations> stored_;  // of the run's store
+  const ResultsReader* stored_reader_ = nullptr;
+};
+
+}  // namespace cavopt

@@ -1,0 +1,350 @@
+#include "sweep/search_block.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+
+#include "sweep/job_kind.hpp"
+#include "sweep/start_kind.hpp"
+
+namespace cavopt {
+
+using study_toml::Context;
+using study_toml::Ordered;
+using study_toml::SplitWhy;
+
+namespace {
+
+bool AsNumber(const toml::value& v, double* out) {
+  if (v.is_integer()) *out = double(v.as_integer());
+  else if (v.is_floating()) *out = v.as_floating();
+  else return false;
+  return true;
+}
+
+// A block's parse: its values, and whether all of them were good.
+struct BlockParse {
+  const Context& cx;
+  const toml::value& block;
+  bool ok = true;
+  void Error(const toml::value& at, const std::string& key, const std::string& m) {
+    cx.Error(at, "search." + key, m);
+    ok = false;
+  }
+  bool Number(const toml::value& v, const std::string& key, double* out) {
+    if (AsNumber(v, out) && std::isfinite(*out)) return true;
+    Error(v, key, "must be a number");
+    return false;
+  }
+  bool Integer(const toml::value& v, const std::string& key, int* out) {
+    if (v.is_integer() && v.as_integer() >= 0 && v.as_integer() <= 100000) {
+      *out = static_cast<int>(v.as_integer());
+      return true;
+    }
+    Error(v, key, "must be a whole number");
+    return false;
+  }
+  bool Text(const toml::value& v, const std::string& key, std::string* out) {
+    if (v.is_string()) {
+      *out = v.as_string();
+      return true;
+    }
+    Error(v, key, "must be a text");
+    return false;
+  }
+};
+
+bool IsSearchName(const std::string& s) {
+  if (s.empty() || s.size() > 64) return false;
+  return std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-';
+  });
+}
+
+// A variable's table { min, max, start, tolerance } for case parameter `key`.
+bool ParseVariable(BlockParse& p, const std::string& field, const std::string& key,
+                   const toml::value& v, design::SearchVariable* out) {
+  const std::string at = field + "." + key;
+  const ParamInfo* info = FindCaseParameter(key);
+  if (!info) {
+    p.Error(v, at, "no case parameter has this name");
+    return false;
+  }
+  if (info->kind != ParamKind::kReal && info->kind != ParamKind::kOptionalReal) {
+    p.Error(v, at, "only real-valued parameters can be searched (sweep the others)");
+    return false;
+  }
+  if (!v.is_table()) {
+    p.Error(v, at, "must be a table { min = ..., max = ... }");
+    return false;
+  }
+  out->name = key;
+  bool have_min = false, have_max = false;
+  for (const auto& [k, x] : Ordered(v)) {
+    double d = 0;
+    if (k != "min" && k != "max" && k != "start" && k != "tolerance") {
+      p.Error(*x, at + "." + k, "unknown key (min, max, start, tolerance)");
+      continue;
+    }
+    // A bad end is reported once, as itself (not again as a missing one).
+    have_min = have_min || k == "min";
+    have_max = have_max || k == "max";
+    if (!p.Number(*x, at + "." + k, &d)) continue;
+    if (k == "min" || k == "max" || k == "start") {
+      // Each end and the start a value the parameter takes.
+      ParamValue value = d;
+      std::string why;
+      if (!CheckParamValue(*info, &value, &why)) {
+        p.Error(*x, at + "." + k, "outside the parameter's range: " + SplitWhy(why).second);
+        continue;
+      }
+    }
+    if (k == "min") out->min = d;
+    if (k == "max") out->max = d;
+    if (k == "start") out->start = d;
+    if (k == "tolerance") out->tolerance = d;
+  }
+  if (!have_min || !have_max) {
+    p.Error(v, at, "needs min and max");
+    return false;
+  }
+  if (!p.ok) return false;
+  std::string why;
+  if (!out->IsValid(&why)) {
+    p.Error(v, field + "." + SplitWhy(why).first, SplitWhy(why).second);
+    return false;
+  }
+  return true;
+}
+
+// A table of exactly one parameter (over, searched), or false after reporting.
+const std::pair<std::string, const toml::value*>* OneEntry(
+    BlockParse& p, const std::string& field, const toml::value& v,
+    std::vector<std::pair<std::string, const toml::value*>>* entries) {
+  if (!v.is_table() || v.as_table().size() != 1) {
+    p.Error(v, field, "must be a table of one case parameter");
+    return nullptr;
+  }
+  *entries = Ordered(v);
+  return &entries->front();
+}
+
+// The keys both kinds share; true if `k` was one of them.
+bool CommonKey(BlockParse& p, const std::string& k, const toml::value& x, StudySearch* s,
+               std::vector<std::pair<std::string, const toml::value*>>* fixed) {
+  if (k == "name") {
+    if (p.Text(x, k, &s->name) && !IsSearchName(s->name))
+      p.Error(x, k, "must be 1-64 letters, digits, _ or -");
+  } else if (k == "kind") {
+    // read before the block's other keys
+  } else if (k == "extra_starts") {
+    if (!x.is_array()) {
+      p.Error(x, k, "must be a list of start names");
+      return true;
+    }
+    for (const toml::value& e : x.as_array()) {
+      std::string name;
+      if (!p.Text(e, k, &name)) continue;
+      const std::optional<Start> start = StartFromString(name);
+      if (!start || start->kind == StartKind::kPlanned || start->kind == StartKind::kPolish ||
+          start->kind == StartKind::kImported)
+        p.Error(e, k, "\"" + name + "\" is no extra start (guess, bank_low, bank_high, reversal_early,"
+                      " reversal_late)");
+      else s->extra_starts.push_back(name);
+    }
+  } else if (k == "fixed") {
+    if (!x.is_table()) p.Error(x, k, "must be a table of case parameters");
+    else *fixed = Ordered(x);
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void ParseOptimizeKey(BlockParse& p, const std::string& k, const toml::value& x,
+                      design::OptimizeSearch* o, bool* have_objective) {
+  if (k == "algorithm") {
+    if (p.Text(x, k, &o->algorithm) && !design::IsNloptAlgorithm(o->algorithm))
+      p.Error(x, k, "NLopt has no algorithm \"" + o->algorithm + "\" (LD_SLSQP, LD_MMA, LD_CCSAQ,"
+                    " LN_COBYLA, LN_BOBYQA, ...)");
+  } else if (k == "minimize" || k == "maximize") {
+    if (*have_objective) p.Error(x, k, "a search has one objective (minimize or maximize)");
+    if (p.Text(x, k, &o->objective)) o->maximize = k == "maximize";
+    *have_objective = true;
+  } else if (k == "variables") {
+    if (!x.is_table() || x.as_table().empty()) {
+      p.Error(x, k, "must be a table of case parameters, each { min = ..., max = ... }");
+      return;
+    }
+    for (const auto& [name, v] : Ordered(x)) {
+      design::SearchVariable var;
+      if (ParseVariable(p, k, name, *v, &var)) o->variables.push_back(var);
+    }
+  } else if (k == "constraints") {
+    if (!x.is_array()) {
+      p.Error(x, k, "must be a list of texts such as \"J <= 0.01\"");
+      return;
+    }
+    for (const toml::value& c : x.as_array()) {
+      std::string text, why;
+      design::OutputConstraint oc;
+      if (!p.Text(c, k, &text)) continue;
+      if (!design::OutputConstraint::Parse(text, &oc, &why)) p.Error(c, k, why);
+      else o->constraints.push_back(oc);
+    }
+  } else if (k == "max_evaluations") {
+    p.Integer(x, k, &o->max_evaluations);
+  } else if (k == "f_tolerance") {
+    p.Number(x, k, &o->f_tolerance);
+  } else if (k == "constraint_tolerance") {
+    p.Number(x, k, &o->constraint_tolerance);
+  } else if (k == "difference_step") {
+    p.Number(x, k, &o->difference_step);
+  } else {
+    p.Error(x, k, "unknown key of an optimize search (name, kind, algorithm, minimize, maximize,"
+                  " variables, constraints, max_evaluations, f_tolerance, constraint_tolerance,"
+                  " difference_step, extra_starts, fixed)");
+  }
+}
+
+void ParseFrontierKey(BlockParse& p, const std::string& k, const toml::value& x,
+                      design::FrontierSearch* f) {
+  std::vector<std::pair<std::string, const toml::value*>> entries;
+  if (k == "over") {
+    const auto* e = OneEntry(p, k, x, &entries);
+    if (!e) return;
+    const ParamInfo* info = FindCaseParameter(e->first);
+    if (!info || (info->kind != ParamKind::kReal && info->kind != ParamKind::kOptionalReal)) {
+      p.Error(*e->second, k + "." + e->first, "must be a real-valued case parameter");
+      return;
+    }
+    if (!e->second->is_array() || e->second->as_array().empty()) {
+      p.Error(*e->second, k + "." + e->first, "must be a list of values");
+      return;
+    }
+    f->swept = e->first;
+    for (const toml::value& v : e->second->as_array()) {
+      double d = 0;
+      if (!p.Number(v, k + "." + e->first, &d)) continue;
+      ParamValue value = d;
+      std::string why;
+      if (!CheckParamValue(*info, &value, &why))
+        p.Error(v, k + "." + e->first, "outside the parameter's range: " + SplitWhy(why).second);
+      else f->values.push_back(d);
+    }
+  } else if (k == "searched") {
+    const auto* e = OneEntry(p, k, x, &entries);
+    if (e) ParseVariable(p, k, e->first, *e->second, &f->searched);
+  } else if (k == "feasible") {
+    std::string side;
+    if (p.Text(x, k, &side)) {
+      if (side != "above" && side != "below") p.Error(x, k, "must be \"above\" or \"below\"");
+      f->feasible_above = side == "above";
+    }
+  } else if (k == "max_evaluations") {
+    p.Integer(x, k, &f->max_evaluations);
+  } else {
+    p.Error(x, k, "unknown key of a frontier (name, kind, over, searched, feasible,"
+                  " max_evaluations, extra_starts, fixed)");
+  }
+}
+
+// The outputs and variables the objective and constraints name exist, and
+// the cases at the box's corners are valid cases.
+void CheckNames(BlockParse& p, const StudySearch& s) {
+  const std::vector<std::string> vars = s.Variables();
+  auto known = [&](const std::string& n) {
+    const auto& out = SearchOutputs();
+    return std::count(vars.begin(), vars.end(), n) > 0 || std::count(out.begin(), out.end(), n) > 0;
+  };
+  std::string outputs;
+  for (const std::string& o : SearchOutputs()) outputs += (outputs.empty() ? "" : ", ") + o;
+  if (s.kind == StudySearch::Kind::kOptimize) {
+    const design::OptimizeSearch& o = s.optimize;
+    if (!o.objective.empty() && !known(o.objective))
+      p.Error(p.block, o.maximize ? "maximize" : "minimize",
+              "\"" + o.objective + "\" is neither an output (" + outputs + ") nor a variable");
+    for (const design::OutputConstraint& c : o.constraints)
+      if (!known(c.output))
+        p.Error(p.block, "constraints", "\"" + c.output + "\" is not an output (" + outputs + ")");
+  }
+  if (!p.ok || vars.empty()) return;  // the corners of a box that parsed
+  for (bool upper : {false, true}) {
+    design::Point x;
+    if (s.kind == StudySearch::Kind::kOptimize) {
+      for (const design::SearchVariable& v : s.optimize.variables) x.push_back(upper ? v.max : v.min);
+    } else {
+      const design::FrontierSearch& f = s.frontier;
+      for (double v : f.values) {
+        x = f.At(v, upper ? f.searched.max : f.searched.min);
+        std::string why;
+        if (!s.CaseAt(x).IsValid(&why)) p.Error(p.block, SplitWhy(why).first, "a case of the search: " + SplitWhy(why).second);
+      }
+      x = f.At(f.values.empty() ? std::nullopt : std::optional<double>(f.values.front()),
+               upper ? f.searched.max : f.searched.min);
+    }
+    std::string why;
+    if (!s.CaseAt(x).IsValid(&why))
+      p.Error(p.block, SplitWhy(why).first, "a case of the search: " + SplitWhy(why).second);
+  }
+}
+
+void ParseBlock(const Context& cx, const toml::value& block, const CaseSpec& base,
+                const KeysGiven& base_given, std::vector<StudySearch>* out) {
+  BlockParse p{cx, block};
+  if (!block.is_table()) {
+    cx.Error(block, "search", "each [[search]] must be a table");
+    return;
+  }
+  StudySearch s;
+  s.line = cx.Line(block);
+  const auto& t = block.as_table();
+  if (const auto it = t.find("kind"); it != t.end()) {
+    std::string kind;
+    if (p.Text(it->second, "kind", &kind)) {
+      if (kind == "frontier") s.kind = StudySearch::Kind::kFrontier;
+      else if (kind != "optimize") p.Error(it->second, "kind", "must be \"optimize\" or \"frontier\"");
+    }
+  }
+  std::vector<std::pair<std::string, const toml::value*>> fixed;
+  bool have_objective = false;
+  for (const auto& [k, x] : Ordered(block)) {
+    if (CommonKey(p, k, *x, &s, &fixed)) continue;
+    if (s.kind == StudySearch::Kind::kOptimize) ParseOptimizeKey(p, k, *x, &s.optimize, &have_objective);
+    else ParseFrontierKey(p, k, *x, &s.frontier);
+  }
+  if (s.name.empty()) p.Error(block, "name", "each search needs a name");
+  s.base = base;
+  KeysGiven given = base_given;
+  for (const auto& [k, x] : fixed) {
+    ParamValue v;
+    std::string why;
+    if (!study_toml::ToParamValue(cx, k, *x, &v)) p.ok = false;
+    else if (!s.base.Set(k, v, &why)) p.Error(*x, "fixed." + k, SplitWhy(why).second);
+    given.Note(k);
+  }
+  ApplyMeshDependentDefaults(given, &s.base);
+  if (JobKinds().For(s.base).Name() != "optimize")
+    p.Error(block, "fixed.mode", "a search's cases are optimizations (mode = \"optimize\")");
+  std::string why;
+  const bool valid = s.kind == StudySearch::Kind::kOptimize ? s.optimize.IsValid(&why)
+                                                            : s.frontier.IsValid(&why);
+  if (!valid && p.ok) p.Error(block, SplitWhy(why).first, SplitWhy(why).second);
+  CheckNames(p, s);
+  for (const StudySearch& other : *out)
+    if (other.name == s.name) p.Error(block, "name", "two searches are named " + s.name);
+  if (p.ok) out->push_back(std::move(s));
+}
+
+}  // namespace
+
+void ParseSearchBlocks(const Context& cx, const toml::value& v, const CaseSpec& base,
+                       const KeysGiven& given, std::vector<StudySearch>* out) {
+  if (!v.is_array()) {
+    cx.Error(v, "search", "write search blocks as [[search]]");
+    return;
+  }
+  for (const toml::value& b : v.as_array()) ParseBlock(cx, b, base, given, out);
+}
+
+}  // namespace cavopt

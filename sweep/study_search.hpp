@@ -1,0 +1,61 @@
+// A study's [[search]] blocks (issue 36), parsed: a design search over case
+// parameters (design/optimize_search.hpp) or a feasibility frontier
+// (design/frontier_search.hpp), with the case each of its points is.
+//
+//   [[search]]
+//   name = "smallest_qmax"                  # letters, digits, _ and -
+//   kind = "optimize"                       # or "frontier"
+//   algorithm = "LD_SLSQP"                  # any NLopt algorithm, by name
+//   minimize = "heat_load_max_mj_m2"        # or maximize = "...": an output or a variable
+//   variables = { heat_load_max_mj_m2 = { min = 1200, max = 2300, start = 2000, tolerance = 1 } }
+//   constraints = ["J <= 0.01"]             # on outputs (SearchOutputs)
+//   max_evaluations = 30                    # also f_tolerance, constraint_tolerance, difference_step
+//   fixed = { q_min_kpa = 20.0 }            # the search's cases: [base] with these
+//   extra_starts = ["bank_low"]             # round-1 starts of its cases besides the study's
+//
+//   [[search]]
+//   name = "qmin_qmax"
+//   kind = "frontier"
+//   over = { q_min_kpa = [11.97, 20, 30] }  # optional: one point at the base without it
+//   searched = { heat_load_max_mj_m2 = { min = 500, max = 2300, tolerance = 10 } }
+//   feasible = "above"                      # the end expected feasible ("above" or "below")
+//   max_evaluations = 20                    # per frontier point
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "case/case_spec.hpp"
+#include "design/frontier_search.hpp"
+#include "design/optimize_search.hpp"
+
+namespace cavopt {
+
+struct StudySearch {
+  enum class Kind { kOptimize, kFrontier };
+  std::string name;
+  Kind kind = Kind::kOptimize;
+  design::OptimizeSearch optimize;  // kind kOptimize
+  design::FrontierSearch frontier;  // kind kFrontier
+  CaseSpec base;                    // [base] with the block's `fixed` keys
+  /// Round-1 starts each of its cases makes besides the planned one and
+  /// the study's (guess variants, core/initial_guess.hpp): the CAV's
+  /// optimum family hangs on the start (issue 34), and a search steered
+  /// by a higher family answers another question.
+  std::vector<std::string> extra_starts;
+  int line = 0;                     // of the block
+  /// The case parameters of a point, in its order.
+  std::vector<std::string> Variables() const;
+  /// The case a point is: the base with each variable set.
+  CaseSpec CaseAt(const design::Point& x) const;
+  /// One line: "minimize heat_load_max_mj_m2 over heat_load_max_mj_m2 in
+  /// [1200, 2300] subject to J <= 0.01 (LD_SLSQP)".
+  std::string Describe() const;
+};
+const char* ToString(StudySearch::Kind k);
+
+/// The stored outputs a search may optimize or constrain (the `solution`
+/// table's columns of the same names; J is cost_J), besides its variables.
+const std::vector<std::string>& SearchOutputs();
+
+}  // namespace cavopt

@@ -1,0 +1,138 @@
+// The frontier search on a toy whose boundary is known in closed form
+// (issue 36): feasible iff y >= b(s) = 1 + s^2, bisected to a width.
+#include "design/frontier_search.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+namespace cavopt::design {
+namespace {
+
+double Boundary(double s) { return 1.0 + s * s; }
+
+struct Toy {
+  std::map<Point, Evaluation> store;
+  int solves = 0;
+  // Below the boundary and within this of it, a solve fails without
+  // classifying the point (an iteration limit), as near-infeasible CAV cases can.
+  double unclassified_band = 0.0;
+  EvaluationLookup Lookup() const {
+    return [this](const Point& p) -> const Evaluation* {
+      const auto it = store.find(p);
+      return it == store.end() ? nullptr : &it->second;
+    };
+  }
+  Evaluation Solve(const Point& p) {
+    Evaluation e;
+    e.id = ++solves;
+    const double b = Boundary(p[0]);
+    if (p[1] >= b) e.result = Evaluation::Result::kSolved;
+    else if (p[1] >= b - unclassified_band) e.result = Evaluation::Result::kFailed;
+    else e.result = Evaluation::Result::kInfeasible;
+    return e;
+  }
+  FrontierOutcome Run(const FrontierSearch& s, int rounds = 1000) {
+    FrontierOutcome o = ReplayFrontier(s, Lookup());
+    for (int r = 0; r < rounds && !o.Finished(); ++r) {
+      EXPECT_LE(o.missing.size(), o.points.size());  // one point each, together
+      for (const Point& p : o.missing) {
+        EXPECT_EQ(store.count(p), 0u);
+        store.emplace(p, Solve(p));
+      }
+      o = ReplayFrontier(s, Lookup());
+    }
+    return o;
+  }
+};
+
+FrontierSearch ToyFrontier() {
+  FrontierSearch f;
+  f.swept.assign("swept_axis");
+  f.values = {0.0, 0.5, 1.0, 1.5};
+  f.searched = {"y", 0.0, 4.0, std::nullopt, 0.01};
+  f.max_evaluations = 30;
+  std::string why;
+  EXPECT_TRUE(f.IsValid(&why)) << why;
+  return f;
+}
+
+TEST(FrontierSearch, BracketsTheKnownBoundaryOfEveryPointToTheWidth) {
+  Toy toy;
+  const FrontierOutcome o = toy.Run(ToyFrontier());
+  ASSERT_TRUE(o.Finished());
+  ASSERT_EQ(o.points.size(), 4u);
+  for (const FrontierPoint& p : o.points) {
+    ASSERT_EQ(p.state, FrontierPoint::State::kBracketed) << *p.swept_value;
+    const double b = Boundary(*p.swept_value);
+    EXPECT_GE(*p.feasible, b);
+    EXPECT_LT(*p.other, b);
+    EXPECT_LE(p.Width(), 0.01);
+    EXPECT_EQ(p.other_result, Evaluation::Result::kInfeasible);
+    EXPECT_LE(p.evaluations, 2 + 9);  // both ends, then log2(4 / 0.01) < 9 halvings
+  }
+  EXPECT_EQ(static_cast<size_t>(toy.solves), o.path.size());
+}
+
+TEST(FrontierSearch, AFailureThatIsNotInfeasibilityLeavesTheBracketUnclassified) {
+  Toy toy;
+  toy.unclassified_band = 0.2;
+  const FrontierOutcome o = toy.Run(ToyFrontier());
+  for (const FrontierPoint& p : o.points) {
+    EXPECT_EQ(p.state, FrontierPoint::State::kUnclassified);
+    EXPECT_GE(*p.feasible, Boundary(*p.swept_value));  // the feasible end is still feasible
+  }
+}
+
+TEST(FrontierSearch, IntervalsWithoutABoundarySaySoAndBudgetsEnd) {
+  Toy toy;
+  FrontierSearch f = ToyFrontier();
+  f.values = {0.0};
+  f.searched = {"y", 2.0, 4.0, std::nullopt, 0.01};  // feasible throughout
+  EXPECT_EQ(toy.Run(f).points[0].state, FrontierPoint::State::kAllFeasible);
+  f.values = {1.9};  // b = 4.61: infeasible throughout
+  EXPECT_EQ(toy.Run(f).points[0].state, FrontierPoint::State::kNoneFeasible);
+  f = ToyFrontier();
+  f.max_evaluations = 4;
+  const FrontierOutcome o = toy.Run(f);
+  for (const FrontierPoint& p : o.points) {
+    EXPECT_EQ(p.state, FrontierPoint::State::kBudget);
+    EXPECT_EQ(p.evaluations, 4);
+  }
+}
+
+TEST(FrontierSearch, AResumedFrontierSolvesNothingTwiceAndEndsTheSame) {
+  const FrontierSearch f = ToyFrontier();
+  Toy whole;
+  const FrontierOutcome a = whole.Run(f);
+  Toy part;
+  part.Run(f, 4);
+  Toy resumed;
+  resumed.store = part.store;
+  resumed.solves = part.solves;
+  const FrontierOutcome b = resumed.Run(f);
+  EXPECT_EQ(resumed.solves, whole.solves);
+  for (size_t i = 0; i < a.points.size(); ++i) {
+    EXPECT_EQ(a.points[i].feasible, b.points[i].feasible);
+    EXPECT_EQ(a.points[i].other, b.points[i].other);
+  }
+}
+
+TEST(FrontierSearch, BadDefinitionsAreRefused) {
+  FrontierSearch f = ToyFrontier();
+  std::string why;
+  f.searched.max = -1;
+  EXPECT_FALSE(f.IsValid(&why));
+  EXPECT_NE(why.find("searched.y.max"), std::string::npos) << why;
+  f = ToyFrontier();
+  f.swept = f.searched.name;
+  EXPECT_FALSE(f.IsValid(&why));
+  f = ToyFrontier();
+  f.values.clear();
+  EXPECT_FALSE(f.IsValid(&why));
+  EXPECT_NE(why.find("over"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace cavopt::design

@@ -1,0 +1,187 @@
+// A design search over the CAV's cases (issue 36): the run adds the points
+// NLopt asks for as cases of the study, solves and stores them, and writes
+// the search's path; a run killed mid-search resumes to the same answer,
+// solving nothing twice.
+#include "sweep/design_case_source.hpp"
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "results_schema/results_reader.hpp"
+#include "sweep/sweep_runner.hpp"
+#include "tests/results_schema/store_test_support.hpp"
+
+namespace cavopt {
+namespace {
+
+using testing::Count;
+using testing::TempDir;
+
+constexpr double kJMax = 0.01;
+
+// The smallest Q_max with J <= 0.01 at N = 30 (k3 = 0.1), from 2000 MJ/m^2,
+// beside one case of the study's own.
+StudyDefinition SmallestQmax(const std::string& algorithm) {
+  StudyDefinition s;
+  std::vector<StudyError> errors;
+  EXPECT_TRUE(ParseStudyText(R"(
+[study]
+name = "design"
+polish_passes = 1
+[base]
+nodes = 30
+k3 = 0.1
+[[sweep]]
+kind = "list"
+cases = [ { heat_load_max_mj_m2 = 2300 } ]
+[[search]]
+name = "smallest_qmax"
+algorithm = ")" + algorithm + R"("
+minimize = "heat_load_max_mj_m2"
+variables = { heat_load_max_mj_m2 = { min = 1100, max = 2300, start = 2000, tolerance = 2 } }
+constraints = ["J <= 0.01"]
+max_evaluations = 30
+)", "design.toml", &s, &errors)) << (errors.empty() ? "" : errors[0].ToString());
+  return s;
+}
+
+SweepRunner::Options RealWorkers() {
+  SweepRunner::Options o;
+  o.worker_binary = CAVOPT_BINARY;
+  return o;
+}
+
+[[nodiscard]] bool WaitUntil(const std::string& db, const std::string& sql) {
+  for (int i = 0; i < 2400; ++i) {
+    usleep(50000);
+    if (!std::filesystem::exists(db)) continue;
+    try {
+      if (Count(ResultsReader(db).db(), sql) == 1) return true;
+    } catch (const std::exception&) {  // the schema may still be being created
+    }
+  }
+  return false;
+}
+
+// The search's answer and path, to the bit.
+std::string SearchRows(const ResultsReader& r) {
+  std::string out;
+  Statement q = r.db().Prepare(
+      "SELECT state, coalesce(result, ''), evaluations, solves, printf('%.17g', best_objective),"
+      " (SELECT group_concat(variables || ':' || printf('%.17g', coalesce(objective, -1)), ' ')"
+      "  FROM design_search_step p WHERE p.name = d.name ORDER BY step) FROM design_search d");
+  while (q.Step())
+    for (int i = 0; i < 6; ++i) out += q.Text(i) + "|";
+  return out;
+}
+
+TEST(DesignCaseSource, TheSmallestQmaxWithJUnderABoundIsFoundAndEveryEvaluationIsACase) {
+  TempDir dir;
+  const std::string db = dir.File("d.db");
+  const StudyDefinition study = SmallestQmax("LD_SLSQP");
+  const SweepRunner::Summary s = RunSweep(RealWorkers(), study, db);
+  ASSERT_EQ(s.outcome, SweepRunner::Outcome::kFinished);
+  const ResultsReader r(db);
+  const std::vector<SearchRecord> searches = ReadSearchRecords(r.db());
+  ASSERT_EQ(searches.size(), 1u);
+  const SearchRecord& x = searches[0];
+  EXPECT_EQ(x.state, "finished") << x.reason;
+  ASSERT_TRUE(x.best_job_id.has_value());
+  // The answer is a converged case within its constraint, its heat load
+  // within its limit, and at its variable's value.
+  const std::optional<SolutionRecord> best = r.Solution(*x.best_job_id);
+  ASSERT_TRUE(best && best->converged);
+  const double q_best = r.Job(*x.best_job_id).spec.Real("heat_load_max_mj_m2");
+  EXPECT_EQ(q_best, x.best_variables.at(0));
+  EXPECT_EQ(q_best, *x.best_objective);
+  EXPECT_LE(best->metrics.cost_J, kJMax * (1 + 1e-4));
+  EXPECT_LE(best->metrics.heat_load_mj_m2, q_best * (1 + 1e-6));
+  EXPECT_LT(q_best, 2000.0);  // it moved down from the start
+  // Every step is a case of the study, and no feasible one is below the answer.
+  EXPECT_GE(x.evaluations, 2);
+  for (const SearchStepRecord& p : x.steps) {
+    ASSERT_TRUE(p.job_id.has_value());
+    EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM study_job WHERE job_id = " + std::to_string(*p.job_id)), 1);
+    if (p.feasible) {
+      EXPECT_GE(p.variables[0], q_best);
+    }
+    // A step's J is the stored case's.
+    EXPECT_EQ(p.constraint_values.at(0), r.Solution(*p.job_id)->metrics.cost_J);
+    // The search's cases are not polished (the study's own is).
+    if (p.variables[0] != 2300.0) {
+      EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM job WHERE optimum_check = 'not_polished' AND job_id = " +
+                                  std::to_string(*p.job_id)), 1) << p.variables[0];
+    }
+  }
+  EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM design_search_path WHERE cost_J IS NULL AND result = 'solved'"), 0);
+}
+
+TEST(DesignCaseSource, AKilledSearchResumesToTheSameAnswerSolvingNothingTwice) {
+  TempDir dir;
+  const StudyDefinition study = SmallestQmax("LD_SLSQP");
+  const std::string clean = dir.File("clean.db");
+  ASSERT_EQ(RunSweep(RealWorkers(), study, clean).outcome, SweepRunner::Outcome::kFinished);
+
+  const std::string db = dir.File("killed.db");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    try {  // the child must not go on to run the other tests
+      RunSweep(RealWorkers(), study, db);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "the run to be killed: %s\n", e.what());
+      _exit(1);
+    }
+    _exit(0);
+  }
+  ASSERT_GT(pid, 0);
+  // Killed once the search has three evaluations stored and is solving more.
+  const bool midway = WaitUntil(db, "SELECT count(*) = 1 FROM design_search WHERE evaluations >= 3"
+                                    " AND state = 'running'");
+  usleep(200000);
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  usleep(200000);  // its workers die with it
+  ASSERT_TRUE(midway) << "the search never got going";
+  ASSERT_TRUE(WIFSIGNALED(status));
+
+  ASSERT_EQ(RunSweep(RealWorkers(), study, db).outcome, SweepRunner::Outcome::kFinished);
+  const ResultsReader a(clean), b(db);
+  EXPECT_EQ(SearchRows(a), SearchRows(b));
+  EXPECT_NE(SearchRows(b).find("finished|"), std::string::npos);
+  EXPECT_EQ(Count(a.db(), "SELECT count(*) FROM job"), Count(b.db(), "SELECT count(*) FROM job"));
+  // No start was made twice to its end (one interrupted by the kill is made again).
+  EXPECT_EQ(Count(b.db(), "SELECT count(*) FROM (SELECT job_id FROM attempt WHERE outcome NOT IN"
+                          " ('running', 'interrupted') GROUP BY job_id, round, start, seed_job_id,"
+                          " seed_attempt HAVING count(*) > 1)"), 0);
+}
+
+TEST(DesignCaseSource, EverySearchOutputIsReadFromASolvedCase) {
+  TempDir dir;
+  const std::string db = dir.File("o.db");
+  StudyDefinition s;
+  std::vector<StudyError> errors;
+  ASSERT_TRUE(ParseStudyText("[study]\nname = \"one\"\n[base]\nnodes = 20\nverify = true\n", "one.toml", &s,
+                             &errors));
+  ASSERT_EQ(RunSweep(RealWorkers(), s, db).outcome, SweepRunner::Outcome::kFinished);
+  const ResultsReader r(db);
+  StoredEvaluations stored(r);
+  const design::Evaluation& e = stored.Of(1, {"q_min_kpa"});
+  ASSERT_EQ(e.result, design::Evaluation::Result::kSolved);
+  for (const std::string& name : SearchOutputs()) {
+    ASSERT_TRUE(e.outputs.count(name)) << name;
+    EXPECT_TRUE(std::isfinite(e.outputs.at(name))) << name;
+  }
+  EXPECT_EQ(e.outputs.size(), SearchOutputs().size());
+  ASSERT_TRUE(e.gradients.count("J"));  // dJ/dq_min from the certificate
+  EXPECT_EQ(e.gradients.at("J").size(), 1u);
+}
+
+}  // namespace
+}  // namespace cavopt

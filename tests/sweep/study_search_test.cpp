@@ -1,0 +1,111 @@
+// [[search]] blocks of a study file (issue 36): parsed into the searches the
+// run replays, and every bad definition refused with file, line and key.
+#include "sweep/study_search.hpp"
+
+#include <gtest/gtest.h>
+
+#include "sweep/study_file.hpp"
+
+namespace cavopt {
+namespace {
+
+const char* kHead = R"([study]
+name = "design"
+[base]
+nodes = 30
+)";
+
+std::vector<StudyError> ErrorsOf(const std::string& search) {
+  StudyDefinition s;
+  std::vector<StudyError> errors;
+  EXPECT_FALSE(ParseStudyText(std::string(kHead) + search, "design.toml", &s, &errors));
+  return errors;
+}
+
+// The one error expected, at `line` and `key`, its message containing `text`.
+void ExpectError(const std::string& search, int line, const std::string& key, const std::string& text) {
+  const std::vector<StudyError> errors = ErrorsOf(search);
+  ASSERT_FALSE(errors.empty());
+  bool found = false;
+  for (const StudyError& e : errors)
+    found = found || (e.line == line && e.key == key && e.message.find(text) != std::string::npos);
+  std::string all;
+  for (const StudyError& e : errors) all += e.ToString() + "\n";
+  EXPECT_TRUE(found) << "expected line " << line << " key " << key << " \"" << text << "\"; got\n" << all;
+}
+
+TEST(StudySearch, AnOptimizeAndAFrontierBlockParseIntoTheirSearches) {
+  StudyDefinition s;
+  std::vector<StudyError> errors;
+  ASSERT_TRUE(ParseStudyText(std::string(kHead) + R"(
+[[search]]
+name = "smallest_qmax"
+algorithm = "LD_SLSQP"
+minimize = "heat_load_max_mj_m2"
+variables = { heat_load_max_mj_m2 = { min = 1200, max = 2300, start = 2000, tolerance = 1 } }
+constraints = ["J <= 0.01", "alpha_max_deg <= 25"]
+max_evaluations = 25
+fixed = { k3 = 0.1 }
+
+[[search]]
+name = "frontier"
+kind = "frontier"
+over = { q_min_kpa = [11.97, 20.0] }
+searched = { heat_load_max_mj_m2 = { min = 500, max = 2300, tolerance = 10 } }
+max_evaluations = 15
+)", "design.toml", &s, &errors)) << errors[0].ToString();
+  ASSERT_EQ(s.searches.size(), 2u);
+  const StudySearch& o = s.searches[0];
+  EXPECT_EQ(o.kind, StudySearch::Kind::kOptimize);
+  EXPECT_EQ(o.line, 6);
+  EXPECT_EQ(o.optimize.objective, "heat_load_max_mj_m2");
+  ASSERT_EQ(o.optimize.variables.size(), 1u);
+  EXPECT_EQ(*o.optimize.variables[0].start, 2000.0);
+  EXPECT_EQ(o.optimize.constraints.size(), 2u);
+  EXPECT_EQ(o.optimize.max_evaluations, 25);
+  // A point's case: the base, the fixed keys and the variables.
+  const CaseSpec c = o.CaseAt({1500.0});
+  EXPECT_EQ(c.Nodes(), 30);
+  EXPECT_EQ(c.Real("k3"), 0.1);
+  EXPECT_EQ(c.Real("heat_load_max_mj_m2"), 1500.0);
+  const StudySearch& f = s.searches[1];
+  EXPECT_EQ(f.kind, StudySearch::Kind::kFrontier);
+  EXPECT_EQ(f.frontier.swept, "q_min_kpa");
+  EXPECT_EQ(f.frontier.values, (std::vector<double>{11.97, 20.0}));
+  EXPECT_EQ(f.frontier.searched.Tolerance(), 10.0);
+  EXPECT_TRUE(f.frontier.feasible_above);
+  EXPECT_EQ(f.Variables(), (std::vector<std::string>{"q_min_kpa", "heat_load_max_mj_m2"}));
+  EXPECT_EQ(f.CaseAt({20.0, 900.0}).Real("q_min_kpa"), 20.0);
+}
+
+TEST(StudySearch, BadDefinitionsNameTheFileLineAndKey) {
+  const std::string block = "\n[[search]]\nname = \"s\"\n";  // the block starts on line 6
+  ExpectError(block + "minimize = \"lift\"\nvariables = { k1 = { min = 0.1, max = 10 } }\n", 6,
+              "search.minimize", "\"lift\" is neither an output");
+  ExpectError(block + "minimize = \"J\"\nvariables = { heat_load_max_mj_m2 = { min = -5, max = 2300 } }\n",
+              9, "search.variables.heat_load_max_mj_m2.min", "outside the parameter's range");
+  ExpectError(block + "algorithm = \"LD_FASTEST\"\nminimize = \"J\"\nvariables = { k1 = { min = 0.1, max = 10 } }\n",
+              8, "search.algorithm", "NLopt has no algorithm \"LD_FASTEST\"");
+  ExpectError(block + "minimize = \"J\"\nvariables = { k1 = { min = 0.1, max = 10 } }\nconstraints = [\"k2 <= 3\"]\n",
+              6, "search.constraints", "\"k2\" is not an output");
+  ExpectError(block + "minimize = \"J\"\nvariables = { nodes = { min = 20, max = 60 } }\n", 9,
+              "search.variables.nodes", "only real-valued parameters");
+  ExpectError(block + "minimize = \"J\"\nvariables = { k1 = { min = 0.1, max = 10, start = 20 } }\n", 9,
+              "search.variables.k1.start", "");
+  ExpectError(block + "minimize = \"J\"\nvariables = { k1 = { min = 0.1, max = 10 } }\nconstraints = [\"J < 1\"]\n",
+              10, "search.constraints", "output <= number");
+  ExpectError(block + "algorithm = \"LN_BOBYQA\"\nminimize = \"J\"\nvariables = { k1 = { min = 0.1, max = 10 } }\n"
+                      "constraints = [\"J <= 1\"]\n",
+              6, "search.algorithm", "takes no inequality constraints");
+  ExpectError(block + "kind = \"frontier\"\nsearched = { heat_load_max_mj_m2 = { min = 500, max = 2300 } }\n"
+                      "over = { q_min_kpa = [5.0, -1.0] }\n",
+              10, "search.over.q_min_kpa", "outside the parameter's range");
+  ExpectError(block + "kind = \"sideways\"\n", 8, "search.kind", "\"optimize\" or \"frontier\"");
+  ExpectError(block + "minimize = \"J\"\nvariables = { k1 = { min = 0.1, max = 10 } }\nbudget = 3\n", 10,
+              "search.budget", "unknown key");
+  ExpectError("\n[[search]]\nminimize = \"J\"\nvariables = { k1 = { min = 0.1, max = 10 } }\n", 6,
+              "search.name", "needs a name");
+}
+
+}  // namespace
+}  // namespace cavopt
