@@ -72,6 +72,56 @@ void WriteFrontier(Database& db, const SearchRecord& r) {
   }
 }
 
+// A search's steps, in order.
+void ReadSteps(Database& db, SearchRecord* out) {
+  SearchRecord& r = *out;
+  Statement p = db.Prepare(
+      "SELECT step, evaluation, frontier_position, job_id, result, feasible, objective, variables,"
+      " coalesce(constraint_values, ''), coalesce(gradient, '') FROM design_search_step"
+      " WHERE study_id = ? AND name = ? ORDER BY step");
+  p.Bind(1, r.study_id).Bind(2, r.name);
+  while (p.Step()) {
+    SearchStepRecord x;
+    x.step = static_cast<int>(p.Int(0));
+    x.evaluation = static_cast<int>(p.Int(1));
+    if (!p.IsNull(2)) x.frontier_position = static_cast<int>(p.Int(2));
+    x.job_id = OptionalInt(p, 3);
+    x.result = p.Text(4);
+    x.feasible = p.Int(5) != 0;
+    x.objective = p.OptionalDouble(6);
+    x.variables = Numbers(p.Text(7));
+    x.constraint_values = Numbers(p.Text(8));
+    x.gradient = Numbers(p.Text(9));
+    r.steps.push_back(std::move(x));
+  }
+}
+
+// A frontier's points, in order.
+void ReadFrontier(Database& db, SearchRecord* out) {
+  SearchRecord& r = *out;
+  Statement f = db.Prepare(
+      "SELECT position, coalesce(swept_parameter, ''), swept_value, searched_parameter, state,"
+      " feasible_value, feasible_job_id, other_value, other_job_id, coalesce(other_result, ''),"
+      " width, evaluations FROM design_frontier_point WHERE study_id = ? AND name = ? ORDER BY position");
+  f.Bind(1, r.study_id).Bind(2, r.name);
+  while (f.Step()) {
+    FrontierPointRecord x;
+    x.position = static_cast<int>(f.Int(0));
+    x.swept_parameter = f.Text(1);
+    x.swept_value = f.OptionalDouble(2);
+    x.searched_parameter = f.Text(3);
+    x.state = f.Text(4);
+    x.feasible_value = f.OptionalDouble(5);
+    x.feasible_job_id = OptionalInt(f, 6);
+    x.other_value = f.OptionalDouble(7);
+    x.other_job_id = OptionalInt(f, 8);
+    x.other_result = f.Text(9);
+    x.width = f.OptionalDouble(10);
+    x.evaluations = static_cast<int>(f.Int(11));
+    r.frontier.push_back(std::move(x));
+  }
+}
+
 }  // namespace
 
 void WriteSearchRecord(Database& db, const SearchRecord& r) {
@@ -127,46 +177,8 @@ std::vector<SearchRecord> ReadSearchRecords(Database& db, std::optional<int64_t>
     out.push_back(std::move(r));
   }
   for (SearchRecord& r : out) {
-    Statement p = db.Prepare(
-        "SELECT step, evaluation, frontier_position, job_id, result, feasible, objective, variables,"
-        " coalesce(constraint_values, ''), coalesce(gradient, '') FROM design_search_step"
-        " WHERE study_id = ? AND name = ? ORDER BY step");
-    p.Bind(1, r.study_id).Bind(2, r.name);
-    while (p.Step()) {
-      SearchStepRecord x;
-      x.step = static_cast<int>(p.Int(0));
-      x.evaluation = static_cast<int>(p.Int(1));
-      if (!p.IsNull(2)) x.frontier_position = static_cast<int>(p.Int(2));
-      x.job_id = OptionalInt(p, 3);
-      x.result = p.Text(4);
-      x.feasible = p.Int(5) != 0;
-      x.objective = p.OptionalDouble(6);
-      x.variables = Numbers(p.Text(7));
-      x.constraint_values = Numbers(p.Text(8));
-      x.gradient = Numbers(p.Text(9));
-      r.steps.push_back(std::move(x));
-    }
-    Statement f = db.Prepare(
-        "SELECT position, coalesce(swept_parameter, ''), swept_value, searched_parameter, state,"
-        " feasible_value, feasible_job_id, other_value, other_job_id, coalesce(other_result, ''),"
-        " width, evaluations FROM design_frontier_point WHERE study_id = ? AND name = ? ORDER BY position");
-    f.Bind(1, r.study_id).Bind(2, r.name);
-    while (f.Step()) {
-      FrontierPointRecord x;
-      x.position = static_cast<int>(f.Int(0));
-      x.swept_parameter = f.Text(1);
-      x.swept_value = f.OptionalDouble(2);
-      x.searched_parameter = f.Text(3);
-      x.state = f.Text(4);
-      x.feasible_value = f.OptionalDouble(5);
-      x.feasible_job_id = OptionalInt(f, 6);
-      x.other_value = f.OptionalDouble(7);
-      x.other_job_id = OptionalInt(f, 8);
-      x.other_result = f.Text(9);
-      x.width = f.OptionalDouble(10);
-      x.evaluations = static_cast<int>(f.Int(11));
-      r.frontier.push_back(std::move(x));
-    }
+    ReadSteps(db, &r);
+    ReadFrontier(db, &r);
   }
   return out;
 }

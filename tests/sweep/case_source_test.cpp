@@ -19,12 +19,15 @@
 #include "results_schema/results_reader.hpp"
 #include "sweep/sweep_runner.hpp"
 #include "tests/results_schema/store_test_support.hpp"
+#include "tests/sweep/run_test_support.hpp"
 
 namespace cavopt {
 namespace {
 
 using testing::Count;
+using testing::RealWorkers;
 using testing::TempDir;
+using testing::WaitUntil;
 
 // Three cases at N = 30, one polishing pass.
 StudyDefinition ThreeCases() {
@@ -121,12 +124,6 @@ int64_t NearestInitial(const ResultsReader& r, const std::vector<int64_t>& ids, 
   return best;
 }
 
-SweepRunner::Options RealWorkers() {
-  SweepRunner::Options o;
-  o.worker_binary = CAVOPT_BINARY;
-  return o;
-}
-
 TEST(CaseSource, ACaseAddedAfterTheFirstRoundIsSeededFromItsNearestSolvedNeighbour) {
   TempDir dir;
   const std::string db = dir.File("r.db");
@@ -169,18 +166,6 @@ TEST(CaseSource, ACaseAddedAfterTheFirstRoundIsSeededFromItsNearestSolvedNeighbo
 }
 
 // Polls the database until `sql` gives 1; false after 60 s.
-[[nodiscard]] bool WaitUntil(const std::string& db, const std::string& sql) {
-  for (int i = 0; i < 1200; ++i) {
-    usleep(50000);
-    if (!std::filesystem::exists(db)) continue;
-    try {
-      if (Count(ResultsReader(db).db(), sql) == 1) return true;
-    } catch (const std::exception&) {  // the schema may still be being created
-    }
-  }
-  return false;
-}
-
 TEST(CaseSource, AKilledRunResumesWithTheAddedCaseNeitherLostNorDoubled) {
   TempDir dir;
   const std::string db = dir.File("r.db");

@@ -16,12 +16,15 @@
 #include "results_schema/results_reader.hpp"
 #include "sweep/sweep_runner.hpp"
 #include "tests/results_schema/store_test_support.hpp"
+#include "tests/sweep/run_test_support.hpp"
 
 namespace cavopt {
 namespace {
 
 using testing::Count;
+using testing::RealWorkers;
 using testing::TempDir;
+using testing::WaitUntil;
 
 constexpr double kJMax = 0.01;
 
@@ -49,24 +52,6 @@ constraints = ["J <= 0.01"]
 max_evaluations = 30
 )", "design.toml", &s, &errors)) << (errors.empty() ? "" : errors[0].ToString());
   return s;
-}
-
-SweepRunner::Options RealWorkers() {
-  SweepRunner::Options o;
-  o.worker_binary = CAVOPT_BINARY;
-  return o;
-}
-
-[[nodiscard]] bool WaitUntil(const std::string& db, const std::string& sql) {
-  for (int i = 0; i < 2400; ++i) {
-    usleep(50000);
-    if (!std::filesystem::exists(db)) continue;
-    try {
-      if (Count(ResultsReader(db).db(), sql) == 1) return true;
-    } catch (const std::exception&) {  // the schema may still be being created
-    }
-  }
-  return false;
 }
 
 // The search's answer and path, to the bit.
@@ -142,7 +127,7 @@ TEST(DesignCaseSource, AKilledSearchResumesToTheSameAnswerSolvingNothingTwice) {
   ASSERT_GT(pid, 0);
   // Killed once the search has three evaluations stored and is solving more.
   const bool midway = WaitUntil(db, "SELECT count(*) = 1 FROM design_search WHERE evaluations >= 3"
-                                    " AND state = 'running'");
+                                    " AND state = 'running'", 120);
   usleep(200000);
   kill(pid, SIGKILL);
   int status = 0;
