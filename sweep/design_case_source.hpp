@@ -17,7 +17,10 @@
 // failed (anything else: an iteration or time limit, a restoration or
 // numerical failure, a crash). The cases the searches add are not polished:
 // polishing after the search would change the values it was steered by, and
-// a resumed search would take another path.
+// a resumed search would take another path. (A point that is also one of
+// the study's own cases is polished as a study case: a search resumed after
+// that polishing would read the polished value there. None of
+// studies/design.toml's searches hits its grid exactly.)
 #pragma once
 
 #include <cstdint>
