@@ -4,13 +4,9 @@
 #include "sweep/case_source.hpp"
 
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -27,7 +23,6 @@ namespace {
 using testing::Count;
 using testing::RealWorkers;
 using testing::TempDir;
-using testing::WaitUntil;
 
 // Three cases at N = 30, one polishing pass.
 StudyDefinition ThreeCases() {
@@ -175,29 +170,18 @@ TEST(CaseSource, AKilledRunResumesWithTheAddedCaseNeitherLostNorDoubled) {
   const std::string slow = dir.File("slow_worker.sh");
   std::ofstream(slow) << "#!/bin/sh\n[ \"$5\" -gt 3 ] && sleep 1\nexec " << CAVOPT_BINARY << " \"$@\"\n";
   std::filesystem::permissions(slow, std::filesystem::perms::owner_all);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    RefiningSource source(study);
-    SweepRunner::Options o;
-    o.worker_binary = slow;
-    try {  // the child must not go on to run the other tests
-      RunSweep(o, source, db);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "the run to be killed: %s\n", e.what());
-      _exit(1);
-    }
-    _exit(0);
-  }
-  ASSERT_GT(pid, 0);
-  const bool solving = WaitUntil(db, "SELECT count(*) = 1 FROM job j JOIN study_job USING (job_id)"
-                                     " WHERE position = 3 AND j.status = 'running'");
-  usleep(300000);  // its worker started (not between fork and exec, holding the run's lock)
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  usleep(200000);  // its worker dies with it
-  ASSERT_TRUE(solving) << "the added case never started";
-  ASSERT_TRUE(WIFSIGNALED(status));
+  // Killed while the added case solves; 0.3 s on, its worker has started
+  // (not between fork and exec, holding the run's lock).
+  const testing::KilledRun k = testing::RunAndKillWhen(
+      db, "SELECT count(*) = 1 FROM job j JOIN study_job USING (job_id) WHERE position = 3 AND j.status = 'running'",
+      60, 300000, [&] {
+        RefiningSource source(study);
+        SweepRunner::Options o;
+        o.worker_binary = slow;
+        RunSweep(o, source, db);
+      });
+  ASSERT_TRUE(k.reached) << "the added case never started";
+  ASSERT_TRUE(k.killed);
   int64_t planned_seed = 0;
   {
     const ResultsReader r(db);

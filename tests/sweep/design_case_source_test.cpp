@@ -5,12 +5,8 @@
 #include "sweep/design_case_source.hpp"
 
 #include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 
 #include "results_schema/results_reader.hpp"
@@ -24,7 +20,6 @@ namespace {
 using testing::Count;
 using testing::RealWorkers;
 using testing::TempDir;
-using testing::WaitUntil;
 
 constexpr double kJMax = 0.01;
 
@@ -114,27 +109,12 @@ TEST(DesignCaseSource, AKilledSearchResumesToTheSameAnswerSolvingNothingTwice) {
   ASSERT_EQ(RunSweep(RealWorkers(), study, clean).outcome, SweepRunner::Outcome::kFinished);
 
   const std::string db = dir.File("killed.db");
-  const pid_t pid = fork();
-  if (pid == 0) {
-    try {  // the child must not go on to run the other tests
-      RunSweep(RealWorkers(), study, db);
-    } catch (const std::exception& e) {
-      std::fprintf(stderr, "the run to be killed: %s\n", e.what());
-      _exit(1);
-    }
-    _exit(0);
-  }
-  ASSERT_GT(pid, 0);
   // Killed once the search has three evaluations stored and is solving more.
-  const bool midway = WaitUntil(db, "SELECT count(*) = 1 FROM design_search WHERE evaluations >= 3"
-                                    " AND state = 'running'", 120);
-  usleep(200000);
-  kill(pid, SIGKILL);
-  int status = 0;
-  waitpid(pid, &status, 0);
-  usleep(200000);  // its workers die with it
-  ASSERT_TRUE(midway) << "the search never got going";
-  ASSERT_TRUE(WIFSIGNALED(status));
+  const testing::KilledRun k = testing::RunAndKillWhen(
+      db, "SELECT count(*) = 1 FROM design_search WHERE evaluations >= 3 AND state = 'running'", 120, 200000,
+      [&] { RunSweep(RealWorkers(), study, db); });
+  ASSERT_TRUE(k.reached) << "the search never got going";
+  ASSERT_TRUE(k.killed);
 
   ASSERT_EQ(RunSweep(RealWorkers(), study, db).outcome, SweepRunner::Outcome::kFinished);
   const ResultsReader a(clean), b(db);

@@ -2,7 +2,11 @@
 // built program, and a poll of a running study's database.
 #pragma once
 
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
+
+#include <cstdio>
 
 #include <filesystem>
 #include <string>
@@ -32,6 +36,40 @@ inline SweepRunner::Options RealWorkers() {
     }
   }
   return false;
+}
+
+/// How a run killed mid-way ended: whether `sql` gave 1 before the kill,
+/// and whether the run died of the signal.
+struct KilledRun {
+  bool reached = false, killed = false;
+};
+
+/// Runs `run` in a child process until `sql` gives 1 on `db` (at most
+/// `seconds`) and `settle_us` more, then kills it with SIGKILL and waits for
+/// it (and a moment for its workers, which die with it).
+template <class Run>
+KilledRun RunAndKillWhen(const std::string& db, const std::string& sql, double seconds,
+                         useconds_t settle_us, Run run) {
+  KilledRun k;
+  const pid_t pid = fork();
+  if (pid == 0) {
+    try {  // the child must not go on to run the other tests
+      run();
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "the run to be killed: %s\n", e.what());
+      _exit(1);
+    }
+    _exit(0);
+  }
+  if (pid < 0) return k;
+  k.reached = WaitUntil(db, sql, seconds);
+  usleep(settle_us);
+  kill(pid, SIGKILL);
+  int status = 0;
+  waitpid(pid, &status, 0);
+  usleep(200000);
+  k.killed = WIFSIGNALED(status);
+  return k;
 }
 
 }  // namespace cavopt::testing
