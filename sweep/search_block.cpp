@@ -269,23 +269,25 @@ void CheckNames(BlockParse& p, const StudySearch& s) {
         p.Error(p.block, "constraints", "\"" + c.output + "\" is not an output (" + outputs + ")");
   }
   if (!p.ok || vars.empty()) return;  // the corners of a box that parsed
+  std::vector<design::Point> corners;
   for (bool upper : {false, true}) {
-    design::Point x;
     if (s.kind == StudySearch::Kind::kOptimize) {
+      design::Point x;
       for (const design::SearchVariable& v : s.optimize.variables) x.push_back(upper ? v.max : v.min);
-    } else {
-      const design::FrontierSearch& f = s.frontier;
-      for (double v : f.values) {
-        x = f.At(v, upper ? f.searched.max : f.searched.min);
-        std::string why;
-        if (!s.CaseAt(x).IsValid(&why)) p.Error(p.block, SplitWhy(why).first, "a case of the search: " + SplitWhy(why).second);
-      }
-      x = f.At(f.values.empty() ? std::nullopt : std::optional<double>(f.values.front()),
-               upper ? f.searched.max : f.searched.min);
+      corners.push_back(x);
+      continue;
     }
+    const design::FrontierSearch& f = s.frontier;
+    const double y = upper ? f.searched.max : f.searched.min;
+    if (f.values.empty()) corners.push_back(f.At(std::nullopt, y));
+    for (double v : f.values) corners.push_back(f.At(v, y));
+  }
+  for (const design::Point& x : corners) {
     std::string why;
-    if (!s.CaseAt(x).IsValid(&why))
-      p.Error(p.block, SplitWhy(why).first, "a case of the search: " + SplitWhy(why).second);
+    if (s.CaseAt(x).IsValid(&why))
+      continue;
+    p.Error(p.block, SplitWhy(why).first, "a case of the search: " + SplitWhy(why).second);
+    return;  // once: the other corners say the same
   }
 }
 

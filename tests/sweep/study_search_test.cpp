@@ -103,6 +103,9 @@ TEST(StudySearch, BadDefinitionsNameTheFileLineAndKey) {
   ExpectError(block + "kind = \"sideways\"\n", 8, "search.kind", "\"optimize\" or \"frontier\"");
   ExpectError(block + "minimize = \"J\"\nvariables = { k1 = { min = 0.1, max = 10 } }\nbudget = 3\n", 10,
               "search.budget", "unknown key");
+  // A bound in the parameter's range whose case is no valid case.
+  ExpectError(block + "minimize = \"J\"\nvariables = { q_min_kpa = { min = 10, max = 500 } }\n", 6, "search.q_min_kpa",
+              "a case of the search: must be below the entry dynamic pressure");
   ExpectError("\n[[search]]\nminimize = \"J\"\nvariables = { k1 = { min = 0.1, max = 10 } }\n", 6,
               "search.name", "needs a name");
 }
