@@ -8,6 +8,7 @@
 
 #include "case/csv_format.hpp"
 #include "case/sha256.hpp"
+#include "core/boundary_geometry.hpp"
 #include "core/kkt_linear_solver.hpp"
 
 namespace cavopt {
@@ -29,7 +30,7 @@ constexpr double kRad = M_PI / 180.0;
 constexpr ParamUnit kCount{}, kKpa{"_kpa", "kPa", 1e3}, kMjM2{"_mj_m2", "MJ/m²", 1e6},
     kKg{"_kg", "kg"}, kM2{"_m2", "m²"}, kPerRad{"", "1/rad"}, kKgM3{"_kg_m3", "kg/m³"},
     kMetre{"_m", "m"}, kG0{"_g", "g"}, kDeg{"_deg", "deg", kRad}, kDegS{"_deg_s", "deg/s", kRad},
-    kMps{"_mps", "m/s"}, kSecond{"_s", "s"};
+    kMps{"_mps", "m/s"}, kSecond{"_s", "s"}, kKm{"_km", "km", 1e3};
 
 // The case's own parameters: weights, limits, the model, the end conditions.
 std::vector<ParamInfo> CaseRows() {
@@ -270,12 +271,76 @@ std::vector<ParamInfo> LaterSolverRows() {
   };
 }
 
+// Schema v19 (issue 37): the entry state and the target, in the
+// conventions of core/boundary_geometry.hpp. At the spec's values a case
+// keeps the spec's vectors to the bit (ApplyEnds). The ranges only keep out
+// nonsense; the target's place is checked against the Earth in IsValid.
+std::vector<ParamInfo> EndRows() {
+  using K = ParamKind;
+  using R = ParamRole;
+  using C = CaseParameter;
+  const EntryState e = EntryOf(CavParameters::Nominal());
+  return {
+      {.name = "entry_altitude_km", .kind = K::kReal, .default_value = e.altitude / kKm.si_per_unit,
+       .min = 10, .max = 300, .unit = kKm, .role = R::kTerminal, .model = C::kEntryAltitude,
+       .help = "entry altitude above Re [km]", .added_later = true},
+      {.name = "entry_speed_mps", .kind = K::kReal, .default_value = e.speed, .min = 100,
+       .max = 10706.85, .unit = kMps, .role = R::kTerminal, .model = C::kEntrySpeed,
+       .help = "entry speed, Earth-relative [m/s]", .added_later = true},
+      {.name = "entry_gamma_deg", .kind = K::kReal, .default_value = e.flight_path_angle / kRad,
+       .min = -80, .max = 80, .unit = kDeg, .role = R::kTerminal, .model = C::kEntryGamma,
+       .help = "entry flight-path angle, up positive [deg]", .added_later = true},
+      {.name = "entry_heading_deg", .kind = K::kReal, .default_value = e.heading / kRad, .min = 0,
+       .max = 360, .unit = kDeg, .role = R::kTerminal, .model = C::kEntryHeading,
+       .help = "entry heading, clockwise from north [deg]; 90 = due east (the thesis's)",
+       .added_later = true},
+      {.name = "target_downrange_km", .kind = K::kOptionalReal, .default_value = std::monostate{},
+       .min = -1e5, .max = 1e5, .unit = kKm, .role = R::kTerminal, .model = C::kTargetDownrange,
+       .help = "target downrange from the entry along its heading, great-circle [km]; none = the "
+               "spec's (2799.7 km)",
+       .added_later = true},
+      {.name = "target_crossrange_km", .kind = K::kOptionalReal, .default_value = std::monostate{},
+       .min = -1e5, .max = 1e5, .unit = kKm, .role = R::kTerminal, .model = C::kTargetCrossrange,
+       .help = "target crossrange, great-circle [km], left of the heading positive (north for the "
+               "thesis's entry); none = 0",
+       .added_later = true},
+  };
+}
+
 std::vector<ParamInfo> MakeTable() {
   std::vector<ParamInfo> table = CaseRows();
   for (ParamInfo& row : SolverRows()) table.push_back(std::move(row));
   for (ParamInfo& row : GuidanceRows()) table.push_back(std::move(row));
   for (ParamInfo& row : LaterSolverRows()) table.push_back(std::move(row));
+  for (ParamInfo& row : EndRows()) table.push_back(std::move(row));
   return table;
+}
+
+// The target within half the Earth's circumference along the heading,
+// within a quarter across it, and not on the entry's ground point.
+bool TargetIsOnTheGlobe(const TargetPoint& t, const CavParameters& p, std::string* why) {
+  const double km = kKm.si_per_unit, half = M_PI * p.model.re, quarter = half / 2, near = 10 * km;
+  const double distance = TargetDistance(t, p.model.re);
+  std::ostringstream s;
+  s.precision(6);
+  if (std::abs(t.downrange) > half * (1 + 1e-12))
+    s << "target_downrange_km: " << t.downrange / km << " km is beyond half the Earth's circumference ("
+      << half / km << " km)";
+  else if (std::abs(t.crossrange) > quarter * (1 + 1e-12))
+    s << "target_crossrange_km: " << t.crossrange / km
+      << " km is beyond a quarter of the Earth's circumference (" << quarter / km
+      << " km, the pole of the entry's great circle)";
+  else if (distance < near)
+    s << "target_downrange_km, target_crossrange_km: the target lies " << distance / km
+      << " km from the entry's ground point; it must lie at least " << near / km << " km away";
+  else
+    return true;
+  if (why) *why = s.str();
+  return false;
+}
+
+bool IsEndParameter(CaseParameter p) {
+  return p >= CaseParameter::kEntryAltitude && p <= CaseParameter::kTargetCrossrange;
 }
 
 std::string KindName(ParamKind k) {
@@ -314,6 +379,12 @@ void SetModelParameter(CaseParameter p, double si, CavParameters* params) {
     case C::kSpeedF: params->speed_f = si; return;
     case C::kGammaF: params->gamma_f = si; return;
     case C::kTfMax: params->tf_max = si; return;
+    case C::kEntryAltitude:
+    case C::kEntrySpeed:
+    case C::kEntryGamma:
+    case C::kEntryHeading:
+    case C::kTargetDownrange:
+    case C::kTargetCrossrange: return;  // together, in ApplyEnds
     case C::kCount: break;
   }
   throw std::invalid_argument("no model parameter " + std::to_string(int(p)));
@@ -485,6 +556,30 @@ double CaseSpec::Real(std::string_view name) const {
   return std::get<double>(v);
 }
 
+// The entry and the target (core/boundary_geometry.hpp): at the spec's
+// values the spec's vectors stay as written, so the thesis's cases are
+// solved on the very same numbers; else r0, v0 from the entry keys and rf
+// placed in the entry's frame (an unset target key: the spec target's value).
+void CaseSpec::ApplyEnds(CavParameters* p) const {
+  const CaseSpec defaults;
+  bool moved = false;
+  for (const ParamInfo& info : CaseParameterTable())
+    if (info.model && IsEndParameter(*info.model) && Get(info.name) != defaults.Get(info.name)) moved = true;
+  if (!moved) return;
+  const auto si = [&](const char* key) { return Real(key) * FindCaseParameter(key)->unit.si_per_unit; };
+  const EntryState e{si("entry_altitude_km"), si("entry_speed_mps"), si("entry_gamma_deg"),
+                     si("entry_heading_deg")};
+  SetEntryAndTarget(e, Target(), p);
+}
+
+TargetPoint CaseSpec::Target() const {
+  const TargetPoint spec = TargetOf(CavParameters::Nominal());
+  const auto km = [&](const char* key, double fallback) {
+    return IsSet(key) ? Real(key) * kKm.si_per_unit : fallback;
+  };
+  return {km("target_downrange_km", spec.downrange), km("target_crossrange_km", spec.crossrange)};
+}
+
 int CaseSpec::Nodes() const { return static_cast<int>(std::get<int64_t>(Get("nodes"))); }
 
 CavParameters CaseSpec::Parameters() const {
@@ -495,6 +590,7 @@ CavParameters CaseSpec::Parameters() const {
     for (size_t i = 0; i < t.size(); ++i)
       if (t[i].model && (*t[i].model == CaseParameter::kLdMax) == ld_max && IsSet(t[i].name))
         SetModelParameter(*t[i].model, Real(t[i].name) * t[i].unit.si_per_unit, &p);
+  ApplyEnds(&p);
   p.branch = std::get<std::string>(Get("branch")) == "positive" ? BankBranch::kPositive
                                                                  : BankBranch::kNegative;
   return p;
@@ -558,6 +654,7 @@ bool CaseSpec::IsValid(std::string* why) const {
     return false;
   }
   const CavParameters params = Parameters();
+  if (!TargetIsOnTheGlobe(Target(), params, why)) return false;
   if (params.q_min >= params.EntryDynamicPressure()) {
     const ParamInfo& q = CaseParameterOf(CaseParameter::kQMin);
     std::ostringstream s;

@@ -21,6 +21,7 @@
 #include <variant>
 #include <vector>
 
+#include "core/boundary_geometry.hpp"
 #include "core/case_solver.hpp"
 #include "core/cost_sensitivity.hpp"
 #include "core/guidance_simulation.hpp"
@@ -124,6 +125,8 @@ class CaseSpec {
 
   int Nodes() const;
   CavParameters Parameters() const;
+  /// The target the case flies to (an unset key: the spec target's value).
+  TargetPoint Target() const;
   CaseSolver::Options SolverOptions() const;
   /// A text parameter's value (`mode`, `branch`, ...). The job kind of a
   /// case is its `mode` (sweep/job_kind.hpp).
@@ -156,6 +159,7 @@ class CaseSpec {
   const std::vector<ParamValue>& values() const { return values_; }
 
  private:
+  void ApplyEnds(CavParameters* p) const;
   std::vector<ParamValue> values_;  // in CaseParameterTable() order
 };
 

@@ -1,4 +1,5 @@
 add_library(cavopt_core
+  boundary_geometry.cpp
   cav_parameters.cpp
   lgl.cpp
   mesh.cpp

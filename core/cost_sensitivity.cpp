@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 
+#include "core/boundary_geometry.hpp"
 #include "core/jet.hpp"
 
 namespace cavopt {
@@ -53,6 +54,53 @@ bool Near(double value, double bound) {
   return std::isfinite(bound) && std::abs(value - bound) <= 1e-4 * std::max(1.0, std::abs(bound));
 }
 
+// grad f + J' lambda at z: at a KKT point, z_lo - z_up of every variable
+// (stationarity), fixed variables included.
+Eigen::VectorXd LagrangianGradient(const CavTranscription& nlp, const Eigen::VectorXd& z,
+                                   const Eigen::VectorXd& lam) {
+  Eigen::VectorXd grad;
+  nlp.CostGradient(z, &grad);
+  const SparsityPattern& pattern = nlp.JacobianPattern();
+  std::vector<double> values(pattern.NumNonZeros());
+  nlp.JacobianValues(z, values.data());
+  for (int k = 0; k < pattern.NumNonZeros(); ++k) grad(pattern.cols[k]) += values[k] * lam(pattern.rows[k]);
+  return grad;
+}
+
+// The ends (issue 37): r0, v0 and rf are the fixed bounds of node 0's and
+// the last node's variables, so dL/dp = sum (z_lo - z_up) db/dp over them,
+// with r0, v0, rf functions of the entry and the target
+// (core/boundary_geometry.hpp) differentiated by AD. The multipliers come
+// from stationarity, not Ipopt's z: its default treatment of fixed
+// variables (make_parameter) takes them out of the problem it solves.
+void AddEndSensitivities(const CavTranscription& nlp, const StartPoint& point,
+                         std::vector<CostSensitivity>* out) {
+  using C = CaseParameter;
+  constexpr int kE = 6;
+  using JE = Jet1<kE>;
+  const CavParameters& p = nlp.params();
+  const CanonicalUnits& u = nlp.units();
+  const EntryState e = EntryOf(p);
+  const TargetPoint t = TargetOf(p);
+  const EntryAxes ax = EntryAxesOf(p.r0);
+  const BoundaryVectors<JE> b = MakeBoundaryVectors<JE>(
+      ax.up, ax.north, ax.east, p.model.re, p.rf.norm(), JE::Variable(e.altitude, 0),
+      JE::Variable(e.speed, 1), JE::Variable(e.flight_path_angle, 2), JE::Variable(e.heading, 3),
+      JE::Variable(t.downrange, 4), JE::Variable(t.crossrange, 5));
+  const Eigen::VectorXd grad = LagrangianGradient(nlp, point.x, point.lambda);
+  const int last = nlp.NumNodes() - 1;
+  for (int j = 0; j < kE; ++j) {
+    CostSensitivity& s = (*out)[Index(C::kEntryAltitude) + j];
+    for (int i = 0; i < 3; ++i) {
+      s.dj_dp += grad(nlp.Var(0, i)) * b.r0[i].g[j] / u.length +
+                 grad(nlp.Var(0, 3 + i)) * b.v0[i].g[j] / u.velocity +
+                 grad(nlp.Var(last, i)) * b.rf[i].g[j] / u.length;
+      s.active += (b.r0[i].g[j] != 0) + (b.v0[i].g[j] != 0) + (b.rf[i].g[j] != 0);
+    }
+    s.multiplier_sum = s.dj_dp;
+  }
+}
+
 }  // namespace
 
 const char* ToString(CaseParameter p) {
@@ -77,6 +125,12 @@ const char* ToString(CaseParameter p) {
     case CaseParameter::kSpeedF: return "speed_f";
     case CaseParameter::kGammaF: return "gamma_f";
     case CaseParameter::kTfMax: return "tf_max";
+    case CaseParameter::kEntryAltitude: return "entry_altitude";
+    case CaseParameter::kEntrySpeed: return "entry_speed";
+    case CaseParameter::kEntryGamma: return "entry_gamma";
+    case CaseParameter::kEntryHeading: return "entry_heading";
+    case CaseParameter::kTargetDownrange: return "target_downrange";
+    case CaseParameter::kTargetCrossrange: return "target_crossrange";
     case CaseParameter::kCount: break;
   }
   return "?";
@@ -162,6 +216,7 @@ std::vector<CostSensitivity> CostSensitivities(const CavTranscription& nlp, cons
   row(C::kHeatLoadMax, nlp.HeatRow(), 0.0, 1.0 / kHeatRowJM2);
   row(C::kGammaF, nlp.GammaRow(), std::cos(p.gamma_f), std::cos(p.gamma_f));
   variable(C::kTfMax, nlp.TfIndex(), 1.0 / u.time, 0.0);
+  AddEndSensitivities(nlp, point, &out);
   return out;
 }
 

@@ -31,6 +31,11 @@ enum class CaseParameter {
   kSpeedF,                         // V(tf) [m/s]
   kGammaF,                         // gamma(tf) [rad]
   kTfMax,                          // [s]
+  // The ends (issue 37, core/boundary_geometry.hpp): the entry's altitude
+  // [m], speed [m/s], flight-path angle and heading [rad]; the target's
+  // downrange and crossrange [m], held in the entry's frame.
+  kEntryAltitude, kEntrySpeed, kEntryGamma, kEntryHeading,
+  kTargetDownrange, kTargetCrossrange,
   kCount
 };
 /// "q_min", "ld_max", ... (the CavParameters field).

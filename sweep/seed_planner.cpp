@@ -12,6 +12,12 @@ namespace {
 // The value the physics sees: ld_max unset is the vehicle's own (L/D)max.
 std::optional<double> Effective(const CaseSpec& c, const std::string& name) {
   if (name == "ld_max") return c.Parameters().model.LdMax();
+  // An unset target key: the spec target's downrange or crossrange.
+  if (name == "target_downrange_km" || name == "target_crossrange_km") {
+    const TargetPoint t = c.Target();
+    return (name == "target_downrange_km" ? t.downrange : t.crossrange) /
+           FindCaseParameter(name)->unit.si_per_unit;
+  }
   if (!c.IsSet(name)) return std::nullopt;
   return c.Real(name);
 }

@@ -17,6 +17,7 @@ cavopt_test(core_unit_tests
   core/lgl_test.cpp
   core/barycentric_interpolant_test.cpp
   core/jet_test.cpp
+  core/boundary_geometry_test.cpp
   core/cav_model_test.cpp
   core/cav_transcription_test.cpp
   core/nlp_structure_test.cpp
@@ -40,7 +41,8 @@ cavopt_test(kkt_ipopt_tests core/kkt_linear_solver_test.cpp core/kkt_case_solve_
 cavopt_test(case_tests case/case_spec_test.cpp case/sha256_test.cpp case/sensitivity_units_test.cpp)
 target_link_libraries(case_tests PRIVATE cavopt_case)
 cavopt_test(core_solve_tests core/case_solver_test.cpp core/guidance_simulation_test.cpp
-  core/adaptive_mesh_test.cpp core/cost_sensitivity_test.cpp core/limit_path_test.cpp)
+  core/adaptive_mesh_test.cpp core/cost_sensitivity_test.cpp core/limit_path_test.cpp
+  core/moved_target_test.cpp)
 target_link_libraries(core_solve_tests PRIVATE cavopt_case)
 cavopt_test(cli_tests cli/solve_command_test.cpp cli/export_command_test.cpp cli/study_commands_test.cpp
   cli/hardening_test.cpp cli/cluster_commands_test.cpp)

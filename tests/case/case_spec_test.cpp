@@ -39,6 +39,69 @@ TEST(CaseSpec, TheLimitPathKeyTurnsTheLimitPathOffAndIsAbsentAtItsDefault) {
   EXPECT_NE(s.CanonicalText().find("limit_path=false"), std::string::npos) << s.CanonicalText();
 }
 
+// The entry and the target (schema v19, issue 37): at their defaults a case
+// keeps the spec's vectors to the bit and the identity it had before the
+// keys existed; set, they move the ends and the identity.
+TEST(CaseSpec, TheEndKeysKeepTheSpecsVectorsAtTheirDefaults) {
+  CaseSpec s;
+  const std::string before = s.Hash();
+  const CavParameters n = CavParameters::Nominal();
+  std::string why;
+  // Written out at their defaults: the same case, the same vectors.
+  for (const auto& [key, value] : std::vector<std::pair<const char*, double>>{
+           {"entry_altitude_km", 37.0}, {"entry_speed_mps", 7137.9}, {"entry_gamma_deg", 0.0},
+           {"entry_heading_deg", 90.0}})
+    ASSERT_TRUE(s.Set(key, value, &why)) << why;
+  EXPECT_EQ(s.Hash(), before);
+  EXPECT_EQ(s.Parameters().r0, n.r0);
+  EXPECT_EQ(s.Parameters().v0, n.v0);
+  EXPECT_EQ(s.Parameters().rf, n.rf);
+  EXPECT_EQ(s.CanonicalText().find("target_"), std::string::npos);
+  EXPECT_EQ(s.CanonicalText().find("entry_"), std::string::npos);
+  // Moved: the target 2500 km along the track, the entry 5 km higher.
+  ASSERT_TRUE(s.Set("target_downrange_km", 2500.0, &why)) << why;
+  ASSERT_TRUE(s.Set("entry_altitude_km", 42.0, &why)) << why;
+  EXPECT_TRUE(s.IsValid(&why)) << why;
+  EXPECT_NE(s.Hash(), before);
+  const CavParameters p = s.Parameters();
+  EXPECT_NEAR(TargetOf(p).downrange, 2500e3, 1e-6);
+  EXPECT_NEAR(TargetOf(p).crossrange, 0.0, 1e-6);
+  EXPECT_NEAR(EntryOf(p).altitude, 42e3, 1e-6);
+  EXPECT_NEAR(EntryOf(p).speed, 7137.9, 1e-9);
+  EXPECT_DOUBLE_EQ(s.Target().downrange, 2500e3);
+  EXPECT_NE(s.CanonicalText().find("target_downrange_km=2500\n"), std::string::npos) << s.CanonicalText();
+}
+
+// Bad targets and absurd entries are refused, naming the key and why.
+TEST(CaseSpec, BadTargetsAndAbsurdEntriesAreRefused) {
+  auto refused = [](std::vector<std::pair<const char*, double>> keys) {
+    CaseSpec s;
+    std::string why;
+    for (const auto& [k, v] : keys)
+      if (!s.Set(k, v, &why)) return why;
+    EXPECT_FALSE(s.IsValid(&why));
+    return why;
+  };
+  std::string why = refused({{"target_downrange_km", 25000.0}});
+  EXPECT_EQ(why.rfind("target_downrange_km:", 0), 0u) << why;
+  EXPECT_NE(why.find("half the Earth's circumference (20037.5"), std::string::npos) << why;
+  why = refused({{"target_crossrange_km", -12000.0}});
+  EXPECT_EQ(why.rfind("target_crossrange_km:", 0), 0u) << why;
+  EXPECT_NE(why.find("quarter"), std::string::npos) << why;
+  why = refused({{"target_downrange_km", 3.0}, {"target_crossrange_km", 4.0}});  // 5 km from the entry
+  EXPECT_NE(why.find("the target lies 5"), std::string::npos) << why;
+  EXPECT_NE(why.find("at least 10 km"), std::string::npos) << why;
+  why = refused({{"entry_altitude_km", -5.0}});
+  EXPECT_EQ(why.rfind("entry_altitude_km: must lie in [10, 300]", 0), 0u) << why;
+  why = refused({{"entry_speed_mps", 20000.0}});
+  EXPECT_EQ(why.rfind("entry_speed_mps: must lie in", 0), 0u) << why;
+  why = refused({{"entry_gamma_deg", 95.0}});
+  EXPECT_EQ(why.rfind("entry_gamma_deg: must lie in", 0), 0u) << why;
+  // An entry too high or too slow for q_min: the dynamic pressure says so.
+  why = refused({{"entry_altitude_km", 120.0}});
+  EXPECT_EQ(why.rfind("q_min_kpa: must be below the entry dynamic pressure", 0), 0u) << why;
+}
+
 TEST(CaseSpec, SetConvertsUnitsAndAppliesTheLdRule) {
   CaseSpec s;
   std::string why;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 
+#include "core/boundary_geometry.hpp"
 #include "core/case_solver.hpp"
 #include "core/cost_sensitivity.hpp"
 
@@ -14,6 +15,15 @@ namespace cavopt {
 namespace {
 
 using Setter = std::function<void(CavParameters*, double)>;
+
+// The entry and the target of p, changed by `change`, set back (the target
+// held in the entry's frame, as a case key holds it).
+void MoveEnds(CavParameters* p, const std::function<void(EntryState*, TargetPoint*)>& change) {
+  EntryState e = EntryOf(*p);
+  TargetPoint t = TargetOf(*p);
+  change(&e, &t);
+  SetEntryAndTarget(e, t, p);
+}
 
 // Each parameter's SI setter, in CaseParameter order.
 std::vector<Setter> Setters() {
@@ -38,6 +48,14 @@ std::vector<Setter> Setters() {
       [](CavParameters* p, double d) { p->speed_f += d; },
       [](CavParameters* p, double d) { p->gamma_f += d; },
       [](CavParameters* p, double d) { p->tf_max += d; },
+      [](CavParameters* p, double d) { MoveEnds(p, [d](EntryState* e, TargetPoint*) { e->altitude += d; }); },
+      [](CavParameters* p, double d) { MoveEnds(p, [d](EntryState* e, TargetPoint*) { e->speed += d; }); },
+      [](CavParameters* p, double d) {
+        MoveEnds(p, [d](EntryState* e, TargetPoint*) { e->flight_path_angle += d; });
+      },
+      [](CavParameters* p, double d) { MoveEnds(p, [d](EntryState* e, TargetPoint*) { e->heading += d; }); },
+      [](CavParameters* p, double d) { MoveEnds(p, [d](EntryState*, TargetPoint* t) { t->downrange += d; }); },
+      [](CavParameters* p, double d) { MoveEnds(p, [d](EntryState*, TargetPoint* t) { t->crossrange += d; }); },
   };
 }
 
@@ -63,9 +81,31 @@ double Value(const CavParameters& p, CaseParameter c) {
     case CaseParameter::kSpeedF: return p.speed_f;
     case CaseParameter::kGammaF: return std::abs(p.gamma_f);
     case CaseParameter::kTfMax: return p.tf_max;
+    case CaseParameter::kEntryAltitude: return EntryOf(p).altitude;
+    case CaseParameter::kEntrySpeed: return EntryOf(p).speed;
+    case CaseParameter::kEntryGamma: return 1.0;  // 0 at the spec's entry: an absolute step
+    case CaseParameter::kEntryHeading: return EntryOf(p).heading;
+    case CaseParameter::kTargetDownrange: return TargetOf(p).downrange;
+    case CaseParameter::kTargetCrossrange: return p.model.re;  // 0 at the spec's target
     case CaseParameter::kCount: break;
   }
   return 1.0;
+}
+
+// z_lo - z_up of a fixed variable v. Ipopt returns none (its make_parameter
+// treatment takes fixed variables out of the problem); stationarity gives
+// it, d(f + lambda' g)/dx_v, here by a five-point difference in x_v: the
+// atmosphere's scale (H/Re ~ 1e-3 canonical) makes a central difference's
+// truncation error 2e-5 at h = 1e-5, and roundoff wins below.
+double FixedMultiplier(const CavTranscription& nlp, const StartPoint& pt, int v) {
+  const double h = 1e-5 * std::max(1.0, std::abs(pt.x(v)));
+  auto at = [&](double dx) {
+    Eigen::VectorXd x = pt.x, g;
+    x(v) += dx;
+    nlp.Constraints(x, &g);
+    return nlp.Cost(x) + pt.lambda.dot(g);
+  };
+  return (at(-2 * h) - 8 * at(-h) + 8 * at(h) - at(2 * h)) / (12 * h);
 }
 
 // L = J + sum_r lambda_r (g_r - b_r) + sum_v [z_up (x - x_up) - z_lo (x - x_lo)],
@@ -81,6 +121,10 @@ double Lagrangian(const CavParameters& params, const Mesh& mesh, const StartPoin
     if (std::isfinite(b)) l += pt.lambda(r) * (g(r) - b);
   }
   for (int v = 0; v < pt.x.size(); ++v) {
+    if (xl(v) == xu(v)) {
+      l -= FixedMultiplier(nlp, pt, v) * (pt.x(v) - xl(v));
+      continue;
+    }
     if (std::isfinite(xu(v))) l += pt.z_up(v) * (pt.x(v) - xu(v));
     if (std::isfinite(xl(v))) l -= pt.z_lo(v) * (pt.x(v) - xl(v));
   }
@@ -154,10 +198,14 @@ TEST(CostSensitivity, AgreesWithCentralDifferencesOfTwoSolves) {
   ASSERT_TRUE(centre.Converged()) << centre.summary.message;
   const std::vector<CostSensitivity> s =
       CostSensitivities(CavTranscription(params, centre.mesh), PointOf(centre.summary));
-  // A bound (Q_max) and a model parameter (mass), steps of 0.1 %: measured
-  // agreement 2.8e-4 and 5e-6 (with 0.5 % steps the difference's own
-  // curvature error is 7e-3 for Q_max).
-  for (CaseParameter c : {CaseParameter::kHeatLoadMax, CaseParameter::kMass}) {
+  // A bound (Q_max), a model parameter (mass) and the ends (issue 37: the
+  // target's downrange, the entry's speed, heading and altitude), steps of
+  // 0.1 %: measured agreement 2.8e-4, 5e-6, 7.1e-5, 4.9e-4, 3.9e-7 and
+  // 3.6e-6 (with 0.5 % steps the difference's own curvature error is 7e-3
+  // for Q_max).
+  for (CaseParameter c : {CaseParameter::kHeatLoadMax, CaseParameter::kMass, CaseParameter::kTargetDownrange,
+                          CaseParameter::kEntrySpeed, CaseParameter::kEntryHeading,
+                          CaseParameter::kEntryAltitude}) {
     const double fd = CentralDifference(params, centre, c, 0.001 * Value(params, c));
     EXPECT_NEAR(s[int(c)].dj_dp, fd, 0.01 * std::abs(fd)) << ToString(c);
     EXPECT_GT(std::abs(fd), 1e-3 * centre.summary.objective / Value(params, c)) << ToString(c);

@@ -55,9 +55,10 @@ TEST_P(OldSchema, OpensMigratesAndKeepsItsSolution) {
   EXPECT_EQ(ic.Text(0), "ok");
 
   // One verified optimization (schema_v5.db and _v6.db also have a seeded and an
-  // adaptive one after it, fixtures/schema_v5.toml).
+  // adaptive one after it, fixtures/schema_v5.toml; schema_v18.db the three
+  // evaluations of a design search).
   const auto jobs = r.SelectJobs({});
-  ASSERT_EQ(jobs.size(), version >= 5 ? 3u : 1u);
+  ASSERT_EQ(jobs.size(), version >= 18 ? 6u : version >= 5 ? 3u : 1u);
   const JobRecord j = r.Job(jobs[0]);
   EXPECT_EQ(j.status, JobStatus::kDone);
   EXPECT_EQ(j.spec.Nodes(), 25);
@@ -157,18 +158,20 @@ std::map<std::string, std::string> SchemaShape(const Database& db) {
 // schema_v4_guidance.db, written by the v4 program (f755a84) from
 // fixtures/schema_v4_guidance.toml: two optimizations (one seeded) and a
 // flight with a re-solve budget, for migration 005. schema_v11.db to
-// schema_v17.db also hold a flight (fixtures/schema_v11.toml to
-// schema_v17.toml), for migrations 012 to 018.
+// schema_v18.db also hold a flight (fixtures/schema_v11.toml to
+// schema_v18.toml), for migrations 012 to 019; schema_v18.db a design
+// search too.
 class MigratedFixture : public ::testing::TestWithParam<std::string> {};
 
 // Which later features a fixture's program already had, from its name.
 struct FixtureEra {
-  bool v13, v14, v15, v16, v17;
+  bool v13, v14, v15, v16, v17, v18;
   bool capped;      // its flight had an iteration cap on its re-solves (v12 on)
   bool v4_budget;   // the v4 fixture flew a 5 s re-solve budget
   explicit FixtureEra(const std::string& name)
-      : v13(false), v14(false), v15(false), v16(false), v17(name == "schema_v17.db"), capped(false),
-        v4_budget(name == "schema_v4_guidance.db") {
+      : v13(false), v14(false), v15(false), v16(false), v17(false), v18(name == "schema_v18.db"),
+        capped(false), v4_budget(name == "schema_v4_guidance.db") {
+    v17 = name == "schema_v17.db" || v18;
     v16 = name == "schema_v16.db" || v17;
     v15 = name == "schema_v15.db" || v16;
     v14 = name == "schema_v14.db" || v15;
@@ -206,7 +209,7 @@ void ExpectEveryOldValueKept(const std::map<std::string, std::vector<std::string
   }
 }
 
-// The columns migrations 012 to 018 added hold what the old flights flew.
+// The columns migrations 012 to 019 added hold what the old flights flew.
 void ExpectTheAddedColumnsSayWhatWasFlown(const Database& migrated, const FixtureEra& e) {
   // Migration 012: no job stored before it had an iteration cap on its
   // re-solves (schema_v12.db's and v13's flights were flown with the cap).
@@ -246,11 +249,16 @@ void ExpectTheAddedColumnsSayWhatWasFlown(const Database& migrated, const Fixtur
   EXPECT_EQ(Count(migrated, "SELECT count(*) > 0 FROM guidance_cycle WHERE drag_scale != 1 OR lift_scale != 1"),
             e.v17 ? 1 : 0);
   // Migration 018: every case before it went down the heat-load limit
-  // path where a cold start failed at its limit; and no database held a
-  // design search.
+  // path where a cold start failed at its limit; and no database but v18's
+  // held a design search (of three evaluations).
   EXPECT_EQ(Count(migrated, "SELECT count(*) FROM job WHERE limit_path != 1"), 0);
-  EXPECT_EQ(Count(migrated, "SELECT (SELECT count(*) FROM design_search) + (SELECT count(*) FROM"
-                            " design_search_step) + (SELECT count(*) FROM design_frontier_point)"),
+  EXPECT_EQ(Count(migrated, "SELECT count(*) FROM design_search"), e.v18 ? 1 : 0);
+  EXPECT_EQ(Count(migrated, "SELECT count(*) FROM design_search_step"), e.v18 ? 3 : 0);
+  // Migration 019: every case before it entered at the spec's state and
+  // flew to the spec's target.
+  EXPECT_EQ(Count(migrated, "SELECT count(*) FROM job WHERE entry_altitude_km != 37 OR entry_speed_mps != 7137.9"
+                            " OR entry_gamma_deg != 0 OR entry_heading_deg != 90"
+                            " OR target_downrange_km IS NOT NULL OR target_crossrange_km IS NOT NULL"),
             0);
 }
 
@@ -258,7 +266,14 @@ void ExpectTheAddedColumnsSayWhatWasFlown(const Database& migrated, const Fixtur
 void ExpectTheReaderTakesTheFlightsBack(const std::string& path, const FixtureEra& e) {
   const ResultsReader r(path);
   const GuidanceSimulation::Options now;
+  const CavParameters spec = CavParameters::Nominal();
   for (const JobRecord& j : r.Jobs({})) {
+    // Every case before schema v19 entered at the spec's state and flew to
+    // the spec's target, to the bit.
+    const CavParameters p = j.spec.Parameters();
+    EXPECT_EQ(p.r0, spec.r0);
+    EXPECT_EQ(p.v0, spec.v0);
+    EXPECT_EQ(p.rf, spec.rf);
     if (j.spec.Text("mode") != "guidance") continue;
     const std::optional<FlightRecord> f = r.Flight(j.job_id);
     ASSERT_TRUE(f) << j.job_id;

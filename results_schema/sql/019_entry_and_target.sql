@@ -1,0 +1,29 @@
+-- Schema v19: the entry state and the target as case keys (issue 37;
+-- core/boundary_geometry.hpp). Every case stored before it entered at the
+-- spec's state (37 km, 7137.9 m/s, level, due east) and flew to the spec's
+-- target (NULL: 2799.7 km downrange, 0 crossrange).
+ALTER TABLE job ADD COLUMN entry_altitude_km REAL NOT NULL DEFAULT 37;
+ALTER TABLE job ADD COLUMN entry_speed_mps REAL NOT NULL DEFAULT 7137.9;
+ALTER TABLE job ADD COLUMN entry_gamma_deg REAL NOT NULL DEFAULT 0;
+ALTER TABLE job ADD COLUMN entry_heading_deg REAL NOT NULL DEFAULT 90;
+ALTER TABLE job ADD COLUMN target_downrange_km REAL;
+ALTER TABLE job ADD COLUMN target_crossrange_km REAL;
+
+-- The summary export carries the ends (NULL target keys: the spec's target).
+DROP VIEW study_summary;
+DROP VIEW solution_summary;
+CREATE VIEW solution_summary AS
+SELECT j.job_id, j.label, j.status AS job_status, j.attempts, j.seed_job_id,
+       j.nodes, j.k1, j.k2, j.k3, j.q_min_kpa, j.heat_load_max_mj_m2, j.ld_max, j.branch,
+       s.converged, s.status, s.cost_J, s.term1, s.term2, s.term3, s.total, s.tf_s,
+       s.alpha_max_deg, s.heat_load_mj_m2, s.max_crosstrack_km, s.max_q_kpa, s.min_q_kpa,
+       s.max_accel_g, s.max_heat_rate_w_m2, s.iterations, s.total_iterations,
+       s.solve_seconds, s.total_seconds, s.max_violation, s.e_pos_m, s.e_speed_mps,
+       s.ipopt_status, j.wall_seconds, j.case_hash, j.mode,
+       j.mesh, s.segments, s.mesh_nodes, s.mesh_max_error, s.mesh_tolerance_met, s.mesh_passes,
+       j.entry_altitude_km, j.entry_speed_mps, j.entry_gamma_deg, j.entry_heading_deg,
+       j.target_downrange_km, j.target_crossrange_km
+FROM job j JOIN solution s USING (job_id);
+CREATE VIEW study_summary AS
+SELECT st.name AS study, sj.position, ss.*
+FROM study st JOIN study_job sj USING (study_id) JOIN solution_summary ss USING (job_id);
