@@ -59,7 +59,8 @@ void AddExportCommand(CLI::App& app, int* exit_code) {
                 "nodes (LGL nodes), summary (one row per case), samples (interpolant at --dt),"
                 " propagated (RK4 trajectory), guidance (one row per guided flight), cycles"
                 " (its re-solves), flown (its true trajectory), search (each design search's steps),"
-                " frontier (each feasibility frontier's brackets)")
+                " frontier (each feasibility frontier's brackets), footprint (each footprint's boundary, ray by"
+                " ray, in polygon order)")
       ->capture_default_str();
   c->add_option("--study", a->study, "Only the jobs of this study (by name)");
   c->add_option("--job", a->jobs, "Only these job ids (repeatable)");

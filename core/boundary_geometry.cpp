@@ -47,6 +47,14 @@ void SetEntryAndTarget(const EntryState& e, const TargetPoint& t, CavParameters*
   p->rf = Vec(b.rf);
 }
 
+TargetPoint TargetOnRay(double bearing, double range, double re) {
+  // The point's unit vector: cos(r) u1 + sin(r) (cos(b) u2 - sin(b) u3),
+  // r = range/Re; its downtrack and crosstrack angles in spec §9's frame.
+  const double r = range / re;
+  return {re * std::atan2(std::sin(r) * std::cos(bearing), std::cos(r)),
+          re * std::asin(std::clamp(-std::sin(r) * std::sin(bearing), -1.0, 1.0))};
+}
+
 double TargetDistance(const TargetPoint& t, double re) {
   // cos(distance) = cos(c) cos(d): the target's unit vector dotted with u1.
   return re * std::acos(std::clamp(std::cos(t.crossrange / re) * std::cos(t.downrange / re), -1.0, 1.0));

@@ -43,6 +43,11 @@ TargetPoint TargetOf(const CavParameters& p);
 /// Moves the entry (r0, v0) and then places the target (rf) relative to it.
 void SetEntryAndTarget(const EntryState& entry, const TargetPoint& target, CavParameters* p);
 
+/// The target `range` [m] along the great circle from the entry's ground
+/// point at `bearing` [rad] from the entry heading, clockwise (to the right)
+/// positive: a footprint's ray (issue 37).
+TargetPoint TargetOnRay(double bearing, double range, double re);
+
 /// Great-circle distance [m] on Re from the entry's ground point to the
 /// target's.
 double TargetDistance(const TargetPoint& t, double re);

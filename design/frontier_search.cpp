@@ -64,7 +64,7 @@ class Walk {
     const bool fa = Solved(a), fb = Solved(b);
     if (fa == fb) {
       p_.state = fa ? FrontierPoint::State::kAllFeasible : FrontierPoint::State::kNoneFeasible;
-      if (fa) Feasible(first, a);
+      if (fa) Feasible(second, b);  // the frontier lies beyond the far end
       return p_;
     }
     Feasible(fa ? first : second, fa ? a : b);

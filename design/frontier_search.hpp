@@ -46,7 +46,8 @@ struct FrontierPoint {
   /// kRunning: evaluations to come; kBracketed: a feasible and an
   /// infeasible case at most the tolerance apart; kUnclassified: the same
   /// with the far end failed but not classified infeasible; kAllFeasible /
-  /// kNoneFeasible: both ends feasible / neither; kBudget: evaluations ran
+  /// kNoneFeasible: both ends feasible (`feasible` then the far end: the
+  /// frontier lies beyond the interval) / neither; kBudget: evaluations ran
   /// out before the width was reached.
   enum class State { kRunning, kBracketed, kUnclassified, kAllFeasible, kNoneFeasible, kBudget };
   State state = State::kRunning;

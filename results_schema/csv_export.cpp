@@ -167,6 +167,14 @@ std::string SqlQuote(const std::string& text) {
 long WriteSearches(Database& db, const ExportOptions& o, const std::string& in, std::ostream& out) {
   if (db.UserVersion() < 18) return WriteQuery(db, "SELECT NULL AS no_design_searches WHERE 0", out);
   const std::string study = o.selector.study.empty() ? "" : " AND st.name = " + SqlQuote(o.selector.study);
+  if (o.what == ExportWhat::kFootprint) {
+    if (db.UserVersion() < 19) return WriteQuery(db, "SELECT NULL AS no_footprints WHERE 0", out);
+    return WriteQuery(db,
+                      "SELECT b.* FROM footprint_boundary b WHERE 1" +
+                          (o.selector.study.empty() ? "" : " AND b.study = " + SqlQuote(o.selector.study)) +
+                          " ORDER BY b.study, b.footprint, b.polygon_order",
+                      out);
+  }
   if (o.what == ExportWhat::kFrontier)
     return WriteQuery(db,
                       "SELECT st.name AS study, f.name AS search, f.position, f.swept_parameter, f.swept_value,"
@@ -197,6 +205,7 @@ bool ParseExportWhat(const std::string& text, ExportWhat* what) {
   else if (text == "flown") *what = ExportWhat::kFlown;
   else if (text == "search") *what = ExportWhat::kSearch;
   else if (text == "frontier") *what = ExportWhat::kFrontier;
+  else if (text == "footprint") *what = ExportWhat::kFootprint;
   else return false;
   return true;
 }
@@ -226,6 +235,7 @@ long ExportCsv(const ResultsReader& reader, const ExportOptions& o, std::ostream
       return WriteQuery(db, LongTableSql(db, "guidance_sample", "i", true, in), out);
     case ExportWhat::kSearch:
     case ExportWhat::kFrontier:
+    case ExportWhat::kFootprint:
       return WriteSearches(db, o, in, out);
   }
   return 0;

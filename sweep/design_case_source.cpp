@@ -194,12 +194,7 @@ bool DesignCaseSource::Polishes(const CaseSpec& spec) const { return initial_.co
 std::vector<std::string> DesignCaseSource::ExtraStarts(const CaseSpec& spec) const {
   std::vector<std::string> starts;
   for (const StudySearch& s : study_.searches) {
-    design::Point x;
-    for (const std::string& v : s.Variables()) {
-      if (!spec.IsSet(v)) break;
-      x.push_back(spec.Real(v));
-    }
-    if (x.size() != s.Variables().size() || s.CaseAt(x).Hash() != spec.Hash()) continue;
+    if (!s.Owns(spec)) continue;
     for (const std::string& e : s.extra_starts)
       if (std::find(starts.begin(), starts.end(), e) == starts.end()) starts.push_back(e);
   }

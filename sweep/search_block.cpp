@@ -249,6 +249,86 @@ void ParseFrontierKey(BlockParse& p, const std::string& k, const toml::value& x,
   }
 }
 
+// A footprint block's own keys (study_search.hpp): its rays and ranges.
+struct FootprintKeys {
+  std::vector<double> azimuths;
+  double min = NAN, max = NAN, tolerance = NAN;
+  std::optional<double> reference;
+  int max_evaluations = 20;
+};
+
+void ParseFootprintKey(BlockParse& p, const std::string& k, const toml::value& x, FootprintKeys* f) {
+  if (k == "azimuths_deg") {
+    if (!x.is_array() || x.as_array().empty()) {
+      p.Error(x, k, "must be a list of bearings from the entry heading [deg]");
+      return;
+    }
+    for (const toml::value& v : x.as_array()) {
+      double d = 0;
+      if (!p.Number(v, k, &d)) continue;
+      if (!(d > -180 && d <= 180)) p.Error(v, k, "each bearing must lie in (-180, 180] deg");
+      else if (std::count(f->azimuths.begin(), f->azimuths.end(), d)) p.Error(v, k, "a bearing given twice");
+      else f->azimuths.push_back(d);
+    }
+  } else if (k == "range_km") {
+    if (!x.is_table()) {
+      p.Error(x, k, "must be a table { min = ..., max = ..., tolerance = ... } [km]");
+      return;
+    }
+    for (const auto& [key, v] : Ordered(x)) {
+      double d = 0;
+      if (key != "min" && key != "max" && key != "tolerance") p.Error(*v, k + "." + key, "unknown key (min, max, tolerance)");
+      else if (p.Number(*v, k + "." + key, &d)) (key == "min" ? f->min : key == "max" ? f->max : f->tolerance) = d;
+    }
+  } else if (k == "reference_km") {
+    double d = 0;
+    if (p.Number(x, k, &d)) f->reference = d;
+  } else if (k == "max_evaluations") {
+    p.Integer(x, k, &f->max_evaluations);
+  } else {
+    p.Error(x, k, "unknown key of a footprint (name, kind, azimuths_deg, range_km, reference_km,"
+                  " max_evaluations, extra_starts, fixed)");
+  }
+}
+
+// The footprint's two frontiers (farthest, nearest), or none after reporting.
+std::vector<StudySearch> FootprintHalves(BlockParse& p, const StudySearch& s, const FootprintKeys& f) {
+  if (f.azimuths.empty()) p.Error(p.block, "azimuths_deg", "a footprint needs its rays");
+  const double km = FindCaseParameter("target_downrange_km")->unit.si_per_unit;
+  const double half_earth = M_PI * s.base.Parameters().model.re / km;
+  if (!(f.min > 0 && f.max > f.min && f.max <= half_earth))
+    p.Error(p.block, "range_km", "needs 0 < min < max <= half the Earth's circumference (" +
+                                     FormatParamValue(half_earth) + " km)");
+  else if (!(f.tolerance > 0 && f.tolerance < f.max - f.min))
+    p.Error(p.block, "range_km.tolerance", "must be > 0 and below max - min");
+  const double reference = f.reference.value_or(s.base.Target().downrange / km);
+  if (p.ok && !(reference > f.min && reference < f.max))
+    p.Error(p.block, "reference_km", "must lie inside range_km (is " + FormatParamValue(reference) + ")");
+  if (!p.ok) return {};
+  std::vector<StudySearch> halves;
+  for (const bool far : {true, false}) {
+    StudySearch h = s;
+    h.kind = StudySearch::Kind::kFrontier;
+    h.footprint = s.name;
+    h.name = s.name + (far ? "-far" : "-near");
+    h.frontier.swept = kRayAzimuthKey;
+    h.frontier.values = f.azimuths;
+    h.frontier.searched.name = kRayRangeKey;
+    h.frontier.searched.min = far ? reference : f.min;
+    h.frontier.searched.max = far ? f.max : reference;
+    h.frontier.searched.tolerance = f.tolerance;
+    h.frontier.feasible_above = !far;  // the reference end
+    h.frontier.max_evaluations = f.max_evaluations;
+    std::string why;
+    if (!h.frontier.IsValid(&why)) {
+      p.Error(p.block, SplitWhy(why).first, SplitWhy(why).second);
+      return {};
+    }
+    halves.push_back(std::move(h));
+  }
+  return halves;
+}
+
 // The outputs and variables the objective and constraints name exist, and
 // the cases at the box's corners are valid cases.
 void CheckNames(BlockParse& p, const StudySearch& s) {
@@ -300,19 +380,24 @@ void ParseBlock(const Context& cx, const toml::value& block, const CaseSpec& bas
   }
   StudySearch s;
   s.line = cx.Line(block);
+  bool footprint = false;
+  FootprintKeys keys;
   const auto& t = block.as_table();
   if (const auto it = t.find("kind"); it != t.end()) {
     std::string kind;
     if (p.Text(it->second, "kind", &kind)) {
       if (kind == "frontier") s.kind = StudySearch::Kind::kFrontier;
-      else if (kind != "optimize") p.Error(it->second, "kind", "must be \"optimize\" or \"frontier\"");
+      else if (kind == "footprint") footprint = true;
+      else if (kind != "optimize")
+        p.Error(it->second, "kind", "must be \"optimize\", \"frontier\" or \"footprint\"");
     }
   }
   std::vector<std::pair<std::string, const toml::value*>> fixed;
   bool have_objective = false;
   for (const auto& [k, x] : Ordered(block)) {
     if (CommonKey(p, k, *x, &s, &fixed)) continue;
-    if (s.kind == StudySearch::Kind::kOptimize) ParseOptimizeKey(p, k, *x, &s.optimize, &have_objective);
+    if (footprint) ParseFootprintKey(p, k, *x, &keys);
+    else if (s.kind == StudySearch::Kind::kOptimize) ParseOptimizeKey(p, k, *x, &s.optimize, &have_objective);
     else ParseFrontierKey(p, k, *x, &s.frontier);
   }
   if (s.name.empty()) p.Error(block, "name", "each search needs a name");
@@ -328,6 +413,15 @@ void ParseBlock(const Context& cx, const toml::value& block, const CaseSpec& bas
   ApplyMeshDependentDefaults(given, &s.base);
   if (JobKinds().For(s.base).Name() != "optimize")
     p.Error(block, "fixed.mode", "a search's cases are optimizations (mode = \"optimize\")");
+  if (footprint) {
+    for (StudySearch& h : FootprintHalves(p, s, keys)) {
+      CheckNames(p, h);
+      for (const StudySearch& other : *out)
+        if (other.name == h.name) p.Error(block, "name", "two searches are named " + h.name);
+      if (p.ok) out->push_back(std::move(h));
+    }
+    return;
+  }
   std::string why;
   const bool valid = s.kind == StudySearch::Kind::kOptimize ? s.optimize.IsValid(&why)
                                                             : s.frontier.IsValid(&why);

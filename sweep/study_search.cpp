@@ -13,10 +13,32 @@ std::vector<std::string> StudySearch::Variables() const {
 
 CaseSpec StudySearch::CaseAt(const design::Point& x) const {
   CaseSpec spec = base;
+  if (!footprint.empty() && x.size() == 2) {
+    // (bearing, range) on the ray: the target there, in the case's keys.
+    const ParamInfo* down = FindCaseParameter("target_downrange_km");
+    const ParamInfo* cross = FindCaseParameter("target_crossrange_km");
+    const ParamInfo* deg = FindCaseParameter("entry_heading_deg");
+    const TargetPoint t = TargetOnRay(x[0] * deg->unit.si_per_unit, x[1] * down->unit.si_per_unit,
+                                      base.Parameters().model.re);
+    std::string why;
+    spec.Set(down->name, t.downrange / down->unit.si_per_unit, &why);
+    spec.Set(cross->name, t.crossrange / cross->unit.si_per_unit, &why);
+    return spec;
+  }
   const std::vector<std::string> names = Variables();
   std::string why;
   for (size_t i = 0; i < names.size() && i < x.size(); ++i) spec.Set(names[i], x[i], &why);
   return spec;
+}
+
+bool StudySearch::Owns(const CaseSpec& spec) const {
+  CaseSpec moved_back = spec;
+  std::string why;
+  const std::vector<std::string> keys =
+      footprint.empty() ? Variables() : std::vector<std::string>{"target_downrange_km", "target_crossrange_km"};
+  for (const std::string& k : keys)
+    if (!spec.IsSet(k) || !moved_back.Set(k, base.Get(k), &why)) return false;
+  return moved_back.Hash() == base.Hash();
 }
 
 std::string StudySearch::Describe() const {
@@ -24,6 +46,11 @@ std::string StudySearch::Describe() const {
   s.precision(10);
   if (kind == Kind::kFrontier) {
     const design::FrontierSearch& f = frontier;
+    if (!footprint.empty())
+      s << "footprint " << footprint << ": the " << (f.feasible_above ? "nearest" : "farthest")
+        << " reachable target on " << f.values.size() << " ray(s), range in [" << f.searched.min << ", "
+        << f.searched.max << "] km to " << f.searched.Tolerance() << " km";
+    if (!footprint.empty()) return s.str();
     s << "feasibility frontier of " << f.searched.name << " in [" << f.searched.min << ", "
       << f.searched.max << "] to " << f.searched.Tolerance() << ", feasible "
       << (f.feasible_above ? "above" : "below");

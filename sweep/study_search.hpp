@@ -20,6 +20,20 @@
 //   searched = { heat_load_max_mj_m2 = { min = 500, max = 2300, tolerance = 10 } }
 //   feasible = "above"                      # the end expected feasible ("above" or "below")
 //   max_evaluations = 20                    # per frontier point
+//
+//   [[search]]
+//   name = "nominal"                        # issue 37: the reachable targets from the entry
+//   kind = "footprint"
+//   azimuths_deg = [-30, -15, 0, 15, 30]    # rays from the entry, clockwise from its heading
+//   range_km = { min = 500, max = 8000, tolerance = 25 }
+//   reference_km = 2800                     # expected reachable on every ray (default the spec target's)
+//   max_evaluations = 20                    # per ray and side
+//
+// A footprint is two frontiers over the rays (kFrontier, named
+// "<name>-far" and "<name>-near"): the farthest reachable range, feasible
+// below, from the reference up; the nearest, feasible above, from it down.
+// Their points are (ray_azimuth_deg, ray_range_km), and their cases move
+// the target there (core/boundary_geometry.hpp, TargetOnRay).
 #pragma once
 
 #include <string>
@@ -44,15 +58,24 @@ struct StudySearch {
   /// by a higher family answers another question.
   std::vector<std::string> extra_starts;
   int line = 0;                     // of the block
+  /// Non-empty: the footprint this frontier is half of (its block's name).
+  std::string footprint;
   /// The case parameters of a point, in its order.
   std::vector<std::string> Variables() const;
   /// The case a point is: the base with each variable set.
   CaseSpec CaseAt(const design::Point& x) const;
+  /// Whether `spec` is one of the search's points (the base with only its
+  /// variables, or for a footprint only the target, moved).
+  bool Owns(const CaseSpec& spec) const;
   /// One line: "minimize heat_load_max_mj_m2 over heat_load_max_mj_m2 in
   /// [1200, 2300] subject to J <= 0.01 (LD_SLSQP)".
   std::string Describe() const;
 };
 const char* ToString(StudySearch::Kind k);
+
+/// A footprint's frontier variables: the ray's bearing and the range on it.
+inline constexpr const char* kRayAzimuthKey = "ray_azimuth_deg";
+inline constexpr const char* kRayRangeKey = "ray_range_km";
 
 /// The stored outputs a search may optimize or constrain (the `solution`
 /// table's columns of the same names; J is cost_J), besides its variables.

@@ -68,6 +68,7 @@ cavopt_test(sweep_tests
   sweep/study_file_test.cpp
   sweep/study_search_test.cpp
   sweep/design_case_source_test.cpp
+  sweep/footprint_test.cpp
   sweep/seed_planner_test.cpp
   sweep/sweep_runner_test.cpp
   sweep/study_shards_test.cpp

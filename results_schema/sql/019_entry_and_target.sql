@@ -27,3 +27,21 @@ FROM job j JOIN solution s USING (job_id);
 CREATE VIEW study_summary AS
 SELECT st.name AS study, sj.position, ss.*
 FROM study st JOIN study_job sj USING (study_id) JOIN solution_summary ss USING (job_id);
+
+-- A footprint's boundary (issue 37): the two frontiers of a footprint
+-- search ("<name>-far", "<name>-near") over its rays (ray_azimuth_deg,
+-- ray_range_km; sweep/study_search.hpp), one row per ray and side, with
+-- the target of the reachable end. Ordered by `polygon_order`, the rows walk
+-- the boundary: the far ends by bearing, then the near ends back.
+CREATE VIEW footprint_boundary AS
+SELECT st.name AS study,
+       substr(f.name, 1, length(f.name) - CASE WHEN f.name LIKE '%-far' THEN 4 ELSE 5 END) AS footprint,
+       CASE WHEN f.name LIKE '%-far' THEN 'far' ELSE 'near' END AS side,
+       f.position AS ray, f.swept_value AS azimuth_deg, f.state,
+       f.feasible_value AS reachable_range_km, f.other_value AS unreachable_range_km, f.width AS width_km,
+       jf.target_downrange_km AS downrange_km, jf.target_crossrange_km AS crossrange_km,
+       f.feasible_job_id, f.other_job_id, f.other_result, f.evaluations,
+       CASE WHEN f.name LIKE '%-far' THEN f.swept_value ELSE 1000 - f.swept_value END AS polygon_order
+FROM design_frontier_point f JOIN study st USING (study_id)
+LEFT JOIN job jf ON jf.job_id = f.feasible_job_id
+WHERE f.searched_parameter = 'ray_range_km' AND (f.name LIKE '%-far' OR f.name LIKE '%-near');

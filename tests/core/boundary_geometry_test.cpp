@@ -5,6 +5,8 @@
 // vectors match finite differences.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
+
 #include <cmath>
 
 #include "core/boundary_geometry.hpp"
@@ -73,6 +75,29 @@ TEST(BoundaryGeometry, CrossrangeIsPositiveToTheLeftOfTheHeading) {
   SetEntryAndTarget(north, {1000e3, 500e3}, &p);
   EXPECT_GT(p.v0.z(), 0.0);
   EXPECT_LT(p.rf.y(), 0.0);
+}
+
+// A footprint's ray: the target lies `range` from the entry point at the
+// bearing asked, clockwise from the heading (so right, negative crossrange,
+// for a positive bearing).
+TEST(BoundaryGeometry, ATargetOnARayLiesAtItsRangeAndBearing) {
+  for (const double bearing : {-60.0, -10.0, 0.0, 25.0, 90.0, 150.0})
+    for (const double range : {300e3, 2800e3, 9000e3}) {
+      CavParameters p = CavParameters::Nominal();
+      const TargetPoint t = TargetOnRay(bearing * kDeg, range, p.model.re);
+      SetEntryAndTarget(EntryOf(p), t, &p);
+      const Eigen::Vector3d a = p.r0.normalized(), b = p.rf.normalized();
+      EXPECT_NEAR(p.model.re * std::acos(a.dot(b)), range, 1e-3) << bearing << " " << range;
+      EXPECT_NEAR(TargetDistance(t, p.model.re), range, 1e-3);
+      // The initial bearing of the great circle from a to b, against the
+      // heading's direction u2 and the right, -u3.
+      const Eigen::Vector3d u3 = p.r0.cross(p.v0).normalized(), u2 = u3.cross(a);
+      const Eigen::Vector3d along = (b - a.dot(b) * a).normalized();
+      EXPECT_NEAR(std::atan2(along.dot(-u3), along.dot(u2)), bearing * kDeg, 1e-9) << bearing << " " << range;
+      if (bearing > 0 && bearing < 180) {
+        EXPECT_LT(t.crossrange, 0.0);
+      }
+    }
 }
 
 TEST(BoundaryGeometry, AdDerivativesMatchFiniteDifferences) {

@@ -90,7 +90,9 @@ TEST(FrontierSearch, IntervalsWithoutABoundarySaySoAndBudgetsEnd) {
   FrontierSearch f = ToyFrontier();
   f.values = {0.0};
   f.searched = {"y", 2.0, 4.0, std::nullopt, 0.01};  // feasible throughout
-  EXPECT_EQ(toy.Run(f).points[0].state, FrontierPoint::State::kAllFeasible);
+  const FrontierPoint all = toy.Run(f).points[0];
+  EXPECT_EQ(all.state, FrontierPoint::State::kAllFeasible);
+  EXPECT_EQ(*all.feasible, 2.0);  // feasible above: the far end is the lower, and the frontier below it
   f.values = {1.9};  // b = 4.61: infeasible throughout
   EXPECT_EQ(toy.Run(f).points[0].state, FrontierPoint::State::kNoneFeasible);
   f = ToyFrontier();

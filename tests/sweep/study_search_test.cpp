@@ -100,7 +100,7 @@ TEST(StudySearch, BadDefinitionsNameTheFileLineAndKey) {
   ExpectError(block + "kind = \"frontier\"\nsearched = { heat_load_max_mj_m2 = { min = 500, max = 2300 } }\n"
                       "over = { q_min_kpa = [5.0, -1.0] }\n",
               10, "search.over.q_min_kpa", "outside the parameter's range");
-  ExpectError(block + "kind = \"sideways\"\n", 8, "search.kind", "\"optimize\" or \"frontier\"");
+  ExpectError(block + "kind = \"sideways\"\n", 8, "search.kind", "\"optimize\", \"frontier\" or \"footprint\"");
   ExpectError(block + "minimize = \"J\"\nvariables = { k1 = { min = 0.1, max = 10 } }\nbudget = 3\n", 10,
               "search.budget", "unknown key");
   // A bound in the parameter's range whose case is no valid case.
@@ -108,6 +108,76 @@ TEST(StudySearch, BadDefinitionsNameTheFileLineAndKey) {
               "a case of the search: must be below the entry dynamic pressure");
   ExpectError("\n[[search]]\nminimize = \"J\"\nvariables = { k1 = { min = 0.1, max = 10 } }\n", 6,
               "search.name", "needs a name");
+}
+
+// A footprint (issue 37): two frontiers over its rays, the farthest from
+// the reference up and the nearest from it down, whose points move the
+// target onto the ray.
+TEST(StudySearch, AFootprintIsTwoFrontiersOverItsRays) {
+  StudyDefinition s;
+  std::vector<StudyError> errors;
+  ASSERT_TRUE(ParseStudyText(std::string(kHead) + R"(
+[[search]]
+name = "fp"
+kind = "footprint"
+azimuths_deg = [-20, 0, 30]
+range_km = { min = 500, max = 6000, tolerance = 50 }
+max_evaluations = 12
+fixed = { entry_speed_mps = 7000 }
+extra_starts = ["bank_low"]
+)", "design.toml", &s, &errors)) << errors[0].ToString();
+  ASSERT_EQ(s.searches.size(), 2u);
+  const StudySearch& far = s.searches[0];
+  const StudySearch& near = s.searches[1];
+  EXPECT_EQ(far.name, "fp-far");
+  EXPECT_EQ(near.name, "fp-near");
+  for (const StudySearch* h : {&far, &near}) {
+    EXPECT_EQ(h->kind, StudySearch::Kind::kFrontier);
+    EXPECT_EQ(h->footprint, "fp");
+    EXPECT_EQ(h->frontier.values, (std::vector<double>{-20, 0, 30}));
+    EXPECT_EQ(h->frontier.searched.Tolerance(), 50.0);
+    EXPECT_EQ(h->frontier.max_evaluations, 12);
+    EXPECT_EQ(h->Variables(), (std::vector<std::string>{"ray_azimuth_deg", "ray_range_km"}));
+  }
+  // The reference (the spec target's 2799.7 km) is each half's feasible end.
+  EXPECT_NEAR(far.frontier.searched.min, 2799.689, 1e-3);
+  EXPECT_EQ(far.frontier.searched.max, 6000.0);
+  EXPECT_FALSE(far.frontier.feasible_above);
+  EXPECT_EQ(near.frontier.searched.min, 500.0);
+  EXPECT_NEAR(near.frontier.searched.max, 2799.689, 1e-3);
+  EXPECT_TRUE(near.frontier.feasible_above);
+  // A point's case: the target 3000 km out, 30 deg right of the heading.
+  const CaseSpec c = far.CaseAt({30.0, 3000.0});
+  EXPECT_EQ(c.Real("entry_speed_mps"), 7000.0);
+  const CavParameters p = c.Parameters();
+  EXPECT_NEAR(TargetDistance(TargetOf(p), p.model.re), 3000e3, 1e-3);
+  EXPECT_LT(c.Real("target_crossrange_km"), -1000.0);
+  EXPECT_TRUE(far.Owns(c));
+  EXPECT_TRUE(near.Owns(c));  // the same base: either half may ask for a case
+  CaseSpec other = c;
+  std::string why;
+  ASSERT_TRUE(other.Set("k3", 0.5, &why)) << why;
+  EXPECT_FALSE(far.Owns(other));
+}
+
+TEST(StudySearch, BadFootprintsNameTheFileLineAndKey) {
+  const std::string block = "\n[[search]]\nname = \"fp\"\nkind = \"footprint\"\n";  // line 6
+  const std::string rays = "azimuths_deg = [0, 10]\n";
+  ExpectError(block + "range_km = { min = 500, max = 6000, tolerance = 50 }\n", 6, "search.azimuths_deg",
+              "needs its rays");
+  ExpectError(block + "azimuths_deg = [0, 200]\nrange_km = { min = 500, max = 6000, tolerance = 50 }\n", 9,
+              "search.azimuths_deg", "(-180, 180]");
+  ExpectError(block + rays + "range_km = { min = 500, max = 25000, tolerance = 50 }\n", 6, "search.range_km",
+              "half the Earth's circumference");
+  ExpectError(block + rays + "range_km = { min = 500, max = 6000, tolerance = 0 }\n", 6,
+              "search.range_km.tolerance", "must be > 0");
+  ExpectError(block + rays + "range_km = { min = 500, max = 6000, tolerance = 50 }\nreference_km = 7000\n", 6,
+              "search.reference_km", "inside range_km");
+  ExpectError(block + rays + "range_km = { min = 500, max = 6000, tolerance = 50 }\nsearched = 3\n", 11,
+              "search.searched", "unknown key of a footprint");
+  // A ray's nearest end inside the entry's 10 km: no valid case.
+  ExpectError(block + rays + "range_km = { min = 5, max = 6000, tolerance = 50 }\n", 6,
+              "search.target_downrange_km, target_crossrange_km", "a case of the search");
 }
 
 }  // namespace
