@@ -43,7 +43,10 @@ int Validate(const std::string& path) {
   StudyDefinition s;
   if (!Load(path, &s)) return 2;
   std::cout << path << ": study " << s.name << " is valid: " << s.entries.size()
-            << " entries, " << s.DistinctCases().size() << " distinct cases\n";
+            << " entries, " << s.DistinctCases().size() << " distinct cases";
+  // Searches add their cases as they run (a footprint is two frontiers).
+  if (!s.searches.empty()) std::cout << ", " << s.searches.size() << " searches (their cases come as they run)";
+  std::cout << "\n";
   return 0;
 }
 

@@ -69,6 +69,18 @@ nlohmann::json SearchTables(const Database& db, int64_t study_id) {
   return out;
 }
 
+// A study's footprints (schema v19, issue 37): the boundary of each, ray
+// by ray in polygon order, with the reachable end's target; empty before.
+nlohmann::json FootprintTable(const Database& db, int64_t study_id) {
+  if (db.UserVersion() < 19) return nlohmann::json::object();
+  return QueryTable(db,
+                    "SELECT footprint, side, azimuth_deg, state, reachable_range_km, unreachable_range_km,"
+                    " width_km, downrange_km, crossrange_km, feasible_job_id FROM footprint_boundary"
+                    " WHERE study = (SELECT name FROM study WHERE study_id = ?1)"
+                    " ORDER BY footprint, polygon_order",
+                    {study_id}, 10);
+}
+
 }  // namespace
 
 nlohmann::json ReportData(const ResultsReader& reader, const ReportDataOptions& options,
@@ -117,6 +129,7 @@ nlohmann::json ReportData(const ResultsReader& reader, const ReportDataOptions& 
     s["failures"] = FailedCases(db, st.id, section);
     s["attempts"] = AttemptTable(db, st.id);
     s["searches"] = SearchTables(db, st.id);
+    s["footprints"] = FootprintTable(db, st.id);
     c.cases += static_cast<int>(s["cases"]["rows"].size());
     c.failures += static_cast<int>(s["failures"].size());
     for (const nlohmann::json& row : s["cases"]["rows"]) jobs.insert(row[1].get<int64_t>());

@@ -66,10 +66,11 @@ def design_figures(conn, study, out, written):
             ax.set_title(f"{d['name']}: {d['evaluations']} evaluations, {d['solves']} solves", fontsize=10)
             ax.grid(alpha=0.3)
         save(fig, f"{p}_search_paths.png", written)
+    footprint_maps(conn, study, p, written)
     for d in [d for d in rows if d["kind"] == "frontier"]:
         pts = conn.execute("SELECT * FROM design_frontier_point WHERE study_id = ? AND name = ? ORDER BY position",
                            (d["study_id"], d["name"])).fetchall()
-        if not pts or not pts[0]["swept_parameter"]:
+        if not pts or not pts[0]["swept_parameter"] or pts[0]["searched_parameter"] == "ray_range_km":
             continue
         fig, ax = plt.subplots(figsize=(7, 4.5))
         x = [q["swept_value"] for q in pts]
@@ -83,6 +84,41 @@ def design_figures(conn, study, out, written):
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
         save(fig, f"{p}_{d['name']}.png", written)
+
+
+def footprint_maps(conn, study, p, written):
+    """Each footprint (issue 37) on a ground map, downrange x crossrange:
+    the entry point, the thesis's target, the reachable ends walked as a
+    polygon, the unreachable ends, and the ground tracks of the boundary
+    cases (their node tables)."""
+    if conn.execute("SELECT count(*) FROM sqlite_master WHERE name = 'footprint_boundary'").fetchone()[0] == 0:
+        return
+    rows = conn.execute("SELECT * FROM footprint_boundary WHERE study = ? ORDER BY footprint, polygon_order",
+                        (study,)).fetchall()
+    for name in sorted({r["footprint"] for r in rows}):
+        mine = [r for r in rows if r["footprint"] == name]
+        fig, ax = plt.subplots(figsize=(8, 6))
+        for r in mine:
+            if r["feasible_job_id"] is None:
+                continue
+            track = conn.execute("SELECT downtrack_km, crosstrack_signed_km FROM node WHERE job_id = ? ORDER BY k",
+                                 (r["feasible_job_id"],)).fetchall()
+            ax.plot([t[0] for t in track], [t[1] for t in track], color="0.75", lw=0.7)
+        ends = [r for r in mine if r["downrange_km"] is not None]
+        xs = [r["downrange_km"] for r in ends] + [ends[0]["downrange_km"]] if ends else []
+        ys = [r["crossrange_km"] for r in ends]
+        ys = ys + [ys[0]] if ys else []
+        ax.plot(xs, ys, "-o", color="C0", ms=3, label="reachable boundary (each ray's reachable end)")
+        ax.plot([0], [0], "k^", label="entry point")
+        ax.plot([2799.689], [0], "r*", ms=12, label="the thesis's target")
+        ax.set_xlabel("downrange [km]")
+        ax.set_ylabel("crossrange [km] (left of the heading positive)")
+        states = ", ".join(sorted({r["state"] for r in mine}))
+        ax.set_title(f"footprint {name}: {len(mine) // 2} rays ({states})", fontsize=10)
+        ax.set_aspect("equal", adjustable="datalim")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        save(fig, f"{p}_footprint_{name}.png", written)
 
 
 def default_studies(conn, max_cases):

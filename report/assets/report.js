@@ -198,6 +198,14 @@
       body.appendChild(el('div', { className: 'plots' }, g.plots.map(p => p.div)));
       pending.push(...g.plots.map(p => p.draw));
     }
+    const fp = study.footprints && study.footprints.rows ? rowsOf(study.footprints) : [];
+    if (fp.length) {
+      body.appendChild(el('h3', { text: 'Footprints' }));
+      body.appendChild(el('p', { className: 'note', text: 'Each footprint on the ground: downrange and crossrange from the entry point (left of the heading positive), each ray\'s reachable end joined as the boundary, the entry and the thesis\'s target (2799.7 km downrange).' }));
+      const plots = footprintPlots(fp);
+      body.appendChild(el('div', { className: 'plots' }, plots.map(p => p.div)));
+      pending.push(...plots.map(p => p.draw));
+    }
     if ((study.searches || []).length) {
       body.appendChild(el('h3', { text: 'Design searches' }));
       body.appendChild(el('p', { className: 'note', text: 'Each search\'s path (the objective and the first constraint\'s output at each evaluation, feasible ones filled) and each frontier\'s brackets (the feasible end, with a bar to the other end).' }));
@@ -401,6 +409,23 @@
   }
 
   // ---- design searches ----------------------------------------------------
+  function footprintPlots(rows) {
+    const names = [...new Set(rows.map(r => r.footprint))];
+    return names.map(name => {
+      const mine = rows.filter(r => r.footprint === name && r.downrange_km !== null);
+      const xs = mine.map(r => r.downrange_km), ys = mine.map(r => r.crossrange_km);
+      if (xs.length) { xs.push(xs[0]); ys.push(ys[0]); }
+      const div = plotBox(`footprint ${name}`);
+      const traces = [
+        { x: xs, y: ys, name: 'reachable boundary', mode: 'lines+markers',
+          text: mine.map(r => `${r.side} ray ${r.azimuth_deg} deg: ${r.state}, job ${r.feasible_job_id}`) },
+        { x: [0], y: [0], name: 'entry point', mode: 'markers', marker: { symbol: 'triangle-up', size: 10 } },
+        { x: [2799.689], y: [0], name: 'thesis target', mode: 'markers', marker: { symbol: 'star', size: 12 } }];
+      return { div, draw: () => draw(div, traces, { xaxis: axis('downrange [km]'),
+        yaxis: axis('crossrange [km]', { scaleanchor: 'x' }) }) };
+    });
+  }
+
   function searchPlots(searches) {
     const head = ['search', 'kind', 'question', 'state', 'result', 'evaluations', 'solves', 'answer', 'objective'];
     const rows = searches.map(x => rowsOf(x.search)[0]);
