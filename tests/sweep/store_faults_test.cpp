@@ -63,11 +63,13 @@ TEST(StoreFaults, AFullDiskStopsTheRunAndTheResumeLosesNothing) {
   TempDir dir;
   const std::string mnt = dir.File("small-fs");
   std::filesystem::create_directories(mnt);
-  // 700 KiB hold the schema and a few solutions, not the six with their logs.
+  // 750 KiB hold the schema and a few solutions, not the six with their logs.
   // The size must leave an attempt cut short by the full disk (asserted
-  // below): at this version (schema v10, 3 runs each) 700k does, 800k
-  // fills the disk between attempts instead; with v8, 700k let 1 case finish, 800k 2.
-  if (mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=700k") != 0)
+  // below), and it moves with the schema: at schema v19 (six more job
+  // columns and sensitivity rows a solution) 750k and 800k do, 700k fills
+  // the disk between attempts and 650k before the first; at v10 700k did
+  // and 800k did not; with v8, 700k let 1 case finish, 800k 2.
+  if (mount("tmpfs", mnt.c_str(), "tmpfs", 0, "size=750k") != 0)
     GTEST_SKIP() << "cannot mount a tmpfs here (needs root): " << std::strerror(errno);
   const Unmount unmount{mnt};
   const std::string db = mnt + "/r.db";
