@@ -561,10 +561,10 @@ double CaseSpec::Real(std::string_view name) const {
 // solved on the very same numbers; else r0, v0 from the entry keys and rf
 // placed in the entry's frame (an unset target key: the spec target's value).
 void CaseSpec::ApplyEnds(CavParameters* p) const {
-  const CaseSpec defaults;
+  const auto& t = CaseParameterTable();
   bool moved = false;
-  for (const ParamInfo& info : CaseParameterTable())
-    if (info.model && IsEndParameter(*info.model) && Get(info.name) != defaults.Get(info.name)) moved = true;
+  for (size_t i = 0; i < t.size(); ++i)
+    moved = moved || (t[i].model && IsEndParameter(*t[i].model) && values_[i] != t[i].default_value);
   if (!moved) return;
   const auto si = [&](const char* key) { return Real(key) * FindCaseParameter(key)->unit.si_per_unit; };
   const EntryState e{si("entry_altitude_km"), si("entry_speed_mps"), si("entry_gamma_deg"),

@@ -371,6 +371,14 @@ void CheckNames(BlockParse& p, const StudySearch& s) {
   }
 }
 
+// A parsed search joins the study if its names check and its name is new.
+void AddSearch(BlockParse& p, StudySearch s, std::vector<StudySearch>* out) {
+  CheckNames(p, s);
+  for (const StudySearch& other : *out)
+    if (other.name == s.name) p.Error(p.block, "name", "two searches are named " + s.name);
+  if (p.ok) out->push_back(std::move(s));
+}
+
 void ParseBlock(const Context& cx, const toml::value& block, const CaseSpec& base,
                 const KeysGiven& base_given, std::vector<StudySearch>* out) {
   BlockParse p{cx, block};
@@ -414,22 +422,14 @@ void ParseBlock(const Context& cx, const toml::value& block, const CaseSpec& bas
   if (JobKinds().For(s.base).Name() != "optimize")
     p.Error(block, "fixed.mode", "a search's cases are optimizations (mode = \"optimize\")");
   if (footprint) {
-    for (StudySearch& h : FootprintHalves(p, s, keys)) {
-      CheckNames(p, h);
-      for (const StudySearch& other : *out)
-        if (other.name == h.name) p.Error(block, "name", "two searches are named " + h.name);
-      if (p.ok) out->push_back(std::move(h));
-    }
+    for (StudySearch& h : FootprintHalves(p, s, keys)) AddSearch(p, std::move(h), out);
     return;
   }
   std::string why;
   const bool valid = s.kind == StudySearch::Kind::kOptimize ? s.optimize.IsValid(&why)
                                                             : s.frontier.IsValid(&why);
   if (!valid && p.ok) p.Error(block, SplitWhy(why).first, SplitWhy(why).second);
-  CheckNames(p, s);
-  for (const StudySearch& other : *out)
-    if (other.name == s.name) p.Error(block, "name", "two searches are named " + s.name);
-  if (p.ok) out->push_back(std::move(s));
+  AddSearch(p, std::move(s), out);
 }
 
 }  // namespace
