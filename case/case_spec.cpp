@@ -613,6 +613,9 @@ CaseSolver::Options CaseSpec::SolverOptions() const {
   o.mesh.refinement.max_passes = static_cast<int>(std::get<int64_t>(Get("mesh_max_passes")));
   o.mesh.refinement.min_degree = static_cast<int>(std::get<int64_t>(Get("mesh_min_degree")));
   o.mesh.refinement.max_degree = static_cast<int>(std::get<int64_t>(Get("mesh_max_degree")));
+  // A moved target may lie beyond reach: a failed solve there is told
+  // apart from an unreachable target by the closest approach (issue 37).
+  o.reach.enabled = IsSet("target_downrange_km") || IsSet("target_crossrange_km");
   return o;
 }
 

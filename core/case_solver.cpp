@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iomanip>
 #include <sstream>
@@ -66,11 +67,31 @@ bool CaseSolver::Options::IsValid(std::string* why) const {
     if (why) *why = "limit_path." + *why;
     return false;
   }
+  if (!reach.IsValid(why)) {
+    if (why) *why = "reach." + *why;
+    return false;
+  }
   if (!(verify_max_miss_m >= 0) || verify_refine_rounds < 0) {
     if (why) *why = "verify_max_miss_m, verify_refine_rounds: must be >= 0";
     return false;
   }
   return verification.IsValid(why);
+}
+
+bool ShowsTargetUnreachable(std::string_view reason) {
+  return reason.find(std::string("infeasible (") + kClosestApproachVerdict) != std::string_view::npos;
+}
+
+bool CaseSolver::Options::ReachCheck::IsValid(std::string* why) const {
+  if (!(miss_weight > 0) || !std::isfinite(miss_weight)) {
+    if (why) *why = "miss_weight: must be finite and > 0";
+    return false;
+  }
+  if (!(infeasible_miss_m > 0) || !std::isfinite(infeasible_miss_m)) {
+    if (why) *why = "infeasible_miss_m: must be finite and > 0";
+    return false;
+  }
+  return true;
 }
 
 namespace {
@@ -173,6 +194,70 @@ CaseResult SolveStages(const CaseSolver::Options& options, const CavParameters& 
   return r;
 }
 
+// How far r(tf) of a solution of `params` on `mesh` lies from rf [m].
+double TargetMiss(const CavParameters& params, const Mesh& mesh, const Eigen::VectorXd& x) {
+  const CavTranscription t(params, mesh);
+  Eigen::Vector3d r;
+  for (int j = 0; j < 3; ++j) r(j) = x(t.Var(t.NumNodes() - 1, j)) * t.units().length;
+  return (r - params.rf).norm();
+}
+
+// The reach check (CaseSolver::Options::ReachCheck) after `direct` failed.
+// The closest approach is solved on the starting mesh, unrefined: it only
+// has to say how far the target is, and refining it (measured on a 200 km
+// target: 13 passes to 1250 nodes) costs more than the classification is
+// worth; the case's own solve from it refines as any solve does.
+CaseResult ReachCheckStage(const CaseSolver::Options& options, const CavParameters& params,
+                           int nodes, const CaseSeed* seed, CaseResult direct) {
+  const std::string ended = ToString(direct.summary.status);
+  CavParameters relaxed = params;
+  relaxed.target_miss_weight = options.reach.miss_weight;
+  CaseSolver::Options unrefined = options;
+  unrefined.mesh.refinement.max_passes = 0;
+  CaseResult near;
+  near.nodes = nodes;
+  near.given = direct.given;
+  near = SolveStages(unrefined, relaxed, nodes, seed, false, std::move(near));
+  char text[240];
+  if (!near.Converged()) {  // no evidence either way: the direct result stands
+    std::snprintf(text, sizeof text, " (closest approach: %s)", ToString(near.summary.status));
+    direct.summary.message += text;
+    direct.stages.insert(direct.stages.end(), near.stages.begin(), near.stages.end());
+    return direct;
+  }
+  std::vector<StageRecord> stages = std::move(direct.stages);
+  stages.insert(stages.end(), near.stages.begin(), near.stages.end());
+  const double miss = TargetMiss(relaxed, near.mesh, near.summary.x);
+  if (miss > options.reach.infeasible_miss_m) {
+    std::snprintf(text, sizeof text,
+                  "%s%.3f km from the target (r(tf) free on |rf|: converged; the solve at the"
+                  " target ended %s)",
+                  kClosestApproachVerdict, miss / 1000.0, ended.c_str());
+    near.summary.status = SolveStatus::kInfeasible;
+    near.summary.message = text;
+    near.stages = std::move(stages);
+    near.certificate.reset();  // of the relaxed problem, not of the case
+    near.sensitivities.clear();
+    return near;
+  }
+  CaseSolver::Options o = options;
+  o.start_on_seed_mesh = true;  // where the closest approach lives
+  const CaseSeed from{relaxed, near.mesh, PointOf(near.summary)};
+  CaseResult at;
+  at.nodes = nodes;
+  at.given = near.given;
+  at.stages = std::move(stages);
+  at = SolveStages(o, params, nodes, &from, false, std::move(at));
+  std::snprintf(text, sizeof text,
+                " (from the closest approach, %.3f m from the target, after the solve at the"
+                " target ended %s)",
+                miss, ended.c_str());
+  at.summary.message += text;
+  at.seed_source = direct.seed_source;
+  if (!at.guess) at.guess = std::move(direct.guess);
+  return at;
+}
+
 CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameters& params,
                           int nodes, const CaseSeed* seed) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -204,6 +289,8 @@ CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameter
     r.summary.message +=
         " (limit path, after the solve at the limit ended " + std::string(ToString(direct)) + ")";
   }
+  if (options.reach.enabled && !r.Converged() && r.summary.status != SolveStatus::kWatchdog)
+    r = ReachCheckStage(options, params, nodes, seed, std::move(r));
   r.total_seconds = SecondsSince(t0);
   if (options.verify) VerifyAndRefine(options, params, &r);
   return r;

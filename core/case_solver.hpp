@@ -10,6 +10,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/cav_parameters.hpp"
@@ -209,6 +210,26 @@ struct CaseSolver {
     /// limit: solved again by the ladder without the limit, then the limit
     /// tightened step by step (limit_path.hpp).
     LimitPath::Options limit_path;
+    /// The reach check (issue 37): a solve that ends unconverged (not by
+    /// the watchdog) is followed by the closest-approach problem from the
+    /// same start (CavParameters::target_miss_weight = miss_weight: r(tf)
+    /// free on |rf|, the miss squared added to J), whose start is feasible
+    /// when it is a neighbour's solution. Converged at more than
+    /// infeasible_miss_m from the target, the case is reported kInfeasible
+    /// with the miss in the message: no trajectory of that local optimum's
+    /// neighbourhood reaches the target. Converged closer, the case is
+    /// solved again from it, which is then a start at the target. A failed
+    /// solve is no evidence of infeasibility (a cold start from the guess
+    /// rarely ends at Ipopt's infeasibility detection); this is.
+    struct ReachCheck {
+      bool enabled = false;
+      /// Canonical: 1e6 keeps a reachable target's penalty optimum within
+      /// ~1e-6 Re (6 m) of it for |dJ/dr(tf)| up to a few canonical units.
+      double miss_weight = 1e6;
+      double infeasible_miss_m = 1000.0;
+      bool IsValid(std::string* why) const;
+    };
+    ReachCheck reach;
     bool verify = false;
     PropagationOptions verification;
     /// Adaptive meshes, with verify: a solution whose RK4 check misses the
@@ -233,6 +254,13 @@ struct CaseSolver {
 /// message in the summary.
 CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& params,
                      int nodes, const CaseSeed* seed = nullptr);
+
+/// How the reach check's verdict that a target is out of reach begins
+/// (the summary's message of a kInfeasible result; the miss follows).
+inline constexpr const char* kClosestApproachVerdict = "closest approach ";
+/// Whether a failure reason (the message, or "not converged: infeasible
+/// (<message>)" as the results store it) is that verdict.
+bool ShowsTargetUnreachable(std::string_view reason);
 
 /// The RK4 check of a solved case (spec §8), as SolveCase does with
 /// options.verify: r->verification set, its time added to r->total_seconds.

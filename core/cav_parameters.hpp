@@ -85,6 +85,11 @@ struct CavParameters {
   /// state, which the NLP cannot change, and a dispersed vehicle may be just
   /// outside a path bound (q below q_min at a skip's apex) when re-solving.
   bool relax_initial_path = false;
+  /// The closest-approach problem (CaseSolver's reach check, issue 37): > 0
+  /// frees the final position on the sphere |r| = |rf| and adds
+  /// target_miss_weight |r(tf) - rf|^2 (canonical lengths, spec §7) to J.
+  /// 0 = rf is a boundary condition (spec §3).
+  double target_miss_weight = 0.0;
 
   /// The nominal case of the spec (Tables 4.1-4.3, k = 1, 1, 0.1).
   static CavParameters Nominal() { return {}; }

@@ -114,6 +114,11 @@ void CavTranscription::Bounds(Eigen::VectorXd* x_lo, Eigen::VectorXd* x_up,
     (*x_lo)(Var(0, 3 + j)) = (*x_up)(Var(0, 3 + j)) = p.v0(j) / units_.velocity;
     (*x_lo)(Var(last, j)) = (*x_up)(Var(last, j)) = p.rf(j) / units_.length;
   }
+  if (p.target_miss_weight > 0)  // closest approach: r(tf) anywhere at |rf|
+    for (int j = 0; j < 3; ++j) {
+      (*x_lo)(Var(last, j)) = -bound[j];
+      (*x_up)(Var(last, j)) = bound[j];
+    }
   (*x_lo)(Var(last, kAlpha)) = (*x_up)(Var(last, kAlpha)) = p.alpha_f;
   if (p.alpha0) (*x_lo)(Var(0, kAlpha)) = (*x_up)(Var(0, kAlpha)) = *p.alpha0;
   if (p.sigma0) (*x_lo)(Var(0, kSigma)) = (*x_up)(Var(0, kSigma)) = *p.sigma0;
@@ -145,6 +150,9 @@ void CavTranscription::Bounds(Eigen::VectorXd* x_lo, Eigen::VectorXd* x_up,
       (*g_lo)(PathRow(0, i)) = -kInf;
       (*g_up)(PathRow(0, i)) = kInf;
     }
+  if (p.target_miss_weight > 0)
+    (*g_lo)(PathRow(last, kPathRadius)) = (*g_up)(PathRow(last, kPathRadius)) =
+        p.rf.norm() / units_.length;
   // V(tf) through the last node's speed constraint (spec §6).
   (*g_lo)(PathRow(last, kPathSpeed)) = (p.speed_f - p.speed_f_window) / units_.velocity;
   (*g_up)(PathRow(last, kPathSpeed)) = (p.speed_f + p.speed_f_window) / units_.velocity;
@@ -162,7 +170,17 @@ double CavTranscription::Cost(const Eigen::VectorXd& z) const {
     const auto t = CostTerms(v, ctx_);
     sum += node_weight_[k] * (ctx_.k1 * t[0] + ctx_.k2 * t[1] + ctx_.k3 * t[2]);
   }
-  return h * sum;  // spec Eq. 4.20
+  return h * sum + MissCost(z);  // spec Eq. 4.20
+}
+
+double CavTranscription::MissCost(const Eigen::VectorXd& z) const {
+  if (!(params_.target_miss_weight > 0)) return 0.0;
+  double d2 = 0.0;
+  for (int j = 0; j < 3; ++j) {
+    const double d = z(Var(num_nodes_ - 1, j)) - params_.rf(j) / units_.length;
+    d2 += d * d;
+  }
+  return params_.target_miss_weight * d2;
 }
 
 void CavTranscription::CostGradient(const Eigen::VectorXd& z, Eigen::VectorXd* grad) const {
@@ -180,6 +198,11 @@ void CavTranscription::CostGradient(const Eigen::VectorXd& z, Eigen::VectorXd* g
     (*grad)(Var(k, kStateDim + kUSigma)) = h * w * 2.0 * ctx_.k3 * us / ctx_.u_sigma_max;
   }
   (*grad)(TfIndex()) = 0.5 * sum;
+  if (params_.target_miss_weight > 0)
+    for (int j = 0; j < 3; ++j) {
+      const int v = Var(num_nodes_ - 1, j);
+      (*grad)(v) = 2.0 * params_.target_miss_weight * (z(v) - params_.rf(j) / units_.length);
+    }
 }
 
 void CavTranscription::Constraints(const Eigen::VectorXd& z, Eigen::VectorXd* g) const {
@@ -317,8 +340,11 @@ void CavTranscription::HessianValues(const Eigen::VectorXd& z, double obj_factor
       for (int i = 0; i < kStateDim; ++i) x[i] = zk[i];
       pi = pi + lambda(GammaRow()) * SinFlightPathAngle(x);
     }
+    // The miss term's Hessian, 2 w I on the last node's position.
+    const double miss = k == num_nodes_ - 1 ? 2.0 * obj_factor * params_.target_miss_weight : 0.0;
     for (int i = 0; i < kNodeDim; ++i)
-      for (int j = 0; j <= i; ++j) values[e++] = h * psi.Hess(i, j) + pi.Hess(i, j);
+      for (int j = 0; j <= i; ++j)
+        values[e++] = h * psi.Hess(i, j) + pi.Hess(i, j) + (i == j && i < 3 ? miss : 0.0);
     for (int j = 0; j < kNodeDim; ++j) values[e++] = 0.5 * psi.g[j];
   }
 }

@@ -84,6 +84,9 @@ class CavTranscription final : public Transcription {
   int HeatRow() const { return gamma_row_ - 1; }
   int GammaRow() const { return gamma_row_; }
 
+  /// The closest-approach term of Cost: target_miss_weight |r(tf) - rf|^2
+  /// in canonical lengths (0 when rf is a boundary condition).
+  double MissCost(const Eigen::VectorXd& z) const;
   /// Node vector k (state and control) in canonical units.
   std::array<double, kNodeDim> NodeVars(const Eigen::VectorXd& z, int k) const;
 

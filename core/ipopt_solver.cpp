@@ -531,9 +531,9 @@ bool IpoptSolver::Summary::IsSolutionUsable() const {
 std::string IpoptSolver::Summary::Report() const {
   std::ostringstream s;
   char line[160];
-  std::snprintf(line, sizeof line, "%-22s %s (%s)\n", "Status", ToString(status),
-                message.c_str());
-  s << line;
+  // The message may be long (a fallback's reasons appended): not clipped.
+  std::snprintf(line, sizeof line, "%-22s %s", "Status", ToString(status));
+  s << line << " (" << message << ")\n";
   std::snprintf(line, sizeof line, "%-22s %d\n", "Iterations", iterations);
   s << line;
   std::snprintf(line, sizeof line, "%-22s %.10e\n", "Objective", objective);

@@ -321,9 +321,54 @@ def design_table(db, study):
     return "\n".join(out) + "\n"
 
 
+def footprint_rows(db, study):
+    """{footprint: {(azimuth, side): footprint_boundary row}} of a study."""
+    if not db.execute("SELECT count(*) FROM sqlite_schema WHERE name = 'footprint_boundary'").fetchone()[0]:
+        return {}
+    out = {}
+    for r in db.execute("SELECT * FROM footprint_boundary WHERE study = ? ORDER BY footprint, polygon_order",
+                        (study,)):
+        out.setdefault(r["footprint"], {})[(r["azimuth_deg"], r["side"])] = r
+    return out
+
+
+def footprint_table(db, study):
+    """Each footprint of a study, one row per ray: the farthest and the
+    nearest reachable range, each with the range shown (or not shown) out
+    of reach beyond it, how that end was classified, and the reachable
+    case's e_pos."""
+    out = []
+    for name, rows in footprint_rows(db, study).items():
+        out.append(f"Footprint `{name}`:\n")
+        out.append("| ray [deg] | far: reached [km] | not reached [km] | far state | its e_pos [m]"
+                   " | near: reached [km] | not reached [km] | near state | its e_pos [m] | evaluations |")
+        out.append("|---:|---:|---:|---|---:|---:|---:|---|---:|---:|")
+        for az in sorted({a for a, _ in rows}):
+            cells = [f"{az:g}"]
+            solves = 0
+            for side in ("far", "near"):
+                r = rows.get((az, side))
+                if r is None:
+                    cells += ["—"] * 4
+                    continue
+                e = db.execute("SELECT e_pos_m FROM solution WHERE job_id = ?",
+                               (r["feasible_job_id"],)).fetchone() if r["feasible_job_id"] else None
+                state = r["state"].replace("_", " ")
+                if r["other_result"]:
+                    state += f" ({r['other_result']})"
+                cells += [fmt(r["reachable_range_km"], "{:.1f}"), fmt(r["unreachable_range_km"], "{:.1f}"),
+                          state, fmt(e[0], "{:.1f}") if e else "—"]
+                solves += r["evaluations"]
+            out.append("| " + " | ".join(cells + [str(solves)]) + " |")
+        out.append("")
+    return "\n".join(out)
+
+
 def table_of(db, study):
-    """The table(s) of a study: a design study's searches, a guidance
-    study's flights, else its cases."""
+    """The table(s) of a study: a footprint study's boundaries, a design
+    study's searches, a guidance study's flights, else its cases."""
+    if footprint_rows(db, study):
+        return footprint_table(db, study)
     if has_design_searches(db, study):
         return design_table(db, study)
     has_guidance = db.execute(

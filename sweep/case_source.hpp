@@ -68,6 +68,10 @@ class CaseSource {
   /// The round-1 starts an added case makes besides its study's
   /// (SearchPolicy::extra_starts), by start name.
   virtual std::vector<std::string> ExtraStarts(const CaseSpec&) const { return {}; }
+  /// Whether an added case is seeded only from the run's solved cases, not
+  /// from another case added with it (whose solve may fail, leaving this
+  /// one to start cold from the program's guess).
+  virtual bool SeedsFromSolvedOnly(const CaseSpec&) const { return false; }
   /// After each More: the source's own rows written (a design search's
   /// path), so that the store says where it stands.
   virtual void Record(ResultsWriter&, int64_t /*study_id*/) {}

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
+#include "core/case_solver.hpp"
 #include "results_schema/results_writer.hpp"
 
 namespace cavopt {
@@ -35,6 +37,13 @@ std::map<std::string, double> OutputsOf(const SolutionRecord& s) {
 bool EndedInfeasible(const AttemptRecord& a) {
   return a.outcome == AttemptOutcome::kNotConverged &&
          a.reason.rfind("not converged: infeasible", 0) == 0;
+}
+
+// Ended by the reach check's converged closest approach beyond its miss
+// (core/case_solver.hpp: CaseSolver::Options::ReachCheck): evidence that
+// the target is out of reach, whatever the case's other starts ended with.
+bool ShownUnreachable(const AttemptRecord& a) {
+  return EndedInfeasible(a) && ShowsTargetUnreachable(a.reason);
 }
 
 SearchStepRecord StepRecord(const design::SearchStep& p, std::optional<int> frontier_position) {
@@ -121,15 +130,16 @@ Evaluation StoredEvaluations::Read(int64_t id, const std::vector<std::string>& v
     if (g.size() == variables.size()) e.gradients["J"] = g;
     return e;
   }
-  int ended = 0, infeasible = 0;
+  int ended = 0, infeasible = 0, unreachable = 0;
   for (const AttemptRecord& a : reader_.Attempts(id)) {
     if (a.round && *a.round > 1) continue;  // the first solve's starts
     if (a.outcome == AttemptOutcome::kRunning || a.outcome == AttemptOutcome::kInterrupted) continue;
     ++ended;
     infeasible += EndedInfeasible(a);
+    unreachable += ShownUnreachable(a);
   }
-  e.result = ended > 0 && infeasible == ended ? Evaluation::Result::kInfeasible
-                                              : Evaluation::Result::kFailed;
+  e.result = (ended > 0 && infeasible == ended) || unreachable > 0 ? Evaluation::Result::kInfeasible
+                                                                   : Evaluation::Result::kFailed;
   e.reason = reader_.Job(id).failure_reason.value_or(s ? s->status : "no solution");
   return e;
 }
@@ -141,13 +151,33 @@ const Evaluation& StoredEvaluations::Of(int64_t id, const std::vector<std::strin
   return it->second;
 }
 
+design::Evaluation AsReached(design::Evaluation e, double max_miss_m) {
+  if (e.result != Evaluation::Result::kSolved) return e;
+  const auto it = e.outputs.find("e_pos_m");
+  if (it == e.outputs.end() || !(it->second > max_miss_m)) return e;  // NaN: not verified
+  char why[160];
+  std::snprintf(why, sizeof why, "converged, but RK4 missed the target by %.1f km (> %.1f km)",
+                it->second / 1000.0, max_miss_m / 1000.0);
+  e.result = Evaluation::Result::kFailed;
+  e.reason = why;
+  return e;
+}
+
+const Evaluation& StoredEvaluations::Reached(int64_t id, const std::vector<std::string>& variables) {
+  const auto key = std::make_pair(id, variables);
+  auto it = reached_.find(key);
+  if (it == reached_.end()) it = reached_.emplace(key, AsReached(Of(id, variables), kFootprintMaxMissM)).first;
+  return it->second;
+}
+
 SearchReplay ReplaySearch(const StudySearch& s, StoredEvaluations& stored,
                           const std::map<std::string, int64_t>& job_of) {
   SearchReplay r;
   const std::vector<std::string> variables = s.Variables();
   const design::EvaluationLookup lookup = [&](const design::Point& x) -> const Evaluation* {
     const auto it = job_of.find(s.CaseAt(x).Hash());
-    return it == job_of.end() ? nullptr : &stored.Of(it->second, variables);
+    if (it == job_of.end()) return nullptr;
+    return s.footprint.empty() ? &stored.Of(it->second, variables) : &stored.Reached(it->second, variables);
   };
   r.record.name = s.name;
   r.record.kind = ToString(s.kind);
@@ -199,6 +229,12 @@ std::vector<std::string> DesignCaseSource::ExtraStarts(const CaseSpec& spec) con
       if (std::find(starts.begin(), starts.end(), e) == starts.end()) starts.push_back(e);
   }
   return starts;
+}
+
+bool DesignCaseSource::SeedsFromSolvedOnly(const CaseSpec& spec) const {
+  for (const StudySearch& s : study_.searches)
+    if (!s.footprint.empty() && s.Owns(spec)) return true;
+  return false;
 }
 
 void DesignCaseSource::Record(ResultsWriter& writer, int64_t study_id) {

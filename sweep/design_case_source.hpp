@@ -46,6 +46,18 @@ struct SearchReplay {
   SearchRecord record;               // as the store holds it (study_id left 0)
 };
 
+/// A footprint's reachable target is one the vehicle flies to: a case that
+/// converged but whose RK4 check (verify = true) misses its target by more
+/// than this is not shown reachable. Why: on the adaptive mesh from 81
+/// nodes, targets 8900 km away converged while their refinement passes hit
+/// the iteration cap, and RK4 missed them by 85 and 167 km.
+inline constexpr double kFootprintMaxMissM = 1000.0;
+
+/// A footprint's view of an evaluation: solved, but missed by RK4 by more
+/// than `max_miss_m`, it is kFailed (not classified unreachable either),
+/// its reason the miss. An unverified case (no e_pos) stays solved.
+design::Evaluation AsReached(design::Evaluation e, double max_miss_m);
+
 /// Evaluations read from the store, each once (a case's first solve is
 /// final by the time a search reads it).
 class StoredEvaluations {
@@ -53,11 +65,13 @@ class StoredEvaluations {
   explicit StoredEvaluations(const ResultsReader& reader) : reader_(reader) {}
   /// The evaluation of job `id` for a search over `variables`.
   const design::Evaluation& Of(int64_t id, const std::vector<std::string>& variables);
+  /// Of, as a footprint sees it (AsReached with kFootprintMaxMissM).
+  const design::Evaluation& Reached(int64_t id, const std::vector<std::string>& variables);
 
  private:
   design::Evaluation Read(int64_t id, const std::vector<std::string>& variables) const;
   const ResultsReader& reader_;
-  std::map<std::pair<int64_t, std::vector<std::string>>, design::Evaluation> cache_;
+  std::map<std::pair<int64_t, std::vector<std::string>>, design::Evaluation> cache_, reached_;
 };
 
 /// `job_of` maps a case hash to the run's job of that case (cases the run
@@ -75,6 +89,12 @@ class DesignCaseSource : public CaseSource {
   bool Polishes(const CaseSpec& spec) const override;
   /// A search's case makes its search's extra starts (StudySearch::extra_starts).
   std::vector<std::string> ExtraStarts(const CaseSpec& spec) const override;
+  /// A footprint's probes: those of one wave lie on different rays, each
+  /// with its ray's solved end nearby. Planned together, the 15000 km probe
+  /// of one ray seeded the next ray's, and when it failed that one started
+  /// cold and failed too (the first wave of studies/footprint.toml: 30 of
+  /// its 32 far probes started cold, one was classified by the reach check).
+  bool SeedsFromSolvedOnly(const CaseSpec& spec) const override;
   /// Every search's rows as of the last More.
   void Record(ResultsWriter& writer, int64_t study_id) override;
 

@@ -209,7 +209,15 @@ bool Sweep::AddFromSource() {
   SeedPlanner::Options po;
   po.mode = SeedingMode::kNearest;  // cold cases are marked
   po.workers = study_.search.plan_width;
-  const std::vector<PlannedJob> plan = PlanSeeds(po, study_.base, todo, solved);
+  // Those the source wants seeded from solved cases alone are planned one
+  // by one after the others (CaseSource::SeedsFromSolvedOnly).
+  std::vector<PlanInput> chained, alone;
+  for (const PlanInput& in : todo) (source_.SeedsFromSolvedOnly(in.spec) ? alone : chained).push_back(in);
+  std::vector<PlannedJob> plan = PlanSeeds(po, study_.base, chained, solved);
+  for (const PlanInput& in : alone) {
+    const std::vector<PlannedJob> one = PlanSeeds(po, study_.base, {in}, solved);
+    plan.insert(plan.end(), one.begin(), one.end());
+  }
   std::map<int64_t, const PlanInput*> by_id;
   for (const PlanInput& in : todo) by_id[in.job_id] = &in;
   for (const PlannedJob& p : plan) {
@@ -262,7 +270,7 @@ void Sweep::QueueRoundOne(JobState& j, const std::vector<AttemptRecord>& attempt
   bool fallback = false;  // a warm planned start that failed before the kill: its cold one
   for (const Start& st : starts) {
     if (const AttemptRecord* a = made(st)) {
-      if (st == kPlanned) fallback = EndPlanned(j, a->seed_job_id, SolutionOf(a->converged, a->attempt));
+      if (st == kPlanned) fallback = EndPlanned(j, a->seed_job_id, SolutionOf(a->converged, a->attempt), a->reason);
       if (st == kGuess) j.first.GuessEnded(SolutionOf(a->converged, a->attempt));
       continue;
     }

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "core/case_solver.hpp"
 #include "results_schema/database_merge.hpp"
 #include "results_schema/results_reader.hpp"
 #include "results_schema/results_writer.hpp"
@@ -70,10 +71,16 @@ struct JobState {
 };
 
 // The planned start ended (the one place, live or read back on a resume):
-// its seed is tried. True when its cold fallback must follow.
-inline bool EndPlanned(JobState& j, std::optional<int64_t> seed, std::optional<int> solution) {
+// its seed is tried. True when its cold fallback must follow: not after a
+// warm start whose closest approach showed the target out of reach
+// (core/case_solver.hpp), since a cold guess at such a target is what that
+// check replaces (measured on one footprint ray: 13-21 s a case, and it
+// found no target its warm start had not).
+inline bool EndPlanned(JobState& j, std::optional<int64_t> seed, std::optional<int> solution,
+                       std::string_view reason) {
   j.history.tried.insert(seed.value_or(0));
-  return j.first.PlannedEnded(seed.has_value(), solution);
+  const bool settled = seed && !solution && ShowsTargetUnreachable(reason);
+  return j.first.PlannedEnded(seed.has_value() && !settled, solution);
 }
 
 inline std::optional<int> SolutionOf(bool converged, int attempt) {

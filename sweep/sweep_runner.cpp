@@ -190,7 +190,7 @@ void Sweep::Finish(Running& r) {
   --j.outstanding;
 
   if (t.round == 1 && t.start == kPlanned) {
-    if (EndPlanned(j, t.seed, SolutionOf(converged, r.attempt))) {  // the cold start after a failed warm one
+    if (EndPlanned(j, t.seed, SolutionOf(converged, r.attempt), reason)) {  // the cold start after a failed warm one
       ++j.outstanding;
       queue_.push_front({t.job_id, 1, kGuess, std::nullopt, std::nullopt, true});
     }

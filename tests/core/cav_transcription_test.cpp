@@ -53,14 +53,28 @@ Eigen::VectorXd FivePoint(const Eigen::VectorXd& z, int i, const F& f) {
 }
 
 // The thesis's single segment (N = 6), three uneven segments with the zero
-// mode, and two without it: every row and variable kind of the transcription.
-class TranscriptionDerivatives : public ::testing::TestWithParam<Mesh> {
+// mode, and two without it: every row and variable kind of the transcription;
+// and the closest-approach problem's miss term (CavParameters::
+// target_miss_weight) on one and on three segments.
+struct DerivativeCase {
+  Mesh mesh;
+  double miss_weight = 0.0;
+};
+
+std::string DerivativeCaseName(size_t index) {
+  const std::vector<std::string> names = {"Single", "ThreeSegmentsZeroMode", "TwoSegments",
+                                          "SingleClosestApproach", "ThreeSegmentsClosestApproach"};
+  return names.at(index);
+}
+
+class TranscriptionDerivatives : public ::testing::TestWithParam<DerivativeCase> {
  protected:
-  TranscriptionDerivatives() : params_(MakeParams()), t_(params_, GetParam()) {}
+  TranscriptionDerivatives() : params_(MakeParams()), t_(params_, GetParam().mesh) {}
   static CavParameters MakeParams() {
     CavParameters p;
     p.heat_load_max = 2.0e9;
     p.k3 = 0.7;
+    p.target_miss_weight = GetParam().miss_weight;
     return p;
   }
   CavParameters params_;
@@ -158,14 +172,14 @@ TEST_P(TranscriptionDerivatives, HessianOfLagrangianMatchesFiniteDifferences) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Meshes, TranscriptionDerivatives,
-                         ::testing::Values(Mesh::Single(6), Mesh({0.0, 0.3, 0.55, 1.0}, {2, 3, 2}, true),
-                                           Mesh({0.0, 0.4, 1.0}, {3, 2}, false)),
-                         [](const auto& info) {
-                           return info.index == 0 ? std::string("Single") :
-                                  info.index == 1 ? std::string("ThreeSegmentsZeroMode")
-                                                  : std::string("TwoSegments");
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Meshes, TranscriptionDerivatives,
+    ::testing::Values(DerivativeCase{Mesh::Single(6)},
+                      DerivativeCase{Mesh({0.0, 0.3, 0.55, 1.0}, {2, 3, 2}, true)},
+                      DerivativeCase{Mesh({0.0, 0.4, 1.0}, {3, 2}, false)},
+                      DerivativeCase{Mesh::Single(6), 3.0},
+                      DerivativeCase{Mesh({0.0, 0.3, 0.55, 1.0}, {2, 3, 2}, true), 3.0}),
+    [](const auto& info) { return DerivativeCaseName(info.index); });
 
 TEST(CavTranscription, SampleAndDecodeRoundTripInSi) {
   const CavParameters p;
@@ -196,6 +210,35 @@ TEST(CavTranscription, BoundsFixTheBoundaryConditions) {
   EXPECT_NEAR(gl(t.PathRow(3, kPathQ)) * 1e4, 11970.0, 1e-9);
   EXPECT_DOUBLE_EQ(gl(t.GammaRow()), std::sin(-89.9 * M_PI / 180));
   EXPECT_TRUE(std::isinf(gu(t.HeatRow())));
+}
+
+// The closest-approach problem (issue 37's reach check): r(tf) free within
+// the position bounds, |r(tf)| held at |rf| by the last node's radius row,
+// and w |r(tf) - rf|^2 added to the cost, zero at the target.
+TEST(CavTranscription, ClosestApproachFreesTheFinalPositionOnTheTargetSphere) {
+  CavParameters p;
+  p.target_miss_weight = 50.0;
+  const CavTranscription t(p, 9);
+  Eigen::VectorXd xl, xu, gl, gu;
+  t.Bounds(&xl, &xu, &gl, &gu);
+  const int last = t.NumNodes() - 1;
+  for (int j = 0; j < 3; ++j) EXPECT_LT(xl(t.Var(last, j)), xu(t.Var(last, j))) << j;
+  EXPECT_EQ(xl(t.Var(0, 0)), xu(t.Var(0, 0)));  // the entry stays fixed
+  const int radius = t.PathRow(last, kPathRadius);
+  EXPECT_EQ(gl(radius), gu(radius));
+  EXPECT_NEAR(gl(radius) * t.units().length, p.rf.norm(), 1e-6);
+  EXPECT_GT(gu(t.PathRow(last - 1, kPathRadius)), gl(t.PathRow(last - 1, kPathRadius)));
+  Eigen::VectorXd z = Eigen::VectorXd::Zero(t.NumVariables());
+  for (int j = 0; j < 3; ++j) z(t.Var(last, j)) = p.rf(j) / t.units().length;
+  EXPECT_EQ(t.MissCost(z), 0.0);
+  z(t.Var(last, 2)) += 0.01;  // 63.8 km off the target
+  EXPECT_NEAR(t.MissCost(z), 50.0 * 1e-4, 1e-15);
+  // Without the weight the target is a boundary condition and costs nothing.
+  EXPECT_EQ(CavTranscription(CavParameters(), 9).MissCost(z), 0.0);
+  p.target_miss_weight = -1.0;
+  std::string why;
+  EXPECT_FALSE(p.IsValid(&why));
+  EXPECT_EQ(why.rfind("target_miss_weight", 0), 0u) << why;
 }
 
 // The gamma_f window of the guidance's terminal phase: sin gamma(tf) between

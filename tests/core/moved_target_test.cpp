@@ -13,12 +13,6 @@
 namespace cavopt {
 namespace {
 
-CavParameters AtDownrange(double downrange_m) {
-  CavParameters p = CavParameters::Nominal();
-  SetEntryAndTarget(EntryOf(p), {downrange_m, 0.0}, &p);
-  return p;
-}
-
 CaseSolver::Options AdaptiveVerified() {
   CaseSolver::Options o;
   o.mesh.kind = MeshOptions::Kind::kAdaptive;

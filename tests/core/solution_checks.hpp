@@ -7,12 +7,21 @@
 
 #include <cmath>
 
+#include "core/boundary_geometry.hpp"
 #include "core/case_solver.hpp"
 #include "core/lgl.hpp"
 
 namespace cavopt {
 
 inline constexpr double kDeg = M_PI / 180;
+
+/// The nominal case with its target moved along the nominal ground track
+/// to `downrange_m` (issue 37).
+inline CavParameters AtDownrange(double downrange_m) {
+  CavParameters p = CavParameters::Nominal();
+  SetEntryAndTarget(EntryOf(p), {downrange_m, 0.0}, &p);
+  return p;
+}
 
 inline double Wrap180(double deg) { return deg - 360.0 * std::floor((deg + 180.0) / 360.0); }
 

@@ -150,3 +150,32 @@ TEST(DesignCaseSource, EverySearchOutputIsReadFromASolvedCase) {
 
 }  // namespace
 }  // namespace cavopt
+
+namespace cavopt {
+namespace {
+
+// A footprint counts a target reached only if RK4 flies there: a converged
+// case missed by more than the bound is failed (not infeasible), with the
+// miss as its reason; within it, unverified, or not solved, it is as stored.
+TEST(DesignCaseSource, AFootprintCountsATargetReachedOnlyIfRk4FliesThere) {
+  design::Evaluation e;
+  e.result = design::Evaluation::Result::kSolved;
+  e.outputs["e_pos_m"] = 84817.3;
+  const design::Evaluation missed = AsReached(e, kFootprintMaxMissM);
+  EXPECT_EQ(missed.result, design::Evaluation::Result::kFailed);
+  EXPECT_NE(missed.reason.find("RK4 missed the target by 84.8 km (> 1.0 km)"), std::string::npos)
+      << missed.reason;
+  e.outputs["e_pos_m"] = 0.3;
+  EXPECT_EQ(AsReached(e, kFootprintMaxMissM).result, design::Evaluation::Result::kSolved);
+  e.outputs["e_pos_m"] = NAN;  // not verified: the study did not ask
+  EXPECT_EQ(AsReached(e, kFootprintMaxMissM).result, design::Evaluation::Result::kSolved);
+  e.outputs.erase("e_pos_m");
+  EXPECT_EQ(AsReached(e, kFootprintMaxMissM).result, design::Evaluation::Result::kSolved);
+  design::Evaluation infeasible;
+  infeasible.result = design::Evaluation::Result::kInfeasible;
+  infeasible.outputs["e_pos_m"] = 5e5;
+  EXPECT_EQ(AsReached(infeasible, kFootprintMaxMissM).result, design::Evaluation::Result::kInfeasible);
+}
+
+}  // namespace
+}  // namespace cavopt
