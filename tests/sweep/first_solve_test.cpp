@@ -85,3 +85,45 @@ TEST(StartKind, EveryStartRoundTripsThroughItsStoredText) {
 
 }  // namespace
 }  // namespace cavopt
+
+#include "sweep/sweep_run.hpp"
+
+namespace cavopt {
+namespace {
+
+// The planned start's end as the run takes it (sweep/sweep_run.hpp): a
+// failed warm start is followed by the cold one from the guess, unless the
+// reach check's closest approach showed its target out of reach (the cold
+// guess at such a target is what that check replaces).
+TEST(FirstSolve, AWarmStartShownOutOfReachIsNotFollowedByTheGuess) {
+  using sweep_run::EndPlanned;
+  using sweep_run::JobState;
+  const std::string unreachable =
+      "not converged: infeasible (closest approach 22.443 km from the target (r(tf) free on |rf|:"
+      " converged; the solve at the target ended infeasible))";
+  JobState shown;
+  EXPECT_FALSE(EndPlanned(shown, int64_t{7}, std::nullopt, unreachable));
+  EXPECT_TRUE(shown.history.tried.count(7));
+  EXPECT_FALSE(shown.first.Settle());  // ended, without a solution
+  EXPECT_TRUE(shown.first.Ended());
+  EXPECT_FALSE(shown.first.Solved());
+  // Any other failure, and a closest approach that did not converge, are
+  // no such evidence: the guess follows.
+  for (const std::string& other :
+       {std::string("not converged: max_iterations (Maximum_Iterations_Exceeded)"),
+        std::string("not converged: infeasible (Infeasible_Problem_Detected (closest approach: max_iterations))")}) {
+    JobState failed;
+    EXPECT_TRUE(EndPlanned(failed, int64_t{7}, std::nullopt, other)) << other;
+    EXPECT_FALSE(failed.first.Ended());
+  }
+  // A cold planned start has no fallback either way; a converged one ends.
+  JobState cold;
+  EXPECT_FALSE(EndPlanned(cold, std::nullopt, std::nullopt, unreachable));
+  JobState solved;
+  EXPECT_FALSE(EndPlanned(solved, int64_t{7}, 1, ""));
+  EXPECT_TRUE(solved.first.Settle());
+  EXPECT_TRUE(solved.first.Solved());
+}
+
+}  // namespace
+}  // namespace cavopt

@@ -80,11 +80,6 @@ void ExpectEveryRayBracketedByCasesOnIt(const ResultsReader& r) {
   // base case starts cold.
   EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM attempt a JOIN job j USING (job_id) WHERE a.start = 'planned'"
                           " AND a.seed_job_id IS NULL AND j.target_downrange_km IS NOT NULL"), 0);
-  // A warm probe the reach check showed out of reach is final: no cold
-  // start from the guess follows it (sweep_run.hpp, EndPlanned).
-  EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM attempt a JOIN attempt g USING (job_id)"
-                          " WHERE a.start = 'planned' AND a.reason LIKE '%infeasible (closest approach %'"
-                          " AND g.start = 'guess'"), 0);
   // Straight ahead the vehicle reaches beyond the thesis's target (the
   // reference, solved first on every ray) and falls short of 300 km.
   EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM footprint_boundary WHERE azimuth_deg = 0 AND side = 'far'"
