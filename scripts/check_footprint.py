@@ -7,12 +7,16 @@
 * The thesis's target lies inside the outer footprint: inside the polygon
   of its reachable ends (downrange x crossrange, polygon order), and its
   own case (the study's base case, no target keys) converged.
-* The inner footprint lies inside the outer one, ray by ray, as far as the
-  brackets can tell: the inner's farthest reached range is not beyond a
-  range the outer was shown not to reach on that ray, and its nearest not
-  nearer than one the outer was shown not to reach. Where the outer never
-  failed on a side (every range to the end reached), that side cannot be
-  violated. The point estimates (reached against reached) are printed too.
+* The inner footprint's far boundary lies inside the outer one's, ray by
+  ray, as far as the brackets can tell: the inner's farthest reached range
+  is not beyond a range the outer was shown not to reach on that ray (its
+  bracket's end classified infeasible). The near side is not checked: a
+  slower entry has less energy to lose before a near target, so its near
+  boundary may lie nearer (those rays are listed). Where the
+  outer's end only failed (`unclassified`), nothing was shown: those rays
+  are listed, not failed (an inner case beyond such an end says the
+  outer's solver failed there). The point estimates (reached against
+  reached) are printed too.
 * Left against right: each pair of rays at -b and +b, the difference of
   their reached ranges (far and near), against the brackets' widths.
 
@@ -91,24 +95,34 @@ def main():
 
     if a.inner in fps:
         inner = fps[a.inner]
-        bad, point = [], []
+        bad, point, undecided, nearer = [], [], [], []
         for (az, side), r in sorted(inner.items()):
             o = outer.get((az, side))
             if o is None or r["reachable_range_km"] is None:
                 continue
-            reach, shown_out = r["reachable_range_km"], o["unreachable_range_km"]
-            beyond = side == "far" and shown_out is not None and reach > shown_out
-            nearer = side == "near" and shown_out is not None and reach < shown_out
-            if beyond or nearer:
-                bad.append(f"{side} {az:g} deg: {a.inner} reached {reach:.1f} km, {a.outer} not {shown_out:.1f}")
+            reach, out = r["reachable_range_km"], o["unreachable_range_km"]
+            past = out is not None and ((side == "far" and reach > out) or (side == "near" and reach < out))
+            if past and side == "near":  # expected: less energy to lose before the target
+                nearer.append(f"{az:g}: {a.inner} reached {reach:.1f}, {a.outer} "
+                              + ("shown not to " if o["other_result"] == "infeasible" else "failed at ")
+                              + f"{out:.1f}")
+            elif past and o["other_result"] == "infeasible":
+                bad.append(f"{side} {az:g} deg: {a.inner} reached {reach:.1f} km, {a.outer} shown not to {out:.1f}")
+            elif past:  # the outer's solver failed there: nothing shown either way
+                undecided.append(f"{side} {az:g}: {a.inner} reached {reach:.1f}, {a.outer} failed at {out:.1f}")
             if o["reachable_range_km"] is not None and (
                     (side == "far" and reach > o["reachable_range_km"]) or
                     (side == "near" and reach < o["reachable_range_km"])):
                 point.append(f"{side} {az:g}: {reach:.1f} vs {o['reachable_range_km']:.1f}")
         failed |= bool(bad)
-        print(f"{'PASS' if not bad else 'FAIL'} {a.inner!r} inside {a.outer!r} on {len(inner) // 2} rays"
-              f" (against the outer's unreachable ends){': ' + '; '.join(bad) if bad else ''}")
-        print(f"     reached beyond the outer's reached end (within its bracket): {len(point)}"
+        print(f"{'PASS' if not bad else 'FAIL'} {a.inner!r}'s far boundary inside {a.outer!r}'s on"
+              f" {len(inner) // 2} rays (against the outer's ends classified unreachable)"
+              f"{': ' + '; '.join(bad) if bad else ''}")
+        print(f"     beyond a range where the outer's solve failed (not shown unreachable): {len(undecided)}"
+              + (f" ({'; '.join(undecided)})" if undecided else ""))
+        print(f"     near side, reached nearer than the outer's unreachable end (a slower entry has less"
+              f" energy to lose): {len(nearer)}" + (f" ({'; '.join(nearer)})" if nearer else ""))
+        print(f"     reached beyond the outer's reached end: {len(point)}"
               + (f" ({'; '.join(point)})" if point else ""))
 
     for name, rows in fps.items():

@@ -23,7 +23,7 @@ COLUMNS = ("study, footprint, side, ray, azimuth_deg, state, reachable_range_km,
            " evaluations, polygon_order")
 
 
-def make_db(path, inner_far_at_0):
+def make_db(path, inner_far_at_0, outer_result="infeasible"):
     db = sqlite3.connect(path)
     db.executescript(f"""
         CREATE TABLE footprint_boundary ({COLUMNS});
@@ -46,8 +46,9 @@ def make_db(path, inner_far_at_0):
             f = inner_far_at_0 if (name == "slow" and az == 0.0) else far
             for side, reach, out in (("far", f, far_out), ("near", near, near_out)):
                 b = math.radians(az)
+                result = outer_result if name == "nominal" else "infeasible"
                 rows.append(("footprint", name, side, i, az, "bracketed", reach, out, abs(out - reach),
-                             reach * math.cos(b), -reach * math.sin(b), None, None, "infeasible", 8,
+                             reach * math.cos(b), -reach * math.sin(b), None, None, result, 8,
                              az if side == "far" else 1000 - az))
     db.executemany(f"INSERT INTO footprint_boundary ({COLUMNS}) VALUES ({','.join('?' * 16)})", rows)
     db.commit()
@@ -71,19 +72,25 @@ class CheckFootprint(unittest.TestCase):
         r = run(good)
         self.assertEqual(r.returncode, 0, r.stdout + r.stderr)
         self.assertIn("PASS thesis target", r.stdout)
-        self.assertIn("PASS 'slow' inside 'nominal'", r.stdout)
+        self.assertIn("PASS 'slow''s far boundary inside 'nominal''s", r.stdout)
         bad = os.path.join(self.tmp.name, "bad.db")
         make_db(bad, 8150)  # beyond the 8100 km the nominal was shown not to reach
         r = run(bad)
         self.assertEqual(r.returncode, 1, r.stdout)
-        self.assertIn("FAIL 'slow' inside 'nominal'", r.stdout)
-        self.assertIn("far 0 deg: slow reached 8150.0 km, nominal not 8100.0", r.stdout)
+        self.assertIn("FAIL 'slow''s far boundary inside 'nominal''s", r.stdout)
+        self.assertIn("far 0 deg: slow reached 8150.0 km, nominal shown not to 8100.0", r.stdout)
         # Within the nominal's bracket (8000, 8100]: no violation, but noted.
         edge = os.path.join(self.tmp.name, "edge.db")
         make_db(edge, 8050)
         r = run(edge)
         self.assertEqual(r.returncode, 0, r.stdout)
-        self.assertIn("within its bracket): 1", r.stdout)
+        self.assertIn("reached beyond the outer's reached end: 1", r.stdout)
+        # Beyond an end where the nominal's solve only failed: listed, not failed.
+        failed = os.path.join(self.tmp.name, "failed.db")
+        make_db(failed, 8150, outer_result="failed")
+        r = run(failed)
+        self.assertEqual(r.returncode, 0, r.stdout)
+        self.assertIn("not shown unreachable): 1 (far 0: slow reached 8150.0, nominal failed at 8100.0)", r.stdout)
 
     def test_a_target_outside_the_polygon_fails(self):
         good = os.path.join(self.tmp.name, "good.db")
