@@ -23,7 +23,6 @@
 Prints each check; exit status 1 if a check fails.
 """
 import argparse
-import math
 import sqlite3
 import sys
 import os
