@@ -194,12 +194,10 @@ CaseResult SolveStages(const CaseSolver::Options& options, const CavParameters& 
   return r;
 }
 
-// How far r(tf) of a solution of `params` on `mesh` lies from rf [m].
-double TargetMiss(const CavParameters& params, const Mesh& mesh, const Eigen::VectorXd& x) {
-  const CavTranscription t(params, mesh);
-  Eigen::Vector3d r;
-  for (int j = 0; j < 3; ++j) r(j) = x(t.Var(t.NumNodes() - 1, j)) * t.units().length;
-  return (r - params.rf).norm();
+// How far a converged result's r(tf) lies from rf [m] (its decoded
+// trajectory's last node).
+double TargetMiss(const CavParameters& params, const CaseResult& r) {
+  return (r.trajectory->Node(r.trajectory->NumNodes() - 1).head<3>() - params.rf).norm();
 }
 
 // The reach check (CaseSolver::Options::ReachCheck) after `direct` failed.
@@ -227,7 +225,7 @@ CaseResult ReachCheckStage(const CaseSolver::Options& options, const CavParamete
   }
   std::vector<StageRecord> stages = std::move(direct.stages);
   stages.insert(stages.end(), near.stages.begin(), near.stages.end());
-  const double miss = TargetMiss(relaxed, near.mesh, near.summary.x);
+  const double miss = TargetMiss(params, near);
   if (miss > options.reach.infeasible_miss_m) {
     std::snprintf(text, sizeof text,
                   "%s%.3f km from the target (r(tf) free on |rf|: converged; the solve at the"
