@@ -20,7 +20,7 @@ int Run(const ExportArgs& a) {
   ExportOptions o;
   if (!ParseExportWhat(a.what, &o.what)) {
     std::cerr << "cavopt export: --what must be nodes, summary, samples, propagated, guidance,"
-                 " cycles, flown, search or frontier\n";
+                 " cycles, flown, search, frontier, footprint or breakpoints\n";
     return 2;
   }
   o.selector.study = a.study;
@@ -60,7 +60,8 @@ void AddExportCommand(CLI::App& app, int* exit_code) {
                 " propagated (RK4 trajectory), guidance (one row per guided flight), cycles"
                 " (its re-solves), flown (its true trajectory), search (each design search's steps),"
                 " frontier (each feasibility frontier's brackets), footprint (each footprint's boundary, ray by"
-                " ray, in polygon order)")
+                " ray, in polygon order), breakpoints (each adaptive sweep's active-set changes and feasible"
+                " ends, bracketed)")
       ->capture_default_str();
   c->add_option("--study", a->study, "Only the jobs of this study (by name)");
   c->add_option("--job", a->jobs, "Only these job ids (repeatable)");

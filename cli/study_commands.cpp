@@ -44,8 +44,10 @@ int Validate(const std::string& path) {
   if (!Load(path, &s)) return 2;
   std::cout << path << ": study " << s.name << " is valid: " << s.entries.size()
             << " entries, " << s.DistinctCases().size() << " distinct cases";
-  // Searches add their cases as they run (a footprint is two frontiers).
-  if (!s.searches.empty()) std::cout << ", " << s.searches.size() << " searches (their cases come as they run)";
+  // Searches and adaptive sweeps add their cases as they run (a footprint
+  // is two frontiers).
+  if (!s.searches.empty())
+    std::cout << ", " << s.searches.size() << " searches or adaptive sweeps (their cases come as they run)";
   std::cout << "\n";
   return 0;
 }
@@ -261,6 +263,22 @@ std::string SearchProgress(Database& d) {
                     f.other_value ? Fmt6(*f.other_value).c_str() : "-",
                     f.other_result.empty() ? "-" : f.other_result.c_str(),
                     f.width ? Fmt6(*f.width).c_str() : "-");
+      out << b;
+    }
+    for (const BreakpointRecord& x : r.breakpoints) {
+      std::string what;
+      if (x.kind == "active_set") {
+        for (const std::string& a : x.bounds_added) what += (what.empty() ? "" : ", ") + a + " starts to hold";
+        for (const std::string& a : x.bounds_removed) what += (what.empty() ? "" : ", ") + a + " stops holding";
+      } else if (x.kind == "feasibility") {
+        what = "solved " + std::string(x.solved_end == "lo" ? "below" : "above") + ", " + x.other_result +
+               (x.solved_end == "lo" ? " above" : " below");
+      } else {
+        what = "J jumps (different optima, or a bound not watched)";
+      }
+      std::snprintf(b, sizeof b, "    breakpoint %s in (%s, %s], width %s%s: %s\n", x.parameter.c_str(),
+                    Fmt6(x.lo).c_str(), Fmt6(x.hi).c_str(), Fmt6(x.width).c_str(),
+                    x.resolved ? "" : " (not yet resolved)", what.c_str());
       out << b;
     }
   }

@@ -61,6 +61,9 @@ struct Evaluation {
   /// d(output)/d(variable) in the variables' order, where the solve gives
   /// it (dJ/dp from the certificate); others are taken by finite differences.
   std::map<std::string, std::vector<double>> gradients;
+  /// The bounds that hold at the solution (case parameters, sorted): the
+  /// active set an adaptive sweep compares between neighbours.
+  std::vector<std::string> active;
   std::string reason;  // of a failure, in words
   int64_t id = 0;      // the case that gave it (a job id)
 };

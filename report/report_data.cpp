@@ -39,8 +39,9 @@ std::string IdList(const std::vector<StudyRow>& studies) {
 
 namespace {
 
-// A study's design searches (schema v18, issue 36): each search, its steps
-// and a frontier's brackets; empty before v18.
+// A study's design searches (schema v18, issue 36): each search, its steps,
+// a frontier's brackets and an adaptive sweep's breakpoints (v20, issue
+// 38); empty before v18.
 nlohmann::json SearchTables(const Database& db, int64_t study_id) {
   nlohmann::json out = nlohmann::json::array();
   if (db.UserVersion() < 18) return out;
@@ -64,7 +65,12 @@ nlohmann::json SearchTables(const Database& db, int64_t study_id) {
                                      where + " ORDER BY step", {study_id}, 10)},
         {"frontier", QueryTable(db, "SELECT position, swept_parameter, swept_value, searched_parameter, state,"
                                     " feasible_value, other_value, other_result, width FROM design_frontier_point" +
-                                        where + " ORDER BY position", {study_id}, 10)}});
+                                        where + " ORDER BY position", {study_id}, 10)},
+        {"breakpoints", db.UserVersion() < 20
+                            ? nlohmann::json::object()
+                            : QueryTable(db, "SELECT position, parameter, kind, lo, hi, width, resolved, bounds_added,"
+                                             " bounds_removed, solved_end, other_result FROM design_breakpoint" +
+                                                 where + " ORDER BY position", {study_id}, 10)}});
   }
   return out;
 }

@@ -175,6 +175,14 @@ long WriteSearches(Database& db, const ExportOptions& o, const std::string& in, 
                           " ORDER BY b.study, b.footprint, b.polygon_order",
                       out);
   }
+  if (o.what == ExportWhat::kBreakpoints) {
+    if (db.UserVersion() < 20) return WriteQuery(db, "SELECT NULL AS no_adaptive_sweeps WHERE 0", out);
+    return WriteQuery(db,
+                      "SELECT b.* FROM adaptive_breakpoint b WHERE 1" +
+                          (o.selector.study.empty() ? "" : " AND b.study = " + SqlQuote(o.selector.study)) +
+                          " ORDER BY b.study, b.sweep, b.position",
+                      out);
+  }
   if (o.what == ExportWhat::kFrontier)
     return WriteQuery(db,
                       "SELECT st.name AS study, f.name AS search, f.position, f.swept_parameter, f.swept_value,"
@@ -206,6 +214,7 @@ bool ParseExportWhat(const std::string& text, ExportWhat* what) {
   else if (text == "search") *what = ExportWhat::kSearch;
   else if (text == "frontier") *what = ExportWhat::kFrontier;
   else if (text == "footprint") *what = ExportWhat::kFootprint;
+  else if (text == "breakpoints") *what = ExportWhat::kBreakpoints;
   else return false;
   return true;
 }
@@ -236,6 +245,7 @@ long ExportCsv(const ResultsReader& reader, const ExportOptions& o, std::ostream
     case ExportWhat::kSearch:
     case ExportWhat::kFrontier:
     case ExportWhat::kFootprint:
+    case ExportWhat::kBreakpoints:
       return WriteSearches(db, o, in, out);
   }
   return 0;

@@ -22,6 +22,7 @@ enum class ExportWhat {
   kSearch,      // one row per step of each design search (design_search_path)
   kFrontier,    // one row per feasibility frontier point (design_frontier_point)
   kFootprint,   // one row per footprint ray and side, in boundary order (footprint_boundary)
+  kBreakpoints, // one row per adaptive sweep's breakpoint, by value (adaptive_breakpoint)
 };
 
 /// The most rows `samples` writes in one export (a 1 ms step over a few

@@ -72,6 +72,50 @@ void WriteFrontier(Database& db, const SearchRecord& r) {
   }
 }
 
+void WriteBreakpoints(Database& db, const SearchRecord& r) {
+  Statement s = db.Prepare(
+      "INSERT INTO design_breakpoint (study_id, name, position, parameter, kind, lo, hi, lo_job_id,"
+      " hi_job_id, width, resolved, bounds_added, bounds_removed, solved_end, other_result)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
+  for (const BreakpointRecord& b : r.breakpoints) {
+    s.Reset();
+    s.Bind(1, r.study_id).Bind(2, r.name).Bind(3, b.position).Bind(4, b.parameter).Bind(5, b.kind);
+    s.Bind(6, b.lo).Bind(7, b.hi);
+    BindOptional(s, 8, b.lo_job_id);
+    BindOptional(s, 9, b.hi_job_id).Bind(10, b.width).Bind(11, b.resolved ? 1 : 0);
+    const bool active_set = b.kind == "active_set";
+    if (active_set) s.Bind(12, Json(b.bounds_added)).Bind(13, Json(b.bounds_removed));
+    else s.BindNull(12).BindNull(13);
+    BindText(s, 14, b.solved_end);
+    BindText(s, 15, b.other_result).Run();
+  }
+}
+
+void ReadBreakpoints(Database& db, SearchRecord* out) {
+  Statement b = db.Prepare(
+      "SELECT position, parameter, kind, lo, hi, lo_job_id, hi_job_id, width, resolved,"
+      " coalesce(bounds_added, ''), coalesce(bounds_removed, ''), coalesce(solved_end, ''),"
+      " coalesce(other_result, '') FROM design_breakpoint WHERE study_id = ? AND name = ? ORDER BY position");
+  b.Bind(1, out->study_id).Bind(2, out->name);
+  while (b.Step()) {
+    BreakpointRecord x;
+    x.position = static_cast<int>(b.Int(0));
+    x.parameter = b.Text(1);
+    x.kind = b.Text(2);
+    x.lo = b.Double(3);
+    x.hi = b.Double(4);
+    x.lo_job_id = OptionalInt(b, 5);
+    x.hi_job_id = OptionalInt(b, 6);
+    x.width = b.Double(7);
+    x.resolved = b.Int(8) != 0;
+    x.bounds_added = Texts(b.Text(9));
+    x.bounds_removed = Texts(b.Text(10));
+    x.solved_end = b.Text(11);
+    x.other_result = b.Text(12);
+    out->breakpoints.push_back(std::move(x));
+  }
+}
+
 // A search's steps, in order.
 void ReadSteps(Database& db, SearchRecord* out) {
   SearchRecord& r = *out;
@@ -126,7 +170,7 @@ void ReadFrontier(Database& db, SearchRecord* out) {
 
 void WriteSearchRecord(Database& db, const SearchRecord& r) {
   Transaction t(db);
-  for (const char* table : {"design_search_step", "design_frontier_point", "design_search"})
+  for (const char* table : {"design_search_step", "design_frontier_point", "design_breakpoint", "design_search"})
     db.Prepare(std::string("DELETE FROM ") + table + " WHERE study_id = ? AND name = ?")
         .Bind(1, r.study_id).Bind(2, r.name).Run();
   Statement s = db.Prepare(
@@ -144,6 +188,7 @@ void WriteSearchRecord(Database& db, const SearchRecord& r) {
   s.Bind(16, UtcNow()).Run();
   WriteSteps(db, r);
   WriteFrontier(db, r);
+  WriteBreakpoints(db, r);
   t.Commit();
 }
 
@@ -179,6 +224,7 @@ std::vector<SearchRecord> ReadSearchRecords(Database& db, std::optional<int64_t>
   for (SearchRecord& r : out) {
     ReadSteps(db, &r);
     ReadFrontier(db, &r);
+    if (db.UserVersion() >= 20) ReadBreakpoints(db, &r);
   }
   return out;
 }

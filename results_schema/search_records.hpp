@@ -1,5 +1,6 @@
-// A design search as the store holds it (schema v18, 018_design_search.sql):
-// the search, its steps and a frontier's brackets, as plain rows. The sweep
+// A design search as the store holds it (schema v18, 018_design_search.sql;
+// v20 adds adaptive sweeps): the search, its steps, a frontier's brackets
+// and an adaptive sweep's breakpoints, as plain rows. The sweep
 // writes a search's replay whole after each of its steps (ResultsWriter::
 // WriteSearch); `cavopt status`, the export and the report read it back.
 #pragma once
@@ -36,6 +37,17 @@ struct FrontierPointRecord {
   int evaluations = 0;
 };
 
+/// An adaptive sweep's breakpoint (schema v20, design_breakpoint).
+struct BreakpointRecord {
+  int position = 0;
+  std::string parameter, kind;  // kind: active_set or feasibility
+  double lo = 0, hi = 0, width = 0;
+  std::optional<int64_t> lo_job_id, hi_job_id;
+  bool resolved = false;
+  std::vector<std::string> bounds_added, bounds_removed;  // active_set
+  std::string solved_end, other_result;                   // feasibility: "lo" or "hi"
+};
+
 struct SearchRecord {
   int64_t study_id = 0;
   std::string name, kind, definition, algorithm;  // algorithm "" for a frontier
@@ -47,6 +59,7 @@ struct SearchRecord {
   std::vector<double> best_variables;
   std::vector<SearchStepRecord> steps;
   std::vector<FrontierPointRecord> frontier;
+  std::vector<BreakpointRecord> breakpoints;  // an adaptive sweep's
 };
 
 /// Replaces the stored rows of (record.study_id, record.name), in one transaction.

@@ -267,7 +267,9 @@ def design_table(db, study):
     and each frontier's brackets."""
     searches = db.execute(
         "SELECT d.* FROM design_search d JOIN study s USING (study_id) WHERE s.name = ?"
-        " ORDER BY d.name", (study,)).fetchall()
+        " AND d.kind != 'adaptive' ORDER BY d.name", (study,)).fetchall()
+    if not searches:
+        return ""
     col, points = design_reference(db, study)
     out = ["| search | kind | question | state | NLopt | evaluations | solves | answer | J there"
            " | e_pos [m] | certificate | reference grid bracket |",
@@ -364,13 +366,68 @@ def footprint_table(db, study):
     return "\n".join(out)
 
 
+def adaptive_sweeps(db, study):
+    """A study's adaptive sweeps (design_search rows of kind 'adaptive')."""
+    if not db.execute("SELECT count(*) FROM sqlite_schema WHERE name = 'design_breakpoint'").fetchone()[0]:
+        return []
+    return db.execute("SELECT d.* FROM design_search d JOIN study s USING (study_id) WHERE s.name = ?"
+                      " AND d.kind = 'adaptive' ORDER BY d.name", (study,)).fetchall()
+
+
+def adaptive_table(db, study):
+    """Each adaptive sweep of a study: its state, its points by value (J,
+    dJ/dp, alpha_max, e_pos) and its breakpoints with J at each end."""
+    out = []
+    for d in adaptive_sweeps(db, study):
+        col = json.loads(d["variables"])[0]
+        out.append(f"Adaptive sweep `{d['name']}`: {d['definition']}; {d['state']}"
+                   + (f", {d['result']}" if d["result"] else "") + f", {d['evaluations']} cases.\n")
+        out.append(f"| {col} | J | dJ/dp | alpha_max [deg] | e_pos [m] | inserted as |")
+        out.append("|---:|---:|---:|---:|---:|---:|")
+        for p in db.execute(
+                "SELECT p.*, s.alpha_max_deg, s.e_pos_m FROM design_search_step p"
+                " LEFT JOIN solution s ON s.job_id = p.job_id WHERE p.study_id = ? AND p.name = ? ORDER BY p.step",
+                (d["study_id"], d["name"])):
+            grad = json.loads(p["gradient"]) if p["gradient"] else []
+            solved = p["result"] == "solved"
+            out.append("| " + " | ".join([
+                f"{json.loads(p['variables'])[0]:.6g}",
+                fmt(p["objective"], "{:.6g}") if solved else p["result"],
+                fmt(grad[0], "{:.4g}") if grad and grad[0] is not None else "—",
+                fmt(p["alpha_max_deg"], "{:.2f}") if solved else "—",
+                fmt(p["e_pos_m"], "{:.1f}") if solved else "—",
+                str(p["evaluation"])]) + " |")
+        bps = db.execute(
+            "SELECT * FROM adaptive_breakpoint WHERE sweep = ? AND study = ? ORDER BY position",
+            (d["name"], study)).fetchall()
+        if bps:
+            out.append(f"\nBreakpoints of `{d['name']}`:\n")
+            out.append(f"| kind | {col} from | to | width | resolved | what changes | J from | J to |")
+            out.append("|---|---:|---:|---:|---|---|---:|---:|")
+            for b in bps:
+                if b["kind"] == "active_set":
+                    what = ", ".join([f"{x} starts to hold" for x in json.loads(b["bounds_added"])]
+                                     + [f"{x} stops holding" for x in json.loads(b["bounds_removed"])])
+                elif b["kind"] == "feasibility":
+                    what = f"solved {'below' if b['solved_end'] == 'lo' else 'above'}, {b['other_result']} beyond"
+                else:
+                    what = "J jumps between optima"
+                out.append("| " + " | ".join([
+                    b["kind"].replace("_", " "), f"{b['lo']:.6g}", f"{b['hi']:.6g}", f"{b['width']:.3g}",
+                    "yes" if b["resolved"] else "no", what, fmt(b["lo_cost_J"], "{:.6g}"),
+                    fmt(b["hi_cost_J"], "{:.6g}")]) + " |")
+        out.append("")
+    return "\n".join(out)
+
+
 def table_of(db, study):
     """The table(s) of a study: a footprint study's boundaries, a design
-    study's searches, a guidance study's flights, else its cases."""
+    study's searches and adaptive sweeps, a guidance study's flights, else
+    its cases."""
     if footprint_rows(db, study):
         return footprint_table(db, study)
     if has_design_searches(db, study):
-        return design_table(db, study)
+        return "\n".join(t for t in (design_table(db, study), adaptive_table(db, study)) if t)
     has_guidance = db.execute(
         "SELECT count(*) FROM sqlite_schema WHERE name = 'study_guidance'").fetchone()[0]
     return (guidance_table(db, study) if has_guidance else "") or study_table(db, study)

@@ -111,6 +111,42 @@ void RecordFrontier(const StudySearch& s, const design::FrontierOutcome& f, Sear
   }
 }
 
+void RecordAdaptive(const StudySearch& s, const design::AdaptiveOutcome& a, SearchRecord* r) {
+  const bool running = a.state == design::AdaptiveOutcome::State::kRunning;
+  r->state = running ? "running" : "finished";
+  if (!running) r->result = ToString(a.state);
+  if (a.state == design::AdaptiveOutcome::State::kBudget) {
+    char why[200];
+    std::snprintf(why, sizeof why,
+                  "max_evaluations (%d) reached; the worst interval's error estimate is %.3g times its bound",
+                  s.adaptive.max_evaluations, a.worst_ratio);
+    r->reason = why;
+  }
+  r->evaluations = static_cast<int>(a.path.size());
+  r->solves = DistinctJobs(a.path);
+  for (const design::SearchStep& p : a.path) r->steps.push_back(StepRecord(p, std::nullopt));
+  for (size_t i = 0; i < a.breakpoints.size(); ++i) {
+    const design::Breakpoint& b = a.breakpoints[i];
+    BreakpointRecord x;
+    x.position = static_cast<int>(i);
+    x.parameter = s.adaptive.parameter.name;
+    x.kind = ToString(b.kind);
+    x.lo = b.lo;
+    x.hi = b.hi;
+    x.width = b.Width();
+    if (b.lo_id) x.lo_job_id = b.lo_id;
+    if (b.hi_id) x.hi_job_id = b.hi_id;
+    x.resolved = b.resolved;
+    x.bounds_added = b.added;
+    x.bounds_removed = b.removed;
+    if (b.kind == design::Breakpoint::Kind::kFeasibility) {
+      x.solved_end = b.solved_below ? "lo" : "hi";
+      x.other_result = ToString(b.other);
+    }
+    r->breakpoints.push_back(std::move(x));
+  }
+}
+
 }  // namespace
 
 Evaluation StoredEvaluations::Read(int64_t id, const std::vector<std::string>& variables) const {
@@ -122,8 +158,11 @@ Evaluation StoredEvaluations::Read(int64_t id, const std::vector<std::string>& v
     e.outputs = OutputsOf(*s);
     // dJ/dp from the certificate, per unit of each key (solution_sensitivity).
     std::map<std::string, double> dj;
-    for (const SensitivityRecord& r : reader_.Sensitivities(id))
+    for (const SensitivityRecord& r : reader_.Sensitivities(id)) {
       if (std::isfinite(r.dj_dp)) dj[r.parameter] = r.dj_dp;
+      if (r.active > 0) e.active.push_back(r.parameter);  // a bound that holds
+    }
+    std::sort(e.active.begin(), e.active.end());
     std::vector<double> g;
     for (const std::string& v : variables)
       if (dj.count(v)) g.push_back(dj.at(v));
@@ -188,6 +227,10 @@ SearchReplay ReplaySearch(const StudySearch& s, StoredEvaluations& stored,
     r.optimize = design::ReplayOptimize(s.optimize, lookup);
     RecordOptimize(s, r.optimize, &r.record);
     missing = r.optimize.missing;
+  } else if (s.kind == StudySearch::Kind::kAdaptive) {
+    r.adaptive = design::ReplayAdaptive(s.adaptive, lookup);
+    RecordAdaptive(s, r.adaptive, &r.record);
+    missing = r.adaptive.missing;
   } else {
     r.frontier = design::ReplayFrontier(s.frontier, lookup);
     RecordFrontier(s, r.frontier, &r.record);
@@ -233,7 +276,7 @@ std::vector<std::string> DesignCaseSource::ExtraStarts(const CaseSpec& spec) con
 
 bool DesignCaseSource::SeedsFromSolvedOnly(const CaseSpec& spec) const {
   for (const StudySearch& s : study_.searches)
-    if (!s.footprint.empty() && s.Owns(spec)) return true;
+    if ((!s.footprint.empty() || s.kind == StudySearch::Kind::kAdaptive) && s.Owns(spec)) return true;
   return false;
 }
 

@@ -1,4 +1,5 @@
-// The cases of a study with [[search]] blocks (issue 36): the study's own
+// The cases of a study with [[search]] blocks (issue 36) or adaptive
+// [[sweep]]s (issue 38, design/adaptive_sampler.hpp): the study's own
 // list, then, each time the run's first solves drain, the points its
 // searches ask for next. Each search is replayed against the store
 // (design/optimize_search.hpp, design/frontier_search.hpp), so it is a
@@ -41,6 +42,7 @@ namespace cavopt {
 struct SearchReplay {
   design::OptimizeOutcome optimize;  // kind optimize
   design::FrontierOutcome frontier;  // kind frontier
+  design::AdaptiveOutcome adaptive;  // kind adaptive
   std::vector<CaseSpec> missing;     // the cases to solve next
   bool Finished() const { return missing.empty(); }
   SearchRecord record;               // as the store holds it (study_id left 0)
@@ -89,7 +91,9 @@ class DesignCaseSource : public CaseSource {
   bool Polishes(const CaseSpec& spec) const override;
   /// A search's case makes its search's extra starts (StudySearch::extra_starts).
   std::vector<std::string> ExtraStarts(const CaseSpec& spec) const override;
-  /// A footprint's probes: those of one wave lie on different rays, each
+  /// A footprint's probes and an adaptive sweep's points (each round's lie
+  /// in different intervals, each with its two solved ends nearby). A
+  /// footprint's probes: those of one wave lie on different rays, each
   /// with its ray's solved end nearby. Planned together, the 15000 km probe
   /// of one ray seeded the next ray's, and when it failed that one started
   /// cold and failed too (the first wave of studies/footprint.toml: 30 of

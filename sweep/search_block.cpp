@@ -26,9 +26,10 @@ bool AsNumber(const toml::value& v, double* out) {
 struct BlockParse {
   const Context& cx;
   const toml::value& block;
+  std::string table = "search";  // the block's table, as keys are named
   bool ok = true;
   void Error(const toml::value& at, const std::string& key, const std::string& m) {
-    cx.Error(at, "search." + key, m);
+    cx.Error(at, table + "." + key, m);
     ok = false;
   }
   bool Number(const toml::value& v, const std::string& key, double* out) {
@@ -249,6 +250,53 @@ void ParseFrontierKey(BlockParse& p, const std::string& k, const toml::value& x,
   }
 }
 
+void ParseAdaptiveKey(BlockParse& p, const std::string& k, const toml::value& x, design::AdaptiveSweep* a) {
+  std::vector<std::pair<std::string, const toml::value*>> entries;
+  if (k == "parameter") {
+    const auto* e = OneEntry(p, k, x, &entries);
+    if (!e || !ParseVariable(p, k, e->first, *e->second, &a->parameter)) return;
+    if (a->parameter.start || a->parameter.tolerance)
+      p.Error(*e->second, k + "." + e->first, "takes min and max only (the sweep's tolerance and resolution"
+                                              " are keys of the block)");
+  } else if (k == "scale") {
+    std::string scale;
+    if (p.Text(x, k, &scale)) {
+      if (scale != "linear" && scale != "log") p.Error(x, k, "must be \"linear\" or \"log\"");
+      a->log_scale = scale == "log";
+    }
+  } else if (k == "start_points") {
+    p.Integer(x, k, &a->start_points);
+  } else if (k == "max_evaluations") {
+    p.Integer(x, k, &a->max_evaluations);
+  } else if (k == "tolerance") {
+    p.Number(x, k, &a->tolerance);
+  } else if (k == "absolute_tolerance") {
+    p.Number(x, k, &a->absolute_tolerance);
+  } else if (k == "resolution") {
+    double d = 0;
+    if (p.Number(x, k, &d)) a->resolution = d;
+  } else if (k == "bounds") {
+    const std::vector<std::string>& known = InequalityBounds();
+    std::string names;
+    for (const std::string& b : known) names += (names.empty() ? "" : ", ") + b;
+    if (!x.is_array() || x.as_array().empty()) {
+      p.Error(x, k, "must be a list of bounds (" + names + ")");
+      return;
+    }
+    a->bounds.clear();
+    for (const toml::value& e : x.as_array()) {
+      std::string name;
+      if (!p.Text(e, k, &name)) continue;
+      if (std::find(known.begin(), known.end(), name) == known.end())
+        p.Error(e, k, "\"" + name + "\" is no bound of the case (" + names + ")");
+      else if (std::find(a->bounds.begin(), a->bounds.end(), name) == a->bounds.end()) a->bounds.push_back(name);
+    }
+  } else {
+    p.Error(x, k, "unknown key of an adaptive sweep (name, kind, parameter, scale, start_points, tolerance,"
+                  " absolute_tolerance, resolution, bounds, max_evaluations, extra_starts, fixed)");
+  }
+}
+
 // A footprint block's own keys (study_search.hpp): its rays and ranges.
 struct FootprintKeys {
   std::vector<double> azimuths;
@@ -351,6 +399,10 @@ void CheckNames(BlockParse& p, const StudySearch& s) {
   if (!p.ok || vars.empty()) return;  // the corners of a box that parsed
   std::vector<design::Point> corners;
   for (bool upper : {false, true}) {
+    if (s.kind == StudySearch::Kind::kAdaptive) {
+      corners.push_back({upper ? s.adaptive.parameter.max : s.adaptive.parameter.min});
+      continue;
+    }
     if (s.kind == StudySearch::Kind::kOptimize) {
       design::Point x;
       for (const design::SearchVariable& v : s.optimize.variables) x.push_back(upper ? v.max : v.min);
@@ -379,8 +431,9 @@ void AddSearch(BlockParse& p, StudySearch s, std::vector<StudySearch>* out) {
   if (p.ok) out->push_back(std::move(s));
 }
 
+// A [[search]] block, or (adaptive_sweep) a [[sweep]] kind = "adaptive".
 void ParseBlock(const Context& cx, const toml::value& block, const CaseSpec& base,
-                const KeysGiven& base_given, std::vector<StudySearch>* out) {
+                const KeysGiven& base_given, bool adaptive_sweep, std::vector<StudySearch>* out) {
   BlockParse p{cx, block};
   if (!block.is_table()) {
     cx.Error(block, "search", "each [[search]] must be a table");
@@ -391,7 +444,11 @@ void ParseBlock(const Context& cx, const toml::value& block, const CaseSpec& bas
   bool footprint = false;
   FootprintKeys keys;
   const auto& t = block.as_table();
-  if (const auto it = t.find("kind"); it != t.end()) {
+  if (adaptive_sweep) {
+    p.table = "sweep";
+    s.kind = StudySearch::Kind::kAdaptive;
+    s.adaptive.bounds = InequalityBounds();
+  } else if (const auto it = t.find("kind"); it != t.end()) {
     std::string kind;
     if (p.Text(it->second, "kind", &kind)) {
       if (kind == "frontier") s.kind = StudySearch::Kind::kFrontier;
@@ -404,11 +461,14 @@ void ParseBlock(const Context& cx, const toml::value& block, const CaseSpec& bas
   bool have_objective = false;
   for (const auto& [k, x] : Ordered(block)) {
     if (CommonKey(p, k, *x, &s, &fixed)) continue;
-    if (footprint) ParseFootprintKey(p, k, *x, &keys);
+    if (adaptive_sweep) ParseAdaptiveKey(p, k, *x, &s.adaptive);
+    else if (footprint) ParseFootprintKey(p, k, *x, &keys);
     else if (s.kind == StudySearch::Kind::kOptimize) ParseOptimizeKey(p, k, *x, &s.optimize, &have_objective);
     else ParseFrontierKey(p, k, *x, &s.frontier);
   }
-  if (s.name.empty()) p.Error(block, "name", "each search needs a name");
+  if (s.name.empty()) p.Error(block, "name", adaptive_sweep ? "each adaptive sweep needs a name" : "each search needs a name");
+  if (adaptive_sweep && s.adaptive.parameter.name.empty())
+    p.Error(block, "parameter", "an adaptive sweep needs parameter = { <case parameter> = { min = ..., max = ... } }");
   s.base = base;
   KeysGiven given = base_given;
   for (const auto& [k, x] : fixed) {
@@ -426,8 +486,10 @@ void ParseBlock(const Context& cx, const toml::value& block, const CaseSpec& bas
     return;
   }
   std::string why;
-  const bool valid = s.kind == StudySearch::Kind::kOptimize ? s.optimize.IsValid(&why)
-                                                            : s.frontier.IsValid(&why);
+  const bool valid = s.kind == StudySearch::Kind::kOptimize   ? s.optimize.IsValid(&why)
+                     : s.kind == StudySearch::Kind::kAdaptive ? s.adaptive.parameter.name.empty() ||
+                                                                    s.adaptive.IsValid(&why)
+                                                              : s.frontier.IsValid(&why);
   if (!valid && p.ok) p.Error(block, SplitWhy(why).first, SplitWhy(why).second);
   AddSearch(p, std::move(s), out);
 }
@@ -440,7 +502,20 @@ void ParseSearchBlocks(const Context& cx, const toml::value& v, const CaseSpec& 
     cx.Error(v, "search", "write search blocks as [[search]]");
     return;
   }
-  for (const toml::value& b : v.as_array()) ParseBlock(cx, b, base, given, out);
+  for (const toml::value& b : v.as_array()) ParseBlock(cx, b, base, given, false, out);
+}
+
+bool IsAdaptiveSweep(const toml::value& block) {
+  if (!block.is_table()) return false;
+  const auto it = block.as_table().find("kind");
+  return it != block.as_table().end() && it->second.is_string() && it->second.as_string() == "adaptive";
+}
+
+void ParseAdaptiveSweeps(const Context& cx, const toml::value& v, const CaseSpec& base, const KeysGiven& given,
+                         std::vector<StudySearch>* out) {
+  if (!v.is_array()) return;  // reported by the sweep parser
+  for (const toml::value& b : v.as_array())
+    if (IsAdaptiveSweep(b)) ParseBlock(cx, b, base, given, true, out);
 }
 
 }  // namespace cavopt

@@ -17,4 +17,11 @@ namespace cavopt {
 void ParseSearchBlocks(const study_toml::Context& cx, const toml::value& v, const CaseSpec& base,
                        const KeysGiven& given, std::vector<StudySearch>* out);
 
+/// Whether a [[sweep]] block is kind = "adaptive" (issue 38): parsed as a
+/// search of kind kAdaptive (its keys reported as sweep.<key>), not expanded.
+bool IsAdaptiveSweep(const toml::value& block);
+/// The adaptive blocks of `v` (the root's "sweep" value) appended to *out.
+void ParseAdaptiveSweeps(const study_toml::Context& cx, const toml::value& v, const CaseSpec& base,
+                         const KeysGiven& given, std::vector<StudySearch>* out);
+
 }  // namespace cavopt

@@ -279,7 +279,7 @@ bool ParseSweep(const Context& cx, const toml::value& block, Block* out) {
   if (kind == "monte_carlo") return ParseMonteCarlo(cx, block, out);
   if (kind != "grid" && kind != "list" && kind != "one_at_a_time") {
     cx.Error(kind_it->second, "kind",
-             "must be \"grid\", \"list\", \"one_at_a_time\" or \"monte_carlo\" (is \"" +
+             "must be \"grid\", \"list\", \"one_at_a_time\", \"monte_carlo\" or \"adaptive\" (is \"" +
                  kind + "\")");
     return false;
   }
@@ -576,6 +576,7 @@ void ParseSweeps(const Context& cx, const toml::value& v, std::vector<Block>* bl
     return;
   }
   for (const toml::value& b : v.as_array()) {
+    if (IsAdaptiveSweep(b)) continue;  // a search's (ParseAdaptiveSweeps)
     Block block;
     if (ParseSweep(cx, b, &block)) blocks->push_back(std::move(block));
   }
@@ -689,6 +690,7 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
   int base_line = 0;
   KeysGiven base_given;
   const toml::value* searches = nullptr;  // parsed on the base, once it is read
+  const toml::value* sweeps = nullptr;    // their adaptive blocks too
   for (const auto& [key, v] : Ordered(root)) {
     if (key == "study") {
       have_study = true;
@@ -697,6 +699,7 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
       ParseBase(cx, *v, &s.base, &base_line, &base_given);
     } else if (key == "sweep") {
       ParseSweeps(cx, *v, &blocks);
+      sweeps = v;
     } else if (key == "search") {
       searches = v;
     } else {
@@ -717,6 +720,7 @@ bool ParseStudy(const std::string& text, const std::string& path, std::vector<st
   }
   if (blocks.empty() && includes.empty())
     s.entries.push_back({base_case, base_line, s.seeding == SeedingMode::kCold, s.search.extra_starts});
+  if (sweeps) ParseAdaptiveSweeps(cx, *sweeps, base_case, base_given, &s.searches);
   if (searches) ParseSearchBlocks(cx, *searches, base_case, base_given, &s.searches);
   if (!ExpandBlocks(path, blocks, base_why, base_given, &s, errors)) return false;
   IncludeStudies(path, includes, chain, &s, errors);

@@ -6,6 +6,7 @@ namespace cavopt {
 
 std::vector<std::string> StudySearch::Variables() const {
   if (kind == Kind::kFrontier) return frontier.Names();
+  if (kind == Kind::kAdaptive) return {adaptive.parameter.name};
   std::vector<std::string> names;
   for (const design::SearchVariable& v : optimize.variables) names.push_back(v.name);
   return names;
@@ -57,6 +58,16 @@ std::string StudySearch::Describe() const {
     if (!f.swept.empty()) s << ", for " << f.values.size() << " value(s) of " << f.swept;
     return s.str();
   }
+  if (kind == Kind::kAdaptive) {
+    const design::AdaptiveSweep& a = adaptive;
+    s << "adaptive sweep of J over " << a.parameter.name << " in [" << a.parameter.min << ", " << a.parameter.max
+      << "]" << (a.log_scale ? " (log)" : "") << " from " << a.start_points << " points to " << a.tolerance
+      << " of J";
+    if (a.absolute_tolerance > 0) s << " + " << a.absolute_tolerance;
+    s << ", breakpoints to " << a.Resolution() << (a.log_scale ? " decades" : "") << ", at most "
+      << a.max_evaluations << " cases";
+    return s.str();
+  }
   const design::OptimizeSearch& o = optimize;
   s << (o.maximize ? "maximize " : "minimize ") << o.objective << " over";
   for (size_t i = 0; i < o.variables.size(); ++i)
@@ -69,7 +80,19 @@ std::string StudySearch::Describe() const {
 }
 
 const char* ToString(StudySearch::Kind k) {
-  return k == StudySearch::Kind::kFrontier ? "frontier" : "optimize";
+  switch (k) {
+    case StudySearch::Kind::kOptimize: return "optimize";
+    case StudySearch::Kind::kFrontier: return "frontier";
+    case StudySearch::Kind::kAdaptive: return "adaptive";
+  }
+  return "unknown";
+}
+
+const std::vector<std::string>& InequalityBounds() {
+  static const std::vector<std::string> names = {"q_min_kpa",         "heat_load_max_mj_m2", "accel_max_g",
+                                                 "alpha_max_deg",     "u_alpha_max_deg_s",   "u_sigma_max_deg_s",
+                                                 "tf_max_s"};
+  return names;
 }
 
 const std::vector<std::string>& SearchOutputs() {

@@ -29,6 +29,18 @@
 //   reference_km = 2800                     # expected reachable on every ray (default the spec target's)
 //   max_evaluations = 20                    # per ray and side
 //
+//   [[sweep]]                               # issue 38: a trade curve sampled where it bends
+//   kind = "adaptive"
+//   name = "qmax_curve"
+//   parameter = { heat_load_max_mj_m2 = { min = 1000, max = 2400 } }
+//   scale = "linear"                        # or "log" (midpoints geometric)
+//   start_points = 5                        # evenly spaced, ends included
+//   tolerance = 0.01                        # on J, relative (also absolute_tolerance)
+//   resolution = 5                          # breakpoints bracketed to this (log: decades)
+//   max_evaluations = 40                    # cases in all
+//   bounds = ["heat_load_max_mj_m2", "alpha_max_deg"]  # whose activity marks breakpoints (default: all)
+//   extra_starts = ["guess"]                # and fixed = { ... }, as a search's
+//
 // A footprint is two frontiers over the rays (kFrontier, named
 // "<name>-far" and "<name>-near"): the farthest reachable range, feasible
 // below, from the reference up; the nearest, feasible above, from it down.
@@ -40,17 +52,19 @@
 #include <vector>
 
 #include "case/case_spec.hpp"
+#include "design/adaptive_sampler.hpp"
 #include "design/frontier_search.hpp"
 #include "design/optimize_search.hpp"
 
 namespace cavopt {
 
 struct StudySearch {
-  enum class Kind { kOptimize, kFrontier };
+  enum class Kind { kOptimize, kFrontier, kAdaptive };
   std::string name;
   Kind kind = Kind::kOptimize;
   design::OptimizeSearch optimize;  // kind kOptimize
   design::FrontierSearch frontier;  // kind kFrontier
+  design::AdaptiveSweep adaptive;   // kind kAdaptive (a [[sweep]] kind = "adaptive")
   CaseSpec base;                    // [base] with the block's `fixed` keys
   /// Round-1 starts each of its cases makes besides the planned one and
   /// the study's (guess variants, core/initial_guess.hpp): the CAV's
@@ -76,6 +90,11 @@ const char* ToString(StudySearch::Kind k);
 /// A footprint's frontier variables: the ray's bearing and the range on it.
 inline constexpr const char* kRayAzimuthKey = "ray_azimuth_deg";
 inline constexpr const char* kRayRangeKey = "ray_range_km";
+
+/// The case's inequality bounds, by their sensitivities' names
+/// (solution_sensitivity.parameter): those whose activity an adaptive sweep
+/// watches by default (the others are equalities, always holding).
+const std::vector<std::string>& InequalityBounds();
 
 /// The stored outputs a search may optimize or constrain (the `solution`
 /// table's columns of the same names; J is cost_J), besides its variables.

@@ -33,7 +33,8 @@ cavopt_test(core_unit_tests
   core/segmented_mesh_test.cpp
   core/costate_estimate_test.cpp
 )
-cavopt_test(design_tests design/optimize_search_test.cpp design/frontier_search_test.cpp)
+cavopt_test(design_tests design/optimize_search_test.cpp design/frontier_search_test.cpp
+            design/adaptive_sampler_test.cpp)
 target_link_libraries(design_tests PRIVATE cavopt_design)
 cavopt_test(kkt_tests kkt/ldlt_factorization_test.cpp kkt/hsl_ma57_interface_test.cpp)
 # Our factorization as Ipopt's linear solver, beside MUMPS (issue 32).
@@ -68,6 +69,7 @@ cavopt_test(sweep_tests
   sweep/study_file_test.cpp
   sweep/study_search_test.cpp
   sweep/design_case_source_test.cpp
+  sweep/adaptive_sweep_test.cpp
   sweep/footprint_test.cpp
   sweep/seed_planner_test.cpp
   sweep/sweep_runner_test.cpp

@@ -208,7 +208,7 @@
     }
     if ((study.searches || []).length) {
       body.appendChild(el('h3', { text: 'Design searches' }));
-      body.appendChild(el('p', { className: 'note', text: 'Each search\'s path (the objective and the first constraint\'s output at each evaluation, feasible ones filled) and each frontier\'s brackets (the feasible end, with a bar to the other end).' }));
+      body.appendChild(el('p', { className: 'note', text: 'Each search\'s path (the objective and the first constraint\'s output at each evaluation, feasible ones filled), each frontier\'s brackets (the feasible end, with a bar to the other end), and each adaptive sweep\'s trade curve with its breakpoints shaded (orange: a watched bound starts or stops holding; blue: J jumps between optima; grey: the curve ends).' }));
       const s = searchPlots(study.searches);
       body.appendChild(s.table);
       body.appendChild(el('div', { className: 'plots' }, s.plots.map(p => p.div)));
@@ -436,7 +436,27 @@
     searches.forEach((x, i) => {
       const r = rows[i];
       const steps = rowsOf(x.steps).filter(p => p.evaluation > 0);
-      if (r.kind === 'optimize') {
+      if (r.kind === 'adaptive') {
+        // The trade curve, its breakpoints marked: each bracket a shaded band.
+        const pts = steps.filter(p => p.objective !== null);
+        const bps = x.breakpoints && x.breakpoints.rows ? rowsOf(x.breakpoints) : [];
+        const div = plotBox(`${r.name}: trade curve`);
+        const name = JSON.parse(r.variables || '[""]')[0];
+        const shapes = bps.map(b => ({ type: 'rect', xref: 'x', yref: 'paper', x0: b.lo, x1: b.hi, y0: 0, y1: 1,
+          fillcolor: b.kind === 'active_set' ? '#f4a582' : b.kind === 'jump' ? '#92c5de' : '#bababa',
+          opacity: 0.5, line: { width: 0 } }));
+        const marks = bps.map(b => 0.5 * (b.lo + b.hi));
+        const why = bps.map(b => b.kind === 'active_set'
+          ? `${JSON.parse(b.bounds_added || '[]').map(a => a + ' starts to hold').concat(
+              JSON.parse(b.bounds_removed || '[]').map(a => a + ' stops holding')).join(', ')}`
+          : b.kind === 'jump' ? 'J jumps between optima' : `the curve ends (${b.other_result} on the ${b.solved_end === 'lo' ? 'upper' : 'lower'} side)`);
+        const traces = [{ x: pts.map(p => p.x0), y: pts.map(p => p.objective), name: 'J', mode: 'lines+markers',
+          text: pts.map(p => `job ${p.job_id}`) },
+          { x: marks, y: marks.map(() => Math.min(...pts.map(p => p.objective))), name: 'breakpoints', mode: 'markers',
+            marker: { symbol: 'x', size: 10 }, text: bps.map((b, k) => `(${fmt(b.lo)}, ${fmt(b.hi)}]: ${why[k]}`) }];
+        plots.push({ div, draw: () => draw(div, traces, { xaxis: axis(label(name)), yaxis: axis('J [dimensionless] (log)', { type: 'log' }),
+          shapes }) });
+      } else if (r.kind === 'optimize') {
         const div = plotBox(`${r.name}: path`);
         const cons = JSON.parse(r.constraints || '[]');
         const traces = [{ x: steps.map(p => p.evaluation), y: steps.map(p => p.objective), name: 'objective',

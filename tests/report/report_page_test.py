@@ -4,7 +4,7 @@
     report_page_test.py CAVOPT STUDY.toml REPORT_DIR WORK_DIR
 
 Runs the study (three optimizations along q_min, one that fails, one on an
-adaptive mesh, two guided flights), writes its report, and has probe_report.mjs open it in Debian's
+adaptive mesh, two guided flights, an adaptive sweep of three cases), writes its report, and has probe_report.mjs open it in Debian's
 Chromium. Checks: no console or page errors; no network request; every plot
 box drawn, and as many as the study calls for; the case table has a row
 per case; sorting and ticking a case work; axis titles carry units;
@@ -45,8 +45,8 @@ with sqlite3.connect(db) as c:
     converged_opt = c.execute("SELECT count(*) FROM job JOIN solution USING (job_id)"
                               " WHERE mode = 'optimize' AND converged = 1").fetchone()[0]
     refined = c.execute("SELECT count(DISTINCT job_id) FROM mesh_pass WHERE pass > 0").fetchone()[0]
-check(failed == 1 and flights == 2 and converged_opt == 4 and refined == 1,
-      f"the run has 1 failed case, 2 flights, 4 converged optimizations, 1 refined mesh"
+check(failed == 1 and flights == 2 and converged_opt == 7 and refined == 1,
+      f"the run has 1 failed case, 2 flights, 7 converged optimizations, 1 refined mesh"
       f" ({failed}, {flights}, {converged_opt}, {refined})")
 
 rep = subprocess.run([cavopt, "report", "--db", db, "-o", page], capture_output=True, text=True)
@@ -67,10 +67,11 @@ if probe.returncode == 0:
     check(not p["console_errors"] and not p["page_errors"] and not p["report_errors"],
           f"no console errors ({p['console_errors']}, {p['page_errors']}, {p['report_errors']})")
     check(not p["requests"], f"no network request ({p['requests']})")
-    # One trade curve (q_min; the other swept keys have no line of two
-    # optimizations), 8 trajectory plots, 2 of the mesh refinement, 3 of the
-    # flights, 2 of the solver.
-    expected_plots = 1 + 8 + 2 + 3 + 2
+    # Two trade curves (q_min, and Q_max of the adaptive sweep; the other
+    # swept keys have no line of two optimizations), 8 trajectory plots, 2
+    # of the mesh refinement, the adaptive sweep's curve, 3 of the flights,
+    # 2 of the solver.
+    expected_plots = 2 + 8 + 2 + 1 + 3 + 2
     check(p["plot_boxes"] == expected_plots and p["plots_drawn"] == expected_plots
           and p["plots_with_svg"] == expected_plots,
           f"{expected_plots} plots drawn (boxes {p['plot_boxes']}, drawn {p['plots_drawn']},"
@@ -106,7 +107,7 @@ bad = subprocess.run([cavopt, "report", "--db", db, "--study", "nosuch", "-o", p
 check(bad.returncode == 2 and "nosuch" in bad.stderr, f"an unknown study is named: {bad.stderr.strip()}")
 one = subprocess.run([cavopt, "report", "--db", db, "--study", "report_small", "-o",
                       os.path.join(work, "one.html")], capture_output=True, text=True)
-check(one.returncode == 0 and "1 studies, 7 cases" in one.stderr, f"--study: {one.stderr.strip()}")
+check(one.returncode == 0 and "1 studies, 10 cases" in one.stderr, f"--study: {one.stderr.strip()}")
 
 print(f"{len(failures)} failure(s)")
 sys.exit(1 if failures else 0)

@@ -7,6 +7,7 @@
 
 #include "case/csv_format.hpp"
 #include "results_schema/results_writer.hpp"
+#include "results_schema/search_records.hpp"
 #include "tests/results_schema/store_test_support.hpp"
 
 namespace cavopt {
@@ -154,6 +155,73 @@ TEST_F(CsvExport, PropagatedTrajectoryIsExportedValueForValue) {
 }
 
 // The exported files load in Python's csv module and in gnuplot unedited.
+// An adaptive sweep's breakpoints (schema v20): written, read back as
+// written, and exported one row per bracket with J at both ends.
+TEST_F(CsvExport, BreakpointsAreOneRowPerBracketWithJAtItsEnds) {
+  SearchRecord r;
+  {
+    ResultsWriter w(path_);
+    r.study_id = w.AddStudy({"curves", "a study", "curves.toml", "[study]\nname = \"curves\"\n"});
+    w.LinkJob(r.study_id, job_, 0);
+    r.name = "qmax";
+    r.kind = "adaptive";
+    r.definition = "adaptive sweep of J over heat_load_max_mj_m2";
+    r.variables = {"heat_load_max_mj_m2"};
+    r.state = "finished";
+    r.result = "resolved";
+    r.evaluations = r.solves = 1;
+    SearchStepRecord p;
+    p.step = p.evaluation = 1;
+    p.job_id = job_;
+    p.result = "solved";
+    p.feasible = true;
+    p.objective = 0.0045;
+    p.variables = {2260.0};
+    p.gradient = {-1e-9};
+    r.steps = {p};
+    BreakpointRecord a;
+    a.parameter = "heat_load_max_mj_m2";
+    a.kind = "active_set";
+    a.lo = 2260.0;
+    a.hi = 2262.5;
+    a.width = 2.5;
+    a.lo_job_id = a.hi_job_id = job_;
+    a.resolved = true;
+    a.bounds_removed = {"heat_load_max_mj_m2"};
+    BreakpointRecord f = a;
+    f.position = 1;
+    f.kind = "feasibility";
+    f.lo = 1000;
+    f.hi = 1010;
+    f.width = 10;
+    f.resolved = false;
+    f.bounds_removed.clear();
+    f.solved_end = "hi";
+    f.other_result = "infeasible";
+    r.breakpoints = {a, f};
+    WriteSearchRecord(w.db(), r);
+  }
+  const std::vector<SearchRecord> back = ReadSearchRecords(ResultsReader(path_).db());
+  ASSERT_EQ(back.size(), 1u);
+  ASSERT_EQ(back[0].breakpoints.size(), 2u);
+  EXPECT_EQ(back[0].breakpoints[0].bounds_removed, std::vector<std::string>{"heat_load_max_mj_m2"});
+  EXPECT_TRUE(back[0].breakpoints[0].bounds_added.empty());
+  EXPECT_EQ(back[0].breakpoints[1].solved_end, "hi");
+  EXPECT_EQ(back[0].breakpoints[1].other_result, "infeasible");
+  EXPECT_FALSE(back[0].breakpoints[1].resolved);
+  EXPECT_EQ(back[0].steps.at(0).gradient, std::vector<double>{-1e-9});
+
+  const auto rows = ParseCsv(Export(ExportWhat::kBreakpoints));
+  ASSERT_EQ(rows.size(), 3u);  // header + 2
+  const auto& h = rows[0];
+  for (const char* c : {"study", "sweep", "kind", "lo", "hi", "width", "resolved", "bounds_removed", "lo_cost_J"})
+    EXPECT_GE(ColumnOf(h, c), 0) << c;
+  EXPECT_EQ(rows[1][size_t(ColumnOf(h, "kind"))], "active_set");
+  EXPECT_EQ(std::stod(rows[1][size_t(ColumnOf(h, "hi"))]), 2262.5);
+  EXPECT_EQ(rows[2][size_t(ColumnOf(h, "kind"))], "feasibility");
+  EXPECT_EQ(std::stod(rows[1][size_t(ColumnOf(h, "lo_cost_J"))]), SmallSolvedCase().result.metrics.cost_J);
+}
+
 TEST_F(CsvExport, LoadsInPythonAndGnuplot) {
   const std::string file = dir_.File("nodes.csv");
   std::ofstream(file) << Export(ExportWhat::kNodes);

@@ -56,9 +56,10 @@ TEST_P(OldSchema, OpensMigratesAndKeepsItsSolution) {
 
   // One verified optimization (schema_v5.db and _v6.db also have a seeded and an
   // adaptive one after it, fixtures/schema_v5.toml; schema_v18.db the three
-  // evaluations of a design search).
+  // evaluations of a design search; schema_v19.db a moved target and a
+  // frontier's evaluations too).
   const auto jobs = r.SelectJobs({});
-  ASSERT_EQ(jobs.size(), version >= 18 ? 6u : version >= 5 ? 3u : 1u);
+  ASSERT_EQ(jobs.size(), version >= 19 ? 10u : version >= 18 ? 6u : version >= 5 ? 3u : 1u);
   const JobRecord j = r.Job(jobs[0]);
   EXPECT_EQ(j.status, JobStatus::kDone);
   EXPECT_EQ(j.spec.Nodes(), 25);
@@ -158,19 +159,21 @@ std::map<std::string, std::string> SchemaShape(const Database& db) {
 // schema_v4_guidance.db, written by the v4 program (f755a84) from
 // fixtures/schema_v4_guidance.toml: two optimizations (one seeded) and a
 // flight with a re-solve budget, for migration 005. schema_v11.db to
-// schema_v18.db also hold a flight (fixtures/schema_v11.toml to
-// schema_v18.toml), for migrations 012 to 019; schema_v18.db a design
-// search too.
+// schema_v19.db also hold a flight (fixtures/schema_v11.toml to
+// schema_v19.toml), for migrations 012 to 020; schema_v18.db a design
+// search too, schema_v19.db a design search, a frontier and a case flying
+// to a moved target (migration 020 rebuilds the search tables).
 class MigratedFixture : public ::testing::TestWithParam<std::string> {};
 
 // Which later features a fixture's program already had, from its name.
 struct FixtureEra {
-  bool v13, v14, v15, v16, v17, v18;
+  bool v13, v14, v15, v16, v17, v18, v19;
   bool capped;      // its flight had an iteration cap on its re-solves (v12 on)
   bool v4_budget;   // the v4 fixture flew a 5 s re-solve budget
   explicit FixtureEra(const std::string& name)
-      : v13(false), v14(false), v15(false), v16(false), v17(false), v18(name == "schema_v18.db"),
+      : v13(false), v14(false), v15(false), v16(false), v17(false), v18(false), v19(name == "schema_v19.db"),
         capped(false), v4_budget(name == "schema_v4_guidance.db") {
+    v18 = name == "schema_v18.db" || v19;
     v17 = name == "schema_v17.db" || v18;
     v16 = name == "schema_v16.db" || v17;
     v15 = name == "schema_v15.db" || v16;
@@ -252,14 +255,23 @@ void ExpectTheAddedColumnsSayWhatWasFlown(const Database& migrated, const Fixtur
   // path where a cold start failed at its limit; and no database but v18's
   // held a design search (of three evaluations).
   EXPECT_EQ(Count(migrated, "SELECT count(*) FROM job WHERE limit_path != 1"), 0);
-  EXPECT_EQ(Count(migrated, "SELECT count(*) FROM design_search"), e.v18 ? 1 : 0);
-  EXPECT_EQ(Count(migrated, "SELECT count(*) FROM design_search_step"), e.v18 ? 3 : 0);
+  EXPECT_EQ(Count(migrated, "SELECT count(*) FROM design_search"), e.v19 ? 2 : e.v18 ? 1 : 0);
+  EXPECT_EQ(Count(migrated, "SELECT count(*) FROM design_search_step"), e.v19 ? 6 : e.v18 ? 3 : 0);
   // Migration 019: every case before it entered at the spec's state and
-  // flew to the spec's target.
+  // flew to the spec's target (v19's moved one aside).
   EXPECT_EQ(Count(migrated, "SELECT count(*) FROM job WHERE entry_altitude_km != 37 OR entry_speed_mps != 7137.9"
                             " OR entry_gamma_deg != 0 OR entry_heading_deg != 90"
                             " OR target_downrange_km IS NOT NULL OR target_crossrange_km IS NOT NULL"),
-            0);
+            e.v19 ? 1 : 0);
+  // Migration 020: the rebuilt search tables kept their rows and their
+  // links (the frontier's bracket, the steps' jobs), and no adaptive sweep
+  // or breakpoint existed before it.
+  EXPECT_EQ(Count(migrated, "SELECT count(*) FROM design_frontier_point"), e.v19 ? 1 : 0);
+  EXPECT_EQ(Count(migrated, "SELECT count(*) FROM design_search_path WHERE job_id IS NOT NULL AND label IS NULL"), 0);
+  EXPECT_EQ(Count(migrated, "SELECT count(*) FROM design_search WHERE kind = 'adaptive'"), 0);
+  EXPECT_EQ(Count(migrated, "SELECT count(*) FROM design_breakpoint"), 0);
+  Statement fk = migrated.Prepare("PRAGMA foreign_key_check");
+  EXPECT_FALSE(fk.Step()) << "a row of the rebuilt tables lost its parent";
 }
 
 // The reader takes the migrated flights back as this program's records.
@@ -270,10 +282,14 @@ void ExpectTheReaderTakesTheFlightsBack(const std::string& path, const FixtureEr
   for (const JobRecord& j : r.Jobs({})) {
     // Every case before schema v19 entered at the spec's state and flew to
     // the spec's target, to the bit.
+    // (The v19 fixture moves one case's target: its ends are built in the
+    // entry's frame, which rounds the entry velocity's zero to 4e-13.)
     const CavParameters p = j.spec.Parameters();
-    EXPECT_EQ(p.r0, spec.r0);
-    EXPECT_EQ(p.v0, spec.v0);
-    EXPECT_EQ(p.rf, spec.rf);
+    if (!(e.v19 && j.spec.IsSet("target_downrange_km"))) {
+      EXPECT_EQ(p.r0, spec.r0);
+      EXPECT_EQ(p.v0, spec.v0);
+      EXPECT_EQ(p.rf, spec.rf);
+    }
     if (j.spec.Text("mode") != "guidance") continue;
     const std::optional<FlightRecord> f = r.Flight(j.job_id);
     ASSERT_TRUE(f) << j.job_id;

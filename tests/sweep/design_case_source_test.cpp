@@ -122,9 +122,7 @@ TEST(DesignCaseSource, AKilledSearchResumesToTheSameAnswerSolvingNothingTwice) {
   EXPECT_NE(SearchRows(b).find("finished|"), std::string::npos);
   EXPECT_EQ(Count(a.db(), "SELECT count(*) FROM job"), Count(b.db(), "SELECT count(*) FROM job"));
   // No start was made twice to its end (one interrupted by the kill is made again).
-  EXPECT_EQ(Count(b.db(), "SELECT count(*) FROM (SELECT job_id FROM attempt WHERE outcome NOT IN"
-                          " ('running', 'interrupted') GROUP BY job_id, round, start, seed_job_id,"
-                          " seed_attempt HAVING count(*) > 1)"), 0);
+  EXPECT_EQ(testing::StartsMadeTwice(b.db()), 0);
 }
 
 TEST(DesignCaseSource, EverySearchOutputIsReadFromASolvedCase) {

@@ -110,9 +110,7 @@ TEST(Footprint, EveryRayIsBracketedAndAKilledFootprintResumesToTheSameBoundary) 
   const ResultsReader a(clean), b(db);
   EXPECT_EQ(BoundaryRows(a), BoundaryRows(b));
   EXPECT_EQ(Count(a.db(), "SELECT count(*) FROM job"), Count(b.db(), "SELECT count(*) FROM job"));
-  EXPECT_EQ(Count(b.db(), "SELECT count(*) FROM (SELECT job_id FROM attempt WHERE outcome NOT IN"
-                          " ('running', 'interrupted') GROUP BY job_id, round, start, seed_job_id,"
-                          " seed_attempt HAVING count(*) > 1)"), 0);
+  EXPECT_EQ(testing::StartsMadeTwice(b.db()), 0);
 }
 
 }  // namespace

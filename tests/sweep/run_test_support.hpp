@@ -38,6 +38,14 @@ inline SweepRunner::Options RealWorkers() {
   return false;
 }
 
+/// The starts made twice to their end (0 after a resumed run: one
+/// interrupted by a kill is made again, one that ended is not).
+inline int64_t StartsMadeTwice(const Database& db) {
+  return Count(db, "SELECT count(*) FROM (SELECT job_id FROM attempt WHERE outcome NOT IN"
+                   " ('running', 'interrupted') GROUP BY job_id, round, start, seed_job_id,"
+                   " seed_attempt HAVING count(*) > 1)");
+}
+
 /// How a run killed mid-way ended: whether `sql` gave 1 before the kill,
 /// and whether the run died of the signal.
 struct KilledRun {

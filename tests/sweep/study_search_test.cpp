@@ -180,5 +180,85 @@ TEST(StudySearch, BadFootprintsNameTheFileLineAndKey) {
               "search.target_downrange_km, target_crossrange_km", "a case of the search");
 }
 
+// An adaptive sweep (issue 38) is a [[sweep]] block that the run samples
+// as a search: parsed with its defaults, none of its points expanded.
+TEST(StudySearch, AnAdaptiveSweepParsesIntoASearchOfItsOwnKind) {
+  StudyDefinition s;
+  std::vector<StudyError> errors;
+  ASSERT_TRUE(ParseStudyText(std::string(kHead) + R"(
+[[sweep]]
+kind = "adaptive"
+name = "weights"
+parameter = { k3 = { min = 0.001, max = 10 } }
+scale = "log"
+tolerance = 0.02
+resolution = 0.1
+bounds = ["heat_load_max_mj_m2", "alpha_max_deg"]
+max_evaluations = 25
+extra_starts = ["guess"]
+fixed = { q_min_kpa = 20.0 }
+
+[[sweep]]
+kind = "adaptive"
+name = "qmax"
+parameter = { heat_load_max_mj_m2 = { min = 1000, max = 2400 } }
+)", "curves.toml", &s, &errors)) << errors[0].ToString();
+  ASSERT_EQ(s.searches.size(), 2u);
+  EXPECT_EQ(s.DistinctCases().size(), 1u);  // the base: no block expands into cases
+  const StudySearch& w = s.searches[0];
+  EXPECT_EQ(w.kind, StudySearch::Kind::kAdaptive);
+  EXPECT_EQ(w.line, 6);
+  EXPECT_EQ(w.Variables(), std::vector<std::string>{"k3"});
+  EXPECT_TRUE(w.adaptive.log_scale);
+  EXPECT_EQ(w.adaptive.tolerance, 0.02);
+  EXPECT_EQ(w.adaptive.Resolution(), 0.1);
+  EXPECT_EQ(w.adaptive.max_evaluations, 25);
+  EXPECT_EQ(w.adaptive.bounds, (std::vector<std::string>{"heat_load_max_mj_m2", "alpha_max_deg"}));
+  EXPECT_EQ(w.extra_starts, std::vector<std::string>{"guess"});
+  EXPECT_EQ(w.CaseAt({0.5}).Real("k3"), 0.5);
+  EXPECT_EQ(w.CaseAt({0.5}).Real("q_min_kpa"), 20.0);
+  EXPECT_TRUE(w.Owns(w.CaseAt({0.5})));
+  const StudySearch& q = s.searches[1];
+  EXPECT_FALSE(q.adaptive.log_scale);
+  EXPECT_EQ(q.adaptive.start_points, 5);
+  EXPECT_DOUBLE_EQ(q.adaptive.Resolution(), 1.4);  // 1e-3 of the range
+  EXPECT_EQ(q.adaptive.bounds, InequalityBounds());
+  EXPECT_NE(q.Describe().find("adaptive sweep of J over heat_load_max_mj_m2 in [1000, 2400]"), std::string::npos);
+}
+
+TEST(StudySearch, BadAdaptiveSweepsNameTheFileLineAndKey) {
+  const std::string block = "\n[[sweep]]\nkind = \"adaptive\"\nname = \"c\"\n";  // line 6
+  const std::string q = "parameter = { heat_load_max_mj_m2 = { min = 1000, max = 2400 } }\n";  // line 9
+  ExpectError(block + "parameter = { heat_load_max_mj_m2 = { min = 2400, max = 1000 } }\n", 9,
+              "sweep.parameter.heat_load_max_mj_m2.max", "must be above min");
+  ExpectError(block + "parameter = { heat_load_max_mj_m2 = { min = 1000, max = 1000 } }\n", 9,
+              "sweep.parameter.heat_load_max_mj_m2.max", "must be above min");
+  ExpectError(block + q + "tolerance = 0\n", 6, "sweep.tolerance", "must be > 0");
+  ExpectError(block + q + "tolerance = -0.01\n", 6, "sweep.tolerance", "must be > 0");
+  ExpectError(block + q + "max_evaluations = 1\n", 6, "sweep.max_evaluations", "at least 2");
+  ExpectError(block + q + "start_points = 8\nmax_evaluations = 6\n", 6, "sweep.max_evaluations",
+              "[start_points, 1000]");
+  ExpectError(block + "parameter = { mesh = { min = 1, max = 2 } }\n", 9, "sweep.parameter.mesh",
+              "only real-valued parameters");
+  ExpectError(block + "parameter = { nodes = { min = 20, max = 60 } }\n", 9, "sweep.parameter.nodes",
+              "only real-valued parameters");
+  ExpectError(block + "parameter = { lift = { min = 1, max = 2 } }\n", 9, "sweep.parameter.lift",
+              "no case parameter");
+  ExpectError(block + q + "tolerance = \"tight\"\n", 10, "sweep.tolerance", "must be a number");
+  ExpectError(block + q + "scale = \"cubic\"\n", 10, "sweep.scale", "\"linear\" or \"log\"");
+  ExpectError(block + "parameter = { k3 = { min = 0, max = 10 } }\nscale = \"log\"\n", 6, "sweep.scale",
+              "min > 0");
+  ExpectError(block + q + "resolution = 2000\n", 6, "sweep.resolution", "below the range");
+  ExpectError(block + q + "bounds = [\"mass_kg\"]\n", 10, "sweep.bounds", "no bound of the case");
+  ExpectError(block + q + "values = [1, 2]\n", 10, "sweep.values", "unknown key of an adaptive sweep");
+  ExpectError(block + "parameter = { heat_load_max_mj_m2 = { min = 1000, max = 2400, start = 1200 } }\n", 9,
+              "sweep.parameter.heat_load_max_mj_m2", "min and max only");
+  ExpectError(block, 6, "sweep.parameter", "needs parameter");
+  ExpectError("\n[[sweep]]\nkind = \"adaptive\"\n" + q, 6, "sweep.name", "needs a name");
+  // A bound in the parameter's range whose case is no valid case.
+  ExpectError(block + "parameter = { q_min_kpa = { min = 10, max = 500 } }\n", 6, "sweep.q_min_kpa",
+              "a case of the search");
+}
+
 }  // namespace
 }  // namespace cavopt
