@@ -149,6 +149,7 @@ void Conclude(const AdaptiveSweep& s, const std::vector<Known>& known, AdaptiveO
     step.feasible = Solved(*k.e);
     if (step.feasible) step.objective = JOf(*k.e);
     if (const std::optional<double> d = DjDp(*k.e); d && step.feasible) step.gradient = {*d};
+    if (step.feasible) step.active = s.Active(*k.e);
     out->path.push_back(std::move(step));
   }
   for (size_t i = 0; i + 1 < known.size(); ++i) {

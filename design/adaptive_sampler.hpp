@@ -95,8 +95,8 @@ struct AdaptiveOutcome {
   std::vector<Breakpoint> breakpoints;    // by value
   std::vector<Point> missing;             // the round to solve next
   int rounds = 0;                         // rounds of insertion walked (0: the start points)
-  /// The largest E / bound over the solved intervals narrower than no
-  /// resolution (0: all resolved or none to judge).
+  /// The largest E / bound between neighbours that are both solved with
+  /// the same watched bounds holding (a jump's included; 0: none to judge).
   double worst_ratio = 0;
   bool Finished() const { return missing.empty(); }
 };

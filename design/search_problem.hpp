@@ -84,6 +84,7 @@ struct SearchStep {
   std::vector<double> constraints;  // each constraint's output, unscaled
   std::vector<double> gradient;     // d objective / d variables (empty: none used)
   bool feasible = false;            // solved and within every constraint's tolerance
+  std::vector<std::string> active;  // an adaptive sweep's: the watched bounds that hold
   int64_t id = 0;
 };
 

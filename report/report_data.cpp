@@ -58,10 +58,12 @@ nlohmann::json SearchTables(const Database& db, int64_t study_id) {
         {"search", QueryTable(db, "SELECT name, kind, definition, variables, constraints, state, result, reason,"
                                   " evaluations, solves, best_job_id, best_objective, best_variables"
                                   " FROM design_search" + where, {study_id}, 10)},
-        {"steps", QueryTable(db, "SELECT step, evaluation, frontier_position, job_id, result, feasible,"
-                                 " objective, json_extract(variables, '$[0]') AS x0,"
+        {"steps", QueryTable(db, "SELECT step, evaluation, frontier_position, p.job_id, result, feasible,"
+                                 " p.objective, json_extract(variables, '$[0]') AS x0,"
                                  " json_extract(variables, '$[1]') AS x1,"
-                                 " json_extract(constraint_values, '$[0]') AS c0 FROM design_search_step" +
+                                 " json_extract(constraint_values, '$[0]') AS c0,"
+                                 " CASE WHEN s.converged = 1 THEN s.cost_J END AS solution_J"
+                                 " FROM design_search_step p LEFT JOIN solution s ON s.job_id = p.job_id" +
                                      where + " ORDER BY step", {study_id}, 10)},
         {"frontier", QueryTable(db, "SELECT position, swept_parameter, swept_value, searched_parameter, state,"
                                     " feasible_value, other_value, other_result, width FROM design_frontier_point" +

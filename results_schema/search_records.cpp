@@ -38,8 +38,8 @@ std::optional<int64_t> OptionalInt(const Statement& s, int i) {
 void WriteSteps(Database& db, const SearchRecord& r) {
   Statement s = db.Prepare(
       "INSERT INTO design_search_step (study_id, name, step, evaluation, frontier_position, job_id,"
-      " result, feasible, objective, variables, constraint_values, gradient)"
-      " VALUES (?,?,?,?,?,?,?,?,?,?,?,?)");
+      " result, feasible, objective, variables, constraint_values, gradient, active)"
+      " VALUES (?,?,?,?,?,?,?,?,?,?,?,?,?)");
   for (const SearchStepRecord& p : r.steps) {
     s.Reset();
     s.Bind(1, r.study_id).Bind(2, r.name).Bind(3, p.step).Bind(4, p.evaluation);
@@ -51,6 +51,8 @@ void WriteSteps(Database& db, const SearchRecord& r) {
     else s.Bind(11, Json(p.constraint_values));
     if (p.gradient.empty()) s.BindNull(12);
     else s.Bind(12, Json(p.gradient));
+    if (r.kind == "adaptive") s.Bind(13, Json(p.active));
+    else s.BindNull(13);
     s.Run();
   }
 }
@@ -119,9 +121,10 @@ void ReadBreakpoints(Database& db, SearchRecord* out) {
 // A search's steps, in order.
 void ReadSteps(Database& db, SearchRecord* out) {
   SearchRecord& r = *out;
+  const std::string active = db.UserVersion() >= 20 ? "coalesce(active, '')" : "''";
   Statement p = db.Prepare(
       "SELECT step, evaluation, frontier_position, job_id, result, feasible, objective, variables,"
-      " coalesce(constraint_values, ''), coalesce(gradient, '') FROM design_search_step"
+      " coalesce(constraint_values, ''), coalesce(gradient, ''), " + active + " FROM design_search_step"
       " WHERE study_id = ? AND name = ? ORDER BY step");
   p.Bind(1, r.study_id).Bind(2, r.name);
   while (p.Step()) {
@@ -136,6 +139,7 @@ void ReadSteps(Database& db, SearchRecord* out) {
     x.variables = Numbers(p.Text(7));
     x.constraint_values = Numbers(p.Text(8));
     x.gradient = Numbers(p.Text(9));
+    x.active = Texts(p.Text(10));
     r.steps.push_back(std::move(x));
   }
 }

@@ -23,6 +23,7 @@ struct SearchStepRecord {
   bool feasible = false;
   std::optional<double> objective;
   std::vector<double> variables, constraint_values, gradient;
+  std::vector<std::string> active;  // an adaptive sweep's watched bounds that hold (schema v20)
 };
 
 struct FrontierPointRecord {

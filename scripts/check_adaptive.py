@@ -46,16 +46,20 @@ def hermite(points, x):
 
 
 def sweep_points(db, name):
-    """The sweep's design_search row and its points [(x, J, dJ/dx)]."""
+    """The sweep's design_search row and its points [(x, J, dJ/dx)], J and
+    dJ/dx those of each case's solution (polished after the sweep)."""
     d = db.execute("SELECT * FROM design_search WHERE name = ? AND kind = 'adaptive'"
                    " ORDER BY study_id DESC", (name,)).fetchone()
     if d is None:
         sys.exit(f"no adaptive sweep named {name}")
     pts = []
-    for p in db.execute("SELECT * FROM design_search_step WHERE study_id = ? AND name = ? ORDER BY step",
-                        (d["study_id"], name)):
-        g = json.loads(p["gradient"]) if p["gradient"] else [None]
-        pts.append((json.loads(p["variables"])[0], p["objective"] if p["result"] == "solved" else None, g[0]))
+    param = json.loads(d["variables"])[0]
+    for p in db.execute(
+            "SELECT p.variables, s.cost_J, s.converged, (SELECT dj_dp FROM solution_sensitivity x"
+            " WHERE x.job_id = p.job_id AND x.parameter = ?) AS g FROM design_search_step p"
+            " LEFT JOIN solution s ON s.job_id = p.job_id WHERE p.study_id = ? AND p.name = ? ORDER BY p.step",
+            (param, d["study_id"], name)):
+        pts.append((json.loads(p["variables"])[0], p["cost_J"] if p["converged"] else None, p["g"]))
     return d, pts
 
 

@@ -375,27 +375,32 @@ def adaptive_sweeps(db, study):
 
 
 def adaptive_table(db, study):
-    """Each adaptive sweep of a study: its state, its points by value (J,
-    dJ/dp, alpha_max, e_pos) and its breakpoints with J at each end."""
+    """Each adaptive sweep of a study: its state, its points by value (J
+    and dJ/dp of the case's solution, polished; J as the sweep read it from
+    the first solve; alpha_max, e_pos, the polishing verdict) and its
+    breakpoints with J at each end."""
     out = []
     for d in adaptive_sweeps(db, study):
         col = json.loads(d["variables"])[0]
         out.append(f"Adaptive sweep `{d['name']}`: {d['definition']}; {d['state']}"
                    + (f", {d['result']}" if d["result"] else "") + f", {d['evaluations']} cases.\n")
-        out.append(f"| {col} | J | dJ/dp | alpha_max [deg] | e_pos [m] | inserted as |")
-        out.append("|---:|---:|---:|---:|---:|---:|")
+        out.append(f"| {col} | J | as sampled | dJ/dp | alpha_max [deg] | e_pos [m] | check | inserted as |")
+        out.append("|---:|---:|---:|---:|---:|---:|---|---:|")
         for p in db.execute(
-                "SELECT p.*, s.alpha_max_deg, s.e_pos_m FROM design_search_step p"
-                " LEFT JOIN solution s ON s.job_id = p.job_id WHERE p.study_id = ? AND p.name = ? ORDER BY p.step",
-                (d["study_id"], d["name"])):
-            grad = json.loads(p["gradient"]) if p["gradient"] else []
-            solved = p["result"] == "solved"
+                "SELECT p.*, s.cost_J, s.converged, s.alpha_max_deg, s.e_pos_m, j.optimum_check,"
+                " (SELECT dj_dp FROM solution_sensitivity x WHERE x.job_id = p.job_id AND x.parameter = ?) AS g"
+                " FROM design_search_step p LEFT JOIN solution s ON s.job_id = p.job_id"
+                " LEFT JOIN job j ON j.job_id = p.job_id WHERE p.study_id = ? AND p.name = ? ORDER BY p.step",
+                (col, d["study_id"], d["name"])):
+            solved = bool(p["converged"])
             out.append("| " + " | ".join([
                 f"{json.loads(p['variables'])[0]:.6g}",
-                fmt(p["objective"], "{:.6g}") if solved else p["result"],
-                fmt(grad[0], "{:.4g}") if grad and grad[0] is not None else "—",
+                fmt(p["cost_J"], "{:.6g}") if solved else (p["result"] if p["result"] != "solved" else "—"),
+                fmt(p["objective"], "{:.6g}") if p["result"] == "solved" else p["result"],
+                fmt(p["g"], "{:.4g}") if solved else "—",
                 fmt(p["alpha_max_deg"], "{:.2f}") if solved else "—",
                 fmt(p["e_pos_m"], "{:.1f}") if solved else "—",
+                (p["optimum_check"] or "—").replace("_", " "),
                 str(p["evaluation"])]) + " |")
         bps = db.execute(
             "SELECT * FROM adaptive_breakpoint WHERE sweep = ? AND study = ? ORDER BY position",

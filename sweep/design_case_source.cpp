@@ -57,6 +57,7 @@ SearchStepRecord StepRecord(const design::SearchStep& p, std::optional<int> fron
   r.variables = p.x;
   r.constraint_values = p.constraints;
   r.gradient = p.gradient;
+  r.active = p.active;
   return r;
 }
 
@@ -262,7 +263,12 @@ std::vector<CaseSpec> DesignCaseSource::More(const CaseSourceView& view) {
   return more;
 }
 
-bool DesignCaseSource::Polishes(const CaseSpec& spec) const { return initial_.count(spec.Hash()) > 0; }
+bool DesignCaseSource::Polishes(const CaseSpec& spec) const {
+  if (initial_.count(spec.Hash())) return true;
+  for (const StudySearch& s : study_.searches)
+    if (s.kind == StudySearch::Kind::kAdaptive && s.Owns(spec)) return true;
+  return false;
+}
 
 std::vector<std::string> DesignCaseSource::ExtraStarts(const CaseSpec& spec) const {
   std::vector<std::string> starts;

@@ -18,7 +18,12 @@
 // failed (anything else: an iteration or time limit, a restoration or
 // numerical failure, a crash). The cases the searches add are not polished:
 // polishing after the search would change the values it was steered by, and
-// a resumed search would take another path. (A point that is also one of
+// a resumed search would take another path. An adaptive sweep's are,
+// after it has ended: the run asks sources for cases only before its first
+// polishing round, and a resumed run resumes at the round it was in, so
+// the sweep reads first solves alone and inserts the same points whatever
+// polishing does next. Its stored steps are the points as it read them;
+// their cases' solutions, the polished curve. (A point that is also one of
 // the study's own cases is polished as a study case: a search resumed after
 // that polishing would read the polished value there. None of
 // studies/design.toml's searches hits its grid exactly.)
@@ -87,7 +92,8 @@ class DesignCaseSource : public CaseSource {
   const StudyDefinition& Study() const override { return study_; }
   std::vector<StudyCase> Initial() const override { return study_.DistinctCases(); }
   std::vector<CaseSpec> More(const CaseSourceView& view) override;
-  /// The study's own cases are polished as the study asks; a search's not.
+  /// The study's own cases and an adaptive sweep's are polished as the
+  /// study asks; a search's not.
   bool Polishes(const CaseSpec& spec) const override;
   /// A search's case makes its search's extra starts (StudySearch::extra_starts).
   std::vector<std::string> ExtraStarts(const CaseSpec& spec) const override;

@@ -437,8 +437,12 @@
       const r = rows[i];
       const steps = rowsOf(x.steps).filter(p => p.evaluation > 0);
       if (r.kind === 'adaptive') {
-        // The trade curve, its breakpoints marked: each bracket a shaded band.
-        const pts = steps.filter(p => p.objective !== null);
+        // The trade curve (each case's solution, polished after the sweep;
+        // the first solves the sweep read, dotted), its breakpoints marked:
+        // each bracket a shaded band.
+        const pts = steps.filter(p => p.solution_J !== null);
+        const sampled = steps.filter(p => p.objective !== null);
+        if (!pts.length) return;
         const bps = x.breakpoints && x.breakpoints.rows ? rowsOf(x.breakpoints) : [];
         const div = plotBox(`${r.name}: trade curve`);
         const name = JSON.parse(r.variables || '[""]')[0];
@@ -450,9 +454,11 @@
           ? `${JSON.parse(b.bounds_added || '[]').map(a => a + ' starts to hold').concat(
               JSON.parse(b.bounds_removed || '[]').map(a => a + ' stops holding')).join(', ')}`
           : b.kind === 'jump' ? 'J jumps between optima' : `the curve ends (${b.other_result} on the ${b.solved_end === 'lo' ? 'upper' : 'lower'} side)`);
-        const traces = [{ x: pts.map(p => p.x0), y: pts.map(p => p.objective), name: 'J', mode: 'lines+markers',
+        const traces = [{ x: pts.map(p => p.x0), y: pts.map(p => p.solution_J), name: 'J', mode: 'lines+markers',
           text: pts.map(p => `job ${p.job_id}`) },
-          { x: marks, y: marks.map(() => Math.min(...pts.map(p => p.objective))), name: 'breakpoints', mode: 'markers',
+          { x: sampled.map(p => p.x0), y: sampled.map(p => p.objective), name: 'J as sampled (first solve)',
+            mode: 'lines', line: { dash: 'dot', width: 1 } },
+          { x: marks, y: marks.map(() => Math.min(...pts.map(p => p.solution_J))), name: 'breakpoints', mode: 'markers',
             marker: { symbol: 'x', size: 10 }, text: bps.map((b, k) => `(${fmt(b.lo)}, ${fmt(b.hi)}]: ${why[k]}`) }];
         plots.push({ div, draw: () => draw(div, traces, { xaxis: axis(label(name)), yaxis: axis('J [dimensionless] (log)', { type: 'log' }),
           shapes }) });

@@ -1,9 +1,11 @@
 -- Schema v20: adaptive one-parameter sweeps (issue 38;
 -- design/adaptive_sampler.hpp). An adaptive sweep is stored as a design
--- search of kind 'adaptive': its steps are the curve's points by value
--- (objective J, gradient dJ/dp), and its breakpoints are the places where
--- neighbours' active bounds differ or where the curve ends, each bracketed
--- by two of its cases.
+-- search of kind 'adaptive': its steps are the curve's points by value, as
+-- the sampler read them from the first solves (objective J, gradient dJ/dp,
+-- active: the watched bounds that hold; the cases are polished after the
+-- sweep, and their solutions are the polished curve); its breakpoints are
+-- the places where neighbours' active bounds differ or where the curve
+-- ends or jumps, each bracketed by two of its cases.
 --
 -- The kind's CHECK is widened by rebuilding the three search tables. Their
 -- rows are copied aside first: dropping a parent table deletes its
@@ -48,6 +50,7 @@ CREATE TABLE design_search_step (
   variables           TEXT NOT NULL,            -- JSON array of the point
   constraint_values   TEXT,                     -- JSON array of the constrained outputs
   gradient            TEXT,                     -- JSON array: d objective / d variables
+  active              TEXT,                     -- an adaptive sweep's: JSON array of the watched bounds that hold
   PRIMARY KEY (study_id, name, step),
   FOREIGN KEY (study_id, name) REFERENCES design_search (study_id, name) ON DELETE CASCADE
 ) WITHOUT ROWID;
@@ -71,7 +74,10 @@ CREATE TABLE design_frontier_point (
   FOREIGN KEY (study_id, name) REFERENCES design_search (study_id, name) ON DELETE CASCADE
 ) WITHOUT ROWID;
 INSERT INTO design_search SELECT * FROM v20_search;
-INSERT INTO design_search_step SELECT * FROM v20_step;
+INSERT INTO design_search_step (study_id, name, step, evaluation, frontier_position, job_id, result, feasible,
+                                objective, variables, constraint_values, gradient)
+  SELECT study_id, name, step, evaluation, frontier_position, job_id, result, feasible,
+         objective, variables, constraint_values, gradient FROM v20_step;
 INSERT INTO design_frontier_point SELECT * FROM v20_frontier;
 DROP TABLE v20_search;
 DROP TABLE v20_step;

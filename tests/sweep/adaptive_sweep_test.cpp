@@ -76,10 +76,12 @@ TEST(AdaptiveSweep, InsertedPointsAreCasesOfTheStudyAndTheCurveIsStored) {
   EXPECT_GT(x.evaluations, 3);  // points were inserted
   EXPECT_LE(x.evaluations, 9);
   // The points by value, from the interval's ends; each a case of the
-  // study, its J and dJ/dp the stored solution's, its case not polished.
+  // study, its J its first solve's (as the sampler read it), its case
+  // polished after the sweep to at most that J.
   ASSERT_EQ(static_cast<int>(x.steps.size()), x.evaluations);
   EXPECT_EQ(x.steps.front().variables.at(0), 2100.0);
   EXPECT_EQ(x.steps.back().variables.at(0), 2350.0);
+  int polished = 0;
   for (size_t i = 0; i < x.steps.size(); ++i) {
     const SearchStepRecord& p = x.steps[i];
     if (i) {
@@ -88,21 +90,27 @@ TEST(AdaptiveSweep, InsertedPointsAreCasesOfTheStudyAndTheCurveIsStored) {
     ASSERT_TRUE(p.job_id.has_value());
     EXPECT_EQ(r.Job(*p.job_id).spec.Real("heat_load_max_mj_m2"), p.variables[0]);
     EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM study_job WHERE job_id = " + std::to_string(*p.job_id)), 1);
-    EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM job WHERE optimum_check = 'not_polished' AND job_id = " +
-                                std::to_string(*p.job_id)), 1);
+    const std::string job = std::to_string(*p.job_id);
+    EXPECT_EQ(Count(r.db(), "SELECT count(*) FROM job WHERE optimum_check IN ('fixed_point', 'pass_limit')"
+                            " AND job_id = " + job), 1);
     if (p.result != "solved") continue;
     const std::optional<SolutionRecord> s = r.Solution(*p.job_id);
     ASSERT_TRUE(s && s->converged);
-    EXPECT_EQ(*p.objective, s->metrics.cost_J);
+    Statement first = r.db().Prepare("SELECT min(cost_J) FROM attempt WHERE converged = 1 AND coalesce(round, 0) <= 1"
+                                     " AND job_id = " + job);
+    ASSERT_TRUE(first.Step());
+    EXPECT_EQ(*p.objective, first.Double(0));
+    EXPECT_LE(s->metrics.cost_J, *p.objective);
+    polished += s->metrics.cost_J < *p.objective;
     // The answer keeps its limit and reaches its target.
     EXPECT_LE(s->metrics.heat_load_mj_m2, p.variables[0] * (1 + 1e-6));
     EXPECT_LE(s->max_violation, 1e-5);
     ASSERT_EQ(p.gradient.size(), 1u);
-    for (const SensitivityRecord& d : r.Sensitivities(*p.job_id))
-      if (d.parameter == "heat_load_max_mj_m2") {
-        EXPECT_EQ(p.gradient[0], d.dj_dp);
-      }
+    EXPECT_TRUE(std::isfinite(p.gradient[0]));
   }
+  // Polishing lowers most of them (7 of 8 here): the replays must not read
+  // the solutions, or a resumed sweep would insert other points.
+  EXPECT_GE(polished, 1);
   // Every breakpoint is bracketed by two of the curve's points, adjacent,
   // and says which bounds changed.
   ASSERT_FALSE(x.breakpoints.empty());
@@ -156,6 +164,28 @@ TEST(AdaptiveSweep, AKilledSweepResumesToTheSamePointsWithAnyWorkersSolvingNothi
   EXPECT_NE(CurveRows(b).find("finished|"), std::string::npos);
   EXPECT_EQ(Count(a.db(), "SELECT count(*) FROM job"), Count(b.db(), "SELECT count(*) FROM job"));
   // No start was made twice to its end (one interrupted by the kill is made again).
+  EXPECT_EQ(testing::StartsMadeTwice(b.db()), 0);
+}
+
+// Killed while polishing, after the sweep has ended: the resumed run
+// replays the points as the sweep first read them, not as polishing has
+// lowered them since, and inserts nothing more.
+TEST(AdaptiveSweep, AKilledPolishingResumesToTheSamePoints) {
+  TempDir dir;
+  const StudyDefinition study = QmaxCurve();
+  const std::string clean = dir.File("clean.db");
+  ASSERT_EQ(RunSweep(RealWorkers(), study, clean).outcome, SweepRunner::Outcome::kFinished);
+  const std::string db = dir.File("killed.db");
+  // Killed once polishing has lowered two cases' J.
+  const testing::KilledRun k = testing::RunAndKillWhen(
+      db, "SELECT count(*) > 1 FROM attempt WHERE round >= 2 AND kept = 1", 180, 100000,
+      [&] { RunSweep(RealWorkers(), study, db); });
+  ASSERT_TRUE(k.reached) << "polishing never began";
+  ASSERT_TRUE(k.killed);
+  ASSERT_EQ(RunSweep(RealWorkers(), study, db).outcome, SweepRunner::Outcome::kFinished);
+  const ResultsReader a(clean), b(db);
+  EXPECT_EQ(CurveRows(a), CurveRows(b));
+  EXPECT_EQ(Count(a.db(), "SELECT count(*) FROM job"), Count(b.db(), "SELECT count(*) FROM job"));
   EXPECT_EQ(testing::StartsMadeTwice(b.db()), 0);
 }
 
