@@ -6,9 +6,10 @@
 
 With N the sweep's cases, the reference is a uniform grid of 3(N - 1) + 1
 cases over the sweep's interval, solved as the sweep's points are (the same
-base, the same extra starts, not polished): this script writes its study
-file beside the reference database and runs it there, once (a run of a
-finished study solves nothing). Every third reference case is then a
+base, the same extra starts; first solves only, or with --polish polished
+from neighbours as the sweep's cases are once it has ended): this script
+writes its study file beside the reference database and runs it there, once
+(a run of a finished study solves nothing). Every third reference case is then a
 uniform grid of N cases. Prints, and checks:
 
 * the cubic Hermite interpolant (J, dJ/dp) through the sweep's points
@@ -63,8 +64,10 @@ def sweep_points(db, name):
     return d, pts
 
 
-def reference_study(study_file, sweep, values):
-    """The reference grid's study file text: the sweep's base and starts."""
+def reference_study(study_file, sweep, values, polish):
+    """The reference grid's study file text: the sweep's base and starts,
+    polished from neighbours as a study's cases are, or (not polish) the
+    first solves alone."""
     with open(study_file, "rb") as f:
         s = tomllib.load(f)
     block = next(b for b in s.get("sweep", []) if b.get("kind") == "adaptive" and b.get("name") == sweep)
@@ -74,9 +77,12 @@ def reference_study(study_file, sweep, values):
 
     def value(v):
         return json.dumps(v) if isinstance(v, (str, bool)) else repr(v)
-    lines = ["[study]", f'name = "{s["study"]["name"]}_{sweep}_reference"',
-             f'description = "Uniform reference grid of {len(values)} cases for the adaptive sweep {sweep}"',
-             "polish_passes = 0"]
+    kind = "polished_reference" if polish else "reference"
+    lines = ["[study]", f'name = "{s["study"]["name"]}_{sweep}_{kind}"',
+             f'description = "Uniform reference grid of {len(values)} cases for the adaptive sweep {sweep}'
+             + (', polished' if polish else ', first solves') + '"']
+    if not polish:
+        lines.append("polish_passes = 0")
     if block.get("extra_starts"):
         lines.append("extra_starts = " + json.dumps(block["extra_starts"]))
     lines.append("[base]")
@@ -92,6 +98,9 @@ def main():
     ap.add_argument("--db", required=True, help="its results database")
     ap.add_argument("--sweep", required=True)
     ap.add_argument("--reference-db", required=True)
+    ap.add_argument("--polish", action="store_true",
+                    help="polish the reference grid from neighbours (as the sweep's cases are once it has ended);"
+                         " without it the grid is first solves, as the sweep read them")
     a = ap.parse_args()
     db = sqlite3.connect(f"file:{a.db}?mode=ro", uri=True)
     db.row_factory = sqlite3.Row
@@ -101,7 +110,7 @@ def main():
     m = 3 * (n - 1) + 1
     values = [lo + (hi - lo) * i / (m - 1) for i in range(m)]
     values[-1] = hi
-    param, block, text = reference_study(a.study, a.sweep, values)
+    param, block, text = reference_study(a.study, a.sweep, values, a.polish)
     if block.get("scale", "linear") != "linear":
         sys.exit("only linear sweeps are compared (a log sweep's grid would be geometric)")
     tol = block.get("tolerance", 0.01)
