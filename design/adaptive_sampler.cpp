@@ -94,7 +94,8 @@ std::optional<double> DjDp(const Evaluation& e) {
 struct Known {
   double p = 0, u = 0;
   const Evaluation* e = nullptr;
-  int order = 0;  // 1-based, as asked
+  int order = 0;                    // 1-based, as asked
+  std::vector<std::string> active;  // AdaptiveSweep::Active of e, once
 };
 
 // dJ/du at a known point (u = log10 p on a log scale).
@@ -128,7 +129,7 @@ double SplitScore(const AdaptiveSweep& s, const Known& a, const Known& b) {
   if (sa != sb) return (b.u - a.u) / s.Resolution();  // where the curve ends
   if (!sa) return 0.0;                                 // a run of failures: nothing to draw
   double score = 0.0;
-  if (s.Active(*a.e) != s.Active(*b.e)) score = (b.u - a.u) / s.Resolution();
+  if (a.active != b.active) score = (b.u - a.u) / s.Resolution();
   if (const std::optional<double> r = ErrorRatio(s, a, b); r && *r > 1.0) score = std::max(score, *r);
   return score;
 }
@@ -149,7 +150,7 @@ void Conclude(const AdaptiveSweep& s, const std::vector<Known>& known, AdaptiveO
     step.feasible = Solved(*k.e);
     if (step.feasible) step.objective = JOf(*k.e);
     if (const std::optional<double> d = DjDp(*k.e); d && step.feasible) step.gradient = {*d};
-    if (step.feasible) step.active = s.Active(*k.e);
+    if (step.feasible) step.active = k.active;
     out->path.push_back(std::move(step));
   }
   for (size_t i = 0; i + 1 < known.size(); ++i) {
@@ -162,10 +163,10 @@ void Conclude(const AdaptiveSweep& s, const std::vector<Known>& known, AdaptiveO
     bp.lo_id = a.e->id;
     bp.hi_id = b.e->id;
     bp.resolved = Narrow(s, a, b);
-    if (sa && sb && s.Active(*a.e) != s.Active(*b.e)) {
+    if (sa && sb && a.active != b.active) {
       bp.kind = Breakpoint::Kind::kActiveSet;
-      bp.added = Minus(s.Active(*b.e), s.Active(*a.e));
-      bp.removed = Minus(s.Active(*a.e), s.Active(*b.e));
+      bp.added = Minus(b.active, a.active);
+      bp.removed = Minus(a.active, b.active);
     } else if (sa != sb) {
       bp.kind = Breakpoint::Kind::kFeasibility;
       bp.solved_below = sa;
@@ -196,7 +197,7 @@ AdaptiveOutcome ReplayAdaptive(const AdaptiveSweep& s, const EvaluationLookup& l
         out.missing.push_back(x);
         continue;
       }
-      const Known k{p, s.U(p), e, asked};
+      const Known k{p, s.U(p), e, asked, s.Active(*e)};
       known.insert(std::upper_bound(known.begin(), known.end(), k,
                                     [](const Known& a, const Known& b) { return a.u < b.u; }),
                    k);
