@@ -9,7 +9,9 @@
 #include <benchmark/benchmark.h>
 #include <dmumps_c.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <map>
 #include <string>
 #include <utility>
@@ -96,7 +98,7 @@ class DirectMumps {
 
 // One factorization of the captured matrix of `nodes` in `segments`.
 // state.range(0): 0 = ours, 1 = MUMPS; range(1): ours' pivot threshold
-// 10^-arg (0: IpoptSolver's).
+// 10^-arg (0: IpoptSolver's); range(2): ours' threads.
 void FactorizationBenchmark(benchmark::State& state, int nodes, int segments) {
   const kkt::SparseSymmetric& a = CapturedKkt(nodes, segments);
   state.counters["n"] = a.n;
@@ -105,6 +107,8 @@ void FactorizationBenchmark(benchmark::State& state, int nodes, int segments) {
     kkt::LdltFactorization f;
     kkt::LdltOptions o = IpoptSolver::Options{}.kkt;
     if (state.range(1) > 0) o.pivot_threshold = std::pow(10.0, -static_cast<double>(state.range(1)));
+    o.threads = static_cast<int>(std::max<int64_t>(1, state.range(2)));
+    state.counters["threads"] = o.threads;
     state.counters["pivot_threshold"] = o.pivot_threshold;
     std::string why;
     // No cache: ms_analysis is a full analysis, not a cache hit.
@@ -125,6 +129,8 @@ void FactorizationBenchmark(benchmark::State& state, int nodes, int segments) {
     state.counters["two_by_two"] = s.two_by_two;
     state.counters["largest_front"] = s.largest_front;
     state.counters["ms_analysis"] = 1e3 * s.analysis_seconds;
+    state.counters["predicted_speedup"] = f.Partition().PredictedSpeedup();
+    state.counters["top_share"] = f.Partition().top_flops / std::max(1.0, f.Partition().total_flops);
   } else {
     const CaseSolver::Options co;
     DirectMumps m(a, segments > 1 ? co.segmented_mumps_pivot_order : co.ipopt.mumps_pivot_order);
@@ -195,11 +201,11 @@ void BM_KktColdNominal81Nodes10Segments(benchmark::State& state) {
 
 // Run with --benchmark_enable_random_interleaving=true so that ours and
 // MUMPS see the same machine load (this machine is shared).
-BENCHMARK(BM_KktFactorization155Nodes22Segments)->ArgNames({"mumps", "threshold_exp"})
-    ->Args({0, 0})->Args({1, 0})->Args({0, 6})->Args({0, 8})
+BENCHMARK(BM_KktFactorization155Nodes22Segments)->ArgNames({"mumps", "threshold_exp", "threads"})
+    ->Args({0, 0, 1})->Args({0, 0, 2})->Args({1, 0, 1})->Args({0, 6, 1})->Args({0, 8, 1})
     ->Unit(benchmark::kMillisecond)->Repetitions(5);
-BENCHMARK(BM_KktFactorizationGlobal100Nodes)->ArgNames({"mumps", "threshold_exp"})
-    ->Args({0, 0})->Args({1, 0})->Unit(benchmark::kMillisecond)->Repetitions(5);
+BENCHMARK(BM_KktFactorizationGlobal100Nodes)->ArgNames({"mumps", "threshold_exp", "threads"})
+    ->Args({0, 0, 1})->Args({0, 0, 2})->Args({1, 0, 1})->Unit(benchmark::kMillisecond)->Repetitions(5);
 BENCHMARK(BM_KktColdNominal81Nodes10Segments)->ArgName("mumps")->Arg(0)->Arg(1)
     ->Unit(benchmark::kSecond)->Iterations(1)->Repetitions(3);
 

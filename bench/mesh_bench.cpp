@@ -21,10 +21,17 @@ std::string LinearSolver(const benchmark::State& state, int arg) {
   return state.range(arg) != 0 ? "cavopt" : "mumps";
 }
 
+// The benchmark's threads per solve (IpoptSolver::Options::threads): arg
+// `threads`, absent = 1.
+int Threads(const benchmark::State& state, int arg) {
+  return state.range(arg) > 0 ? static_cast<int>(state.range(arg)) : 1;
+}
+
 // The adaptive start of studies/thesis_adaptive.toml: 81 nodes in 10 segments.
-CaseSolver::Options AdaptiveOptions(const std::string& linear_solver = "mumps") {
+CaseSolver::Options AdaptiveOptions(const std::string& linear_solver = "mumps", int threads = 1) {
   CaseSolver::Options o;
   o.ipopt.linear_solver = linear_solver;
+  o.ipopt.threads = threads;
   o.mesh.kind = MeshOptions::Kind::kAdaptive;
   o.mesh.segments = 10;
   return o;
@@ -86,7 +93,7 @@ void BM_MeshColdNominalAdaptive(benchmark::State& state) {
   CaseResult r;
   for (auto _ : state) {
     ResetMumpsCounts();
-    r = SolveCase(AdaptiveOptions(LinearSolver(state, 0)), p, 81);
+    r = SolveCase(AdaptiveOptions(LinearSolver(state, 0), Threads(state, 1)), p, 81);
     if (!r.Converged()) state.SkipWithError("cold adaptive solve did not converge");
   }
   Counters(state, r);
@@ -152,7 +159,7 @@ void BM_MeshWarmNeighbourAdaptive(benchmark::State& state) {
   const CaseSeed seed = base.AsSeed(p);
   CavParameters q = p;
   q.q_min = 23940.0;
-  CaseSolver::Options o = AdaptiveOptions(solver);
+  CaseSolver::Options o = AdaptiveOptions(solver, Threads(state, 2));
   o.start_on_seed_mesh = state.range(0) != 0;
   CaseResult r;
   for (auto _ : state) {
@@ -184,6 +191,7 @@ void BM_MeshWarmNeighbourOnItsFinalMesh(benchmark::State& state) {
   const CavTranscription from(p, base.mesh), to(q, refined.mesh);
   const CaseSeed on_final{q, refined.mesh, TransferSolution(from, seed.point, to)};
   o.mesh.refinement.max_passes = 0;
+  o.ipopt.threads = Threads(state, 1);
   CaseResult r;
   for (auto _ : state) {
     ResetMumpsCounts();
@@ -206,6 +214,7 @@ void BM_MeshGuidanceResolve(benchmark::State& state) {
   CaseSolver::Options o;
   o.ipopt.linear_solver = LinearSolver(state, 1);
   o.ipopt.tolerance = 1e-6;
+  o.ipopt.threads = Threads(state, 3);
   // One cache for the re-solves, as a flight has (SimulateGuidance): the
   // structure and its pairs kept from re-solve to re-solve (ours; MUMPS
   // analyzes anew).
@@ -283,16 +292,18 @@ void BM_MeshIterationCost(benchmark::State& state) {
   state.counters["ipopt_iterations"] = iterations;
 }
 
-BENCHMARK(BM_MeshColdNominalAdaptive)->ArgName("linear_solver")->Arg(0)->Arg(1)
+// `threads`: of the timed solve (1 when absent); the answers are the same bits.
+BENCHMARK(BM_MeshColdNominalAdaptive)->ArgNames({"linear_solver", "threads"})
+    ->Args({0, 1})->Args({1, 1})->Args({0, 2})->Args({1, 2})
     ->Unit(benchmark::kSecond)->Iterations(1);
 BENCHMARK(BM_MeshColdNominalOnItsFinalMesh)->ArgName("linear_solver")->Arg(0)->Arg(1)
     ->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_MeshWarmNeighbourOnItsFinalMesh)->ArgName("linear_solver")->Arg(0)->Arg(1)
-    ->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_MeshWarmNeighbourAdaptive)->ArgNames({"on_seed_mesh", "linear_solver"})
-    ->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kSecond)->Iterations(1);
-BENCHMARK(BM_MeshGuidanceResolve)->ArgNames({"segments", "linear_solver", "loop_barrier"})
-    ->ArgsProduct({{0, 1, 5, 10}, {0, 1}, {0, 1}})->Unit(benchmark::kMillisecond)->Iterations(5);
+BENCHMARK(BM_MeshWarmNeighbourOnItsFinalMesh)->ArgNames({"linear_solver", "threads"})
+    ->ArgsProduct({{0, 1}, {1, 2}})->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_MeshWarmNeighbourAdaptive)->ArgNames({"on_seed_mesh", "linear_solver", "threads"})
+    ->ArgsProduct({{0, 1}, {0, 1}, {1, 2}})->Unit(benchmark::kSecond)->Iterations(1);
+BENCHMARK(BM_MeshGuidanceResolve)->ArgNames({"segments", "linear_solver", "loop_barrier", "threads"})
+    ->ArgsProduct({{0, 1, 5, 10}, {0, 1}, {0, 1}, {1, 2}})->Unit(benchmark::kMillisecond)->Iterations(5);
 BENCHMARK(BM_MeshIterationCost)
     ->ArgNames({"nodes", "segmented", "linear_solver"})
     ->ArgsProduct({{51, 101, 151, 201, 301, 401}, {1}, {0, 1}})

@@ -14,7 +14,9 @@
 // FMA (every x86-64 server and desktop since 2013-2015): OpenBLAS reads
 // OPENBLAS_CORETYPE only when it is loaded, so the process sets it and
 // re-executes itself once. With Debian 12's packages, the numerical code
-// is then the same on every such machine. CAVOPT_BLAS_KERNEL=auto leaves
+// is then the same on every such machine. The process also re-executes
+// when OPENBLAS_NUM_THREADS is not set, with 1 (OpenBLAS's threads would
+// spin at every start). CAVOPT_BLAS_KERNEL=auto leaves
 // OpenBLAS its own choice; CAVOPT_BLAS_KERNEL=<name> pins another kernel.
 #pragma once
 

@@ -6,6 +6,7 @@
 
 #include "case/case_spec.hpp"
 #include "core/guidance_simulation.hpp"
+#include "core/ipopt_solver.hpp"
 
 namespace cavopt {
 
@@ -15,6 +16,7 @@ namespace {
 struct GuideArgs {
   std::string nodes = "50", cycle = "10", step = "1", speed_window = "0";
   std::string mesh = "fixed", segments = "1";
+  int threads = SolveThreadsFor(1);
   std::string mass_offset = "0", ld_offset = "0", density_offset = "0";
   std::string tol = "1e-6", solve_budget = "0", resolve_retries = "0";
   std::string resolve_max_iterations =
@@ -89,7 +91,8 @@ int Run(const GuideArgs& a) {
     std::cerr << "cavopt guide: " << why << "\n";
     return 2;
   }
-  const GuidanceSimulation::Options o = spec.GuidanceOptions();
+  GuidanceSimulation::Options o = spec.GuidanceOptions();
+  o.solver.ipopt.threads = a.threads;
   const GuidanceResult r = SimulateGuidance(o, spec.Parameters());
   if (!r.failure.empty()) std::cerr << "cavopt guide: " << r.failure << "\n";
   std::cout << r.Report(o.cycle_s);
@@ -131,6 +134,9 @@ void AddGuideCommand(CLI::App& app, int* exit_code) {
   opt("--q-min-relief", &a->q_min_relief, "resolve_q_min_relief");
   opt("--resolve-monotone-iterations", &a->resolve_monotone_iterations, "resolve_monotone_iterations");
   opt("--resolve-fallback-iterations", &a->resolve_fallback_iterations, "resolve_fallback_iterations");
+  c->add_option("--threads", a->threads,
+                "Threads of each solve (our factorization, the Hessian); the same flight for any number")
+      ->check(CLI::Range(1, 64))->capture_default_str();
   c->callback([a, exit_code] { *exit_code = Run(*a); });
 }
 

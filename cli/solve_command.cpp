@@ -8,6 +8,7 @@
 #include "cli/case_flags.hpp"
 #include "core/case_solver.hpp"
 #include "core/initial_guess.hpp"
+#include "core/ipopt_solver.hpp"
 #include "case/solution_json.hpp"
 #include "results_schema/results_writer.hpp"
 #include "results_schema/writer_lock.hpp"
@@ -21,6 +22,7 @@ struct SolveArgs {
   std::string json_file, csv_file, ipopt_log, db_file;
   std::vector<std::string> starts = {"guess"};  // guess variants, each a start
   int print_level = 0;
+  int threads = SolveThreadsFor(1);
   bool quiet = false;
 };
 
@@ -34,6 +36,7 @@ int Run(const SolveArgs& a) {
   const CavParameters p = spec.Parameters();
   CaseSolver::Options o = spec.SolverOptions();
   o.ipopt.print_level = a.print_level;
+  o.ipopt.threads = a.threads;
   o.ipopt.output_file = a.ipopt_log;
   if (!o.IsValid(&why)) {
     std::cerr << "cavopt solve: invalid options: " << why << "\n";
@@ -146,6 +149,9 @@ void AddSolveCommand(CLI::App& app, int* exit_code) {
       ->delimiter(',')->capture_default_str();
   c->add_option("--print-level", args->print_level, "Ipopt print_level (0-12)")
       ->check(CLI::Range(0, 12))->capture_default_str();
+  c->add_option("--threads", args->threads,
+                "Threads of the solve (our factorization, the Hessian); the same answer for any number")
+      ->check(CLI::Range(1, 64))->capture_default_str();
   c->add_flag("--quiet", args->quiet, "Print nothing but errors");
   c->callback([args, exit_code] { *exit_code = Run(*args); });
 }

@@ -463,6 +463,7 @@ void AddStudyCommands(CLI::App& app, int* exit_code) {
   wk->add_option("--ipopt-log", w->ipopt_log);
   wk->add_option("--attempt", *attempt);
   wk->add_option("--busy-timeout", w->busy_timeout_s);
+  wk->add_option("--threads", w->threads)->check(CLI::Range(1, 64));
   wk->add_option("--seed-perturbation", w->seed_perturbation);
   wk->add_flag("--seed-limit-path", w->seed_limit_path);
   wk->add_option("--watchdog-factor", w->watchdog_factor);

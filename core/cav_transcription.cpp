@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
@@ -315,6 +316,13 @@ void CavTranscription::JacobianValues(const Eigen::VectorXd& z, double* values) 
 
 void CavTranscription::HessianValues(const Eigen::VectorXd& z, double obj_factor,
                                      const Eigen::VectorXd& lambda, double* values) const {
+  HessianValues(z, obj_factor, lambda, values,
+                [](int n, const std::function<void(int, int)>& body) { body(0, n); });
+}
+
+void CavTranscription::HessianValues(const Eigen::VectorXd& z, double obj_factor,
+                                     const Eigen::VectorXd& lambda, double* values,
+                                     const ParallelFor& parallel) const {
   using J2 = Jet2<kNodeDim>;
   const double h = 0.5 * z(TfIndex());
   const double lam_heat = lambda(HeatRow());
@@ -325,28 +333,32 @@ void CavTranscription::HessianValues(const Eigen::VectorXd& z, double obj_factor
     for (int j = 0; j <= mesh_.Degree(s); ++j)
       for (int i = 0; i < kStateDim; ++i)
         lam_f(mesh_.Offset(s) + j, i) += mesh_.Fraction(s) * lambda(DefectRow(s, j, i));
-  int e = 0;
-  for (int k = 0; k < num_nodes_; ++k) {
-    const double w = node_weight_[k];
-    const auto zk = Seed<J2>(NodeVars(z, k));
-    const NodeValues<J2> n = EvaluateNode(zk, ctx_);
-    // psi is multiplied by tf/2 in the Lagrangian; pi is not (see header).
-    J2 psi = (obj_factor * w) * n.integrand + (lam_heat * w) * n.heat_rate;
-    for (int i = 0; i < kStateDim; ++i) psi = psi - lam_f(k, i) * n.f[i];
-    J2 pi(0.0);
-    for (int p = 0; p < kNumPath; ++p) pi = pi + lambda(PathRow(k, p)) * n.path[p];
-    if (k == num_nodes_ - 1) {
-      State<J2> x;
-      for (int i = 0; i < kStateDim; ++i) x[i] = zk[i];
-      pi = pi + lambda(GammaRow()) * SinFlightPathAngle(x);
+  // Each node's entries: its lower triangle, then its column of tf.
+  constexpr int kPerNode = kNodeDim * (kNodeDim + 1) / 2 + kNodeDim;
+  parallel(num_nodes_, [&](int begin, int end) {
+    for (int k = begin; k < end; ++k) {
+      int e = k * kPerNode;
+      const double w = node_weight_[k];
+      const auto zk = Seed<J2>(NodeVars(z, k));
+      const NodeValues<J2> n = EvaluateNode(zk, ctx_);
+      // psi is multiplied by tf/2 in the Lagrangian; pi is not (see header).
+      J2 psi = (obj_factor * w) * n.integrand + (lam_heat * w) * n.heat_rate;
+      for (int i = 0; i < kStateDim; ++i) psi = psi - lam_f(k, i) * n.f[i];
+      J2 pi(0.0);
+      for (int p = 0; p < kNumPath; ++p) pi = pi + lambda(PathRow(k, p)) * n.path[p];
+      if (k == num_nodes_ - 1) {
+        State<J2> x;
+        for (int i = 0; i < kStateDim; ++i) x[i] = zk[i];
+        pi = pi + lambda(GammaRow()) * SinFlightPathAngle(x);
+      }
+      // The miss term's Hessian, 2 w I on the last node's position.
+      const double miss = k == num_nodes_ - 1 ? 2.0 * obj_factor * params_.target_miss_weight : 0.0;
+      for (int i = 0; i < kNodeDim; ++i)
+        for (int j = 0; j <= i; ++j)
+          values[e++] = h * psi.Hess(i, j) + pi.Hess(i, j) + (i == j && i < 3 ? miss : 0.0);
+      for (int j = 0; j < kNodeDim; ++j) values[e++] = 0.5 * psi.g[j];
     }
-    // The miss term's Hessian, 2 w I on the last node's position.
-    const double miss = k == num_nodes_ - 1 ? 2.0 * obj_factor * params_.target_miss_weight : 0.0;
-    for (int i = 0; i < kNodeDim; ++i)
-      for (int j = 0; j <= i; ++j)
-        values[e++] = h * psi.Hess(i, j) + pi.Hess(i, j) + (i == j && i < 3 ? miss : 0.0);
-    for (int j = 0; j < kNodeDim; ++j) values[e++] = 0.5 * psi.g[j];
-  }
+  });
 }
 
 Eigen::VectorXd CavTranscription::Sample(const Trajectory& trajectory) const {

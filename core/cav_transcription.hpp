@@ -44,6 +44,10 @@ class CavTranscription final : public Transcription {
   const SparsityPattern& HessianPattern() const override { return hess_; }
   void HessianValues(const Eigen::VectorXd& z, double obj_factor,
                      const Eigen::VectorXd& lambda, double* values) const override;
+  /// Node by node in the chunks `parallel` gives (each node's entries are
+  /// computed alone: the same values for any split).
+  void HessianValues(const Eigen::VectorXd& z, double obj_factor, const Eigen::VectorXd& lambda,
+                     double* values, const ParallelFor& parallel) const override;
 
   /// The decision vector that samples `trajectory` at this grid's nodes
   /// (time scaled to its final time), in canonical units.

@@ -9,8 +9,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <optional>
 #include <sstream>
+#include <thread>
 #include <utility>
 
 #include "core/kkt_linear_solver.hpp"
@@ -32,8 +34,9 @@ class TnlpAdapter : public Ipopt::TNLP {
  public:
   using Clock = std::chrono::steady_clock;
   TnlpAdapter(const Nlp& nlp, const StartPoint& start, bool with_duals, double max_wall_seconds,
-              std::stop_token stop, IpoptSolver::Summary* out)
-      : nlp_(nlp), start_(start), with_duals_(with_duals), stop_(std::move(stop)), out_(out) {
+              std::stop_token stop, ParallelFor parallel, IpoptSolver::Summary* out)
+      : nlp_(nlp), start_(start), with_duals_(with_duals), stop_(std::move(stop)),
+        parallel_(std::move(parallel)), out_(out) {
     nlp_.Bounds(&x_lo_, &x_up_, &g_lo_, &g_up_);
     last_iteration_end_ = Clock::now();
     if (max_wall_seconds > 0)
@@ -139,7 +142,7 @@ class TnlpAdapter : public Ipopt::TNLP {
       std::copy(p.cols.begin(), p.cols.end(), cols);
       return true;
     }
-    nlp_.HessianValues(Map(x, n), obj_factor, Map(lambda, m), values);
+    nlp_.HessianValues(Map(x, n), obj_factor, Map(lambda, m), values, parallel_);
     return std::all_of(values, values + nele, [](double v) { return std::isfinite(v); });
   }
 
@@ -163,6 +166,7 @@ class TnlpAdapter : public Ipopt::TNLP {
   bool with_duals_;
   std::stop_token stop_;
   bool stop_requested_ = false;
+  ParallelFor parallel_;  // the evaluations' threads (the factorization's)
   IpoptSolver::Summary* out_;
   Eigen::VectorXd x_lo_, x_up_, g_lo_, g_up_;
   std::optional<Clock::time_point> deadline_;
@@ -248,6 +252,7 @@ bool IpoptSolver::Options::IsValid(std::string* why) const {
   if (max_iterations < 0) return fail("max_iterations: must be >= 0");
   if (!(max_cpu_seconds > 0)) return fail("max_cpu_seconds: must be > 0");
   if (print_level < 0 || print_level > 12) return fail("print_level: must be in 0..12");
+  if (threads < 1 || threads > 64) return fail("threads: must be in 1..64");
   if (file_print_level < 0 || file_print_level > 12)
     return fail("file_print_level: must be in 0..12");
   if (mu_strategy != "adaptive" && mu_strategy != "monotone")
@@ -442,9 +447,20 @@ void SolveOnce(const IpoptSolver::Options& options, const Nlp& nlp, const StartP
     summary->message = "Ipopt initialization failed";
     return;
   }
+  // One set of threads for this call, shared by our factorization and the
+  // Hessian's node evaluations (two sets would spin against each other):
+  // neither's result depends on them (kkt/subtree_partition.hpp).
+  std::optional<kkt::WorkerThreads> workers;
+  if (options.threads > 1) workers.emplace(options.threads - 1);
+  ParallelFor parallel = [&workers](int n, const std::function<void(int, int)>& body) {
+    if (!workers || n < 2) return body(0, n);
+    const int chunks = workers->Helpers() + 1;
+    workers->Run([&](int t) { body(static_cast<int>(static_cast<long long>(n) * t / chunks),
+                                   static_cast<int>(static_cast<long long>(n) * (t + 1) / chunks)); });
+  };
   // Ipopt's SmartPtr is intrusive: it takes the object from new.
-  Ipopt::SmartPtr<TnlpAdapter> adapter =
-      new TnlpAdapter(nlp, start, with_duals, options.max_wall_seconds, options.stop, summary);
+  Ipopt::SmartPtr<TnlpAdapter> adapter = new TnlpAdapter(
+      nlp, start, with_duals, options.max_wall_seconds, options.stop, parallel, summary);
   Ipopt::SmartPtr<Ipopt::TNLP> tnlp = Ipopt::GetRawPtr(adapter);
   summary->linear_solver = options.linear_solver;
   const auto t0 = std::chrono::steady_clock::now();
@@ -462,8 +478,11 @@ void SolveOnce(const IpoptSolver::Options& options, const Nlp& nlp, const StartP
     context = &kkt_context.emplace(options.kkt, cache);
   }
   if (context) context->PlantFailure(options.kkt_planted_failure);
+  kkt::WorkerThreads* previous_workers = context ? context->Workers() : nullptr;
+  if (context && workers) context->SetWorkers(&*workers);
   const kkt::Ma57Counts before = context ? context->Counts() : kkt::Ma57Counts{};
   auto finish = [&] {
+    if (context && workers) context->SetWorkers(previous_workers);
     summary->solve_seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     RecordKkt(context, before, summary);
@@ -564,6 +583,11 @@ std::string IpoptSolver::Summary::Report() const {
     s << line << watchdog_reason << "\n";
   }
   return s.str();
+}
+
+int SolveThreadsFor(int processes) {
+  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  return std::clamp(cores / std::max(1, processes), 1, 4);
 }
 
 }  // namespace cavopt

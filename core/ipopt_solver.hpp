@@ -76,6 +76,12 @@ class IpoptSolver {
     /// delayed 5341 pivots of the final matrix at 155 nodes (88 Mflop).
     kkt::LdltOptions kkt = {
         .pivot_threshold = 1e-4, .zero_pivot_tolerance = 1e-20, .scaling = true, .symbolic = {}};
+    /// Threads of this call: our factorization's disjoint subtrees
+    /// (kkt/subtree_partition.hpp) and the Hessian's node evaluations run
+    /// on them. Every result is the same bits for any number, so this is a
+    /// speed setting only: 1 where other processes keep the cores busy (a
+    /// study's workers), the free cores for one solve (SolveThreadsFor).
+    int threads = 1;
     /// Where our factorization keeps its symbolic analyses between calls
     /// (kkt/analysis_cache.hpp): shared by the calls that hold the same
     /// pointer (SolveCase gives each case solve one, the guidance loop each
@@ -173,5 +179,10 @@ class IpoptSolver {
 
 /// The largest violation of the NLP's bounds and constraints at x.
 double MaxViolation(const Nlp& nlp, const Eigen::VectorXd& x);
+
+/// Threads for each of `processes` solver processes sharing this machine:
+/// its cores divided among them, at least 1 and at most 4 (the
+/// factorization's subtrees stop paying beyond that on the CAV's meshes).
+int SolveThreadsFor(int processes);
 
 }  // namespace cavopt

@@ -4,9 +4,14 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <functional>
 #include <vector>
 
 namespace cavopt {
+
+/// Runs body(begin, end) on disjoint chunks that cover [0, n), perhaps on
+/// several threads at once (a solver's; each index in exactly one chunk).
+using ParallelFor = std::function<void(int n, const std::function<void(int begin, int end)>& body)>;
 
 /// Sparse matrix pattern as (row, col) pairs; values follow the same order.
 struct SparsityPattern {
@@ -37,6 +42,14 @@ class Nlp {
   virtual const SparsityPattern& HessianPattern() const = 0;
   virtual void HessianValues(const Eigen::VectorXd& x, double obj_factor,
                              const Eigen::VectorXd& lambda, double* values) const = 0;
+  /// The same values, with evaluations over independent pieces (nodes)
+  /// handed to `parallel`; an NLP that has none computes them in one call.
+  virtual void HessianValues(const Eigen::VectorXd& x, double obj_factor,
+                             const Eigen::VectorXd& lambda, double* values,
+                             const ParallelFor& parallel) const {
+    (void)parallel;
+    HessianValues(x, obj_factor, lambda, values);
+  }
 };
 
 }  // namespace cavopt

@@ -8,6 +8,8 @@ add_library(cavopt_kkt
   blas_update.cpp
   dense_ldlt.cpp
   front_kernels.cpp
+  subtree_partition.cpp
+  worker_threads.cpp
   ldlt_factorization.cpp
   hsl_ma57_interface.cpp
 )
@@ -16,3 +18,6 @@ target_compile_options(cavopt_kkt PRIVATE ${CAVOPT_WARNINGS})
 # The system BLAS (Debian's OpenBLAS) for the large products of the fronts.
 find_package(BLAS REQUIRED)
 target_link_libraries(cavopt_kkt PUBLIC PkgConfig::EIGEN ${BLAS_LIBRARIES})
+# The numeric phase's helper threads (worker_threads.hpp).
+find_package(Threads REQUIRED)
+target_link_libraries(cavopt_kkt PUBLIC Threads::Threads)

@@ -60,21 +60,26 @@ constexpr double kRefineTolerance = 1e-15;
 constexpr int kRefineSteps = 4;
 // A step is kept only if it lowers the residual (a nearly singular matrix
 // can make a correction worse than none).
+// The largest row sum of |A| (both triangles), `work` its row sums: once
+// per factorization, not per right-hand side (ma57cd is called several
+// times on one factorization).
+double InfinityNorm(const SparseSymmetric& a, Eigen::VectorXd* work) {
+  Eigen::VectorXd& sums = *work;
+  sums.setZero(a.n);
+  for (int j = 0; j < a.n; ++j)
+    for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
+      sums(a.row_idx[p]) += std::abs(a.values[p]);
+      if (a.row_idx[p] != j) sums(j) += std::abs(a.values[p]);
+    }
+  return a.n > 0 ? sums.maxCoeff() : 0.0;
+}
+
 void RefinedSolve(Ma57Context::Instance& in, double* rhs) {
   const SparseSymmetric& a = in.matrix;
   const int n = a.n;
   Eigen::VectorXd &b = in.b, &x = in.x, &ax = in.ax, &r = in.r, &previous = in.previous;
   b = Eigen::Map<const Eigen::VectorXd>(rhs, n);
-  double norm_a = 0;  // max row sum of |A|, both triangles
-  {
-    ax.setZero(n);
-    for (int j = 0; j < n; ++j)
-      for (int p = a.col_ptr[j]; p < a.col_ptr[j + 1]; ++p) {
-        ax(a.row_idx[p]) += std::abs(a.values[p]);
-        if (a.row_idx[p] != j) ax(j) += std::abs(a.values[p]);
-      }
-    norm_a = n > 0 ? ax.maxCoeff() : 0.0;
-  }
+  const double norm_a = in.norm;
   x = b;
   in.factorization.Solve(&x);
   double last = std::numeric_limits<double>::infinity();
@@ -172,6 +177,7 @@ void Ma57bd(int* n, int* ne, double* a, double*, int*, int* ifact, int* lifact, 
     // The symbolic phase needs the first values (to pair the zero
     // diagonals: symbolic_analysis.hpp); it is kept for every later matrix.
     const auto ta = std::chrono::steady_clock::now();
+    in->factorization.SetWorkers(c->Workers());
     if (!in->factorization.Analyze(in->matrix, c->Options(), nullptr)) {
       info[0] = -1;
       ++counts->failures;
@@ -187,6 +193,7 @@ void Ma57bd(int* n, int* ne, double* a, double*, int*, int* ifact, int* lifact, 
     ++counts->failures;
     return;
   }
+  in->norm = InfinityNorm(in->matrix, &in->ax);
   c->KeepMatrix(in->matrix);
   WriteHandle(ifact, keep[1], c);
   const FactorizationSummary& s = in->factorization.Summary();

@@ -115,12 +115,17 @@ class Ma57Context {
     SparseSymmetric matrix;     // its pattern, values of the last ma57bd
     std::vector<int> position;  // triplet -> matrix.values index
     bool analyzed = false;      // at the first ma57bd, with its values
+    double norm = 0;            // ||matrix||_inf (both triangles), of the last ma57bd
     Eigen::VectorXd b, x, ax, r, previous;  // ma57cd's refinement workspace
   };
   Instance* Create();
   Instance* Find(int index);
   const LdltOptions& Options() const { return options_; }
   Ma57Counts* MutableCounts() { return &counts_; }
+  /// Threads the factorizations of this context use (not owned; null:
+  /// LdltOptions::threads of their own), from the next analysis on.
+  void SetWorkers(WorkerThreads* workers) { workers_ = workers; }
+  WorkerThreads* Workers() const { return workers_; }
   void KeepMatrix(const SparseSymmetric& a) {
     if (keep_last_matrix) last_matrix_ = a;
   }
@@ -131,6 +136,7 @@ class Ma57Context {
   std::vector<std::unique_ptr<Instance>> instances_;
   Ma57Counts counts_;
   SparseSymmetric last_matrix_;
+  WorkerThreads* workers_ = nullptr;
   int planted_failure_ = 0;
   Ma57Context* previous_;
 };

@@ -1,9 +1,11 @@
 #include "kkt/ldlt_factorization.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <optional>
 
 #include "kkt/analysis_cache.hpp"
@@ -29,6 +31,7 @@ bool LdltOptions::IsValid(std::string* why) const {
     return fail("pivot_threshold: must be in (0, 0.5]");
   if (!(zero_pivot_tolerance >= 0 && std::isfinite(zero_pivot_tolerance)))
     return fail("zero_pivot_tolerance: must be finite and >= 0");
+  if (threads < 1 || threads > 64) return fail("threads: must be in [1, 64]");
   return symbolic.IsValid(why);
 }
 
@@ -73,11 +76,31 @@ bool LdltFactorization::Analyze(const SparseSymmetric& pattern, const LdltOption
   pattern_col_ptr_ = pattern.col_ptr;
   pattern_row_ = pattern.row_idx;
   const int nf = symbolic_.NumFronts();
-  rows_ptr_.assign(nf + 1, 0);
-  l_ptr_.assign(nf + 1, 0);
+  if (external_workers_ != nullptr) {
+    own_workers_.reset();
+    workers_ = external_workers_;
+  } else if (options.threads == 1) {
+    own_workers_.reset();
+    workers_ = nullptr;
+  } else {
+    if (!own_workers_ || own_workers_->Helpers() != options.threads - 1)
+      own_workers_ = std::make_unique<WorkerThreads>(options.threads - 1);
+    workers_ = own_workers_.get();
+  }
+  partition_ = PartitionSubtrees(symbolic_, workers_ ? workers_->Helpers() + 1 : 1);
+  const int threads = partition_.threads;
+  parts_.resize(threads + 1);
+  for (int t = 0; t <= threads; ++t) {
+    parts_[t].index = t;
+    parts_[t].map.assign(symbolic_.n, -1);
+  }
+  front_part_.assign(nf, threads);
+  front_m_.assign(nf, 0);
   pivots_.assign(nf, 0);
+  rows_off_.assign(nf, 0);
+  l_off_.assign(nf, 0);
   cb_offset_.assign(nf, 0);
-  map_.assign(symbolic_.n, -1);
+  results_.assign(nf, FrontResult{});
   summary_ = FactorizationSummary{};
   summary_.predicted_flops = symbolic_.flops;
   summary_.fronts = nf;
@@ -88,45 +111,49 @@ bool LdltFactorization::Analyze(const SparseSymmetric& pattern, const LdltOption
 }
 
 // The rows of front f (own columns, the children's delayed ones, the
-// struct rows) into front_rows_ and map_; returns the delayed count.
-int LdltFactorization::FrontRows(int f) {
+// struct rows) into part->front_rows and part->map; returns the delayed
+// count. A child's rows are in its own part (the top's children may be in
+// any: the top runs after every part).
+int LdltFactorization::FrontRows(int f, Part* part) const {
   const SymbolicAnalysis& s = symbolic_;
   const int k = s.Columns(f), t = s.StructSize(f);
-  front_rows_.resize(k);
-  for (int i = 0; i < k; ++i) front_rows_[i] = s.first[f] + i;
+  std::vector<int>& rows = part->front_rows;
+  rows.resize(k);
+  for (int i = 0; i < k; ++i) rows[i] = s.first[f] + i;
   for (int c = s.child_ptr[f]; c < s.child_ptr[f + 1]; ++c) {
     const int ch = s.children[c];
-    const int d = (rows_ptr_[ch + 1] - rows_ptr_[ch]) - pivots_[ch] - s.StructSize(ch);
-    const int* delayed = &rows_[rows_ptr_[ch] + pivots_[ch]];
-    front_rows_.insert(front_rows_.end(), delayed, delayed + d);
+    const int d = front_m_[ch] - pivots_[ch] - s.StructSize(ch);
+    const int* delayed = &parts_[front_part_[ch]].rows[rows_off_[ch] + pivots_[ch]];
+    rows.insert(rows.end(), delayed, delayed + d);
   }
-  const int nd = static_cast<int>(front_rows_.size()) - k;
-  front_rows_.insert(front_rows_.end(), s.struct_rows.begin() + s.struct_ptr[f],
-                     s.struct_rows.begin() + s.struct_ptr[f] + t);
-  const int m = static_cast<int>(front_rows_.size());
-  for (int i = 0; i < m; ++i) map_[front_rows_[i]] = i;
+  const int nd = static_cast<int>(rows.size()) - k;
+  rows.insert(rows.end(), s.struct_rows.begin() + s.struct_ptr[f],
+              s.struct_rows.begin() + s.struct_ptr[f] + t);
+  const int m = static_cast<int>(rows.size());
+  for (int i = 0; i < m; ++i) part->map[rows[i]] = i;
   return nd;
 }
 
 // Front f's lower triangle (m rows, leading dimension m, at `a`): zeroed,
-// its matrix entries, then the children's contribution blocks (the top of
-// the stack) added.
-void LdltFactorization::AssembleFront(int f, int nd, double* a) {
+// its matrix entries, then the children's contribution blocks added.
+void LdltFactorization::AssembleFront(int f, int nd, double* a, Part* part) const {
   const SymbolicAnalysis& s = symbolic_;
-  const int k = s.Columns(f), m = static_cast<int>(front_rows_.size());
+  const int k = s.Columns(f), m = static_cast<int>(part->front_rows.size());
   for (int j = 0; j < m; ++j) std::fill(a + j + static_cast<size_t>(j) * m, a + static_cast<size_t>(j + 1) * m, 0.0);
   for (int q = s.entry_ptr[f]; q < s.entry_ptr[f + 1]; ++q) {
     const int r = s.entry_row[q] < k ? s.entry_row[q] : s.entry_row[q] + nd;
     a[r + static_cast<size_t>(s.entry_col[q]) * m] += scaled_[s.entry_pos[q]];
   }
+  std::vector<int>& local = part->local;
   for (int c = s.child_ptr[f]; c < s.child_ptr[f + 1]; ++c) {
     const int ch = s.children[c];
-    const int cm = rows_ptr_[ch + 1] - rows_ptr_[ch] - pivots_[ch];
-    const int* crow = &rows_[rows_ptr_[ch] + pivots_[ch]];
-    const double* cb = cb_stack_.data() + cb_offset_[ch];
-    local_.resize(cm);
-    for (int i = 0; i < cm; ++i) local_[i] = map_[crow[i]];
-    const int* li = local_.data();
+    const Part& from = parts_[front_part_[ch]];
+    const int cm = front_m_[ch] - pivots_[ch];
+    const int* crow = &from.rows[rows_off_[ch] + pivots_[ch]];
+    const double* cb = from.cb.data() + cb_offset_[ch];
+    local.resize(cm);
+    for (int i = 0; i < cm; ++i) local[i] = part->map[crow[i]];
+    const int* li = local.data();
     for (int j = 0; j < cm; ++j) {
       const int lj = li[j];
       const double* col = cb + static_cast<size_t>(j) * cm;
@@ -139,6 +166,55 @@ void LdltFactorization::AssembleFront(int f, int nd, double* a) {
   }
 }
 
+// Assembles and factorizes front f in `part`, where its L columns stay
+// (part->l grows only when delays make fronts grow: no allocation, copy or
+// clearing of L per factorization), and pushes its contribution block on
+// the part's stack, over its children's there (consumed by now).
+void LdltFactorization::FactorOne(int f, Part* part) {
+  const SymbolicAnalysis& s = symbolic_;
+  const int nd = FrontRows(f, part);
+  const int k = s.Columns(f), m = static_cast<int>(part->front_rows.size()), nfs = k + nd;
+  const size_t mm = static_cast<size_t>(m) * m;
+  if (part->l.size() < part->l_used + mm)
+    part->l.resize(std::max(part->l_used + mm, part->l.size() + part->l.size() / 4));
+  if (part->rows.size() < part->rows_used + m) {
+    part->rows.resize(std::max(part->rows_used + m, part->rows.size() + part->rows.size() / 4));
+    part->kinds.resize(part->rows.size(), PivotKind::kOne);
+  }
+  double* a = part->l.data() + part->l_used;
+  AssembleFront(f, nd, a, part);
+  for (int c = s.child_ptr[f]; c < s.child_ptr[f + 1]; ++c)
+    if (front_part_[s.children[c]] == part->index) {  // the lowest of them on this stack
+      part->cb_top = cb_offset_[s.children[c]];
+      break;
+    }
+  const bool root = s.parent[f] == -1;
+  part->order.resize(m);
+  const FrontResult res =
+      FactorFront(a, m, m, nfs, root, options_.pivot_threshold, options_.zero_pivot_tolerance,
+                  part->order.data(), part->kinds.data() + part->rows_used, &part->work);
+  for (int i = 0; i < m; ++i) part->rows[part->rows_used + i] = part->front_rows[part->order[i]];
+  front_part_[f] = part->index;
+  front_m_[f] = m;
+  rows_off_[f] = part->rows_used;
+  l_off_[f] = part->l_used;
+  part->rows_used += m;
+  const int p = res.eliminated;
+  pivots_[f] = p;
+  const int cm = m - p;
+  if (!root) {  // push the contribution block (its lower triangle, packed square)
+    cb_offset_[f] = part->cb_top;
+    const size_t need = part->cb_top + static_cast<size_t>(cm) * cm;
+    if (part->cb.size() < need) part->cb.resize(need);
+    for (int j = 0; j < cm; ++j)
+      std::copy(a + (p + j) + static_cast<size_t>(p + j) * m, a + m + static_cast<size_t>(p + j) * m,
+                part->cb.begin() + part->cb_top + j + static_cast<size_t>(j) * cm);
+    part->cb_top = need;
+  }
+  part->l_used += static_cast<size_t>(m) * p;
+  results_[f] = res;
+}
+
 bool LdltFactorization::Factorize(const std::vector<double>& values) {
   factored_ = false;
   const SymbolicAnalysis& s = symbolic_;
@@ -147,55 +223,34 @@ bool LdltFactorization::Factorize(const std::vector<double>& values) {
   for (double v : values)
     if (!std::isfinite(v)) return false;
   Equilibrate(values);
+  for (Part& part : parts_) part.l_used = part.rows_used = part.cb_top = 0;
+  const int threads = partition_.threads;
+  // The subtrees, each taken by the next free thread (the same bits
+  // wherever a front is factorized); then the fronts above them. (A
+  // schedule that starts a top front as soon as its children are done
+  // measured 5 % slower here: 1.42 against 1.35 ms at 155 nodes; the two
+  // threads' work grows by a third when both run, so little is idle.)
+  std::atomic<size_t> next{0};
+  const std::function<void(int)> subtrees = [&](int t) {
+    for (size_t i; (i = next.fetch_add(1, std::memory_order_relaxed)) < partition_.roots.size();) {
+      const int root = partition_.roots[i];
+      for (int f = root - partition_.subtree_size[root] + 1; f <= root; ++f) FactorOne(f, &parts_[t]);
+    }
+  };
+  if (!partition_.roots.empty()) workers_->Run(subtrees);
+  for (int f : partition_.top) FactorOne(f, &parts_[threads]);
+
   const int nf = s.NumFronts();
   FactorizationSummary sum;
   sum.predicted_flops = s.flops;
   sum.analysis_seconds = summary_.analysis_seconds;
   sum.analysis_reused = summary_.analysis_reused;
   sum.fronts = nf;
-  // The factors are written in place: each front is assembled and factored
-  // where its L columns stay (l_ grows only when delays make fronts grow;
-  // no allocation, copy or clearing of L per factorization).
-  size_t cb_top = 0, l_used = 0, rows_used = 0;
-  for (int f = 0; f < nf; ++f) {
-    const int nd = FrontRows(f);
-    const int k = s.Columns(f), m = static_cast<int>(front_rows_.size()), nfs = k + nd;
+  for (int f = 0; f < nf; ++f) {  // in front order: the same sums for any threads
+    const FrontResult& res = results_[f];
+    const int m = front_m_[f], p = res.eliminated, nfs = m - s.StructSize(f);
     sum.largest_front = std::max(sum.largest_front, m);
-    const size_t mm = static_cast<size_t>(m) * m;
-    if (l_.size() < l_used + mm) l_.resize(std::max(l_used + mm, l_.size() + l_.size() / 4));
-    if (rows_.size() < rows_used + m) {
-      rows_.resize(std::max(rows_used + m, rows_.size() + rows_.size() / 4));
-      kinds_.resize(rows_.size(), PivotKind::kOne);
-    }
-    double* a = l_.data() + l_used;
-    AssembleFront(f, nd, a);
-    if (s.child_ptr[f] < s.child_ptr[f + 1]) cb_top = cb_offset_[s.children[s.child_ptr[f]]];
-
-    const bool root = s.parent[f] == -1;
-    order_.resize(m);
-    const FrontResult res = FactorFront(a, m, m, nfs, root, options_.pivot_threshold,
-                                        options_.zero_pivot_tolerance, order_.data(),
-                                        kinds_.data() + rows_used, &work_);
-    for (int i = 0; i < m; ++i) rows_[rows_used + i] = front_rows_[order_[i]];
-    rows_used += m;
-    rows_ptr_[f + 1] = static_cast<int>(rows_used);
-    const int p = res.eliminated;
-    pivots_[f] = p;
-    // Push this front's contribution block (its lower triangle, packed
-    // square), then keep only the L columns.
-    const int cm = m - p;
-    if (!root) {
-      cb_offset_[f] = static_cast<long long>(cb_top);
-      const size_t need = cb_top + static_cast<size_t>(cm) * cm;
-      if (cb_stack_.size() < need) cb_stack_.resize(need);
-      for (int j = 0; j < cm; ++j)
-        std::copy(a + (p + j) + static_cast<size_t>(p + j) * m, a + m + static_cast<size_t>(p + j) * m,
-                  cb_stack_.begin() + cb_top + j + static_cast<size_t>(j) * cm);
-      cb_top = need;
-      sum.delayed_pivots += nfs - p;
-    }
-    l_used += static_cast<size_t>(m) * p;
-    l_ptr_[f + 1] = static_cast<long long>(l_used);
+    if (s.parent[f] != -1) sum.delayed_pivots += nfs - p;
     sum.flops += res.flops;
     sum.two_by_two += res.two_by_two;
     sum.inertia.positive += res.positive;
@@ -227,32 +282,42 @@ void LdltFactorization::Solve(double* x) const {
   solve_work_.resize(n);
   double* w = solve_work_.data();
   for (int k = 0; k < n; ++k) w[k] = x[s.perm[k]] * scale_[s.perm[k]];
+  // Each front works on its rows gathered into a contiguous vector g (the
+  // same operations, in the same order, as on w in place: the same bits,
+  // with loops that vectorize).
+  front_work_.resize(static_cast<size_t>(summary_.largest_front));
+  double* g = front_work_.data();
   // L: forward, fronts in order.
   for (int f = 0; f < nf; ++f) {
-    const int m = rows_ptr_[f + 1] - rows_ptr_[f], p = pivots_[f];
-    const int* r = &rows_[rows_ptr_[f]];
-    const PivotKind* kind = &kinds_[rows_ptr_[f]];
-    const double* l = &l_[l_ptr_[f]];
+    const int m = front_m_[f], p = pivots_[f];
+    if (p == 0) continue;
+    const Part& part = parts_[front_part_[f]];
+    const int* r = &part.rows[rows_off_[f]];
+    const PivotKind* kind = &part.kinds[rows_off_[f]];
+    const double* l = &part.l[l_off_[f]];
+    for (int i = 0; i < m; ++i) g[i] = w[r[i]];
     for (int t = 0; t < p; ++t) {
       const double* c1 = l + static_cast<size_t>(t) * m;
       if (kind[t] == PivotKind::kTwoFirst) {
         const double* c2 = c1 + m;
-        const double x1 = w[r[t]], x2 = w[r[t + 1]];
-        for (int i = t + 2; i < m; ++i) w[r[i]] -= c1[i] * x1 + c2[i] * x2;
+        const double x1 = g[t], x2 = g[t + 1];
+        for (int i = t + 2; i < m; ++i) g[i] -= c1[i] * x1 + c2[i] * x2;
         ++t;
       } else {
-        const double x1 = w[r[t]];
+        const double x1 = g[t];
         if (x1 != 0.0)
-          for (int i = t + 1; i < m; ++i) w[r[i]] -= c1[i] * x1;
+          for (int i = t + 1; i < m; ++i) g[i] -= c1[i] * x1;
       }
     }
+    for (int i = 0; i < m; ++i) w[r[i]] = g[i];
   }
   // D.
   for (int f = 0; f < nf; ++f) {
-    const int m = rows_ptr_[f + 1] - rows_ptr_[f], p = pivots_[f];
-    const int* r = &rows_[rows_ptr_[f]];
-    const PivotKind* kind = &kinds_[rows_ptr_[f]];
-    const double* l = &l_[l_ptr_[f]];
+    const int m = front_m_[f], p = pivots_[f];
+    const Part& part = parts_[front_part_[f]];
+    const int* r = &part.rows[rows_off_[f]];
+    const PivotKind* kind = &part.kinds[rows_off_[f]];
+    const double* l = &part.l[l_off_[f]];
     for (int t = 0; t < p; ++t) {
       const size_t d = static_cast<size_t>(t) * m + t;
       if (kind[t] == PivotKind::kOne) {
@@ -271,29 +336,33 @@ void LdltFactorization::Solve(double* x) const {
   }
   // L^T: backward, fronts in reverse.
   for (int f = nf - 1; f >= 0; --f) {
-    const int m = rows_ptr_[f + 1] - rows_ptr_[f], p = pivots_[f];
-    const int* r = &rows_[rows_ptr_[f]];
-    const PivotKind* kind = &kinds_[rows_ptr_[f]];
-    const double* l = &l_[l_ptr_[f]];
+    const int m = front_m_[f], p = pivots_[f];
+    if (p == 0) continue;
+    const Part& part = parts_[front_part_[f]];
+    const int* r = &part.rows[rows_off_[f]];
+    const PivotKind* kind = &part.kinds[rows_off_[f]];
+    const double* l = &part.l[l_off_[f]];
+    for (int i = 0; i < m; ++i) g[i] = w[r[i]];
     for (int t = p - 1; t >= 0; --t) {
       const double* c = l + static_cast<size_t>(t) * m;
       if (kind[t] == PivotKind::kTwoSecond) {
         const double* c0 = c - m;
         double s0 = 0, s1 = 0;
         for (int i = t + 1; i < m; ++i) {
-          const double v = w[r[i]];
+          const double v = g[i];
           s0 += c0[i] * v;
           s1 += c[i] * v;
         }
-        w[r[t - 1]] -= s0;
-        w[r[t]] -= s1;
+        g[t - 1] -= s0;
+        g[t] -= s1;
         --t;
       } else {
         double s1 = 0;
-        for (int i = t + 1; i < m; ++i) s1 += c[i] * w[r[i]];
-        w[r[t]] -= s1;
+        for (int i = t + 1; i < m; ++i) s1 += c[i] * g[i];
+        g[t] -= s1;
       }
     }
+    for (int i = 0; i < p; ++i) w[r[i]] = g[i];  // only the pivots' rows changed
   }
   for (int k = 0; k < n; ++k) x[s.perm[k]] = w[k] * scale_[s.perm[k]];
 }

@@ -21,17 +21,23 @@
 // pattern, later ones allocate only when delayed pivots make fronts grow,
 // and each front is assembled and factored where its L columns stay.
 // Deterministic: a fixed order of operations and pivot choices that depend
-// on the values alone (BLAS with one thread).
+// on the values alone (BLAS with one thread). With LdltOptions::threads > 1
+// (or SetWorkers) disjoint subtrees of fronts are eliminated on several
+// threads, then the fronts above them on one: each front's arithmetic is
+// unchanged, so the factors and every solve are the same bits.
 #pragma once
 
 #include <Eigen/Core>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "kkt/analysis_cache.hpp"
 #include "kkt/dense_ldlt.hpp"
 #include "kkt/sparse_symmetric.hpp"
+#include "kkt/subtree_partition.hpp"
 #include "kkt/symbolic_analysis.hpp"
+#include "kkt/worker_threads.hpp"
 
 namespace cavopt::kkt {
 
@@ -53,6 +59,12 @@ struct LdltOptions {
   /// threshold of 1e-4 delays 2786 pivots of the nominal's last matrix at
   /// 155 nodes (36 Mflop).
   bool scaling = true;
+  /// Threads of the numeric phase: disjoint subtrees of fronts are
+  /// eliminated at once (subtree_partition.hpp), the fronts above them
+  /// after. The factors, the inertia and every solve are the same bits for
+  /// any number (each front's arithmetic is), so this is a speed setting
+  /// only; 1 where other processes keep the cores busy (a study's workers).
+  int threads = 1;
   SymbolicOptions symbolic;
 
   bool IsValid(std::string* why) const;
@@ -95,12 +107,18 @@ class LdltFactorization {
   /// Where later Analyze calls look for, and keep, their analyses (none:
   /// each is done afresh). The cache must outlive those calls.
   void SetAnalysisCache(AnalysisCache* cache) { cache_ = cache; }
+  /// Threads to factorize with (not owned; must outlive the calls): its
+  /// helpers plus the caller, instead of LdltOptions::threads and threads
+  /// of this object's own. Taken at the next Analyze. Null: its own.
+  void SetWorkers(WorkerThreads* workers) { external_workers_ = workers; }
   /// The pivot threshold of the next factorizations (Ipopt raises it).
   void SetPivotThreshold(double u) { options_.pivot_threshold = u; }
 
   Inertia GetInertia() const { return summary_.inertia; }
   const FactorizationSummary& Summary() const { return summary_; }
   const SymbolicAnalysis& Symbolic() const { return symbolic_; }
+  /// How the fronts are split over LdltOptions::threads.
+  const SubtreePartition& Partition() const { return partition_; }
   int Dimension() const { return symbolic_.n; }
 
  private:
@@ -112,24 +130,36 @@ class LdltFactorization {
   bool analyzed_ = false, factored_ = false, analysis_reused_ = false;
   FactorizationSummary summary_;
 
-  // The factors, front by front: its rows (new numbering) in pivot order,
-  // then its contribution block's; L's columns (front rows x pivots, by
-  // columns); pivot kinds.
-  std::vector<int> rows_ptr_, rows_;
-  std::vector<long long> l_ptr_;
-  std::vector<double> l_;
-  std::vector<int> pivots_;          // per front
-  std::vector<PivotKind> kinds_;     // per front row, rows_ptr_ indexed
+  // Where the fronts of each part (a thread's subtrees; the last part: the
+  // fronts above them) keep their factors: each front's rows (new
+  // numbering) in pivot order, then its contribution block's; its L
+  // columns (front rows x pivots, by columns); its pivot kinds; its
+  // contribution block until the parent is assembled. And the part's
+  // scratch, so that parts run on their own threads.
+  struct Part {
+    std::vector<double> l, cb, work;
+    std::vector<int> rows, map, order, front_rows, local;
+    std::vector<PivotKind> kinds;  // per front row, indexed as rows
+    size_t l_used = 0, rows_used = 0, cb_top = 0;
+    int index = 0;
+  };
+  std::vector<Part> parts_;
+  SubtreePartition partition_;
+  std::unique_ptr<WorkerThreads> own_workers_;
+  WorkerThreads* external_workers_ = nullptr;
+  WorkerThreads* workers_ = nullptr;  // the ones the partition was made for
+  // Per front: its part, row count, pivots, and offsets in its part.
+  std::vector<int> front_part_, front_m_, pivots_;
+  std::vector<size_t> rows_off_, l_off_, cb_offset_;
+  std::vector<FrontResult> results_;  // summed in front order after the parts
   std::vector<double> scale_, scaled_;  // S (original numbering) and S A S's values
   std::vector<int> pattern_col_ptr_, pattern_row_;  // the analyzed pattern (CSC)
   void Equilibrate(const std::vector<double>& values);
-  int FrontRows(int f);
-  void AssembleFront(int f, int nd, double* a);
+  void FactorOne(int f, Part* part);
+  int FrontRows(int f, Part* part) const;
+  void AssembleFront(int f, int nd, double* a, Part* part) const;
   // Workspace.
-  std::vector<double> cb_stack_, work_;
-  std::vector<long long> cb_offset_;  // per front: its contribution block in cb_stack_
-  std::vector<int> map_, order_, front_rows_, local_;
-  mutable std::vector<double> solve_work_;
+  mutable std::vector<double> solve_work_, front_work_;
 };
 
 /// Iterative refinement: x = A^-1 b from `f` (a factorization of `a`), then

@@ -63,6 +63,7 @@ class GuidanceJobKind final : public JobKind {
     const auto t0 = std::chrono::steady_clock::now();
     GuidanceSimulation::Options go = spec.GuidanceOptions();
     go.solver.ipopt.output_file = w.ipopt_log;
+    go.solver.ipopt.threads = w.threads;
     if (!w.ipopt_log.empty()) std::ofstream(w.ipopt_log, std::ios::trunc);  // each re-solve appends
     const CavParameters params = spec.Parameters();
     const GuidanceResult g = SimulateGuidance(go, params, plan ? &*plan : nullptr);

@@ -96,6 +96,7 @@ class OptimizeJobKind final : public JobKind {
       seed = CaseSeed{p->spec.Parameters(), p->mesh, std::move(p->point)};
     }
     CaseSolver::Options options = spec.SolverOptions();
+    options.ipopt.threads = w.threads;
     // A polishing start refines from the neighbour's mesh, where its
     // solution lives; interpolated onto the coarse starting mesh it would
     // first be re-solved there, and land elsewhere.

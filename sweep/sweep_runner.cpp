@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "core/ipopt_solver.hpp"
 #include "sweep/polish_history.hpp"
 #include "sweep/sweep_run.hpp"
 #include "sweep/worker_job.hpp"
@@ -117,7 +118,8 @@ void Sweep::Launch(Task t) {
   std::vector<std::string> argv = {binary_, "worker", "--db", db_path_, "--job",
                                    std::to_string(t.job_id), "--attempt", std::to_string(attempt),
                                    "--ipopt-log", ipopt_log, "--busy-timeout",
-                                   Fmt("%.17g", o_.busy_timeout_s)};
+                                   Fmt("%.17g", o_.busy_timeout_s), "--threads",
+                                   std::to_string(SolveThreadsFor(o_.workers))};
   if (t.seed) {
     argv.push_back("--seed-job");
     argv.push_back(std::to_string(*t.seed));

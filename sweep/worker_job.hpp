@@ -34,6 +34,9 @@ struct WorkerJob {
   int watchdog_floor_iterations = 100;
   /// How long to wait for another program's write lock before giving up.
   double busy_timeout_s = 30.0;
+  /// Threads of each solve (IpoptSolver::Options::threads): a speed
+  /// setting, no result depends on it.
+  int threads = 1;
 };
 
 /// Exit codes of a worker process.

@@ -36,7 +36,8 @@ cavopt_test(core_unit_tests
 cavopt_test(design_tests design/optimize_search_test.cpp design/frontier_search_test.cpp
             design/adaptive_sampler_test.cpp)
 target_link_libraries(design_tests PRIVATE cavopt_design)
-cavopt_test(kkt_tests kkt/ldlt_factorization_test.cpp kkt/hsl_ma57_interface_test.cpp)
+cavopt_test(kkt_tests kkt/ldlt_factorization_test.cpp kkt/hsl_ma57_interface_test.cpp
+            kkt/threaded_factorization_test.cpp)
 # Our factorization as Ipopt's linear solver, beside MUMPS (issue 32).
 cavopt_test(kkt_ipopt_tests core/kkt_linear_solver_test.cpp core/kkt_case_solve_test.cpp)
 cavopt_test(case_tests case/case_spec_test.cpp case/sha256_test.cpp case/sensitivity_units_test.cpp)

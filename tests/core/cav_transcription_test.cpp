@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <random>
 #include <set>
 
@@ -283,6 +285,26 @@ TEST(CavTranscription, GuidanceBoundsHoldInitialControlsAndOpenTheSpeedWindow) {
   p.speed_f_window = 2000.0;
   EXPECT_FALSE(p.IsValid(&why));
   EXPECT_EQ(why.rfind("speed_f_window", 0), 0u);
+}
+
+// The Hessian node by node in any split (the chunks a solve's threads
+// take): the same values, bit for bit, as in one call.
+TEST(CavTranscription, TheHessianInChunksIsTheHessianInOneCall) {
+  const CavTranscription t(CavParameters{}, Mesh::Uniform(6, 41, true));
+  std::mt19937 rng(5);
+  const Eigen::VectorXd z = RandomPoint(t, rng);
+  const Eigen::VectorXd lambda = Eigen::VectorXd::LinSpaced(t.NumConstraints(), -0.7, 0.9);
+  const int nnz = t.HessianPattern().NumNonZeros();
+  std::vector<double> whole(nnz, -1.0), chunks(nnz, -2.0);
+  t.HessianValues(z, 0.8, lambda, whole.data());
+  // Three uneven chunks, in reverse order (as threads may finish).
+  t.HessianValues(z, 0.8, lambda, chunks.data(), [](int n, const std::function<void(int, int)>& body) {
+    body(2 * n / 3, n);
+    body(n / 5, 2 * n / 3);
+    body(0, n / 5);
+  });
+  ASSERT_TRUE(std::all_of(whole.begin(), whole.end(), [](double v) { return std::isfinite(v); }));
+  EXPECT_EQ(whole, chunks);
 }
 
 }  // namespace

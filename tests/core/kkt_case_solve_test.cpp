@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string>
 
 #include "core/case_solver.hpp"
 #include "core/kkt_linear_solver.hpp"
@@ -98,6 +99,32 @@ TEST(KktCaseSolve, AdaptiveSameOptimumWithBothFactorizations) {
   o.mesh.kind = MeshOptions::Kind::kAdaptive;
   o.mesh.segments = 10;
   ExpectTheSameOptimum(CavParameters::Nominal(), o, 81);
+}
+
+// Threads change the speed only: an adaptive solve (every refinement pass,
+// the analyses, the delays) with two threads ends at the same bits as with
+// one, with ours and with MUMPS (whose threads run only the Hessian).
+TEST(KktCaseSolve, TwoThreadsGiveTheSameBitsAsOne) {
+  for (const std::string& solver : {std::string(kKktLinearSolver), std::string("mumps")}) {
+    CaseSolver::Options o;
+    o.mesh.kind = MeshOptions::Kind::kAdaptive;
+    o.mesh.segments = 10;
+    o.ipopt.linear_solver = solver;
+    o.ipopt.threads = 1;
+    const CaseResult one = SolveCase(o, CavParameters::Nominal(), 81);
+    o.ipopt.threads = 2;
+    const CaseResult two = SolveCase(o, CavParameters::Nominal(), 81);
+    ASSERT_TRUE(one.Converged()) << solver;
+    ExpectFeasible(CavParameters::Nominal(), two);
+    EXPECT_EQ(one.TotalIterations(), two.TotalIterations()) << solver;
+    EXPECT_EQ(one.summary.objective, two.summary.objective) << solver;
+    ASSERT_EQ(one.summary.x.size(), two.summary.x.size());
+    EXPECT_TRUE((one.summary.x.array() == two.summary.x.array()).all()) << solver;
+    EXPECT_TRUE((one.summary.lambda.array() == two.summary.lambda.array()).all()) << solver;
+    EXPECT_EQ(one.mesh.breaks(), two.mesh.breaks());
+    EXPECT_EQ(one.mesh.degrees(), two.mesh.degrees());
+    EXPECT_EQ(one.Fallbacks(), 0) << one.FirstFallbackReason();
+  }
 }
 
 }  // namespace
