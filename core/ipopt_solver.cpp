@@ -1,5 +1,7 @@
 #include "core/ipopt_solver.hpp"
 
+#include <sched.h>
+
 #include <IpIpoptApplication.hpp>
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
@@ -586,7 +588,11 @@ std::string IpoptSolver::Summary::Report() const {
 }
 
 int SolveThreadsFor(int processes) {
-  const int cores = static_cast<int>(std::thread::hardware_concurrency());
+  // The CPUs this process may run on (a Slurm job's or a container's cpuset,
+  // not the host's), else the machine's.
+  int cores = static_cast<int>(std::thread::hardware_concurrency());
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) cores = CPU_COUNT(&set);
   return std::clamp(cores / std::max(1, processes), 1, 4);
 }
 

@@ -181,8 +181,9 @@ class IpoptSolver {
 double MaxViolation(const Nlp& nlp, const Eigen::VectorXd& x);
 
 /// Threads for each of `processes` solver processes sharing this machine:
-/// its cores divided among them, at least 1 and at most 4 (the
-/// factorization's subtrees stop paying beyond that on the CAV's meshes).
+/// the CPUs this process may use (its affinity: a Slurm allocation's, not
+/// the host's) divided among them, at least 1 and at most 4 (measured up to
+/// 2, on this project's 2-core machine).
 int SolveThreadsFor(int processes);
 
 }  // namespace cavopt

@@ -271,7 +271,7 @@ void LdltFactorization::Equilibrate(const std::vector<double>& values) {
     return;
   }
   RuizScale(symbolic_.n, pattern_col_ptr_, pattern_row_, values, kRuizSweeps, &scale_, &scaled_,
-            &solve_work_);
+            &solve_work_, partition_.roots.empty() ? nullptr : workers_);
 }
 
 void LdltFactorization::Solve(Eigen::VectorXd* x) const { Solve(x->data()); }
@@ -289,12 +289,8 @@ void LdltFactorization::Solve(double* x) const {
   double* g = front_work_.data();
   // L: forward, fronts in order.
   for (int f = 0; f < nf; ++f) {
-    const int m = front_m_[f], p = pivots_[f];
+    const auto [m, p, r, kind, l] = Factors(f);
     if (p == 0) continue;
-    const Part& part = parts_[front_part_[f]];
-    const int* r = &part.rows[rows_off_[f]];
-    const PivotKind* kind = &part.kinds[rows_off_[f]];
-    const double* l = &part.l[l_off_[f]];
     for (int i = 0; i < m; ++i) g[i] = w[r[i]];
     for (int t = 0; t < p; ++t) {
       const double* c1 = l + static_cast<size_t>(t) * m;
@@ -313,11 +309,7 @@ void LdltFactorization::Solve(double* x) const {
   }
   // D.
   for (int f = 0; f < nf; ++f) {
-    const int m = front_m_[f], p = pivots_[f];
-    const Part& part = parts_[front_part_[f]];
-    const int* r = &part.rows[rows_off_[f]];
-    const PivotKind* kind = &part.kinds[rows_off_[f]];
-    const double* l = &part.l[l_off_[f]];
+    const auto [m, p, r, kind, l] = Factors(f);
     for (int t = 0; t < p; ++t) {
       const size_t d = static_cast<size_t>(t) * m + t;
       if (kind[t] == PivotKind::kOne) {
@@ -336,12 +328,8 @@ void LdltFactorization::Solve(double* x) const {
   }
   // L^T: backward, fronts in reverse.
   for (int f = nf - 1; f >= 0; --f) {
-    const int m = front_m_[f], p = pivots_[f];
+    const auto [m, p, r, kind, l] = Factors(f);
     if (p == 0) continue;
-    const Part& part = parts_[front_part_[f]];
-    const int* r = &part.rows[rows_off_[f]];
-    const PivotKind* kind = &part.kinds[rows_off_[f]];
-    const double* l = &part.l[l_off_[f]];
     for (int i = 0; i < m; ++i) g[i] = w[r[i]];
     for (int t = p - 1; t >= 0; --t) {
       const double* c = l + static_cast<size_t>(t) * m;

@@ -156,6 +156,18 @@ class LdltFactorization {
   std::vector<int> pattern_col_ptr_, pattern_row_;  // the analyzed pattern (CSC)
   void Equilibrate(const std::vector<double>& values);
   void FactorOne(int f, Part* part);
+  // Where front f's factors are: its rows, pivot kinds and L columns.
+  struct FrontFactors {
+    int m, pivots;
+    const int* rows;
+    const PivotKind* kinds;
+    const double* l;
+  };
+  FrontFactors Factors(int f) const {
+    const Part& part = parts_[front_part_[f]];
+    return {front_m_[f], pivots_[f], part.rows.data() + rows_off_[f],
+            part.kinds.data() + rows_off_[f], part.l.data() + l_off_[f]};
+  }
   int FrontRows(int f, Part* part) const;
   void AssembleFront(int f, int nd, double* a, Part* part) const;
   // Workspace.

@@ -11,16 +11,19 @@
 #include <vector>
 
 #include "kkt/sparse_symmetric.hpp"
+#include "kkt/worker_threads.hpp"
 
 namespace cavopt::kkt {
 
 /// Computes S (`scale`, n entries) and S A S's values (`scaled`, in the
 /// CSC order of `col_ptr`/`row_idx`) from A's lower-triangle values, in at
 /// most `sweeps` sweeps (stopping once every row maximum is within 10 % of
-/// 1). `row_max` is scratch (2n). Rows that are entirely zero keep scale 1.
+/// 1). `row_max` is scratch. Rows that are entirely zero keep scale 1.
+/// `workers`: the columns split among its threads (the same bits).
 void RuizScale(int n, const std::vector<int>& col_ptr, const std::vector<int>& row_idx,
                const std::vector<double>& values, int sweeps, std::vector<double>* scale,
-               std::vector<double>* scaled, std::vector<double>* row_max);
+               std::vector<double>* scaled, std::vector<double>* row_max,
+               WorkerThreads* workers = nullptr);
 
 /// The same for a SparseSymmetric: `out` gets a's pattern and S A S's values.
 void RuizScale(const SparseSymmetric& a, int sweeps, std::vector<double>* scale,

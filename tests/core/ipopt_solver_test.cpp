@@ -212,5 +212,36 @@ TEST(IpoptSolver, ExtraOptionsAreParsedByTypeAndUnknownOnesNamed) {
   EXPECT_NE(sum.message.find("no_such_ipopt_option"), std::string::npos) << sum.message;
 }
 
+// HS71 with two threads: the same bits as with one (it has no threaded
+// parts; the call must not change anything by having them), and threads
+// out of range named.
+TEST(IpoptSolver, ThreadsChangeNoResultAndAreChecked) {
+  Hs71 nlp;
+  IpoptSolver::Options o;
+  IpoptSolver::Summary one, two;
+  IpoptSolver::Solve(o, nlp, Hs71Start(), &one);
+  o.threads = 2;
+  IpoptSolver::Solve(o, nlp, Hs71Start(), &two);
+  ASSERT_EQ(one.status, SolveStatus::kConverged);
+  EXPECT_EQ(one.iterations, two.iterations);
+  EXPECT_TRUE((one.x.array() == two.x.array()).all());
+  o.threads = 0;
+  std::string why;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("threads"), std::string::npos) << why;
+}
+
+// A process's share of the CPUs: at least 1, at most 4, smaller for more
+// processes.
+TEST(IpoptSolver, SolveThreadsAreTheCpusSharedAmongTheProcesses) {
+  const int alone = SolveThreadsFor(1), pair = SolveThreadsFor(2);
+  EXPECT_GE(alone, 1);
+  EXPECT_LE(alone, 4);
+  EXPECT_LE(pair, alone);
+  EXPECT_GE(pair, 1);
+  EXPECT_EQ(SolveThreadsFor(100000), 1);
+  EXPECT_EQ(SolveThreadsFor(0), alone);  // no processes named: as one
+}
+
 }  // namespace
 }  // namespace cavopt

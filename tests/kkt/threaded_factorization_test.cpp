@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "kkt/ldlt_factorization.hpp"
+#include "kkt/ruiz_scaling.hpp"
 #include "kkt/subtree_partition.hpp"
 #include "kkt/worker_threads.hpp"
 #include "tests/kkt/kkt_matrices.hpp"
@@ -158,6 +159,20 @@ TEST(ThreadedFactorization, AGivenSetOfThreadsIsUsedAndTheSameBitsResult) {
   g.Solve(&y);
   EXPECT_EQ(std::memcmp(x.data(), y.data(), sizeof(double) * x.size()), 0);
   EXPECT_EQ(f.GetInertia(), one.inertia);
+}
+
+TEST(RuizScaling, OnSeveralThreadsTheSameBits) {
+  KktShape shape;
+  shape.segments = 12;
+  shape.seed = 9;
+  const SparseSymmetric a = MakeKkt(shape).a;
+  std::vector<double> scale1, scaled1, work1, scale3, scaled3, work3;
+  RuizScale(a.n, a.col_ptr, a.row_idx, a.values, 3, &scale1, &scaled1, &work1);
+  WorkerThreads workers(2);
+  RuizScale(a.n, a.col_ptr, a.row_idx, a.values, 3, &scale3, &scaled3, &work3, &workers);
+  EXPECT_EQ(scale1, scale3);
+  EXPECT_EQ(scaled1, scaled3);
+  EXPECT_NE(scale1, std::vector<double>(a.n, 1.0)) << "the test matrix must need scaling";
 }
 
 TEST(WorkerThreads, EveryIndexRunsOnceEachTimeAndErrorsReachTheCaller) {
