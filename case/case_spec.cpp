@@ -266,7 +266,8 @@ std::vector<ParamInfo> LaterSolverRows() {
       {.name = "limit_path", .kind = K::kBoolean, .default_value = LimitPath::Options{}.enabled,
        .role = R::kSolver,
        .help = "a start from the guess that fails at its heat-load limit is solved without it and the "
-               "limit tightened step by step; false: the failure is final",
+               "limit tightened step by step; false: any start failed at its limit is judged by the "
+               "lowest-heat-load problem (infeasible when its heat load lies above the limit)",
        .added_later = true},
   };
 }
@@ -616,6 +617,9 @@ CaseSolver::Options CaseSpec::SolverOptions() const {
   // A moved target may lie beyond reach: a failed solve there is told
   // apart from an unreachable target by the closest approach (issue 37).
   o.reach.enabled = IsSet("target_downrange_km") || IsSet("target_crossrange_km");
+  // Without the limit path a failure at the heat-load limit is judged by the
+  // lowest-heat-load problem instead (issue 36's frontier).
+  o.heat.enabled = !o.limit_path.enabled;
   return o;
 }
 

@@ -71,6 +71,10 @@ bool CaseSolver::Options::IsValid(std::string* why) const {
     if (why) *why = "reach." + *why;
     return false;
   }
+  if (!heat.IsValid(why)) {
+    if (why) *why = "heat." + *why;
+    return false;
+  }
   if (!(verify_max_miss_m >= 0) || verify_refine_rounds < 0) {
     if (why) *why = "verify_max_miss_m, verify_refine_rounds: must be >= 0";
     return false;
@@ -78,8 +82,18 @@ bool CaseSolver::Options::IsValid(std::string* why) const {
   return verification.IsValid(why);
 }
 
+namespace {
+// What follows the miss of the reach check's verdict (TargetApproach).
+constexpr const char* kTargetVerdictTail = " km from the target (r(tf) free on |rf|";
+}  // namespace
+
+bool ShowsOutOfReach(std::string_view reason) {
+  return reason.rfind(kClosestApproachVerdict, 0) == 0 ||
+         reason.find(std::string("infeasible (") + kClosestApproachVerdict) != std::string_view::npos;
+}
+
 bool ShowsTargetUnreachable(std::string_view reason) {
-  return reason.find(std::string("infeasible (") + kClosestApproachVerdict) != std::string_view::npos;
+  return ShowsOutOfReach(reason) && reason.find(kTargetVerdictTail) != std::string_view::npos;
 }
 
 bool CaseSolver::Options::ReachCheck::IsValid(std::string* why) const {
@@ -89,6 +103,18 @@ bool CaseSolver::Options::ReachCheck::IsValid(std::string* why) const {
   }
   if (!(infeasible_miss_m > 0) || !std::isfinite(infeasible_miss_m)) {
     if (why) *why = "infeasible_miss_m: must be finite and > 0";
+    return false;
+  }
+  return true;
+}
+
+bool CaseSolver::Options::HeatCheck::IsValid(std::string* why) const {
+  if (!(weight > 0) || !std::isfinite(weight)) {
+    if (why) *why = "weight: must be finite and > 0";
+    return false;
+  }
+  if (!(infeasible_excess_mj_m2 > 0) || !std::isfinite(infeasible_excess_mj_m2)) {
+    if (why) *why = "infeasible_excess_mj_m2: must be finite and > 0";
     return false;
   }
   return true;
@@ -200,39 +226,59 @@ double TargetMiss(const CavParameters& params, const CaseResult& r) {
   return (r.trajectory->Node(r.trajectory->NumNodes() - 1).head<3>() - params.rf).norm();
 }
 
-// The reach check (CaseSolver::Options::ReachCheck) after `direct` failed.
-// The closest approach is solved on the starting mesh, unrefined: it only
-// has to say how far the target is, and refining it (measured on a 200 km
-// target: 13 passes to 1250 nodes) costs more than the classification is
-// worth; the case's own solve from it refines as any solve does.
-CaseResult ReachCheckStage(const CaseSolver::Options& options, const CavParameters& params,
-                           int nodes, const CaseSeed* seed, CaseResult direct) {
+// A closest-approach problem after the direct solve failed: the case with
+// one requirement moved into the cost (`relaxed`), and how far its answer
+// ends from that requirement (`excess`, in the unit of `infeasible_above`).
+struct Approach {
+  CavParameters relaxed;
+  std::function<double(const CaseResult&)> excess;
+  double infeasible_above = 0.0;
+  // From the excess: the verdict (after kClosestApproachVerdict) and the
+  // note on a solve from the approach; each is followed by how the direct
+  // solve ended.
+  std::function<std::string(double)> verdict, from;
+  // Solved on the seed's own mesh (an adaptive seed's, where its solution
+  // is feasible) rather than interpolated onto the starting mesh.
+  bool on_seed_mesh = false;
+};
+
+std::string Printf(const char* format, double value) {
+  char text[200];
+  std::snprintf(text, sizeof text, format, value);
+  return text;
+}
+
+// The closest approach is solved unrefined: it only has to say how far the
+// requirement is, and refining it (measured on a 200 km target: 13 passes
+// to 1250 nodes) costs more than the classification is worth; the case's
+// own solve from it refines as any solve does. Its start is the direct
+// solve's, which is feasible for it when it is a neighbour's solution. The
+// heat check solves it on that neighbour's mesh: a heat-limited solution
+// refines to hundreds of nodes, and interpolated onto the 81-node starting
+// mesh it no longer keeps its heat load (measured at q_min = 47.88 kPa from
+// the 1325 MJ/m^2 case: 1336.2 there, 1258.8 on its own 431 nodes).
+CaseResult ClosestApproachStage(const CaseSolver::Options& options, const CavParameters& params,
+                                int nodes, const CaseSeed* seed, const Approach& a,
+                                CaseResult direct) {
   const std::string ended = ToString(direct.summary.status);
-  CavParameters relaxed = params;
-  relaxed.target_miss_weight = options.reach.miss_weight;
   CaseSolver::Options unrefined = options;
   unrefined.mesh.refinement.max_passes = 0;
+  if (a.on_seed_mesh) unrefined.start_on_seed_mesh = true;
   CaseResult near;
   near.nodes = nodes;
   near.given = direct.given;
-  near = SolveStages(unrefined, relaxed, nodes, seed, false, std::move(near));
-  char text[240];
+  near = SolveStages(unrefined, a.relaxed, nodes, seed, false, std::move(near));
   if (!near.Converged()) {  // no evidence either way: the direct result stands
-    std::snprintf(text, sizeof text, " (closest approach: %s)", ToString(near.summary.status));
-    direct.summary.message += text;
+    direct.summary.message += std::string(" (closest approach: ") + ToString(near.summary.status) + ")";
     direct.stages.insert(direct.stages.end(), near.stages.begin(), near.stages.end());
     return direct;
   }
   std::vector<StageRecord> stages = std::move(direct.stages);
   stages.insert(stages.end(), near.stages.begin(), near.stages.end());
-  const double miss = TargetMiss(params, near);
-  if (miss > options.reach.infeasible_miss_m) {
-    std::snprintf(text, sizeof text,
-                  "%s%.3f km from the target (r(tf) free on |rf|: converged; the solve at the"
-                  " target ended %s)",
-                  kClosestApproachVerdict, miss / 1000.0, ended.c_str());
+  const double excess = a.excess(near);
+  if (excess > a.infeasible_above) {
     near.summary.status = SolveStatus::kInfeasible;
-    near.summary.message = text;
+    near.summary.message = kClosestApproachVerdict + a.verdict(excess) + ended + ")";
     near.stages = std::move(stages);
     near.certificate.reset();  // of the relaxed problem, not of the case
     near.sensitivities.clear();
@@ -240,20 +286,55 @@ CaseResult ReachCheckStage(const CaseSolver::Options& options, const CavParamete
   }
   CaseSolver::Options o = options;
   o.start_on_seed_mesh = true;  // where the closest approach lives
-  const CaseSeed from{relaxed, near.mesh, PointOf(near.summary)};
+  const CaseSeed from{a.relaxed, near.mesh, PointOf(near.summary)};
   CaseResult at;
   at.nodes = nodes;
   at.given = near.given;
   at.stages = std::move(stages);
   at = SolveStages(o, params, nodes, &from, false, std::move(at));
-  std::snprintf(text, sizeof text,
-                " (from the closest approach, %.3f m from the target, after the solve at the"
-                " target ended %s)",
-                miss, ended.c_str());
-  at.summary.message += text;
+  at.summary.message += " (from the closest approach, " + a.from(excess) + ended + ")";
   at.seed_source = direct.seed_source;
   if (!at.guess) at.guess = std::move(direct.guess);
   return at;
+}
+
+// The reach check (CaseSolver::Options::ReachCheck): r(tf) free on |rf|,
+// the miss squared in the cost.
+Approach TargetApproach(const CaseSolver::Options& options, const CavParameters& params) {
+  Approach a{params, [params](const CaseResult& r) { return TargetMiss(params, r); },
+             options.reach.infeasible_miss_m,
+             [](double m) {
+               return Printf("%.3f", m / 1000.0) + kTargetVerdictTail +
+                      ": converged; the solve at the target ended ";
+             },
+             [](double m) {
+               return Printf("%.3f m from the target, after the solve at the target ended ", m);
+             }};
+  a.relaxed.target_miss_weight = options.reach.miss_weight;
+  return a;
+}
+
+// The heat check (CaseSolver::Options::HeatCheck): the heat-load limit
+// dropped, the heat load in the cost; the excess in MJ/m^2.
+Approach HeatApproach(const CaseSolver::Options& options, const CavParameters& params) {
+  const double limit = *params.heat_load_max;
+  Approach a{params,
+             [limit](const CaseResult& r) { return r.metrics.heat_load_mj_m2 - limit / 1e6; },
+             options.heat.infeasible_excess_mj_m2,
+             [](double q) {
+               return Printf("%.3f MJ/m^2 of heat load above Q_max (Q in the cost, its limit"
+                             " dropped: converged; the solve at the limit ended ", q);
+             },
+             [](double q) {
+               return Printf(q < 0 ? "%.3f MJ/m^2 of heat load below Q_max, after the solve at the"
+                                     " limit ended "
+                                   : "%.3f MJ/m^2 of heat load above Q_max, after the solve at the"
+                                     " limit ended ",
+                             std::abs(q));
+             }};
+  a.relaxed.heat_load_weight = options.heat.weight;
+  a.on_seed_mesh = true;
+  return a;
 }
 
 CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameters& params,
@@ -288,7 +369,12 @@ CaseResult SolveUnguarded(const CaseSolver::Options& options, const CavParameter
         " (limit path, after the solve at the limit ended " + std::string(ToString(direct)) + ")";
   }
   if (options.reach.enabled && !r.Converged() && r.summary.status != SolveStatus::kWatchdog)
-    r = ReachCheckStage(options, params, nodes, seed, std::move(r));
+    r = ClosestApproachStage(options, params, nodes, seed, TargetApproach(options, params),
+                             std::move(r));
+  if (options.heat.enabled && params.heat_load_max && !r.Converged() &&
+      r.summary.status != SolveStatus::kWatchdog && !ShowsOutOfReach(r.summary.message))
+    r = ClosestApproachStage(options, params, nodes, seed, HeatApproach(options, params),
+                             std::move(r));
   r.total_seconds = SecondsSince(t0);
   if (options.verify) VerifyAndRefine(options, params, &r);
   return r;

@@ -230,6 +230,26 @@ struct CaseSolver {
       bool IsValid(std::string* why) const;
     };
     ReachCheck reach;
+    /// The heat check (issue 36), the reach check's counterpart for a
+    /// heat-load limit: a heat-limited solve that ends unconverged (not by
+    /// the watchdog, nor shown out of reach) is followed by the
+    /// lowest-heat-load problem from the same start (the limit dropped,
+    /// CavParameters::heat_load_weight = weight times Q added to J), whose
+    /// start is feasible when it is a neighbour's solution at a looser
+    /// limit. Converged more than infeasible_excess_mj_m2 above Q_max, the
+    /// case is reported kInfeasible with the excess in the message: no
+    /// trajectory of that local optimum's neighbourhood keeps within the
+    /// limit (one that did would cost at least weight times the excess more
+    /// J; at the defaults, 10 per MJ/m^2, where the frontier cases' J is
+    /// below 1). Converged within it, the case is solved again from it.
+    struct HeatCheck {
+      bool enabled = false;
+      /// Per GJ/m^2 of Q (the heat row's unit).
+      double weight = 1e4;
+      double infeasible_excess_mj_m2 = 1.0;
+      bool IsValid(std::string* why) const;
+    };
+    HeatCheck heat;
     bool verify = false;
     PropagationOptions verification;
     /// Adaptive meshes, with verify: a solution whose RK4 check misses the
@@ -255,11 +275,14 @@ struct CaseSolver {
 CaseResult SolveCase(const CaseSolver::Options& options, const CavParameters& params,
                      int nodes, const CaseSeed* seed = nullptr);
 
-/// How the reach check's verdict that a target is out of reach begins
-/// (the summary's message of a kInfeasible result; the miss follows).
+/// How a closest-approach verdict begins, the reach check's (a target out of
+/// reach) or the heat check's (a heat-load limit out of reach): the
+/// summary's message of a kInfeasible result; the miss or excess follows.
 inline constexpr const char* kClosestApproachVerdict = "closest approach ";
 /// Whether a failure reason (the message, or "not converged: infeasible
-/// (<message>)" as the results store it) is that verdict.
+/// (<message>)" as the results store it) is such a verdict.
+bool ShowsOutOfReach(std::string_view reason);
+/// Whether it is the reach check's verdict, a target out of reach.
 bool ShowsTargetUnreachable(std::string_view reason);
 
 /// The RK4 check of a solved case (spec §8), as SolveCase does with

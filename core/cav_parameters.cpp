@@ -75,6 +75,8 @@ bool CavParameters::IsValid(std::string* why) const {
     return Fail(why, "sigma0", "must lie in [-sigma_bound, sigma_bound]");
   if (!(target_miss_weight >= 0.0) || !std::isfinite(target_miss_weight))
     return Fail(why, "target_miss_weight", "must be finite and >= 0");
+  if (!(heat_load_weight >= 0.0) || !std::isfinite(heat_load_weight))
+    return Fail(why, "heat_load_weight", "must be finite and >= 0");
   if (!(gamma_f > -M_PI / 2 && gamma_f < M_PI / 2))
     return Fail(why, "gamma_f", "must lie strictly inside (-90, 90) deg");
   return true;

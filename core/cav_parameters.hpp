@@ -90,6 +90,11 @@ struct CavParameters {
   /// target_miss_weight |r(tf) - rf|^2 (canonical lengths, spec §7) to J.
   /// 0 = rf is a boundary condition (spec §3).
   double target_miss_weight = 0.0;
+  /// The lowest-heat-load problem (CaseSolver's heat check, issue 36): > 0
+  /// drops the heat-load limit Q <= Q_max and adds heat_load_weight Q to J,
+  /// Q in GJ/m^2 (the heat row's unit, node_functions.hpp: kHeatRowJM2).
+  /// 0 = Q_max is a constraint (spec §4).
+  double heat_load_weight = 0.0;
 
   /// The nominal case of the spec (Tables 4.1-4.3, k = 1, 1, 0.1).
   static CavParameters Nominal() { return {}; }

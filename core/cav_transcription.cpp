@@ -158,7 +158,9 @@ void CavTranscription::Bounds(Eigen::VectorXd* x_lo, Eigen::VectorXd* x_up,
   (*g_lo)(PathRow(last, kPathSpeed)) = (p.speed_f - p.speed_f_window) / units_.velocity;
   (*g_up)(PathRow(last, kPathSpeed)) = (p.speed_f + p.speed_f_window) / units_.velocity;
   (*g_lo)(HeatRow()) = -kInf;
-  (*g_up)(HeatRow()) = p.heat_load_max ? *p.heat_load_max / kHeatRowJM2 : kInf;
+  // The lowest-heat-load problem puts Q in the cost instead.
+  (*g_up)(HeatRow()) =
+      p.heat_load_max && !(p.heat_load_weight > 0) ? *p.heat_load_max / kHeatRowJM2 : kInf;
   (*g_lo)(GammaRow()) = std::sin(std::max(p.gamma_f - p.gamma_f_window, -M_PI / 2));
   (*g_up)(GammaRow()) = std::sin(std::min(p.gamma_f + p.gamma_f_window, M_PI / 2));
 }
@@ -171,7 +173,15 @@ double CavTranscription::Cost(const Eigen::VectorXd& z) const {
     const auto t = CostTerms(v, ctx_);
     sum += node_weight_[k] * (ctx_.k1 * t[0] + ctx_.k2 * t[1] + ctx_.k3 * t[2]);
   }
-  return h * sum + MissCost(z);  // spec Eq. 4.20
+  return h * sum + MissCost(z) + HeatCost(z);  // spec Eq. 4.20
+}
+
+double CavTranscription::HeatCost(const Eigen::VectorXd& z) const {
+  if (!(params_.heat_load_weight > 0)) return 0.0;
+  double heat = 0.0;
+  for (int k = 0; k < num_nodes_; ++k)
+    heat += node_weight_[k] * EvaluateNode(NodeVars(z, k), ctx_).heat_rate;
+  return params_.heat_load_weight * 0.5 * z(TfIndex()) * heat;  // Q as the heat row, spec §6
 }
 
 double CavTranscription::MissCost(const Eigen::VectorXd& z) const {
@@ -204,6 +214,17 @@ void CavTranscription::CostGradient(const Eigen::VectorXd& z, Eigen::VectorXd* g
       const int v = Var(num_nodes_ - 1, j);
       (*grad)(v) = 2.0 * params_.target_miss_weight * (z(v) - params_.rf(j) / units_.length);
     }
+  if (params_.heat_load_weight > 0) {  // the heat row's gradient, as JacobianValues writes it
+    using J1 = Jet1<kNodeDim>;
+    const double wq = params_.heat_load_weight;
+    double heat = 0.0;
+    for (int k = 0; k < num_nodes_; ++k) {
+      const J1 q = EvaluateNode(Seed<J1>(NodeVars(z, k)), ctx_).heat_rate;
+      for (int j = 0; j < 6; ++j) (*grad)(Var(k, j)) += wq * h * node_weight_[k] * q.g[j];
+      heat += node_weight_[k] * q.v;
+    }
+    (*grad)(TfIndex()) += wq * 0.5 * heat;
+  }
 }
 
 void CavTranscription::Constraints(const Eigen::VectorXd& z, Eigen::VectorXd* g) const {
@@ -325,7 +346,8 @@ void CavTranscription::HessianValues(const Eigen::VectorXd& z, double obj_factor
                                      const ParallelFor& parallel) const {
   using J2 = Jet2<kNodeDim>;
   const double h = 0.5 * z(TfIndex());
-  const double lam_heat = lambda(HeatRow());
+  // The lowest-heat-load term is the heat row weighted as a multiplier.
+  const double lam_heat = lambda(HeatRow()) + obj_factor * params_.heat_load_weight;
   // Each node's defect multipliers, weighted by the fraction of their
   // segment (h_s = h * fraction); a shared node has two sets.
   Eigen::MatrixXd lam_f = Eigen::MatrixXd::Zero(num_nodes_, kStateDim);

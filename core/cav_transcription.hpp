@@ -91,6 +91,9 @@ class CavTranscription final : public Transcription {
   /// The closest-approach term of Cost: target_miss_weight |r(tf) - rf|^2
   /// in canonical lengths (0 when rf is a boundary condition).
   double MissCost(const Eigen::VectorXd& z) const;
+  /// The lowest-heat-load term of Cost: heat_load_weight Q, Q in the heat
+  /// row's GJ/m^2 (0 when Q_max is a constraint).
+  double HeatCost(const Eigen::VectorXd& z) const;
   /// Node vector k (state and control) in canonical units.
   std::array<double, kNodeDim> NodeVars(const Eigen::VectorXd& z, int k) const;
 

@@ -13,18 +13,21 @@ docs/results.md). Of two such searches on the same question, a gradient-based
 one (LD_) must take fewer solves than a gradient-free one (both reported).
 Every frontier point must be bracketed: its feasible end a converged case
 verified within --max-miss metres, its other end classified infeasible, the
-bracket no wider than the tolerance. Prints every finding; exit 1 if a check
-fails.
+bracket no wider than the tolerance; and no closest approach of the heat
+check among the point's cases may have reached a heat load below its
+infeasible end (the verdicts are local: such an approach is a trajectory
+meeting every other constraint there). Prints every finding; exit 1 if a
+check fails.
 
-Three of issue 36's acceptance items are not met by this engine on the CAV
-(docs/results.md, "Design searches"): J as it finds it jumps between local
-optima from case to case, so a search's answer can sit outside the polished
-grid's bracket (it found a lower optimum there than polishing did), the
-gradient-based search does not reliably take fewer solves than COBYLA, and a
-frontier's far end is sometimes only failed (the warm start ran to its
-iteration limit), not classified infeasible. These print as UNMET and do not
-fail the check, so that the main job's status says whether something that
-holds has regressed.
+Some of issue 36's acceptance items are not reliably met by this engine on
+the CAV (docs/results.md, "Design searches"): J as it finds it jumps between
+local optima from case to case, so the gradient-based search does not
+reliably take fewer solves than COBYLA, a search's answer can sit outside
+the polished grid's bracket (it found a lower optimum there than polishing
+did), and a frontier's far end can be only failed, not classified
+infeasible, or its verdict contradicted by another start's approach. These
+print as UNMET and do not fail the check, so that the main job's status says
+whether something that holds has regressed.
 """
 import argparse
 import json
@@ -107,6 +110,14 @@ def main():
                       and p["width"] is not None and p["width"] <= tol, text)
                 if p["state"] == "unclassified":
                     check(False, f"{at}: its other end is failed, not classified infeasible", True)
+                # A closest approach below the infeasible end is a trajectory
+                # meeting every other constraint there: the verdict is local.
+                reached = [q for _, q in tables.heat_approaches(db, d["study_id"], name, p["position"])]
+                if reached and p["other_value"] is not None and block.get("feasible", "above") == "above":
+                    low = min(reached)
+                    check(low >= p["other_value"],
+                          f"{at}: the lowest heat load a closest approach reached, {low:.1f}, is not below"
+                          f" the infeasible end {p['other_value']:g}", True)
     for key, runs in solves_by_question.items():
         grad = [r for r in runs if r[1].startswith("LD_")]
         free = [r for r in runs if r[1].startswith("LN_")]

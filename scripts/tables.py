@@ -10,6 +10,7 @@ case was verified. Generated from the database, never typed.
 """
 import argparse
 import json
+import re
 import sqlite3
 import sys
 
@@ -261,6 +262,30 @@ def reference_bracket(points, bound):
     return (top, min(under)) if under else None
 
 
+APPROACH = re.compile(r"closest approach,? (\d+(?:\.\d+)?) MJ/m\^2 of heat load (above|below) Q_max")
+
+
+def heat_approaches(db, study_id, name, position):
+    """The heat check's closest approaches among a frontier point's cases
+    (core/case_solver.hpp, HeatCheck): [(the case's Q_max, the heat load
+    the approach reached)] in MJ/m^2, each a trajectory meeting every other
+    constraint at that load."""
+    out = []
+    # A failed start's reason is in its attempt; a solved one's in its solution.
+    for r in db.execute(
+            "SELECT j.heat_load_max_mj_m2 AS limit_mj, a.reason AS text FROM design_search_step s"
+            " JOIN job j ON j.job_id = s.job_id JOIN attempt a ON a.job_id = s.job_id"
+            " WHERE s.study_id = ? AND s.name = ? AND s.frontier_position IS ? AND a.reason IS NOT NULL"
+            " UNION SELECT j.heat_load_max_mj_m2, x.ipopt_status FROM design_search_step s"
+            " JOIN job j ON j.job_id = s.job_id JOIN solution x ON x.job_id = s.job_id"
+            " WHERE s.study_id = ? AND s.name = ? AND s.frontier_position IS ?",
+            (study_id, name, position, study_id, name, position)):
+        for m in APPROACH.finditer(r["text"] or ""):
+            x = float(m.group(1)) * (1 if m.group(2) == "above" else -1)
+            out.append((r[0], r[0] + x))
+    return sorted(set(out))
+
+
 def design_table(db, study):
     """A study's design searches: each answer and what it took, the
     reference grid's bracket beside a search whose constraint it crosses,
@@ -304,16 +329,18 @@ def design_table(db, study):
         swept = pts[0]["swept_parameter"] if pts and pts[0]["swept_parameter"] else None
         out.append(f"\nFrontier `{d['name']}`: {d['definition']}.\n")
         out.append("| " + (swept or "at") + " | state | feasible | its J | its e_pos [m] | other end"
-                   " | classified | width | evaluations |")
-        out.append("|---:|---|---:|---:|---:|---:|---|---:|---:|")
+                   " | classified | width | evaluations | lowest heat load reached [MJ/m²] |")
+        out.append("|---:|---|---:|---:|---:|---:|---|---:|---:|---:|")
         for p in pts:
+            approaches = heat_approaches(db, d["study_id"], d["name"], p["position"])
             fj = db.execute("SELECT cost_J, e_pos_m FROM solution WHERE job_id = ?",
                             (p["feasible_job_id"],)).fetchone() if p["feasible_job_id"] else None
             out.append("| " + " | ".join([
                 f"{p['swept_value']:g}" if swept else "base", p["state"].replace("_", " "),
                 fmt(p["feasible_value"], "{:g}"), fmt(fj[0], "{:.6g}") if fj else "—",
                 fmt(fj[1], "{:.1f}") if fj else "—", fmt(p["other_value"], "{:g}"),
-                p["other_result"] or "—", fmt(p["width"], "{:g}"), str(p["evaluations"])]) + " |")
+                p["other_result"] or "—", fmt(p["width"], "{:g}"), str(p["evaluations"]),
+                fmt(min((q for _, q in approaches), default=None), "{:.1f}")]) + " |")
     if col:
         out.append(f"\nThe reference grid (the study's own cases, polished), by {col}:\n")
         out.append("| " + col + " | J |")

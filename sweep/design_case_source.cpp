@@ -42,8 +42,16 @@ bool EndedInfeasible(const AttemptRecord& a) {
 // Ended by the reach check's converged closest approach beyond its miss
 // (core/case_solver.hpp: CaseSolver::Options::ReachCheck): evidence that
 // the target is out of reach, whatever the case's other starts ended with.
+// The heat check's verdict (HeatCheck) is an infeasible end as Ipopt's
+// detection is, one start's: every start must end so.
 bool ShownUnreachable(const AttemptRecord& a) {
   return EndedInfeasible(a) && ShowsTargetUnreachable(a.reason);
+}
+
+// A start whose closest approach came within reach of its requirement, then
+// solved again from there without converging: no evidence of infeasibility.
+bool CameWithinReach(const AttemptRecord& a) {
+  return a.reason.find("(from the closest approach, ") != std::string::npos;
 }
 
 SearchStepRecord StepRecord(const design::SearchStep& p, std::optional<int> frontier_position) {
@@ -150,6 +158,19 @@ void RecordAdaptive(const StudySearch& s, const design::AdaptiveOutcome& a, Sear
 
 }  // namespace
 
+Evaluation::Result UnsolvedResult(const std::vector<AttemptRecord>& attempts) {
+  int ended = 0, infeasible = 0, unreachable = 0;
+  for (const AttemptRecord& a : attempts) {
+    if (a.round && *a.round > 1) continue;  // the first solve's starts
+    if (a.outcome == AttemptOutcome::kRunning || a.outcome == AttemptOutcome::kInterrupted) continue;
+    ++ended;
+    infeasible += EndedInfeasible(a) && !CameWithinReach(a);
+    unreachable += ShownUnreachable(a);
+  }
+  return (ended > 0 && infeasible == ended) || unreachable > 0 ? Evaluation::Result::kInfeasible
+                                                               : Evaluation::Result::kFailed;
+}
+
 Evaluation StoredEvaluations::Read(int64_t id, const std::vector<std::string>& variables) const {
   Evaluation e;
   e.id = id;
@@ -170,16 +191,7 @@ Evaluation StoredEvaluations::Read(int64_t id, const std::vector<std::string>& v
     if (g.size() == variables.size()) e.gradients["J"] = g;
     return e;
   }
-  int ended = 0, infeasible = 0, unreachable = 0;
-  for (const AttemptRecord& a : reader_.Attempts(id)) {
-    if (a.round && *a.round > 1) continue;  // the first solve's starts
-    if (a.outcome == AttemptOutcome::kRunning || a.outcome == AttemptOutcome::kInterrupted) continue;
-    ++ended;
-    infeasible += EndedInfeasible(a);
-    unreachable += ShownUnreachable(a);
-  }
-  e.result = (ended > 0 && infeasible == ended) || unreachable > 0 ? Evaluation::Result::kInfeasible
-                                                                   : Evaluation::Result::kFailed;
+  e.result = UnsolvedResult(reader_.Attempts(id));
   e.reason = reader_.Job(id).failure_reason.value_or(s ? s->status : "no solution");
   return e;
 }

@@ -65,6 +65,14 @@ inline constexpr double kFootprintMaxMissM = 1000.0;
 /// its reason the miss. An unverified case (no e_pos) stays solved.
 design::Evaluation AsReached(design::Evaluation e, double max_miss_m);
 
+/// How a case no start solved counts (its round-1 attempts; running or
+/// interrupted ones are skipped): kInfeasible if a start's closest approach
+/// showed its target out of reach (the reach check), or if every start ended
+/// infeasible (Ipopt's infeasibility detection, or the heat check's verdict)
+/// and none came within reach of its limit by a closest approach; kFailed
+/// otherwise.
+design::Evaluation::Result UnsolvedResult(const std::vector<AttemptRecord>& attempts);
+
 /// Evaluations read from the store, each once (a case's first solve is
 /// final by the time a search reads it).
 class StoredEvaluations {

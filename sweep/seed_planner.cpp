@@ -174,7 +174,7 @@ std::vector<PlannedJob> PlanSeeds(const SeedPlanner::Options& o, const CaseSpec&
 }
 
 std::vector<std::vector<int64_t>> PolishNeighbours(const std::vector<PlanInput>& cases, double reach,
-                                                   int max_neighbours) {
+                                                   int max_neighbours, const std::vector<bool>& polished) {
   std::vector<CaseSpec> specs;
   for (const PlanInput& c : cases) specs.push_back(c.spec);
   const CaseDistance dist(specs);
@@ -193,6 +193,7 @@ std::vector<std::vector<int64_t>> PolishNeighbours(const std::vector<PlanInput>&
   };
   std::vector<std::vector<int64_t>> out(cases.size());
   for (size_t i = 0; i < cases.size(); ++i) {
+    if (!polished.empty() && !polished.at(i)) continue;
     std::vector<std::pair<double, size_t>> by;
     // The nearest case on each side of i along each axis: always a
     // neighbour, however unevenly the sweep is spaced (Q_max 1700, 1600,

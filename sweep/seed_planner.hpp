@@ -90,9 +90,12 @@ std::vector<PlannedJob> PlanSeeds(const SeedPlanner::Options& options, const Cas
 /// in that parameter alone), however uneven the spacing, and the cases at
 /// its least distance and those within `reach` times it (the nearest of a
 /// list); at most `max_neighbours`, nearest first (ties in the order of
-/// `cases`); never a case of the other branch.
+/// `cases`); never a case of the other branch. With `polished` (one flag per
+/// case), only the flagged cases are given neighbours, drawn from all: the
+/// others are seeds only (a search's evaluations, not polished themselves).
 std::vector<std::vector<int64_t>> PolishNeighbours(const std::vector<PlanInput>& cases, double reach,
-                                                   int max_neighbours);
+                                                   int max_neighbours,
+                                                   const std::vector<bool>& polished = {});
 
 /// The candidates ordered by distance to `spec`, nearest first.
 std::vector<int64_t> NearestFirst(const CaseDistance& distance, const CaseSpec& spec,

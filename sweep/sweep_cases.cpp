@@ -157,15 +157,27 @@ void Sweep::AddJobState(const PlanInput& in, std::optional<int64_t> planned_seed
   jobs_.emplace(in.job_id, std::move(j));
 }
 
-// The polishing neighbours of every polishable case, in plan order.
+// The polishing neighbours of every polishable case, in plan order, among
+// the polishable cases and those a source adds unpolished (a search's
+// evaluations): a search may have found a lower optimum between the
+// study's cases than their own neighbours lead to (issue 36: J = 0.0093 at
+// Q_max = 1335.9 MJ/m^2, where the grid polished among itself had 0.0105
+// at 1340), and a neighbour's solution is a start like any other.
 void Sweep::PlanNeighbours() {
   const SearchPolicy& policy = study_.search;
-  std::vector<PlanInput> polishable;
-  for (int64_t id : order_)
-    if (jobs_.at(id).polishable) polishable.push_back(jobs_.at(id).input);
-  const auto near = PolishNeighbours(polishable, policy.neighbour_reach, policy.max_neighbours);
+  std::vector<PlanInput> candidates;
+  std::vector<bool> polished;
+  for (int64_t id : order_) {
+    const JobState& j = jobs_.at(id);
+    if (!j.polishable && source_.Polishes(j.input.spec)) continue;
+    candidates.push_back(j.input);
+    polished.push_back(j.polishable);
+  }
+  const auto near =
+      PolishNeighbours(candidates, policy.neighbour_reach, policy.max_neighbours, polished);
   neighbours_.clear();
-  for (size_t i = 0; i < polishable.size(); ++i) neighbours_[polishable[i].job_id] = near[i];
+  for (size_t i = 0; i < candidates.size(); ++i)
+    if (polished[i]) neighbours_[candidates[i].job_id] = near[i];
 }
 
 // A job's first solve: ended before (solved or failed by another study's

@@ -75,7 +75,9 @@ struct JobState {
 // warm start whose closest approach showed the target out of reach
 // (core/case_solver.hpp), since a cold guess at such a target is what that
 // check replaces (measured on one footprint ray: 13-21 s a case, and it
-// found no target its warm start had not).
+// found no target its warm start had not). The heat check's verdict is
+// followed by the guess: from another start its lowest heat load may lie
+// lower.
 inline bool EndPlanned(JobState& j, std::optional<int64_t> seed, std::optional<int> solution,
                        std::string_view reason) {
   j.history.tried.insert(seed.value_or(0));

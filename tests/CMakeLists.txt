@@ -44,7 +44,8 @@ cavopt_test(case_tests case/case_spec_test.cpp case/sha256_test.cpp case/sensiti
 target_link_libraries(case_tests PRIVATE cavopt_case)
 cavopt_test(core_solve_tests core/case_solver_test.cpp core/guidance_simulation_test.cpp
   core/adaptive_mesh_test.cpp core/cost_sensitivity_test.cpp core/limit_path_test.cpp
-  core/moved_target_test.cpp core/reach_check_test.cpp)
+  core/moved_target_test.cpp core/reach_check_test.cpp
+  core/heat_check_test.cpp)
 target_link_libraries(core_solve_tests PRIVATE cavopt_case)
 cavopt_test(cli_tests cli/solve_command_test.cpp cli/export_command_test.cpp cli/study_commands_test.cpp
   cli/hardening_test.cpp cli/cluster_commands_test.cpp)
@@ -105,6 +106,9 @@ set_tests_properties(scripts.report_scripts PROPERTIES TIMEOUT 300 ENVIRONMENT O
 # The footprint checks (issue 37) on footprints whose answers are known.
 add_test(NAME scripts.check_footprint
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/check_footprint_test.py)
+# The heat check's approaches of a frontier point, as the design tables read them (issue 36).
+add_test(NAME scripts.heat_approaches
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/scripts/heat_approaches_test.py)
 
 # The HTML report: its data and page (C++), then the page of a real run in
 # headless Chromium (Debian's), driven by playwright-core from report/'s npm lock.

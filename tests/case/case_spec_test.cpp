@@ -26,15 +26,18 @@ TEST(CaseSpec, DefaultsAreTheSpecsNominalCase) {
 }
 
 // limit_path (schema v18): on by default, and a case at the default keeps
-// the identity it had before the key existed.
+// the identity it had before the key existed. Off, a failure at the limit is
+// judged by the heat check instead (issue 36).
 TEST(CaseSpec, TheLimitPathKeyTurnsTheLimitPathOffAndIsAbsentAtItsDefault) {
   CaseSpec s;
   EXPECT_TRUE(s.SolverOptions().limit_path.enabled);
+  EXPECT_FALSE(s.SolverOptions().heat.enabled);
   EXPECT_EQ(s.CanonicalText().find("limit_path"), std::string::npos);
   const std::string before = s.Hash();
   std::string why;
   ASSERT_TRUE(s.Set("limit_path", false, &why)) << why;
   EXPECT_FALSE(s.SolverOptions().limit_path.enabled);
+  EXPECT_TRUE(s.SolverOptions().heat.enabled);
   EXPECT_NE(s.Hash(), before);
   EXPECT_NE(s.CanonicalText().find("limit_path=false"), std::string::npos) << s.CanonicalText();
 }

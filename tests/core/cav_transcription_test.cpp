@@ -56,16 +56,19 @@ Eigen::VectorXd FivePoint(const Eigen::VectorXd& z, int i, const F& f) {
 
 // The thesis's single segment (N = 6), three uneven segments with the zero
 // mode, and two without it: every row and variable kind of the transcription;
-// and the closest-approach problem's miss term (CavParameters::
-// target_miss_weight) on one and on three segments.
+// the closest-approach problem's miss term (CavParameters::
+// target_miss_weight) on one and on three segments; and the lowest-heat-load
+// problem's heat term (heat_load_weight) on one and on three segments.
 struct DerivativeCase {
   Mesh mesh;
   double miss_weight = 0.0;
+  double heat_weight = 0.0;
 };
 
 std::string DerivativeCaseName(size_t index) {
   const std::vector<std::string> names = {"Single", "ThreeSegmentsZeroMode", "TwoSegments",
-                                          "SingleClosestApproach", "ThreeSegmentsClosestApproach"};
+                                          "SingleClosestApproach", "ThreeSegmentsClosestApproach",
+                                          "SingleLowestHeat", "ThreeSegmentsLowestHeat"};
   return names.at(index);
 }
 
@@ -77,6 +80,7 @@ class TranscriptionDerivatives : public ::testing::TestWithParam<DerivativeCase>
     p.heat_load_max = 2.0e9;
     p.k3 = 0.7;
     p.target_miss_weight = GetParam().miss_weight;
+    p.heat_load_weight = GetParam().heat_weight;
     return p;
   }
   CavParameters params_;
@@ -180,7 +184,9 @@ INSTANTIATE_TEST_SUITE_P(
                       DerivativeCase{Mesh({0.0, 0.3, 0.55, 1.0}, {2, 3, 2}, true)},
                       DerivativeCase{Mesh({0.0, 0.4, 1.0}, {3, 2}, false)},
                       DerivativeCase{Mesh::Single(6), 3.0},
-                      DerivativeCase{Mesh({0.0, 0.3, 0.55, 1.0}, {2, 3, 2}, true), 3.0}),
+                      DerivativeCase{Mesh({0.0, 0.3, 0.55, 1.0}, {2, 3, 2}, true), 3.0},
+                      DerivativeCase{Mesh::Single(6), 0.0, 40.0},
+                      DerivativeCase{Mesh({0.0, 0.3, 0.55, 1.0}, {2, 3, 2}, true), 0.0, 40.0}),
     [](const auto& info) { return DerivativeCaseName(info.index); });
 
 TEST(CavTranscription, SampleAndDecodeRoundTripInSi) {
@@ -241,6 +247,34 @@ TEST(CavTranscription, ClosestApproachFreesTheFinalPositionOnTheTargetSphere) {
   std::string why;
   EXPECT_FALSE(p.IsValid(&why));
   EXPECT_EQ(why.rfind("target_miss_weight", 0), 0u) << why;
+}
+
+// The lowest-heat-load problem (issue 36's heat check): the heat-load limit
+// dropped, and w Q (the heat row's value) added to the cost.
+TEST(CavTranscription, LowestHeatLoadPutsTheHeatRowInTheCost) {
+  CavParameters p;
+  p.heat_load_max = 1.2e9;
+  const Eigen::VectorXd z = [&] {
+    std::mt19937 rng(4);
+    return RandomPoint(CavTranscription(p, 9), rng);
+  }();
+  Eigen::VectorXd xl, xu, gl, gu, g;
+  const CavTranscription limited(p, 9);
+  limited.Bounds(&xl, &xu, &gl, &gu);
+  EXPECT_DOUBLE_EQ(gu(limited.HeatRow()), 1.2);
+  EXPECT_EQ(limited.HeatCost(z), 0.0);
+  p.heat_load_weight = 40.0;
+  const CavTranscription lowest(p, 9);
+  lowest.Bounds(&xl, &xu, &gl, &gu);
+  EXPECT_TRUE(std::isinf(gu(lowest.HeatRow())));
+  lowest.Constraints(z, &g);
+  EXPECT_GT(g(lowest.HeatRow()), 0.0);
+  EXPECT_NEAR(lowest.HeatCost(z), 40.0 * g(lowest.HeatRow()), 1e-12 * lowest.HeatCost(z));
+  EXPECT_NEAR(lowest.Cost(z) - limited.Cost(z), lowest.HeatCost(z), 1e-12 * lowest.Cost(z));
+  p.heat_load_weight = -1.0;
+  std::string why;
+  EXPECT_FALSE(p.IsValid(&why));
+  EXPECT_EQ(why.rfind("heat_load_weight", 0), 0u) << why;
 }
 
 // The gamma_f window of the guidance's terminal phase: sin gamma(tf) between

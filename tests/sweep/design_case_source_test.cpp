@@ -177,3 +177,51 @@ TEST(DesignCaseSource, AFootprintCountsATargetReachedOnlyIfRk4FliesThere) {
 
 }  // namespace
 }  // namespace cavopt
+
+namespace cavopt {
+namespace {
+
+AttemptRecord Ended(const std::string& start, const std::string& reason) {
+  AttemptRecord a;
+  a.start = start;
+  a.round = 1;
+  a.outcome = AttemptOutcome::kNotConverged;
+  a.reason = reason;
+  return a;
+}
+
+// Infeasible is told from failed by every start (issue 36): Ipopt's
+// infeasibility detection or the heat check's verdict at each, none having
+// come within reach; a target's closest approach settles it alone.
+TEST(DesignCaseSource, AnUnsolvedCaseIsInfeasibleOnlyIfEveryStartShowsIt) {
+  using R = design::Evaluation::Result;
+  const std::string detected = "not converged: infeasible (Infeasible_Problem_Detected)";
+  const std::string heat =
+      "not converged: infeasible (closest approach 2.963 MJ/m^2 of heat load above Q_max (Q in the"
+      " cost, its limit dropped: converged; the solve at the limit ended max_iterations))";
+  const std::string target =
+      "not converged: infeasible (closest approach 14.645 km from the target (r(tf) free on |rf|:"
+      " converged; the solve at the target ended restoration_failed))";
+  const std::string iterations = "not converged: max_iterations (Maximum_Iterations_Exceeded)";
+  const std::string within =
+      "not converged: infeasible (Infeasible_Problem_Detected (from the closest approach, 0.5 MJ/m^2"
+      " of heat load below Q_max, after the solve at the limit ended max_iterations))";
+  EXPECT_EQ(UnsolvedResult({Ended("planned", heat), Ended("guess", detected)}), R::kInfeasible);
+  EXPECT_EQ(UnsolvedResult({Ended("planned", heat), Ended("guess", heat)}), R::kInfeasible);
+  // One start's heat verdict is not enough: it is local to that start.
+  EXPECT_EQ(UnsolvedResult({Ended("planned", heat), Ended("guess", iterations)}), R::kFailed);
+  // A start that came within reach of its limit is no evidence either.
+  EXPECT_EQ(UnsolvedResult({Ended("planned", heat), Ended("guess", within)}), R::kFailed);
+  // A target out of reach settles the case, whatever else ended how.
+  EXPECT_EQ(UnsolvedResult({Ended("planned", target), Ended("guess", iterations)}), R::kInfeasible);
+  // A later round's start, or one still running, does not count.
+  AttemptRecord polish = Ended("polish", iterations);
+  polish.round = 2;
+  AttemptRecord running = Ended("guess", iterations);
+  running.outcome = AttemptOutcome::kRunning;
+  EXPECT_EQ(UnsolvedResult({Ended("planned", heat), polish, running}), R::kInfeasible);
+  EXPECT_EQ(UnsolvedResult({}), R::kFailed);
+}
+
+}  // namespace
+}  // namespace cavopt

@@ -111,7 +111,10 @@ TEST(FirstSolve, AWarmStartShownOutOfReachIsNotFollowedByTheGuess) {
   // no such evidence: the guess follows.
   for (const std::string& other :
        {std::string("not converged: max_iterations (Maximum_Iterations_Exceeded)"),
-        std::string("not converged: infeasible (Infeasible_Problem_Detected (closest approach: max_iterations))")}) {
+        std::string("not converged: infeasible (Infeasible_Problem_Detected (closest approach: max_iterations))"),
+        // The heat check's verdict is local to its start: the guess may reach lower.
+        std::string("not converged: infeasible (closest approach 2.963 MJ/m^2 of heat load above Q_max (Q in"
+                    " the cost, its limit dropped: converged; the solve at the limit ended infeasible))")}) {
     JobState failed;
     EXPECT_TRUE(EndPlanned(failed, int64_t{7}, std::nullopt, other)) << other;
     EXPECT_FALSE(failed.first.Ended());

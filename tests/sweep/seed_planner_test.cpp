@@ -135,6 +135,24 @@ TEST(PolishNeighbours, BothSidesOfASweepAndTheNearestOfTheRest) {
   EXPECT_TRUE(PolishNeighbours(Inputs(specs), 1.5, 4)[5].empty());
 }
 
+// A search's evaluations (issue 36) are seeds of the study's polishing, not
+// polished themselves: a grid case's nearest neighbour may be one, and the
+// evaluations get no neighbours.
+TEST(PolishNeighbours, CasesNotPolishedAreSeedsOnly) {
+  std::vector<CaseSpec> specs;
+  for (double q : {1300.0, 1340.0, 1380.0, 1335.9, 1336.3})
+    specs.push_back(With({{"heat_load_max_mj_m2", q}}));
+  const std::vector<bool> polished = {true, true, true, false, false};
+  const auto n = PolishNeighbours(Inputs(specs), 1.5, 4, polished);
+  ASSERT_EQ(n.size(), 5u);
+  EXPECT_EQ(n[1], (std::vector<int64_t>{5, 4, 3}));  // 1340: 1336.3 and 1335.9 first, then 1380
+  EXPECT_EQ(n[0], (std::vector<int64_t>{4, 5, 2}));  // 1300: 1335.9, and within 1.5 times it
+  EXPECT_TRUE(n[3].empty());
+  EXPECT_TRUE(n[4].empty());
+  // Without the flags every case is polished, from the same candidates.
+  EXPECT_FALSE(PolishNeighbours(Inputs(specs), 1.5, 4)[3].empty());
+}
+
 // An unevenly spaced sweep (the thesis's Q_max): every case polishes from
 // the cases next to it on both sides, however far the farther one is. By
 // distance alone (reach 1.5) 1600 and 1400 were never each other's
