@@ -51,9 +51,10 @@ struct OutputConstraint {
 
 /// What solving one point gave.
 struct Evaluation {
-  /// kSolved: converged; kInfeasible: every start ended by the solver's
-  /// infeasibility detection, or one by a closest approach that misses
-  /// the target (sweep/design_case_source.cpp); kFailed: no solution, not classified
+  /// kSolved: converged; kInfeasible: every start ended infeasible (the
+  /// solver's infeasibility detection, or a closest approach beyond a
+  /// heat-load limit), or one by a closest approach that misses the target
+  /// (sweep/design_case_source.cpp: UnsolvedResult); kFailed: no solution, not classified
   /// infeasible (an iteration or time limit, a numerical failure).
   enum class Result { kSolved, kInfeasible, kFailed };
   Result result = Result::kFailed;

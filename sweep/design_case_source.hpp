@@ -13,11 +13,13 @@
 // nearest solved case, and the study's extra starts (the program's guess on
 // a fixed mesh). Its result: solved (converged; verified and certified as
 // the case asks), infeasible (no start converged and every start that ended
-// was ended by Ipopt's infeasibility detection, Infeasible_Problem_Detected:
-// the warm start from a feasible neighbour and the cold guess alike), or
-// failed (anything else: an iteration or time limit, a restoration or
-// numerical failure, a crash). The cases the searches add are not polished:
-// polishing after the search would change the values it was steered by, and
+// was ended by Ipopt's infeasibility detection, Infeasible_Problem_Detected,
+// or by the heat check's verdict: the warm start from a feasible neighbour
+// and the cold guess alike; or a target's closest approach showed it out of
+// reach: UnsolvedResult), or failed (anything else: an iteration or time
+// limit, a restoration or numerical failure, a crash). The cases the
+// searches add are not polished: polishing after the search would change
+// the values it was steered by, and
 // a resumed search would take another path. An adaptive sweep's are,
 // after it has ended: the run asks sources for cases only before its first
 // polishing round, and a resumed run resumes at the round it was in, so

@@ -188,6 +188,9 @@ TEST(GuidanceSimulation, AnIterationBudgetFliesTheSameFlightTwiceToTheBit) {
   o.dispersion.density_scale = 1.05;
   o.resolve_max_iterations = 10;
   o.resolve_retries = 1000;  // every cycle re-solves, cut off or not
+  // The wall-clock safety far out of reach: at its default (one 20 s cycle)
+  // it fired on 4 cycles of a CI run beside a study and ended them max_time.
+  o.max_solve_seconds = 600.0;
   const GuidanceResult a = SimulateGuidance(o, CavParameters::Nominal());
   const GuidanceResult b = SimulateGuidance(o, CavParameters::Nominal());
   ASSERT_TRUE(a.impacted && b.impacted);
