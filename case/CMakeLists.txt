@@ -3,6 +3,7 @@
 # declared result records. Above the numerical core, below the store.
 add_library(cavopt_case
   case_spec.cpp
+  case_bounds.cpp
   csv_format.cpp
   sha256.cpp
   solution_json.cpp

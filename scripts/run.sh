@@ -5,8 +5,8 @@
 # (studies/thesis_adaptive.toml, whose cases also start from the optima the
 # first study stored: seeds_from), then the closed-loop guidance study
 # (studies/guidance.toml, 21 flights, ~2.5 minutes) and the design searches
-# (studies/design.toml: the smallest Q_max with J <= 0.01 by SLSQP and by
-# COBYLA, feasibility frontiers; issue 36), each into its own database,
+# (studies/design.toml: the smallest Q_max with J <= 0.01 by SLSQP, CCSA
+# and COBYLA, feasibility frontiers; issue 36), each into its own database,
 # and write
 # their CSVs, figures, tables, status (with the trend checks) and HTML
 # report (cavopt report); then check

@@ -72,6 +72,16 @@ class CaseSource {
   /// from another case added with it (whose solve may fail, leaving this
   /// one to start cold from the program's guess).
   virtual bool SeedsFromSolvedOnly(const CaseSpec&) const { return false; }
+  /// Whether an added case's warm start is from its seed's best round-1
+  /// solution (the one the seed reports) instead of its seed's first solve
+  /// (the planned start, or its cold fallback), once all the seed's round-1
+  /// starts have ended.
+  virtual bool SeedsFromBestStart(const CaseSpec&) const { return false; }
+  /// An added case's planned seed when the source chooses it, one of the
+  /// view's solved cases; none: the seed planner's (the nearest solved case).
+  virtual std::optional<int64_t> PlannedSeed(const CaseSpec&, const CaseSourceView&) const {
+    return std::nullopt;
+  }
   /// After each More: the source's own rows written (a design search's
   /// path), so that the store says where it stands.
   virtual void Record(ResultsWriter&, int64_t /*study_id*/) {}

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "case/case_bounds.hpp"
 #include "core/case_solver.hpp"
 #include "results_schema/results_writer.hpp"
 
@@ -296,6 +297,29 @@ bool DesignCaseSource::SeedsFromSolvedOnly(const CaseSpec& spec) const {
   for (const StudySearch& s : study_.searches)
     if ((!s.footprint.empty() || s.kind == StudySearch::Kind::kAdaptive) && s.Owns(spec)) return true;
   return false;
+}
+
+bool DesignCaseSource::SeedsFromBestStart(const CaseSpec& spec) const {
+  for (const StudySearch& s : study_.searches)
+    if (s.kind == StudySearch::Kind::kOptimize && s.Owns(spec)) return true;
+  return false;
+}
+
+std::optional<int64_t> DesignCaseSource::PlannedSeed(const CaseSpec& spec, const CaseSourceView& view) const {
+  if (!SeedsFromBestStart(spec)) return std::nullopt;
+  std::optional<int64_t> best;
+  double best_j = 0.0;
+  for (const CaseSourceView::Case& c : view.Cases()) {
+    if (!c.solved || !IsTighterOrEqual(c.spec, spec)) continue;
+    const std::optional<SolutionRecord> s = view.Results().Solution(c.job_id);
+    if (!s || !s->converged) continue;
+    const double j = s->metrics.cost_J;
+    if (!best || j < best_j || (j == best_j && c.job_id < *best)) {
+      best = c.job_id;
+      best_j = j;
+    }
+  }
+  return best;
 }
 
 void DesignCaseSource::Record(ResultsWriter& writer, int64_t study_id) {

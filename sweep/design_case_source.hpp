@@ -10,7 +10,8 @@
 //   RunSweep(options, source, "design.db");   // cases added until every search ends
 //
 // An evaluation is the case's first solve: its planned start from the
-// nearest solved case, and the study's extra starts (the program's guess on
+// nearest solved case (an optimize search's: from that case's best start,
+// SeedsFromBestStart), and the study's extra starts (the program's guess on
 // a fixed mesh). Its result: solved (converged; verified and certified as
 // the case asks), infeasible (no start converged and every start that ended
 // was ended by Ipopt's infeasibility detection, Infeasible_Problem_Detected,
@@ -115,6 +116,24 @@ class DesignCaseSource : public CaseSource {
   /// cold and failed too (the first wave of studies/footprint.toml: 30 of
   /// its 32 far probes started cold, one was classified by the reach check).
   bool SeedsFromSolvedOnly(const CaseSpec& spec) const override;
+  /// An optimize search's evaluations: each starts warm from its seed's
+  /// reported answer, the best of the seed's starts, so that the warm chain
+  /// follows the lowest optima its cold starts find. From the seed's first
+  /// solve, on studies/design.toml, 13 of the gradient search's 23
+  /// evaluations reported a cold start's optimum while the next one started
+  /// from the warm start's higher one: J read 0.0100, 0.0105 and 0.0116 at
+  /// Q_max 1326.11, 1326.33 and 1326.26 MJ/m^2.
+  bool SeedsFromBestStart(const CaseSpec& spec) const override;
+  /// An optimize search's evaluation: the solved case of lowest J among
+  /// those tighter or equal in every bound and equal in all else
+  /// (case/case_bounds.hpp; ties: the lower job id), whose solution meets
+  /// every constraint of the evaluation, so that J as the search reads it
+  /// falls as its bounds loosen. From the nearest case, on
+  /// studies/design.toml COBYLA read J = 0.01006 at Q_max = 1346.4 MJ/m^2
+  /// (seeded from 1350) where CCSA had 0.00907 at 1339.3, and ended at
+  /// 1364.6, outside the reference grid's bracket (1320, 1330]. None
+  /// (no such case): the nearest.
+  std::optional<int64_t> PlannedSeed(const CaseSpec& spec, const CaseSourceView& view) const override;
   /// Every search's rows as of the last More.
   void Record(ResultsWriter& writer, int64_t study_id) override;
 

@@ -151,6 +151,7 @@ void Sweep::AddJobState(const PlanInput& in, std::optional<int64_t> planned_seed
   j.history.job_id = in.job_id;
   j.history.planned_seed = j.planned_seed;
   j.polishable = !in.cold && policy.polish_passes > 0 && source_.Polishes(in.spec);
+  j.seeds_from_best = source_.SeedsFromBestStart(in.spec);
   writer_.SetPlannedSeed(in.job_id, j.planned_seed);
   kinds_.For(in.spec).OnQueued(in.job_id, in.spec);
   order_.push_back(in.job_id);
@@ -232,6 +233,8 @@ bool Sweep::AddFromSource() {
   }
   std::map<int64_t, const PlanInput*> by_id;
   for (const PlanInput& in : todo) by_id[in.job_id] = &in;
+  for (PlannedJob& p : plan)
+    if (const std::optional<int64_t> own = source_.PlannedSeed(by_id.at(p.job_id)->spec, view)) p.seed = own;
   for (const PlannedJob& p : plan) {
     // Linked in plan order, once its planned seed is stored: a resumed run
     // reads them back so (RestoreAdded); one killed before the link is

@@ -88,6 +88,10 @@ bool Sweep::Ready(Task& t) {
   };
   std::optional<int64_t> seed;
   if (!kinds_.For(j.input.spec).ChooseSeed(j.input.spec, j.history, context, &seed)) return false;
+  // From the seed's best round-1 solution: wait until its starts have ended
+  // (a case added with it); then it is the same on a resumed run.
+  const bool best = j.seeds_from_best && t.round == 1 && seed && jobs_.count(*seed);
+  if (best && jobs_.at(*seed).outstanding > 0) return false;
   t.seed = seed;
   t.seed_chosen = true;
   // The planned seed failed, and the job has its cold guess start anyway:
@@ -95,6 +99,7 @@ bool Sweep::Ready(Task& t) {
   if (!seed && j.planned_seed && j.first.ExpectsGuess()) t.dropped = true;
   // The solution the seed's first solve found (a plan of a guided mission).
   if (seed && jobs_.count(*seed)) t.seed_attempt = jobs_.at(*seed).first.Solution();
+  if (best) t.seed_attempt = writer_.SolutionVersion(*seed, 1);
   return true;
 }
 

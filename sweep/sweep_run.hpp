@@ -63,6 +63,7 @@ struct JobState {
   std::vector<Start> extra_starts;  // the run's and its own study file's
   AttemptHistory history;
   bool polishable = false;     // neighbours' solutions may improve it
+  bool seeds_from_best = false;  // warm from its seed's best round-1 start (CaseSource)
   FirstSolve first;
   int outstanding = 0;         // its tasks queued or running
   bool touched = false;        // this run started a task of it

@@ -40,7 +40,7 @@ cavopt_test(kkt_tests kkt/ldlt_factorization_test.cpp kkt/hsl_ma57_interface_tes
             kkt/threaded_factorization_test.cpp)
 # Our factorization as Ipopt's linear solver, beside MUMPS (issue 32).
 cavopt_test(kkt_ipopt_tests core/kkt_linear_solver_test.cpp core/kkt_case_solve_test.cpp)
-cavopt_test(case_tests case/case_spec_test.cpp case/sha256_test.cpp case/sensitivity_units_test.cpp)
+cavopt_test(case_tests case/case_spec_test.cpp case/case_bounds_test.cpp case/sha256_test.cpp case/sensitivity_units_test.cpp)
 target_link_libraries(case_tests PRIVATE cavopt_case)
 cavopt_test(core_solve_tests core/case_solver_test.cpp core/guidance_simulation_test.cpp
   core/adaptive_mesh_test.cpp core/cost_sensitivity_test.cpp core/limit_path_test.cpp

@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 
@@ -25,7 +26,7 @@ constexpr double kJMax = 0.01;
 
 // The smallest Q_max with J <= 0.01 at N = 30 (k3 = 0.1), from 2000 MJ/m^2,
 // beside one case of the study's own.
-StudyDefinition SmallestQmax(const std::string& algorithm) {
+StudyDefinition SmallestQmax(const std::string& algorithm, const std::string& extra_starts = "") {
   StudyDefinition s;
   std::vector<StudyError> errors;
   EXPECT_TRUE(ParseStudyText(R"(
@@ -45,7 +46,7 @@ minimize = "heat_load_max_mj_m2"
 variables = { heat_load_max_mj_m2 = { min = 1100, max = 2300, start = 2000, tolerance = 2 } }
 constraints = ["J <= 0.01"]
 max_evaluations = 30
-)", "design.toml", &s, &errors)) << (errors.empty() ? "" : errors[0].ToString());
+)" + extra_starts, "design.toml", &s, &errors)) << (errors.empty() ? "" : errors[0].ToString());
   return s;
 }
 
@@ -123,6 +124,68 @@ TEST(DesignCaseSource, AKilledSearchResumesToTheSameAnswerSolvingNothingTwice) {
   EXPECT_EQ(Count(a.db(), "SELECT count(*) FROM job"), Count(b.db(), "SELECT count(*) FROM job"));
   // No start was made twice to its end (one interrupted by the kill is made again).
   EXPECT_EQ(testing::StartsMadeTwice(b.db()), 0);
+}
+
+// The lowest J of a job's round-1 starts (what it reported when the
+// search went on), none if none converged.
+std::optional<double> RoundOneJ(const ResultsReader& r, int64_t job) {
+  std::optional<double> j;
+  for (const AttemptRecord& a : r.Attempts(job))
+    if (a.round == 1 && a.kept && a.cost_J && (!j || *a.cost_J < *j)) j = a.cost_J;
+  return j;
+}
+
+// An optimize search's evaluation starts warm from its seed's answer, the
+// best of the seed's round-1 starts, not from its seed's planned start; and
+// its seed is the case of lowest J among those solved before it at a
+// heat-load limit as tight or tighter (whose solutions are feasible for it).
+TEST(DesignCaseSource, AnEvaluationStartsWarmFromTheBestOfItsSeedsStarts) {
+  TempDir dir;
+  const std::string db = dir.File("b.db");
+  const StudyDefinition study = SmallestQmax("LD_CCSAQ", "extra_starts = [\"guess\", \"bank_low\"]\n");
+  ASSERT_EQ(RunSweep(RealWorkers(), study, db).outcome, SweepRunner::Outcome::kFinished);
+  const ResultsReader r(db);
+  const std::vector<SearchRecord> searches = ReadSearchRecords(r.db());
+  ASSERT_EQ(searches.size(), 1u);
+  int evaluations = 0, other_than_planned = 0, dominated = 0;
+  for (const SearchStepRecord& p : searches[0].steps) {
+    const std::vector<AttemptRecord> own = r.Attempts(*p.job_id);
+    const auto planned = std::find_if(own.begin(), own.end(), [](const AttemptRecord& a) {
+      return a.round == 1 && a.start == "planned";
+    });
+    ASSERT_NE(planned, own.end());
+    if (!planned->seed_job_id) continue;  // started cold
+    // The seed's best round-1 start: lowest J among those it kept.
+    std::optional<AttemptRecord> best, seed_planned;
+    for (const AttemptRecord& a : r.Attempts(*planned->seed_job_id)) {
+      if (a.round != 1) continue;
+      if (a.start == "planned") seed_planned = a;
+      if (a.kept && a.cost_J && (!best || *a.cost_J < *best->cost_J)) best = a;
+    }
+    ASSERT_TRUE(best.has_value()) << "job " << *p.job_id;
+    EXPECT_EQ(planned->seed_attempt, best->attempt) << "job " << *p.job_id;
+    ++evaluations;
+    // The seed: lowest J at a limit no higher, among the jobs before it.
+    std::optional<int64_t> tightest;
+    std::optional<double> lowest;
+    for (int64_t id = 1; id < *p.job_id; ++id) {
+      const std::optional<double> j = RoundOneJ(r, id);
+      if (!j || r.Job(id).spec.Real("heat_load_max_mj_m2") > p.variables[0]) continue;
+      if (!lowest || *j < *lowest) {
+        lowest = j;
+        tightest = id;
+      }
+    }
+    if (tightest) {
+      EXPECT_EQ(planned->seed_job_id, tightest) << "job " << *p.job_id;
+      ++dominated;
+    }
+    other_than_planned += seed_planned && seed_planned->attempt != best->attempt;
+  }
+  EXPECT_GE(evaluations, 3);
+  EXPECT_GE(dominated, 2);
+  // The rule mattered here: some seed's best was one of its cold starts.
+  EXPECT_GE(other_than_planned, 1);
 }
 
 TEST(DesignCaseSource, EverySearchOutputIsReadFromASolvedCase) {
