@@ -172,13 +172,32 @@ Evaluation::Result UnsolvedResult(const std::vector<AttemptRecord>& attempts) {
                                                                : Evaluation::Result::kFailed;
 }
 
+// A guided flight's outputs, by GuidedFlightOutputs' names.
+void AddFlightOutputs(const FlightRecord& f, std::map<std::string, double>* o) {
+  (*o)["guided_miss_m"] = f.e_pos_m;
+  (*o)["guided_speed_miss_mps"] = f.e_speed_mps;
+  (*o)["guided_downtrack_miss_km"] = f.downtrack_miss_km;
+  (*o)["guided_crosstrack_miss_km"] = f.crosstrack_miss_km;
+}
+
 Evaluation StoredEvaluations::Read(int64_t id, const std::vector<std::string>& variables) const {
   Evaluation e;
   e.id = id;
   const std::optional<SolutionRecord> s = reader_.Solution(id);
+  // A guided flight (mode = "guidance"): its plan is the solution; it is
+  // solved once the flight has reached the ground.
+  std::optional<FlightRecord> flight;
+  const bool flies = reader_.Job(id).spec.Text("mode") == "guidance";
+  if (flies) flight = reader_.Flight(id);
+  if (s && s->converged && flies && !(flight && flight->impacted)) {
+    e.result = Evaluation::Result::kFailed;
+    e.reason = flight ? "the guided flight did not reach the ground" : "no guided flight stored";
+    return e;
+  }
   if (s && s->converged) {
     e.result = Evaluation::Result::kSolved;
     e.outputs = OutputsOf(*s);
+    if (flight) AddFlightOutputs(*flight, &e.outputs);
     // dJ/dp from the certificate, per unit of each key (solution_sensitivity).
     std::map<std::string, double> dj;
     for (const SensitivityRecord& r : reader_.Sensitivities(id)) {
@@ -300,6 +319,7 @@ bool DesignCaseSource::SeedsFromSolvedOnly(const CaseSpec& spec) const {
 }
 
 bool DesignCaseSource::SeedsFromBestStart(const CaseSpec& spec) const {
+  if (spec.Text("mode") != "optimize") return false;  // a flight's seed is its mission's plan
   for (const StudySearch& s : study_.searches)
     if (s.kind == StudySearch::Kind::kOptimize && s.Owns(spec)) return true;
   return false;

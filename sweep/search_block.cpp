@@ -381,20 +381,29 @@ std::vector<StudySearch> FootprintHalves(BlockParse& p, const StudySearch& s, co
 // the cases at the box's corners are valid cases.
 void CheckNames(BlockParse& p, const StudySearch& s) {
   const std::vector<std::string> vars = s.Variables();
-  auto known = [&](const std::string& n) {
-    const auto& out = SearchOutputs();
-    return std::count(vars.begin(), vars.end(), n) > 0 || std::count(out.begin(), out.end(), n) > 0;
+  const bool flies = JobKinds().For(s.base).Name() == "guidance";
+  std::vector<std::string> out = SearchOutputs();
+  const std::vector<std::string>& guided = GuidedFlightOutputs();
+  if (flies) out.insert(out.end(), guided.begin(), guided.end());
+  auto has = [](const std::vector<std::string>& list, const std::string& n) {
+    return std::count(list.begin(), list.end(), n) > 0;
   };
   std::string outputs;
-  for (const std::string& o : SearchOutputs()) outputs += (outputs.empty() ? "" : ", ") + o;
+  for (const std::string& o : out) outputs += (outputs.empty() ? "" : ", ") + o;
+  // A name that is neither an output nor a variable: what is wrong with it.
+  auto unknown = [&](const std::string& n, const std::string& otherwise) {
+    if (has(guided, n)) return "\"" + n + "\" is an output of guided flights (fixed = { mode = \"guidance\" })";
+    return otherwise;
+  };
   if (s.kind == StudySearch::Kind::kOptimize) {
     const design::OptimizeSearch& o = s.optimize;
-    if (!o.objective.empty() && !known(o.objective))
+    if (!o.objective.empty() && !has(vars, o.objective) && !has(out, o.objective))
       p.Error(p.block, o.maximize ? "maximize" : "minimize",
-              "\"" + o.objective + "\" is neither an output (" + outputs + ") nor a variable");
+              unknown(o.objective, "\"" + o.objective + "\" is neither an output (" + outputs + ") nor a variable"));
     for (const design::OutputConstraint& c : o.constraints)
-      if (!known(c.output))
-        p.Error(p.block, "constraints", "\"" + c.output + "\" is not an output (" + outputs + ")");
+      if (!has(vars, c.output) && !has(out, c.output))
+        p.Error(p.block, "constraints",
+                unknown(c.output, "\"" + c.output + "\" is not an output (" + outputs + ")"));
   }
   if (!p.ok || vars.empty()) return;  // the corners of a box that parsed
   std::vector<design::Point> corners;
@@ -479,8 +488,16 @@ void ParseBlock(const Context& cx, const toml::value& block, const CaseSpec& bas
     given.Note(k);
   }
   ApplyMeshDependentDefaults(given, &s.base);
-  if (JobKinds().For(s.base).Name() != "optimize")
-    p.Error(block, "fixed.mode", "a search's cases are optimizations (mode = \"optimize\")");
+  // An optimizing search may fly its cases (mode = "guidance"): its
+  // outputs then include the flight's (GuidedFlightOutputs). A frontier's
+  // and an adaptive sweep's classify or interpolate optimizations.
+  const std::string_view mode = JobKinds().For(s.base).Name();
+  const bool flies = mode == "guidance" && s.kind == StudySearch::Kind::kOptimize && !footprint;
+  if (mode != "optimize" && !flies)
+    p.Error(block, "fixed.mode",
+            s.kind == StudySearch::Kind::kOptimize && !footprint
+                ? "a search's cases are optimizations or guided flights (mode = \"optimize\" or \"guidance\")"
+                : "a frontier's and an adaptive sweep's cases are optimizations (mode = \"optimize\")");
   if (footprint) {
     for (StudySearch& h : FootprintHalves(p, s, keys)) AddSearch(p, std::move(h), out);
     return;

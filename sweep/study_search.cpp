@@ -103,4 +103,10 @@ const std::vector<std::string>& SearchOutputs() {
   return names;
 }
 
+const std::vector<std::string>& GuidedFlightOutputs() {
+  static const std::vector<std::string> names = {"guided_miss_m", "guided_speed_miss_mps",
+                                                 "guided_downtrack_miss_km", "guided_crosstrack_miss_km"};
+  return names;
+}
+
 }  // namespace cavopt

@@ -99,5 +99,10 @@ const std::vector<std::string>& InequalityBounds();
 /// The stored outputs a search may optimize or constrain (the `solution`
 /// table's columns of the same names; J is cost_J), besides its variables.
 const std::vector<std::string>& SearchOutputs();
+/// The outputs of a guided flight (a search whose cases are guidance
+/// flights, mode = "guidance", from its `guidance_run` row): its miss
+/// (e_pos_m: |r(impact) - r_f|), its speed miss, and the miss along and
+/// across track.
+const std::vector<std::string>& GuidedFlightOutputs();
 
 }  // namespace cavopt

@@ -188,6 +188,56 @@ TEST(DesignCaseSource, AnEvaluationStartsWarmFromTheBestOfItsSeedsStarts) {
   EXPECT_GE(other_than_planned, 1);
 }
 
+// A search over guided flights (mode = "guidance"): the guidance cycle that
+// misses least, by COBYLA. Every evaluation is a flight of the study that
+// reached the ground, whose miss is the step's objective; the flights
+// share their mission's plan.
+TEST(DesignCaseSource, ASearchOverGuidedFlightsReadsEachFlightsMiss) {
+  TempDir dir;
+  const std::string db = dir.File("g.db");
+  StudyDefinition study;
+  std::vector<StudyError> errors;
+  ASSERT_TRUE(ParseStudyText(R"(
+[study]
+name = "flown"
+[base]
+mode = "guidance"
+nodes = 25
+tolerance = 1e-6
+mass_offset = 0.01
+[[search]]
+name = "least_miss"
+algorithm = "LN_COBYLA"
+minimize = "guided_miss_m"
+variables = { guidance_cycle_s = { min = 50, max = 250, start = 200, tolerance = 5 } }
+max_evaluations = 6
+)", "flown.toml", &study, &errors)) << (errors.empty() ? "" : errors[0].ToString());
+  ASSERT_EQ(RunSweep(RealWorkers(), study, db).outcome, SweepRunner::Outcome::kFinished);
+  const ResultsReader r(db);
+  const std::vector<SearchRecord> searches = ReadSearchRecords(r.db());
+  ASSERT_EQ(searches.size(), 1u);
+  const SearchRecord& x = searches[0];
+  EXPECT_EQ(x.state, "finished") << x.reason;
+  ASSERT_TRUE(x.best_job_id.has_value());
+  ASSERT_GE(x.steps.size(), 3u);
+  int adopted = 0;
+  for (const SearchStepRecord& p : x.steps) {
+    ASSERT_TRUE(p.job_id.has_value());
+    const JobRecord j = r.Job(*p.job_id);
+    EXPECT_EQ(j.spec.Text("mode"), "guidance");
+    EXPECT_EQ(j.spec.Real("guidance_cycle_s"), p.variables.at(0));
+    const std::optional<FlightRecord> f = r.Flight(*p.job_id);
+    ASSERT_TRUE(f && f->impacted) << "job " << *p.job_id;
+    EXPECT_EQ(p.result, "solved");
+    ASSERT_TRUE(p.objective.has_value());
+    EXPECT_EQ(*p.objective, f->e_pos_m);  // the flight's miss, to the bit
+    EXPECT_LE(*x.best_objective, *p.objective);
+    adopted += r.Solution(*p.job_id)->seed.rfind("plan of job ", 0) == 0;
+  }
+  EXPECT_GE(adopted, static_cast<int>(x.steps.size()) - 1);  // one flight solved the plan
+  EXPECT_EQ(*x.best_objective, r.Flight(*x.best_job_id)->e_pos_m);
+}
+
 TEST(DesignCaseSource, EverySearchOutputIsReadFromASolvedCase) {
   TempDir dir;
   const std::string db = dir.File("o.db");

@@ -108,6 +108,32 @@ TEST(StudySearch, BadDefinitionsNameTheFileLineAndKey) {
               "a case of the search: must be below the entry dynamic pressure");
   ExpectError("\n[[search]]\nminimize = \"J\"\nvariables = { k1 = { min = 0.1, max = 10 } }\n", 6,
               "search.name", "needs a name");
+  // A guided flight's output, of a search whose cases are no flights.
+  ExpectError(block + "minimize = \"guided_miss_m\"\nvariables = { k1 = { min = 0.1, max = 10 } }\n", 6,
+              "search.minimize", "\"guided_miss_m\" is an output of guided flights (fixed = { mode = \"guidance\" })");
+  // A frontier classifies optimizations only.
+  ExpectError(block + "kind = \"frontier\"\nsearched = { heat_load_max_mj_m2 = { min = 500, max = 2300 } }\n"
+                      "fixed = { mode = \"guidance\" }\n",
+              6, "search.fixed.mode", "a frontier's and an adaptive sweep's cases are optimizations");
+}
+
+// A search whose cases are guided flights (mode = "guidance") may optimize
+// and constrain the flight's outputs besides the plan's.
+TEST(StudySearch, ASearchMayFlyItsCasesAndUseTheFlightsOutputs) {
+  StudyDefinition s;
+  std::vector<StudyError> errors;
+  ASSERT_TRUE(ParseStudyText(std::string(kHead) + R"(
+[[search]]
+name = "least_miss"
+algorithm = "LN_COBYLA"
+minimize = "guided_miss_m"
+variables = { guidance_cycle_s = { min = 20, max = 200 } }
+constraints = ["guided_speed_miss_mps <= 50"]
+fixed = { mode = "guidance" }
+)", "design.toml", &s, &errors)) << (errors.empty() ? "" : errors[0].ToString());
+  ASSERT_EQ(s.searches.size(), 1u);
+  EXPECT_EQ(s.searches[0].CaseAt({60.0}).Text("mode"), "guidance");
+  EXPECT_EQ(s.searches[0].CaseAt({60.0}).Real("guidance_cycle_s"), 60.0);
 }
 
 // A footprint (issue 37): two frontiers over its rays, the farthest from
