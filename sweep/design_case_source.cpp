@@ -187,7 +187,7 @@ Evaluation StoredEvaluations::Read(int64_t id, const std::vector<std::string>& v
   // A guided flight (mode = "guidance"): its plan is the solution; it is
   // solved once the flight has reached the ground.
   std::optional<FlightRecord> flight;
-  const bool flies = reader_.Job(id).spec.Text("mode") == "guidance";
+  const bool flies = kinds_.For(reader_.Job(id).spec).Name() == "guidance";
   if (flies) flight = reader_.Flight(id);
   if (s && s->converged && flies && !(flight && flight->impacted)) {
     e.result = Evaluation::Result::kFailed;
@@ -319,7 +319,7 @@ bool DesignCaseSource::SeedsFromSolvedOnly(const CaseSpec& spec) const {
 }
 
 bool DesignCaseSource::SeedsFromBestStart(const CaseSpec& spec) const {
-  if (spec.Text("mode") != "optimize") return false;  // a flight's seed is its mission's plan
+  if (kinds_.For(spec).Name() != "optimize") return false;  // a flight's seed is its mission's plan
   for (const StudySearch& s : study_.searches)
     if (s.kind == StudySearch::Kind::kOptimize && s.Owns(spec)) return true;
   return false;

@@ -43,6 +43,7 @@
 #include "design/optimize_search.hpp"
 #include "results_schema/search_records.hpp"
 #include "sweep/case_source.hpp"
+#include "sweep/job_kind.hpp"
 
 namespace cavopt {
 
@@ -89,6 +90,7 @@ class StoredEvaluations {
  private:
   design::Evaluation Read(int64_t id, const std::vector<std::string>& variables) const;
   const ResultsReader& reader_;
+  JobKinds kinds_;  // which jobs are guided flights
   std::map<std::pair<int64_t, std::vector<std::string>>, design::Evaluation> cache_, reached_;
 };
 
@@ -139,6 +141,7 @@ class DesignCaseSource : public CaseSource {
 
  private:
   const StudyDefinition& study_;
+  JobKinds kinds_;                 // which cases are optimizations
   std::set<std::string> initial_;  // case hashes of the study's own list
   std::vector<SearchRecord> last_;
   std::unique_ptr<StoredEvaluations> stored_;  // of the run's store
