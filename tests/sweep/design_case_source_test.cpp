@@ -62,17 +62,23 @@ std::string SearchRows(const ResultsReader& r) {
   return out;
 }
 
+// Runs a study of one search to its end; that search as stored (an empty
+// record, the failure reported, if the run or the store says otherwise).
+SearchRecord RunTheSearch(const StudyDefinition& study, const std::string& db) {
+  const SweepRunner::Summary s = RunSweep(RealWorkers(), study, db);
+  EXPECT_EQ(s.outcome, SweepRunner::Outcome::kFinished);
+  const std::vector<SearchRecord> searches = ReadSearchRecords(ResultsReader(db).db());
+  EXPECT_EQ(searches.size(), 1u);
+  if (searches.size() != 1) return {};
+  EXPECT_EQ(searches[0].state, "finished") << searches[0].reason;
+  return searches[0];
+}
+
 TEST(DesignCaseSource, TheSmallestQmaxWithJUnderABoundIsFoundAndEveryEvaluationIsACase) {
   TempDir dir;
   const std::string db = dir.File("d.db");
-  const StudyDefinition study = SmallestQmax("LD_SLSQP");
-  const SweepRunner::Summary s = RunSweep(RealWorkers(), study, db);
-  ASSERT_EQ(s.outcome, SweepRunner::Outcome::kFinished);
+  const SearchRecord x = RunTheSearch(SmallestQmax("LD_SLSQP"), db);
   const ResultsReader r(db);
-  const std::vector<SearchRecord> searches = ReadSearchRecords(r.db());
-  ASSERT_EQ(searches.size(), 1u);
-  const SearchRecord& x = searches[0];
-  EXPECT_EQ(x.state, "finished") << x.reason;
   ASSERT_TRUE(x.best_job_id.has_value());
   // The answer is a converged case within its constraint, its heat load
   // within its limit, and at its variable's value.
@@ -142,13 +148,11 @@ std::optional<double> RoundOneJ(const ResultsReader& r, int64_t job) {
 TEST(DesignCaseSource, AnEvaluationStartsWarmFromTheBestOfItsSeedsStarts) {
   TempDir dir;
   const std::string db = dir.File("b.db");
-  const StudyDefinition study = SmallestQmax("LD_CCSAQ", "extra_starts = [\"guess\", \"bank_low\"]\n");
-  ASSERT_EQ(RunSweep(RealWorkers(), study, db).outcome, SweepRunner::Outcome::kFinished);
+  const SearchRecord search =
+      RunTheSearch(SmallestQmax("LD_CCSAQ", "extra_starts = [\"guess\", \"bank_low\"]\n"), db);
   const ResultsReader r(db);
-  const std::vector<SearchRecord> searches = ReadSearchRecords(r.db());
-  ASSERT_EQ(searches.size(), 1u);
   int evaluations = 0, other_than_planned = 0, dominated = 0;
-  for (const SearchStepRecord& p : searches[0].steps) {
+  for (const SearchStepRecord& p : search.steps) {
     const std::vector<AttemptRecord> own = r.Attempts(*p.job_id);
     const auto planned = std::find_if(own.begin(), own.end(), [](const AttemptRecord& a) {
       return a.round == 1 && a.start == "planned";
@@ -212,12 +216,8 @@ minimize = "guided_miss_m"
 variables = { guidance_cycle_s = { min = 50, max = 250, start = 200, tolerance = 5 } }
 max_evaluations = 6
 )", "flown.toml", &study, &errors)) << (errors.empty() ? "" : errors[0].ToString());
-  ASSERT_EQ(RunSweep(RealWorkers(), study, db).outcome, SweepRunner::Outcome::kFinished);
+  const SearchRecord x = RunTheSearch(study, db);
   const ResultsReader r(db);
-  const std::vector<SearchRecord> searches = ReadSearchRecords(r.db());
-  ASSERT_EQ(searches.size(), 1u);
-  const SearchRecord& x = searches[0];
-  EXPECT_EQ(x.state, "finished") << x.reason;
   ASSERT_TRUE(x.best_job_id.has_value());
   ASSERT_GE(x.steps.size(), 3u);
   int adopted = 0;
