@@ -444,7 +444,11 @@ void SolveOnce(const IpoptSolver::Options& options, const Nlp& nlp, const StartP
     return;
   }
   const bool ours = options.linear_solver == kKktLinearSolver;
-  if (app->Initialize() != Ipopt::Solve_Succeeded) {
+  // No options file: Initialize() would read ./ipopt.opt (Ipopt's
+  // option_file_name), so a stray file where a study runs would change every
+  // solve unrecorded (measured: 263 -> 639 iterations of the cold adaptive
+  // nominal with perturb_dec_fact 0.9 in it). Options come only from here.
+  if (app->Initialize(std::string()) != Ipopt::Solve_Succeeded) {
     summary->status = SolveStatus::kInvalidInput;
     summary->message = "Ipopt initialization failed";
     return;

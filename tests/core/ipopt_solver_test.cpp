@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <chrono>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <functional>
 #include <limits>
 #include <stop_token>
@@ -210,6 +214,23 @@ TEST(IpoptSolver, ExtraOptionsAreParsedByTypeAndUnknownOnesNamed) {
   EXPECT_EQ(sum.iterations, 0);
   EXPECT_TRUE(sum.ipopt_status.empty());  // Ipopt did not run
   EXPECT_NE(sum.message.find("no_such_ipopt_option"), std::string::npos) << sum.message;
+}
+
+// An ipopt.opt where the solve runs is not read: the options are the
+// solve's own (max_iter 1 in the file would stop HS71 unconverged).
+TEST(IpoptSolver, AnOptionsFileInTheWorkingDirectoryIsNotRead) {
+  const std::filesystem::path here = std::filesystem::current_path();
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("cavopt_ipopt_opt_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "ipopt.opt") << "max_iter 1\n";
+  std::filesystem::current_path(dir);
+  IpoptSolver::Summary sum;
+  IpoptSolver::Solve(IpoptSolver::Options{}, Hs71(), Hs71Start(), &sum);
+  std::filesystem::current_path(here);
+  std::filesystem::remove_all(dir);
+  EXPECT_TRUE(sum.Converged()) << sum.Report();
+  EXPECT_GT(sum.iterations, 1);
 }
 
 // HS71 with two threads: the same bits as with one (it has no threaded
