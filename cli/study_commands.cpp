@@ -466,6 +466,7 @@ void AddStudyCommands(CLI::App& app, int* exit_code) {
   wk->add_option("--threads", w->threads)->check(CLI::Range(1, 64));
   wk->add_option("--seed-perturbation", w->seed_perturbation);
   wk->add_flag("--seed-limit-path", w->seed_limit_path);
+  wk->add_flag("--start-on-seed-mesh", w->start_on_seed_mesh);
   wk->add_option("--watchdog-factor", w->watchdog_factor);
   wk->add_option("--watchdog-floor", w->watchdog_floor_iterations);
   wk->callback([w, seed, attempt, exit_code] {

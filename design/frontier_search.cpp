@@ -1,5 +1,6 @@
 #include "design/frontier_search.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace cavopt::design {
@@ -59,26 +60,31 @@ class Walk {
     const double second = s_.feasible_above ? s_.searched.min : s_.searched.max;
     const Evaluation* a = Evaluate(first);
     if (!a) return p_;
-    const Evaluation* b = Evaluate(second);
-    if (!b) return p_;
-    const bool fa = Solved(a), fb = Solved(b);
-    if (fa == fb) {
-      p_.state = fa ? FrontierPoint::State::kAllFeasible : FrontierPoint::State::kNoneFeasible;
-      if (fa) Feasible(second, b);  // the frontier lies beyond the far end
-      return p_;
-    }
-    Feasible(fa ? first : second, fa ? a : b);
-    Other(fa ? second : first, fa ? b : a);
-    while (std::fabs(*p_.feasible - *p_.other) > s_.searched.Tolerance()) {
-      if (p_.evaluations >= s_.max_evaluations) {
-        p_.state = FrontierPoint::State::kBudget;
+    if (s_.march) {
+      if (!Solved(a)) {
+        p_.state = FrontierPoint::State::kNoneFeasible;
         return p_;
       }
-      const double m = 0.5 * (*p_.feasible + *p_.other);
-      const Evaluation* e = Evaluate(m);
-      if (!e) return p_;
-      if (Solved(e)) Feasible(m, e);
-      else Other(m, e);
+      Feasible(first, a);
+      if (!March(second > first ? 1.0 : -1.0, s_.searched.Tolerance())) return p_;
+    } else if (!BothEnds(first, second, a)) {
+      return p_;
+    }
+    for (;;) {
+      if (!Bisect()) return p_;
+      if (!s_.retry_failed_end || p_.other_result == Evaluation::Result::kInfeasible) break;
+      // The far end failed: once more from next to the feasible end.
+      const double dir = *p_.other > *p_.feasible ? 1.0 : -1.0;
+      double y = Clamp(*p_.feasible + dir * s_.searched.Tolerance());
+      // A far end one tolerance away (a march's first failed step) is
+      // where the retry would be: the retry is its midpoint then.
+      if (std::fabs(y - *p_.other) <= 1e-9 * s_.searched.Tolerance()) y = 0.5 * (*p_.feasible + *p_.other);
+      if (p_.evaluations >= s_.max_evaluations) break;
+      const Probed retry = Probe(y);
+      if (retry == Probed::kMissing) return p_;
+      if (retry == Probed::kNot) break;
+      // Reachable: march on until a step is not reached.
+      if (!March(dir, 2.0 * s_.searched.Tolerance())) return p_;
     }
     p_.state = p_.other_result == Evaluation::Result::kInfeasible ? FrontierPoint::State::kBracketed
                                                                   : FrontierPoint::State::kUnclassified;
@@ -86,6 +92,67 @@ class Walk {
   }
 
  private:
+  // The evaluation at y moves the bracket's end it belongs to.
+  enum class Probed { kMissing, kReached, kNot };
+  Probed Probe(double y) {
+    const Evaluation* e = Evaluate(y);
+    if (!e) return Probed::kMissing;
+    if (Solved(e)) {
+      Feasible(y, e);
+      return Probed::kReached;
+    }
+    Other(y, e);
+    return Probed::kNot;
+  }
+  // The far end after the first (`a`): true with the bracket set; false
+  // when both ends are alike (the state says which) or one is missing.
+  bool BothEnds(double first, double second, const Evaluation* a) {
+    const Evaluation* b = Evaluate(second);
+    if (!b) return false;
+    const bool fa = Solved(a), fb = Solved(b);
+    if (fa == fb) {
+      p_.state = fa ? FrontierPoint::State::kAllFeasible : FrontierPoint::State::kNoneFeasible;
+      if (fa) Feasible(second, b);  // the frontier lies beyond the far end
+      return false;
+    }
+    Feasible(fa ? first : second, fa ? a : b);
+    Other(fa ? second : first, fa ? b : a);
+    return true;
+  }
+  // Steps out from the feasible end towards `dir`, the step doubling from
+  // `step` (at most march_max_step), each from the last reached: true once a
+  // step is not reached (the bracket set); false when one is missing, the
+  // budget ended it (kBudget) or the interval's end was reached (kAllFeasible).
+  bool March(double dir, double step) {
+    const double end = dir > 0 ? s_.searched.max : s_.searched.min;
+    for (;; step *= 2.0) {
+      if (s_.march_max_step > 0) step = std::min(step, s_.march_max_step);
+      if (OverBudget()) return false;
+      const double z = Clamp(*p_.feasible + dir * step);
+      const Probed q = Probe(z);
+      if (q == Probed::kMissing) return false;
+      if (q == Probed::kNot) return true;
+      if (z == end) {  // the frontier lies beyond
+        p_.state = FrontierPoint::State::kAllFeasible;
+        return false;
+      }
+    }
+  }
+  // Halves the bracket to the width; false when it must wait (an evaluation
+  // missing) or the budget ended it (state kBudget).
+  bool Bisect() {
+    while (std::fabs(*p_.feasible - *p_.other) > s_.searched.Tolerance()) {
+      if (OverBudget()) return false;
+      if (Probe(0.5 * (*p_.feasible + *p_.other)) == Probed::kMissing) return false;
+    }
+    return true;
+  }
+  bool OverBudget() {
+    if (p_.evaluations < s_.max_evaluations) return false;
+    p_.state = FrontierPoint::State::kBudget;
+    return true;
+  }
+  double Clamp(double y) const { return std::clamp(y, s_.searched.min, s_.searched.max); }
   static bool Solved(const Evaluation* e) { return e->result == Evaluation::Result::kSolved; }
   void Feasible(double y, const Evaluation* e) {
     p_.feasible = y;

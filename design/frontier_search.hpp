@@ -14,7 +14,8 @@
 // infeasible (Evaluation::Result::kInfeasible) moves the other; one that
 // failed otherwise moves the other end too, but the bracket then says its
 // far end is unclassified (FrontierPoint::State::kUnclassified) instead of
-// claiming infeasibility.
+// claiming infeasibility (unless FrontierSearch::retry_failed_end finds
+// out more).
 #pragma once
 
 #include <cmath>
@@ -36,6 +37,27 @@ struct FrontierSearch {
   /// Which end is expected feasible (evaluated first): true the upper.
   bool feasible_above = true;
   int max_evaluations = 30;  // per frontier point
+  /// When the bracket reaches the width with its far end failed (not
+  /// classified), evaluate once more one tolerance beyond the feasible end
+  /// (halfway to the far end if that is exactly where it lies):
+  /// a new case, seeded from its nearest solved one (the feasible end),
+  /// where the failed end may have been seeded from far away when the
+  /// bracket was wide. Classified there: the bracket ends there. Solved:
+  /// the failed end was the solver's, and the walk marches on from it in
+  /// doubling steps until a step is not solved, then bisects again (and may
+  /// retry again). A footprint's key retry_failed_end sets it (issue 37).
+  bool retry_failed_end = false;
+  /// Instead of evaluating the far end and bisecting the whole interval,
+  /// march out from the expected-feasible end in doubling steps (one
+  /// tolerance, two, four, ..., at most `march_max_step`; 0: no cap), each
+  /// seeded from the last reached, and bisect between the last reached and
+  /// the first step not reached. A probe seeded from thousands of
+  /// kilometres away fails slowly and says nothing (issue 37: in the
+  /// footprint study one wave of such midpoints, 64 probes 6000 km from
+  /// their seeds, ran for over 7 minutes, most ending in restoration
+  /// failure). A footprint's key march_step_km sets it and the cap.
+  bool march = false;
+  double march_max_step = 0.0;
   /// The variables of a point: {swept, searched}, or {searched} alone.
   std::vector<std::string> Names() const;
   Point At(std::optional<double> swept_value, double searched_value) const;

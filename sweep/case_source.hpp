@@ -77,6 +77,10 @@ class CaseSource {
   /// (the planned start, or its cold fallback), once all the seed's round-1
   /// starts have ended.
   virtual bool SeedsFromBestStart(const CaseSpec&) const { return false; }
+  /// Whether an added adaptive case's seeded round-1 starts refine from the
+  /// seed's own mesh, as polishing starts do, instead of from the case's
+  /// starting mesh (CaseSolver::Options::start_on_seed_mesh).
+  virtual bool StartsOnSeedMesh(const CaseSpec&) const { return false; }
   /// An added case's planned seed when the source chooses it, one of the
   /// view's solved cases; none: the seed planner's (the nearest solved case).
   virtual std::optional<int64_t> PlannedSeed(const CaseSpec&, const CaseSourceView&) const {

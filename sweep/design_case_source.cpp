@@ -318,6 +318,12 @@ bool DesignCaseSource::SeedsFromSolvedOnly(const CaseSpec& spec) const {
   return false;
 }
 
+bool DesignCaseSource::StartsOnSeedMesh(const CaseSpec& spec) const {
+  for (const StudySearch& s : study_.searches)
+    if (!s.footprint.empty() && s.start_on_seed_mesh && s.Owns(spec)) return true;
+  return false;
+}
+
 bool DesignCaseSource::SeedsFromBestStart(const CaseSpec& spec) const {
   if (kinds_.For(spec).Name() != "optimize") return false;  // a flight's seed is its mission's plan
   for (const StudySearch& s : study_.searches)

@@ -126,6 +126,14 @@ class DesignCaseSource : public CaseSource {
   /// from the warm start's higher one: J read 0.0100, 0.0105 and 0.0116 at
   /// Q_max 1326.11, 1326.33 and 1326.26 MJ/m^2.
   bool SeedsFromBestStart(const CaseSpec& spec) const override;
+  /// A footprint's probes when it asks (start_on_seed_mesh; issue 37): a far
+  /// target's flight is thousands of seconds long and the 81-node starting
+  /// mesh does not hold it, while the reached neighbour's refined mesh does.
+  /// Measured on the rays -12 and 20 degrees (nominal entry, 16
+  /// evaluations): both far ends 8852 km instead of 6612 and 5850 km, J
+  /// 0.0045-0.0049 instead of 0.015-0.046 near the edge, every case within
+  /// the mesh tolerance, 101 s against 346 s.
+  bool StartsOnSeedMesh(const CaseSpec& spec) const override;
   /// An optimize search's evaluation: the solved case of lowest J among
   /// those tighter or equal in every bound and equal in all else
   /// (case/case_bounds.hpp; ties: the lower job id), whose solution meets

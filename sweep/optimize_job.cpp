@@ -83,7 +83,7 @@ class OptimizeJobKind final : public JobKind {
       // A seed on another mesh is interpolated onto this case's (continuation.hpp).
       seed = CaseSeed{s.spec.Parameters(), *mesh, std::move(*point)};
     }
-    bool on_seed_mesh = w.start == "polish";
+    bool on_seed_mesh = w.start == "polish" || (w.start_on_seed_mesh && seed.has_value());
     if (!w.seed_import.empty()) {  // a solution of the same problem, imported (sweep/imported_starts.hpp)
       const ResultsReader reader(w.db_path, w.busy_timeout_s);
       std::optional<ImportedPoint> p = reader.Imported(w.seed_import);

@@ -45,6 +45,14 @@ struct BlockParse {
     Error(v, key, "must be a whole number");
     return false;
   }
+  bool Boolean(const toml::value& v, const std::string& key, bool* out) {
+    if (v.is_boolean()) {
+      *out = v.as_boolean();
+      return true;
+    }
+    Error(v, key, "must be true or false");
+    return false;
+  }
   bool Text(const toml::value& v, const std::string& key, std::string* out) {
     if (v.is_string()) {
       *out = v.as_string();
@@ -303,6 +311,9 @@ struct FootprintKeys {
   double min = NAN, max = NAN, tolerance = NAN;
   std::optional<double> reference;
   int max_evaluations = 20;
+  // How the rays are probed (issue 37; off by default, as studies/footprint.toml ran).
+  bool start_on_seed_mesh = false, retry_failed_end = false;
+  std::optional<double> march_step;  // km
 };
 
 void ParseFootprintKey(BlockParse& p, const std::string& k, const toml::value& x, FootprintKeys* f) {
@@ -333,9 +344,19 @@ void ParseFootprintKey(BlockParse& p, const std::string& k, const toml::value& x
     if (p.Number(x, k, &d)) f->reference = d;
   } else if (k == "max_evaluations") {
     p.Integer(x, k, &f->max_evaluations);
+  } else if (k == "start_on_seed_mesh") {
+    p.Boolean(x, k, &f->start_on_seed_mesh);
+  } else if (k == "retry_failed_end") {
+    p.Boolean(x, k, &f->retry_failed_end);
+  } else if (k == "march_step_km") {
+    double d = 0;
+    if (!p.Number(x, k, &d)) return;
+    if (d > 0) f->march_step = d;
+    else p.Error(x, k, "must be > 0 [km]");
   } else {
     p.Error(x, k, "unknown key of a footprint (name, kind, azimuths_deg, range_km, reference_km,"
-                  " max_evaluations, extra_starts, fixed)");
+                  " max_evaluations, start_on_seed_mesh, retry_failed_end, march_step_km, extra_starts,"
+                  " fixed)");
   }
 }
 
@@ -367,6 +388,10 @@ std::vector<StudySearch> FootprintHalves(BlockParse& p, const StudySearch& s, co
     h.frontier.searched.tolerance = f.tolerance;
     h.frontier.feasible_above = !far;  // the reference end
     h.frontier.max_evaluations = f.max_evaluations;
+    h.frontier.retry_failed_end = f.retry_failed_end;
+    h.frontier.march = f.march_step.has_value();
+    h.frontier.march_max_step = f.march_step.value_or(0.0);
+    h.start_on_seed_mesh = f.start_on_seed_mesh;
     std::string why;
     if (!h.frontier.IsValid(&why)) {
       p.Error(p.block, SplitWhy(why).first, SplitWhy(why).second);

@@ -28,6 +28,9 @@
 //   range_km = { min = 500, max = 8000, tolerance = 25 }
 //   reference_km = 2800                     # expected reachable on every ray (default the spec target's)
 //   max_evaluations = 20                    # per ray and side
+//   start_on_seed_mesh = true               # a probe refines from its seed's mesh (default false)
+//   retry_failed_end = true                 # a failed far end probed again from beside the reached one
+//   march_step_km = 1600                    # march out from the reference, steps up to this (default: bisect)
 //
 //   [[sweep]]                               # issue 38: a trade curve sampled where it bends
 //   kind = "adaptive"
@@ -74,6 +77,9 @@ struct StudySearch {
   int line = 0;                     // of the block
   /// Non-empty: the footprint this frontier is half of (its block's name).
   std::string footprint;
+  /// A footprint's probes refine from their seed's mesh (its key
+  /// start_on_seed_mesh; DesignCaseSource::StartsOnSeedMesh).
+  bool start_on_seed_mesh = false;
   /// The case parameters of a point, in its order.
   std::vector<std::string> Variables() const;
   /// The case a point is: the base with each variable set.

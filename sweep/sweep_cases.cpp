@@ -152,6 +152,7 @@ void Sweep::AddJobState(const PlanInput& in, std::optional<int64_t> planned_seed
   j.history.planned_seed = j.planned_seed;
   j.polishable = !in.cold && policy.polish_passes > 0 && source_.Polishes(in.spec);
   j.seeds_from_best = source_.SeedsFromBestStart(in.spec);
+  j.starts_on_seed_mesh = source_.StartsOnSeedMesh(in.spec);
   writer_.SetPlannedSeed(in.job_id, j.planned_seed);
   kinds_.For(in.spec).OnQueued(in.job_id, in.spec);
   order_.push_back(in.job_id);

@@ -64,6 +64,7 @@ struct JobState {
   AttemptHistory history;
   bool polishable = false;     // neighbours' solutions may improve it
   bool seeds_from_best = false;  // warm from its seed's best round-1 start (CaseSource)
+  bool starts_on_seed_mesh = false;  // its seeded round-1 starts refine from the seed's mesh (CaseSource)
   FirstSolve first;
   int outstanding = 0;         // its tasks queued or running
   bool touched = false;        // this run started a task of it

@@ -128,6 +128,7 @@ void Sweep::Launch(Task t) {
       argv.push_back(Fmt("%.17g", study_.search.seed_perturbation));
     }
     if (study_.search.seed_limit_path) argv.push_back("--seed-limit-path");
+    if (jobs_.at(t.job_id).starts_on_seed_mesh) argv.push_back("--start-on-seed-mesh");
     if (study_.search.watchdog_factor > 0) {
       argv.push_back("--watchdog-factor");
       argv.push_back(Fmt("%.17g", study_.search.watchdog_factor));

@@ -27,6 +27,9 @@ struct WorkerJob {
   /// A seed over the case's heat-load limit is tightened to it along the
   /// limit path (study seed_limit_path; core/limit_path.hpp).
   bool seed_limit_path = false;
+  /// A seeded start refines from the seed's own mesh (an adaptive case's),
+  /// as a polishing start does (CaseSource::StartsOnSeedMesh).
+  bool start_on_seed_mesh = false;
   /// A polishing start's watchdog (study watchdog_factor): its budget is this
   /// many times the iterations of the job's first attempt (0 = none), and at
   /// least the floor.

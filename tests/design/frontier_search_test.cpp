@@ -18,6 +18,11 @@ struct Toy {
   // Below the boundary and within this of it, a solve fails without
   // classifying the point (an iteration limit), as near-infeasible CAV cases can.
   double unclassified_band = 0.0;
+  // A point farther than this from every solved point of its swept value
+  // fails whatever it is (0: never), as a CAV probe seeded from a case
+  // thousands of kilometres away does.
+  double seed_reach = 0.0;
+  int far_seeded = 0;  // solves seeded from beyond seed_reach
   EvaluationLookup Lookup() const {
     return [this](const Point& p) -> const Evaluation* {
       const auto it = store.find(p);
@@ -28,7 +33,14 @@ struct Toy {
     Evaluation e;
     e.id = ++solves;
     const double b = Boundary(p[0]);
-    if (p[1] >= b) e.result = Evaluation::Result::kSolved;
+    double nearest = INFINITY;
+    for (const auto& [q, f] : store)
+      if (q[0] == p[0] && f.result == Evaluation::Result::kSolved)
+        nearest = std::min(nearest, std::fabs(q[1] - p[1]));
+    // (A point's first evaluation starts from the reference case: no seed rule.)
+    if (nearest < INFINITY && nearest > seed_reach) ++far_seeded;
+    if (seed_reach > 0 && nearest < INFINITY && nearest > seed_reach) e.result = Evaluation::Result::kFailed;
+    else if (p[1] >= b) e.result = Evaluation::Result::kSolved;
     else if (p[1] >= b - unclassified_band) e.result = Evaluation::Result::kFailed;
     else e.result = Evaluation::Result::kInfeasible;
     return e;
@@ -82,6 +94,74 @@ TEST(FrontierSearch, AFailureThatIsNotInfeasibilityLeavesTheBracketUnclassified)
   for (const FrontierPoint& p : o.points) {
     EXPECT_EQ(p.state, FrontierPoint::State::kUnclassified);
     EXPECT_GE(*p.feasible, Boundary(*p.swept_value));  // the feasible end is still feasible
+  }
+}
+
+// Issue 37: a far end that failed because it was seeded from afar (when the
+// bracket was wide) is tried again from next to the feasible end, and the
+// walk marches on from there: the bracket ends at the boundary, classified.
+TEST(FrontierSearch, AFailedFarEndIsRetriedFromBesideTheFeasibleEnd) {
+  FrontierSearch f = ToyFrontier();
+  f.values = {0.0, 0.5};  // boundaries 1 and 1.25, far below the interval's top (4)
+  f.max_evaluations = 80;
+  Toy plain;
+  plain.seed_reach = 0.5;
+  for (const FrontierPoint& p : plain.Run(f).points) {
+    EXPECT_EQ(p.state, FrontierPoint::State::kUnclassified) << *p.swept_value;
+    EXPECT_GT(*p.feasible, Boundary(*p.swept_value) + 1.0);  // stopped by the solver, not the boundary
+  }
+  f.retry_failed_end = true;
+  Toy retried;
+  retried.seed_reach = 0.5;
+  const FrontierOutcome o = retried.Run(f);
+  ASSERT_TRUE(o.Finished());
+  for (const FrontierPoint& p : o.points) {
+    ASSERT_EQ(p.state, FrontierPoint::State::kBracketed) << *p.swept_value;
+    const double b = Boundary(*p.swept_value);
+    EXPECT_GE(*p.feasible, b);
+    EXPECT_LT(*p.other, b);
+    EXPECT_LE(p.Width(), 0.01 + 1e-12);
+    EXPECT_EQ(p.other_result, Evaluation::Result::kInfeasible);
+  }
+  EXPECT_EQ(static_cast<size_t>(retried.solves), o.path.size());  // nothing evaluated twice
+  // Resumed after a few rounds: the same brackets, no solve repeated.
+  Toy part;
+  part.seed_reach = 0.5;
+  part.Run(f, 9);
+  Toy resumed = part;
+  const FrontierOutcome r = resumed.Run(f);
+  EXPECT_EQ(resumed.solves, retried.solves);
+  for (size_t i = 0; i < o.points.size(); ++i) {
+    EXPECT_EQ(o.points[i].feasible, r.points[i].feasible);
+    EXPECT_EQ(o.points[i].other, r.points[i].other);
+  }
+  // Marched out from the expected-feasible end instead (footprints): the
+  // same classified brackets, no probe beyond the seed reach of a solved
+  // one, in fewer evaluations.
+  f.march = true;
+  f.march_max_step = 0.4;
+  Toy marched;
+  marched.seed_reach = 0.5;
+  const FrontierOutcome m = marched.Run(f);
+  ASSERT_TRUE(m.Finished());
+  for (size_t i = 0; i < m.points.size(); ++i) {
+    const FrontierPoint& p = m.points[i];
+    ASSERT_EQ(p.state, FrontierPoint::State::kBracketed) << *p.swept_value;
+    EXPECT_GE(*p.feasible, Boundary(*p.swept_value));
+    EXPECT_LT(*p.other, Boundary(*p.swept_value));
+    EXPECT_LE(p.Width(), 0.01 + 1e-12);
+    EXPECT_LT(p.evaluations, o.points[i].evaluations);
+  }
+  EXPECT_EQ(marched.far_seeded, 0);
+  f.march = false;
+  // Where the solver fails next to the boundary too, the retry changes
+  // nothing but the far end: still unclassified, at the width.
+  Toy band;
+  band.unclassified_band = 0.2;
+  for (const FrontierPoint& p : band.Run(f).points) {
+    EXPECT_EQ(p.state, FrontierPoint::State::kUnclassified);
+    EXPECT_LE(p.Width(), 0.01 + 1e-12);
+    EXPECT_GE(*p.feasible, Boundary(*p.swept_value));
   }
 }
 

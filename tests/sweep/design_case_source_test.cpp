@@ -268,6 +268,60 @@ namespace {
 // A footprint counts a target reached only if RK4 flies there: a converged
 // case missed by more than the bound is failed (not infeasible), with the
 // miss as its reason; within it, unverified, or not solved, it is as stored.
+// Issue 37: a footprint's probes refine from their seed's mesh, and a far
+// end that failed is probed again, when the footprint asks (never for
+// other searches).
+TEST(DesignCaseSource, FootprintProbesStartOnTheirSeedsMeshAndRetryAFailedEnd) {
+  StudyDefinition study;
+  std::vector<StudyError> errors;
+  ASSERT_TRUE(ParseStudyText(R"(
+[study]
+name = "fp"
+[base]
+mesh = "adaptive"
+segments = 10
+nodes = 81
+[[search]]
+name = "ray"
+kind = "footprint"
+azimuths_deg = [0]
+range_km = { min = 300, max = 12000, tolerance = 50 }
+start_on_seed_mesh = true
+retry_failed_end = true
+march_step_km = 1600
+[[search]]
+name = "plain"
+kind = "footprint"
+azimuths_deg = [0]
+range_km = { min = 300, max = 12000, tolerance = 50 }
+fixed = { entry_speed_mps = 6500 }
+[[search]]
+name = "smallest_qmax"
+minimize = "heat_load_max_mj_m2"
+variables = { heat_load_max_mj_m2 = { min = 1100, max = 2300, start = 2000, tolerance = 2 } }
+constraints = ["J <= 0.01"]
+)", "fp.toml", &study, &errors)) << (errors.empty() ? "" : errors[0].ToString());
+  ASSERT_EQ(study.searches.size(), 5u);  // each footprint's two halves, then the search
+  for (const StudySearch& s : study.searches) {
+    const bool asked = s.footprint == "ray";
+    EXPECT_EQ(s.frontier.retry_failed_end, asked) << s.name;
+    EXPECT_EQ(s.frontier.march, asked) << s.name;
+    EXPECT_EQ(s.frontier.march_max_step, asked ? 1600.0 : 0.0) << s.name;
+  }
+  const DesignCaseSource source(study);
+  CaseSpec probe = study.searches[0].base, plain = study.searches[2].base, qmax = study.searches[4].base;
+  std::string why;
+  ASSERT_TRUE(probe.Set("target_downrange_km", 5000.0, &why)) << why;
+  ASSERT_TRUE(probe.Set("target_crossrange_km", 0.0, &why)) << why;
+  ASSERT_TRUE(qmax.Set("heat_load_max_mj_m2", 1500.0, &why)) << why;
+  ASSERT_TRUE(plain.Set("target_downrange_km", 5000.0, &why)) << why;
+  ASSERT_TRUE(plain.Set("target_crossrange_km", 0.0, &why)) << why;
+  EXPECT_TRUE(source.StartsOnSeedMesh(probe));
+  EXPECT_FALSE(source.StartsOnSeedMesh(plain));
+  EXPECT_FALSE(source.StartsOnSeedMesh(qmax));
+  EXPECT_FALSE(source.StartsOnSeedMesh(study.searches[0].base));
+}
+
 TEST(DesignCaseSource, AFootprintCountsATargetReachedOnlyIfRk4FliesThere) {
   design::Evaluation e;
   e.result = design::Evaluation::Result::kSolved;

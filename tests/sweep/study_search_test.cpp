@@ -201,6 +201,11 @@ TEST(StudySearch, BadFootprintsNameTheFileLineAndKey) {
               "search.reference_km", "inside range_km");
   ExpectError(block + rays + "range_km = { min = 500, max = 6000, tolerance = 50 }\nsearched = 3\n", 11,
               "search.searched", "unknown key of a footprint");
+  const std::string ranges = rays + "range_km = { min = 500, max = 6000, tolerance = 50 }\n";
+  ExpectError(block + ranges + "march_step_km = 0\n", 11, "search.march_step_km", "must be > 0");
+  ExpectError(block + ranges + "start_on_seed_mesh = \"yes\"\n", 11, "search.start_on_seed_mesh",
+              "true or false");
+  ExpectError(block + ranges + "retry_failed_end = 1\n", 11, "search.retry_failed_end", "true or false");
   // A ray's nearest end inside the entry's 10 km: no valid case.
   ExpectError(block + rays + "range_km = { min = 5, max = 6000, tolerance = 50 }\n", 6,
               "search.target_downrange_km, target_crossrange_km", "a case of the search");
